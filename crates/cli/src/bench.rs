@@ -1,0 +1,12 @@
+//! `hrlnav bench`.
+
+use crate::output::CmdResult;
+
+/// Arguments of `hrlnav bench`.
+#[derive(clap::Args)]
+pub struct Args {}
+
+/// Runs the command.
+pub fn run(_args: Args) -> CmdResult {
+    Err("not yet implemented".into())
+}

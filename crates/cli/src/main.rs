@@ -1,0 +1,39 @@
+//! `hrlnav`: the native command line. It parses arguments, calls the core crates and
+//! prints; it holds no physics, reward or learning logic of its own.
+//!
+//! Every command returns one JSON value; with `--json` that value is printed on stdout
+//! as exactly one object, otherwise a human-readable summary is printed.
+
+mod bench;
+mod check;
+mod output;
+
+use clap::{Parser, Subcommand};
+
+/// Hierarchical RL navigation of a simulated E-puck (see README.md).
+#[derive(Parser)]
+#[command(name = "hrlnav", version, about)]
+struct Cli {
+    /// Print exactly one JSON object on stdout instead of a human summary.
+    #[arg(long, global = true)]
+    json: bool,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Validate maze files and print their topology.
+    Check(check::Args),
+    /// Drive the robot with random actions and measure simulator speed.
+    Bench(bench::Args),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Check(args) => check::run(args),
+        Command::Bench(args) => bench::run(args),
+    };
+    std::process::exit(output::finish(cli.json, result));
+}

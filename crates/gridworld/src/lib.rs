@@ -1,0 +1,1 @@
+//! gridworld: see ARCHITECTURE.md.

@@ -1,0 +1,1 @@
+//! hierarchy: see ARCHITECTURE.md.

@@ -1,0 +1,1 @@
+//! maze: see ARCHITECTURE.md.

@@ -1,0 +1,1 @@
+//! tabular: see ARCHITECTURE.md.

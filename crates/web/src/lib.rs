@@ -1,0 +1,1 @@
+//! web: the wasm-bindgen layer; see ARCHITECTURE.md.
