@@ -1,1 +1,72 @@
-//! sim: see ARCHITECTURE.md.
+//! The simulated E-puck of DESIGN §4: exact differential-drive kinematics, six Sharp
+//! GP2Y0A41SK0F rays cast with parry2d against the walls near the robot only, the
+//! voltage model (Eq. A.6 inverted, Gaussian noise of 0.5 % of the voltage, converted
+//! back with Eq. A.6), wheel slip, collision stop and count, 16 ms physics sub-steps
+//! under a 64 ms control step, and the supervisor's pose get/set.
+//!
+//! Build a [`Sim`] from a validated [`maze::Maze`], drive it with [`Sim::step`] and read
+//! [`Sim::readings`]. One seed gives one run, natively and in wasm alike (PCG32, `libm`
+//! trigonometry, parry's `enhanced-determinism`). Invariants: no allocation per step;
+//! the body disk never overlaps a wall. Nothing here knows learning.
+
+mod noise;
+mod robot;
+mod sensor;
+mod sim;
+mod walls;
+
+pub use noise::Gaussian;
+pub use robot::{EPuck, Pose, SimConfig, wrap_angle};
+pub use sensor::{SENSOR_ANGLES, SENSOR_COUNT, SharpSensor, eq_a6_cm, inverse_eq_a6_cm};
+pub use sim::{Sim, SimError, StepOutcome};
+
+use parry2d::math::Vector;
+use walls::Walls;
+
+/// The simulator's view of a maze: its physical walls (blocked cells included), bucketed
+/// per cell for the reaches `config` needs.
+fn walls_of(maze: &maze::Maze, config: &SimConfig) -> Walls {
+    let (cols, rows) = (maze.cols(), maze.rows());
+    let solid = (0..rows)
+        .flat_map(|row| (0..cols).map(move |col| maze::Cell::new(col, row)))
+        .map(|c| maze.is_solid(c))
+        .collect();
+    let segments: Vec<(Vector, Vector)> = maze
+        .wall_segments()
+        .iter()
+        .map(|s| (Vector::new(s.a.0, s.a.1), Vector::new(s.b.0, s.b.1)))
+        .collect();
+    let (ray, body) = Sim::reaches(config);
+    Walls::new(cols, rows, maze.cell_size, solid, &segments, ray, body)
+}
+
+/// Where a fresh simulator puts the robot: the maze's first start, else the centre of
+/// its first open cell heading east.
+fn initial_pose(maze: &maze::Maze) -> Pose {
+    if let Some(s) = maze.starts.first() {
+        let (x, y) = maze.cell_center(s.cell);
+        return Pose::new(x, y, s.heading.angle());
+    }
+    let cell = maze.cells().find(|&c| !maze.is_solid(c)).unwrap_or(maze::Cell::new(0, 0));
+    let (x, y) = maze.cell_center(cell);
+    Pose::new(x, y, 0.0)
+}
+
+impl Sim {
+    /// A simulator of `maze` with the robot at the maze's first start (or its first open
+    /// cell, heading east), random draws from `Pcg32::seed_from_u64(seed)`.
+    pub fn new(maze: &maze::Maze, config: SimConfig, seed: u64) -> Sim {
+        Sim::from_walls(walls_of(maze, &config), config, seed, initial_pose(maze))
+    }
+
+    /// Rebuilds the walls from `maze` (e.g. blocked cells changed), keeping the pose,
+    /// counters and random state, and senses again. If the body now overlaps a wall the
+    /// pose is kept anyway; the next `set_pose` should move it.
+    pub fn set_maze(&mut self, maze: &maze::Maze) {
+        let walls = walls_of(maze, self.config());
+        self.set_walls(walls);
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,320 @@
+//! The simulator proper: one E-puck in one maze, stepped by wheel-speed commands.
+//!
+//! A control step (64 ms by default) draws the wheel slip, integrates the exact
+//! differential-drive arc over each physics sub-step (16 ms), stops a sub-step's move at
+//! contact when the body would overlap a wall (the rotation still applies; the step
+//! counts as a collision), and finally senses: six rays from the body centre, their
+//! true distances turned into voltages by the inverse of Eq. A.6, noise added, and
+//! converted back by Eq. A.6 into what the robot reads. Nothing here allocates.
+
+use parry2d::math::Vector;
+use rand::SeedableRng;
+use rand_pcg::Pcg32;
+
+use crate::noise::Gaussian;
+use crate::robot::{Pose, SimConfig, wrap_angle};
+use crate::sensor::{SENSOR_COUNT, SENSOR_DIRS};
+use crate::walls::Walls;
+
+/// Bisection iterations that locate the contact point of a blocked sub-step move
+/// (2 mm / 2¹² ≈ 0.5 µm).
+const CONTACT_ITERATIONS: u32 = 12;
+
+/// Extra reach added to the per-cell segment lists, metres, so rounding never drops a
+/// wall that matters.
+const REACH_MARGIN: f32 = 1e-3;
+
+/// Why the supervisor refused a pose.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum SimError {
+    /// A coordinate or the heading is NaN or infinite.
+    #[error("pose ({x}, {y}, {theta}) is not finite")]
+    NotFinite {
+        /// Requested x, metres.
+        x: f32,
+        /// Requested y, metres.
+        y: f32,
+        /// Requested heading, radians.
+        theta: f32,
+    },
+    /// The centre lies outside the grid or inside a solid cell.
+    #[error("pose centre ({x:.4} m, {y:.4} m) is not inside an open cell")]
+    NotInOpenCell {
+        /// Requested x, metres.
+        x: f32,
+        /// Requested y, metres.
+        y: f32,
+    },
+    /// The body disk would overlap a wall.
+    #[error("the body at ({x:.4} m, {y:.4} m) would overlap a wall: clearance {clearance:.4} m < radius {radius:.4} m")]
+    Overlap {
+        /// Requested x, metres.
+        x: f32,
+        /// Requested y, metres.
+        y: f32,
+        /// Distance from the centre to the nearest wall, metres.
+        clearance: f32,
+        /// Body radius, metres.
+        radius: f32,
+    },
+}
+
+/// What happened during a control step.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct StepOutcome {
+    /// A sub-step's move was stopped at contact with a wall.
+    pub collided: bool,
+}
+
+/// One simulated E-puck in one maze (see the module doc).
+#[derive(Clone, Debug)]
+pub struct Sim {
+    config: SimConfig,
+    walls: Walls,
+    pose: Pose,
+    readings: [f32; SENSOR_COUNT],
+    voltages: [f32; SENSOR_COUNT],
+    true_distances: [f32; SENSOR_COUNT],
+    rng: Pcg32,
+    gauss: Gaussian,
+    physics_steps: u64,
+    steps: u64,
+    collisions: u64,
+}
+
+/// `sin(x) / x`, accurate near 0.
+#[inline]
+fn sinc(x: f32) -> f32 {
+    if x.abs() < 1e-3 { 1.0 - x * x / 6.0 } else { libm::sinf(x) / x }
+}
+
+/// Sanitises a wheel command: NaN means stop; clamped to `±max`.
+#[inline]
+fn clamp_speed(w: f32, max: f32) -> f32 {
+    if w.is_nan() { 0.0 } else { w.clamp(-max, max) }
+}
+
+impl Sim {
+    /// A simulator over `walls` with the robot at `pose` (refused poses fall back to
+    /// the given `fallback`, which the caller guarantees free).
+    pub(crate) fn from_walls(walls: Walls, config: SimConfig, seed: u64, pose: Pose) -> Sim {
+        let mut sim = Sim {
+            config,
+            walls,
+            pose,
+            readings: [config.sensor.max_range; SENSOR_COUNT],
+            voltages: [0.0; SENSOR_COUNT],
+            true_distances: [config.sensor.max_range; SENSOR_COUNT],
+            rng: Pcg32::seed_from_u64(seed),
+            gauss: Gaussian::new(),
+            physics_steps: 0,
+            steps: 0,
+            collisions: 0,
+        };
+        if sim.set_pose(pose).is_err() {
+            sim.pose = Pose::new(pose.x, pose.y, wrap_angle(pose.theta));
+            sim.sense();
+        }
+        sim
+    }
+
+    /// The per-cell reaches a configuration needs: `(ray, body)` in metres.
+    pub(crate) fn reaches(config: &SimConfig) -> (f32, f32) {
+        let ray = config.sensor.max_range + REACH_MARGIN;
+        let body = config.robot.body_radius + config.max_substep_travel() + REACH_MARGIN;
+        (ray, body)
+    }
+
+    /// Replaces the world geometry, keeping pose, counters and random state.
+    pub(crate) fn set_walls(&mut self, walls: Walls) {
+        self.walls = walls;
+        self.sense();
+    }
+
+    /// The true pose (the supervisor's view; the policy must not use it).
+    pub fn pose(&self) -> Pose {
+        self.pose
+    }
+
+    /// Supervisor teleport: puts the robot at `pose` and senses there. Refuses a pose
+    /// that is not finite, whose centre is not in an open cell, or whose body would
+    /// overlap a wall; the robot then stays where it was.
+    pub fn set_pose(&mut self, pose: Pose) -> Result<(), SimError> {
+        let Pose { x, y, theta } = pose;
+        if !(x.is_finite() && y.is_finite() && theta.is_finite()) {
+            return Err(SimError::NotFinite { x, y, theta });
+        }
+        let clearance = self.walls.clearance(x, y).ok_or(SimError::NotInOpenCell { x, y })?;
+        let radius = self.config.robot.body_radius;
+        if clearance < radius {
+            return Err(SimError::Overlap { x, y, clearance, radius });
+        }
+        self.pose = Pose::new(x, y, wrap_angle(theta));
+        self.sense();
+        Ok(())
+    }
+
+    /// Would the body fit with its centre at `(x, y)`? (Same test as [`Sim::set_pose`].)
+    pub fn fits(&self, x: f32, y: f32) -> bool {
+        x.is_finite()
+            && y.is_finite()
+            && self.walls.clearance(x, y).is_some_and(|c| c >= self.config.robot.body_radius)
+    }
+
+    /// One control step: wheel speeds `left`, `right` in rad/s (clamped to the motor
+    /// limit; NaN means 0), slip drawn once, `substeps` physics sub-steps, then sensing.
+    pub fn step(&mut self, left: f32, right: f32) -> StepOutcome {
+        let (l, r) = self.command(left, right);
+        let collided = self.integrate(l, r, self.config.substeps);
+        self.sense();
+        self.steps += 1;
+        if collided {
+            self.collisions += 1;
+        }
+        StepOutcome { collided }
+    }
+
+    /// Holds the wheel speeds for `seconds` (rounded to whole physics sub-steps; used by
+    /// the invert-direction action, Eq. 4.4), slip drawn once, then senses. Counts as one
+    /// collision if any sub-step was stopped, but not as a control step.
+    pub fn run_for(&mut self, left: f32, right: f32, seconds: f32) -> StepOutcome {
+        let n = self.substeps_for(seconds);
+        let (l, r) = self.command(left, right);
+        let collided = self.integrate(l, r, n);
+        self.sense();
+        if collided {
+            self.collisions += 1;
+        }
+        StepOutcome { collided }
+    }
+
+    /// The whole physics sub-steps [`Sim::run_for`] takes for `seconds`.
+    pub fn substeps_for(&self, seconds: f32) -> u32 {
+        let n = libm::roundf(seconds / self.config.physics_dt);
+        if n.is_finite() && n > 0.0 { n.min(u32::MAX as f32) as u32 } else { 0 }
+    }
+
+    /// What the robot sees: per sensor (index order of [`crate::SENSOR_ANGLES`]), the
+    /// distance in metres that Eq. A.6 gives for the noisy voltage, clipped to the range.
+    pub fn readings(&self) -> &[f32; SENSOR_COUNT] {
+        &self.readings
+    }
+
+    /// The noisy sensor voltages the readings were converted from.
+    pub fn voltages(&self) -> &[f32; SENSOR_COUNT] {
+        &self.voltages
+    }
+
+    /// The noiseless geometric ranges, clipped to the sensor range (supervisor and
+    /// evaluation use only).
+    pub fn true_distances(&self) -> [f32; SENSOR_COUNT] {
+        self.true_distances
+    }
+
+    /// Simulated time since construction, seconds.
+    pub fn time_s(&self) -> f64 {
+        self.physics_steps as f64 * self.config.physics_dt as f64
+    }
+
+    /// Control steps (or `run_for` calls) in which a move was stopped at a wall.
+    pub fn collisions(&self) -> u64 {
+        self.collisions
+    }
+
+    /// Control steps taken by [`Sim::step`].
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    /// Physics sub-steps taken (by `step` and `run_for`).
+    pub fn physics_steps(&self) -> u64 {
+        self.physics_steps
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &SimConfig {
+        &self.config
+    }
+
+    /// Every wall segment of the current world, `((ax, ay), (bx, by))` in metres.
+    pub fn wall_segments(&self) -> impl Iterator<Item = ((f32, f32), (f32, f32))> + '_ {
+        self.walls.segments().iter().map(|s| ((s.a.x, s.a.y), (s.b.x, s.b.y)))
+    }
+
+    /// Clamps the command and applies this step's slip.
+    fn command(&mut self, left: f32, right: f32) -> (f32, f32) {
+        let max = self.config.robot.max_wheel_speed;
+        let (mut l, mut r) = (clamp_speed(left, max), clamp_speed(right, max));
+        let sigma = self.config.slip_sigma;
+        if sigma != 0.0 {
+            l = clamp_speed(l * (1.0 + sigma * self.gauss.sample(&mut self.rng)), max);
+            r = clamp_speed(r * (1.0 + sigma * self.gauss.sample(&mut self.rng)), max);
+        }
+        (l, r)
+    }
+
+    /// `n` physics sub-steps at constant wheel speeds; returns whether a move was
+    /// stopped at contact.
+    fn integrate(&mut self, left: f32, right: f32, n: u32) -> bool {
+        let (v, w) = self.config.robot.body_velocity(left, right);
+        let dt = self.config.physics_dt;
+        let radius = self.config.robot.body_radius;
+        // Exact arc: the chord of length v·dt·sinc(ω·dt/2), along the mid-step heading.
+        let half = 0.5 * w * dt;
+        let chord = v * dt * sinc(half);
+        let dtheta = w * dt;
+        let mut collided = false;
+        let Pose { mut x, mut y, mut theta } = self.pose;
+        for _ in 0..n {
+            // A centre outside every open cell (only after `set_maze` put a block on the
+            // robot) has no wall list: it may turn but not move.
+            if let (true, Some(near)) = (chord != 0.0, self.walls.near_segments(x, y)) {
+                let (s, c) = libm::sincosf(theta + half);
+                let p0 = Vector::new(x, y);
+                let p1 = p0 + Vector::new(c, s) * chord;
+                if Walls::overlaps(near, p1, radius) {
+                    // Largest free fraction of the (straight) chord, by bisection.
+                    let (mut lo, mut hi) = (0.0f32, 1.0f32);
+                    for _ in 0..CONTACT_ITERATIONS {
+                        let mid = 0.5 * (lo + hi);
+                        if Walls::overlaps(near, p0 + (p1 - p0) * mid, radius) {
+                            hi = mid;
+                        } else {
+                            lo = mid;
+                        }
+                    }
+                    let p = p0 + (p1 - p0) * lo;
+                    (x, y) = (p.x, p.y);
+                    collided = true;
+                } else {
+                    (x, y) = (p1.x, p1.y);
+                }
+            }
+            theta = wrap_angle(theta + dtheta);
+            self.physics_steps += 1;
+        }
+        self.pose = Pose { x, y, theta };
+        collided
+    }
+
+    /// Casts the six rays and fills true distances, voltages and readings.
+    fn sense(&mut self) {
+        let Pose { x, y, theta } = self.pose;
+        let (s, c) = libm::sincosf(theta);
+        let origin = Vector::new(x, y);
+        let sensor = self.config.sensor;
+        let segs = self.walls.ray_segments(x, y);
+        let noise = self.config.voltage_noise;
+        for (i, &(dc, ds)) in SENSOR_DIRS.iter().enumerate() {
+            let dir = Vector::new(c * dc - s * ds, s * dc + c * ds);
+            let d = sensor.clip(Walls::cast(segs, origin, dir, sensor.max_range));
+            self.true_distances[i] = d;
+            let mut v = sensor.voltage_at(d);
+            if noise != 0.0 {
+                v += noise * v * self.gauss.sample(&mut self.rng);
+            }
+            self.voltages[i] = v;
+            self.readings[i] = sensor.distance_from_voltage(v);
+        }
+    }
+}

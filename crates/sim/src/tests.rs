@@ -1,0 +1,329 @@
+//! Behaviour tests of the simulator against closed-form geometry and kinematics.
+
+use super::*;
+use core::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg32;
+
+/// A straight corridor, 9 cells long, dead-ends at both ends.
+const CORRIDOR: &[&str] = &["###########", "#.........#", "###########"];
+
+/// Two loops joined by a central corridor: corners, two T-junctions, straight runs.
+const LOOPS: &[&str] = &[
+    "###########",
+    "#.........#",
+    "#.###.###.#",
+    "#.###.###.#",
+    "#.........#",
+    "###########",
+];
+
+fn maze(rows: &[&str]) -> maze::Maze {
+    maze::Maze::from_rows("test", rows).expect("test maze is valid")
+}
+
+fn sim(rows: &[&str], config: SimConfig) -> (Sim, maze::Maze) {
+    let m = maze(rows);
+    (Sim::new(&m, config, 1), m)
+}
+
+/// Centre of cell `(col, row)`.
+fn centre(m: &maze::Maze, col: i32, row: i32) -> (f32, f32) {
+    m.cell_center(maze::Cell::new(col, row))
+}
+
+#[track_caller]
+fn check_readings(got: &[f32; 6], want: [f32; 6], tol: f32) {
+    for i in 0..6 {
+        assert!((got[i] - want[i]).abs() <= tol, "sensor {i}: got {got:?}, want {want:?}");
+    }
+}
+
+#[test]
+fn centred_robot_in_a_corridor_reads_half_width_sideways() {
+    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (x, y) = centre(&m, 5, 1);
+    let side45 = 0.15 / FRAC_PI_4.sin();
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    // Front and back: the end walls are 1.35 m away → 30 cm.
+    let want = [0.30, side45, 0.15, 0.30, 0.15, side45];
+    check_readings(s.readings(), want, 1e-4);
+    check_readings(&s.true_distances(), want, 1e-5);
+    // Facing north, across the corridor: front and back see the walls, the diagonals
+    // the same walls at 45°, left and right the far ends.
+    s.set_pose(Pose::new(x, y, FRAC_PI_2)).expect("free");
+    check_readings(s.readings(), [0.15, side45, 0.30, 0.15, 0.30, side45], 1e-4);
+}
+
+#[test]
+fn readings_clip_to_4_and_30_cm() {
+    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (x, y) = centre(&m, 5, 1);
+    // 3.6 cm from the north wall: the left ray would see 3.6 cm, reads 4 cm.
+    s.set_pose(Pose::new(x, y + 0.15 - 0.036, 0.0)).expect("free");
+    let r = s.readings();
+    assert!((r[2] - 0.04).abs() < 1e-6, "left {r:?}");
+    assert!((r[4] - 0.264).abs() < 1e-3, "right {r:?}");
+    assert!((r[0] - 0.30).abs() < 1e-6 && (r[3] - 0.30).abs() < 1e-6, "{r:?}");
+    // At the west dead-end, facing it from 10 cm: front 10 cm, back 30 cm.
+    let (x0, y0) = centre(&m, 1, 1);
+    s.set_pose(Pose::new(x0 - 0.15 + 0.10, y0, PI)).expect("free");
+    let r = s.readings();
+    assert!((r[0] - 0.10).abs() < 1e-3 && (r[3] - 0.30).abs() < 1e-6, "{r:?}");
+}
+
+#[test]
+fn noisy_readings_scatter_around_the_truth() {
+    let (mut s, m) = sim(CORRIDOR, SimConfig { slip_sigma: 0.0, ..SimConfig::default() });
+    let (x, y) = centre(&m, 5, 1);
+    let (mut sum, mut sum2, n) = (0.0f64, 0.0f64, 2000);
+    let mut differs = false;
+    for _ in 0..n {
+        s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+        let d = s.readings()[2] as f64;
+        differs |= d != 0.15;
+        sum += d;
+        sum2 += d * d;
+    }
+    let mean = sum / n as f64;
+    let sd = (sum2 / n as f64 - mean * mean).sqrt();
+    assert!(differs);
+    assert!((mean - 0.15).abs() < 5e-4, "mean {mean}");
+    // 0.5 % voltage noise is a few millimetres at 15 cm.
+    assert!(sd > 3e-4 && sd < 5e-3, "sd {sd}");
+}
+
+#[test]
+fn equal_wheel_speeds_go_straight_the_exact_distance() {
+    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (x, y) = centre(&m, 2, 1);
+    for (w, steps) in [(2.0f32, 50u32), (6.14, 20), (-1.0, 30)] {
+        let theta = if w > 0.0 { 0.0 } else { PI };
+        s.set_pose(Pose::new(x, y, theta)).expect("free");
+        for _ in 0..steps {
+            assert!(!s.step(w, w).collided);
+        }
+        let want = x + theta.cos() * 0.0205 * w * 0.064 * steps as f32;
+        let p = s.pose();
+        assert!((p.x - want).abs() < 1e-5, "w {w}: x {} want {want}", p.x);
+        assert!((p.y - y).abs() < 1e-5 && (p.theta - theta).abs() < 1e-6, "{p:?}");
+    }
+}
+
+#[test]
+fn opposite_wheel_speeds_turn_in_place() {
+    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (x, y) = centre(&m, 5, 1);
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    let w = 0.0205 * (2.0 - -2.0) / 0.052; // r(ωR − ωL)/axle
+    for k in 1..=5 {
+        s.step(-2.0, 2.0);
+        let p = s.pose();
+        let want = wrap_angle(w * 0.064 * k as f32);
+        assert!((p.theta - want).abs() < 1e-5, "step {k}: θ {} want {want}", p.theta);
+        assert!((p.x - x).abs() < 1e-6 && (p.y - y).abs() < 1e-6, "{p:?}");
+    }
+}
+
+#[test]
+fn unequal_speeds_follow_the_circle_exactly() {
+    let (mut s, m) = sim(&["#####", "#...#", "#.#.#", "#...#", "#####"], SimConfig::noiseless());
+    let (x, y) = centre(&m, 1, 2);
+    s.set_pose(Pose::new(x, y, FRAC_PI_2)).expect("free");
+    let cfg = *s.config();
+    let (v, w) = cfg.robot.body_velocity(1.0, 1.2);
+    let radius = v / w; // turning centre to the left (west) of a north-facing robot
+    let t = 3.0 * 0.064;
+    for _ in 0..3 {
+        s.step(1.0, 1.2);
+    }
+    let want = (x - radius + radius * (w * t).cos(), y + radius * (w * t).sin());
+    let p = s.pose();
+    assert!((p.x - want.0).abs() < 1e-5 && (p.y - want.1).abs() < 1e-5, "{p:?} vs {want:?}");
+    assert!((p.theta - (FRAC_PI_2 + w * t)).abs() < 1e-5);
+}
+
+#[test]
+fn speeds_clamp_to_the_motor_limit() {
+    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (x, y) = centre(&m, 2, 1);
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    s.step(100.0, f32::INFINITY);
+    assert!((s.pose().x - (x + 0.0205 * 6.14 * 0.064)).abs() < 1e-6);
+    s.step(f32::NAN, f32::NAN);
+    assert!((s.pose().x - (x + 0.0205 * 6.14 * 0.064)).abs() < 1e-6, "NaN means stop");
+}
+
+#[test]
+fn driving_into_a_wall_stops_at_contact_and_counts() {
+    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (x, y) = centre(&m, 8, 1);
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    let wall_x = 10.0 * 0.3; // east end of cell (col 9)
+    let mut hits = 0;
+    for _ in 0..200 {
+        if s.step(6.0, 6.0).collided {
+            hits += 1;
+        }
+    }
+    let p = s.pose();
+    assert!(p.x <= wall_x - 0.0355 && p.x > wall_x - 0.0355 - 1e-4, "stopped at {}", p.x);
+    assert_eq!(s.collisions(), hits);
+    // Every step after the last free one collides (pressing into the wall).
+    let free_steps = ((wall_x - 0.0355 - x) / (0.0205 * 6.0 * 0.064)).floor() as u64;
+    assert_eq!(hits, 200 - free_steps);
+    assert_eq!(s.steps(), 200);
+    // It may still turn at the wall, and drive away without a collision.
+    assert!(!s.step(-2.0, 2.0).collided);
+    s.set_pose(Pose::new(p.x, p.y, PI)).expect("touching is free");
+    assert!(!s.step(2.0, 2.0).collided);
+    assert!(s.pose().x < p.x);
+}
+
+#[test]
+fn supervisor_refuses_bad_poses() {
+    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (x, y) = centre(&m, 5, 1);
+    s.set_pose(Pose::new(x, y, 0.3)).expect("free");
+    let before = s.pose();
+    let refused = |s: &mut Sim, p: Pose| {
+        assert!(s.set_pose(p).is_err(), "{p:?} accepted");
+        assert_eq!(s.pose(), before);
+    };
+    refused(&mut s, Pose::new(x, y + 0.15 - 0.03, 0.0)); // overlaps the north wall
+    refused(&mut s, Pose::new(x, y + 0.30, 0.0)); // inside the solid row
+    refused(&mut s, Pose::new(-1.0, y, 0.0)); // outside the grid
+    refused(&mut s, Pose::new(f32::NAN, y, 0.0));
+    refused(&mut s, Pose::new(x, y, f32::INFINITY));
+    assert!(matches!(s.set_pose(Pose::new(x, y + 0.13, 0.0)), Err(SimError::Overlap { .. })));
+    s.set_pose(Pose::new(x, y, 7.0)).expect("free");
+    assert!((s.pose().theta - (7.0 - 2.0 * PI)).abs() < 1e-6, "heading wrapped");
+    assert!(s.fits(x, y) && !s.fits(x, y + 0.13) && !s.fits(f32::NAN, 0.0));
+}
+
+#[test]
+fn run_for_turns_half_a_circle_by_eq_4_4() {
+    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (x, y) = centre(&m, 5, 1);
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    // Eq. 4.4: Δt = Δθ·axle / (r·2·ω).
+    let dt = PI * 0.052 / (0.0205 * 2.0 * 2.0);
+    let n = s.substeps_for(dt);
+    assert_eq!(n, (dt / 0.016).round() as u32);
+    s.run_for(-2.0, 2.0, dt);
+    let turn_per_substep = 0.0205 * 4.0 / 0.052 * 0.016;
+    assert!(wrap_angle(s.pose().theta - PI).abs() <= turn_per_substep / 2.0 + 1e-4);
+    assert_eq!(s.steps(), 0);
+    assert_eq!(s.physics_steps(), n as u64);
+    assert!((s.time_s() - n as f64 * 0.016).abs() < 1e-5);
+    // Facing west now: the back sensor sees the east end wall… beyond range.
+    assert!((s.readings()[2] - 0.15).abs() < 1e-3);
+}
+
+#[test]
+fn set_maze_sees_a_new_block() {
+    let m = maze(CORRIDOR);
+    let mut s = Sim::new(&m, SimConfig::noiseless(), 1);
+    let (x, y) = centre(&m, 4, 1);
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    assert!((s.readings()[0] - 0.30).abs() < 1e-6);
+    let blocked = m.with_blocked(vec![maze::Cell::new(5, 1)]).expect("valid block");
+    s.set_maze(&blocked);
+    assert_eq!(s.pose(), Pose::new(x, y, 0.0));
+    assert!((s.readings()[0] - 0.15).abs() < 1e-3, "{:?}", s.readings());
+}
+
+/// Drives `n` steps of random actions from the maze's start; returns the poses.
+fn trajectory(seed: u64, config: SimConfig, n: usize) -> Vec<Pose> {
+    let m = maze(LOOPS);
+    let mut s = Sim::new(&m, config, seed);
+    let (x, y) = centre(&m, 3, 1);
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    let mut rng = Pcg32::seed_from_u64(99);
+    (0..n)
+        .map(|_| {
+            s.step(rng.random_range(-3.0..6.0), rng.random_range(-3.0..6.0));
+            s.pose()
+        })
+        .collect()
+}
+
+#[test]
+fn same_seed_same_trajectory_different_seeds_differ() {
+    let cfg = SimConfig::default();
+    assert_eq!(trajectory(5, cfg, 500), trajectory(5, cfg, 500));
+    assert_ne!(trajectory(5, cfg, 500), trajectory(6, cfg, 500));
+    // Without noise and slip the seed does not matter.
+    let quiet = SimConfig::noiseless();
+    assert_eq!(trajectory(5, quiet, 500), trajectory(6, quiet, 500));
+}
+
+#[test]
+fn readings_depend_on_the_seed_only_through_noise() {
+    let m = maze(LOOPS);
+    let read = |seed, cfg| {
+        let mut s = Sim::new(&m, cfg, seed);
+        s.step(2.0, 2.0);
+        *s.readings()
+    };
+    assert_eq!(read(1, SimConfig::default()), read(1, SimConfig::default()));
+    assert_ne!(read(1, SimConfig::default()), read(2, SimConfig::default()));
+    assert_eq!(read(1, SimConfig::noiseless()), read(2, SimConfig::noiseless()));
+}
+
+/// Smallest distance from `(x, y)` to any wall segment, computed straight from the
+/// maze's segment list (independently of the simulator's per-cell buckets).
+fn clearance(m: &maze::Maze, x: f32, y: f32) -> f32 {
+    m.wall_segments()
+        .iter()
+        .map(|s| {
+            let (ax, ay, bx, by) = (s.a.0 as f64, s.a.1 as f64, s.b.0 as f64, s.b.1 as f64);
+            let (px, py) = (x as f64 - ax, y as f64 - ay);
+            let (dx, dy) = (bx - ax, by - ay);
+            let t = ((px * dx + py * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+            ((px - t * dx).powi(2) + (py - t * dy).powi(2)).sqrt() as f32
+        })
+        .fold(f32::INFINITY, f32::min)
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+mod property {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 100, ..ProptestConfig::default() })]
+
+        /// 100 cases × 1000 random actions = 10⁵ steps from random free poses, noise and
+        /// slip on: the body never overlaps a wall.
+        #[test]
+        fn the_body_never_overlaps_a_wall(seed in any::<u64>(), pick in any::<u64>()) {
+            let m = maze(LOOPS);
+            let mut s = Sim::new(&m, SimConfig::default(), seed);
+            let mut rng = Pcg32::seed_from_u64(pick);
+            let (w, h) = (m.cols() as f32 * m.cell_size, m.rows() as f32 * m.cell_size);
+            let mut placed = false;
+            while !placed {
+                let p = Pose::new(rng.random_range(0.0..w), rng.random_range(0.0..h), rng.random_range(-PI..PI));
+                let c = clearance(&m, p.x, p.y);
+                let free = m.cell_at(p.x, p.y).is_some_and(|c| !m.is_solid(c)) && c >= 0.0355;
+                let accepted = s.set_pose(p).is_ok();
+                if (c - 0.0355).abs() > 1e-5 {
+                    prop_assert_eq!(free, accepted, "set_pose disagrees with the geometry at {:?}", p);
+                }
+                placed = accepted;
+            }
+            for _ in 0..1000 {
+                let (l, r) = (rng.random_range(-7.0..7.0), rng.random_range(-7.0..7.0));
+                let steps = rng.random_range(1..6);
+                for _ in 0..steps {
+                    s.step(l, r);
+                    let p = s.pose();
+                    let c = clearance(&m, p.x, p.y);
+                    prop_assert!(c >= 0.0355 - 1e-5, "overlap at {:?}: clearance {}", p, c);
+                    prop_assert!(m.cell_at(p.x, p.y).is_some_and(|c| !m.is_solid(c)));
+                }
+            }
+        }
+    }
+}
