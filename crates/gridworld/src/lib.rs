@@ -1,1 +1,24 @@
-//! gridworld: see ARCHITECTURE.md.
+//! `gridworld`: the introductory Q-learning experiment of thesis §2.1.3.
+//!
+//! A [`Grid`] is a small rectangular world of free cells, obstacles and exactly one
+//! goal (the four 10×10 mazes A–D of Fig. 2.2 ship with the crate, see [`builtin`]).
+//! The agent moves N, E, S or W (no diagonals); it earns +100 on reaching the goal,
+//! −10 for bumping into an obstacle or the border (and stays), −1 for any other move
+//! ([`Rewards`]). An [`Experiment`] runs Q-learning (Algorithm 3, Eq. 2.4) with ε-greedy
+//! exploration for a number of episodes; each episode starts in a different free cell
+//! until every free cell has been a start, then the starts repeat ([`StartRotation`]).
+//! The experiment can be advanced a step, an episode or to the end, so that a page can
+//! animate it; it records the steps and reward sum of every episode (Fig. 2.3) and the
+//! visits of every cell (Fig. 2.4). [`evaluate`] compares the greedy policy (Fig. 2.5)
+//! with breadth-first shortest paths.
+
+mod eval;
+mod experiment;
+mod grid;
+
+pub use eval::{Evaluation, bfs_distances, evaluate, greedy_path};
+pub use experiment::{Config, EpisodeEnd, Experiment, Rewards, StartRotation, StepEvent};
+pub use grid::{ACTIONS, Action, Cell, Grid, GridError, Move, builtin, builtin_names};
+
+#[cfg(test)]
+mod tests;
