@@ -1,0 +1,296 @@
+//! Corridor training (§3.5): R-learning (Alg. 4) in a straight corridor with dead-ends,
+//! the robot teleported by the supervisor to a random pose whenever it has reached the
+//! centre (and held it for a moment, so that the centre's own actions are learned), and
+//! also after a collision — without that reset R-learning settles on pressing into a
+//! wall (DESIGN §5). Q-learning and SARSA run the same loop for the comparison of §5.2.
+
+use core::f32::consts::PI;
+
+use maze::Maze;
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg32;
+use sim::{Pose, Sim, SimConfig};
+use tabular::{QLearning, RLearning, Sarsa, Selection, Table, select};
+
+use crate::action::{ACTIONS, Action, mirror_action};
+use crate::discretize::{self, STATES, mirror_state};
+use crate::frame::Local;
+use crate::reward::RewardTable;
+use crate::run::StraightRun;
+use crate::SkillsError;
+
+/// Where the reward of a step comes from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RewardSource {
+    /// The thesis's state reward table, `RewardTable[next state]` (Alg. 4 line 4).
+    StateTable,
+    /// Eq. 3.1 at the supervisor's true pose after the step (simulation only too).
+    Pose,
+}
+
+impl RewardSource {
+    /// `"state-table"` or `"pose"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            RewardSource::StateTable => "state-table",
+            RewardSource::Pose => "pose",
+        }
+    }
+}
+
+/// The learning rule.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Learner {
+    /// R-learning, Alg. 4 (the thesis).
+    R,
+    /// Q-learning, Eq. 2.4, with discount γ.
+    Q {
+        /// Discount factor.
+        gamma: f32,
+    },
+    /// SARSA, Eq. 2.5, with discount γ.
+    Sarsa {
+        /// Discount factor.
+        gamma: f32,
+    },
+}
+
+impl Learner {
+    /// `"r-learning"`, `"q-learning"` or `"sarsa"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Learner::R => "r-learning",
+            Learner::Q { .. } => "q-learning",
+            Learner::Sarsa { .. } => "sarsa",
+        }
+    }
+}
+
+/// Corridor-training settings. Defaults: the thesis where it says (β = 0.05, §3.3;
+/// "high α is better", "more exploration is better"), measured choices elsewhere.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CorridorConfig {
+    /// Control steps of 64 ms.
+    pub steps: u64,
+    /// Learning rate of the table values (α of Alg. 4).
+    pub alpha: f32,
+    /// Learning rate of ρ (β of Alg. 4; 0.05, §3.3).
+    pub beta: f32,
+    /// ε of the ε-greedy selection.
+    pub epsilon: f32,
+    /// The learning rule.
+    pub learner: Learner,
+    /// The reward source.
+    pub reward: RewardSource,
+    /// Also write each update into the mirror state/action, keeping the table
+    /// mirror-symmetric like the corridor (§3.4.3).
+    pub mirror: bool,
+    /// "At the centre": |lateral offset| below this, metres…
+    pub centre_offset_m: f32,
+    /// … and |heading error| below this, radians.
+    pub centre_heading: f32,
+    /// Steps the centre must be held before the teleport.
+    pub hold_steps: u32,
+    /// Longest stretch between teleports, steps.
+    pub max_episode_steps: u32,
+    /// Largest |lateral offset| of a random start pose, metres.
+    pub start_max_offset_m: f32,
+    /// Points on the learning curve.
+    pub curve_points: usize,
+}
+
+impl Default for CorridorConfig {
+    fn default() -> Self {
+        CorridorConfig {
+            steps: 20_000_000,
+            alpha: 0.2,
+            beta: 0.05,
+            epsilon: 0.1,
+            learner: Learner::R,
+            reward: RewardSource::StateTable,
+            mirror: true,
+            centre_offset_m: 0.01,
+            centre_heading: 5f32.to_radians(),
+            hold_steps: 50,
+            max_episode_steps: 3000,
+            start_max_offset_m: 0.11,
+            curve_points: 200,
+        }
+    }
+}
+
+/// One point of the learning curve: averages over the steps since the previous point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CurvePoint {
+    /// Steps done.
+    pub step: u64,
+    /// R-learning's ρ at that step (0 for the discounted learners).
+    pub rho: f32,
+    /// Mean Eq. 3.1 reward per step (the true pose, whatever the reward source).
+    pub mean_reward: f32,
+    /// Mean |lateral offset| of the true pose, metres.
+    pub mean_abs_offset_m: f32,
+    /// Collisions in the window.
+    pub collisions: u64,
+}
+
+/// What a corridor training run produced.
+#[derive(Clone, Debug)]
+pub struct CorridorRun {
+    /// The corridor table (states × 9 actions).
+    pub table: Table,
+    /// Final ρ (R-learning).
+    pub rho: f32,
+    /// The learning curve.
+    pub curve: Vec<CurvePoint>,
+    /// Teleports after reaching the centre.
+    pub centre_resets: u64,
+    /// Teleports after a collision.
+    pub collision_resets: u64,
+    /// Teleports after `max_episode_steps`.
+    pub timeout_resets: u64,
+}
+
+/// A uniformly random pose in the run that the body fits in.
+pub(crate) fn random_pose(sim: &mut Sim, run: &StraightRun, max_offset: f32, rng: &mut Pcg32) -> Option<Pose> {
+    for _ in 0..1000 {
+        let along = rng.random_range(run.start_wall()..run.end_wall());
+        let x = rng.random_range(-max_offset..=max_offset);
+        let theta = rng.random_range(-PI..PI);
+        let pose = run.frame.world(Local { x, along, theta });
+        if sim.set_pose(pose).is_ok() {
+            return Some(pose);
+        }
+    }
+    None
+}
+
+/// Trains the corridor table in `maze`'s longest straight run. `progress` is called
+/// with the steps done every 2¹⁶ steps.
+pub fn train_corridor(
+    maze: &Maze,
+    rewards: &RewardTable,
+    cfg: &CorridorConfig,
+    seed: u64,
+    progress: &mut dyn FnMut(u64),
+) -> Result<CorridorRun, SkillsError> {
+    let run = StraightRun::longest(maze).ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
+    let mut table = Table::new(STATES, ACTIONS);
+    let rho = train_corridor_into(&mut table, 0.0, &run, maze, rewards, cfg, seed, progress)?;
+    Ok(CorridorRun { table, ..rho })
+}
+
+#[allow(clippy::too_many_arguments)]
+fn train_corridor_into(
+    table: &mut Table,
+    rho0: f32,
+    run: &StraightRun,
+    maze: &Maze,
+    rewards: &RewardTable,
+    cfg: &CorridorConfig,
+    seed: u64,
+    progress: &mut dyn FnMut(u64),
+) -> Result<CorridorRun, SkillsError> {
+    let mut rng = Pcg32::seed_from_u64(seed);
+    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x9e37_79b9_7f4a_7c15);
+    let mut r_learn = RLearning { alpha: cfg.alpha, beta: cfg.beta, rho: rho0 };
+    let eps = Selection::EpsilonGreedy { epsilon: cfg.epsilon };
+    let window = (cfg.steps / cfg.curve_points.max(1) as u64).max(1);
+    let mut curve = Vec::with_capacity(cfg.curve_points + 1);
+    let (mut w_reward, mut w_offset, mut w_coll, mut w_n) = (0f64, 0f64, 0u64, 0u64);
+    let (mut centre_resets, mut collision_resets, mut timeout_resets) = (0, 0, 0);
+
+    random_pose(&mut sim, run, cfg.start_max_offset_m, &mut rng)
+        .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
+    let mut x = discretize::state(sim.readings());
+    let mut choice = select(table, x, eps, &mut rng);
+    let (mut held, mut episode) = (0u32, 0u32);
+    for step in 0..cfg.steps {
+        let a = choice.action;
+        let (l, r) = Action::from_index(a).wheel_speeds();
+        let out = sim.step(l, r);
+        let pose = sim.pose();
+        let y = discretize::state(sim.readings());
+        let loc = run.reward_local(pose);
+        let true_reward = crate::reward::eq_3_1(loc.x, loc.theta);
+        let reward = match cfg.reward {
+            RewardSource::StateTable => rewards.get(y),
+            RewardSource::Pose => true_reward,
+        };
+        let mut next = None;
+        match cfg.learner {
+            Learner::R => {
+                r_learn.update(table, x, a, reward, y, choice.exploratory);
+            }
+            Learner::Q { gamma } => {
+                QLearning { alpha: cfg.alpha, gamma }.update(table, x, a, reward, Some(y));
+            }
+            Learner::Sarsa { gamma } => {
+                let c = select(table, y, eps, &mut rng);
+                Sarsa { alpha: cfg.alpha, gamma }.update(table, x, a, reward, Some((y, c.action)));
+                next = Some(c);
+            }
+        }
+        if cfg.mirror {
+            let v = table.get(x, a);
+            table.set(mirror_state(x), mirror_action(a), v);
+        }
+        w_reward += true_reward as f64;
+        w_offset += loc.x.abs() as f64;
+        w_n += 1;
+        if out.collided {
+            w_coll += 1;
+        }
+        episode += 1;
+        let centred = loc.x.abs() < cfg.centre_offset_m && loc.theta.abs() < cfg.centre_heading;
+        held = if centred { held + 1 } else { 0 };
+        let reset = if out.collided {
+            collision_resets += 1;
+            true
+        } else if held >= cfg.hold_steps {
+            centre_resets += 1;
+            true
+        } else if episode >= cfg.max_episode_steps {
+            timeout_resets += 1;
+            true
+        } else {
+            false
+        };
+        if reset {
+            random_pose(&mut sim, run, cfg.start_max_offset_m, &mut rng)
+                .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
+            held = 0;
+            episode = 0;
+            x = discretize::state(sim.readings());
+            choice = select(table, x, eps, &mut rng);
+        } else {
+            x = y;
+            choice = match next {
+                Some(c) => c,
+                None => select(table, x, eps, &mut rng),
+            };
+        }
+        if (step + 1) % window == 0 {
+            curve.push(CurvePoint {
+                step: step + 1,
+                rho: r_learn.rho,
+                mean_reward: (w_reward / w_n.max(1) as f64) as f32,
+                mean_abs_offset_m: (w_offset / w_n.max(1) as f64) as f32,
+                collisions: w_coll,
+            });
+            (w_reward, w_offset, w_coll, w_n) = (0.0, 0.0, 0, 0);
+        }
+        if (step + 1) & 0xffff == 0 {
+            progress(step + 1);
+        }
+    }
+    progress(cfg.steps);
+    Ok(CorridorRun {
+        table: Table::new(0, 0),
+        rho: r_learn.rho,
+        curve,
+        centre_resets,
+        collision_resets,
+        timeout_resets,
+    })
+}

@@ -1,0 +1,420 @@
+//! Skill switching (§4.1) and the invert-direction action (Eq. 4.4): the one driver the
+//! high level calls.
+//!
+//! In a corridor the `forward` table runs. A corner is taken automatically when the IR
+//! state says so ([`is_corner`]: a wall ahead within 25 cm, one side open, the other
+//! side a wall); its table (`right` or `left`) runs until the IR state says corridor
+//! again ([`is_corridor`]: both side walls within 25 cm, for
+//! [`DriverConfig::corridor_hold`] steps). A door action is commanded from above; its
+//! table runs until the IR state has left the corridor (entered the junction) and then
+//! says corridor again.
+//!
+//! Landmarks are the "emulated vision" of §4.1, from the supervisor pose and the maze
+//! topology: a door is recognised when the robot's cell becomes the approach cell of a
+//! door while it heads (within 45°) into the junction; a goal when its cell becomes a
+//! goal cell. The landmark the robot starts a leg on is not announced again until it
+//! has left that cell.
+
+use std::path::Path;
+
+use core::f32::consts::{FRAC_PI_4, PI};
+use maze::{Cell, CellClass, Exit, Heading, Maze};
+use sim::{Pose, Sim};
+use tabular::{Format, Table};
+
+use crate::SkillsError;
+use crate::action::{ACTIONS, Action};
+use crate::discretize::{self, STATES};
+use crate::transform::mirror_table;
+
+/// The three final low-level tables of §3.5.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Skills {
+    /// Corridors and the forward action at doors.
+    pub forward: Table,
+    /// Left corners and the left action at doors (the mirror of `right`).
+    pub left: Table,
+    /// Right corners and the right action at doors.
+    pub right: Table,
+}
+
+/// Which of the three tables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Skill {
+    /// The forward table.
+    Forward,
+    /// The left table.
+    Left,
+    /// The right table.
+    Right,
+}
+
+impl Skill {
+    /// The skill of a door exit.
+    pub fn of_exit(e: Exit) -> Skill {
+        match e {
+            Exit::Forward => Skill::Forward,
+            Exit::Left => Skill::Left,
+            Exit::Right => Skill::Right,
+        }
+    }
+
+    /// `"forward"`, `"left"` or `"right"` (also the table file stem).
+    pub fn name(self) -> &'static str {
+        match self {
+            Skill::Forward => "forward",
+            Skill::Left => "left",
+            Skill::Right => "right",
+        }
+    }
+}
+
+impl Skills {
+    /// The forward and right tables, and the left one by mirror symmetry (§3.5).
+    pub fn from_forward_right(forward: Table, right: Table) -> Skills {
+        let left = mirror_table(&right);
+        Skills { forward, left, right }
+    }
+
+    /// The table of a skill.
+    pub fn table(&self, s: Skill) -> &Table {
+        match s {
+            Skill::Forward => &self.forward,
+            Skill::Left => &self.left,
+            Skill::Right => &self.right,
+        }
+    }
+
+    /// The table of a skill, writable.
+    pub fn table_mut(&mut self, s: Skill) -> &mut Table {
+        match s {
+            Skill::Forward => &mut self.forward,
+            Skill::Left => &mut self.left,
+            Skill::Right => &mut self.right,
+        }
+    }
+
+    /// Loads `forward.table`, `left.table` and `right.table` from `dir`.
+    pub fn load(dir: &Path) -> Result<Skills, SkillsError> {
+        let read = |name: &str| -> Result<Table, SkillsError> {
+            let path = dir.join(format!("{name}.table"));
+            let t = Table::read_file(&path).map_err(|source| SkillsError::Table { path: path.display().to_string(), source })?;
+            if t.states() != STATES || t.actions() != ACTIONS {
+                return Err(SkillsError::Dimensions { path: path.display().to_string(), states: t.states(), actions: t.actions() });
+            }
+            Ok(t)
+        };
+        Ok(Skills { forward: read("forward")?, left: read("left")?, right: read("right")? })
+    }
+
+    /// Loads the three tables from their file bytes (e.g. fetched by the page).
+    pub fn from_bytes(forward: &[u8], left: &[u8], right: &[u8]) -> Result<Skills, SkillsError> {
+        let read = |name: &str, b: &[u8]| -> Result<Table, SkillsError> {
+            let t = Table::from_bytes(b).map_err(|source| SkillsError::Table { path: name.to_string(), source })?;
+            if t.states() != STATES || t.actions() != ACTIONS {
+                return Err(SkillsError::Dimensions { path: name.to_string(), states: t.states(), actions: t.actions() });
+            }
+            Ok(t)
+        };
+        Ok(Skills { forward: read("forward", forward)?, left: read("left", left)?, right: read("right", right)? })
+    }
+
+    /// Writes the three tables to `dir` (sparse format), creating it.
+    pub fn save(&self, dir: &Path) -> Result<(), SkillsError> {
+        let err = |path: &Path, source| SkillsError::Table { path: path.display().to_string(), source };
+        std::fs::create_dir_all(dir).map_err(|e| {
+            err(dir, tabular::TableError::Io { path: dir.display().to_string(), message: e.to_string() })
+        })?;
+        for s in [Skill::Forward, Skill::Left, Skill::Right] {
+            let path = dir.join(format!("{}.table", s.name()));
+            self.table(s).write_file(&path, Format::Sparse).map_err(|e| err(&path, e))?;
+        }
+        Ok(())
+    }
+}
+
+/// The active skill, for display.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Corridor following with the forward table.
+    Corridor,
+    /// An automatic corner turn ([`Driver::corner_side`] says which way).
+    Corner,
+    /// A door action commanded by the high level.
+    Door(Exit),
+    /// The invert-direction action (atomic).
+    Invert,
+}
+
+/// Skill-switching and driver settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriverConfig {
+    /// Consecutive corridor-looking IR states that end a corner or door skill.
+    pub corridor_hold: u32,
+    /// A corner needs the front reading at or below this level (5: < 25 cm).
+    pub corner_front_level: u8,
+    /// Wheel speed of the invert-direction turn, rad/s (Table 3.3's hard turn, 2).
+    pub invert_wheel_speed: f32,
+}
+
+impl Default for DriverConfig {
+    fn default() -> Self {
+        DriverConfig { corridor_hold: 2, corner_front_level: 5, invert_wheel_speed: 2.0 }
+    }
+}
+
+/// The IR state of a corridor: both side sensors (±90°) see a wall within 25 cm.
+#[inline]
+pub fn is_corridor(lv: &[u8; 6]) -> bool {
+    lv[2] <= 5 && lv[4] <= 5
+}
+
+/// The IR state of a corner ahead turning to `side` (Left or Right): a wall ahead at or
+/// below `front_level`, the `side` sensor open (level 6), the other side a wall.
+#[inline]
+pub fn is_corner(lv: &[u8; 6], side: Exit, front_level: u8) -> bool {
+    let (open, wall) = match side {
+        Exit::Right => (lv[4], lv[2]),
+        _ => (lv[2], lv[4]),
+    };
+    lv[0] <= front_level && open == 6 && wall <= 5
+}
+
+/// The skill-switching state machine of §4.1, shared by the driver and fine-tuning.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Switch {
+    /// The active mode.
+    pub mode: Mode,
+    /// The side of the current (or last) corner.
+    pub corner_side: Exit,
+    /// In a door skill: the IR state has left the corridor since the door.
+    pub left_corridor: bool,
+    /// Consecutive corridor IR states.
+    pub corridor_run: u32,
+}
+
+impl Switch {
+    /// Corridor mode.
+    pub fn new() -> Switch {
+        Switch { mode: Mode::Corridor, corner_side: Exit::Right, left_corridor: false, corridor_run: 0 }
+    }
+
+    /// Starts the door skill of `exit`.
+    pub fn door(&mut self, exit: Exit) {
+        self.mode = Mode::Door(exit);
+        self.left_corridor = false;
+        self.corridor_run = 0;
+    }
+
+    /// Updates the mode from the current IR levels.
+    #[inline]
+    pub fn update(&mut self, lv: &[u8; 6], cfg: &DriverConfig) {
+        let corridor = is_corridor(lv);
+        self.corridor_run = if corridor { self.corridor_run + 1 } else { 0 };
+        match self.mode {
+            Mode::Corridor | Mode::Invert => {
+                self.mode = Mode::Corridor;
+                for side in [Exit::Right, Exit::Left] {
+                    if is_corner(lv, side, cfg.corner_front_level) {
+                        self.mode = Mode::Corner;
+                        self.corner_side = side;
+                        break;
+                    }
+                }
+            }
+            Mode::Corner => {
+                if self.corridor_run >= cfg.corridor_hold {
+                    self.mode = Mode::Corridor;
+                }
+            }
+            Mode::Door(_) => {
+                if !corridor {
+                    self.left_corridor = true;
+                } else if self.left_corridor && self.corridor_run >= cfg.corridor_hold {
+                    self.mode = Mode::Corridor;
+                }
+            }
+        }
+    }
+
+    /// The table the active mode drives with.
+    #[inline]
+    pub fn skill(&self) -> Skill {
+        match self.mode {
+            Mode::Corridor | Mode::Invert => Skill::Forward,
+            Mode::Corner => Skill::of_exit(self.corner_side),
+            Mode::Door(e) => Skill::of_exit(e),
+        }
+    }
+}
+
+impl Default for Switch {
+    fn default() -> Self {
+        Switch::new()
+    }
+}
+
+/// A landmark recognised by emulated vision (§4.1).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Landmark {
+    /// A door, by index into the maze topology's doors.
+    Door(usize),
+    /// A goal, by index into the maze's goals, and the heading the robot faces.
+    Goal(usize, Heading),
+}
+
+/// What one [`Driver::take`] did.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Leg {
+    /// The landmark that ended the leg, or `None` at the time cap.
+    pub arrived: Option<Landmark>,
+    /// Simulated seconds the leg took.
+    pub time_s: f32,
+    /// Collisions during the leg.
+    pub collisions: u64,
+}
+
+/// The nearest compass heading of an angle.
+pub fn compass(theta: f32) -> Heading {
+    let t = sim::wrap_angle(theta);
+    if t.abs() <= FRAC_PI_4 {
+        Heading::E
+    } else if t.abs() >= 3.0 * FRAC_PI_4 {
+        Heading::W
+    } else if t > 0.0 {
+        Heading::N
+    } else {
+        Heading::S
+    }
+}
+
+/// Drives the robot with the three tables, switching skills (see the module doc).
+pub struct Driver<'a> {
+    skills: &'a Skills,
+    maze: &'a Maze,
+    cfg: DriverConfig,
+    switch: Switch,
+    /// The cell whose landmark is not announced again until the robot leaves it.
+    quiet_cell: Option<Cell>,
+}
+
+impl<'a> Driver<'a> {
+    /// A driver in corridor mode with the default configuration.
+    pub fn new(skills: &'a Skills, maze: &'a Maze) -> Driver<'a> {
+        Driver::with_config(skills, maze, DriverConfig::default())
+    }
+
+    /// A driver with explicit settings.
+    pub fn with_config(skills: &'a Skills, maze: &'a Maze, cfg: DriverConfig) -> Driver<'a> {
+        Driver { skills, maze, cfg, switch: Switch::new(), quiet_cell: None }
+    }
+
+    /// The active skill.
+    pub fn mode(&self) -> Mode {
+        self.switch.mode
+    }
+
+    /// The side of the current (or last) corner.
+    pub fn corner_side(&self) -> Exit {
+        self.switch.corner_side
+    }
+
+    /// The table in use.
+    pub fn skill(&self) -> Skill {
+        self.switch.skill()
+    }
+
+    /// The door the robot is at: its cell is a door's approach cell and it heads
+    /// (nearest compass heading) into the junction.
+    pub fn door_here(&self, pose: Pose) -> Option<usize> {
+        let cell = self.maze.cell_at(pose.x, pose.y)?;
+        self.maze.topology().door_approached(cell, compass(pose.theta))
+    }
+
+    /// Begins a leg: if the robot is at a door, the door skill of `exit` starts there
+    /// (an exit the door does not offer, or no door, leaves the robot in corridor
+    /// mode); the landmark under the robot is not announced again until it leaves the
+    /// cell.
+    pub fn begin(&mut self, sim: &Sim, exit: Exit) {
+        let pose = sim.pose();
+        self.quiet_cell = self.maze.cell_at(pose.x, pose.y);
+        self.switch = Switch::new();
+        if let Some(d) = self.door_here(pose) {
+            if self.maze.topology().exits(d).contains(&exit) {
+                self.switch.door(exit);
+            }
+        }
+    }
+
+    /// One control step: update the skill from the IR state, act greedily with its
+    /// table, then look for a landmark (emulated vision).
+    pub fn tick(&mut self, sim: &mut Sim) -> Option<Landmark> {
+        let lv = discretize::levels(sim.readings());
+        self.switch.update(&lv, &self.cfg);
+        let s = discretize::state_of_levels(&lv);
+        let a = self.skills.table(self.switch.skill()).best_action(s);
+        let (l, r) = Action::from_index(a).wheel_speeds();
+        sim.step(l, r);
+        self.landmark(sim.pose())
+    }
+
+    fn landmark(&mut self, pose: Pose) -> Option<Landmark> {
+        let cell = self.maze.cell_at(pose.x, pose.y)?;
+        if self.quiet_cell == Some(cell) {
+            return None;
+        }
+        self.quiet_cell = None;
+        let topo = self.maze.topology();
+        if let Some(g) = topo.goal_at(cell) {
+            self.quiet_cell = Some(cell);
+            return Some(Landmark::Goal(g, compass(pose.theta)));
+        }
+        let d = topo.door_approached(cell, compass(pose.theta))?;
+        self.quiet_cell = Some(cell);
+        Some(Landmark::Door(d))
+    }
+
+    /// From the current pose: at a door, take `exit` there; then drive (corridor,
+    /// corners automatically) until the next landmark (door approached, goal reached)
+    /// or `cap_s` simulated seconds.
+    pub fn take(&mut self, sim: &mut Sim, exit: Exit, cap_s: f32) -> Leg {
+        self.begin(sim, exit);
+        let (t0, c0) = (sim.time_s(), sim.collisions());
+        let mut arrived = None;
+        while ((sim.time_s() - t0) as f32) < cap_s {
+            if let Some(l) = self.tick(sim) {
+                arrived = Some(l);
+                break;
+            }
+        }
+        Leg { arrived, time_s: (sim.time_s() - t0) as f32, collisions: sim.collisions() - c0 }
+    }
+
+    /// The invert-direction action (Eq. 4.4): an atomic in-place 180° turn, the wheels at
+    /// ±ω for `Δt = Δθ·axle / (r·2ω)`. Refused outside a straight corridor cell.
+    /// Returns the seconds it took.
+    pub fn invert_direction(&mut self, sim: &mut Sim) -> Result<f32, SkillsError> {
+        let pose = sim.pose();
+        let cell = self.maze.cell_at(pose.x, pose.y);
+        let ok = cell.is_some_and(|c| self.maze.class(c) == CellClass::Corridor);
+        if !ok {
+            return Err(SkillsError::NotInCorridor {
+                cell: cell.map_or_else(|| "outside the maze".to_string(), |c| c.to_string()),
+            });
+        }
+        self.switch.mode = Mode::Invert;
+        let w = self.cfg.invert_wheel_speed;
+        let robot = sim.config().robot;
+        let dt = invert_duration(PI, robot.axle, robot.wheel_radius, w);
+        sim.run_for(-w, w, dt);
+        self.switch = Switch::new();
+        self.quiet_cell = self.maze.cell_at(sim.pose().x, sim.pose().y);
+        Ok(dt)
+    }
+}
+
+/// Eq. 4.4: the time to turn by `dtheta` with the wheels at `±wheel_speed`:
+/// `Δt = Δθ·axle / (r·2·ω)`.
+pub fn invert_duration(dtheta: f32, axle: f32, wheel_radius: f32, wheel_speed: f32) -> f32 {
+    dtheta * axle / (wheel_radius * 2.0 * wheel_speed)
+}

@@ -1,0 +1,353 @@
+//! The low-level evaluation of §3.5: convergence to the centre line from 6 offsets ×
+//! 8 headings (Fig. 3.11), and per-door-action fail rates (Table 3.4).
+
+use maze::{Cell, Exit, Heading, Maze};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg32;
+use sim::{Pose, Sim, SimConfig, wrap_angle};
+use tabular::Table;
+
+use crate::SkillsError;
+use crate::action::Action;
+use crate::discretize;
+use crate::driver::{Driver, DriverConfig, Mode, Skills};
+use crate::frame::{Frame, Local};
+use crate::run::StraightRun;
+
+/// Convergence-trial settings (§3.5, Fig. 3.11).
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConvergeConfig {
+    /// Start offsets from the centre line, metres (−9…9 cm, 6 values).
+    pub offsets_m: Vec<f32>,
+    /// Start headings, radians (−60…60°, 8 values).
+    pub headings: Vec<f32>,
+    /// Converged: within this lateral offset, metres (1.5 cm)…
+    pub tolerance_m: f32,
+    /// … and this heading error, radians (10°)…
+    pub tolerance_heading: f32,
+    /// … reached within this much travel, metres (0.30)…
+    pub within_m: f32,
+    /// … and held for this much more travel (0.30).
+    pub hold_m: f32,
+    /// Distance of the start from the dead-end wall behind it, metres.
+    pub start_from_wall_m: f32,
+    /// Simulated-time cap per trial, seconds.
+    pub cap_s: f32,
+}
+
+impl Default for ConvergeConfig {
+    fn default() -> Self {
+        ConvergeConfig {
+            offsets_m: vec![-0.09, -0.054, -0.018, 0.018, 0.054, 0.09],
+            headings: (0..8).map(|i| (-60.0 + i as f32 * 120.0 / 7.0).to_radians()).collect(),
+            tolerance_m: 0.015,
+            tolerance_heading: 10f32.to_radians(),
+            within_m: 0.30,
+            hold_m: 0.30,
+            start_from_wall_m: 0.45,
+            cap_s: 60.0,
+        }
+    }
+}
+
+/// One convergence trial.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ConvergeTrial {
+    /// Start offset, metres.
+    pub offset_m: f32,
+    /// Start heading error, radians.
+    pub heading: f32,
+    /// Travel (path length of the centre) until the tolerance was entered for good,
+    /// metres; `None` if it never was within `within_m` (+ hold).
+    pub travel_m: Option<f32>,
+    /// Mean |offset| over the hold stretch after convergence, metres.
+    pub mean_abs_offset_m: f32,
+    /// Collisions during the trial.
+    pub collisions: u64,
+}
+
+/// The `"converge"` figures.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConvergeReport {
+    /// Every trial.
+    pub trials: Vec<ConvergeTrial>,
+}
+
+impl ConvergeReport {
+    /// Trials that converged without collision.
+    pub fn converged(&self) -> usize {
+        self.trials.iter().filter(|t| t.travel_m.is_some() && t.collisions == 0).count()
+    }
+
+    /// Largest travel to convergence over the converged trials, metres.
+    pub fn max_travel_m(&self) -> f32 {
+        self.trials.iter().filter_map(|t| t.travel_m).fold(0.0, f32::max)
+    }
+
+    /// Mean over converged trials of their mean |offset| after convergence, metres.
+    pub fn mean_abs_offset_m(&self) -> f32 {
+        let c: Vec<f32> = self.trials.iter().filter(|t| t.travel_m.is_some()).map(|t| t.mean_abs_offset_m).collect();
+        if c.is_empty() { f32::NAN } else { c.iter().sum::<f32>() / c.len() as f32 }
+    }
+
+    /// Collisions over all trials.
+    pub fn collisions(&self) -> u64 {
+        self.trials.iter().map(|t| t.collisions).sum()
+    }
+}
+
+/// Runs the convergence trials with the corridor (`forward`) table alone in `maze`'s
+/// longest straight run, heading from one end toward the other; trial `i` uses seed
+/// `seed + i`.
+pub fn converge(forward: &Table, maze: &Maze, cfg: &ConvergeConfig, seed: u64) -> Result<ConvergeReport, SkillsError> {
+    let run = StraightRun::longest(maze).ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
+    let needed = cfg.start_from_wall_m + cfg.within_m + cfg.hold_m + 0.35;
+    if run.length_m() < needed {
+        return Err(SkillsError::CorridorTooShort { maze: maze.source().to_string(), length_m: run.length_m(), needed_m: needed });
+    }
+    let mut trials = Vec::new();
+    let mut i = 0;
+    for &offset_m in &cfg.offsets_m {
+        for &heading in &cfg.headings {
+            let mut sim = Sim::new(maze, SimConfig::default(), seed.wrapping_add(i));
+            i += 1;
+            let start = run.frame.world(Local { x: offset_m, along: run.start_wall() + cfg.start_from_wall_m, theta: heading });
+            sim.set_pose(start)?;
+            trials.push(converge_trial(forward, &run, &mut sim, cfg, offset_m, heading));
+        }
+    }
+    Ok(ConvergeReport { trials })
+}
+
+fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &ConvergeConfig, offset_m: f32, heading: f32) -> ConvergeTrial {
+    let c0 = sim.collisions();
+    let mut travel = 0f32;
+    let mut last: Pose = sim.pose();
+    let mut since: Option<f32> = None;
+    let (mut off_sum, mut off_n) = (0f64, 0u32);
+    let steps = (cfg.cap_s / sim.config().control_dt()) as u32;
+    let mut result = None;
+    for _ in 0..steps {
+        let s = discretize::state(sim.readings());
+        let (l, r) = Action::from_index(forward.best_action(s)).wheel_speeds();
+        sim.step(l, r);
+        let p = sim.pose();
+        travel += libm::hypotf(p.x - last.x, p.y - last.y);
+        last = p;
+        let loc = run.frame.local(p);
+        let inside = loc.x.abs() <= cfg.tolerance_m && loc.theta.abs() <= cfg.tolerance_heading;
+        if inside {
+            if since.is_none() {
+                since = Some(travel);
+                (off_sum, off_n) = (0.0, 0);
+            }
+            off_sum += loc.x.abs() as f64;
+            off_n += 1;
+        } else {
+            since = None;
+        }
+        if let Some(t0) = since {
+            if travel - t0 >= cfg.hold_m {
+                result = Some(t0);
+                break;
+            }
+        }
+        if since.is_none() && travel > cfg.within_m {
+            break;
+        }
+        if sim.collisions() > c0 {
+            break;
+        }
+    }
+    let collisions = sim.collisions() - c0;
+    let travel_m = result.filter(|&t| t <= cfg.within_m && collisions == 0);
+    ConvergeTrial {
+        offset_m,
+        heading,
+        travel_m,
+        mean_abs_offset_m: if off_n > 0 { (off_sum / off_n as f64) as f32 } else { f32::NAN },
+        collisions,
+    }
+}
+
+
+/// Door-trial settings (§3.5, Table 3.4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DoorsConfig {
+    /// Trials per action.
+    pub laps: usize,
+    /// Largest |lateral offset| of the start, metres (±3 cm).
+    pub max_offset_m: f32,
+    /// Largest |heading error| of the start, radians (±10°).
+    pub max_heading: f32,
+    /// Simulated-time cap per trial, seconds (60).
+    pub cap_s: f32,
+    /// The driver's switching settings.
+    pub driver: DriverConfig,
+}
+
+impl Default for DoorsConfig {
+    fn default() -> Self {
+        DoorsConfig { laps: 500, max_offset_m: 0.03, max_heading: 10f32.to_radians(), cap_s: 60.0, driver: DriverConfig::default() }
+    }
+}
+
+/// How one door trial ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum DoorOutcome {
+    /// Back in corridor mode in the chosen exit's corridor, heading away from the
+    /// junction, without collision.
+    Success,
+    /// A collision.
+    Collision,
+    /// Entered a corridor of the junction other than the exit (or left the route).
+    WrongWay,
+    /// The time cap passed.
+    Timeout,
+}
+
+/// The `"doors"` figures of one action.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DoorStats {
+    /// Trials run.
+    pub trials: usize,
+    /// Trials that did not succeed.
+    pub fails: usize,
+    /// Of the fails: collisions.
+    pub collisions: usize,
+    /// Of the fails: wrong corridor.
+    pub wrong_way: usize,
+    /// Of the fails: time cap.
+    pub timeouts: usize,
+    /// Mean simulated seconds of the successful trials.
+    pub mean_time_s: f32,
+}
+
+impl DoorStats {
+    /// `fails / trials`.
+    pub fn fail_rate(&self) -> f32 {
+        if self.trials == 0 { 0.0 } else { self.fails as f32 / self.trials as f32 }
+    }
+
+    /// Adds another batch.
+    pub fn merge(&mut self, o: &DoorStats) {
+        let ok_a = (self.trials - self.fails) as f32;
+        let ok_b = (o.trials - o.fails) as f32;
+        self.mean_time_s = if ok_a + ok_b > 0.0 { (self.mean_time_s * ok_a + o.mean_time_s * ok_b) / (ok_a + ok_b) } else { 0.0 };
+        self.trials += o.trials;
+        self.fails += o.fails;
+        self.collisions += o.collisions;
+        self.wrong_way += o.wrong_way;
+        self.timeouts += o.timeouts;
+    }
+}
+
+/// The doors of `maze` that offer `exit`.
+pub fn doors_offering(maze: &Maze, exit: Exit) -> Vec<usize> {
+    let topo = maze.topology();
+    (0..topo.doors().len()).filter(|&d| topo.exits(d).contains(&exit)).collect()
+}
+
+/// The route of a door action: the approach cell, the junction, then the exit
+/// corridor's cells up to (not including) the next corner, junction or dead-end, each
+/// with the heading of travel.
+pub fn door_route(maze: &Maze, door: usize, exit: Exit) -> Vec<(Cell, Heading)> {
+    let topo = maze.topology();
+    let Some(d) = topo.doors().get(door) else { return Vec::new() };
+    let out = exit.heading(d.heading);
+    let mut route = vec![(d.approach, d.heading), (d.junction, out)];
+    let mut c = d.junction.step(out);
+    while maze.class(c) == maze::CellClass::Corridor {
+        route.push((c, out));
+        c = c.step(out);
+    }
+    if matches!(maze.class(c), maze::CellClass::DeadEnd) {
+        route.push((c, out));
+    }
+    route
+}
+
+/// Runs trials `range` of the door action `exit` in `maze`; trial `i` uses the `i`-th
+/// door offering it (cyclically) and seed `seed + i`.
+pub fn doors(
+    skills: &Skills,
+    maze: &Maze,
+    exit: Exit,
+    cfg: &DoorsConfig,
+    range: std::ops::Range<usize>,
+    seed: u64,
+) -> Result<DoorStats, SkillsError> {
+    let offering = doors_offering(maze, exit);
+    if offering.is_empty() {
+        return Err(SkillsError::NoDoor { maze: maze.source().to_string(), action: exit.name() });
+    }
+    let mut stats = DoorStats::default();
+    let mut time_sum = 0f64;
+    for i in range {
+        let door = offering[i % offering.len()];
+        let s = seed.wrapping_add(i as u64);
+        let (outcome, t) = door_trial(skills, maze, door, exit, cfg, s)?;
+        stats.trials += 1;
+        match outcome {
+            DoorOutcome::Success => time_sum += t as f64,
+            DoorOutcome::Collision => stats.collisions += 1,
+            DoorOutcome::WrongWay => stats.wrong_way += 1,
+            DoorOutcome::Timeout => stats.timeouts += 1,
+        }
+        if outcome != DoorOutcome::Success {
+            stats.fails += 1;
+        }
+    }
+    let ok = stats.trials - stats.fails;
+    stats.mean_time_s = if ok > 0 { (time_sum / ok as f64) as f32 } else { 0.0 };
+    Ok(stats)
+}
+
+/// A random start in the approach cell of `door`: lateral offset and heading error
+/// uniform within the limits.
+pub(crate) fn door_start(maze: &Maze, door: usize, max_offset: f32, max_heading: f32, rng: &mut Pcg32) -> Option<Pose> {
+    let d = maze.topology().doors().get(door)?;
+    let f = Frame::through(maze, d.approach, d.heading);
+    let x = if max_offset > 0.0 { rng.random_range(-max_offset..=max_offset) } else { 0.0 };
+    let t = if max_heading > 0.0 { rng.random_range(-max_heading..=max_heading) } else { 0.0 };
+    Some(f.world(Local { x, along: 0.0, theta: t }))
+}
+
+/// One door trial (see [`DoorsConfig`]); returns the outcome and the seconds taken.
+pub fn door_trial(
+    skills: &Skills,
+    maze: &Maze,
+    door: usize,
+    exit: Exit,
+    cfg: &DoorsConfig,
+    seed: u64,
+) -> Result<(DoorOutcome, f32), SkillsError> {
+    let mut rng = Pcg32::seed_from_u64(seed);
+    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d);
+    let start = door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng)
+        .ok_or_else(|| SkillsError::NoDoor { maze: maze.source().to_string(), action: exit.name() })?;
+    sim.set_pose(start)?;
+    let route = door_route(maze, door, exit);
+    let mut driver = Driver::with_config(skills, maze, cfg.driver);
+    driver.begin(&sim, exit);
+    let c0 = sim.collisions();
+    let steps = (cfg.cap_s / sim.config().control_dt()) as u32;
+    for _ in 0..steps {
+        driver.tick(&mut sim);
+        if sim.collisions() > c0 {
+            return Ok((DoorOutcome::Collision, sim.time_s() as f32));
+        }
+        let p = sim.pose();
+        let Some(cell) = maze.cell_at(p.x, p.y) else { return Ok((DoorOutcome::WrongWay, sim.time_s() as f32)) };
+        let Some(k) = route.iter().position(|&(c, _)| c == cell) else {
+            return Ok((DoorOutcome::WrongWay, sim.time_s() as f32));
+        };
+        if k >= 2 && driver.mode() == Mode::Corridor {
+            let h = route[k].1;
+            if wrap_angle(p.theta - h.angle()).abs() < 60f32.to_radians() {
+                return Ok((DoorOutcome::Success, sim.time_s() as f32));
+            }
+        }
+    }
+    Ok((DoorOutcome::Timeout, sim.time_s() as f32))
+}
