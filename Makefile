@@ -1,0 +1,71 @@
+# Makefile — the two entry points a newcomer needs, `make demo` and `make test`, plus
+# their parts. Every target first installs what it needs when missing (scripts/ensure.sh:
+# quiet when satisfied, the full log on failure).
+
+SHELL := /bin/bash
+.SHELLFLAGS := -euo pipefail -c
+export PATH := $(HOME)/.cargo/bin:$(PATH)
+
+ENSURE := scripts/ensure.sh
+PORT ?= 8000
+# Crates whose tests also run as wasm under node (`wasm-pack test --node`).
+WASM_TEST_CRATES := maze sim tabular web
+LOGS := target/ci
+
+.PHONY: demo serve wasm test test-native test-wasm test-e2e tools summary help
+
+help:
+	@echo "make demo   build the wasm package and serve the page on http://127.0.0.1:$(PORT)/"
+	@echo "make test   native tests, wasm tests under node, browser tests in headless Chromium"
+	@echo "parts: make wasm | serve | test-native | test-wasm | test-e2e | tools"
+
+## demo: install what is missing, build web/pkg, serve the page until Ctrl-C.
+demo: wasm serve
+
+serve:
+	@$(ENSURE) node
+	node scripts/serve.mjs $(PORT)
+
+## wasm: the page's wasm package, web/pkg (release, no wasm-opt: crates/web/Cargo.toml).
+wasm:
+	@$(ENSURE) wasm-target wasm-pack wasm-bindgen
+	wasm-pack --log-level warn build crates/web --target web --out-dir ../../web/pkg
+
+## tools: everything `make test` needs.
+tools:
+	@$(ENSURE) wasm-target wasm-pack wasm-bindgen chromium e2e-deps
+
+## test: all tests (each part runs even if an earlier one fails); the closing lines
+## summarise every part.
+test: tools
+	@mkdir -p $(LOGS) && rm -f $(LOGS)/*.log
+	@rc=0; $(MAKE) --no-print-directory -k test-native test-wasm test-e2e || rc=$$?; \
+	  $(MAKE) --no-print-directory summary; \
+	  if [ $$rc != 0 ]; then echo "make test: FAILED (see above)"; fi; exit $$rc
+
+test-native:
+	@mkdir -p $(LOGS)
+	cargo test --workspace 2>&1 | tee $(LOGS)/cargo-test.log
+
+test-wasm:
+	@$(ENSURE) wasm-target wasm-pack wasm-bindgen
+	@mkdir -p $(LOGS)
+	@: > $(LOGS)/wasm-test.log
+	for c in $(WASM_TEST_CRATES); do \
+	  echo "== wasm-pack test --node crates/$$c"; \
+	  wasm-pack --log-level warn test --node crates/$$c 2>&1 | tee -a $(LOGS)/wasm-test.log; \
+	done
+
+test-e2e: wasm
+	@$(ENSURE) chromium e2e-deps
+	@mkdir -p $(LOGS)
+	cd tests/e2e && node --test --test-reporter=spec --test-concurrency=1 . 2>&1 | tee ../../$(LOGS)/e2e.log
+
+summary:
+	@echo
+	@echo "== summary: cargo test --workspace"
+	@grep -E '^test result:' $(LOGS)/cargo-test.log || echo "(no cargo test results)"
+	@echo "== summary: wasm-pack test --node ($(WASM_TEST_CRATES))"
+	@grep -E '^test result:' $(LOGS)/wasm-test.log || echo "(no wasm test results)"
+	@echo "== summary: browser tests (node --test)"
+	@grep -E '^ℹ (tests|pass|fail|skipped|duration_ms)' $(LOGS)/e2e.log || echo "(no browser test results)"
