@@ -6,7 +6,9 @@
 
 mod bench;
 mod check;
+mod hl_svg;
 mod output;
+mod train;
 
 use clap::{Parser, Subcommand};
 
@@ -27,6 +29,8 @@ enum Command {
     Check(check::Args),
     /// Drive the robot with random actions and measure simulator speed.
     Bench(bench::Args),
+    /// Learn the high level towards one goal (§4.2) and judge it against the oracle.
+    Train(train::Args),
 }
 
 fn main() {
@@ -34,6 +38,7 @@ fn main() {
     let result = match cli.command {
         Command::Check(args) => check::run(args),
         Command::Bench(args) => bench::run(args),
+        Command::Train(args) => train::run(args),
     };
     std::process::exit(output::finish(cli.json, result));
 }

@@ -1,1 +1,123 @@
-//! hierarchy: see ARCHITECTURE.md.
+//! The high level (thesis ch. 4): door-state SMDP Q-learning over a maze's topology,
+//! multi-goal paths and tours, the oracle that judges them, the experience graph
+//! planner, and adaptation to blocked corridors.
+//!
+//! * [`World`] — the state space: doors (3 per junction), goal and start facings;
+//!   two actions each (a door's exits, or forward / invert direction in a corridor).
+//! * [`LowLevel`] — what the layer below must do: reset, take an exit to the next
+//!   landmark, invert, place obstacles. [`TopologicalLowLevel`] is a fast stand-in
+//!   over the topology (a test double); the real one drives the simulator with the
+//!   learned skills.
+//! * [`Trainer`] — Q-learning episodes (§4.2, Eq. 4.1), one decision at a time, with
+//!   visits, steps, reward sums, Alg. 6's path memory and the experience graph.
+//! * [`Oracle`] — shortest-time routes over the true topology with driven edge times.
+//! * [`paths`] — Alg. 6–8; [`Tour`] — multi-goal tours; [`dynamic`] — §4.4.
+//!
+//! Result structs ([`EpisodeStats`], [`GreedyRun`], [`LegResult`], [`TourReport`],
+//! [`DynamicReport`] …) are plain data deriving `serde::Serialize` so the CLI and the
+//! page serialise them the same way; the working types (world, trainer, tour) are not
+//! serialisable. The only file format here is the blocked-door memory (JSON).
+
+pub mod dynamic;
+pub mod graph;
+mod lowlevel;
+pub mod oracle;
+pub mod paths;
+mod topo;
+pub mod tour;
+pub mod train;
+pub mod world;
+
+pub use dynamic::{BlockedMemory, DynamicConfig, DynamicReport, run_dynamic};
+pub use graph::ExperienceGraph;
+pub use lowlevel::{Arrival, Landmark, LowLevel};
+pub use oracle::Oracle;
+pub use topo::{TopoConfig, TopologicalLowLevel};
+pub use tour::{LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};
+pub use train::{EpisodeStats, GreedyRun, HlConfig, StepInfo, Trainer, greedy_run};
+pub use world::{HlAction, HlState, StateKind, Transition, World};
+
+use maze::{Cell, Heading};
+
+/// Everything that can go wrong in the high level.
+#[derive(Debug, thiserror::Error)]
+pub enum HierError {
+    /// A reset pose the low level refused.
+    #[error("cannot put the robot at {cell} heading {heading}: {why}")]
+    Pose {
+        /// The cell.
+        cell: Cell,
+        /// The heading.
+        heading: Heading,
+        /// Why.
+        why: String,
+    },
+    /// Invert direction asked at a door (§4.2.3: corridors only).
+    #[error("invert direction is only possible in a corridor, not at door index {door}")]
+    InvertAtDoor {
+        /// The door index.
+        door: usize,
+    },
+    /// A goal index that does not exist.
+    #[error("goal {index} does not exist (the maze has {goals} goals)")]
+    NoGoal {
+        /// The index asked for.
+        index: usize,
+        /// How many there are.
+        goals: usize,
+    },
+    /// A goal name that does not exist.
+    #[error("maze {maze:?} has no goal named {name:?} (goals: {known})")]
+    UnknownGoal {
+        /// The maze.
+        maze: String,
+        /// The name asked for.
+        name: String,
+        /// The names there are.
+        known: String,
+    },
+    /// No start to train from.
+    #[error("maze {maze:?} has no start pose to train from (besides the goal itself)")]
+    NoStarts {
+        /// The maze.
+        maze: String,
+    },
+    /// A loaded Q table of the wrong shape.
+    #[error("the Q table has {states} states × {actions} actions; this maze needs {want} × 2")]
+    TableShape {
+        /// Its states.
+        states: usize,
+        /// Its actions.
+        actions: usize,
+        /// The states wanted.
+        want: usize,
+    },
+    /// A bad blocked-memory file.
+    #[error("blocked-door memory {path}: {why}")]
+    Memory {
+        /// The file.
+        path: String,
+        /// What is wrong.
+        why: String,
+    },
+    /// A file that could not be read or written.
+    #[error("{path}: {source}")]
+    Io {
+        /// The file.
+        path: String,
+        /// The cause.
+        source: std::io::Error,
+    },
+    /// The low level failed.
+    #[error("low level: {0}")]
+    LowLevel(String),
+}
+
+/// The index of the goal named `name` in `maze`, or an error listing the names.
+pub fn goal_index(maze: &maze::Maze, name: &str) -> Result<usize, HierError> {
+    maze.goal_index(name).ok_or_else(|| HierError::UnknownGoal {
+        maze: maze.name.clone(),
+        name: name.to_string(),
+        known: maze.goals.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", "),
+    })
+}

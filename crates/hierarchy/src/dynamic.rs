@@ -1,0 +1,304 @@
+//! Dynamic behaviour (§4.4). A path is *blocked* when the robot comes back to the
+//! junction it last left (through the side it left by) where the map says the corridor
+//! goes on ([`crate::World::is_blocked_return`]). The Q update then happens at the state
+//! that led there — the ordinary Q-learning backup of that decision, whose reward now
+//! carries the time of the wasted round trip — and the state-action enters the
+//! [`BlockedMemory`], which keeps a per-state exploration rate at that state so that the
+//! robot re-checks the blocked path now and then. The memory is persisted as a small
+//! JSON file (written atomically) and honoured by the next run; an entry leaves the
+//! memory when the re-checked action is the greedy one again.
+//!
+//! [`run_dynamic`] is the §4.4 experiment: greedy route, block, adapt, reopen, rediscover.
+
+use std::path::Path;
+
+use maze::Cell;
+use serde::Serialize;
+use tabular::Table;
+
+use crate::lowlevel::LowLevel;
+use crate::train::{GreedyRun, Trainer};
+use crate::world::World;
+use crate::HierError;
+
+/// The blocked-door memory: state-actions found blocked and not yet seen open and
+/// preferred again.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct BlockedMemory {
+    entries: Vec<(usize, usize)>,
+}
+
+/// One memory entry, by label, as written to the file.
+#[derive(Clone, Debug, PartialEq, Serialize, serde::Deserialize)]
+pub struct BlockedEntry {
+    /// The state's label, e.g. `fr4`.
+    pub state: String,
+    /// The action's name, e.g. `left`.
+    pub action: String,
+}
+
+#[derive(Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+struct MemoryFile {
+    format: String,
+    version: u32,
+    maze: String,
+    blocked: Vec<BlockedEntry>,
+}
+
+const FORMAT: &str = "hrlnav-blocked-memory";
+
+impl BlockedMemory {
+    /// Adds `(s, a)` (no duplicates).
+    pub fn insert(&mut self, _world: &World, s: usize, a: usize) {
+        if !self.entries.contains(&(s, a)) {
+            self.entries.push((s, a));
+        }
+    }
+
+    /// Whether state `s` has a blocked action in memory.
+    pub fn contains_state(&self, s: usize) -> bool {
+        self.entries.iter().any(|&(x, _)| x == s)
+    }
+
+    /// Whether `(s, a)` is in memory.
+    pub fn contains(&self, s: usize, a: usize) -> bool {
+        self.entries.contains(&(s, a))
+    }
+
+    /// `(s, a)` was driven through: forget it once it is the greedy action again.
+    pub fn reopened(&mut self, _world: &World, q: &Table, s: usize, a: usize) {
+        if q.best_action(s) == a {
+            self.entries.retain(|&e| e != (s, a));
+        }
+    }
+
+    /// The entries as `(state, action)` indices.
+    pub fn entries(&self) -> &[(usize, usize)] {
+        &self.entries
+    }
+
+    /// The entries by label.
+    pub fn labelled(&self, world: &World) -> Vec<BlockedEntry> {
+        self.entries
+            .iter()
+            .map(|&(s, a)| BlockedEntry { state: world.label(s).to_string(), action: world.actions(s)[a].name().to_string() })
+            .collect()
+    }
+
+    /// The memory file's text.
+    pub fn to_json(&self, world: &World) -> String {
+        let file = MemoryFile {
+            format: FORMAT.into(),
+            version: 1,
+            maze: world.maze().name.clone(),
+            blocked: self.labelled(world),
+        };
+        serde_json::to_string_pretty(&file).unwrap_or_default()
+    }
+
+    /// Reads a memory file's text (`source` names it in errors).
+    pub fn from_json(world: &World, source: &str, text: &str) -> Result<BlockedMemory, HierError> {
+        let bad = |why: String| HierError::Memory { path: source.to_string(), why };
+        let file: MemoryFile = serde_json::from_str(text).map_err(|e| bad(e.to_string()))?;
+        if file.format != FORMAT || file.version != 1 {
+            return Err(bad(format!("not a {FORMAT} version 1 file")));
+        }
+        if file.maze != world.maze().name {
+            return Err(bad(format!("the memory is of maze {:?}, not {:?}", file.maze, world.maze().name)));
+        }
+        let mut memory = BlockedMemory::default();
+        for e in &file.blocked {
+            let s = world
+                .states()
+                .iter()
+                .position(|x| x.label == e.state)
+                .ok_or_else(|| bad(format!("no state {:?} in this maze", e.state)))?;
+            let a = world
+                .actions(s)
+                .iter()
+                .position(|x| x.name() == e.action)
+                .ok_or_else(|| bad(format!("state {} has no action {:?}", e.state, e.action)))?;
+            memory.insert(world, s, a);
+        }
+        Ok(memory)
+    }
+
+    /// Loads a memory file; a missing file is an empty memory.
+    pub fn load(world: &World, path: &Path) -> Result<BlockedMemory, HierError> {
+        match std::fs::read_to_string(path) {
+            Ok(text) => BlockedMemory::from_json(world, &path.display().to_string(), &text),
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(BlockedMemory::default()),
+            Err(e) => Err(HierError::Io { path: path.display().to_string(), source: e }),
+        }
+    }
+
+    /// Writes the memory file atomically (a temporary file beside it, then a rename).
+    pub fn save(&self, world: &World, path: &Path) -> Result<(), HierError> {
+        write_atomic(path, &self.to_json(world))
+    }
+}
+
+/// Writes `text` to `path` through a temporary file and a rename.
+pub fn write_atomic(path: &Path, text: &str) -> Result<(), HierError> {
+    let io = |e: std::io::Error| HierError::Io { path: path.display().to_string(), source: e };
+    let mut tmp = path.as_os_str().to_owned();
+    tmp.push(".tmp");
+    let tmp = std::path::PathBuf::from(tmp);
+    std::fs::write(&tmp, text).map_err(io)?;
+    std::fs::rename(&tmp, path).map_err(io)
+}
+
+/// Settings of [`run_dynamic`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DynamicConfig {
+    /// Most episodes with the block in place.
+    pub max_blocked_episodes: usize,
+    /// Most episodes after the block is removed.
+    pub max_reopen_episodes: usize,
+}
+
+impl Default for DynamicConfig {
+    fn default() -> DynamicConfig {
+        DynamicConfig { max_blocked_episodes: 50, max_reopen_episodes: 500 }
+    }
+}
+
+/// The first run with the block in place.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct BlockedPhase {
+    /// Whether the block was detected.
+    pub detected: bool,
+    /// Whether that first run still reached the goal.
+    pub reached: bool,
+    /// The states it passed.
+    pub path: Vec<String>,
+    /// Its simulated seconds.
+    pub time_s: f32,
+    /// Decisions from the first detection to the goal.
+    pub decisions_to_adapt: usize,
+    /// Episodes until the greedy policy reaches the goal despite the block.
+    pub episodes_to_adapt: Option<usize>,
+    /// The greedy run once adapted (with the block).
+    pub greedy: GreedyRun,
+    /// The memory after the blocked phase.
+    pub memory: Vec<BlockedEntry>,
+}
+
+/// After the block is removed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ReopenedPhase {
+    /// Whether the greedy route is as fast as before the block again.
+    pub rediscovered: bool,
+    /// After how many episodes.
+    pub episodes: Option<usize>,
+    /// The last greedy run.
+    pub greedy: GreedyRun,
+    /// The memory at the end.
+    pub memory: Vec<BlockedEntry>,
+}
+
+/// The §4.4 experiment's outcome.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct DynamicReport {
+    /// The greedy route before the block.
+    pub before: GreedyRun,
+    /// Whether the block lies on that route.
+    pub block_on_route: bool,
+    /// With the block.
+    pub blocked: BlockedPhase,
+    /// After removing it.
+    pub reopened: ReopenedPhase,
+}
+
+/// Whether any corridor driven on the route `states` passes through one of `block`.
+pub fn route_crosses(world: &World, states: &[usize], block: &[Cell]) -> bool {
+    states.windows(2).any(|w| {
+        (0..2).any(|a| world.truth(w[0], a).is_some_and(|t| t.next == w[1] && t.cells.iter().any(|c| block.contains(c))))
+    })
+}
+
+/// §4.4: greedy route from `start`, then `block` placed and episodes from `start`
+/// (greedy, learning on, per-state exploration at blocked states only) until the
+/// greedy policy reaches the goal again, then the block removed and episodes until
+/// the greedy route is as fast as before (within 0.5 %). `trainer` is left with
+/// detection on and its ε restored; `ll` with no blocks.
+pub fn run_dynamic(
+    trainer: &mut Trainer,
+    ll: &mut dyn LowLevel,
+    start: usize,
+    block: &[Cell],
+    cfg: &DynamicConfig,
+) -> Result<DynamicReport, HierError> {
+    let before = trainer.greedy(ll, start);
+    let block_on_route = route_crosses(trainer.world(), &before.states, block);
+    let epsilon = trainer.config().epsilon;
+    trainer.config_mut().epsilon = 0.0;
+    trainer.detect_blocks = true;
+    ll.set_blocked(block);
+
+    // The first run with the block: follow it decision by decision.
+    trainer.begin_at(ll, start)?;
+    let mut path = vec![trainer.world().label(start).to_string()];
+    let mut first_detection: Option<usize> = None;
+    let mut decisions = 0;
+    let stats = loop {
+        let (info, done) = trainer.step(ll)?;
+        decisions += 1;
+        if let Some(n) = info.next {
+            path.push(trainer.world().label(n).to_string());
+        }
+        if info.blocked && first_detection.is_none() {
+            first_detection = Some(decisions);
+        }
+        if let Some(stats) = done {
+            break stats;
+        }
+    };
+    let decisions_to_adapt = first_detection.map_or(0, |d| decisions - d);
+    let mut greedy = trainer.greedy(ll, start);
+    let mut episodes_to_adapt = greedy.reached.then_some(1);
+    let mut k = 1;
+    while !greedy.reached && k < cfg.max_blocked_episodes {
+        trainer.begin_at(ll, start)?;
+        trainer.finish_episode(ll)?;
+        k += 1;
+        greedy = trainer.greedy(ll, start);
+        if greedy.reached {
+            episodes_to_adapt = Some(k);
+        }
+    }
+    let blocked = BlockedPhase {
+        detected: first_detection.is_some(),
+        reached: stats.reached,
+        path,
+        time_s: stats.time_s,
+        decisions_to_adapt,
+        episodes_to_adapt,
+        greedy,
+        memory: trainer.blocked.labelled(trainer.world()),
+    };
+
+    ll.set_blocked(&[]);
+    let target = before.time_s * 1.005;
+    let mut greedy = trainer.greedy(ll, start);
+    let mut episodes = (greedy.reached && greedy.time_s <= target).then_some(0);
+    let mut k = 0;
+    while episodes.is_none() && k < cfg.max_reopen_episodes {
+        trainer.begin_at(ll, start)?;
+        trainer.finish_episode(ll)?;
+        k += 1;
+        greedy = trainer.greedy(ll, start);
+        if greedy.reached && greedy.time_s <= target {
+            episodes = Some(k);
+        }
+    }
+    let reopened = ReopenedPhase {
+        rediscovered: episodes.is_some(),
+        episodes,
+        greedy,
+        memory: trainer.blocked.labelled(trainer.world()),
+    };
+    trainer.config_mut().epsilon = epsilon;
+    Ok(DynamicReport { before, block_on_route, blocked, reopened })
+}

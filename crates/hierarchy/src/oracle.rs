@@ -1,0 +1,88 @@
+//! The oracle (issue 4): the shortest-time route between any two places over the *true*
+//! topology, each edge's time measured once by driving it with the low level (a
+//! supervisor reset at the edge's start pose, then the action). It exists to judge the
+//! learner, never to drive it.
+
+use std::collections::BTreeSet;
+
+use crate::graph::{GraphEdge, best_action, time_to};
+use crate::lowlevel::LowLevel;
+use crate::world::{HlAction, World};
+
+/// Measured true graph and shortest times (see the module docs).
+#[derive(Clone, Debug)]
+pub struct Oracle {
+    edges: Vec<[Option<GraphEdge>; 2]>,
+    /// Edges whose drive did not end where the topology says (the measured time is kept).
+    pub mismatches: usize,
+}
+
+impl Oracle {
+    /// Drives every state-action of `world` once with `ll` (each capped at `cap_s`).
+    pub fn measure(world: &World, ll: &mut dyn LowLevel, cap_s: f32) -> Oracle {
+        let mut edges = vec![[None, None]; world.len()];
+        let mut mismatches = 0;
+        for s in 0..world.len() {
+            for a in 0..2 {
+                let Some(truth) = world.truth(s, a) else { continue };
+                let st = world.state(s);
+                if ll.reset(st.cell, st.heading).is_err() {
+                    mismatches += 1;
+                    continue;
+                }
+                let (arrived, time_s) = match world.actions(s)[a] {
+                    HlAction::Invert => match ll.invert() {
+                        Ok(t) => (Some(truth.next), t),
+                        Err(_) => (None, 0.0),
+                    },
+                    HlAction::Exit(e) => {
+                        let arr = ll.take(e, cap_s);
+                        (arr.landmark.and_then(|l| world.state_of(l)), arr.time_s)
+                    }
+                };
+                if arrived != Some(truth.next) {
+                    mismatches += 1;
+                    if arrived.is_none() {
+                        continue;
+                    }
+                }
+                edges[s][a] = Some(GraphEdge { next: truth.next, time_s, count: 1 });
+            }
+        }
+        Oracle { edges, mismatches }
+    }
+
+    /// The measured edges.
+    pub fn edges(&self) -> &[[Option<GraphEdge>; 2]] {
+        &self.edges
+    }
+
+    /// Shortest time from every state to goal `g` (`∞` if unreachable).
+    pub fn times_to(&self, world: &World, g: usize) -> Vec<f32> {
+        let targets = world.goal_states(g).map(|t| t.to_vec()).unwrap_or_default();
+        time_to(world.len(), &self.edges, &targets, &BTreeSet::new())
+    }
+
+    /// Shortest time from state `from` to goal `g`.
+    pub fn time(&self, world: &World, from: usize, g: usize) -> Option<f32> {
+        self.times_to(world, g).get(from).copied().filter(|t| t.is_finite())
+    }
+
+    /// The shortest route from `from` to goal `g` as state labels.
+    pub fn route(&self, world: &World, from: usize, g: usize) -> Vec<String> {
+        let dist = self.times_to(world, g);
+        let none = BTreeSet::new();
+        let mut s = from;
+        let mut out = vec![world.label(s).to_string()];
+        for _ in 0..world.len() {
+            if world.goal_of(s) == Some(g) && s != from || dist.get(s) == Some(&0.0) {
+                break;
+            }
+            let Some(a) = best_action(&self.edges, &dist, s, &none) else { break };
+            let Some(e) = self.edges[s][a] else { break };
+            s = e.next;
+            out.push(world.label(s).to_string());
+        }
+        out
+    }
+}

@@ -1,0 +1,202 @@
+//! [`TopologicalLowLevel`]: a fast *model* of the low level — a test double, not the
+//! robot. It moves over the maze topology's corridors (`maze::Topology::follow`,
+//! `follow_from`) with time = length / nominal speed + fixed penalties per corner,
+//! per turn at a junction and per 180° turn, and honours blocked cells: a blocked
+//! corridor sends the robot back (it turns around in front of the block and drives back
+//! to the junction it left, where §4.4's "back at the junction last left" test fires).
+//!
+//! It exists so that the high level can be built, tested and tuned in milliseconds; the
+//! real low level is [`crate::SimLowLevel`] (simulator + learned skills). Reports say
+//! which one produced a number.
+
+use maze::{Cell, Exit, Heading, Maze, Place};
+
+use crate::lowlevel::{Arrival, Landmark, LowLevel};
+use crate::world::heading_between;
+use crate::HierError;
+
+/// Timing of the stand-in model.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TopoConfig {
+    /// Nominal corridor speed, m/s (the E-puck's top speed is 6.14 rad/s × 2.05 cm ≈ 0.126 m/s, DESIGN §4).
+    pub speed_mps: f32,
+    /// Extra seconds per 90° corner.
+    pub corner_s: f32,
+    /// Extra seconds for a left or right exit at a junction.
+    pub junction_turn_s: f32,
+    /// Seconds of an in-place 180° turn (Eq. 4.4 at half wheel speed: π·0.052 / (0.0205·2·3.07) ≈ 1.30 s).
+    pub uturn_s: f32,
+}
+
+impl Default for TopoConfig {
+    fn default() -> TopoConfig {
+        TopoConfig { speed_mps: 0.1, corner_s: 1.0, junction_turn_s: 1.0, uturn_s: 1.3 }
+    }
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Pos {
+    Door(usize),
+    Corridor(Cell, Heading),
+}
+
+/// The stand-in low level over the maze topology (see the module docs).
+#[derive(Clone, Debug)]
+pub struct TopologicalLowLevel {
+    maze: Maze,
+    cfg: TopoConfig,
+    pos: Pos,
+    blocked: Vec<Cell>,
+}
+
+impl TopologicalLowLevel {
+    /// A stand-in over `maze`, with the maze's own blocked cells in place.
+    pub fn new(maze: &Maze, cfg: TopoConfig) -> TopologicalLowLevel {
+        let start = maze.starts.first().map_or(Pos::Corridor(Cell::new(0, 0), Heading::E), |s| Pos::Corridor(s.cell, s.heading));
+        TopologicalLowLevel { maze: maze.clone(), cfg, pos: start, blocked: maze.blocked.clone() }
+    }
+
+    fn cell_s(&self) -> f32 {
+        self.maze.cell_size / self.cfg.speed_mps
+    }
+
+    /// Drives `cells` (a walk of the topology) from `cells[0]`, turning at blocks and
+    /// dead-ends; returns the landmark reached and adds to `t`.
+    fn drive(&mut self, mut cells: Vec<Cell>, mut to: Place, mut t: f32, cap_s: f32) -> Arrival {
+        let topo = self.maze.topology();
+        let mut origin_is_junction = matches!(self.pos, Pos::Door(_));
+        for _ in 0..64 {
+            let mut prev_h: Option<Heading> = None;
+            let mut stop: Option<usize> = None;
+            for i in 1..cells.len() {
+                if self.blocked.contains(&cells[i]) {
+                    stop = Some(i);
+                    break;
+                }
+                let h = heading_between(cells[i - 1], cells[i]);
+                if prev_h.is_some() && h != prev_h {
+                    t += self.cfg.corner_s;
+                }
+                prev_h = h;
+                t += self.cell_s();
+            }
+            if t > cap_s {
+                return Arrival { landmark: None, time_s: cap_s };
+            }
+            let Some(i) = stop else {
+                match to {
+                    Place::Door(d) => {
+                        self.pos = Pos::Door(d);
+                        return Arrival { landmark: Some(Landmark::Door(d)), time_s: t };
+                    }
+                    Place::Goal(g, h) => {
+                        self.pos = Pos::Corridor(self.maze.goals[g].cell, h);
+                        return Arrival { landmark: Some(Landmark::Goal(g, h)), time_s: t };
+                    }
+                    Place::DeadEnd(c) => {
+                        // Turn around in the dead-end and drive back.
+                        let n = cells.len();
+                        let Some(back) = (n >= 2).then(|| heading_between(cells[n - 1], cells[n - 2])).flatten() else {
+                            return Arrival { landmark: None, time_s: t };
+                        };
+                        t += self.cfg.uturn_s;
+                        let e = topo.follow_from(c, back);
+                        cells = e.cells;
+                        to = e.to;
+                        origin_is_junction = false;
+                        continue;
+                    }
+                }
+            };
+            // Blocked at cells[i]: turn around in cells[i-1] and drive back.
+            t += self.cfg.uturn_s;
+            let here = cells[i - 1];
+            let back: Vec<Cell> = cells[..i].iter().rev().copied().collect();
+            // Goals passed on the way back stop the robot (§4.3).
+            for k in 1..back.len() {
+                if let Some(g) = topo.goal_at(back[k]) {
+                    t += k as f32 * self.cell_s();
+                    let h = heading_between(back[k - 1], back[k]).unwrap_or(Heading::E);
+                    self.pos = Pos::Corridor(back[k], h);
+                    return Arrival { landmark: Some(Landmark::Goal(g, h)), time_s: t };
+                }
+            }
+            t += (back.len() - 1) as f32 * self.cell_s();
+            if back.len() < 2 {
+                // Blocked right in front of the start cell: stay there, turned around.
+                let h = heading_between(cells[1], cells[0]).unwrap_or(Heading::E);
+                if let Some(g) = topo.goal_at(here) {
+                    self.pos = Pos::Corridor(here, h);
+                    return Arrival { landmark: Some(Landmark::Goal(g, h)), time_s: t };
+                }
+                let e = topo.follow_from(here, h);
+                cells = e.cells;
+                to = e.to;
+                origin_is_junction = false;
+                continue;
+            }
+            let n = back.len();
+            let arrive_h = heading_between(back[n - 2], back[n - 1]).unwrap_or(Heading::E);
+            if origin_is_junction {
+                if let Some(d) = topo.door_approached(back[n - 2], arrive_h) {
+                    self.pos = Pos::Door(d);
+                    return Arrival { landmark: Some(Landmark::Door(d)), time_s: t };
+                }
+            }
+            let start = back[n - 1];
+            if let Some(g) = topo.goal_at(start) {
+                self.pos = Pos::Corridor(start, arrive_h);
+                return Arrival { landmark: Some(Landmark::Goal(g, arrive_h)), time_s: t };
+            }
+            // Back past a start cell: keep driving the other way.
+            let e = topo.follow_from(start, arrive_h);
+            cells = e.cells;
+            to = e.to;
+            origin_is_junction = false;
+        }
+        Arrival { landmark: None, time_s: t.min(cap_s) }
+    }
+}
+
+impl LowLevel for TopologicalLowLevel {
+    fn reset(&mut self, cell: Cell, heading: Heading) -> Result<(), HierError> {
+        if !self.maze.is_open(cell) {
+            return Err(HierError::Pose { cell, heading, why: "the cell is not open".into() });
+        }
+        self.pos = match self.maze.topology().door_approached(cell, heading) {
+            Some(d) => Pos::Door(d),
+            None => Pos::Corridor(cell, heading),
+        };
+        Ok(())
+    }
+
+    fn take(&mut self, exit: Exit, cap_s: f32) -> Arrival {
+        let topo = self.maze.topology();
+        let (edge, t0) = match self.pos {
+            Pos::Door(d) => {
+                let turn = if exit == Exit::Forward { 0.0 } else { self.cfg.junction_turn_s };
+                (topo.follow(d, exit).clone(), turn)
+            }
+            Pos::Corridor(c, h) => (topo.follow_from(c, h), 0.0),
+        };
+        self.drive(edge.cells, edge.to, t0, cap_s)
+    }
+
+    fn invert(&mut self) -> Result<f32, HierError> {
+        match self.pos {
+            Pos::Corridor(c, h) => {
+                self.pos = Pos::Corridor(c, h.opposite());
+                Ok(self.cfg.uturn_s)
+            }
+            Pos::Door(d) => Err(HierError::InvertAtDoor { door: d }),
+        }
+    }
+
+    fn set_blocked(&mut self, blocked: &[Cell]) {
+        self.blocked = blocked.to_vec();
+    }
+
+    fn name(&self) -> &'static str {
+        "topo"
+    }
+}

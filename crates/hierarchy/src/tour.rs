@@ -1,0 +1,320 @@
+//! Multi-goal tours (§4.3): drive a route of goals leg by leg, one decision at a time
+//! ([`Tour::step`]), planning each leg either with the thesis's memorised paths (Alg. 6
+//! forward, Alg. 7/8 reversed, the shorter of the two) or on the experience graph
+//! (§5.2's future work, replanned after every decision). A leg with no memorised path is
+//! reported as such and not guessed; the robot is then put at the leg's goal by the
+//! supervisor so the tour can go on, and the report says so.
+//!
+//! Blocked corridors (§4.4) are detected on the way like in training; the blocked
+//! state-action leaves the experience graph and the leg is replanned on it (with the
+//! memorised planner too: its paths know no way around a block).
+
+use serde::Serialize;
+
+use crate::graph::ExperienceGraph;
+use crate::lowlevel::LowLevel;
+use crate::oracle::Oracle;
+use crate::paths::{PathMemory, PathPolicy, best_policy};
+use crate::train::Trainer;
+use crate::world::{HlAction, World};
+use crate::HierError;
+
+/// How legs are planned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Planner {
+    /// The thesis: memorised paths, forward or reversed (§4.3).
+    Memorised,
+    /// The experience graph (§5.2).
+    Graph,
+}
+
+/// Settings of a tour.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TourConfig {
+    /// How legs are planned.
+    pub planner: Planner,
+    /// Whether the invert-direction action is available (Alg. 8 rather than Alg. 7).
+    pub invert: bool,
+    /// A leg is given up after this many simulated seconds.
+    pub leg_cap_s: f32,
+    /// … or this many decisions.
+    pub max_decisions: usize,
+}
+
+impl Default for TourConfig {
+    fn default() -> TourConfig {
+        TourConfig { planner: Planner::Memorised, invert: true, leg_cap_s: 1800.0, max_decisions: 200 }
+    }
+}
+
+/// One leg's outcome.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct LegResult {
+    /// The goal it starts at.
+    pub from: String,
+    /// The goal it heads to.
+    pub to: String,
+    /// Whether it arrived.
+    pub reached: bool,
+    /// Simulated seconds.
+    pub time_s: f32,
+    /// The oracle's shortest time from the state the leg started in.
+    pub oracle_time_s: Option<f32>,
+    /// The state labels passed, start and arrival included.
+    pub path: Vec<String>,
+    /// `"memorised"`, `"memorised-reversed"`, `"graph"`, or `"none"`.
+    pub plan: String,
+    /// Blocked corridors detected on the leg.
+    pub blocked_detections: usize,
+    /// What went wrong or was done out of the ordinary; empty when nothing.
+    pub note: String,
+}
+
+/// The whole tour.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct TourReport {
+    /// Legs, in order.
+    pub legs: Vec<LegResult>,
+    /// Sum of the legs' times.
+    pub total_time_s: f32,
+    /// Sum of the legs' oracle times.
+    pub oracle_total_s: Option<f32>,
+    /// Whether every leg arrived.
+    pub all_reached: bool,
+}
+
+enum LegPolicy {
+    Path(PathPolicy),
+    Graph,
+}
+
+struct LegRun {
+    to: usize,
+    policy: LegPolicy,
+    result: LegResult,
+    decisions: usize,
+    seen: Vec<u8>,
+}
+
+/// What [`Tour::step`] did.
+#[derive(Clone, Debug, PartialEq)]
+pub enum TourEvent {
+    /// A decision was taken; the leg goes on.
+    Moved,
+    /// A leg ended.
+    LegDone(LegResult),
+    /// The route is done.
+    Finished,
+}
+
+/// A tour being driven (see the module docs).
+pub struct Tour {
+    world: World,
+    memory: PathMemory,
+    graph: ExperienceGraph,
+    oracle: Option<Oracle>,
+    cfg: TourConfig,
+    route: Vec<usize>,
+    leg: usize,
+    state: usize,
+    started: bool,
+    current: Option<LegRun>,
+    legs: Vec<LegResult>,
+}
+
+impl Tour {
+    /// A tour over `route` (goal indices) with what `trainer` learned; `oracle` (if
+    /// given) judges each leg.
+    pub fn new(trainer: &Trainer, route: Vec<usize>, cfg: TourConfig, oracle: Option<Oracle>) -> Result<Tour, HierError> {
+        let world = trainer.world().clone();
+        for &g in &route {
+            if world.goal_states(g).is_none() {
+                return Err(HierError::NoGoal { index: g, goals: world.maze().goals.len() });
+            }
+        }
+        let state = route.first().and_then(|&g| world.goal_states(g)).map_or(0, |s| s[0]);
+        Ok(Tour {
+            memory: trainer.paths().clone(),
+            graph: trainer.graph().clone(),
+            world,
+            oracle,
+            cfg,
+            route,
+            leg: 0,
+            state,
+            started: false,
+            current: None,
+            legs: Vec::new(),
+        })
+    }
+
+    /// The legs done so far.
+    pub fn legs(&self) -> &[LegResult] {
+        &self.legs
+    }
+
+    /// The state the robot is in.
+    pub fn state(&self) -> usize {
+        self.state
+    }
+
+    /// The state space.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+
+    fn put_at_goal(&mut self, ll: &mut dyn LowLevel, g: usize) -> Result<(), HierError> {
+        if let Some([s, _]) = self.world.goal_states(g) {
+            let st = self.world.state(s);
+            ll.reset(st.cell, st.heading)?;
+            self.state = s;
+        }
+        Ok(())
+    }
+
+    fn begin_leg(&mut self) -> Option<LegRun> {
+        let from = *self.route.get(self.leg)?;
+        let to = *self.route.get(self.leg + 1)?;
+        let name = |g: usize| self.world.maze().goals.get(g).map_or(String::new(), |x| x.name.clone());
+        let oracle_time_s = self.oracle.as_ref().and_then(|o| o.time(&self.world, self.state, to));
+        let mut result = LegResult {
+            from: name(from),
+            to: name(to),
+            reached: false,
+            time_s: 0.0,
+            oracle_time_s,
+            path: vec![self.world.label(self.state).to_string()],
+            plan: "none".into(),
+            blocked_detections: 0,
+            note: String::new(),
+        };
+        let policy = match self.cfg.planner {
+            Planner::Memorised => match best_policy(&self.world, &self.memory, from, to, self.cfg.invert) {
+                Some(p) => {
+                    result.plan = if p.reversed { "memorised-reversed" } else { "memorised" }.into();
+                    LegPolicy::Path(p)
+                }
+                None => {
+                    result.note = "no memorised path between these goals".into();
+                    LegPolicy::Graph
+                }
+            },
+            Planner::Graph => {
+                result.plan = "graph".into();
+                LegPolicy::Graph
+            }
+        };
+        Some(LegRun { to, policy, result, decisions: 0, seen: vec![0; self.world.len()] })
+    }
+
+    fn end_leg(&mut self, ll: &mut dyn LowLevel, mut run: LegRun, reached: bool, note: &str) -> Result<TourEvent, HierError> {
+        run.result.reached = reached;
+        if !note.is_empty() {
+            if !run.result.note.is_empty() {
+                run.result.note.push_str("; ");
+            }
+            run.result.note.push_str(note);
+        }
+        if !reached {
+            self.put_at_goal(ll, run.to)?;
+            run.result.note.push_str("; the supervisor put the robot at the leg's goal");
+        }
+        self.leg += 1;
+        self.legs.push(run.result.clone());
+        Ok(TourEvent::LegDone(run.result))
+    }
+
+    /// One decision of the tour (or the end of a leg, or of the route).
+    pub fn step(&mut self, ll: &mut dyn LowLevel) -> Result<TourEvent, HierError> {
+        if !self.started {
+            self.started = true;
+            if let Some(&g) = self.route.first() {
+                self.put_at_goal(ll, g)?;
+            }
+        }
+        let mut run = match self.current.take() {
+            Some(run) => run,
+            None => match self.begin_leg() {
+                Some(run) => {
+                    if matches!(run.policy, LegPolicy::Graph) && self.cfg.planner == Planner::Memorised {
+                        // No memorised path: reported, not guessed.
+                        return self.end_leg(ll, run, false, "");
+                    }
+                    run
+                }
+                None => return Ok(TourEvent::Finished),
+            },
+        };
+        let s = self.state;
+        let a = match &run.policy {
+            LegPolicy::Path(p) => match p.actions.get(&s) {
+                Some(&a) => Some(a),
+                None => None,
+            },
+            LegPolicy::Graph => self.graph.plan(&self.world, run.to).0.get(s).copied().flatten(),
+        };
+        let Some(mut a) = a else {
+            let why = match run.policy {
+                LegPolicy::Path(_) => format!("off the memorised path at {}", self.world.label(s)),
+                LegPolicy::Graph => format!("no known route from {}", self.world.label(s)),
+            };
+            return self.end_leg(ll, run, false, &why);
+        };
+        if !self.cfg.invert && self.world.actions(s)[a] == HlAction::Invert {
+            a = 1 - a;
+        }
+        let remaining = (self.cfg.leg_cap_s - run.result.time_s).max(0.0);
+        let (next, dt) = match self.world.actions(s)[a] {
+            HlAction::Invert => match ll.invert() {
+                Ok(t) => (self.world.flip(s), t),
+                Err(_) => (None, 0.0),
+            },
+            HlAction::Exit(e) => {
+                let arr = ll.take(e, remaining);
+                (arr.landmark.and_then(|l| self.world.state_of(l)), arr.time_s)
+            }
+        };
+        run.result.time_s += dt;
+        run.decisions += 1;
+        let Some(n) = next else {
+            return self.end_leg(ll, run, false, "lost or out of time between landmarks");
+        };
+        run.result.path.push(self.world.label(n).to_string());
+        self.state = n;
+        if self.world.is_blocked_return(s, a, n) {
+            run.result.blocked_detections += 1;
+            self.graph.blocked.insert((s, a));
+            if !matches!(run.policy, LegPolicy::Graph) {
+                run.result.note = format!("blocked after {}: replanned on the experience graph", self.world.label(s));
+            }
+            run.policy = LegPolicy::Graph;
+        } else {
+            self.graph.observe(&self.world, s, a, n, dt);
+        }
+        if self.world.goal_of(n) == Some(run.to) {
+            return self.end_leg(ll, run, true, "");
+        }
+        run.seen[n] = run.seen[n].saturating_add(1);
+        if run.seen[n] >= 3 {
+            return self.end_leg(ll, run, false, "loop");
+        }
+        if run.result.time_s >= self.cfg.leg_cap_s || run.decisions >= self.cfg.max_decisions {
+            return self.end_leg(ll, run, false, "leg cap");
+        }
+        self.current = Some(run);
+        Ok(TourEvent::Moved)
+    }
+
+    /// Drives the whole route and sums it up.
+    pub fn run(&mut self, ll: &mut dyn LowLevel) -> Result<TourReport, HierError> {
+        while self.step(ll)? != TourEvent::Finished {}
+        Ok(self.report())
+    }
+
+    /// The report of the legs done so far.
+    pub fn report(&self) -> TourReport {
+        let total_time_s = self.legs.iter().map(|l| l.time_s).sum();
+        let oracle_total_s = self.legs.iter().map(|l| l.oracle_time_s).sum::<Option<f32>>();
+        TourReport { legs: self.legs.clone(), total_time_s, oracle_total_s, all_reached: self.legs.iter().all(|l| l.reached) }
+    }
+}

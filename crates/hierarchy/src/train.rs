@@ -1,0 +1,429 @@
+//! High-level SMDP Q-learning (§4.2): [`Trainer`] runs episodes from start states to one
+//! goal, one decision at a time (so a page can run it in time slices), with ε-greedy
+//! selection, Eq. 4.1's time-based reward and Q-learning (Eq. 2.4) from `tabular`.
+//! Alongside it keeps the visit counts (Fig. 4.3), the per-episode steps and reward sums
+//! (Fig. 4.4, 4.5), Alg. 6's path memory (§4.3), the experience graph (§5.2) and, when
+//! asked to, §4.4's blocked-path detection with per-state exploration.
+
+use rand::SeedableRng;
+use rand_pcg::Pcg32;
+use serde::Serialize;
+use tabular::{QLearning, Selection, Table, select};
+
+use crate::dynamic::BlockedMemory;
+use crate::graph::ExperienceGraph;
+use crate::lowlevel::LowLevel;
+use crate::paths::{PathConfig, PathMemory};
+use crate::world::{HlAction, World};
+use crate::HierError;
+
+/// Hyper-parameters of the high level (thesis defaults, §4.2.1).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HlConfig {
+    /// Learning rate α = 0.3 (§2.1.3, kept in §4.2.1).
+    pub alpha: f32,
+    /// Discount γ = 0.99 (§2.1.3).
+    pub gamma: f32,
+    /// Exploration ε = 0.3 (§4.2.1, raised from 0.1).
+    pub epsilon: f32,
+    /// Eq. 4.1's reward at the goal, 100.
+    pub goal_reward: f32,
+    /// Eq. 4.1's time penalty: `−penalty · t / 3600` with `penalty` = 500.
+    pub time_penalty: f32,
+    /// Charge the time of the last action (the one that reaches the goal) too:
+    /// `r = 100 − 500 t / 3600`. Eq. 4.1 read literally gives 100 whatever the time,
+    /// which makes the learner blind to the length of the final corridor; default true.
+    pub charge_final_leg: bool,
+    /// An episode is cut after this many simulated seconds (reported as capped).
+    pub episode_cap_s: f32,
+    /// … or after this many decisions.
+    pub max_decisions: usize,
+    /// Whether a corridor state may invert direction (Alg. 8); false gives §4.2's
+    /// robot that drives forward until the first door.
+    pub invert: bool,
+    /// Per-state exploration kept at states with a blocked exit (§4.4).
+    pub blocked_epsilon: f32,
+    /// The initial Q value of every state-action. Alg. 6 starts from zeros; with Eq. 4.1
+    /// the true values are positive (≈ 100 less the time to go), so zeros are
+    /// pessimistic and an action tried a few times early stays under-valued. Starting
+    /// at the goal reward (optimistic) makes the greedy choice try what it has not
+    /// learned yet.
+    pub q_init: f32,
+}
+
+impl Default for HlConfig {
+    fn default() -> HlConfig {
+        HlConfig {
+            alpha: 0.3,
+            gamma: 0.99,
+            epsilon: 0.3,
+            goal_reward: 100.0,
+            time_penalty: 500.0,
+            charge_final_leg: true,
+            episode_cap_s: 3600.0,
+            max_decisions: 400,
+            invert: true,
+            blocked_epsilon: 0.3,
+            q_init: 100.0,
+        }
+    }
+}
+
+impl HlConfig {
+    /// Eq. 4.1: the reward of a decision that took `t` simulated seconds.
+    pub fn reward(&self, t: f32, at_goal: bool) -> f32 {
+        let penalty = -self.time_penalty * t / 3600.0;
+        match (at_goal, self.charge_final_leg) {
+            (true, true) => self.goal_reward + penalty,
+            (true, false) => self.goal_reward,
+            (false, _) => penalty,
+        }
+    }
+}
+
+/// What one episode did (Fig. 4.4, 4.5).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct EpisodeStats {
+    /// Episode number, from 0.
+    pub episode: usize,
+    /// The start state's label.
+    pub start: String,
+    /// High-level decisions taken.
+    pub steps: usize,
+    /// Sum of rewards.
+    pub reward_sum: f32,
+    /// Simulated seconds.
+    pub time_s: f32,
+    /// Whether the goal was reached.
+    pub reached: bool,
+    /// Whether the time or decision cap ended it.
+    pub capped: bool,
+    /// Blocked paths detected in it (§4.4).
+    pub blocked_detections: usize,
+}
+
+/// One decision, as the trainer took it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StepInfo {
+    /// The state.
+    pub state: usize,
+    /// The action index.
+    pub action: usize,
+    /// Whether it was an exploratory choice.
+    pub exploratory: bool,
+    /// The state reached (`None`: lost or out of time).
+    pub next: Option<usize>,
+    /// Simulated seconds it took.
+    pub time_s: f32,
+    /// Eq. 4.1's reward.
+    pub reward: f32,
+    /// Whether §4.4's blocked-path test fired.
+    pub blocked: bool,
+}
+
+#[derive(Clone, Debug)]
+struct Running {
+    start: usize,
+    state: usize,
+    steps: usize,
+    reward_sum: f32,
+    time_s: f32,
+    detections: usize,
+}
+
+/// The high-level learner for one goal (see the module docs).
+#[derive(Clone, Debug)]
+pub struct Trainer {
+    world: World,
+    goal: usize,
+    cfg: HlConfig,
+    q: Table,
+    rng: Pcg32,
+    starts: Vec<usize>,
+    visits: Vec<u64>,
+    episodes: Vec<EpisodeStats>,
+    paths: PathMemory,
+    graph: ExperienceGraph,
+    /// §4.4's blocked-door memory; detection runs when `detect_blocks` is on.
+    pub blocked: BlockedMemory,
+    /// Run §4.4's blocked-path test on every decision.
+    pub detect_blocks: bool,
+    running: Option<Running>,
+}
+
+impl Trainer {
+    /// A learner for goal `goal` with episodes from `starts` (states of `world`), a
+    /// zero Q table and a generator seeded with `seed`.
+    pub fn new(world: World, goal: usize, starts: Vec<usize>, cfg: HlConfig, seed: u64) -> Result<Trainer, HierError> {
+        if world.goal_states(goal).is_none() {
+            return Err(HierError::NoGoal { index: goal, goals: world.maze().goals.len() });
+        }
+        let starts: Vec<usize> = starts.into_iter().filter(|&s| s < world.len() && world.goal_of(s) != Some(goal)).collect();
+        if starts.is_empty() {
+            return Err(HierError::NoStarts { maze: world.maze().name.clone() });
+        }
+        let n = world.len();
+        Ok(Trainer {
+            q: Table::filled(n, 2, cfg.q_init),
+            rng: Pcg32::seed_from_u64(seed),
+            starts,
+            visits: vec![0; n],
+            episodes: Vec::new(),
+            paths: PathMemory::new(PathConfig::default()),
+            graph: ExperienceGraph::new(&world, 1.3),
+            blocked: BlockedMemory::default(),
+            detect_blocks: false,
+            running: None,
+            world,
+            goal,
+            cfg,
+        })
+    }
+
+    /// The state space.
+    pub fn world(&self) -> &World {
+        &self.world
+    }
+    /// The goal index trained for.
+    pub fn goal(&self) -> usize {
+        self.goal
+    }
+    /// The settings.
+    pub fn config(&self) -> &HlConfig {
+        &self.cfg
+    }
+    /// The settings, writable (e.g. ε = 0 for §4.4's adaptation runs).
+    pub fn config_mut(&mut self) -> &mut HlConfig {
+        &mut self.cfg
+    }
+    /// The Q table (states × 2).
+    pub fn q(&self) -> &Table {
+        &self.q
+    }
+    /// Replaces the Q table (a loaded one); must be `world.len() × 2`.
+    pub fn set_q(&mut self, q: Table) -> Result<(), HierError> {
+        if q.states() != self.world.len() || q.actions() != 2 {
+            return Err(HierError::TableShape { states: q.states(), actions: q.actions(), want: self.world.len() });
+        }
+        self.q = q;
+        Ok(())
+    }
+    /// The start states episodes are drawn from.
+    pub fn starts(&self) -> &[usize] {
+        &self.starts
+    }
+    /// Visits per state (Fig. 4.3).
+    pub fn visits(&self) -> &[u64] {
+        &self.visits
+    }
+    /// All finished episodes.
+    pub fn episodes(&self) -> &[EpisodeStats] {
+        &self.episodes
+    }
+    /// Alg. 6's memorised paths.
+    pub fn paths(&self) -> &PathMemory {
+        &self.paths
+    }
+    /// The experience graph.
+    pub fn graph(&self) -> &ExperienceGraph {
+        &self.graph
+    }
+    /// The experience graph, writable (blocked edges).
+    pub fn graph_mut(&mut self) -> &mut ExperienceGraph {
+        &mut self.graph
+    }
+    /// Whether an episode is under way.
+    pub fn in_episode(&self) -> bool {
+        self.running.is_some()
+    }
+
+    /// Starts an episode at a start drawn uniformly from [`Trainer::starts`] (a supervisor reset).
+    pub fn begin_episode(&mut self, ll: &mut dyn LowLevel) -> Result<usize, HierError> {
+        use rand::Rng;
+        let start = self.starts[self.rng.random_range(0..self.starts.len())];
+        self.begin_at(ll, start)?;
+        Ok(start)
+    }
+
+    /// Starts an episode at state `start`.
+    pub fn begin_at(&mut self, ll: &mut dyn LowLevel, start: usize) -> Result<(), HierError> {
+        let st = self.world.state(start);
+        ll.reset(st.cell, st.heading)?;
+        self.visits[start] += 1;
+        self.paths.begin(&self.world, start);
+        self.running = Some(Running { start, state: start, steps: 0, reward_sum: 0.0, time_s: 0.0, detections: 0 });
+        Ok(())
+    }
+
+    fn epsilon_at(&self, s: usize) -> f32 {
+        if self.blocked.contains_state(s) { self.cfg.epsilon.max(self.cfg.blocked_epsilon) } else { self.cfg.epsilon }
+    }
+
+    /// One decision of the running episode. Returns the decision and, when it ended the
+    /// episode, the episode's statistics. Calling it outside an episode starts one.
+    pub fn step(&mut self, ll: &mut dyn LowLevel) -> Result<(StepInfo, Option<EpisodeStats>), HierError> {
+        if self.running.is_none() {
+            self.begin_episode(ll)?;
+        }
+        let Some(mut run) = self.running.take() else { return Err(HierError::NoStarts { maze: String::new() }) };
+        let s = run.state;
+        let eps = self.epsilon_at(s);
+        let mut choice = select(&self.q, s, Selection::EpsilonGreedy { epsilon: eps }, &mut self.rng);
+        if !self.cfg.invert && self.world.actions(s)[choice.action] == HlAction::Invert {
+            choice.action = 1 - choice.action;
+        }
+        let a = choice.action;
+        let remaining = (self.cfg.episode_cap_s - run.time_s).max(0.0);
+        let (next, dt) = match self.world.actions(s)[a] {
+            HlAction::Invert => match ll.invert() {
+                Ok(t) => (self.world.flip(s), t),
+                Err(_) => (None, 0.0),
+            },
+            HlAction::Exit(e) => {
+                let arr = ll.take(e, remaining);
+                (arr.landmark.and_then(|l| self.world.state_of(l)), arr.time_s)
+            }
+        };
+        run.steps += 1;
+        run.time_s += dt;
+        let at_goal = next.is_some_and(|n| self.world.goal_of(n) == Some(self.goal));
+        let reward = self.cfg.reward(dt, at_goal);
+        run.reward_sum += reward;
+        let learner = QLearning { alpha: self.cfg.alpha, gamma: self.cfg.gamma };
+        let mut blocked = false;
+        if let Some(n) = next {
+            self.visits[n] += 1;
+            learner.update(&mut self.q, s, a, reward, if at_goal { None } else { Some(n) });
+            blocked = self.detect_blocks && self.world.is_blocked_return(s, a, n);
+            if blocked {
+                run.detections += 1;
+                self.blocked.insert(&self.world, s, a);
+                self.graph.blocked.insert((s, a));
+            } else {
+                self.graph.observe(&self.world, s, a, n, dt);
+                if self.world.truth(s, a).is_some_and(|t| t.next == n) {
+                    // Driven through: the corridor is open again (§4.4's re-check).
+                    self.graph.blocked.remove(&(s, a));
+                    self.blocked.reopened(&self.world, &self.q, s, a);
+                }
+            }
+        }
+        self.paths.observe(&self.world, s, a, dt, next);
+        let info = StepInfo { state: s, action: a, exploratory: choice.exploratory, next, time_s: dt, reward, blocked };
+        let capped = next.is_none() || run.time_s >= self.cfg.episode_cap_s || run.steps >= self.cfg.max_decisions;
+        if at_goal || capped {
+            let stats = EpisodeStats {
+                episode: self.episodes.len(),
+                start: self.world.label(run.start).to_string(),
+                steps: run.steps,
+                reward_sum: run.reward_sum,
+                time_s: run.time_s,
+                reached: at_goal,
+                capped: !at_goal,
+                blocked_detections: run.detections,
+            };
+            self.episodes.push(stats.clone());
+            return Ok((info, Some(stats)));
+        }
+        if let Some(n) = next {
+            run.state = n;
+        }
+        self.running = Some(run);
+        Ok((info, None))
+    }
+
+    /// Runs one whole episode from a random start.
+    pub fn run_episode(&mut self, ll: &mut dyn LowLevel) -> Result<EpisodeStats, HierError> {
+        self.begin_episode(ll)?;
+        self.finish_episode(ll)
+    }
+
+    /// Runs the current episode to its end.
+    pub fn finish_episode(&mut self, ll: &mut dyn LowLevel) -> Result<EpisodeStats, HierError> {
+        loop {
+            if let (_, Some(stats)) = self.step(ll)? {
+                return Ok(stats);
+            }
+        }
+    }
+
+    /// The greedy policy from `start`, driven with `ll` (no learning, no exploration).
+    pub fn greedy(&self, ll: &mut dyn LowLevel, start: usize) -> GreedyRun {
+        greedy_run(&self.world, &self.q, self.goal, ll, start, &self.cfg)
+    }
+}
+
+/// A greedy run from one start (Fig. 4.6).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct GreedyRun {
+    /// The start state's label.
+    pub start: String,
+    /// Whether the goal was reached.
+    pub reached: bool,
+    /// Simulated seconds.
+    pub time_s: f32,
+    /// The labels of the states passed, start and arrival included.
+    pub path: Vec<String>,
+    /// The state indices passed.
+    #[serde(skip)]
+    pub states: Vec<usize>,
+    /// Why it stopped short: `"loop"`, `"cap"`, `"lost"`; empty when reached.
+    pub failure: String,
+}
+
+/// Drives the greedy policy of `q` from `start` towards `goal`, capped in time and
+/// decisions; a state reached a third time is a loop (reported, `reached` false).
+pub fn greedy_run(world: &World, q: &Table, goal: usize, ll: &mut dyn LowLevel, start: usize, cfg: &HlConfig) -> GreedyRun {
+    let st = world.state(start);
+    let mut run = GreedyRun {
+        start: st.label.clone(),
+        reached: false,
+        time_s: 0.0,
+        path: vec![st.label.clone()],
+        states: vec![start],
+        failure: String::new(),
+    };
+    if ll.reset(st.cell, st.heading).is_err() {
+        run.failure = "lost".into();
+        return run;
+    }
+    let mut seen = vec![0u8; world.len()];
+    let mut s = start;
+    seen[s] = 1;
+    for _ in 0..cfg.max_decisions {
+        let mut a = q.best_action(s);
+        if !cfg.invert && world.actions(s)[a] == HlAction::Invert {
+            a = 1 - a;
+        }
+        let remaining = (cfg.episode_cap_s - run.time_s).max(0.0);
+        let (next, dt) = match world.actions(s)[a] {
+            HlAction::Invert => match ll.invert() {
+                Ok(t) => (world.flip(s), t),
+                Err(_) => (None, 0.0),
+            },
+            HlAction::Exit(e) => {
+                let arr = ll.take(e, remaining);
+                (arr.landmark.and_then(|l| world.state_of(l)), arr.time_s)
+            }
+        };
+        run.time_s += dt;
+        let Some(n) = next else {
+            run.failure = if run.time_s >= cfg.episode_cap_s { "cap" } else { "lost" }.into();
+            return run;
+        };
+        run.path.push(world.label(n).to_string());
+        run.states.push(n);
+        if world.goal_of(n) == Some(goal) {
+            run.reached = true;
+            return run;
+        }
+        seen[n] += 1;
+        if seen[n] >= 3 {
+            run.failure = "loop".into();
+            return run;
+        }
+        s = n;
+    }
+    run.failure = "cap".into();
+    run
+}

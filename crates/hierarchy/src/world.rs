@@ -1,0 +1,294 @@
+//! The high-level state space (§4.2.1, §4.3) built from a maze's topology: one state per
+//! door (three per junction, the door's index is its state index), two per goal (one per
+//! facing, §4.3) and two per start pose that is not a goal (so that the robot may invert
+//! its direction before it leaves, Alg. 8). Every state has exactly two actions: a door's
+//! two exits in [`maze::DoorKind::exits`] order, or [`HlAction::Exit`]`(Forward)` and
+//! [`HlAction::Invert`] in a corridor.
+//!
+//! The world also holds the *true* transition of every state-action over the maze
+//! without blocks (the oracle's graph and the stand-in low level's model); the learner
+//! never reads it. Its only other use is telling a blocked corridor from a dead-end or
+//! a loop that returns to the same junction by design (§4.4).
+
+use maze::{Cell, Exit, Heading, Maze, Place};
+
+use crate::lowlevel::Landmark;
+
+/// What a high-level state stands for.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum StateKind {
+    /// A door, by index into [`maze::Topology::doors`].
+    Door(usize),
+    /// A goal facing, by goal index.
+    Goal(usize),
+    /// A start pose facing (a start that is not a goal), by start index.
+    Start(usize),
+}
+
+/// One high-level state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct HlState {
+    /// What it is.
+    pub kind: StateKind,
+    /// The robot's cell when it is in this state (a door's approach cell).
+    pub cell: Cell,
+    /// The robot's heading in this state.
+    pub heading: Heading,
+    /// `fr4`, `home:E`, `start1:W`.
+    pub label: String,
+}
+
+/// A high-level action.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HlAction {
+    /// Leave through this exit (forward in a corridor) and drive to the next landmark.
+    Exit(Exit),
+    /// The atomic 180° turn (Eq. 4.4), in a corridor only.
+    Invert,
+}
+
+impl HlAction {
+    /// `"forward"`, `"left"`, `"right"`, `"invert"`.
+    pub fn name(self) -> &'static str {
+        match self {
+            HlAction::Exit(e) => e.name(),
+            HlAction::Invert => "invert",
+        }
+    }
+}
+
+/// A state-action's true outcome over the maze without blocks.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transition {
+    /// The state reached.
+    pub next: usize,
+    /// Corridor metres driven (0 for an invert).
+    pub length_m: f32,
+    /// The cells driven through, first to last (for drawing and the stand-in model).
+    pub cells: Vec<Cell>,
+    /// Whether the corridor ends in a dead-end the robot turns around in.
+    pub dead_end: bool,
+}
+
+/// The high-level state space of one maze.
+#[derive(Clone, Debug)]
+pub struct World {
+    maze: Maze,
+    states: Vec<HlState>,
+    actions: Vec<[HlAction; 2]>,
+    goal_states: Vec<[usize; 2]>,
+    start_states: Vec<usize>,
+    flip: Vec<Option<usize>>,
+    truth: Vec<[Option<Transition>; 2]>,
+}
+
+impl World {
+    /// Builds the state space of `maze` (its blocks are ignored: they are physical only).
+    pub fn new(maze: &Maze) -> World {
+        let topo = maze.topology();
+        let mut states = Vec::new();
+        let mut actions = Vec::new();
+        for (i, d) in topo.doors().iter().enumerate() {
+            states.push(HlState { kind: StateKind::Door(i), cell: d.approach, heading: d.heading, label: d.label.to_string() });
+            let [a, b] = topo.exits(i);
+            actions.push([HlAction::Exit(a), HlAction::Exit(b)]);
+        }
+        let corridor = [HlAction::Exit(Exit::Forward), HlAction::Invert];
+        let axis = |c: Cell| {
+            if maze.is_open(c.step(Heading::E)) || maze.is_open(c.step(Heading::W)) {
+                [Heading::E, Heading::W]
+            } else {
+                [Heading::N, Heading::S]
+            }
+        };
+        let mut flip = vec![None; states.len()];
+        let mut goal_states = Vec::new();
+        for (g, goal) in maze.goals.iter().enumerate() {
+            let base = states.len();
+            for h in axis(goal.cell) {
+                states.push(HlState { kind: StateKind::Goal(g), cell: goal.cell, heading: h, label: format!("{}:{h}", goal.name) });
+                actions.push(corridor);
+            }
+            flip.extend([Some(base + 1), Some(base)]);
+            goal_states.push([base, base + 1]);
+        }
+        let mut start_states = Vec::new();
+        for (i, s) in maze.starts.iter().enumerate() {
+            let found = states.iter().position(|x| {
+                x.cell == s.cell && x.heading == s.heading && matches!(x.kind, StateKind::Goal(_) | StateKind::Start(_))
+            });
+            let index = match found {
+                Some(k) => k,
+                None => {
+                    let base = states.len();
+                    for h in [s.heading, s.heading.opposite()] {
+                        let label = format!("start{}:{h}", i + 1);
+                        states.push(HlState { kind: StateKind::Start(i), cell: s.cell, heading: h, label });
+                        actions.push(corridor);
+                    }
+                    flip.extend([Some(base + 1), Some(base)]);
+                    base
+                }
+            };
+            start_states.push(index);
+        }
+        let mut world = World { maze: maze.clone(), states, actions, goal_states, start_states, flip, truth: Vec::new() };
+        world.truth = (0..world.states.len()).map(|s| [0, 1].map(|a| world.compute_truth(s, a))).collect();
+        world
+    }
+
+    fn compute_truth(&self, s: usize, a: usize) -> Option<Transition> {
+        let topo = self.maze.topology();
+        let st = &self.states[s];
+        let edge = match (st.kind, self.actions[s][a]) {
+            (_, HlAction::Invert) => {
+                return Some(Transition { next: self.flip[s]?, length_m: 0.0, cells: vec![st.cell], dead_end: false });
+            }
+            (StateKind::Door(d), HlAction::Exit(e)) => topo.follow(d, e).clone(),
+            (_, HlAction::Exit(_)) => topo.follow_from(st.cell, st.heading),
+        };
+        let mut cells = edge.cells.clone();
+        let mut length_m = edge.length_m;
+        let mut dead_end = false;
+        let mut to = edge.to;
+        if let Place::DeadEnd(c) = to {
+            // The physical robot turns around in the dead-end and drives back.
+            let n = cells.len();
+            if n < 2 {
+                return None;
+            }
+            let back = heading_between(cells[n - 1], cells[n - 2])?;
+            let ret = topo.follow_from(c, back);
+            if matches!(ret.to, Place::DeadEnd(_)) {
+                return None;
+            }
+            cells.extend_from_slice(ret.cells.get(1..).unwrap_or(&[]));
+            length_m += ret.length_m;
+            dead_end = true;
+            to = ret.to;
+        }
+        let next = match to {
+            Place::Door(d) => self.state_of(Landmark::Door(d))?,
+            Place::Goal(g, h) => self.state_of(Landmark::Goal(g, h))?,
+            Place::DeadEnd(_) => return None,
+        };
+        Some(Transition { next, length_m, cells, dead_end })
+    }
+
+    /// The maze this world was built from.
+    pub fn maze(&self) -> &Maze {
+        &self.maze
+    }
+
+    /// Number of states.
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+
+    /// Whether there are no states at all.
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+
+    /// All states, by index.
+    pub fn states(&self) -> &[HlState] {
+        &self.states
+    }
+
+    /// State `s`.
+    pub fn state(&self, s: usize) -> &HlState {
+        &self.states[s]
+    }
+
+    /// The label of state `s` (`fr4`, `home:E`).
+    pub fn label(&self, s: usize) -> &str {
+        &self.states[s].label
+    }
+
+    /// The two actions of state `s`.
+    pub fn actions(&self, s: usize) -> [HlAction; 2] {
+        self.actions[s]
+    }
+
+    /// The state of a recognised landmark (emulated vision, §4.1).
+    pub fn state_of(&self, landmark: Landmark) -> Option<usize> {
+        match landmark {
+            Landmark::Door(d) => (d < self.maze.topology().doors().len()).then_some(d),
+            Landmark::Goal(g, h) => self.goal_states.get(g)?.iter().copied().find(|&s| self.states[s].heading == h),
+        }
+    }
+
+    /// The two facing states of goal `g`.
+    pub fn goal_states(&self, g: usize) -> Option<[usize; 2]> {
+        self.goal_states.get(g).copied()
+    }
+
+    /// The goal a state is a facing of.
+    pub fn goal_of(&self, s: usize) -> Option<usize> {
+        match self.states.get(s)?.kind {
+            StateKind::Goal(g) => Some(g),
+            _ => None,
+        }
+    }
+
+    /// The state of each maze start pose (a goal facing if the start lies on a goal).
+    pub fn start_states(&self) -> &[usize] {
+        &self.start_states
+    }
+
+    /// The same place facing the other way (corridor states only).
+    pub fn flip(&self, s: usize) -> Option<usize> {
+        self.flip.get(s).copied().flatten()
+    }
+
+    /// The true outcome of action `a` in state `s` over the maze without blocks.
+    pub fn truth(&self, s: usize, a: usize) -> Option<&Transition> {
+        self.truth.get(s)?.get(a)?.as_ref()
+    }
+
+    /// The junction cell of a door state.
+    pub fn junction_of(&self, s: usize) -> Option<Cell> {
+        match self.states.get(s)?.kind {
+            StateKind::Door(d) => Some(self.maze.topology().doors().get(d)?.junction),
+            _ => None,
+        }
+    }
+
+    /// The action index of `action` in state `s`.
+    pub fn action_index(&self, s: usize, action: HlAction) -> Option<usize> {
+        self.actions.get(s)?.iter().position(|&x| x == action)
+    }
+
+    /// §4.4's blocked-path test: having taken action `a` in state `s`, the robot arrived
+    /// in `next`, back at the junction (or goal) it just left through the side it left
+    /// by, and the map says that corridor does not come back by itself (no dead-end, no
+    /// loop): something blocks it.
+    pub fn is_blocked_return(&self, s: usize, a: usize, next: usize) -> bool {
+        let (st, nx) = (&self.states[s], &self.states[next]);
+        let HlAction::Exit(exit) = self.actions[s][a] else { return false };
+        let back_at_same_place = match (st.kind, nx.kind) {
+            (StateKind::Door(_), StateKind::Door(_)) => {
+                let left_by = exit.heading(st.heading);
+                self.junction_of(s) == self.junction_of(next) && nx.heading == left_by.opposite()
+            }
+            (StateKind::Goal(_) | StateKind::Start(_), _) => nx.cell == st.cell && nx.heading == st.heading.opposite(),
+            _ => false,
+        };
+        back_at_same_place && self.truth(s, a).is_none_or(|t| t.next != next)
+    }
+
+    /// The door state and action that reverse door state `s`'s action `a` (Alg. 7's
+    /// `invertedStateAction`): arriving through the side left by, leaving through the
+    /// side arrived from.
+    pub fn reverse(&self, s: usize, a: usize) -> Option<(usize, usize)> {
+        let StateKind::Door(d) = self.states.get(s)?.kind else { return None };
+        let HlAction::Exit(e) = self.actions[s][a] else { return None };
+        let (d2, e2) = self.maze.topology().reverse(d, e)?;
+        Some((d2, self.action_index(d2, HlAction::Exit(e2))?))
+    }
+}
+
+/// The heading of one step from `a` to the neighbouring cell `b`.
+pub fn heading_between(a: Cell, b: Cell) -> Option<Heading> {
+    Heading::ALL.into_iter().find(|&h| a.step(h) == b)
+}
