@@ -288,8 +288,9 @@ fn clearance(m: &maze::Maze, x: f32, y: f32) -> f32 {
 
 #[cfg(not(target_arch = "wasm32"))]
 mod property {
-    use super::*;
+    use super::{PI, Pcg32, Pose, Sim, SimConfig, clearance, maze, LOOPS};
     use proptest::prelude::*;
+    use rand::{Rng as _, SeedableRng as _};
 
     proptest! {
         #![proptest_config(ProptestConfig { cases: 100, ..ProptestConfig::default() })]

@@ -201,10 +201,10 @@ impl Walls {
         let ray = Ray::new(origin, dir);
         let mut best = max;
         for s in segs {
-            if let Some(t) = s.cast_local_ray(&ray, best, true) {
-                if t < best {
-                    best = t;
-                }
+            if let Some(t) = s.cast_local_ray(&ray, best, true)
+                && t < best
+            {
+                best = t;
             }
         }
         best
