@@ -70,8 +70,13 @@ fn describe(path: &str, m: &Maze) -> (Value, String) {
     for (i, d) in t.doors().iter().enumerate() {
         for exit in t.exits(i) {
             let e = t.follow(i, exit);
-            let (to, _) = place_name(m, e.to);
-            text_graph += &format!("    {:<6} {:<8} -> {:<12} {:>6.2} m\n", d.label.to_string(), exit.name(), to, e.length_m);
+            let (mut to, _) = place_name(m, e.to);
+            match e.to {
+                Place::Goal(_, h) => to = format!("{to} ({h})"),
+                Place::DeadEnd(c) => to = format!("{to} {c}"),
+                Place::Door(_) => {}
+            }
+            text_graph += &format!("    {:<6} {:<8} -> {:<28} {:>6.2} m\n", d.label.to_string(), exit.name(), to, e.length_m);
             graph.push(edge_json(m, d.label.to_string(), exit.name(), e));
         }
     }
@@ -88,7 +93,7 @@ fn describe(path: &str, m: &Maze) -> (Value, String) {
         "description": m.description,
         "cols": m.cols(),
         "rows": m.rows(),
-        "cell_size_m": m.cell_size,
+        "cell_size_m": (m.cell_size as f64 * 1e6).round() / 1e6,
         "junctions": t.junctions().len(),
         "corners": corners.len(),
         "dead_ends": dead_ends.len(),

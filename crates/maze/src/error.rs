@@ -47,8 +47,8 @@ impl Rule {
     /// A short name of the rule.
     pub fn name(self) -> &'static str {
         match self {
-            Rule::Read => "readable file",
-            Rule::InputSize => "input size",
+            Rule::Read => "cannot read file",
+            Rule::InputSize => "input too large",
             Rule::Json => "JSON syntax and schema",
             Rule::Grid => "rectangular grid of '#' and '.'",
             Rule::Connected => "one connected region",

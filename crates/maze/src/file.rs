@@ -84,7 +84,7 @@ pub(crate) fn parse(file: &str, text: &[u8]) -> Result<Parts, MazeError> {
             file,
             Rule::InputSize,
             None,
-            format!("the input is {} bytes, more than the limit of {MAX_INPUT_BYTES}", text.len()),
+            format!("more than {MAX_INPUT_BYTES} bytes (4 MiB); a 100×100 maze needs far less"),
         ));
     }
     let json = |message: String| MazeError::new(file, Rule::Json, None, message);
