@@ -6,8 +6,10 @@
 
 mod bench;
 mod check;
+mod gridworld;
 mod hl_svg;
 mod output;
+mod svg;
 mod train;
 
 use clap::{Parser, Subcommand};
@@ -25,6 +27,8 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// Run the §2.1.3 GridWorld Q-learning experiment (or its 27-configuration sweep).
+    Gridworld(gridworld::Args),
     /// Validate maze files and print their topology.
     Check(check::Args),
     /// Drive the robot with random actions and measure simulator speed.
@@ -36,6 +40,7 @@ enum Command {
 fn main() {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Gridworld(args) => gridworld::run(args),
         Command::Check(args) => check::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Train(args) => train::run(args),

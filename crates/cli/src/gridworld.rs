@@ -1,0 +1,342 @@
+//! `hrlnav gridworld`: the §2.1.3 GridWorld experiment — one Q-learning run on a maze,
+//! or the 27-configuration hyper-parameter sweep (Fig. 2.3–2.5) in parallel.
+
+use crate::output::{CmdResult, Report};
+use crate::svg::{self, ArrowGrid, HeatMap, LineChart, Mark, Series, Svg};
+use gridworld::{Action, Cell, Config, Evaluation, Experiment, Grid, builtin, evaluate};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+use std::fmt::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// Arguments of `hrlnav gridworld`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// A built-in maze of Fig. 2.2: A, B, C or D (the default is A).
+    #[arg(long, conflicts_with = "grid")]
+    maze: Option<String>,
+    /// A grid file: JSON {"name", "rows"} with `#` obstacle, `.` free, one `G` goal.
+    #[arg(long)]
+    grid: Option<PathBuf>,
+    /// Number of episodes (Algorithm 3: 500).
+    #[arg(long)]
+    episodes: Option<usize>,
+    /// Learning rate α (§2.1.3: 0.3).
+    #[arg(long)]
+    alpha: Option<f32>,
+    /// Discount factor γ (§2.1.3: 0.99).
+    #[arg(long)]
+    gamma: Option<f32>,
+    /// Exploration probability ε (§2.1.3: 0.1).
+    #[arg(long)]
+    epsilon: Option<f32>,
+    /// Steps after which an episode that has not reached the goal ends (10 000).
+    #[arg(long)]
+    max_steps: Option<usize>,
+    /// Initial Q value of every entry (Algorithm 3: 0).
+    #[arg(long)]
+    initial_q: Option<f32>,
+    /// Seed of the run.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Write the figures (curves, visit heat map, policy arrows) into this directory.
+    #[arg(long)]
+    svg: Option<PathBuf>,
+    /// Run the 27 configurations α ∈ {0.1, 0.2, 0.3} × γ ∈ {0.8, 0.9, 0.99} ×
+    /// ε ∈ {0.1, 0.2, 0.3} in parallel instead of one run.
+    #[arg(long)]
+    sweep: bool,
+}
+
+/// One finished run with its figures.
+struct Run {
+    experiment: Experiment,
+    eval: Evaluation,
+    elapsed_ms: f64,
+}
+
+fn run_one(grid: &Grid, config: Config) -> Run {
+    let start = Instant::now();
+    let mut experiment = Experiment::new(grid.clone(), config);
+    experiment.run();
+    let elapsed_ms = start.elapsed().as_secs_f64() * 1e3;
+    let eval = evaluate(grid, experiment.table());
+    Run {
+        experiment,
+        eval,
+        elapsed_ms,
+    }
+}
+
+fn load_grid(args: &Args) -> Result<Grid, String> {
+    match (&args.grid, &args.maze) {
+        (Some(path), _) => Grid::load(path).map_err(|e| e.to_string()),
+        (None, name) => {
+            let name = name.as_deref().unwrap_or("A");
+            builtin(name).ok_or_else(|| format!("unknown maze {name:?}: use A, B, C or D, or --grid FILE"))
+        }
+    }
+}
+
+fn config(args: &Args) -> Result<Config, String> {
+    let d = Config::default();
+    let c = Config {
+        alpha: args.alpha.unwrap_or(d.alpha),
+        gamma: args.gamma.unwrap_or(d.gamma),
+        epsilon: args.epsilon.unwrap_or(d.epsilon),
+        episodes: args.episodes.unwrap_or(d.episodes),
+        max_steps_per_episode: args.max_steps.unwrap_or(d.max_steps_per_episode),
+        initial_q: args.initial_q.unwrap_or(d.initial_q),
+        seed: args.seed,
+        ..d
+    };
+    let in_range = |name: &str, v: f32, lo: f32, hi: f32, lo_open: bool| {
+        let ok = v.is_finite() && v <= hi && if lo_open { v > lo } else { v >= lo };
+        if ok { Ok(()) } else { Err(format!("--{name} {v} is outside {}{lo}, {hi}]", if lo_open { "(" } else { "[" })) }
+    };
+    in_range("alpha", c.alpha, 0.0, 1.0, true)?;
+    in_range("gamma", c.gamma, 0.0, 1.0, false)?;
+    in_range("epsilon", c.epsilon, 0.0, 1.0, false)?;
+    if c.episodes == 0 || c.max_steps_per_episode == 0 {
+        return Err("--episodes and --max-steps must be at least 1".into());
+    }
+    if !c.initial_q.is_finite() {
+        return Err("--initial-q must be finite".into());
+    }
+    Ok(c)
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> CmdResult {
+    let grid = load_grid(&args)?;
+    let config = config(&args)?;
+    if let Some(dir) = &args.svg {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    if args.sweep {
+        sweep(&grid, config, args.svg.as_deref())
+    } else {
+        single(&grid, config, args.svg.as_deref())
+    }
+}
+
+fn rows_of<T: Clone>(grid: &Grid, values: &[T]) -> Vec<Vec<T>> {
+    values.chunks(grid.cols()).map(|r| r.to_vec()).collect()
+}
+
+fn policy_rows(grid: &Grid, policy: &[char]) -> Vec<String> {
+    policy.chunks(grid.cols()).map(|r| r.iter().collect()).collect()
+}
+
+fn mean_last(values: &[u32], n: usize) -> f64 {
+    let tail = &values[values.len().saturating_sub(n)..];
+    if tail.is_empty() {
+        0.0
+    } else {
+        tail.iter().map(|&v| v as f64).sum::<f64>() / tail.len() as f64
+    }
+}
+
+/// An `f32` as the `f64` with the same shortest decimal spelling (0.3, not
+/// 0.30000001192092896).
+fn dec(x: f32) -> f64 {
+    x.to_string().parse().unwrap_or(x as f64)
+}
+
+fn run_json(grid: &Grid, run: &Run) -> Value {
+    let e = &run.experiment;
+    let c = e.config();
+    let policy = e.policy();
+    json!({
+        "alpha": dec(c.alpha),
+        "gamma": dec(c.gamma),
+        "epsilon": dec(c.epsilon),
+        "episodes": c.episodes,
+        "seed": c.seed,
+        "max_steps_per_episode": c.max_steps_per_episode,
+        "initial_q": dec(c.initial_q),
+        "steps_per_episode": e.steps_per_episode(),
+        "reward_per_episode": e.reward_per_episode(),
+        "visits": rows_of(grid, e.visits()),
+        "policy": rows_of(grid, &policy.iter().map(|c| c.to_string()).collect::<Vec<_>>()),
+        "reached_all": run.eval.reached_all,
+        "reached": run.eval.reached,
+        "free_cells": run.eval.cells,
+        "optimal_ratio": run.eval.optimal_ratio,
+        "mean_excess_steps": run.eval.mean_excess_steps,
+        "capped_episodes": e.capped_episodes(),
+        "total_steps": e.total_steps(),
+        "mean_steps_last_50": mean_last(e.steps_per_episode(), 50),
+        "elapsed_ms": run.elapsed_ms,
+    })
+}
+
+fn label(c: &Config) -> String {
+    format!("α {} γ {} ε {}", c.alpha, c.gamma, c.epsilon)
+}
+
+fn curves(run: &Run, what: &str) -> LineChart {
+    let e = &run.experiment;
+    let (values, y): (Vec<f64>, &str) = if what == "steps" {
+        (e.steps_per_episode().iter().map(|&v| v as f64).collect(), "steps")
+    } else {
+        (e.reward_per_episode().iter().map(|&v| v as f64).collect(), "reward sum")
+    };
+    let title = format!("{} per episode — {}", if what == "steps" { "Steps" } else { "Reward sum" }, label(e.config()));
+    let mut chart = LineChart::new(&title, "episode", y);
+    let raw: Vec<(f64, f64)> = values.iter().enumerate().map(|(i, &v)| (i as f64, v)).collect();
+    chart.add(Series::new("per episode", raw).color(svg::PALETTE[0]).style(1.0, 0.45));
+    chart.add(Series::new("mean of 20", svg::moving_average(&values, 20)).color(svg::PALETTE[2]).style(2.0, 1.0));
+    chart
+}
+
+fn heat_map(grid: &Grid, run: &Run, title: &str) -> HeatMap {
+    let values = (0..grid.states())
+        .map(|s| grid.is_free(s).then(|| run.experiment.visits()[s] as f64))
+        .collect();
+    let mut map = HeatMap::new(title, grid.rows(), grid.cols(), values);
+    map.labels = (0..grid.states()).map(|s| if s == grid.goal() { "G".into() } else { String::new() }).collect();
+    map.show_values = true;
+    map
+}
+
+fn arrows(grid: &Grid, run: &Run, title: &str) -> ArrowGrid {
+    let policy = run.experiment.policy();
+    let marks = (0..grid.states())
+        .map(|s| match grid.cell(s) {
+            Cell::Obstacle => Mark::Blocked,
+            Cell::Goal => Mark::Target("G".into()),
+            Cell::Free => {
+                let a = match policy[s] {
+                    'N' => Action::N,
+                    'E' => Action::E,
+                    'S' => Action::S,
+                    _ => Action::W,
+                };
+                let (dx, dy) = a.delta();
+                Mark::Arrow(dx as f64, dy as f64)
+            }
+        })
+        .collect();
+    let highlight = (0..grid.states())
+        .map(|s| grid.cell(s) == Cell::Free && run.eval.greedy_lengths[s] != run.eval.shortest_lengths[s])
+        .collect();
+    ArrowGrid {
+        title: title.to_owned(),
+        rows: grid.rows(),
+        cols: grid.cols(),
+        marks,
+        highlight,
+    }
+}
+
+fn write_svg(dir: &Path, name: &str, text: String, written: &mut Vec<String>) -> Result<(), String> {
+    let path = dir.join(name);
+    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    written.push(path.display().to_string());
+    Ok(())
+}
+
+fn single(grid: &Grid, config: Config, svg_dir: Option<&Path>) -> CmdResult {
+    let run = run_one(grid, config);
+    let mut json = run_json(grid, &run);
+    json["ok"] = json!(true);
+    json["maze"] = json!(grid.name());
+    let mut written = Vec::new();
+    if let Some(dir) = svg_dir {
+        let tag = format!("gridworld_{}", grid.name());
+        let steps = curves(&run, "steps");
+        let reward = curves(&run, "reward");
+        write_svg(dir, &format!("{tag}_curves.svg"), Svg::grid(None, &[&steps, &reward], 1, 720.0, 320.0), &mut written)?;
+        write_svg(dir, &format!("{tag}_visits.svg"), Svg::single(&heat_map(grid, &run, &format!("Visits — {}", label(&config))), 520.0, 540.0), &mut written)?;
+        write_svg(dir, &format!("{tag}_policy.svg"), Svg::single(&arrows(grid, &run, &format!("Greedy policy — {} (tinted: not shortest)", label(&config))), 520.0, 540.0), &mut written)?;
+    }
+    json["svg"] = json!(written);
+    let e = &run.experiment;
+    let mut text = String::new();
+    let _ = writeln!(text, "maze {} ({} free cells), {}, {} episodes, seed {}", grid.name(), run.eval.cells, label(e.config()), e.config().episodes, e.config().seed);
+    let _ = writeln!(text, "  {} steps in {:.2} ms; {} capped episodes; mean steps of the last 50 episodes {:.1}", e.total_steps(), run.elapsed_ms, e.capped_episodes(), mean_last(e.steps_per_episode(), 50));
+    let _ = writeln!(text, "  reached_all {} ({} of {}), optimal_ratio {:.3}, mean_excess_steps {:.3}", run.eval.reached_all, run.eval.reached, run.eval.cells, run.eval.optimal_ratio, run.eval.mean_excess_steps);
+    for row in policy_rows(grid, &e.policy()) {
+        let _ = writeln!(text, "    {row}");
+    }
+    for path in &written {
+        let _ = writeln!(text, "  wrote {path}");
+    }
+    Ok(Report { json, text, status: 0 })
+}
+
+/// The hyper-parameter values of §2.1.3.
+const ALPHAS: [f32; 3] = [0.1, 0.2, 0.3];
+const GAMMAS: [f32; 3] = [0.8, 0.9, 0.99];
+const EPSILONS: [f32; 3] = [0.1, 0.2, 0.3];
+
+fn sweep(grid: &Grid, base: Config, svg_dir: Option<&Path>) -> CmdResult {
+    let configs: Vec<Config> = ALPHAS
+        .iter()
+        .flat_map(|&alpha| GAMMAS.iter().flat_map(move |&gamma| EPSILONS.iter().map(move |&epsilon| Config { alpha, gamma, epsilon, ..base })))
+        .collect();
+    let start = Instant::now();
+    let runs: Vec<Run> = configs.par_iter().map(|&c| run_one(grid, c)).collect();
+    let wall_ms = start.elapsed().as_secs_f64() * 1e3;
+    let cpu_ms: f64 = runs.iter().map(|r| r.elapsed_ms).sum();
+    let mut written = Vec::new();
+    if let Some(dir) = svg_dir {
+        let name = grid.name();
+        for (what, title) in [("steps", "Steps per episode (mean of 20)"), ("reward", "Reward sum per episode (mean of 20)")] {
+            // One panel per (α, γ), one line per ε.
+            let mut panels = Vec::new();
+            for &alpha in &ALPHAS {
+                for &gamma in &GAMMAS {
+                    let mut chart = LineChart::new(&format!("α {alpha} γ {gamma}"), "episode", if what == "steps" { "steps" } else { "reward sum" });
+                    for run in runs.iter().filter(|r| r.experiment.config().alpha == alpha && r.experiment.config().gamma == gamma) {
+                        let e = &run.experiment;
+                        let values: Vec<f64> = if what == "steps" {
+                            e.steps_per_episode().iter().map(|&v| v as f64).collect()
+                        } else {
+                            e.reward_per_episode().iter().map(|&v| v as f64).collect()
+                        };
+                        chart.add(Series::new(format!("ε {}", e.config().epsilon), svg::moving_average(&values, 20)));
+                    }
+                    panels.push(chart);
+                }
+            }
+            let refs: Vec<&dyn svg::Panel> = panels.iter().map(|p| p as &dyn svg::Panel).collect();
+            write_svg(dir, &format!("gridworld_{name}_sweep_{what}.svg"), Svg::grid(Some(&format!("Maze {name}: {title}")), &refs, 3, 420.0, 280.0), &mut written)?;
+        }
+        let maps: Vec<HeatMap> = runs.iter().map(|r| heat_map(grid, r, &label(r.experiment.config()))).collect();
+        let refs: Vec<&dyn svg::Panel> = maps.iter().map(|p| p as &dyn svg::Panel).collect();
+        write_svg(dir, &format!("gridworld_{name}_sweep_visits.svg"), Svg::grid(Some(&format!("Maze {name}: visits per cell")), &refs, 9, 300.0, 320.0), &mut written)?;
+        let grids: Vec<ArrowGrid> = runs.iter().map(|r| arrows(grid, r, &label(r.experiment.config()))).collect();
+        let refs: Vec<&dyn svg::Panel> = grids.iter().map(|p| p as &dyn svg::Panel).collect();
+        write_svg(dir, &format!("gridworld_{name}_sweep_policy.svg"), Svg::grid(Some(&format!("Maze {name}: greedy policies (tinted: not shortest)")), &refs, 9, 300.0, 320.0), &mut written)?;
+    }
+    let mut text = String::new();
+    let _ = writeln!(text, "maze {}: 27 configurations × {} episodes, seed {}, wall clock {:.1} ms (sum of runs {:.1} ms, {} threads)", grid.name(), base.episodes, base.seed, wall_ms, cpu_ms, rayon::current_num_threads());
+    let _ = writeln!(text, "    α     γ     ε  total steps  last-50 mean  reached_all  optimal_ratio  excess  capped     ms");
+    for r in &runs {
+        let c = r.experiment.config();
+        let _ = writeln!(
+            text,
+            "  {:>4} {:>5} {:>5} {:>12} {:>13.1} {:>12} {:>14.3} {:>7.3} {:>7} {:>6.2}",
+            c.alpha, c.gamma, c.epsilon, r.experiment.total_steps(), mean_last(r.experiment.steps_per_episode(), 50),
+            r.eval.reached_all, r.eval.optimal_ratio, r.eval.mean_excess_steps, r.experiment.capped_episodes(), r.elapsed_ms
+        );
+    }
+    for path in &written {
+        let _ = writeln!(text, "  wrote {path}");
+    }
+    let json = json!({
+        "ok": true,
+        "maze": grid.name(),
+        "episodes": base.episodes,
+        "seed": base.seed,
+        "wall_clock_ms": wall_ms,
+        "sum_of_runs_ms": cpu_ms,
+        "threads": rayon::current_num_threads(),
+        "runs": runs.iter().map(|r| run_json(grid, r)).collect::<Vec<_>>(),
+        "svg": written,
+    });
+    Ok(Report { json, text, status: 0 })
+}
