@@ -16,9 +16,10 @@ fn main() {
     let rt = RewardTable::fill(&RewardTableConfig::default());
     println!("reward table: filled {} (corridor {}, dead-end {}, skipped {}) in {:?}", rt.filled_count(), rt.corridor_states, rt.dead_end_states, rt.dead_end_poses_skipped, t.elapsed());
     let env = |k: &str, d: f32| std::env::var(k).ok().and_then(|v| v.parse().ok()).unwrap_or(d);
-    let cfg = CorridorConfig { steps, reward: source, alpha, epsilon: eps, beta: env("BETA", 0.05), hold_steps: env("HOLD", 50.0) as u32, mirror: env("MIRROR", 1.0) > 0.5, ..CorridorConfig::default() };
+    let cfg = CorridorConfig { steps, reward: source, alpha, epsilon: eps, beta: env("BETA", 0.05), hold_steps: env("HOLD", 50.0) as u32, checkpoints: env("CK", 0.0) as u32, mirror: env("MIRROR", 1.0) > 0.5, ..CorridorConfig::default() };
     let t = Instant::now();
-    let run = train_corridor(&maze, &rt, &cfg, seed, &mut |_| {}).expect("train");
+    let run = train_corridor(&maze, &rt, &cfg, seed, &mut |_| {}, &|t| skills::eval::converge_score(t, &maze, 1000)).expect("train");
+    println!("best {:?}", run.best_checkpoint);
     println!("trained {} steps in {:?}: rho {} centre {} coll {} timeout {}", steps, t.elapsed(), run.rho, run.centre_resets, run.collision_resets, run.timeout_resets);
     for p in run.curve.iter().step_by(run.curve.len().max(10) / 10) {
         println!("  step {} rho {:.2} reward {:.2} offset {:.4} coll {}", p.step, p.rho, p.mean_reward, p.mean_abs_offset_m, p.collisions);

@@ -97,6 +97,10 @@ pub struct CorridorConfig {
     pub start_max_offset_m: f32,
     /// Points on the learning curve.
     pub curve_points: usize,
+    /// Validation checkpoints: this many times during training the table is scored by
+    /// the `validate` callback of [`train_corridor`] and the best-scoring table is the
+    /// one returned (0: the final table).
+    pub checkpoints: u32,
 }
 
 impl Default for CorridorConfig {
@@ -115,6 +119,7 @@ impl Default for CorridorConfig {
             max_episode_steps: 3000,
             start_max_offset_m: 0.11,
             curve_points: 200,
+            checkpoints: 0,
         }
     }
 }
@@ -149,6 +154,8 @@ pub struct CorridorRun {
     pub collision_resets: u64,
     /// Teleports after `max_episode_steps`.
     pub timeout_resets: u64,
+    /// The step of the checkpoint returned and its validation score.
+    pub best_checkpoint: Option<(u64, f32)>,
 }
 
 /// A uniformly random pose in the run that the body fits in.
@@ -166,18 +173,23 @@ pub(crate) fn random_pose(sim: &mut Sim, run: &StraightRun, max_offset: f32, rng
 }
 
 /// Trains the corridor table in `maze`'s longest straight run. `progress` is called
-/// with the steps done every 2¹⁶ steps.
+/// with the steps done every 2¹⁶ steps; `validate` scores a table at the
+/// [`CorridorConfig::checkpoints`] (higher is better).
 pub fn train_corridor(
     maze: &Maze,
     rewards: &RewardTable,
     cfg: &CorridorConfig,
     seed: u64,
     progress: &mut dyn FnMut(u64),
+    validate: &dyn Fn(&Table) -> f32,
 ) -> Result<CorridorRun, SkillsError> {
     let run = StraightRun::longest(maze).ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
     let mut table = Table::new(STATES, ACTIONS);
-    let rho = train_corridor_into(&mut table, 0.0, &run, maze, rewards, cfg, seed, progress)?;
-    Ok(CorridorRun { table, ..rho })
+    let mut out = train_corridor_into(&mut table, 0.0, &run, maze, rewards, cfg, seed, progress, validate)?;
+    if out.best_checkpoint.is_none() {
+        out.table = table;
+    }
+    Ok(out)
 }
 
 #[allow(clippy::too_many_arguments)]
@@ -190,7 +202,10 @@ fn train_corridor_into(
     cfg: &CorridorConfig,
     seed: u64,
     progress: &mut dyn FnMut(u64),
+    validate: &dyn Fn(&Table) -> f32,
 ) -> Result<CorridorRun, SkillsError> {
+    let check_every = if cfg.checkpoints > 0 { (cfg.steps / cfg.checkpoints as u64).max(1) } else { u64::MAX };
+    let mut best: Option<(u64, f32, Table)> = None;
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x9e37_79b9_7f4a_7c15);
     let mut r_learn = RLearning { alpha: cfg.alpha, beta: cfg.beta, rho: rho0 };
@@ -283,10 +298,21 @@ fn train_corridor_into(
         if (step + 1) & 0xffff == 0 {
             progress(step + 1);
         }
+        if (step + 1) % check_every == 0 {
+            let score = validate(table);
+            if best.as_ref().is_none_or(|b| score > b.1) {
+                best = Some((step + 1, score, table.clone()));
+            }
+        }
     }
     progress(cfg.steps);
+    let (best_checkpoint, best_table) = match best {
+        Some((s, v, t)) => (Some((s, v)), t),
+        None => (None, Table::new(0, 0)),
+    };
     Ok(CorridorRun {
-        table: Table::new(0, 0),
+        table: best_table,
+        best_checkpoint,
         rho: r_learn.rho,
         curve,
         centre_resets,

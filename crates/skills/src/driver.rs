@@ -151,6 +151,9 @@ pub enum Mode {
 pub struct DriverConfig {
     /// Consecutive corridor-looking IR states that end a corner or door skill.
     pub corridor_hold: u32,
+    /// Consecutive non-corridor IR states that count as having entered the junction
+    /// (a side ray grazing the junction's edge flickers for a step or two).
+    pub junction_hold: u32,
     /// A corner needs the front reading at or below this level (5: < 25 cm).
     pub corner_front_level: u8,
     /// Wheel speed of the invert-direction turn, rad/s (Table 3.3's hard turn, 2).
@@ -159,7 +162,7 @@ pub struct DriverConfig {
 
 impl Default for DriverConfig {
     fn default() -> Self {
-        DriverConfig { corridor_hold: 2, corner_front_level: 5, invert_wheel_speed: 2.0 }
+        DriverConfig { corridor_hold: 5, junction_hold: 5, corner_front_level: 5, invert_wheel_speed: 2.0 }
     }
 }
 
@@ -191,12 +194,14 @@ pub struct Switch {
     pub left_corridor: bool,
     /// Consecutive corridor IR states.
     pub corridor_run: u32,
+    /// Consecutive non-corridor IR states.
+    pub open_run: u32,
 }
 
 impl Switch {
     /// Corridor mode.
     pub fn new() -> Switch {
-        Switch { mode: Mode::Corridor, corner_side: Exit::Right, left_corridor: false, corridor_run: 0 }
+        Switch { mode: Mode::Corridor, corner_side: Exit::Right, left_corridor: false, corridor_run: 0, open_run: 0 }
     }
 
     /// Starts the door skill of `exit`.
@@ -204,6 +209,7 @@ impl Switch {
         self.mode = Mode::Door(exit);
         self.left_corridor = false;
         self.corridor_run = 0;
+        self.open_run = 0;
     }
 
     /// Updates the mode from the current IR levels.
@@ -211,6 +217,7 @@ impl Switch {
     pub fn update(&mut self, lv: &[u8; 6], cfg: &DriverConfig) {
         let corridor = is_corridor(lv);
         self.corridor_run = if corridor { self.corridor_run + 1 } else { 0 };
+        self.open_run = if corridor { 0 } else { self.open_run + 1 };
         match self.mode {
             Mode::Corridor | Mode::Invert => {
                 self.mode = Mode::Corridor;
@@ -228,7 +235,7 @@ impl Switch {
                 }
             }
             Mode::Door(_) => {
-                if !corridor {
+                if self.open_run >= cfg.junction_hold {
                     self.left_corridor = true;
                 } else if self.left_corridor && self.corridor_run >= cfg.corridor_hold {
                     self.mode = Mode::Corridor;

@@ -171,6 +171,18 @@ fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &Conve
 }
 
 
+/// A validation score for checkpoint selection: converged trials, minus the mean
+/// offset after convergence in centimetres / 10 as a tie-break. Uses its own seeds.
+pub fn converge_score(forward: &Table, maze: &Maze, seed: u64) -> f32 {
+    match converge(forward, maze, &ConvergeConfig::default(), seed) {
+        Ok(r) => {
+            let off = r.mean_abs_offset_m();
+            r.converged() as f32 - if off.is_finite() { off * 10.0 } else { 1.0 }
+        }
+        Err(_) => f32::NEG_INFINITY,
+    }
+}
+
 /// Door-trial settings (§3.5, Table 3.4).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DoorsConfig {

@@ -1,1 +1,270 @@
-//! Fine-tuning (in progress).
+//! Fine-tuning the transformed tables by R-learning in corner and door situations — the
+//! honest extension DESIGN §5 and the issue allow when the pure Alg. 5 transform falls
+//! short. The robot is put in the corridor cell before a corner or a door (random
+//! offset and heading), the real skill switching of [`crate::driver`] runs, and the
+//! active turn (or door) table learns with Alg. 4 from Eq. 3.1 taken, at the
+//! supervisor's true pose, in the frame of the corridor the robot should be in: the
+//! arrival corridor in the approach cell, the exit corridor from the junction (or
+//! corner) cell on (Alg. 5's frames). An episode ends back in corridor mode in the
+//! exit corridor (bootstrapping from the frozen forward table), or on a collision, a
+//! wrong corridor or the time cap (a failure value below every corridor value).
+//!
+//! Left experiences train the right table through mirror symmetry, so the left table
+//! stays the exact mirror image of the right one (§3.5).
+
+use maze::{Cell, CellClass, Exit, Heading, Maze};
+use rand::{Rng, SeedableRng};
+use rand_pcg::Pcg32;
+use sim::{Sim, SimConfig, wrap_angle};
+use tabular::{Selection, Table, select};
+
+use crate::action::{ACTIONS, Action, mirror_action};
+use crate::discretize::{self, mirror_state};
+use crate::driver::{DriverConfig, Mode, Skill, Skills, Switch};
+use crate::frame::{Frame, Local};
+use crate::reward::eq_3_1;
+
+/// Fine-tuning settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FinetuneConfig {
+    /// Control steps.
+    pub steps: u64,
+    /// α of Alg. 4.
+    pub alpha: f32,
+    /// β of Alg. 4. 0 keeps ρ at the corridor's: the turn tables are learned relative to
+    /// the corridor's average reward, and a moving ρ diverged (to ±400) because the
+    /// episode ends bootstrap from a different table (measured).
+    pub beta: f32,
+    /// ε-greedy exploration.
+    pub epsilon: f32,
+    /// Largest |lateral offset| of a start, metres.
+    pub max_offset_m: f32,
+    /// Largest |heading error| of a start, radians.
+    pub max_heading: f32,
+    /// Time cap per episode, seconds.
+    pub cap_s: f32,
+    /// Also tune the forward table in forward door situations (rows no corridor pose
+    /// produces only).
+    pub forward: bool,
+    /// Skill switching.
+    pub driver: DriverConfig,
+}
+
+impl Default for FinetuneConfig {
+    fn default() -> Self {
+        FinetuneConfig {
+            steps: 6_000_000,
+            alpha: 0.2,
+            beta: 0.0,
+            epsilon: 0.05,
+            max_offset_m: 0.05,
+            max_heading: 15f32.to_radians(),
+            cap_s: 40.0,
+            forward: false,
+            driver: DriverConfig::default(),
+        }
+    }
+}
+
+/// A corner or door situation of a maze.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Situation {
+    /// Index of the maze in the list given to [`finetune`].
+    pub maze: usize,
+    /// `Some(exit)` for a door action, `None` for an automatic corner.
+    pub door_exit: Option<Exit>,
+    /// The route: approach cell, junction or corner cell, exit corridor cells, each with
+    /// its heading of travel.
+    pub route: Vec<(Cell, Heading)>,
+}
+
+/// The route from `approach` (heading `arrival`) through `junction` out along `out`.
+pub fn route(maze: &Maze, approach: Cell, arrival: Heading, junction: Cell, out: Heading) -> Vec<(Cell, Heading)> {
+    let mut r = vec![(approach, arrival), (junction, out)];
+    let mut c = junction.step(out);
+    while maze.class(c) == CellClass::Corridor {
+        r.push((c, out));
+        c = c.step(out);
+    }
+    if maze.class(c) == CellClass::DeadEnd {
+        r.push((c, out));
+    }
+    r
+}
+
+/// Every door action and every corner (both directions) of the mazes whose approach is
+/// a straight corridor cell.
+pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
+    let mut out = Vec::new();
+    for (m, maze) in mazes.iter().enumerate() {
+        let topo = maze.topology();
+        for d in topo.doors() {
+            if maze.class(d.approach) != CellClass::Corridor {
+                continue;
+            }
+            for e in d.label.kind.exits() {
+                let r = route(maze, d.approach, d.heading, d.junction, e.heading(d.heading));
+                out.push(Situation { maze: m, door_exit: Some(e), route: r });
+            }
+        }
+        for c in maze.cells() {
+            if maze.class(c) != CellClass::Corner {
+                continue;
+            }
+            let open: Vec<Heading> = Heading::ALL.into_iter().filter(|&h| maze.is_open(c.step(h))).collect();
+            if open.len() != 2 {
+                continue;
+            }
+            for (i, &side) in open.iter().enumerate() {
+                let approach = c.step(side);
+                if maze.class(approach) != CellClass::Corridor {
+                    continue;
+                }
+                let r = route(maze, approach, side.opposite(), c, open[1 - i]);
+                out.push(Situation { maze: m, door_exit: None, route: r });
+            }
+        }
+    }
+    out
+}
+
+/// What fine-tuning did.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct FinetuneReport {
+    /// Episodes run.
+    pub episodes: u64,
+    /// Of which ended back in corridor mode in the exit corridor.
+    pub successes: u64,
+    /// Steps run.
+    pub steps: u64,
+    /// Final ρ.
+    pub rho: f32,
+}
+
+/// Fine-tunes `skills.right` (and `skills.left` as its mirror; `skills.forward` door rows
+/// if configured) in the corner and door situations of `mazes`. `corridor_state` tells
+/// the states corridor poses produce, whose forward rows stay frozen. `progress` gets
+/// the steps done.
+pub fn finetune(
+    skills: &mut Skills,
+    mazes: &[Maze],
+    corridor_state: &dyn Fn(usize) -> bool,
+    cfg: &FinetuneConfig,
+    rho0: f32,
+    seed: u64,
+    progress: &mut dyn FnMut(u64),
+) -> FinetuneReport {
+    let sits = situations(mazes);
+    let mut rep = FinetuneReport { rho: rho0, ..FinetuneReport::default() };
+    if sits.is_empty() {
+        return rep;
+    }
+    let mut rng = Pcg32::seed_from_u64(seed);
+    let mut sims: Vec<Sim> = mazes.iter().enumerate().map(|(i, m)| Sim::new(m, SimConfig::default(), seed ^ (i as u64 + 1) * 0x9e37)).collect();
+    // A failure is worth less than any state of the forward table.
+    let floor = skills.forward.touched_states().map(|s| skills.forward.max(s)).fold(f32::INFINITY, f32::min);
+    let fail_value = if floor.is_finite() { floor - 100.0 } else { -1000.0 };
+    let eps = Selection::EpsilonGreedy { epsilon: cfg.epsilon };
+    let mut rho = rho0;
+    let mut steps = 0u64;
+    let mut next_report = 1u64 << 16;
+    while steps < cfg.steps {
+        let sit = &sits[rng.random_range(0..sits.len())];
+        let maze = &mazes[sit.maze];
+        let sim = &mut sims[sit.maze];
+        let (approach, arrival) = sit.route[0];
+        let f = Frame::through(maze, approach, arrival);
+        let x0 = rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m);
+        let t0 = rng.random_range(-cfg.max_heading..=cfg.max_heading);
+        let u0 = rng.random_range(-0.10..=0.05);
+        if sim.set_pose(f.world(Local { x: x0, along: u0, theta: t0 })).is_err() {
+            continue;
+        }
+        let mut switch = Switch::new();
+        if let Some(e) = sit.door_exit {
+            switch.door(e);
+        }
+        let c0 = sim.collisions();
+        let cap = (cfg.cap_s / sim.config().control_dt()) as u32;
+        let mut lv = discretize::levels(sim.readings());
+        switch.update(&lv, &cfg.driver);
+        rep.episodes += 1;
+        for _ in 0..cap {
+            let s = discretize::state_of_levels(&lv);
+            let skill = switch.skill();
+            let learn = match skill {
+                Skill::Forward => cfg.forward && matches!(switch.mode, Mode::Door(_)) && !corridor_state(s),
+                _ => true,
+            };
+            let choice = if learn { select(skills.table(skill), s, eps, &mut rng) } else { select(skills.table(skill), s, Selection::Greedy, &mut rng) };
+            let (l, r) = Action::from_index(choice.action).wheel_speeds();
+            let out = sim.step(l, r);
+            steps += 1;
+            let p = sim.pose();
+            lv = discretize::levels(sim.readings());
+            let mut next = switch;
+            next.update(&lv, &cfg.driver);
+            let y = discretize::state_of_levels(&lv);
+            let k = maze.cell_at(p.x, p.y).and_then(|c| sit.route.iter().position(|&(rc, _)| rc == c));
+            // Reward and terminal value.
+            let (reward, terminal): (f32, Option<f32>) = match k {
+                _ if out.collided => (-150.0, Some(fail_value)),
+                None => (-150.0, Some(fail_value)),
+                Some(k) => {
+                    let (cell, h) = sit.route[k];
+                    let l = Frame::through(maze, cell, h).local(p);
+                    let r = eq_3_1(l.x, l.theta);
+                    let done = k >= 2
+                        && next.mode == Mode::Corridor
+                        && wrap_angle(p.theta - h.angle()).abs() < 60f32.to_radians();
+                    if done { (r, Some(skills.forward.max(y))) } else { (r, None) }
+                }
+            };
+            if learn {
+                let max_next = terminal.unwrap_or_else(|| {
+                    let ns = next.skill();
+                    match ns {
+                        Skill::Left => skills.right.max(mirror_state(y)),
+                        _ => skills.table(ns).max(y),
+                    }
+                });
+                // Left experience trains the right table in mirror image.
+                let (tbl, xs, xa): (Skill, usize, usize) = match skill {
+                    Skill::Left => (Skill::Right, mirror_state(s), mirror_action(choice.action)),
+                    other => (other, s, choice.action),
+                };
+                let t: &mut Table = skills.table_mut(tbl);
+                let q = t.get(xs, xa);
+                let max_x = t.max(xs);
+                let target = reward - rho + max_next;
+                let v = q * (1.0 - cfg.alpha) + cfg.alpha * target;
+                t.set(xs, xa, v);
+                if !choice.exploratory {
+                    rho = rho * (1.0 - cfg.beta) + cfg.beta * (reward + max_next - max_x);
+                }
+                // Keep the mirror images in step.
+                match tbl {
+                    Skill::Right => skills.left.set(mirror_state(xs), mirror_action(xa), v),
+                    Skill::Forward => skills.forward.set(mirror_state(xs), mirror_action(xa), v),
+                    Skill::Left => {}
+                }
+            }
+            switch = next;
+            if terminal.is_some() {
+                if k.is_some() && !out.collided && sim.collisions() == c0 && next.mode == Mode::Corridor {
+                    rep.successes += 1;
+                }
+                break;
+            }
+        }
+        if steps >= next_report {
+            progress(steps);
+            next_report += 1 << 16;
+        }
+    }
+    progress(steps);
+    rep.steps = steps;
+    rep.rho = rho;
+    let _ = ACTIONS;
+    rep
+}

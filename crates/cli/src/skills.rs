@@ -1,0 +1,370 @@
+//! `hrlnav skills …`: train the low-level tables (reward table, corridor R-learning,
+//! Alg. 5, fine-tuning), evaluate them (§3.5: convergence, door fail rates), and compare
+//! R-learning with Q-learning and SARSA (§5.2). All computing happens in the `skills`
+//! crate; this module parses, runs batches in parallel with rayon, prints and draws the
+//! learning curve.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use indicatif::{ProgressBar, ProgressStyle};
+use maze::{Exit, Maze};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource, train_corridor};
+use skills::eval::{ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, converge, converge_score, doors};
+use skills::finetune::{FinetuneConfig, finetune};
+use skills::transform::{TransformConfig, transform};
+use skills::{RewardTable, RewardTableConfig, Skills};
+
+use crate::output::{CmdResult, Report};
+use crate::svg::{LineChart, Rect, Series, Svg};
+
+/// Arguments of `hrlnav skills`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(clap::Subcommand)]
+enum Cmd {
+    /// Train the forward, left and right tables and write them with a JSON report.
+    Train(TrainArgs),
+    /// Evaluate tables: convergence (Fig. 3.11) and door fail rates (Table 3.4).
+    Eval(EvalArgs),
+    /// Train the corridor with R-learning, Q-learning and SARSA and evaluate each.
+    Compare(CompareArgs),
+}
+
+#[derive(clap::Args, Clone)]
+struct TrainOpts {
+    /// Corridor maze (Fig. 3.5).
+    #[arg(long, default_value = "mazes/corridor.json")]
+    corridor: PathBuf,
+    /// Corridor training steps (64 ms each).
+    #[arg(long, default_value_t = 20_000_000)]
+    steps: u64,
+    /// α of Alg. 4 (learning rate of the table).
+    #[arg(long, default_value_t = 0.2)]
+    alpha: f32,
+    /// β of Alg. 4 (learning rate of ρ; §3.3: 0.05).
+    #[arg(long, default_value_t = 0.05)]
+    beta: f32,
+    /// ε of the ε-greedy selection.
+    #[arg(long, default_value_t = 0.1)]
+    epsilon: f32,
+    /// Reward source: `state-table` (the thesis) or `pose` (Eq. 3.1 at the supervisor pose).
+    #[arg(long, default_value = "pose")]
+    reward: String,
+    /// Validation checkpoints during corridor training (0: keep the final table).
+    #[arg(long, default_value_t = 40)]
+    checkpoints: u32,
+    /// Fine-tuning steps after Alg. 5 (0: the pure transform).
+    #[arg(long, default_value_t = 6_000_000)]
+    finetune_steps: u64,
+    /// Also fine-tune the forward table's door rows (states no corridor pose produces).
+    #[arg(long)]
+    finetune_forward: bool,
+    /// Mazes for fine-tuning, comma-separated.
+    #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
+    finetune_mazes: String,
+}
+
+#[derive(clap::Args)]
+struct TrainArgs {
+    /// Output directory for forward.table, left.table, right.table, report.json, curve.svg.
+    #[arg(long)]
+    out: PathBuf,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    opts: TrainOpts,
+}
+
+#[derive(clap::Args)]
+struct EvalArgs {
+    /// Directory holding forward.table, left.table, right.table.
+    #[arg(long)]
+    tables: PathBuf,
+    /// Maze for the door trials.
+    #[arg(long, default_value = "mazes/lowlevel.json")]
+    maze: PathBuf,
+    /// Corridor maze for the convergence trials.
+    #[arg(long, default_value = "mazes/corridor.json")]
+    corridor: PathBuf,
+    /// Trials per door action.
+    #[arg(long, default_value_t = 100)]
+    laps: usize,
+    /// Seed.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+}
+
+#[derive(clap::Args)]
+struct CompareArgs {
+    /// Seed (the same for every learner).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Maze for the door trials.
+    #[arg(long, default_value = "mazes/lowlevel.json")]
+    maze: PathBuf,
+    /// Trials per door action.
+    #[arg(long, default_value_t = 100)]
+    laps: usize,
+    /// Discount of Q-learning and SARSA.
+    #[arg(long, default_value_t = 0.99)]
+    gamma: f32,
+    #[command(flatten)]
+    opts: TrainOpts,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> CmdResult {
+    match args.cmd {
+        Cmd::Train(a) => train(a),
+        Cmd::Eval(a) => eval(a),
+        Cmd::Compare(a) => compare(a),
+    }
+}
+
+fn load(path: &Path) -> Result<Maze, String> {
+    Maze::load(path).map_err(|e| e.to_string())
+}
+
+fn reward_source(name: &str) -> Result<RewardSource, String> {
+    match name {
+        "state-table" | "table" => Ok(RewardSource::StateTable),
+        "pose" => Ok(RewardSource::Pose),
+        other => Err(format!("--reward {other}: expected state-table or pose")),
+    }
+}
+
+/// Everything one training produced.
+struct Trained {
+    skills: Skills,
+    rewards: RewardTable,
+    run: CorridorRun,
+    report: Value,
+}
+
+fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&ProgressBar>) -> Result<Trained, String> {
+    let t0 = Instant::now();
+    let corridor = load(&opts.corridor)?;
+    let rewards = RewardTable::fill(&RewardTableConfig::default());
+    let cfg = CorridorConfig {
+        steps: opts.steps,
+        alpha: opts.alpha,
+        beta: opts.beta,
+        epsilon: opts.epsilon,
+        learner,
+        reward: reward_source(&opts.reward)?,
+        checkpoints: opts.checkpoints,
+        ..CorridorConfig::default()
+    };
+    let mut tick = |n: u64| {
+        if let Some(b) = bar {
+            b.set_position(n);
+        }
+    };
+    let validation_seed = seed.wrapping_mul(7919).wrapping_add(100_000);
+    let run = train_corridor(&corridor, &rewards, &cfg, seed, &mut tick, &|t| converge_score(t, &corridor, validation_seed))
+        .map_err(|e| e.to_string())?;
+    let corridor_s = t0.elapsed().as_secs_f32();
+    let is_corridor = |s: usize| rewards.filled.get(s).copied().unwrap_or(false);
+    let tr = transform(&run.table, &is_corridor, &TransformConfig::default());
+    let mut skills = Skills::from_forward_right(tr.forward, tr.right);
+    let mut ft = json!(null);
+    if opts.finetune_steps > 0 {
+        let mazes = opts.finetune_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
+        let fcfg = FinetuneConfig { steps: opts.finetune_steps, forward: opts.finetune_forward, ..FinetuneConfig::default() };
+        let rep = finetune(&mut skills, &mazes, &is_corridor, &fcfg, run.rho, seed ^ 0xf1, &mut |_| {});
+        ft = json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes, "mazes": opts.finetune_mazes});
+    }
+    for (name, t) in [("forward", &mut skills.forward), ("left", &mut skills.left), ("right", &mut skills.right)] {
+        t.set_meta("name", name);
+        t.set_meta("rho", format!("{}", run.rho));
+        t.set_meta("learner", learner.name());
+        t.set_meta("seed", format!("{seed}"));
+        t.set_meta("discretizer", "table-3.2");
+    }
+    let report = json!({
+        "seed": seed,
+        "learner": learner.name(),
+        "reward_source": cfg.reward.name(),
+        "steps": cfg.steps,
+        "alpha": cfg.alpha, "beta": cfg.beta, "epsilon": cfg.epsilon,
+        "reward_table": {
+            "filled_states": rewards.filled_count(),
+            "corridor_states": rewards.corridor_states,
+            "dead_end_states": rewards.dead_end_states,
+            "dead_end_poses_skipped": rewards.dead_end_poses_skipped,
+            "of": skills::STATES,
+        },
+        "rho": run.rho,
+        "resets": {"centre": run.centre_resets, "collision": run.collision_resets, "timeout": run.timeout_resets},
+        "best_checkpoint": run.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
+        "alg5": {"poses": tr.poses, "right_rows": tr.right_rows, "forward_rows": tr.forward_rows},
+        "finetune": ft,
+        "corridor_seconds": corridor_s,
+        "train_seconds": t0.elapsed().as_secs_f32(),
+        "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count()},
+    });
+    Ok(Trained { skills, rewards, run, report })
+}
+
+fn curve_svg(run: &CorridorRun) -> String {
+    let mut rho = LineChart::new("Average reward ρ (R-learning)", "steps (millions)", "ρ");
+    rho.add(Series::new("ρ", run.curve.iter().map(|p| (p.step as f64 / 1e6, p.rho as f64)).collect()));
+    rho.add(Series::new("mean Eq. 3.1 reward", run.curve.iter().map(|p| (p.step as f64 / 1e6, p.mean_reward as f64)).collect()));
+    let mut off = LineChart::new("Mean |lateral offset|", "steps (millions)", "cm");
+    off.add(Series::new("|offset|", run.curve.iter().map(|p| (p.step as f64 / 1e6, p.mean_abs_offset_m as f64 * 100.0)).collect()));
+    let mut svg = Svg::new(720.0, 640.0);
+    svg.panel(&rho, Rect::new(0.0, 0.0, 720.0, 320.0));
+    svg.panel(&off, Rect::new(0.0, 320.0, 720.0, 320.0));
+    svg.finish()
+}
+
+fn train(a: TrainArgs) -> CmdResult {
+    let bar = ProgressBar::new(a.opts.steps);
+    bar.set_style(
+        ProgressStyle::with_template("corridor {bar:40} {pos}/{len} steps {per_sec} eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let t = train_all(&a.opts, Learner::R, a.seed, Some(&bar))?;
+    bar.finish_and_clear();
+    t.skills.save(&a.out).map_err(|e| e.to_string())?;
+    let svg_path = a.out.join("curve.svg");
+    std::fs::write(&svg_path, curve_svg(&t.run)).map_err(|e| format!("{}: {e}", svg_path.display()))?;
+    let mut report = t.report;
+    report["out"] = json!(a.out.display().to_string());
+    let report_path = a.out.join("report.json");
+    let pretty = serde_json::to_string_pretty(&report).unwrap_or_default();
+    std::fs::write(&report_path, &pretty).map_err(|e| format!("{}: {e}", report_path.display()))?;
+    let text = format!(
+        "trained in {:.1} s: reward table {} of {} states filled; ρ {:.2}; tables in {}\n",
+        report["train_seconds"].as_f64().unwrap_or(0.0),
+        t.rewards.filled_count(),
+        skills::STATES,
+        t.run.rho,
+        a.out.display()
+    );
+    Ok(Report { json: report, text, status: 0 })
+}
+
+fn converge_json(r: &ConvergeReport) -> Value {
+    json!({
+        "trials": r.trials.len(),
+        "converged": r.converged(),
+        "max_travel_m": r.max_travel_m(),
+        "mean_abs_offset_m": r.mean_abs_offset_m(),
+        "collisions": r.collisions(),
+    })
+}
+
+fn door_json(s: &DoorStats) -> Value {
+    json!({
+        "trials": s.trials, "fails": s.fails, "fail_rate": s.fail_rate(),
+        "collisions": s.collisions, "wrong_way": s.wrong_way, "timeouts": s.timeouts,
+        "mean_time_s": s.mean_time_s,
+    })
+}
+
+/// Convergence and the three door actions, trials split over rayon's threads.
+fn evaluate(skills: &Skills, corridor: &Maze, maze: &Maze, laps: usize, seed: u64) -> Result<Value, String> {
+    let cfg = DoorsConfig { laps, ..DoorsConfig::default() };
+    let chunk = laps.div_ceil(4).max(1);
+    let mut jobs: Vec<(Option<Exit>, std::ops::Range<usize>)> = vec![(None, 0..0)];
+    for e in [Exit::Forward, Exit::Left, Exit::Right] {
+        let mut i = 0;
+        while i < laps {
+            jobs.push((Some(e), i..(i + chunk).min(laps)));
+            i += chunk;
+        }
+    }
+    enum Out {
+        Conv(ConvergeReport),
+        Door(Exit, DoorStats),
+    }
+    let results: Vec<Result<Out, String>> = jobs
+        .into_par_iter()
+        .map(|(e, range)| match e {
+            None => converge(&skills.forward, corridor, &ConvergeConfig::default(), seed).map(Out::Conv).map_err(|e| e.to_string()),
+            Some(e) => doors(skills, maze, e, &cfg, range, seed).map(|s| Out::Door(e, s)).map_err(|e| e.to_string()),
+        })
+        .collect();
+    let mut conv = None;
+    let mut stats = [DoorStats::default(); 3];
+    for r in results {
+        match r? {
+            Out::Conv(c) => conv = Some(c),
+            Out::Door(e, s) => stats[e as usize].merge(&s),
+        }
+    }
+    let conv = conv.ok_or("no convergence result")?;
+    let door_collisions: usize = stats.iter().map(|s| s.collisions).sum();
+    Ok(json!({
+        "maze": maze.source(),
+        "laps": laps,
+        "converge": converge_json(&conv),
+        "doors": {
+            "forward": door_json(&stats[Exit::Forward as usize]),
+            "left": door_json(&stats[Exit::Left as usize]),
+            "right": door_json(&stats[Exit::Right as usize]),
+        },
+        "collisions": conv.collisions() + door_collisions as u64,
+    }))
+}
+
+fn eval(a: EvalArgs) -> CmdResult {
+    let skills = Skills::load(&a.tables).map_err(|e| e.to_string())?;
+    let corridor = load(&a.corridor)?;
+    let maze = load(&a.maze)?;
+    let t = Instant::now();
+    let mut v = evaluate(&skills, &corridor, &maze, a.laps, a.seed)?;
+    v["seconds"] = json!(t.elapsed().as_secs_f32());
+    let d = &v["doors"];
+    let text = format!(
+        "converge {}/{}  (max travel {:.3} m, mean |offset| {:.4} m)\nfail rates on {}: forward {:.1}%  left {:.1}%  right {:.1}%  collisions {}\n",
+        v["converge"]["converged"], v["converge"]["trials"],
+        v["converge"]["max_travel_m"].as_f64().unwrap_or(0.0),
+        v["converge"]["mean_abs_offset_m"].as_f64().unwrap_or(f64::NAN),
+        maze.source(),
+        d["forward"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
+        d["left"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
+        d["right"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
+        v["collisions"],
+    );
+    Ok(Report { json: v, text, status: 0 })
+}
+
+fn compare(a: CompareArgs) -> CmdResult {
+    let corridor = load(&a.opts.corridor)?;
+    let maze = load(&a.maze)?;
+    let learners = [Learner::R, Learner::Q { gamma: a.gamma }, Learner::Sarsa { gamma: a.gamma }];
+    let rows: Vec<Result<Value, String>> = learners
+        .par_iter()
+        .map(|&l| {
+            let t = train_all(&a.opts, l, a.seed, None)?;
+            let mut v = evaluate(&t.skills, &corridor, &maze, a.laps, a.seed)?;
+            v["learner"] = json!(l.name());
+            v["train_seconds"] = t.report["train_seconds"].clone();
+            Ok(v)
+        })
+        .collect();
+    let rows = rows.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let mut text = String::from("learner      converged  fwd%   left%  right%  collisions\n");
+    for r in &rows {
+        text += &format!(
+            "{:<12} {:>5}/48  {:>5.1}  {:>5.1}  {:>5.1}   {}\n",
+            r["learner"].as_str().unwrap_or(""),
+            r["converge"]["converged"],
+            r["doors"]["forward"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
+            r["doors"]["left"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
+            r["doors"]["right"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
+            r["collisions"],
+        );
+    }
+    Ok(Report { json: json!({"steps": a.opts.steps, "seed": a.seed, "learners": rows}), text, status: 0 })
+}
