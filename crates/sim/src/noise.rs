@@ -39,6 +39,8 @@ impl Gaussian {
 
 #[cfg(test)]
 mod tests {
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
     use super::*;
     use rand::SeedableRng;
     use rand_pcg::Pcg32;

@@ -4,6 +4,8 @@ use super::*;
 use core::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 /// A straight corridor, 9 cells long, dead-ends at both ends.
 const CORRIDOR: &[&str] = &["###########", "#.........#", "###########"];
@@ -270,6 +272,43 @@ fn readings_depend_on_the_seed_only_through_noise() {
     assert_ne!(read(1, SimConfig::default()), read(2, SimConfig::default()));
     assert_eq!(read(1, SimConfig::noiseless()), read(2, SimConfig::noiseless()));
 }
+
+/// FNV-1a over the bits of every pose and reading of 3000 random steps in the loops
+/// maze, noise and slip on.
+fn fingerprint(seed: u64) -> u64 {
+    let m = maze(LOOPS);
+    let mut s = Sim::new(&m, SimConfig::default(), seed);
+    let mut rng = Pcg32::seed_from_u64(seed);
+    let mut h = 0xcbf2_9ce4_8422_2325u64;
+    let mut eat = |v: f32| {
+        h ^= v.to_bits() as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    };
+    for _ in 0..3000 {
+        if s.step(rng.random_range(-3.0..6.0), rng.random_range(-3.0..6.0)).collided {
+            let (x, y) = centre(&m, 3, 1);
+            s.set_pose(Pose::new(x, y, rng.random_range(-PI..PI))).expect("free");
+        }
+        let p = s.pose();
+        for v in [p.x, p.y, p.theta].into_iter().chain(s.readings().iter().copied()) {
+            eat(v);
+        }
+    }
+    h
+}
+
+/// One seed, one run on every platform: this value was computed natively (x86-64) and
+/// the same test runs as wasm under node (`wasm-pack test --node crates/sim`), so a
+/// divergence between the two fails there. A deliberate change to the physics changes
+/// it too: update it then.
+#[test]
+fn trajectories_are_bit_identical_across_platforms() {
+    assert_eq!(fingerprint(11), fingerprint(11));
+    assert_eq!(fingerprint(11), GOLDEN_FINGERPRINT, "got {:#x}", fingerprint(11));
+}
+
+/// See [`trajectories_are_bit_identical_across_platforms`].
+const GOLDEN_FINGERPRINT: u64 = 0x4287_e31a_fb59_290b;
 
 /// Smallest distance from `(x, y)` to any wall segment, computed straight from the
 /// maze's segment list (independently of the simulator's per-cell buckets).
