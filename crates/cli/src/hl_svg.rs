@@ -10,3 +10,14 @@ pub fn train_figures(dir: &Path, _trainer: &Trainer, _runs: &[GreedyRun], _low_l
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     Err("--svg is not written yet".into())
 }
+
+/// Writes the superposed leg trajectories of a tour to `path` (Fig. 4.7).
+pub fn tour_figure(
+    _path: &Path,
+    _world: &hierarchy::World,
+    _report: &hierarchy::TourReport,
+    _low_level: &str,
+    _block: &[maze::Cell],
+) -> Result<(), String> {
+    Err("--svg is not written yet".into())
+}

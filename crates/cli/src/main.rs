@@ -7,11 +7,13 @@
 mod bench;
 mod check;
 mod dynamic;
+mod dynamic;
 mod gridworld;
 mod hl_svg;
 mod output;
 mod skills;
 mod svg;
+mod tour;
 mod tour;
 mod train;
 
@@ -38,6 +40,10 @@ enum Command {
     Bench(bench::Args),
     /// Learn the high level towards one goal (§4.2) and judge it against the oracle.
     Train(train::Args),
+    /// Multi-goal tour (§4.3): train with Alg. 6, drive a route of goals.
+    Tour(tour::Args),
+    /// Blocked-path adaptation (§4.4): block a corridor, adapt, reopen, rediscover.
+    Dynamic(dynamic::Args),
     /// Low-level skills (ch. 3): train, evaluate, compare learners.
     Skills(skills::Args),
     /// Multi-goal tour (§4.3): train with Alg. 6, drive a route of goals.
@@ -53,6 +59,8 @@ fn main() {
         Command::Check(args) => check::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Train(args) => train::run(args),
+        Command::Tour(args) => tour::run(args),
+        Command::Dynamic(args) => dynamic::run(args),
         Command::Tour(args) => tour::run(args),
         Command::Skills(args) => skills::run(args),
         Command::Dynamic(args) => dynamic::run(args),

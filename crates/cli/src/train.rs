@@ -47,6 +47,10 @@ pub struct Common {
     /// Initial Q value (Alg. 6: 0; default: the goal reward, optimistic).
     #[arg(long, default_value_t = HlConfig::default().q_init)]
     pub q_init: f32,
+    /// §4.4: repeat the backup at a detected block until another action is preferred
+    /// (at most this many times; 0 = plain Q-learning).
+    #[arg(long, default_value_t = HlConfig::default().block_replays)]
+    pub block_replays: usize,
     /// No invert-direction action (§4.2's robot, Alg. 7 for reversed paths).
     #[arg(long)]
     pub no_invert: bool,
@@ -62,6 +66,7 @@ impl Common {
             charge_final_leg: !self.literal_reward,
             invert: !self.no_invert,
             q_init: self.q_init,
+            block_replays: self.block_replays,
             ..HlConfig::default()
         }
     }
@@ -218,7 +223,7 @@ pub fn config_json(c: &HlConfig) -> Value {
         "alpha": c.alpha, "gamma": c.gamma, "epsilon": c.epsilon,
         "goal_reward": c.goal_reward, "time_penalty": c.time_penalty,
         "charge_final_leg": c.charge_final_leg, "episode_cap_s": c.episode_cap_s,
-        "max_decisions": c.max_decisions, "invert": c.invert, "q_init": c.q_init,
+        "max_decisions": c.max_decisions, "invert": c.invert, "q_init": c.q_init, "block_replays": c.block_replays, "blocked_epsilon": c.blocked_epsilon,
     })
 }
 

@@ -22,10 +22,25 @@ use crate::world::World;
 use crate::HierError;
 
 /// The blocked-door memory: state-actions found blocked and not yet seen open and
-/// preferred again.
+/// preferred again, each with the states the robot came through on the way to it
+/// (`via`). Exploration is kept at the blocked state *and* on that way: once the robot
+/// has adapted, its new route may never pass the blocked state again, and a re-check
+/// confined to that one state would never happen.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct BlockedMemory {
-    entries: Vec<(usize, usize)>,
+    entries: Vec<BlockedDoor>,
+}
+
+/// One memory entry.
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlockedDoor {
+    /// The state whose action ran into the block.
+    pub state: usize,
+    /// That action's index.
+    pub action: usize,
+    /// The decisions `(state, action)` taken before it in the episode that found the
+    /// block, loops erased: the old route to it.
+    pub via: Vec<(usize, usize)>,
 }
 
 /// One memory entry, by label, as written to the file.
@@ -35,6 +50,9 @@ pub struct BlockedEntry {
     pub state: String,
     /// The action's name, e.g. `left`.
     pub action: String,
+    /// The decisions on the way to it, as `[state label, action name]`.
+    #[serde(default)]
+    pub via: Vec<[String; 2]>,
 }
 
 #[derive(Serialize, serde::Deserialize)]
@@ -49,32 +67,47 @@ struct MemoryFile {
 const FORMAT: &str = "hrlnav-blocked-memory";
 
 impl BlockedMemory {
-    /// Adds `(s, a)` (no duplicates).
-    pub fn insert(&mut self, _world: &World, s: usize, a: usize) {
-        if !self.entries.contains(&(s, a)) {
-            self.entries.push((s, a));
+    /// Adds `(s, a)` reached through the decisions `via` (an entry already there keeps
+    /// its way). Loops are erased from the way.
+    pub fn insert(&mut self, _world: &World, s: usize, a: usize, via: &[(usize, usize)]) {
+        if !self.contains(s, a) {
+            let mut v: Vec<(usize, usize)> = Vec::new();
+            for &(x, b) in via {
+                if let Some(p) = v.iter().position(|&(y, _)| y == x) {
+                    v.truncate(p);
+                }
+                v.push((x, b));
+            }
+            if let Some(p) = v.iter().position(|&(y, _)| y == s) {
+                v.truncate(p);
+            }
+            self.entries.push(BlockedDoor { state: s, action: a, via: v });
         }
     }
 
-    /// Whether state `s` has a blocked action in memory.
+    /// Whether exploration is kept at state `s` (a blocked state or one on its way).
     pub fn contains_state(&self, s: usize) -> bool {
-        self.entries.iter().any(|&(x, _)| x == s)
+        self.entries.iter().any(|e| e.state == s || e.via.iter().any(|&(x, _)| x == s))
     }
 
     /// Whether `(s, a)` is in memory.
     pub fn contains(&self, s: usize, a: usize) -> bool {
-        self.entries.contains(&(s, a))
+        self.entries.iter().any(|e| (e.state, e.action) == (s, a))
     }
 
-    /// `(s, a)` was driven through: forget it once it is the greedy action again.
+    /// `(s, a)` was driven through: forget it once the old route to it and it are the
+    /// greedy choices again.
     pub fn reopened(&mut self, _world: &World, q: &Table, s: usize, a: usize) {
-        if q.best_action(s) == a {
-            self.entries.retain(|&e| e != (s, a));
-        }
+        self.entries.retain(|e| {
+            let back = (e.state, e.action) == (s, a)
+                && q.best_action(s) == a
+                && e.via.iter().all(|&(x, b)| q.best_action(x) == b);
+            !back
+        });
     }
 
-    /// The entries as `(state, action)` indices.
-    pub fn entries(&self) -> &[(usize, usize)] {
+    /// The entries.
+    pub fn entries(&self) -> &[BlockedDoor] {
         &self.entries
     }
 
@@ -82,7 +115,11 @@ impl BlockedMemory {
     pub fn labelled(&self, world: &World) -> Vec<BlockedEntry> {
         self.entries
             .iter()
-            .map(|&(s, a)| BlockedEntry { state: world.label(s).to_string(), action: world.actions(s)[a].name().to_string() })
+            .map(|e| BlockedEntry {
+                state: world.label(e.state).to_string(),
+                action: world.actions(e.state)[e.action].name().to_string(),
+                via: e.via.iter().map(|&(x, b)| [world.label(x).to_string(), world.actions(x)[b].name().to_string()]).collect(),
+            })
             .collect()
     }
 
@@ -108,18 +145,21 @@ impl BlockedMemory {
             return Err(bad(format!("the memory is of maze {:?}, not {:?}", file.maze, world.maze().name)));
         }
         let mut memory = BlockedMemory::default();
+        let find = |label: &str| {
+            world.states().iter().position(|x| x.label == label).ok_or_else(|| bad(format!("no state {label:?} in this maze")))
+        };
+        let act = |s: usize, name: &str| {
+            world.actions(s).iter().position(|x| x.name() == name).ok_or_else(|| bad(format!("state {} has no action {name:?}", world.label(s))))
+        };
         for e in &file.blocked {
-            let s = world
-                .states()
-                .iter()
-                .position(|x| x.label == e.state)
-                .ok_or_else(|| bad(format!("no state {:?} in this maze", e.state)))?;
+            let s = find(&e.state)?;
             let a = world
                 .actions(s)
                 .iter()
                 .position(|x| x.name() == e.action)
                 .ok_or_else(|| bad(format!("state {} has no action {:?}", e.state, e.action)))?;
-            memory.insert(world, s, a);
+            let via = e.via.iter().map(|[v, b]| find(v).and_then(|x| Ok((x, act(x, b)?)))).collect::<Result<Vec<_>, _>>()?;
+            memory.insert(world, s, a, &via);
         }
         Ok(memory)
     }
@@ -177,7 +217,7 @@ pub struct BlockedPhase {
     pub time_s: f32,
     /// Decisions from the first detection to the goal.
     pub decisions_to_adapt: usize,
-    /// Episodes until the greedy policy reaches the goal despite the block.
+    /// Episodes until the greedy policy reaches the goal without running into the block.
     pub episodes_to_adapt: Option<usize>,
     /// The greedy run once adapted (with the block).
     pub greedy: GreedyRun,
@@ -209,6 +249,11 @@ pub struct DynamicReport {
     pub blocked: BlockedPhase,
     /// After removing it.
     pub reopened: ReopenedPhase,
+}
+
+/// Whether a route ran into a block somewhere (came back to a junction it had just left).
+pub fn hits_block(world: &World, states: &[usize]) -> bool {
+    states.windows(2).any(|w| (0..2).any(|a| world.is_blocked_return(w[0], a, w[1])))
 }
 
 /// Whether any corridor driven on the route `states` passes through one of `block`.
@@ -256,15 +301,16 @@ pub fn run_dynamic(
         }
     };
     let decisions_to_adapt = first_detection.map_or(0, |d| decisions - d);
+    let adapted = |t: &Trainer, g: &GreedyRun| g.reached && !hits_block(t.world(), &g.states);
     let mut greedy = trainer.greedy(ll, start);
-    let mut episodes_to_adapt = greedy.reached.then_some(1);
+    let mut episodes_to_adapt = adapted(trainer, &greedy).then_some(1);
     let mut k = 1;
-    while !greedy.reached && k < cfg.max_blocked_episodes {
+    while episodes_to_adapt.is_none() && k < cfg.max_blocked_episodes {
         trainer.begin_at(ll, start)?;
         trainer.finish_episode(ll)?;
         k += 1;
         greedy = trainer.greedy(ll, start);
-        if greedy.reached {
+        if adapted(trainer, &greedy) {
             episodes_to_adapt = Some(k);
         }
     }

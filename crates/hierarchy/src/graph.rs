@@ -98,6 +98,13 @@ impl ExperienceGraph {
         &self.edges
     }
 
+    /// Sets an edge as is (loading a saved graph).
+    pub fn set_edge(&mut self, s: usize, a: usize, edge: GraphEdge) {
+        if let Some(slot) = self.edges.get_mut(s).and_then(|r| r.get_mut(a)) {
+            *slot = Some(edge);
+        }
+    }
+
     /// Records a driven transition and infers its reverse.
     pub fn observe(&mut self, world: &World, s: usize, a: usize, next: usize, time_s: f32) {
         if world.actions(s)[a] == HlAction::Invert {

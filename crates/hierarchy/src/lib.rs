@@ -108,6 +108,9 @@ pub enum HierError {
         /// The cause.
         source: std::io::Error,
     },
+    /// A saved high level that does not fit.
+    #[error("high-level table: {0}")]
+    Knowledge(String),
     /// The low level failed.
     #[error("low level: {0}")]
     LowLevel(String),

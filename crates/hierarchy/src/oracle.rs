@@ -13,7 +13,7 @@ use crate::world::{HlAction, World};
 #[derive(Clone, Debug)]
 pub struct Oracle {
     edges: Vec<[Option<GraphEdge>; 2]>,
-    /// Edges whose drive did not end where the topology says (the measured time is kept).
+    /// Edges whose drive did not end where the topology says (blocks, failures).
     pub mismatches: usize,
 }
 
@@ -40,13 +40,16 @@ impl Oracle {
                         (arr.landmark.and_then(|l| world.state_of(l)), arr.time_s)
                     }
                 };
-                if arrived != Some(truth.next) {
+                // A drive that ends elsewhere (a blocked corridor) is an edge to where it
+                // ended; one that ends nowhere is no edge.
+                let Some(next) = arrived else {
                     mismatches += 1;
-                    if arrived.is_none() {
-                        continue;
-                    }
+                    continue;
+                };
+                if next != truth.next {
+                    mismatches += 1;
                 }
-                edges[s][a] = Some(GraphEdge { next: truth.next, time_s, count: 1 });
+                edges[s][a] = Some(GraphEdge { next, time_s, count: 1 });
             }
         }
         Oracle { edges, mismatches }

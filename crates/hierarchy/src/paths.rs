@@ -130,6 +130,11 @@ impl PathMemory {
         self.paths.get(&(from, to))
     }
 
+    /// Puts a path into the memory as is (loading a saved memory).
+    pub fn insert(&mut self, path: MemorisedPath) {
+        self.paths.insert((path.from, path.to), path);
+    }
+
     /// All memorised paths.
     pub fn paths(&self) -> impl Iterator<Item = &MemorisedPath> {
         self.paths.values()

@@ -283,7 +283,9 @@ impl Tour {
         self.state = n;
         if self.world.is_blocked_return(s, a, n) {
             run.result.blocked_detections += 1;
-            self.graph.blocked.insert((s, a));
+            for sa in self.world.same_corridor(s, a) {
+                self.graph.blocked.insert(sa);
+            }
             if !matches!(run.policy, LegPolicy::Graph) {
                 run.result.note = format!("blocked after {}: replanned on the experience graph", self.world.label(s));
             }

@@ -17,6 +17,9 @@ use crate::paths::{PathConfig, PathMemory};
 use crate::world::{HlAction, World};
 use crate::HierError;
 
+/// The `hl.format` metadata value of a saved high level.
+pub const KNOWLEDGE_FORMAT: &str = "hrlnav-high-level 1";
+
 /// Hyper-parameters of the high level (thesis defaults, §4.2.1).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct HlConfig {
@@ -49,6 +52,11 @@ pub struct HlConfig {
     /// at the goal reward (optimistic) makes the greedy choice try what it has not
     /// learned yet.
     pub q_init: f32,
+    /// On a detected block, the backup of the state that led there is repeated (same
+    /// sample) until another action is greedy there, at most this many times (§4.4:
+    /// "updated … so that the robot prioritizes another action"); 0 leaves plain
+    /// Q-learning, which needs many round trips.
+    pub block_replays: usize,
 }
 
 impl Default for HlConfig {
@@ -65,6 +73,7 @@ impl Default for HlConfig {
             invert: true,
             blocked_epsilon: 0.3,
             q_init: 100.0,
+            block_replays: 50,
         }
     }
 }
@@ -129,6 +138,7 @@ struct Running {
     reward_sum: f32,
     time_s: f32,
     detections: usize,
+    trace: Vec<(usize, usize)>,
 }
 
 /// The high-level learner for one goal (see the module docs).
@@ -251,7 +261,7 @@ impl Trainer {
         ll.reset(st.cell, st.heading)?;
         self.visits[start] += 1;
         self.paths.begin(&self.world, start);
-        self.running = Some(Running { start, state: start, steps: 0, reward_sum: 0.0, time_s: 0.0, detections: 0 });
+        self.running = Some(Running { start, state: start, steps: 0, reward_sum: 0.0, time_s: 0.0, detections: 0, trace: Vec::new() });
         Ok(())
     }
 
@@ -297,13 +307,24 @@ impl Trainer {
             blocked = self.detect_blocks && self.world.is_blocked_return(s, a, n);
             if blocked {
                 run.detections += 1;
-                self.blocked.insert(&self.world, s, a);
-                self.graph.blocked.insert((s, a));
+                self.blocked.insert(&self.world, s, a, &run.trace);
+                // §4.4: update the state that led there until another action is preferred.
+                for _ in 0..self.cfg.block_replays {
+                    if self.q.best_action(s) != a {
+                        break;
+                    }
+                    learner.update(&mut self.q, s, a, reward, Some(n));
+                }
+                for sa in self.world.same_corridor(s, a) {
+                    self.graph.blocked.insert(sa);
+                }
             } else {
                 self.graph.observe(&self.world, s, a, n, dt);
                 if self.world.truth(s, a).is_some_and(|t| t.next == n) {
                     // Driven through: the corridor is open again (§4.4's re-check).
-                    self.graph.blocked.remove(&(s, a));
+                    for sa in self.world.same_corridor(s, a) {
+                        self.graph.blocked.remove(&sa);
+                    }
                     self.blocked.reopened(&self.world, &self.q, s, a);
                 }
             }
@@ -327,6 +348,7 @@ impl Trainer {
         }
         if let Some(n) = next {
             run.state = n;
+            run.trace.push((s, a));
         }
         self.running = Some(run);
         Ok((info, None))
@@ -345,6 +367,105 @@ impl Trainer {
                 return Ok(stats);
             }
         }
+    }
+
+    /// The Q table with what else was learned in its metadata (the memorised paths,
+    /// the experience graph, the blocked memory), for saving in the table file format.
+    pub fn knowledge_table(&self) -> Table {
+        let mut t = self.q.clone();
+        t.set_meta("hl.format", KNOWLEDGE_FORMAT);
+        t.set_meta("hl.maze", self.world.maze().name.clone());
+        t.set_meta("hl.goal", self.world.maze().goals.get(self.goal).map_or(String::new(), |g| g.name.clone()));
+        let paths: Vec<String> = self
+            .paths
+            .paths()
+            .map(|p| {
+                let steps: Vec<String> = p.steps.iter().map(|x| format!("{},{},{}", x.state, x.action, x.time_s)).collect();
+                format!("{}>{}>{}:{}", p.from, p.to, p.arrival, steps.join(";"))
+            })
+            .collect();
+        t.set_meta("hl.paths", paths.join("|"));
+        let mut edges = Vec::new();
+        for (s, row) in self.graph.edges().iter().enumerate() {
+            for (a, e) in row.iter().enumerate() {
+                if let Some(e) = e {
+                    edges.push(format!("{s},{a},{},{},{}", e.next, e.time_s, e.count));
+                }
+            }
+        }
+        t.set_meta("hl.graph", edges.join(";"));
+        let blocked: Vec<String> = self
+            .blocked
+            .entries()
+            .iter()
+            .map(|e| {
+                let via: Vec<String> = e.via.iter().map(|(x, b)| format!("{x}/{b}")).collect();
+                format!("{},{},{}", e.state, e.action, via.join(" "))
+            })
+            .collect();
+        t.set_meta("hl.blocked", blocked.join(";"));
+        t
+    }
+
+    /// Takes back a table written by [`Trainer::knowledge_table`] for the same maze.
+    pub fn load_knowledge(&mut self, table: Table) -> Result<(), HierError> {
+        let bad = |why: &str| HierError::Knowledge(why.to_string());
+        if table.meta_value("hl.format") != Some(KNOWLEDGE_FORMAT) {
+            return Err(bad("not a high-level table (no hl.format metadata)"));
+        }
+        if table.meta_value("hl.maze") != Some(self.world.maze().name.as_str()) {
+            return Err(bad("the table was learned on another maze"));
+        }
+        let n = self.world.len();
+        let num = |x: &str| x.parse::<f32>().map_err(|_| bad("bad number in the metadata"));
+        let idx = |x: &str| x.parse::<usize>().ok().filter(|&i| i < n.max(2)).ok_or_else(|| bad("bad index in the metadata"));
+        let mut paths = PathMemory::new(PathConfig::default());
+        for p in table.meta_value("hl.paths").unwrap_or("").split('|').filter(|x| !x.is_empty()) {
+            let (head, steps) = p.split_once(':').ok_or_else(|| bad("bad path"))?;
+            let h: Vec<&str> = head.split('>').collect();
+            if h.len() != 3 {
+                return Err(bad("bad path head"));
+            }
+            let mut list = Vec::new();
+            for st in steps.split(';').filter(|x| !x.is_empty()) {
+                let f: Vec<&str> = st.split(',').collect();
+                if f.len() != 3 {
+                    return Err(bad("bad path step"));
+                }
+                list.push(crate::paths::PathStep { state: idx(f[0])?, action: idx(f[1])? & 1, time_s: num(f[2])? });
+            }
+            paths.insert(crate::paths::MemorisedPath { from: idx(h[0])?, to: idx(h[1])?, arrival: idx(h[2])?, steps: list });
+        }
+        let mut graph = ExperienceGraph::new(&self.world, 1.3);
+        for e in table.meta_value("hl.graph").unwrap_or("").split(';').filter(|x| !x.is_empty()) {
+            let f: Vec<&str> = e.split(',').collect();
+            if f.len() != 5 {
+                return Err(bad("bad graph edge"));
+            }
+            let count = f[4].parse::<u32>().map_err(|_| bad("bad count"))?;
+            graph.set_edge(idx(f[0])?, idx(f[1])? & 1, crate::graph::GraphEdge { next: idx(f[2])?, time_s: num(f[3])?, count });
+        }
+        let mut blocked = BlockedMemory::default();
+        for e in table.meta_value("hl.blocked").unwrap_or("").split(';').filter(|x| !x.is_empty()) {
+            let f: Vec<&str> = e.split(',').collect();
+            if f.len() != 3 {
+                return Err(bad("bad blocked entry"));
+            }
+            let via = f[2]
+                .split(' ')
+                .filter(|x| !x.is_empty())
+                .map(|x| {
+                    let (v, b) = x.split_once('/').ok_or_else(|| bad("bad blocked way"))?;
+                    Ok((idx(v)?, idx(b)? & 1))
+                })
+                .collect::<Result<Vec<_>, HierError>>()?;
+            blocked.insert(&self.world, idx(f[0])?, idx(f[1])? & 1, &via);
+        }
+        self.set_q(table)?;
+        self.paths = paths;
+        self.graph = graph;
+        self.blocked = blocked;
+        Ok(())
     }
 
     /// The greedy policy from `start`, driven with `ll` (no learning, no exploration).

@@ -277,6 +277,29 @@ impl World {
         back_at_same_place && self.truth(s, a).is_none_or(|t| t.next != next)
     }
 
+    /// Every state-action that leaves into the same corridor as `(s, a)`: at a door, the
+    /// exits of the junction's doors that leave through the same side; in a corridor,
+    /// `(s, a)` itself. A corridor found blocked from one door is blocked from them all.
+    pub fn same_corridor(&self, s: usize, a: usize) -> Vec<(usize, usize)> {
+        let (StateKind::Door(_), HlAction::Exit(e)) = (self.states[s].kind, self.actions[s][a]) else {
+            return vec![(s, a)];
+        };
+        let side = e.heading(self.states[s].heading);
+        let j = self.junction_of(s);
+        let mut out = Vec::new();
+        for (x, st) in self.states.iter().enumerate() {
+            if !matches!(st.kind, StateKind::Door(_)) || self.junction_of(x) != j {
+                continue;
+            }
+            for (k, act) in self.actions[x].iter().enumerate() {
+                if matches!(act, HlAction::Exit(e2) if e2.heading(st.heading) == side) {
+                    out.push((x, k));
+                }
+            }
+        }
+        out
+    }
+
     /// The door state and action that reverse door state `s`'s action `a` (Alg. 7's
     /// `invertedStateAction`): arriving through the side left by, leaving through the
     /// side arrived from.

@@ -1,0 +1,172 @@
+//! `hrlnav tour`: multi-goal navigation (§4.3). Trains the high level towards one goal
+//! from starts at the other goals (Alg. 6, memorising the best path between every pair of
+//! goals it passes), then drives a route leg by leg with the memorised paths (Alg. 7/8
+//! reversal included) or, with `--planner graph`, on the experience graph (§5.2), each
+//! leg judged against the oracle. `--block` puts obstacles in the world for the tour.
+
+use std::path::PathBuf;
+
+use hierarchy::{Planner, Tour, TourConfig, Trainer, World};
+use serde_json::json;
+
+use crate::output::{CmdResult, Report};
+use crate::train::{Common, config_json, load_maze, low_level, oracle, train};
+
+/// The leg planner.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PlannerArg {
+    /// The thesis's memorised paths (Alg. 6–8).
+    Memorised,
+    /// The experience graph (beyond the thesis, §5.2).
+    Graph,
+}
+
+/// Arguments of `hrlnav tour`.
+#[derive(clap::Args)]
+pub struct Args {
+    #[command(flatten)]
+    common: Common,
+    /// The goals to visit, comma-separated, e.g. home,library,gym,restaurant,home.
+    #[arg(long, value_delimiter = ',', required = true)]
+    route: Vec<String>,
+    /// The goal trained towards (Alg. 6); default `gym` if the maze has one, else the
+    /// last goal of the maze.
+    #[arg(long)]
+    train_goal: Option<String>,
+    /// Training episodes (Alg. 6 line 1: 600).
+    #[arg(long, default_value_t = 600)]
+    episodes: usize,
+    /// How each leg is planned.
+    #[arg(long, value_enum, default_value_t = PlannerArg::Memorised)]
+    planner: PlannerArg,
+    /// Obstacles placed for the tour (not for training), as COL,ROW; repeatable.
+    #[arg(long, value_parser = parse_cell)]
+    block: Vec<maze::Cell>,
+    /// Load the learned high level (Q table with its paths and graph) from this file if
+    /// it exists, else train and save it there.
+    #[arg(long)]
+    q: Option<PathBuf>,
+    /// Write the superposed leg trajectories here (Fig. 4.7).
+    #[arg(long)]
+    svg: Option<PathBuf>,
+}
+
+/// Parses `COL,ROW`.
+pub fn parse_cell(s: &str) -> Result<maze::Cell, String> {
+    let (c, r) = s.split_once(',').ok_or_else(|| format!("{s:?} is not COL,ROW"))?;
+    let p = |x: &str| x.trim().parse::<i32>().map_err(|_| format!("{s:?} is not COL,ROW"));
+    Ok(maze::Cell::new(p(c)?, p(r)?))
+}
+
+/// Builds (or loads) the multi-goal trainer of Alg. 6.
+pub fn multi_goal_trainer(
+    common: &Common,
+    maze: &maze::Maze,
+    world: &World,
+    train_goal: usize,
+    episodes: usize,
+    q: Option<&std::path::Path>,
+) -> Result<(Trainer, Option<f64>, bool), String> {
+    let starts: Vec<usize> = (0..maze.goals.len())
+        .filter(|&g| g != train_goal)
+        .filter_map(|g| world.goal_states(g))
+        .flatten()
+        .collect();
+    let mut trainer =
+        Trainer::new(world.clone(), train_goal, starts, common.config(), common.seed).map_err(|e| e.to_string())?;
+    if let Some(path) = q.filter(|p| p.exists()) {
+        let table = tabular::Table::read_file(path).map_err(|e| e.to_string())?;
+        trainer.load_knowledge(table).map_err(|e| format!("{}: {e}", path.display()))?;
+        return Ok((trainer, None, true));
+    }
+    let mut ll = low_level(common.low_level, maze)?;
+    let wall = train(&mut trainer, ll.as_mut(), episodes)?;
+    if let Some(path) = q {
+        trainer.knowledge_table().write_file(path, tabular::Format::Dense).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    Ok((trainer, Some(wall), false))
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> CmdResult {
+    let maze = load_maze(&args.common.maze)?;
+    let world = World::new(&maze);
+    let route: Vec<usize> =
+        args.route.iter().map(|n| hierarchy::goal_index(&maze, n).map_err(|e| e.to_string())).collect::<Result<_, _>>()?;
+    if route.len() < 2 {
+        return Err("--route needs at least two goals".into());
+    }
+    let train_goal = match &args.train_goal {
+        Some(n) => hierarchy::goal_index(&maze, n).map_err(|e| e.to_string())?,
+        None => maze.goal_index("gym").unwrap_or(maze.goals.len().saturating_sub(1)),
+    };
+    let (trainer, wall, loaded) =
+        multi_goal_trainer(&args.common, &maze, &world, train_goal, args.episodes, args.q.as_deref())?;
+    let blocked_maze = maze.with_blocked(args.block.clone()).map_err(|e| e.to_string())?;
+    let mut ll = low_level(args.common.low_level, &blocked_maze)?;
+    ll.set_blocked(&args.block);
+    let oracle = oracle(args.common.low_level, &blocked_maze, &world)?;
+    let planner = match args.planner {
+        PlannerArg::Memorised => Planner::Memorised,
+        PlannerArg::Graph => Planner::Graph,
+    };
+    let cfg = TourConfig { planner, invert: !args.common.no_invert, ..TourConfig::default() };
+    let mut tour = Tour::new(&trainer, route, cfg, Some(oracle)).map_err(|e| e.to_string())?;
+    let report = tour.run(ll.as_mut()).map_err(|e| e.to_string())?;
+    if let Some(path) = &args.svg {
+        crate::hl_svg::tour_figure(path, &world, &report, ll.name(), &args.block)?;
+    }
+    let ratio = report.oracle_total_s.map(|o| report.total_time_s / o);
+    let paths: Vec<_> = trainer
+        .paths()
+        .paths()
+        .map(|p| {
+            json!({
+                "from": maze.goals[p.from].name, "to": maze.goals[p.to].name, "time_s": p.time_s(),
+                "states": p.steps.iter().map(|s| world.label(s.state).to_string()).chain([world.label(p.arrival).to_string()]).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let mut text = format!(
+        "{} tour ({} planner, low level {}, {} training episodes towards {}{})\n",
+        maze.name,
+        match planner {
+            Planner::Memorised => "memorised",
+            Planner::Graph => "graph",
+        },
+        ll.name(),
+        args.episodes,
+        maze.goals[train_goal].name,
+        if loaded { ", loaded" } else { "" }
+    );
+    for l in &report.legs {
+        text.push_str(&format!(
+            "  {:>10} → {:<10} reached {:<5} {:7.1} s  oracle {:>7}  [{}] {}{}\n",
+            l.from,
+            l.to,
+            l.reached,
+            l.time_s,
+            l.oracle_time_s.map_or("-".into(), |o| format!("{o:.1}")),
+            l.plan,
+            l.path.join(" "),
+            if l.note.is_empty() { String::new() } else { format!("  ({})", l.note) }
+        ));
+    }
+    text.push_str(&format!(
+        "  total {:.1} s, oracle {}, ratio {}\n",
+        report.total_time_s,
+        report.oracle_total_s.map_or("-".into(), |o| format!("{o:.1} s")),
+        ratio.map_or("-".into(), |r| format!("{r:.3}"))
+    ));
+    let json = json!({
+        "maze": maze.name, "low_level": ll.name(), "planner": match planner { Planner::Memorised => "memorised", Planner::Graph => "graph" },
+        "train_goal": maze.goals[train_goal].name, "episodes": if loaded { None } else { Some(args.episodes) },
+        "loaded": loaded, "train_wall_s": wall,
+        "blocked": args.block.iter().map(|c| [c.col, c.row]).collect::<Vec<_>>(),
+        "legs": report.legs, "total_time_s": report.total_time_s, "oracle_total_s": report.oracle_total_s,
+        "ratio_to_oracle": ratio, "all_reached": report.all_reached,
+        "memorised_paths": paths,
+        "config": config_json(trainer.config()),
+    });
+    Ok(Report { json, text, status: 0 })
+}
