@@ -7,13 +7,11 @@
 mod bench;
 mod check;
 mod dynamic;
-mod dynamic;
 mod gridworld;
 mod hl_svg;
 mod output;
 mod skills;
 mod svg;
-mod tour;
 mod tour;
 mod train;
 
@@ -46,10 +44,6 @@ enum Command {
     Dynamic(dynamic::Args),
     /// Low-level skills (ch. 3): train, evaluate, compare learners.
     Skills(skills::Args),
-    /// Multi-goal tour (§4.3): train with Alg. 6, drive a route of goals.
-    Tour(tour::Args),
-    /// Blocked-path adaptation (§4.4): block a corridor, adapt, reopen, rediscover.
-    Dynamic(dynamic::Args),
 }
 
 fn main() {
@@ -61,9 +55,7 @@ fn main() {
         Command::Train(args) => train::run(args),
         Command::Tour(args) => tour::run(args),
         Command::Dynamic(args) => dynamic::run(args),
-        Command::Tour(args) => tour::run(args),
         Command::Skills(args) => skills::run(args),
-        Command::Dynamic(args) => dynamic::run(args),
     };
     std::process::exit(output::finish(cli.json, result));
 }
