@@ -68,7 +68,7 @@ fn check_refused(text: &str, wanted: &[&str]) {
 #[wasm_bindgen_test]
 fn refused_mazes_throw_the_core_message() {
     check_refused("", &["bad.json"]);
-    check_refused("{\"rows\": [\"#x#\"]}", &["bad.json", "rule 2"]);
+    check_refused("{\"name\": \"x\", \"rows\": [\"#x#\"]}", &["bad.json", "rule 2"]);
     let rows = ["######", "#....#", "#..#.#", "#....#", "######"].map(|r| format!("\"{r}\""));
     let two_by_two = format!("{{\"name\":\"b\",\"rows\":[{}]}}", rows.join(","));
     check_refused(&two_by_two, &["bad.json", "rule 4", "(col "]);
