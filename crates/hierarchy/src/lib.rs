@@ -23,6 +23,7 @@ pub mod graph;
 mod lowlevel;
 pub mod oracle;
 pub mod paths;
+pub mod report;
 mod topo;
 pub mod tour;
 pub mod train;
@@ -124,3 +125,6 @@ pub fn goal_index(maze: &maze::Maze, name: &str) -> Result<usize, HierError> {
         known: maze.goals.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", "),
     })
 }
+
+#[cfg(test)]
+mod tests;

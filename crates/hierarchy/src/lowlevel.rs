@@ -29,9 +29,13 @@ pub struct Arrival {
 
 /// What the high level needs from the layer below (§4.1).
 pub trait LowLevel {
-    /// Puts the robot at a start/goal/door pose (the supervisor reset of a new episode).
-    /// A pose in the approach cell of a junction facing into it stands at that door.
+    /// Puts the robot in a corridor cell with a heading (the supervisor reset of a new
+    /// episode at a start or goal). It has not recognised anything yet: if the pose
+    /// faces into a junction, driving forward recognises that door first.
     fn reset(&mut self, cell: Cell, heading: Heading) -> Result<(), HierError>;
+    /// Puts the robot at a door, ready to take one of its exits (the oracle measures
+    /// edges from there).
+    fn reset_at_door(&mut self, door: usize) -> Result<(), HierError>;
     /// Takes `exit` at the current door (or drives forward from a corridor, `exit` =
     /// [`Exit::Forward`]) until the next landmark, or until `cap_s` simulated seconds.
     fn take(&mut self, exit: Exit, cap_s: f32) -> Arrival;

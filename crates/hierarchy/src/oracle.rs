@@ -25,8 +25,7 @@ impl Oracle {
         for s in 0..world.len() {
             for a in 0..2 {
                 let Some(truth) = world.truth(s, a) else { continue };
-                let st = world.state(s);
-                if ll.reset(st.cell, st.heading).is_err() {
+                if world.place(ll, s).is_err() {
                     mismatches += 1;
                     continue;
                 }

@@ -122,6 +122,15 @@ impl TopologicalLowLevel {
                 }
             }
             t += (back.len() - 1) as f32 * self.cell_s();
+            if back.len() < 2 && origin_is_junction {
+                // Blocked right at the junction's exit: the robot turns back in the
+                // junction and faces it again from the blocked side.
+                let h = heading_between(cells[1], cells[0]).unwrap_or(Heading::E);
+                if let Some(d) = topo.door_approached(cells[1], h) {
+                    self.pos = Pos::Door(d);
+                    return Arrival { landmark: Some(Landmark::Door(d)), time_s: t };
+                }
+            }
             if back.len() < 2 {
                 // Blocked right in front of the start cell: stay there, turned around.
                 let h = heading_between(cells[1], cells[0]).unwrap_or(Heading::E);
@@ -163,10 +172,15 @@ impl LowLevel for TopologicalLowLevel {
         if !self.maze.is_open(cell) {
             return Err(HierError::Pose { cell, heading, why: "the cell is not open".into() });
         }
-        self.pos = match self.maze.topology().door_approached(cell, heading) {
-            Some(d) => Pos::Door(d),
-            None => Pos::Corridor(cell, heading),
-        };
+        self.pos = Pos::Corridor(cell, heading);
+        Ok(())
+    }
+
+    fn reset_at_door(&mut self, door: usize) -> Result<(), HierError> {
+        if door >= self.maze.topology().doors().len() {
+            return Err(HierError::LowLevel(format!("no door {door}")));
+        }
+        self.pos = Pos::Door(door);
         Ok(())
     }
 

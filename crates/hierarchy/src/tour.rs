@@ -165,8 +165,7 @@ impl Tour {
 
     fn put_at_goal(&mut self, ll: &mut dyn LowLevel, g: usize) -> Result<(), HierError> {
         if let Some([s, _]) = self.world.goal_states(g) {
-            let st = self.world.state(s);
-            ll.reset(st.cell, st.heading)?;
+            self.world.place(ll, s)?;
             self.state = s;
         }
         Ok(())

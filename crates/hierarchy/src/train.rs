@@ -257,8 +257,7 @@ impl Trainer {
 
     /// Starts an episode at state `start`.
     pub fn begin_at(&mut self, ll: &mut dyn LowLevel, start: usize) -> Result<(), HierError> {
-        let st = self.world.state(start);
-        ll.reset(st.cell, st.heading)?;
+        self.world.place(ll, start)?;
         self.visits[start] += 1;
         self.paths.begin(&self.world, start);
         self.running = Some(Running { start, state: start, steps: 0, reward_sum: 0.0, time_s: 0.0, detections: 0, trace: Vec::new() });
@@ -504,7 +503,7 @@ pub fn greedy_run(world: &World, q: &Table, goal: usize, ll: &mut dyn LowLevel, 
         states: vec![start],
         failure: String::new(),
     };
-    if ll.reset(st.cell, st.heading).is_err() {
+    if world.place(ll, start).is_err() {
         run.failure = "lost".into();
         return run;
     }

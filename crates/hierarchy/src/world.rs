@@ -246,6 +246,15 @@ impl World {
         self.truth.get(s)?.get(a)?.as_ref()
     }
 
+    /// Puts the robot of `ll` in state `s` (supervisor reset).
+    pub fn place(&self, ll: &mut dyn crate::LowLevel, s: usize) -> Result<(), crate::HierError> {
+        let st = &self.states[s];
+        match st.kind {
+            StateKind::Door(d) => ll.reset_at_door(d),
+            _ => ll.reset(st.cell, st.heading),
+        }
+    }
+
     /// The junction cell of a door state.
     pub fn junction_of(&self, s: usize) -> Option<Cell> {
         match self.states.get(s)?.kind {

@@ -1,0 +1,389 @@
+//! Tests of the high level over the topological stand-in: state space, stand-in model,
+//! blocked detection, learning against the oracle, multi-goal paths and tours, the
+//! dynamic experiment and the memory and knowledge files.
+
+use maze::{Cell, Heading, Maze, Start};
+
+use crate::dynamic::{BlockedMemory, DynamicConfig, run_dynamic};
+use crate::paths::{PathConfig, PathMemory, reverse_path};
+use crate::{
+    HlAction, HlConfig, LowLevel, Oracle, Planner, TopoConfig, TopologicalLowLevel, Tour, TourConfig, Trainer, World,
+    greedy_run,
+};
+
+fn maze_file(name: &str) -> Maze {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mazes").join(name);
+    match Maze::load(&path) {
+        Ok(m) => m,
+        Err(e) => panic!("{e}"),
+    }
+}
+
+fn topo(m: &Maze) -> TopologicalLowLevel {
+    TopologicalLowLevel::new(m, TopoConfig::default())
+}
+
+fn trained(m: &Maze, goal: usize, starts: Vec<usize>, episodes: usize, seed: u64) -> Trainer {
+    let world = World::new(m);
+    let mut ll = topo(m);
+    let mut t = Trainer::new(world, goal, starts, HlConfig::default(), seed).expect("trainer");
+    for _ in 0..episodes {
+        t.run_episode(&mut ll).expect("episode");
+    }
+    t
+}
+
+#[track_caller]
+fn check_counts(file: &str, doors: usize, states: usize) {
+    let m = maze_file(file);
+    let w = World::new(&m);
+    assert_eq!(m.topology().doors().len(), doors, "{file} doors");
+    assert_eq!(w.len(), states, "{file} states");
+    for (s, st) in w.states().iter().enumerate() {
+        assert_eq!(w.states().iter().filter(|x| x.label == st.label).count(), 1, "{file}: label {} twice", st.label);
+        if let Some(f) = w.flip(s) {
+            assert_eq!(w.flip(f), Some(s));
+            assert_eq!(w.state(f).heading, st.heading.opposite());
+        }
+    }
+}
+
+#[test]
+fn state_space_counts() {
+    // 3 doors per junction (§4.2.1: 12 and 33), 2 facings per goal and per start off a goal.
+    check_counts("maze1.json", 12, 12 + 2 + 4 * 2);
+    check_counts("maze2.json", 33, 33 + 2 + 4 * 2);
+    check_counts("city.json", 33, 33 + 5 * 2);
+}
+
+#[test]
+fn reverse_is_an_involution_and_mirrors_the_thesis_example() {
+    let m = maze_file("maze2.json");
+    let w = World::new(&m);
+    for s in 0..m.topology().doors().len() {
+        for a in 0..2 {
+            let (s2, a2) = w.reverse(s, a).expect("door reverse");
+            assert_eq!(w.reverse(s2, a2), Some((s, a)), "{}", w.label(s));
+            let name = |s: usize, a: usize| format!("{}+{}", w.label(s), w.actions(s)[a].name());
+            // §4.3: fl + left reverses to lr + right.
+            if w.label(s).starts_with("fl") && w.actions(s)[a] == HlAction::Exit(maze::Exit::Left) {
+                assert!(name(s2, a2).starts_with("lr") && name(s2, a2).ends_with("+right"), "{}", name(s2, a2));
+            }
+        }
+    }
+}
+
+#[test]
+fn stand_in_drives_the_true_topology() {
+    for file in ["maze1.json", "maze2.json", "city.json"] {
+        let m = maze_file(file);
+        let w = World::new(&m);
+        let mut ll = topo(&m);
+        for s in 0..w.len() {
+            for a in 0..2 {
+                let Some(t) = w.truth(s, a) else { continue };
+                w.place(&mut ll, s).expect("reset");
+                let (next, dt) = match w.actions(s)[a] {
+                    HlAction::Invert => (w.flip(s), ll.invert().expect("invert")),
+                    HlAction::Exit(e) => {
+                        let arr = ll.take(e, 1e4);
+                        (arr.landmark.and_then(|l| w.state_of(l)), arr.time_s)
+                    }
+                };
+                assert_eq!(next, Some(t.next), "{file} {} {}", w.label(s), w.actions(s)[a].name());
+                let min = t.length_m / TopoConfig::default().speed_mps;
+                assert!(dt >= min - 1e-3 && dt > 0.0, "{file} {}: {dt} s for {} m", w.label(s), t.length_m);
+                assert!(!w.is_blocked_return(s, a, t.next), "{file} {}: open corridor seen as blocked", w.label(s));
+            }
+        }
+    }
+}
+
+#[test]
+fn a_block_sends_the_robot_back_and_is_detected() {
+    let m = maze_file("maze2.json");
+    let w = World::new(&m);
+    let mut n_checked = 0;
+    for s in 0..m.topology().doors().len() {
+        for a in 0..2 {
+            let Some(t) = w.truth(s, a) else { continue };
+            // Block the middle straight cell of the corridor, if it has one.
+            let Some(&c) = t.cells.iter().skip(1).find(|&&c| m.class(c) == maze::CellClass::Corridor && m.goals.iter().all(|g| g.cell != c))
+            else {
+                continue;
+            };
+            if t.dead_end {
+                continue;
+            }
+            let mut ll = topo(&m);
+            ll.set_blocked(&[c]);
+            w.place(&mut ll, s).expect("reset");
+            let HlAction::Exit(e) = w.actions(s)[a] else { continue };
+            let arr = ll.take(e, 1e4);
+            let back = arr.landmark.and_then(|l| w.state_of(l)).expect("arrives somewhere");
+            assert_eq!(w.junction_of(back), w.junction_of(s), "{} blocked at {c}", w.label(s));
+            assert!(w.is_blocked_return(s, a, back), "{} blocked at {c}: not detected", w.label(s));
+            n_checked += 1;
+        }
+    }
+    assert!(n_checked > 20, "only {n_checked} corridors checked");
+}
+
+#[test]
+fn reward_is_eq_4_1() {
+    let c = HlConfig::default();
+    let check = |t: f32, goal: bool, charge: bool, want: f32| {
+        let cfg = HlConfig { charge_final_leg: charge, ..c };
+        assert!((cfg.reward(t, goal) - want).abs() < 1e-4, "t {t} goal {goal} charge {charge}");
+    };
+    check(36.0, false, true, -5.0);
+    check(7.2, false, false, -1.0);
+    check(36.0, true, false, 100.0);
+    check(36.0, true, true, 95.0);
+}
+
+#[track_caller]
+fn check_learns(m: &Maze, episodes: usize, seed: u64) {
+    let t = trained(m, 0, World::new(m).start_states().to_vec(), episodes, seed);
+    let mut ll = topo(m);
+    let oracle = Oracle::measure(t.world(), &mut ll, 1e4);
+    let w = t.world();
+    let bad: Vec<String> = (0..w.len())
+        .flat_map(|s| (0..2).map(move |a| (s, a)))
+        .filter(|&(s, a)| w.truth(s, a).map(|x| x.next) != oracle.edges()[s][a].map(|e| e.next))
+        .map(|(s, a)| format!("{}+{} truth {:?} driven {:?}", w.label(s), w.actions(s)[a].name(), w.truth(s, a).map(|x| w.label(x.next)), oracle.edges()[s][a].map(|e| w.label(e.next))))
+        .collect();
+    assert!(bad.is_empty(), "{}: {bad:?}", m.name);
+    for &s in t.starts() {
+        let run = t.greedy(&mut ll, s);
+        let o = oracle.time(t.world(), s, 0).expect("oracle route");
+        assert!(run.reached, "{} seed {seed}: {} did not reach ({})", m.name, run.start, run.failure);
+        assert!(run.time_s <= o * 1.05, "{} seed {seed}: {} took {} s, oracle {o} s", m.name, run.start, run.time_s);
+    }
+    assert!(t.episodes().iter().all(|e| e.reached || e.capped));
+}
+
+#[test]
+fn learns_routes_within_5_percent_of_the_oracle() {
+    for seed in [1, 7] {
+        check_learns(&maze_file("maze1.json"), 300, seed);
+        check_learns(&maze_file("maze2.json"), 500, seed);
+    }
+}
+
+#[test]
+fn learns_on_a_maze_it_was_never_tuned_on() {
+    // A ladder with rungs of different lengths, a dead-end stub and a goal in a rung.
+    let rows = [
+        "###########",
+        "#.........#",
+        "#.#.#####.#",
+        "#.#.#####.#",
+        "#...#.....#",
+        "#.###.###.#",
+        "#.###.###.#",
+        "#.........#",
+        "###.#######",
+        "###.#######",
+        "###########",
+    ];
+    let m = Maze::from_rows("ladder", &rows).expect("valid maze");
+    let m = m.with_goals(vec![maze::Goal { name: "g".into(), cell: Cell::new(7, 4) }]).expect("goal");
+    let starts = vec![
+        Start { cell: Cell::new(1, 2), heading: Heading::N },
+        Start { cell: Cell::new(3, 8), heading: Heading::N },
+        Start { cell: Cell::new(6, 7), heading: Heading::W },
+    ];
+    let m = m.with_starts(starts).expect("starts");
+    for seed in [2, 3] {
+        check_learns(&m, 300, seed);
+    }
+}
+
+#[test]
+fn episodes_hitting_the_cap_are_counted() {
+    let m = maze_file("maze2.json");
+    let w = World::new(&m);
+    let cfg = HlConfig { episode_cap_s: 20.0, ..HlConfig::default() };
+    let mut t = Trainer::new(w.clone(), 0, w.start_states().to_vec(), cfg, 1).expect("trainer");
+    let mut ll = topo(&m);
+    for _ in 0..20 {
+        let e = t.run_episode(&mut ll).expect("episode");
+        assert!(e.reached != e.capped);
+        assert!(e.capped || e.time_s <= 20.0 + 1e-3);
+    }
+    assert!(t.episodes().iter().any(|e| e.capped), "a 20 s cap never hit on maze 2");
+}
+
+#[test]
+fn a_looping_greedy_policy_is_reported() {
+    let m = maze_file("maze1.json");
+    let w = World::new(&m);
+    let mut ll = topo(&m);
+    // An all-zero table with invert first everywhere turns on the spot forever.
+    let mut q = tabular::Table::new(w.len(), 2);
+    for s in 0..w.len() {
+        if let Some(a) = w.action_index(s, HlAction::Invert) {
+            q.set(s, a, 1.0);
+        }
+    }
+    let run = greedy_run(&w, &q, 0, &mut ll, w.start_states()[0], &HlConfig::default());
+    assert!(!run.reached);
+    assert_eq!(run.failure, "loop");
+}
+
+fn city_trainer(seed: u64) -> Trainer {
+    let m = maze_file("city.json");
+    let w = World::new(&m);
+    let gym = m.goal_index("gym").expect("gym");
+    let starts: Vec<usize> = (0..m.goals.len()).filter(|&g| g != gym).filter_map(|g| w.goal_states(g)).flatten().collect();
+    trained(&m, gym, starts, 600, seed)
+}
+
+fn city_tour(t: &Trainer, planner: Planner, block: &[Cell]) -> crate::TourReport {
+    let m = t.world().maze().clone();
+    let route = ["home", "library", "gym", "restaurant", "home"].map(|n| m.goal_index(n).expect("goal")).to_vec();
+    let mut ll = topo(&m);
+    ll.set_blocked(block);
+    let oracle = Oracle::measure(t.world(), &mut ll, 1e4);
+    let mut tour = Tour::new(t, route, TourConfig { planner, ..TourConfig::default() }, Some(oracle)).expect("tour");
+    tour.run(&mut ll).expect("tour runs")
+}
+
+#[test]
+fn memorised_paths_reverse_into_working_paths() {
+    let t = city_trainer(3);
+    let w = t.world();
+    let mut n = 0;
+    for p in t.paths().paths() {
+        let policy = reverse_path(w, p, true);
+        // Drive it from the arrival facing of the memorised path.
+        let mut ll = topo(w.maze());
+        let st = w.state(p.arrival);
+        ll.reset(st.cell, st.heading).expect("reset");
+        let mut s = p.arrival;
+        let mut reached = false;
+        for _ in 0..50 {
+            let Some(&a) = policy.actions.get(&s) else { break };
+            s = match w.actions(s)[a] {
+                HlAction::Invert => {
+                    ll.invert().expect("invert");
+                    w.flip(s).expect("flip")
+                }
+                HlAction::Exit(e) => match ll.take(e, 1e4).landmark.and_then(|l| w.state_of(l)) {
+                    Some(x) => x,
+                    None => break,
+                },
+            };
+            if w.goal_of(s) == Some(p.from) {
+                reached = true;
+                break;
+            }
+        }
+        assert!(reached, "reversed {} → {} does not lead back", w.maze().goals[p.to].name, w.maze().goals[p.from].name);
+        n += 1;
+    }
+    assert!(n >= 6, "only {n} memorised paths");
+}
+
+#[test]
+fn city_tour_meets_the_oracle_bars() {
+    for seed in [1, 2] {
+        let t = city_trainer(seed);
+        for (planner, bar) in [(Planner::Memorised, 1.10), (Planner::Graph, 1.02)] {
+            let r = city_tour(&t, planner, &[]);
+            assert!(r.all_reached, "{planner:?} seed {seed}: {:?}", r.legs);
+            let o = r.oracle_total_s.expect("oracle");
+            assert!(r.total_time_s <= o * bar, "{planner:?} seed {seed}: {} s vs oracle {o} s", r.total_time_s);
+        }
+    }
+}
+
+#[test]
+fn a_tour_adapts_to_a_block() {
+    let t = city_trainer(1);
+    for planner in [Planner::Memorised, Planner::Graph] {
+        // (1, 4) lies on home → library's best route.
+        let r = city_tour(&t, planner, &[Cell::new(1, 4)]);
+        assert!(r.all_reached, "{planner:?}: {:?}", r.legs);
+        assert!(r.legs.iter().map(|l| l.blocked_detections).sum::<usize>() >= 1, "{planner:?}: block never detected");
+    }
+}
+
+#[test]
+fn dynamic_detects_adapts_and_rediscovers() {
+    let m = maze_file("maze2.json");
+    let mut t = trained(&m, 0, World::new(&m).start_states().to_vec(), 500, 1);
+    let mut ll = topo(&m);
+    let start = t.starts()[1];
+    let block = [Cell::new(13, 1)];
+    let r = run_dynamic(&mut t, &mut ll, start, &block, &DynamicConfig::default()).expect("dynamic");
+    assert!(r.block_on_route, "the block is not on {:?}", r.before.path);
+    assert!(r.blocked.detected && r.blocked.reached);
+    assert!(r.blocked.episodes_to_adapt.is_some(), "never adapted");
+    assert!(r.blocked.greedy.time_s > r.before.time_s);
+    assert!(r.reopened.rediscovered, "{:?}", r.reopened.greedy.path);
+    assert!((r.reopened.greedy.time_s - r.before.time_s).abs() < 0.5);
+}
+
+#[test]
+fn memory_file_round_trips_and_names_bad_labels() {
+    let m = maze_file("maze2.json");
+    let w = World::new(&m);
+    let mut mem = BlockedMemory::default();
+    mem.insert(&w, 7, 1, &[(w.start_states()[0], 0), (3, 1), (3, 0)]);
+    let text = mem.to_json(&w);
+    let back = BlockedMemory::from_json(&w, "mem.json", &text).expect("round trip");
+    assert_eq!(back, mem);
+    assert_eq!(back.entries()[0].via.len(), 2, "loop through state 3 not erased");
+    let bad = text.replace(&format!("\"{}\"", w.label(7)), "\"fr99\"");
+    let err = BlockedMemory::from_json(&w, "mem.json", &bad).expect_err("unknown label").to_string();
+    assert!(err.contains("mem.json") && err.contains("fr99"), "{err}");
+    let dir = std::env::temp_dir().join(format!("hl-mem-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("tmp dir");
+    let path = dir.join("memory.json");
+    assert_eq!(BlockedMemory::load(&w, &path).expect("missing is empty"), BlockedMemory::default());
+    mem.save(&w, &path).expect("save");
+    assert_eq!(BlockedMemory::load(&w, &path).expect("load"), mem);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn knowledge_table_round_trips() {
+    let t = city_trainer(2);
+    let table = t.knowledge_table();
+    let bytes = table.to_bytes(tabular::Format::Dense);
+    let loaded = tabular::Table::from_bytes(&bytes).expect("table");
+    let mut t2 = Trainer::new(t.world().clone(), t.goal(), t.starts().to_vec(), HlConfig::default(), 99).expect("trainer");
+    t2.load_knowledge(loaded).expect("knowledge");
+    assert_eq!(t2.q().values(), t.q().values());
+    assert_eq!(t2.paths().paths().count(), t.paths().paths().count());
+    let a = city_tour(&t, Planner::Graph, &[]);
+    let b = city_tour(&t2, Planner::Graph, &[]);
+    assert_eq!(a, b);
+    let other = maze_file("maze2.json");
+    let mut t3 = Trainer::new(World::new(&other), 0, World::new(&other).start_states().to_vec(), HlConfig::default(), 1).expect("t3");
+    assert!(t3.load_knowledge(t.knowledge_table()).is_err());
+}
+
+#[test]
+fn path_memory_keeps_the_faster_path() {
+    let m = maze_file("city.json");
+    let w = World::new(&m);
+    let [h0, _] = w.goal_states(0).expect("home");
+    let [l0, _] = w.goal_states(1).expect("library");
+    let mut mem = PathMemory::new(PathConfig::default());
+    mem.begin(&w, h0);
+    mem.observe(&w, h0, 0, 10.0, Some(5));
+    mem.observe(&w, 5, 0, 10.0, Some(l0));
+    assert_eq!(mem.get(0, 1).map(|p| p.time_s()), Some(20.0));
+    mem.begin(&w, h0);
+    mem.observe(&w, h0, 0, 30.0, Some(l0));
+    assert_eq!(mem.get(0, 1).map(|p| p.time_s()), Some(20.0), "a slower path replaced a faster one");
+    mem.begin(&w, h0);
+    mem.observe(&w, h0, 0, 5.0, Some(6));
+    mem.observe(&w, 6, 1, 5.0, Some(6));
+    mem.observe(&w, 6, 0, 5.0, Some(l0));
+    let p = mem.get(0, 1).expect("path");
+    assert_eq!(p.steps.len(), 2, "loop at state 6 not erased");
+}
