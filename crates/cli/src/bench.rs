@@ -67,6 +67,14 @@ fn start_poses(m: &Maze) -> Vec<Pose> {
     poses
 }
 
+/// CPU time this thread has run, seconds (Linux `/proc/thread-self/schedstat`; `None`
+/// elsewhere). On a shared machine steps per CPU second is the steadier figure.
+fn thread_cpu_seconds() -> Option<f64> {
+    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
+    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
+    Some(ns as f64 * 1e-9)
+}
+
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
@@ -80,6 +88,7 @@ pub fn run(args: Args) -> CmdResult {
     let mut teleports = 0u64;
     let (mut action, mut hold) = (ACTIONS[0], 0u32);
 
+    let cpu0 = thread_cpu_seconds();
     let t0 = Instant::now();
     let mut steps = 0u64;
     let elapsed = loop {
@@ -103,7 +112,9 @@ pub fn run(args: Args) -> CmdResult {
         }
     };
 
+    let cpu = cpu0.zip(thread_cpu_seconds()).map(|(a, b)| b - a).filter(|&c| c > 0.0);
     let steps_per_s = steps as f64 / elapsed;
+    let steps_per_cpu_s = cpu.map(|c| steps as f64 / c);
     let sim_seconds = sim.time_s();
     let realtime_factor = sim_seconds / elapsed;
     let json = json!({
@@ -117,6 +128,8 @@ pub fn run(args: Args) -> CmdResult {
         "wall_seconds": elapsed,
         "sim_seconds": sim_seconds,
         "steps_per_s": steps_per_s,
+        "cpu_seconds": cpu,
+        "steps_per_cpu_s": steps_per_cpu_s,
         "realtime_factor": realtime_factor,
         "collisions": sim.collisions(),
         "teleports": teleports,
@@ -124,12 +137,13 @@ pub fn run(args: Args) -> CmdResult {
     });
     let text = format!(
         "bench {} ({}): {} control steps in {:.2} s on one thread\n  \
-         {:.0} steps/s, realtime factor {:.0}× ({:.0} simulated s), {} collisions\n",
+         {:.0} steps/s ({} per CPU second), realtime factor {:.0}× ({:.0} simulated s), {} collisions\n",
         m.name,
         args.maze.display(),
         steps,
         elapsed,
         steps_per_s,
+        steps_per_cpu_s.map_or_else(|| "n/a".to_string(), |r| format!("{r:.0}")),
         realtime_factor,
         sim_seconds,
         sim.collisions(),
