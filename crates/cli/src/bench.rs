@@ -58,11 +58,11 @@ fn start_poses(m: &Maze) -> Vec<Pose> {
             Pose::new(x, y, s.heading.angle())
         })
         .collect();
-    if poses.is_empty() {
-        if let Some(c) = m.cells().find(|&c| !m.is_solid(c)) {
-            let (x, y) = m.cell_center(c);
-            poses.push(Pose::new(x, y, 0.0));
-        }
+    if poses.is_empty()
+        && let Some(c) = m.cells().find(|&c| !m.is_solid(c))
+    {
+        let (x, y) = m.cell_center(c);
+        poses.push(Pose::new(x, y, 0.0));
     }
     poses
 }
