@@ -74,7 +74,10 @@ pub struct SimConfig {
     pub robot: EPuck,
     /// The six Sharp sensors (all alike).
     pub sensor: SharpSensor,
-    /// Physics sub-step, seconds (Webots `basicTimeStep` = 16 ms, §3.1.1).
+    /// Physics sub-step, seconds (Webots `basicTimeStep` = 16 ms, §3.1.1). Collisions are
+    /// checked at the end of each sub-step, so the travel per sub-step
+    /// ([`SimConfig::max_substep_travel`], 2.0 mm by default) must stay well below the
+    /// body radius.
     pub physics_dt: f32,
     /// Physics sub-steps per control step (4 → the controller's 64 ms `TIME_STEP`).
     pub substeps: u32,

@@ -95,8 +95,8 @@ fn clamp_speed(w: f32, max: f32) -> f32 {
 }
 
 impl Sim {
-    /// A simulator over `walls` with the robot at `pose` (refused poses fall back to
-    /// the given `fallback`, which the caller guarantees free).
+    /// A simulator over `walls` with the robot at `pose`. A pose `set_pose` would refuse
+    /// is kept anyway (the robot then cannot translate until teleported).
     pub(crate) fn from_walls(walls: Walls, config: SimConfig, seed: u64, pose: Pose) -> Sim {
         let mut sim = Sim {
             config,
@@ -209,6 +209,19 @@ impl Sim {
     /// evaluation use only).
     pub fn true_distances(&self) -> [f32; SENSOR_COUNT] {
         self.true_distances
+    }
+
+    /// World-frame end points `(x, y)` of the six rays at the robot's readings (for
+    /// drawing; they start at the body centre, [`Sim::pose`]).
+    pub fn ray_ends(&self) -> [(f32, f32); SENSOR_COUNT] {
+        let Pose { x, y, theta } = self.pose;
+        let (s, c) = libm::sincosf(theta);
+        let mut out = [(x, y); SENSOR_COUNT];
+        for (i, &(dc, ds)) in SENSOR_DIRS.iter().enumerate() {
+            let d = self.readings[i];
+            out[i] = (x + d * (c * dc - s * ds), y + d * (s * dc + c * ds));
+        }
+        out
     }
 
     /// Simulated time since construction, seconds.

@@ -51,6 +51,9 @@ fn centred_robot_in_a_corridor_reads_half_width_sideways() {
     let want = [0.30, side45, 0.15, 0.30, 0.15, side45];
     check_readings(s.readings(), want, 1e-4);
     check_readings(&s.true_distances(), want, 1e-5);
+    let ends = s.ray_ends();
+    assert!((ends[2].1 - (y + 0.15)).abs() < 1e-4 && (ends[2].0 - x).abs() < 1e-4, "{ends:?}");
+    assert!((ends[5].0 - (x + 0.15)).abs() < 1e-4 && (ends[5].1 - (y - 0.15)).abs() < 1e-4, "{ends:?}");
     // Facing north, across the corridor: front and back see the walls, the diagonals
     // the same walls at 45°, left and right the far ends.
     s.set_pose(Pose::new(x, y, FRAC_PI_2)).expect("free");
