@@ -42,7 +42,7 @@ pub fn run(args: Args) -> CmdResult {
     let goal = pick_goal(&maze, args.goal.as_deref())?;
     maze.with_blocked(args.block.clone()).map_err(|e| e.to_string())?;
     let world = World::new(&maze);
-    let mut ll = low_level(args.common.low_level, &maze)?;
+    let mut ll = low_level(&args.common, &maze, args.common.seed)?;
     let mut trainer = Trainer::new(world.clone(), goal, world.start_states().to_vec(), args.common.config(), args.common.seed)
         .map_err(|e| e.to_string())?;
     let wall = train(&mut trainer, ll.as_mut(), args.episodes)?;

@@ -7,10 +7,9 @@
 use std::path::PathBuf;
 
 use hierarchy::{Planner, Tour, TourConfig, Trainer, World};
-use serde_json::json;
 
 use crate::output::{CmdResult, Report};
-use crate::train::{Common, config_json, load_maze, low_level, oracle, train};
+use crate::train::{Common, load_maze, low_level, oracle, train};
 
 /// The leg planner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -79,7 +78,7 @@ pub fn multi_goal_trainer(
         trainer.load_knowledge(table).map_err(|e| format!("{}: {e}", path.display()))?;
         return Ok((trainer, None, true));
     }
-    let mut ll = low_level(common.low_level, maze)?;
+    let mut ll = low_level(common, maze, common.seed)?;
     let wall = train(&mut trainer, ll.as_mut(), episodes)?;
     if let Some(path) = q {
         trainer.knowledge_table().write_file(path, tabular::Format::Dense).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -103,9 +102,9 @@ pub fn run(args: Args) -> CmdResult {
     let (trainer, wall, loaded) =
         multi_goal_trainer(&args.common, &maze, &world, train_goal, args.episodes, args.q.as_deref())?;
     let blocked_maze = maze.with_blocked(args.block.clone()).map_err(|e| e.to_string())?;
-    let mut ll = low_level(args.common.low_level, &blocked_maze)?;
+    let mut ll = low_level(&args.common, &blocked_maze, args.common.seed.wrapping_add(1))?;
     ll.set_blocked(&args.block);
-    let oracle = oracle(args.common.low_level, &blocked_maze, &world)?;
+    let oracle = oracle(&args.common, &blocked_maze, &world)?;
     let planner = match args.planner {
         PlannerArg::Memorised => Planner::Memorised,
         PlannerArg::Graph => Planner::Graph,
@@ -117,16 +116,6 @@ pub fn run(args: Args) -> CmdResult {
         crate::hl_svg::tour_figure(path, &world, &report, ll.name(), &args.block)?;
     }
     let ratio = report.oracle_total_s.map(|o| report.total_time_s / o);
-    let paths: Vec<_> = trainer
-        .paths()
-        .paths()
-        .map(|p| {
-            json!({
-                "from": maze.goals[p.from].name, "to": maze.goals[p.to].name, "time_s": p.time_s(),
-                "states": p.steps.iter().map(|s| world.label(s.state).to_string()).chain([world.label(p.arrival).to_string()]).collect::<Vec<_>>(),
-            })
-        })
-        .collect();
     let mut text = format!(
         "{} tour ({} planner, low level {}, {} training episodes towards {}{})\n",
         maze.name,
@@ -158,15 +147,15 @@ pub fn run(args: Args) -> CmdResult {
         report.oracle_total_s.map_or("-".into(), |o| format!("{o:.1} s")),
         ratio.map_or("-".into(), |r| format!("{r:.3}"))
     ));
-    let json = json!({
-        "maze": maze.name, "low_level": ll.name(), "planner": match planner { Planner::Memorised => "memorised", Planner::Graph => "graph" },
-        "train_goal": maze.goals[train_goal].name, "episodes": if loaded { None } else { Some(args.episodes) },
-        "loaded": loaded, "train_wall_s": wall,
-        "blocked": args.block.iter().map(|c| [c.col, c.row]).collect::<Vec<_>>(),
-        "legs": report.legs, "total_time_s": report.total_time_s, "oracle_total_s": report.oracle_total_s,
-        "ratio_to_oracle": ratio, "all_reached": report.all_reached,
-        "memorised_paths": paths,
-        "config": config_json(trainer.config()),
-    });
+    // One report builder for the CLI and the page (hierarchy::report).
+    let ctx = hierarchy::report::TourContext {
+        planner,
+        low_level: ll.name(),
+        episodes: if loaded { None } else { Some(args.episodes) },
+        loaded,
+        train_wall_s: wall,
+        blocked: &args.block,
+    };
+    let json = hierarchy::report::tour_json(&trainer, &report, &ctx);
     Ok(Report { json, text, status: 0 })
 }

@@ -6,8 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use hierarchy::{HlConfig, LowLevel, Oracle, TopoConfig, TopologicalLowLevel, Trainer, World};
-use serde_json::{Value, json};
+use hierarchy::{HlConfig, LowLevel, Oracle, SimLowLevel, TopoConfig, TopologicalLowLevel, Trainer, World};
+use serde_json::Value;
 
 use crate::output::{CmdResult, Report};
 
@@ -29,9 +29,14 @@ pub struct Common {
     /// Random seed (episodes' starts, ε-greedy draws).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Which low level: the topological stand-in or the simulator with skills.
+    /// Which low level: the topological stand-in or the simulator with skills. The
+    /// default stays `topo` while the learned skills miss many door exits (see
+    /// `cargo run -p hierarchy --example probe_sim`); every report names the one used.
     #[arg(long = "low-level", value_enum, default_value_t = LowLevelKind::Topo)]
     pub low_level: LowLevelKind,
+    /// The low-level tables (forward/left/right.table) for `--low-level sim`.
+    #[arg(long, default_value = "web/tables")]
+    pub skills: PathBuf,
     /// Learning rate α (§4.2.1).
     #[arg(long, default_value_t = HlConfig::default().alpha)]
     pub alpha: f32,
@@ -77,11 +82,14 @@ pub fn load_maze(path: &Path) -> Result<maze::Maze, String> {
     maze::Maze::load(path).map_err(|e| e.to_string())
 }
 
-/// Builds the chosen low level for `maze`.
-pub fn low_level(kind: LowLevelKind, maze: &maze::Maze) -> Result<Box<dyn LowLevel>, String> {
-    match kind {
+/// Builds the chosen low level for `maze` (`seed` seeds the simulator's noise and slip).
+pub fn low_level(common: &Common, maze: &maze::Maze, seed: u64) -> Result<Box<dyn LowLevel>, String> {
+    match common.low_level {
         LowLevelKind::Topo => Ok(Box::new(TopologicalLowLevel::new(maze, TopoConfig::default()))),
-        LowLevelKind::Sim => Err("--low-level sim: the skills driver is not integrated yet; use --low-level topo".into()),
+        LowLevelKind::Sim => {
+            let skills = skills::Skills::load(&common.skills).map_err(|e| e.to_string())?;
+            Ok(Box::new(SimLowLevel::new(maze, skills, sim::SimConfig::default(), skills::DriverConfig::default(), seed)))
+        }
     }
 }
 
@@ -100,8 +108,8 @@ pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<usize, String>
 }
 
 /// Measures the oracle with a fresh low level of the same kind.
-pub fn oracle(kind: LowLevelKind, maze: &maze::Maze, world: &World) -> Result<Oracle, String> {
-    let mut ll = low_level(kind, maze)?;
+pub fn oracle(common: &Common, maze: &maze::Maze, world: &World) -> Result<Oracle, String> {
+    let mut ll = low_level(common, maze, common.seed ^ 0x6f72_6163)?;
     Ok(Oracle::measure(world, ll.as_mut(), 600.0))
 }
 
@@ -138,39 +146,17 @@ pub fn run(args: Args) -> CmdResult {
     let maze = load_maze(&args.common.maze)?;
     let goal = pick_goal(&maze, args.goal.as_deref())?;
     let world = World::new(&maze);
-    let mut ll = low_level(args.common.low_level, &maze)?;
+    let mut ll = low_level(&args.common, &maze, args.common.seed)?;
     let starts = world.start_states().to_vec();
     let mut trainer =
         Trainer::new(world.clone(), goal, starts, args.common.config(), args.common.seed).map_err(|e| e.to_string())?;
     let wall_s = train(&mut trainer, ll.as_mut(), args.episodes)?;
-    let oracle = oracle(args.common.low_level, &maze, &world)?;
+    let oracle = oracle(&args.common, &maze, &world)?;
 
-    let mut greedy = Vec::new();
-    let mut text = String::new();
-    let mut all_ok = true;
-    for &s in trainer.starts() {
-        let run = trainer.greedy(ll.as_mut(), s);
-        let o = oracle.time(&world, s, goal);
-        let within = o.map(|o| run.reached && run.time_s <= o * 1.05);
-        all_ok &= within == Some(true);
-        text.push_str(&format!(
-            "  {:<12} reached {:<5} time {:7.1} s  oracle {:>7} s  path {}\n",
-            run.start,
-            run.reached,
-            run.time_s,
-            o.map_or("-".into(), |o| format!("{o:.1}")),
-            run.path.join(" ")
-        ));
-        greedy.push(json!({
-            "start": run.start, "reached": run.reached, "time_s": run.time_s,
-            "oracle_time_s": o, "within_5pct": within, "path": run.path,
-            "oracle_path": oracle.route(&world, s, goal), "failure": run.failure,
-        }));
-    }
     let eps = trainer.episodes();
-    let visits: serde_json::Map<String, Value> =
-        world.states().iter().zip(trainer.visits()).map(|(st, &v)| (st.label.clone(), json!(v))).collect();
     let capped = eps.iter().filter(|e| e.capped).count();
+    // One report builder for the CLI and the page (hierarchy::report).
+    let json = hierarchy::report::train_json(&trainer, ll.as_mut(), &oracle, wall_s);
     if let Some(path) = &args.out {
         save_table(trainer.q(), path)?;
     }
@@ -178,27 +164,17 @@ pub fn run(args: Args) -> CmdResult {
         let runs = greedy_runs(&trainer, ll.as_mut());
         crate::hl_svg::train_figures(dir, &trainer, &runs, ll.name())?;
     }
-    let json = json!({
-        "maze": maze.name, "goal": maze.goals[goal].name, "low_level": ll.name(),
-        "states": world.len(),
-        "door_states": maze.topology().doors().len(),
-        "state_labels": world.states().iter().map(|s| s.label.clone()).collect::<Vec<_>>(),
-        "episodes": eps.len(),
-        "steps_per_episode": eps.iter().map(|e| e.steps).collect::<Vec<_>>(),
-        "reward_per_episode": eps.iter().map(|e| e.reward_sum).collect::<Vec<_>>(),
-        "time_per_episode_s": eps.iter().map(|e| e.time_s).collect::<Vec<_>>(),
-        "start_per_episode": eps.iter().map(|e| e.start.clone()).collect::<Vec<_>>(),
-        "visits": visits,
-        "q": world.states().iter().enumerate().map(|(i, st)| (st.label.clone(), json!({
-            world.actions(i)[0].name(): trainer.q().get(i, 0), world.actions(i)[1].name(): trainer.q().get(i, 1)
-        }))).collect::<serde_json::Map<String, Value>>(),
-        "capped_episodes": capped,
-        "greedy": greedy,
-        "all_within_5pct_of_oracle": all_ok,
-        "oracle_mismatches": oracle.mismatches,
-        "train_wall_s": wall_s,
-        "config": config_json(trainer.config()),
-    });
+    let mut text = String::new();
+    for row in json["greedy"].as_array().into_iter().flatten() {
+        text.push_str(&format!(
+            "  {:<12} reached {:<5} time {:7.1} s  oracle {:>7} s  path {}\n",
+            row["start"].as_str().unwrap_or(""),
+            row["reached"].as_bool().unwrap_or(false),
+            row["time_s"].as_f64().unwrap_or(0.0),
+            row["oracle_time_s"].as_f64().map_or("-".into(), |o| format!("{o:.1}")),
+            row["path"].as_array().into_iter().flatten().filter_map(|p| p.as_str()).collect::<Vec<_>>().join(" ")
+        ));
+    }
     let text = format!(
         "{} → {} ({} states, {} episodes, {} capped, {:.3} s wall, low level {})\n{text}",
         maze.name,
@@ -217,14 +193,9 @@ pub fn greedy_runs(trainer: &Trainer, ll: &mut dyn LowLevel) -> Vec<hierarchy::G
     trainer.starts().iter().map(|&s| trainer.greedy(ll, s)).collect()
 }
 
-/// The hyper-parameters as JSON.
+/// The hyper-parameters as JSON (hierarchy::report's, shared with the page).
 pub fn config_json(c: &HlConfig) -> Value {
-    json!({
-        "alpha": c.alpha, "gamma": c.gamma, "epsilon": c.epsilon,
-        "goal_reward": c.goal_reward, "time_penalty": c.time_penalty,
-        "charge_final_leg": c.charge_final_leg, "episode_cap_s": c.episode_cap_s,
-        "max_decisions": c.max_decisions, "invert": c.invert, "q_init": c.q_init, "block_replays": c.block_replays, "blocked_epsilon": c.blocked_epsilon,
-    })
+    hierarchy::report::config_json(c)
 }
 
 /// Saves a Q table in the tabular file format.

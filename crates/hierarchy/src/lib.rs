@@ -5,9 +5,9 @@
 //! * [`World`] — the state space: doors (3 per junction), goal and start facings;
 //!   two actions each (a door's exits, or forward / invert direction in a corridor).
 //! * [`LowLevel`] — what the layer below must do: reset, take an exit to the next
-//!   landmark, invert, place obstacles. [`TopologicalLowLevel`] is a fast stand-in
-//!   over the topology (a test double); the real one drives the simulator with the
-//!   learned skills.
+//!   landmark, invert, place obstacles. [`SimLowLevel`] drives the simulated E-puck
+//!   with the learned skills; [`TopologicalLowLevel`] is a fast stand-in over the
+//!   topology (a test double and quick model).
 //! * [`Trainer`] — Q-learning episodes (§4.2, Eq. 4.1), one decision at a time, with
 //!   visits, steps, reward sums, Alg. 6's path memory and the experience graph.
 //! * [`Oracle`] — shortest-time routes over the true topology with driven edge times.
@@ -23,6 +23,7 @@ pub mod graph;
 mod lowlevel;
 pub mod oracle;
 pub mod paths;
+mod sim_ll;
 pub mod report;
 mod topo;
 pub mod tour;
@@ -33,6 +34,7 @@ pub use dynamic::{BlockedMemory, DynamicConfig, DynamicReport, run_dynamic};
 pub use graph::ExperienceGraph;
 pub use lowlevel::{Arrival, Landmark, LowLevel};
 pub use oracle::Oracle;
+pub use sim_ll::SimLowLevel;
 pub use topo::{TopoConfig, TopologicalLowLevel};
 pub use tour::{LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};
 pub use train::{EpisodeStats, GreedyRun, HlConfig, StepInfo, Trainer, greedy_run};

@@ -24,13 +24,13 @@ pub struct TopoConfig {
     pub corner_s: f32,
     /// Extra seconds for a left or right exit at a junction.
     pub junction_turn_s: f32,
-    /// Seconds of an in-place 180° turn (Eq. 4.4 at half wheel speed: π·0.052 / (0.0205·2·3.07) ≈ 1.30 s).
+    /// Seconds of an in-place 180° turn (Eq. 4.4 at the skills driver's 2 rad/s: π·0.052 / (0.0205·2·2) ≈ 1.99 s).
     pub uturn_s: f32,
 }
 
 impl Default for TopoConfig {
     fn default() -> TopoConfig {
-        TopoConfig { speed_mps: 0.1, corner_s: 1.0, junction_turn_s: 1.0, uturn_s: 1.3 }
+        TopoConfig { speed_mps: 0.1, corner_s: 1.0, junction_turn_s: 1.0, uturn_s: 2.0 }
     }
 }
 
