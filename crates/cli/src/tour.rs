@@ -6,7 +6,7 @@
 
 use std::path::PathBuf;
 
-use hierarchy::{Planner, Tour, TourConfig, Trainer, World};
+use hierarchy::{Planner, Tour, TourConfig, TourEvent, Trainer, World};
 
 use crate::output::{CmdResult, Report};
 use crate::train::{Common, load_maze, low_level, oracle, train};
@@ -111,9 +111,22 @@ pub fn run(args: Args) -> CmdResult {
     };
     let cfg = TourConfig { planner, invert: !args.common.no_invert, ..TourConfig::default() };
     let mut tour = Tour::new(&trainer, route, cfg, Some(oracle)).map_err(|e| e.to_string())?;
-    let report = tour.run(ll.as_mut()).map_err(|e| e.to_string())?;
+    let mut trails = Vec::new();
+    ll.record_trail(args.svg.is_some());
+    loop {
+        match tour.step(ll.as_mut()).map_err(|e| e.to_string())? {
+            TourEvent::Moved => {}
+            TourEvent::LegDone(_) => trails.push(ll.take_trail()),
+            TourEvent::Finished => break,
+        }
+    }
+    let report = tour.report();
+    let planner_name = match planner {
+        Planner::Memorised => "memorised",
+        Planner::Graph => "graph",
+    };
     if let Some(path) = &args.svg {
-        crate::hl_svg::tour_figure(path, &world, &report, ll.name(), &args.block)?;
+        crate::hl_svg::tour_figure(path, &world, &report, &trails, ll.name(), planner_name, &args.block)?;
     }
     let ratio = report.oracle_total_s.map(|o| report.total_time_s / o);
     let mut text = format!(

@@ -161,7 +161,9 @@ pub fn run(args: Args) -> CmdResult {
         save_table(trainer.q(), path)?;
     }
     if let Some(dir) = &args.svg {
-        let runs = greedy_runs(&trainer, ll.as_mut());
+        // Fig. 4.6 superposes ten runs per start; the stand-in is deterministic: one.
+        let per_start = if ll.name() == "sim" { 10 } else { 1 };
+        let runs = greedy_runs(&trainer, ll.as_mut(), per_start);
         crate::hl_svg::train_figures(dir, &trainer, &runs, ll.name())?;
     }
     let mut text = String::new();
@@ -188,9 +190,23 @@ pub fn run(args: Args) -> CmdResult {
     Ok(Report { json, text, status: 0 })
 }
 
-/// The greedy runs from every start (for the pictures).
-pub fn greedy_runs(trainer: &Trainer, ll: &mut dyn LowLevel) -> Vec<hierarchy::GreedyRun> {
-    trainer.starts().iter().map(|&s| trainer.greedy(ll, s)).collect()
+/// `per_start` greedy runs from every start with their recorded trails (for the pictures).
+pub fn greedy_runs(
+    trainer: &Trainer,
+    ll: &mut dyn LowLevel,
+    per_start: usize,
+) -> Vec<(hierarchy::GreedyRun, Option<Vec<(f32, f32)>>)> {
+    let mut out = Vec::new();
+    for &s in trainer.starts() {
+        for _ in 0..per_start {
+            ll.record_trail(true);
+            let run = trainer.greedy(ll, s);
+            let trail = ll.take_trail();
+            ll.record_trail(false);
+            out.push((run, trail));
+        }
+    }
+    out
 }
 
 /// The hyper-parameters as JSON (hierarchy::report's, shared with the page).
