@@ -34,6 +34,10 @@ pub struct Args {
     /// The blocked-door memory file: honoured if it exists, written after the run.
     #[arg(long)]
     memory: Option<PathBuf>,
+    /// Write the before / blocked / reopened routes here (Fig. 4.9; corridor centre
+    /// lines of the states passed).
+    #[arg(long)]
+    svg: Option<PathBuf>,
 }
 
 /// Runs the command.
@@ -66,6 +70,14 @@ pub fn run(args: Args) -> CmdResult {
     let report = run_dynamic(&mut trainer, ll.as_mut(), start, &args.block, &DynamicConfig::default()).map_err(|e| e.to_string())?;
     if let Some(p) = &args.memory {
         trainer.blocked.save(&world, p).map_err(|e| e.to_string())?;
+    }
+    if let Some(p) = &args.svg {
+        let runs = [
+            ("before", &report.before, None),
+            ("blocked, adapted", &report.blocked.greedy, None),
+            ("reopened", &report.reopened.greedy, None),
+        ];
+        crate::hl_svg::dynamic_figure(p, &world, &runs, ll.name(), &args.block)?;
     }
     let text = format!(
         "{} dynamic (low level {}), start {}, block {:?}\n  before:   {:.1} s  {}\n  blocked:  detected {} reached {} {:.1} s, {} decisions to adapt, greedy after {:?} episodes: {:.1} s {}\n  reopened: rediscovered {} after {:?} episodes: {:.1} s {}\n",

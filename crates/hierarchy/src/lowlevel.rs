@@ -46,4 +46,11 @@ pub trait LowLevel {
     fn set_blocked(&mut self, blocked: &[Cell]);
     /// A short name for reports (`"topo"`, `"sim"`).
     fn name(&self) -> &'static str;
+    /// Starts (or stops) recording the robot's path for drawing, if the low level can.
+    fn record_trail(&mut self, _on: bool) {}
+    /// The positions (x, y in m) recorded since the last call; a NaN pair separates
+    /// resets. `None` if this low level records nothing (draw the topology instead).
+    fn take_trail(&mut self) -> Option<Vec<(f32, f32)>> {
+        None
+    }
 }

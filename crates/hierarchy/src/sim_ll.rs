@@ -47,16 +47,6 @@ impl SimLowLevel {
         self.collisions
     }
 
-    /// Starts recording the robot's positions (every few control steps) for drawing.
-    pub fn record_trail(&mut self, on: bool) {
-        self.trail = on.then(Vec::new);
-    }
-
-    /// Takes the recorded positions (x, y in metres), leaving an empty record.
-    pub fn take_trail(&mut self) -> Vec<(f32, f32)> {
-        self.trail.as_mut().map(std::mem::take).unwrap_or_default()
-    }
-
     fn place(&mut self, cell: Cell, heading: Heading) -> Result<(), HierError> {
         let (x, y) = self.maze.cell_center(cell);
         self.sim
@@ -136,5 +126,13 @@ impl LowLevel for SimLowLevel {
 
     fn name(&self) -> &'static str {
         "sim"
+    }
+
+    fn record_trail(&mut self, on: bool) {
+        self.trail = on.then(Vec::new);
+    }
+
+    fn take_trail(&mut self) -> Option<Vec<(f32, f32)>> {
+        self.trail.as_mut().map(std::mem::take)
     }
 }

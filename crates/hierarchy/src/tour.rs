@@ -62,6 +62,9 @@ pub struct LegResult {
     pub oracle_time_s: Option<f32>,
     /// The state labels passed, start and arrival included.
     pub path: Vec<String>,
+    /// The states passed (indices into the world).
+    #[serde(skip)]
+    pub states: Vec<usize>,
     /// `"memorised"`, `"memorised-reversed"`, `"graph"`, or `"none"`.
     pub plan: String,
     /// Blocked corridors detected on the leg.
@@ -183,6 +186,7 @@ impl Tour {
             time_s: 0.0,
             oracle_time_s,
             path: vec![self.world.label(self.state).to_string()],
+            states: vec![self.state],
             plan: "none".into(),
             blocked_detections: 0,
             note: String::new(),
@@ -279,6 +283,7 @@ impl Tour {
             return self.end_leg(ll, run, false, "lost or out of time between landmarks");
         };
         run.result.path.push(self.world.label(n).to_string());
+        run.result.states.push(n);
         self.state = n;
         if self.world.is_blocked_return(s, a, n) {
             run.result.blocked_detections += 1;
