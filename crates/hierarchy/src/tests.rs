@@ -144,7 +144,17 @@ fn reward_is_eq_4_1() {
 
 #[track_caller]
 fn check_learns(m: &Maze, episodes: usize, seed: u64) {
-    let t = trained(m, 0, World::new(m).start_states().to_vec(), episodes, seed);
+    check_learns_with(m, episodes, seed, HlConfig::default())
+}
+
+#[track_caller]
+fn check_learns_with(m: &Maze, episodes: usize, seed: u64, cfg: HlConfig) {
+    let world = World::new(m);
+    let mut ll = topo(m);
+    let mut t = Trainer::new(world.clone(), 0, world.start_states().to_vec(), cfg, seed).expect("trainer");
+    for _ in 0..episodes {
+        t.run_episode(&mut ll).expect("episode");
+    }
     let mut ll = topo(m);
     let oracle = Oracle::measure(t.world(), &mut ll, 1e4);
     let w = t.world();
@@ -158,7 +168,16 @@ fn check_learns(m: &Maze, episodes: usize, seed: u64) {
         let run = t.greedy(&mut ll, s);
         let o = oracle.time(t.world(), s, 0).expect("oracle route");
         assert!(run.reached, "{} seed {seed}: {} did not reach ({})", m.name, run.start, run.failure);
-        assert!(run.time_s <= o * 1.05, "{} seed {seed}: {} took {} s, oracle {o} s", m.name, run.start, run.time_s);
+        assert!(
+            run.time_s <= o * 1.05,
+            "{} seed {seed}: {} took {} s {:?}, oracle {o} s {:?}\n{}",
+            m.name,
+            run.start,
+            run.time_s,
+            run.path,
+            oracle.route(t.world(), s, 0),
+            m.to_json()
+        );
     }
     assert!(t.episodes().iter().all(|e| e.reached || e.capped));
 }
@@ -386,4 +405,130 @@ fn path_memory_keeps_the_faster_path() {
     mem.observe(&w, 6, 0, 5.0, Some(l0));
     let p = mem.get(0, 1).expect("path");
     assert_eq!(p.steps.len(), 2, "loop at state 6 not erased");
+}
+
+/// A random valid maze: nodes on a lattice of pitch 3 (two corridor cells between
+/// neighbours, so rule 6 holds and no 2×2 block can appear), a random spanning tree plus
+/// a few extra links, node degree at most 3 (no 4-way crossing); goal and starts on
+/// corridor cells between nodes.
+fn random_maze(seed: u64, w: i32, h: i32) -> Option<Maze> {
+    use rand::{Rng, SeedableRng};
+    let mut rng = rand_pcg::Pcg32::seed_from_u64(seed);
+    let (cols, rows) = (3 * w - 1, 3 * h - 1);
+    let node = |i: i32, j: i32| (i * 3 + 1, j * 3 + 1);
+    let id = |i: i32, j: i32| (j * w + i) as usize;
+    let mut deg = vec![0u8; (w * h) as usize];
+    let mut links: Vec<((i32, i32), (i32, i32))> = Vec::new();
+    let mut seen = vec![false; (w * h) as usize];
+    let mut stack = vec![(0, 0)];
+    seen[0] = true;
+    while let Some(&(i, j)) = stack.last() {
+        let mut nb: Vec<(i32, i32)> = [(1, 0), (-1, 0), (0, 1), (0, -1)]
+            .iter()
+            .map(|(di, dj)| (i + di, j + dj))
+            .filter(|&(a, b)| a >= 0 && b >= 0 && a < w && b < h && !seen[id(a, b)] && deg[id(i, j)] < 3)
+            .collect();
+        if nb.is_empty() {
+            stack.pop();
+            continue;
+        }
+        let k = rng.random_range(0..nb.len());
+        let (a, b) = nb.swap_remove(k);
+        seen[id(a, b)] = true;
+        deg[id(i, j)] += 1;
+        deg[id(a, b)] += 1;
+        links.push(((i, j), (a, b)));
+        stack.push((a, b));
+    }
+    if seen.iter().any(|s| !s) {
+        return None;
+    }
+    for _ in 0..(w * h) {
+        let (i, j) = (rng.random_range(0..w), rng.random_range(0..h));
+        let (di, dj) = if rng.random_bool(0.5) { (1, 0) } else { (0, 1) };
+        let (a, b) = (i + di, j + dj);
+        if a >= w || b >= h || deg[id(i, j)] >= 3 || deg[id(a, b)] >= 3 {
+            continue;
+        }
+        if links.iter().any(|&l| l == ((i, j), (a, b)) || l == ((a, b), (i, j))) {
+            continue;
+        }
+        deg[id(i, j)] += 1;
+        deg[id(a, b)] += 1;
+        links.push(((i, j), (a, b)));
+    }
+    let mut grid = vec![vec!['#'; (cols + 2) as usize]; (rows + 2) as usize];
+    let mut corridor_cells = Vec::new();
+    for &((i, j), (a, b)) in &links {
+        let (x0, y0) = node(i, j);
+        let (x1, y1) = node(a, b);
+        for t in 0..=3 {
+            let (x, y) = (x0 + (x1 - x0) * t / 3, y0 + (y1 - y0) * t / 3);
+            grid[y as usize + 1][x as usize + 1] = '.';
+            if t == 1 || t == 2 {
+                corridor_cells.push((Cell::new(x + 1, y + 1), if y0 == y1 { Heading::E } else { Heading::N }));
+            }
+        }
+    }
+    let rows_s: Vec<String> = grid.iter().map(|r| r.iter().collect()).collect();
+    let refs: Vec<&str> = rows_s.iter().map(|s| s.as_str()).collect();
+    let m = Maze::from_rows(&format!("random{seed}"), &refs).ok()?;
+    // Keep only cells that are straight corridors (a degree-2 node may be one too).
+    let straight: Vec<(Cell, Heading)> =
+        corridor_cells.into_iter().filter(|&(c, _)| m.class(c) == maze::CellClass::Corridor).collect();
+    if straight.len() < 6 || m.topology().junctions().len() < 2 {
+        return None;
+    }
+    let pick = |rng: &mut rand_pcg::Pcg32| straight[rng.random_range(0..straight.len())];
+    let (gc, _) = pick(&mut rng);
+    let m = m.with_goals(vec![maze::Goal { name: "goal".into(), cell: gc }]).ok()?;
+    let mut starts = Vec::new();
+    while starts.len() < 4 {
+        let (c, h) = pick(&mut rng);
+        if c != gc && starts.iter().all(|s: &Start| s.cell != c) {
+            let h = if rng.random_bool(0.5) { h } else { h.opposite() };
+            starts.push(Start { cell: c, heading: h });
+        }
+    }
+    m.with_starts(starts).ok()
+}
+
+const GAMMA: f32 = 1.0;
+
+#[test]
+fn learns_on_random_mazes() {
+    let mut tried = 0;
+    for seed in 0..40u64 {
+        let Some(m) = random_maze(seed, 5, 4) else { continue };
+        // Episodes scale with the door count (thesis: 300 for 12 doors, 500 for 33).
+        let episodes = 300.max(15 * m.topology().doors().len());
+        check_learns_with(&m, episodes, seed, HlConfig { gamma: GAMMA, ..HlConfig::default() });
+        tried += 1;
+        if tried == 12 {
+            break;
+        }
+    }
+    assert!(tried >= 8, "only {tried} random mazes were valid");
+}
+
+#[test]
+fn gamma_bias_rate_on_random_mazes() {
+    // γ = 0.99 costs ~1 % of the goal reward per decision, i.e. as much as 7.2 s of
+    // Eq. 4.1's time penalty, so it trades time for fewer decisions on some mazes
+    // (measured: 45 of 60 within 5 %); γ = 1 optimises time alone (59 of 60).
+    let mut stats = [(0, 0); 2];
+    for seed in 0..60u64 {
+        let Some(m) = random_maze(seed, 5, 4) else { continue };
+        let episodes = 300.max(15 * m.topology().doors().len());
+        for (k, gamma) in [0.99f32, 1.0].into_iter().enumerate() {
+            let ok = std::panic::catch_unwind(|| check_learns_with(&m, episodes, seed, HlConfig { gamma, ..HlConfig::default() })).is_ok();
+
+            stats[k].0 += usize::from(ok);
+            stats[k].1 += 1;
+        }
+    }
+    eprintln!("within 5 % of the oracle: γ 0.99 {}/{}, γ 1 {}/{}", stats[0].0, stats[0].1, stats[1].0, stats[1].1);
+    assert!(stats[1].1 >= 50, "only {} random mazes", stats[1].1);
+    assert!(stats[1].0 + 2 >= stats[1].1, "γ 1: {}/{} within 5 %", stats[1].0, stats[1].1);
+    assert!(stats[1].0 >= stats[0].0, "γ 1 worse than γ 0.99");
 }
