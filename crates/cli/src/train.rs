@@ -110,7 +110,11 @@ pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<usize, String>
 /// Measures the oracle with a fresh low level of the same kind.
 pub fn oracle(common: &Common, maze: &maze::Maze, world: &World) -> Result<Oracle, String> {
     let mut ll = low_level(common, maze, common.seed ^ 0x6f72_6163)?;
-    Ok(Oracle::measure(world, ll.as_mut(), 600.0))
+    let mut o = Oracle::measure(world, ll.as_mut(), 600.0);
+    if common.no_invert {
+        o.drop_inverts(world);
+    }
+    Ok(o)
 }
 
 /// Arguments of `hrlnav train`.

@@ -54,6 +54,18 @@ impl Oracle {
         Oracle { edges, mismatches }
     }
 
+    /// Forgets the invert-direction edges: the oracle of a robot without that action
+    /// (§4.2's, Alg. 7).
+    pub fn drop_inverts(&mut self, world: &World) {
+        for (s, row) in self.edges.iter_mut().enumerate() {
+            for (a, e) in row.iter_mut().enumerate() {
+                if world.actions(s)[a] == HlAction::Invert {
+                    *e = None;
+                }
+            }
+        }
+    }
+
     /// The measured edges.
     pub fn edges(&self) -> &[[Option<GraphEdge>; 2]] {
         &self.edges

@@ -14,7 +14,7 @@ use serde::Serialize;
 use crate::graph::ExperienceGraph;
 use crate::lowlevel::LowLevel;
 use crate::oracle::Oracle;
-use crate::paths::{PathMemory, PathPolicy, best_policy};
+use crate::paths::{PathMemory, PathPolicy, best_policy, forward_policy, reverse_path};
 use crate::train::Trainer;
 use crate::world::{HlAction, World};
 use crate::HierError;
@@ -174,6 +174,20 @@ impl Tour {
         Ok(())
     }
 
+    /// Every memorised path, forward or reversed, that leads to goal `to`.
+    fn other_paths(&self, to: usize) -> Vec<PathPolicy> {
+        let mut out = Vec::new();
+        for p in self.memory.paths() {
+            if p.to == to {
+                out.push(forward_policy(&self.world, p, self.cfg.invert));
+            }
+            if p.from == to {
+                out.push(reverse_path(&self.world, p, self.cfg.invert));
+            }
+        }
+        out
+    }
+
     fn begin_leg(&mut self) -> Option<LegRun> {
         let from = *self.route.get(self.leg)?;
         let to = *self.route.get(self.leg + 1)?;
@@ -252,7 +266,18 @@ impl Tour {
         let a = match &run.policy {
             LegPolicy::Path(p) => match p.actions.get(&s) {
                 Some(&a) => Some(a),
-                None => None,
+                None => {
+                    // Off the chosen path: any other memorised path to the same goal
+                    // that knows this state (forward or reversed) carries on.
+                    let other = self.other_paths(run.to).into_iter().find_map(|q| q.actions.get(&s).copied());
+                    if other.is_some() && !run.result.note.contains("another memorised path") {
+                        if !run.result.note.is_empty() {
+                            run.result.note.push_str("; ");
+                        }
+                        run.result.note.push_str(&format!("continued on another memorised path at {}", self.world.label(s)));
+                    }
+                    other
+                }
             },
             LegPolicy::Graph => self.graph.plan(&self.world, run.to).0.get(s).copied().flatten(),
         };
