@@ -12,7 +12,7 @@ PORT ?= 8000
 WASM_TEST_CRATES := maze sim tabular web
 LOGS := target/ci
 
-.PHONY: demo serve wasm test test-native test-wasm test-e2e tools summary help
+.PHONY: demo serve wasm test test-native test-wasm test-e2e tools summary help tables
 
 help:
 	@echo "make demo   build the wasm package and serve the page on http://127.0.0.1:$(PORT)/"
@@ -69,3 +69,9 @@ summary:
 	@grep -E '^test result:' $(LOGS)/wasm-test.log || echo "(no wasm test results)"
 	@echo "== summary: browser tests (node --test)"
 	@grep -E '^ℹ (tests|pass|fail|skipped|duration_ms)' $(LOGS)/e2e.log || echo "(no browser test results)"
+
+## tables: the pretrained low-level tables in web/tables (forward, left, right, report.json,
+## curve.svg), trained from scratch by `hrlnav skills train` with a fixed seed.
+tables:
+	cargo run --release -p cli -- skills train --out web/tables --seed 1 --json > /dev/null
+	@echo "web/tables: $$(du -ch web/tables/*.table | tail -1)"

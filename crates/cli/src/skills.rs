@@ -43,7 +43,7 @@ struct TrainOpts {
     #[arg(long, default_value = "mazes/corridor.json")]
     corridor: PathBuf,
     /// Corridor training steps (64 ms each).
-    #[arg(long, default_value_t = 20_000_000)]
+    #[arg(long, default_value_t = 10_000_000)]
     steps: u64,
     /// α of Alg. 4 (learning rate of the table).
     #[arg(long, default_value_t = 0.2)]
@@ -58,13 +58,13 @@ struct TrainOpts {
     #[arg(long, default_value = "pose")]
     reward: String,
     /// Validation checkpoints during corridor training (0: keep the final table).
-    #[arg(long, default_value_t = 40)]
+    #[arg(long, default_value_t = 20)]
     checkpoints: u32,
     /// Fine-tuning steps after Alg. 5 (0: the pure transform).
     #[arg(long, default_value_t = 6_000_000)]
     finetune_steps: u64,
     /// Also fine-tune the forward table's door rows (states no corridor pose produces).
-    #[arg(long)]
+    #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
     finetune_forward: bool,
     /// Mazes for fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
@@ -179,12 +179,16 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
     if opts.finetune_steps > 0 {
         let mazes = opts.finetune_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
         let fcfg = FinetuneConfig { steps: opts.finetune_steps, forward: opts.finetune_forward, ..FinetuneConfig::default() };
-        let rep = finetune(&mut skills, &mazes, &is_corridor, &fcfg, run.rho, seed ^ 0xf1, &mut |_| {});
-        ft = json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes, "mazes": opts.finetune_mazes});
+        let vseed = seed.wrapping_mul(104_729).wrapping_add(7);
+        let rep = finetune(&mut skills, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4), &mut |_| {}, &|s| {
+            skills::eval::doors_score(s, &mazes, 30, vseed)
+        });
+        ft = json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes, "mazes": opts.finetune_mazes,
+                    "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v}))});
     }
     for (name, t) in [("forward", &mut skills.forward), ("left", &mut skills.left), ("right", &mut skills.right)] {
         t.set_meta("name", name);
-        t.set_meta("rho", format!("{}", run.rho));
+        t.set_meta("rho", format!("{}", run.rho_median));
         t.set_meta("learner", learner.name());
         t.set_meta("seed", format!("{seed}"));
         t.set_meta("discretizer", "table-3.2");
@@ -203,6 +207,7 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             "of": skills::STATES,
         },
         "rho": run.rho,
+        "rho_median": run.rho_median,
         "resets": {"centre": run.centre_resets, "collision": run.collision_resets, "timeout": run.timeout_resets},
         "best_checkpoint": run.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
         "alg5": {"poses": tr.poses, "right_rows": tr.right_rows, "forward_rows": tr.forward_rows},
@@ -258,6 +263,7 @@ fn converge_json(r: &ConvergeReport) -> Value {
         "trials": r.trials.len(),
         "converged": r.converged(),
         "max_travel_m": r.max_travel_m(),
+        "max_path_m": r.max_path_m(),
         "mean_abs_offset_m": r.mean_abs_offset_m(),
         "collisions": r.collisions(),
     })

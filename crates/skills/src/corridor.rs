@@ -97,6 +97,10 @@ pub struct CorridorConfig {
     pub start_max_offset_m: f32,
     /// Points on the learning curve.
     pub curve_points: usize,
+    /// Reward of a step that ends in a collision (not from the thesis): the supervisor
+    /// then teleports the robot, and without a cost above that of recovering, the
+    /// teleport would make a collision a cheap escape from a bad pose.
+    pub collision_reward: f32,
     /// Validation checkpoints: this many times during training the table is scored by
     /// the `validate` callback of [`train_corridor`] and the best-scoring table is the
     /// one returned (0: the final table).
@@ -120,6 +124,7 @@ impl Default for CorridorConfig {
             start_max_offset_m: 0.11,
             curve_points: 200,
             checkpoints: 0,
+            collision_reward: -1000.0,
         }
     }
 }
@@ -142,6 +147,9 @@ pub struct CurvePoint {
 /// What a corridor training run produced.
 #[derive(Clone, Debug)]
 pub struct CorridorRun {
+    /// The median of ρ over the second half of the learning curve: a steadier estimate
+    /// of the average reward than the final ρ, which swings with single collisions.
+    pub rho_median: f32,
     /// The corridor table (states × 9 actions).
     pub table: Table,
     /// Final ρ (R-learning).
@@ -225,13 +233,40 @@ fn train_corridor_into(
         let (l, r) = Action::from_index(a).wheel_speeds();
         let out = sim.step(l, r);
         let pose = sim.pose();
-        let y = discretize::state(sim.readings());
+        let mut y = discretize::state(sim.readings());
         let loc = run.reward_local(pose);
         let true_reward = crate::reward::eq_3_1(loc.x, loc.theta);
-        let reward = match cfg.reward {
+        let mut reward = match cfg.reward {
             RewardSource::StateTable => rewards.get(y),
             RewardSource::Pose => true_reward,
         };
+        w_reward += true_reward as f64;
+        w_offset += loc.x.abs() as f64;
+        w_n += 1;
+        episode += 1;
+        let centred = loc.x.abs() < cfg.centre_offset_m && loc.theta.abs() < cfg.centre_heading;
+        held = if centred { held + 1 } else { 0 };
+        let reset = if out.collided {
+            w_coll += 1;
+            collision_resets += 1;
+            true
+        } else if held >= cfg.hold_steps {
+            centre_resets += 1;
+            true
+        } else if episode >= cfg.max_episode_steps {
+            timeout_resets += 1;
+            true
+        } else {
+            false
+        };
+        if out.collided {
+            // The collision costs `collision_reward`; the episode goes on from the pose
+            // the supervisor puts the robot in.
+            random_pose(&mut sim, run, cfg.start_max_offset_m, &mut rng)
+                .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
+            y = discretize::state(sim.readings());
+            reward = cfg.collision_reward;
+        }
         let mut next = None;
         match cfg.learner {
             Learner::R => {
@@ -250,41 +285,21 @@ fn train_corridor_into(
             let v = table.get(x, a);
             table.set(mirror_state(x), mirror_action(a), v);
         }
-        w_reward += true_reward as f64;
-        w_offset += loc.x.abs() as f64;
-        w_n += 1;
-        if out.collided {
-            w_coll += 1;
-        }
-        episode += 1;
-        let centred = loc.x.abs() < cfg.centre_offset_m && loc.theta.abs() < cfg.centre_heading;
-        held = if centred { held + 1 } else { 0 };
-        let reset = if out.collided {
-            collision_resets += 1;
-            true
-        } else if held >= cfg.hold_steps {
-            centre_resets += 1;
-            true
-        } else if episode >= cfg.max_episode_steps {
-            timeout_resets += 1;
-            true
-        } else {
-            false
-        };
-        if reset {
+        if reset && !out.collided {
             random_pose(&mut sim, run, cfg.start_max_offset_m, &mut rng)
                 .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
+            y = discretize::state(sim.readings());
+            next = None;
+        }
+        if reset {
             held = 0;
             episode = 0;
-            x = discretize::state(sim.readings());
-            choice = select(table, x, eps, &mut rng);
-        } else {
-            x = y;
-            choice = match next {
-                Some(c) => c,
-                None => select(table, x, eps, &mut rng),
-            };
         }
+        x = y;
+        choice = match next {
+            Some(c) => c,
+            None => select(table, x, eps, &mut rng),
+        };
         if (step + 1) % window == 0 {
             curve.push(CurvePoint {
                 step: step + 1,
@@ -310,7 +325,11 @@ fn train_corridor_into(
         Some((s, v, t)) => (Some((s, v)), t),
         None => (None, Table::new(0, 0)),
     };
+    let mut late: Vec<f32> = curve.iter().skip(curve.len() / 2).map(|p| p.rho).filter(|r| r.is_finite()).collect();
+    late.sort_by(f32::total_cmp);
+    let rho_median = late.get(late.len() / 2).copied().unwrap_or(r_learn.rho);
     Ok(CorridorRun {
+        rho_median,
         table: best_table,
         best_checkpoint,
         rho: r_learn.rho,

@@ -166,10 +166,13 @@ impl Default for DriverConfig {
     }
 }
 
-/// The IR state of a corridor: both side sensors (±90°) see a wall within 25 cm.
+/// The IR state of a corridor: the side sensors (±90°) and the diagonal ones (±45°) all
+/// see a wall within 25 cm. (With the side sensors alone, a robot half-way through a
+/// turn in a junction, its side rays on the junction's corners, looked like a corridor
+/// and handed over to the forward table too early — measured.)
 #[inline]
 pub fn is_corridor(lv: &[u8; 6]) -> bool {
-    lv[2] <= 5 && lv[4] <= 5
+    lv[1] <= 5 && lv[2] <= 5 && lv[4] <= 5 && lv[5] <= 5
 }
 
 /// The IR state of a corner ahead turning to `side` (Left or Right): a wall ahead at or
@@ -424,4 +427,86 @@ impl<'a> Driver<'a> {
 /// `Δt = Δθ·axle / (r·2·ω)`.
 pub fn invert_duration(dtheta: f32, axle: f32, wheel_radius: f32, wheel_speed: f32) -> f32 {
     dtheta * axle / (wheel_radius * 2.0 * wheel_speed)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[track_caller]
+    fn check_corridor(lv: [u8; 6], expect: bool) {
+        assert_eq!(is_corridor(&lv), expect, "{lv:?}");
+    }
+
+    #[test]
+    fn corridor_ir_state() {
+        check_corridor([6, 5, 4, 6, 3, 5], true);
+        check_corridor([6, 5, 4, 6, 6, 6], false);
+        check_corridor([6, 6, 6, 6, 3, 5], false);
+        check_corridor([3, 5, 5, 4, 5, 5], true);
+        // Half-way through a right turn in a junction: side rays on its corners.
+        check_corridor([6, 6, 5, 6, 3, 6], false);
+    }
+
+    #[track_caller]
+    fn check_corner(lv: [u8; 6], side: Exit, expect: bool) {
+        assert_eq!(is_corner(&lv, side, 5), expect, "{lv:?} {side:?}");
+    }
+
+    #[test]
+    fn corner_ir_state() {
+        // Wall ahead at 20–25 cm, right open, left wall: a right corner.
+        check_corner([5, 5, 4, 6, 6, 6], Exit::Right, true);
+        check_corner([5, 5, 4, 6, 6, 6], Exit::Left, false);
+        check_corner([5, 6, 6, 6, 4, 5], Exit::Left, true);
+        // Nothing ahead: not a corner yet.
+        check_corner([6, 5, 4, 6, 6, 6], Exit::Right, false);
+        // Both sides open (a Left-Right door): not a corner.
+        check_corner([4, 6, 6, 6, 6, 6], Exit::Right, false);
+    }
+
+    #[test]
+    fn switch_runs_a_door_skill_until_the_corridor_returns() {
+        let cfg = DriverConfig::default();
+        let mut sw = Switch::new();
+        sw.door(Exit::Right);
+        let corridor = [6, 5, 4, 6, 3, 5];
+        let junction = [6, 5, 4, 6, 6, 6];
+        // Still in the approach corridor: the door skill keeps running.
+        for _ in 0..10 {
+            sw.update(&corridor, &cfg);
+            assert_eq!(sw.mode, Mode::Door(Exit::Right));
+        }
+        // A flicker shorter than the junction hold does not count.
+        sw.update(&junction, &cfg);
+        sw.update(&corridor, &cfg);
+        for _ in 0..10 {
+            sw.update(&corridor, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::Door(Exit::Right));
+        for _ in 0..cfg.junction_hold {
+            sw.update(&junction, &cfg);
+        }
+        assert_eq!(sw.skill(), Skill::Right);
+        for _ in 0..cfg.corridor_hold {
+            sw.update(&corridor, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::Corridor);
+        assert_eq!(sw.skill(), Skill::Forward);
+    }
+
+    #[test]
+    fn eq_4_4_half_turn() {
+        // π · 0.052 / (0.0205 · 2 · 2) ≈ 1.992 s.
+        let dt = invert_duration(PI, 0.052, 0.0205, 2.0);
+        assert!((dt - 1.9923).abs() < 1e-3, "{dt}");
+    }
+
+    #[test]
+    fn compass_rounds_to_the_nearest_heading() {
+        assert_eq!(compass(0.3), Heading::E);
+        assert_eq!(compass(1.4), Heading::N);
+        assert_eq!(compass(-3.0), Heading::W);
+        assert_eq!(compass(-1.7), Heading::S);
+    }
 }

@@ -57,9 +57,12 @@ pub struct ConvergeTrial {
     pub offset_m: f32,
     /// Start heading error, radians.
     pub heading: f32,
-    /// Travel (path length of the centre) until the tolerance was entered for good,
-    /// metres; `None` if it never was within `within_m` (+ hold).
+    /// Travel until the tolerance was entered for good, metres: the distance covered
+    /// along the corridor axis, the "space" of Fig. 3.11 ("converges in a space of
+    /// about 30 cm", §3.5); `None` if it never was within `within_m` (+ hold).
     pub travel_m: Option<f32>,
+    /// The path length of the robot centre up to the same moment, metres.
+    pub path_m: Option<f32>,
     /// Mean |offset| over the hold stretch after convergence, metres.
     pub mean_abs_offset_m: f32,
     /// Collisions during the trial.
@@ -82,6 +85,11 @@ impl ConvergeReport {
     /// Largest travel to convergence over the converged trials, metres.
     pub fn max_travel_m(&self) -> f32 {
         self.trials.iter().filter_map(|t| t.travel_m).fold(0.0, f32::max)
+    }
+
+    /// Largest path length to convergence over the converged trials, metres.
+    pub fn max_path_m(&self) -> f32 {
+        self.trials.iter().filter_map(|t| t.path_m).fold(0.0, f32::max)
     }
 
     /// Mean over converged trials of their mean |offset| after convergence, metres.
@@ -121,9 +129,10 @@ pub fn converge(forward: &Table, maze: &Maze, cfg: &ConvergeConfig, seed: u64) -
 
 fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &ConvergeConfig, offset_m: f32, heading: f32) -> ConvergeTrial {
     let c0 = sim.collisions();
-    let mut travel = 0f32;
+    let mut path = 0f32;
     let mut last: Pose = sim.pose();
-    let mut since: Option<f32> = None;
+    let along0 = run.frame.local(last).along;
+    let mut since: Option<(f32, f32)> = None;
     let (mut off_sum, mut off_n) = (0f64, 0u32);
     let steps = (cfg.cap_s / sim.config().control_dt()) as u32;
     let mut result = None;
@@ -132,13 +141,14 @@ fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &Conve
         let (l, r) = Action::from_index(forward.best_action(s)).wheel_speeds();
         sim.step(l, r);
         let p = sim.pose();
-        travel += libm::hypotf(p.x - last.x, p.y - last.y);
+        path += libm::hypotf(p.x - last.x, p.y - last.y);
         last = p;
         let loc = run.frame.local(p);
+        let travel = loc.along - along0;
         let inside = loc.x.abs() <= cfg.tolerance_m && loc.theta.abs() <= cfg.tolerance_heading;
         if inside {
             if since.is_none() {
-                since = Some(travel);
+                since = Some((travel, path));
                 (off_sum, off_n) = (0.0, 0);
             }
             off_sum += loc.x.abs() as f64;
@@ -146,9 +156,9 @@ fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &Conve
         } else {
             since = None;
         }
-        if let Some(t0) = since {
+        if let Some((t0, p0)) = since {
             if travel - t0 >= cfg.hold_m {
-                result = Some(t0);
+                result = Some((t0, p0));
                 break;
             }
         }
@@ -160,11 +170,12 @@ fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &Conve
         }
     }
     let collisions = sim.collisions() - c0;
-    let travel_m = result.filter(|&t| t <= cfg.within_m && collisions == 0);
+    let result = result.filter(|&(t, _)| t <= cfg.within_m && collisions == 0);
     ConvergeTrial {
         offset_m,
         heading,
-        travel_m,
+        travel_m: result.map(|r| r.0),
+        path_m: result.map(|r| r.1),
         mean_abs_offset_m: if off_n > 0 { (off_sum / off_n as f64) as f32 } else { f32::NAN },
         collisions,
     }
@@ -317,7 +328,7 @@ pub fn doors(
 
 /// A random start in the approach cell of `door`: lateral offset and heading error
 /// uniform within the limits.
-pub(crate) fn door_start(maze: &Maze, door: usize, max_offset: f32, max_heading: f32, rng: &mut Pcg32) -> Option<Pose> {
+pub fn door_start(maze: &Maze, door: usize, max_offset: f32, max_heading: f32, rng: &mut Pcg32) -> Option<Pose> {
     let d = maze.topology().doors().get(door)?;
     let f = Frame::through(maze, d.approach, d.heading);
     let x = if max_offset > 0.0 { rng.random_range(-max_offset..=max_offset) } else { 0.0 };
@@ -362,4 +373,19 @@ pub fn door_trial(
         }
     }
     Ok((DoorOutcome::Timeout, sim.time_s() as f32))
+}
+
+/// A validation score for fine-tuning checkpoints: successful door trials (all three
+/// actions, `laps` each) in the given training mazes, seeds of its own.
+pub fn doors_score(skills: &Skills, mazes: &[Maze], laps: usize, seed: u64) -> f32 {
+    let cfg = DoorsConfig { laps, ..DoorsConfig::default() };
+    let mut ok = 0usize;
+    for m in mazes {
+        for e in [Exit::Forward, Exit::Left, Exit::Right] {
+            if let Ok(s) = doors(skills, m, e, &cfg, 0..laps, seed) {
+                ok += s.trials - s.fails;
+            }
+        }
+    }
+    ok as f32
 }

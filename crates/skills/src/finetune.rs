@@ -48,6 +48,9 @@ pub struct FinetuneConfig {
     pub forward: bool,
     /// Skill switching.
     pub driver: DriverConfig,
+    /// Validation checkpoints: this many times the tables are scored by the `validate`
+    /// callback of [`finetune`] and the best-scoring tables are kept (0: the final ones).
+    pub checkpoints: u32,
 }
 
 impl Default for FinetuneConfig {
@@ -62,6 +65,7 @@ impl Default for FinetuneConfig {
             cap_s: 40.0,
             forward: false,
             driver: DriverConfig::default(),
+            checkpoints: 12,
         }
     }
 }
@@ -139,6 +143,9 @@ pub struct FinetuneReport {
     pub steps: u64,
     /// Final ρ.
     pub rho: f32,
+    /// The checkpoint kept (steps, validation score); `None` for the initial tables or
+    /// without checkpoints.
+    pub best_checkpoint: Option<(u64, f32)>,
 }
 
 /// Fine-tunes `skills.right` (and `skills.left` as its mirror; `skills.forward` door rows
@@ -153,7 +160,11 @@ pub fn finetune(
     rho0: f32,
     seed: u64,
     progress: &mut dyn FnMut(u64),
+    validate: &dyn Fn(&Skills) -> f32,
 ) -> FinetuneReport {
+    let check_every = if cfg.checkpoints > 0 { (cfg.steps / cfg.checkpoints as u64).max(1) } else { u64::MAX };
+    let mut next_check = check_every;
+    let mut best: Option<(f32, Skills)> = if cfg.checkpoints > 0 { Some((validate(skills), skills.clone())) } else { None };
     let sits = situations(mazes);
     let mut rep = FinetuneReport { rho: rho0, ..FinetuneReport::default() };
     if sits.is_empty() {
@@ -161,9 +172,12 @@ pub fn finetune(
     }
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sims: Vec<Sim> = mazes.iter().enumerate().map(|(i, m)| Sim::new(m, SimConfig::default(), seed ^ (i as u64 + 1) * 0x9e37)).collect();
-    // A failure is worth less than any state of the forward table.
+    // A failure is worth less than any state of the forward table, minus the most an
+    // episode can cost before its time cap.
     let floor = skills.forward.touched_states().map(|s| skills.forward.max(s)).fold(f32::INFINITY, f32::min);
-    let fail_value = if floor.is_finite() { floor - 100.0 } else { -1000.0 };
+    let cap_steps = cfg.cap_s / SimConfig::default().control_dt();
+    let worst_step = 200.0 + rho0.abs();
+    let fail_value = if floor.is_finite() { floor } else { 0.0 } - worst_step * cap_steps;
     let eps = Selection::EpsilonGreedy { epsilon: cfg.epsilon };
     let mut rho = rho0;
     let mut steps = 0u64;
@@ -261,6 +275,17 @@ pub fn finetune(
             progress(steps);
             next_report += 1 << 16;
         }
+        if steps >= next_check {
+            next_check += check_every;
+            let score = validate(skills);
+            if best.as_ref().is_none_or(|b| score > b.0) {
+                best = Some((score, skills.clone()));
+                rep.best_checkpoint = Some((steps, score));
+            }
+        }
+    }
+    if let Some((_, b)) = best {
+        *skills = b;
     }
     progress(steps);
     rep.steps = steps;

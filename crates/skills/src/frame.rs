@@ -101,9 +101,12 @@ mod tests {
 
     #[test]
     fn fold_flips_the_lateral_sign() {
-        // Fig. 3.6b: (−7 cm, 160°) and (7 cm, 20°) are the same state.
+        // Fig. 3.6b's pair, done by the geometry: 7 cm left of the centre heading 160° is,
+        // seen facing the other way, 7 cm right of it turned 20° to the right (the
+        // figure's caption prints the heading as +20°; rotating the pose by 180° gives
+        // −20°, and both poses move away from the centre).
         let (x, t) = fold(-0.07, 160f32.to_radians());
-        assert!((x - 0.07).abs() < 1e-6 && (t - 20f32.to_radians()).abs() < 1e-5);
+        assert!((x - 0.07).abs() < 1e-6 && (t + 20f32.to_radians()).abs() < 1e-5, "{x} {t}");
         let (x, t) = fold(0.03, -170f32.to_radians());
         assert!((x + 0.03).abs() < 1e-6 && (t - 10f32.to_radians()).abs() < 1e-5);
         assert_eq!(fold(0.02, 0.5), (0.02, 0.5));

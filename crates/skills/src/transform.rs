@@ -242,3 +242,22 @@ pub fn transform(corridor: &Table, corridor_state: &dyn Fn(usize) -> bool, cfg: 
     let forward_rows = fv.write(&mut forward, &|s| !corridor_state(s));
     Transformed { right, forward, right_rows, forward_rows, poses }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::action::Action;
+    use crate::discretize::state_of_levels;
+
+    #[test]
+    fn mirror_table_swaps_states_and_actions() {
+        let mut t = Table::new(STATES, ACTIONS);
+        let s = state_of_levels(&[6, 5, 4, 6, 6, 6]);
+        t.set(s, Action::HR.index(), 7.0);
+        let m = mirror_table(&t);
+        let ms = state_of_levels(&[6, 6, 6, 6, 4, 5]);
+        assert_eq!(m.get(ms, Action::HL.index()), 7.0);
+        assert_eq!(m.best_action(ms), Action::HL.index());
+        assert_eq!(mirror_table(&m).get(s, Action::HR.index()), 7.0);
+    }
+}
