@@ -1,66 +1,77 @@
 // main.js — the page's entry point (a plain ES module, no bundler).
 //
-// Loads the wasm package built by `make demo` (web/pkg), fetches a maze file
-// (mazes/<name>.json, name from `?maze=`, default maze1), draws the walls, the E-puck, its
-// heading and its six IR rays on a devicePixelRatio-aware canvas, and drives the robot with
-// a constant wheel command in requestAnimationFrame, putting it back on the start after a
-// collision. All numbers (walls, pose, readings, sensor angles, body radius) come from the
-// Rust World; this file only draws. `window.hrlnav = { ready, state() }` lets tests wait
-// for the page and look at it.
+// Loads the wasm package (web/pkg, built by `make wasm`) and the pretrained low-level
+// tables (web/tables), picks a maze (`?maze=<name>` or the picker; default city), and
+// wires the controls: train the high level in time slices of at most ~12 ms (progress,
+// visits per door, steps and reward curves), play multi-goal tours at 1×…200× or
+// instantly with pause and single step, block corridors with a click, edit the maze
+// (every draft goes through the Rust validator; an invalid one never replaces the last
+// valid maze), import / export / save mazes, and the GridWorld view. All numbers come
+// from wasm; this file only schedules, draws and wires. `window.hrlnav` is the
+// scripting API documented in the README ("The page").
 
-/** Constant wheel command (rad/s, left and right): straight ahead at a third of the limit. */
-const ACTION = [2.0, 2.0];
-/** Simulated seconds per real second. */
-const SPEED = 1.0;
-/** At most this many control steps per frame, so a slow frame never freezes the page. */
-const MAX_STEPS_PER_FRAME = 20;
+import { fitCanvas, makeView, drawMaze, drawTrails, drawRobot, drawBars, drawCurve, LEG_COLOURS } from './draw.js';
+import * as ed from './editor.js';
+import { setupGridWorld } from './gridworld.js';
 
-const statusEl = document.getElementById('status');
-const canvas = document.getElementById('world');
-const readout = document.getElementById('readout');
+/** The shipped maze files offered by the picker (mazes/<name>.json). */
+const SHIPPED = ['city', 'maze1', 'maze2', 'tmaze', 'corridor', 'lowlevel'];
+const DEFAULT_ROUTE = 'home,library,gym,restaurant,home';
+const SAVED_KEY = 'hrlnav.saved-mazes';
+/** A training slice stops after this many milliseconds (the page stays responsive). */
+const SLICE_MS = 12;
 
-const live = { maze: null, frames: 0, steps: 0, resets: 0, error: null, world: null };
+const $ = (id) => document.getElementById(id);
+const canvas = $('world');
+const statusEl = $('status');
 
-function state() {
-  const w = live.world;
-  return {
-    maze: live.maze,
-    error: live.error,
-    frames: live.frames,
-    steps: live.steps,
-    resets: live.resets,
-    pose: w ? Array.from(w.pose()) : null,
-    readings: w ? Array.from(w.readings()) : null,
-    time_s: w ? w.time_s() : 0,
-    collisions: w ? w.collisions() : 0,
-  };
-}
+const app = {
+  pkg: null, memory: null, angles: null, radius: 0.0355,
+  nav: null, maze: null, doc: null, source: '', draft: null, draftError: null,
+  history: new ed.History(), selected: null, blocked: [],
+  tables: { ok: false, error: 'not loaded yet', bytes: null },
+  busy: null, trained: null, visits: [], steps: [], rewards: [], trainWallS: 0,
+  tour: null, robot: null, frames: 0, fps: 0, frameTimes: [], error: null,
+  staticLayer: document.createElement('canvas'), staticDirty: true, view: null, gw: null,
+};
 
-function showError(message) {
-  live.error = message;
+// ---------------------------------------------------------------------------------------
+// Messages
+
+function showStatus(message, isError = false) {
   statusEl.textContent = message;
-  statusEl.classList.add('error');
-  console.error(`hrlnav: ${message}`);
+  statusEl.classList.toggle('error', isError);
+  if (isError) {
+    app.error = message;
+    console.error(`hrlnav: ${message}`);
+  }
 }
 
-function mazeName() {
-  const name = new URLSearchParams(location.search).get('maze') ?? 'maze1';
-  if (!/^[A-Za-z0-9_-]{1,64}$/.test(name)) throw new Error(`maze name "${name}" is not [A-Za-z0-9_-]`);
-  return name;
+function showEditError(res) {
+  const el = $('edit-error');
+  if (!res) {
+    el.hidden = true;
+    el.textContent = '';
+    return;
+  }
+  el.hidden = false;
+  el.textContent = `${res.error}\nThe last valid maze stays in use; fix the draft or undo.`;
 }
+
+// ---------------------------------------------------------------------------------------
+// Loading
 
 async function loadWasm() {
   try {
     const pkg = await import('./pkg/web.js');
-    await pkg.default();
-    return pkg;
+    const wasm = await pkg.default();
+    return { pkg, memory: wasm.memory };
   } catch (e) {
     throw new Error(`could not load the wasm package web/pkg/web.js (run \`make demo\` to build it): ${e.message ?? e}`);
   }
 }
 
-async function loadMaze(name) {
-  const url = `mazes/${name}.json`;
+async function fetchText(url) {
   let res;
   try {
     res = await fetch(url, { cache: 'no-store' });
@@ -68,140 +79,790 @@ async function loadMaze(name) {
     throw new Error(`could not fetch ${url}: ${e.message ?? e}`);
   }
   if (!res.ok) throw new Error(`could not fetch ${url}: HTTP ${res.status}`);
-  return { url, text: await res.text() };
+  return res.text();
 }
 
-/** World → canvas transform for the current canvas size (device pixels; y flipped). */
-function view(world) {
-  const s = world.cell_size();
-  const w = world.cols() * s;
-  const h = world.rows() * s;
-  const pad = 8 * (window.devicePixelRatio || 1);
-  const scale = Math.min((canvas.width - 2 * pad) / w, (canvas.height - 2 * pad) / h);
-  const ox = (canvas.width - w * scale) / 2;
-  const oy = (canvas.height - h * scale) / 2;
-  return { scale, x: (x) => ox + x * scale, y: (y) => oy + (h - y) * scale, ox, oy, s };
-}
-
-function fitCanvas(world) {
-  canvas.style.aspectRatio = `${world.cols()} / ${world.rows()}`;
-  const dpr = window.devicePixelRatio || 1;
-  const rect = canvas.getBoundingClientRect();
-  const w = Math.max(1, Math.round(rect.width * dpr));
-  const h = Math.max(1, Math.round(rect.height * dpr));
-  if (canvas.width !== w || canvas.height !== h) {
-    canvas.width = w;
-    canvas.height = h;
+/** Fetches the three low-level tables; never throws (the page works without them). */
+async function loadTables() {
+  const names = ['forward', 'left', 'right'];
+  try {
+    const bytes = await Promise.all(names.map(async (n) => {
+      const url = `web/tables/${n}.table`;
+      const res = await fetch(url, { cache: 'no-store' }).catch((e) => { throw new Error(`${url}: ${e.message ?? e}`); });
+      if (!res.ok) throw new Error(`${url}: HTTP ${res.status}`);
+      return new Uint8Array(await res.arrayBuffer());
+    }));
+    return { ok: true, error: null, bytes };
+  } catch (e) {
+    return { ok: false, error: String(e.message ?? e), bytes: null };
   }
 }
 
-function draw(world, walls, rays, radius) {
-  const ctx = canvas.getContext('2d');
-  const v = view(world);
-  const dpr = window.devicePixelRatio || 1;
-  ctx.fillStyle = '#fff';
-  ctx.fillRect(0, 0, canvas.width, canvas.height);
+function showTables() {
+  const el = $('tables');
+  const sim = document.querySelector('#low-level option[value=sim]');
+  if (app.tables.ok) {
+    el.textContent = `Low-level tables loaded (forward, left, right: ${app.tables.bytes.map((b) => (b.length / 1024).toFixed(0)).join(', ')} KiB).`;
+    el.classList.remove('error');
+    sim.disabled = false;
+  } else {
+    el.textContent = `Low-level tables unavailable — ${app.tables.error}. The simulated robot cannot drive ` +
+      '(build them with `make tables`); the topological stand-in still trains and tours.';
+    el.classList.add('error');
+    sim.disabled = true;
+  }
+}
 
-  // Solid cells.
-  ctx.fillStyle = '#d9dde3';
-  const cs = v.s * v.scale;
-  for (let r = 0; r < world.rows(); r++) {
-    for (let c = 0; c < world.cols(); c++) {
-      if (world.is_solid(c, r)) ctx.fillRect(v.ox + c * cs, v.oy + r * cs, cs + 0.5, cs + 0.5);
+function savedMazes() {
+  try {
+    return JSON.parse(localStorage.getItem(SAVED_KEY) ?? '{}') ?? {};
+  } catch {
+    return {};
+  }
+}
+
+function fillMazePicker(selected) {
+  const sel = $('maze-select');
+  sel.innerHTML = '';
+  for (const n of SHIPPED) sel.add(new Option(`${n}.json`, `file:${n}`));
+  for (const n of Object.keys(savedMazes())) sel.add(new Option(`${n} (saved in browser)`, `saved:${n}`));
+  if (selected) sel.value = selected;
+}
+
+/** Validates `text` and, if valid, makes it the current maze. Returns the check result. */
+function loadMazeText(source, text, { keepHistory = false } = {}) {
+  const res = JSON.parse(app.pkg.check_maze(source, text));
+  if (!res.ok) return res;
+  let doc;
+  try {
+    doc = ed.normalise(JSON.parse(text));
+  } catch {
+    doc = ed.normalise(JSON.parse(res.maze.file));
+  }
+  setMaze(res.maze, source, doc, keepHistory);
+  return res;
+}
+
+function setMaze(summary, source, doc, keepHistory) {
+  stopTour();
+  const nav = new app.pkg.Nav(source, summary.file);
+  if (app.tables.ok) {
+    try {
+      nav.set_tables(...app.tables.bytes);
+    } catch (e) {
+      app.tables = { ok: false, error: `a table is corrupt: ${e.message ?? e}`, bytes: null };
+      showTables();
     }
   }
+  app.nav?.free();
+  app.nav = nav;
+  app.maze = summary;
+  app.states = JSON.parse(nav.states());
+  app.source = source;
+  app.doc = doc;
+  app.draft = null;
+  app.draftError = null;
+  if (!keepHistory) app.history = new ed.History();
+  app.blocked = summary.blocked.map((c) => [c[0], c[1]]);
+  app.trained = null;
+  app.visits = [];
+  app.steps = [];
+  app.rewards = [];
+  app.robot = null;
+  app.selected = null;
+  showEditError(null);
+  $('maze-name').textContent = `${summary.name}: ${summary.cols}×${summary.rows} cells, ${summary.junctions.length} junctions, ` +
+    `${summary.doors.length} doors, ${summary.goals.length} goals`;
+  const goalSel = $('train-goal');
+  goalSel.innerHTML = '';
+  for (const g of summary.goals) goalSel.add(new Option(g.name, g.name));
+  if (summary.goals.length === 0) goalSel.add(new Option('(no goal)', ''));
+  const names = summary.goals.map((g) => g.name);
+  $('tour-route').value = DEFAULT_ROUTE.split(',').every((n) => names.includes(n)) ? DEFAULT_ROUTE : names.join(',');
+  $('tour-table').tBodies[0].innerHTML = '';
+  $('train-result').textContent = '';
+  $('train-progress').value = 0;
+  canvas.style.aspectRatio = `${summary.cols} / ${summary.rows}`;
+  app.staticDirty = true;
+  drawCharts();
+  showStatus(`${source}: ${summary.description || summary.name}`);
+}
 
-  // Walls.
-  ctx.strokeStyle = '#1d2a3a';
-  ctx.lineWidth = 2 * dpr;
-  ctx.lineCap = 'round';
-  ctx.beginPath();
-  for (let i = 0; i + 3 < walls.length; i += 4) {
-    ctx.moveTo(v.x(walls[i]), v.y(walls[i + 1]));
-    ctx.lineTo(v.x(walls[i + 2]), v.y(walls[i + 3]));
+// ---------------------------------------------------------------------------------------
+// Training in time slices
+
+const channel = new MessageChannel();
+const waiting = [];
+channel.port1.onmessage = () => waiting.shift()?.();
+/** Lets the browser run (input, rendering) before the next slice. */
+function yieldToBrowser() {
+  return new Promise((resolve) => {
+    waiting.push(resolve);
+    channel.port2.postMessage(0);
+  });
+}
+
+function pullCurves() {
+  const nav = app.nav;
+  app.steps.push(...nav.steps_since(app.steps.length));
+  app.rewards.push(...nav.rewards_since(app.rewards.length));
+  app.visits = Array.from(nav.visits());
+}
+
+function drawCharts() {
+  const doors = [];
+  const counts = [];
+  (app.states ?? []).forEach((s, i) => {
+    if (s.door) {
+      doors.push(s.label);
+      counts.push(app.visits[i] ?? 0);
+    }
+  });
+  drawBars($('chart-visits'), doors, counts, 'visits per door (Fig. 4.3)');
+  drawCurve($('chart-steps'), app.steps, 'decisions per episode (Fig. 4.4)', '#1f77b4');
+  drawCurve($('chart-reward'), app.rewards, 'reward sum per episode (Fig. 4.5)', '#d62728');
+}
+
+/**
+ * Trains in slices; resolves to the report (`hrlnav train --json`'s object, or for
+ * `multi` the trainer of a tour). Refuses to start while another run is busy.
+ */
+async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'topo', multi = false } = {}) {
+  if (app.busy) throw new Error(`busy: ${app.busy}`);
+  const nav = app.nav;
+  stopTour();
+  nav.train_begin(goal, episodes, BigInt(seed), multi, lowLevel);
+  app.busy = 'training';
+  app.steps = [];
+  app.rewards = [];
+  app.visits = [];
+  app.trained = null;
+  const bar = $('train-progress');
+  bar.max = episodes;
+  $('train-run').disabled = true;
+  let wallMs = 0;
+  let batch = 16;
+  let lastDraw = 0;
+  try {
+    while (!nav.train_done()) {
+      const slice0 = performance.now();
+      while (!nav.train_done() && performance.now() - slice0 < SLICE_MS - 2) {
+        const t0 = performance.now();
+        nav.train_run(batch);
+        const dt = performance.now() - t0;
+        wallMs += dt;
+        if (dt < 1) batch *= 2; else if (dt > 4 && batch > 1) batch >>= 1;
+      }
+      const now = performance.now();
+      if (now - lastDraw > 100) {
+        lastDraw = now;
+        bar.value = nav.episodes_done();
+        pullCurves();
+        drawCharts();
+      }
+      if (nav !== app.nav) throw new Error('the maze changed during training');
+      if (!nav.train_done()) await yieldToBrowser();
+    }
+    bar.value = nav.episodes_done();
+    pullCurves();
+    drawCharts();
+    const t0 = performance.now();
+    const report = JSON.parse(nav.train_report(wallMs / 1000));
+    app.trained = { goal, episodes, seed, lowLevel, multi, report, wallS: wallMs / 1000, reportMs: performance.now() - t0 };
+    app.trainWallS = wallMs / 1000;
+    return report;
+  } finally {
+    app.busy = null;
+    $('train-run').disabled = false;
   }
-  ctx.stroke();
+}
 
-  // Robot: IR rays, body, heading.
-  const [x, y, theta] = world.pose();
-  const readings = world.readings();
-  ctx.strokeStyle = 'rgba(220, 40, 40, 0.8)';
-  ctx.lineWidth = 1 * dpr;
-  ctx.beginPath();
-  for (let i = 0; i < rays.length; i++) {
-    const a = theta + rays[i];
-    ctx.moveTo(v.x(x), v.y(y));
-    ctx.lineTo(v.x(x + readings[i] * Math.cos(a)), v.y(y + readings[i] * Math.sin(a)));
+function showTrainReport(r) {
+  const rows = r.greedy.map((g) => `${g.start}: ${g.reached ? 'reached' : `not reached (${g.failure})`} in ${g.time_s.toFixed(1)} s` +
+    (g.oracle_time_s != null ? ` (oracle ${g.oracle_time_s.toFixed(1)} s)` : '') + ` — ${g.path.join(' → ')}`);
+  $('train-result').textContent = `${r.maze} → ${r.goal}: ${r.episodes} episodes in ${(r.train_wall_s * 1000).toFixed(1)} ms ` +
+    `(${r.low_level}), ${r.capped_episodes} capped. Greedy runs:\n${rows.join('\n')}`;
+}
+
+// ---------------------------------------------------------------------------------------
+// Tours
+
+function stopTour() {
+  app.tour = null;
+}
+
+async function ensureTourTraining(seed, lowLevel) {
+  const t = app.trained;
+  if (t && t.multi && t.seed === seed && t.lowLevel === lowLevel) return;
+  showStatus('training the high level for tours (Alg. 6: starts at the other goals, 600 episodes)…');
+  await runTraining({ goal: '', episodes: 600, seed, lowLevel, multi: true });
+}
+
+function beginTour(route, planner) {
+  app.nav.tour_begin(route, planner);
+  app.tour = {
+    route, planner, paused: false, finished: false, seg: null, legs: [{ colour: LEG_COLOURS[0], points: [] }],
+    leg: 0, rows: [], report: null, decisions: 0, heading: null, simTime: 0,
+  };
+  $('tour-table').tBodies[0].innerHTML = '';
+}
+
+/** Fetches the next decision from wasm and makes it the current segment. */
+function nextDecision() {
+  const T = app.tour;
+  const r = JSON.parse(app.nav.tour_step());
+  T.decisions++;
+  if (r.event === 'finished') {
+    T.finished = true;
+    T.seg = null;
+    T.report = JSON.parse(app.nav.tour_report(app.trainWallS));
+    showStatus(`tour done: ${T.report.all_reached ? 'every goal reached' : 'some legs failed'}, ` +
+      `${T.report.total_time_s.toFixed(1)} s (oracle ${T.report.oracle_total_s?.toFixed(1) ?? '-'} s)`);
+    return;
   }
-  ctx.stroke();
-  ctx.fillStyle = '#2f7d4a';
-  ctx.beginPath();
-  ctx.arc(v.x(x), v.y(y), radius * v.scale, 0, 2 * Math.PI);
-  ctx.fill();
-  ctx.strokeStyle = '#fff';
-  ctx.lineWidth = 2 * dpr;
-  ctx.beginPath();
-  ctx.moveTo(v.x(x), v.y(y));
-  ctx.lineTo(v.x(x + radius * Math.cos(theta)), v.y(y + radius * Math.sin(theta)));
-  ctx.stroke();
+  const pts = [];
+  for (let i = 0; i + 2 < r.trail.length; i += 3) pts.push([r.trail[i] ?? NaN, r.trail[i + 1] ?? NaN, r.trail[i + 2]]);
+  const duration = pts.length ? Math.max(1e-3, pts[pts.length - 1][2]) : 1e-3;
+  T.seg = { r, pts, duration, t: 0, h0: T.heading };
+}
 
+function finishSegment() {
+  const T = app.tour;
+  const { r, pts } = T.seg;
+  const leg = T.legs[T.leg];
+  for (const [x, y] of pts) leg.points.push(x, y);
+  const end = poseAt(T.seg, T.seg.duration);
+  if (end) T.heading = end[2];
+  if (r.leg) {
+    addLegRow(r.leg);
+    T.leg++;
+    T.legs.push({ colour: LEG_COLOURS[T.leg % LEG_COLOURS.length], points: [] });
+  }
+  T.seg = null;
+}
+
+function addLegRow(l) {
+  app.tour.rows.push(l);
+  const tr = document.createElement('tr');
+  const note = [l.plan, l.blocked_detections ? `${l.blocked_detections} block(s) detected` : '', l.note].filter(Boolean).join('; ');
+  const cells = [`${l.from} → ${l.to}`, l.reached ? 'yes' : 'no', l.time_s.toFixed(1), l.oracle_time_s?.toFixed(1) ?? '-', note];
+  cells.forEach((c, i) => {
+    const td = document.createElement('td');
+    td.textContent = c;
+    if (i === 0) td.style.color = LEG_COLOURS[(app.tour.rows.length - 1) % LEG_COLOURS.length];
+    tr.append(td);
+  });
+  $('tour-table').tBodies[0].append(tr);
+}
+
+/** The robot's pose `[x, y, θ]` `t` seconds into segment `seg`, or null during a jump. */
+function poseAt(seg, t) {
+  const p = seg.pts;
+  if (p.length === 0) return null;
+  let i = 0;
+  while (i + 1 < p.length && p[i + 1][2] <= t) i++;
+  const a = p[i];
+  const b = p[Math.min(i + 1, p.length - 1)];
+  if (Number.isNaN(a[0])) return Number.isNaN(b[0]) ? null : [b[0], b[1], seg.h0 ?? 0];
+  if (Number.isNaN(b[0]) || b === a) return [a[0], a[1], headingNear(seg, i) ?? seg.h0 ?? 0];
+  const span = b[2] - a[2];
+  const f = span > 0 ? Math.min(1, Math.max(0, (t - a[2]) / span)) : 1;
+  const dx = b[0] - a[0];
+  const dy = b[1] - a[1];
+  let th;
+  if (Math.hypot(dx, dy) > 1e-4) th = Math.atan2(dy, dx);
+  else if (seg.r.action === 'invert') th = (seg.h0 ?? 0) + Math.PI * Math.min(1, t / seg.duration);
+  else th = seg.h0 ?? 0;
+  return [a[0] + dx * f, a[1] + dy * f, th];
+}
+
+function headingNear(seg, i) {
+  const p = seg.pts;
+  for (let k = i; k > 0; k--) {
+    const dx = p[k][0] - p[k - 1][0];
+    const dy = p[k][1] - p[k - 1][1];
+    if (Math.hypot(dx, dy) > 1e-4) return Math.atan2(dy, dx);
+  }
+  return null;
+}
+
+/** Advances the tour by `simDt` simulated seconds (or to the end when instant). */
+function advanceTour(simDt) {
+  const T = app.tour;
+  if (!T || T.paused) return;
+  let guard = 0;
+  while ((simDt > 0 || simDt === Infinity) && guard++ < 10000) {
+    if (!T.seg) {
+      if (T.finished) break;
+      nextDecision();
+      if (!T.seg) break;
+    }
+    const remain = T.seg.duration - T.seg.t;
+    if (simDt < remain) {
+      T.seg.t += simDt;
+      T.simTime += simDt;
+      simDt = 0;
+    } else {
+      simDt -= remain;
+      T.simTime += remain;
+      T.seg.t = T.seg.duration;
+      finishSegment();
+    }
+  }
+}
+
+/** One decision, then pause. */
+function stepTour() {
+  const T = app.tour;
+  if (!T || T.finished) return;
+  T.paused = false;
+  if (!T.seg) nextDecision();
+  if (T.seg) {
+    T.simTime += T.seg.duration - T.seg.t;
+    T.seg.t = T.seg.duration;
+    finishSegment();
+  }
+  T.paused = true;
+}
+
+function tourSpeed() {
+  const v = $('tour-speed').value;
+  return v === 'instant' ? Infinity : Number(v);
+}
+
+async function playTour({ route, seed, planner, lowLevel }) {
+  await ensureTourTraining(seed, lowLevel);
+  beginTour(route, planner);
+  if (tourSpeed() === Infinity) advanceTour(Infinity);
+}
+
+// ---------------------------------------------------------------------------------------
+// Drawing
+
+function currentPose() {
+  const T = app.tour;
+  if (T?.seg) return poseAt(T.seg, T.seg.t);
+  if (T && T.legs.length) {
+    for (let k = T.legs.length - 1; k >= 0; k--) {
+      const p = T.legs[k].points;
+      if (p.length >= 2 && !Number.isNaN(p[p.length - 2])) return [p[p.length - 2], p[p.length - 1], T.heading ?? 0];
+    }
+  }
+  const s = app.maze?.starts?.[0];
+  if (s) {
+    const { cell_size: cs, rows } = app.maze;
+    const th = { E: 0, N: Math.PI / 2, W: Math.PI, S: -Math.PI / 2 }[s.heading];
+    return [(s.cell[0] + 0.5) * cs, (rows - s.cell[1] - 0.5) * cs, th];
+  }
+  return null;
+}
+
+function draw() {
+  const maze = app.maze;
+  if (!maze) return;
+  fitCanvas(canvas);
+  const layer = app.staticLayer;
+  if (layer.width !== canvas.width || layer.height !== canvas.height) {
+    layer.width = canvas.width;
+    layer.height = canvas.height;
+    app.staticDirty = true;
+  }
+  const v = makeView(canvas, maze);
+  app.view = v;
+  if (app.staticDirty) {
+    drawMaze(layer.getContext('2d'), v, maze, {
+      grid: app.draft ? app.draft.rows : null,
+      blocked: app.blocked,
+      highlight: app.draftError?.cell ?? null,
+      selected: app.selected?.cell ?? null,
+    });
+    app.staticDirty = false;
+  }
+  const ctx = canvas.getContext('2d');
+  ctx.drawImage(layer, 0, 0);
+  const T = app.tour;
+  if (T) {
+    const legs = T.legs.map((l) => ({ colour: l.colour, points: l.points }));
+    if (T.seg) {
+      const cur = legs[legs.length - 1];
+      const extra = [];
+      for (const [x, y, t] of T.seg.pts) {
+        if (t > T.seg.t) break;
+        extra.push(x, y);
+      }
+      const p = poseAt(T.seg, T.seg.t);
+      if (p) extra.push(p[0], p[1]);
+      legs[legs.length - 1] = { colour: cur.colour, points: cur.points.concat(extra) };
+    }
+    drawTrails(ctx, v, legs);
+  }
+  const pose = app.draft ? null : currentPose();
+  let sense = [];
+  if (pose) {
+    sense = Array.from(app.nav.sense_at(pose[0], pose[1], pose[2]));
+    drawRobot(ctx, v, pose, app.radius, app.angles, sense);
+  }
+  app.robot = pose ? { pose, sense } : null;
   const cm = (m) => (m * 100).toFixed(1);
-  readout.textContent =
-    `t ${world.time_s().toFixed(2)} s   pose x ${cm(x)} cm  y ${cm(y)} cm  θ ${(theta * 180 / Math.PI).toFixed(1)}°` +
-    `   collisions ${world.collisions()}   resets ${live.resets}\n` +
-    `IR (cm, front, front-left, left, back, right, front-right): ${Array.from(readings, cm).join('  ')}`;
+  const lines = [];
+  if (pose) {
+    lines.push(`pose x ${cm(pose[0])} cm  y ${cm(pose[1])} cm  θ ${(pose[2] * 180 / Math.PI).toFixed(0)}°` +
+      (sense.length ? `   IR levels (front, front-left, left, back, right, front-right) ${sense.slice(6).join(' ')}` : ''));
+  }
+  if (T) {
+    const r = T.seg?.r;
+    lines.push(`tour ${T.route.replaceAll(',', ' → ')}  ·  ${T.finished ? 'finished' : T.paused ? 'paused' : 'playing'}  ·  ` +
+      `high-level state ${r ? r.from : '-'}  ·  skill ${skillOf(r)}  ·  ${T.simTime.toFixed(1)} s simulated, ${T.decisions} decisions`);
+  }
+  lines.push(`${app.fps.toFixed(0)} frames/s`);
+  $('readout').textContent = lines.join('\n');
+}
+
+function skillOf(r) {
+  if (!r) return '-';
+  if (r.action === 'invert') return 'invert direction (Eq. 4.4)';
+  if (r.action === 'left' || r.action === 'right') return `${r.action} table at the door, then forward`;
+  return r.action ? 'forward table (corners switch automatically)' : 'supervisor reset';
+}
+
+let lastFrame = null;
+function frame(now) {
+  const dt = lastFrame === null ? 0 : Math.min(0.1, (now - lastFrame) / 1000);
+  lastFrame = now;
+  app.frameTimes.push(now);
+  while (app.frameTimes.length > 61) app.frameTimes.shift();
+  if (app.frameTimes.length > 1) app.fps = 1000 * (app.frameTimes.length - 1) / (now - app.frameTimes[0]);
+  app.frames++;
+  try {
+    const sp = tourSpeed();
+    advanceTour(sp === Infinity ? Infinity : dt * sp);
+    draw();
+  } catch (e) {
+    app.tour = null;
+    showStatus(`tour stopped: ${e.message ?? e}`, true);
+  }
+  requestAnimationFrame(frame);
+}
+
+// ---------------------------------------------------------------------------------------
+// Canvas interaction: blocks and edits
+
+function mode() {
+  return document.querySelector('input[name=mode]:checked').value;
+}
+
+function cellOf(ev) {
+  if (!app.view) return null;
+  const rect = canvas.getBoundingClientRect();
+  const dpr = window.devicePixelRatio || 1;
+  return app.view.cellAt((ev.clientX - rect.left) * dpr, (ev.clientY - rect.top) * dpr);
+}
+
+function currentDoc() {
+  return app.draft ?? app.doc;
+}
+
+/** Hands a draft to the validator: valid → it becomes the maze; invalid → shown, kept aside. */
+async function tryDoc(doc) {
+  const text = JSON.stringify(doc, null, 2);
+  const res = JSON.parse(app.pkg.check_maze(app.source || 'edited maze', text));
+  if (res.ok) {
+    const retrain = app.trained;
+    setMaze(res.maze, app.source, ed.normalise(doc), true);
+    if (retrain && !app.busy) {
+      try {
+        const r = await runTraining(retrain);
+        if (!retrain.multi) showTrainReport(r);
+        showStatus(`edited maze accepted and retrained (${r.episodes ?? retrain.episodes} episodes)`);
+      } catch (e) {
+        showStatus(`edited maze accepted, retraining failed: ${e.message ?? e}`, true);
+      }
+    }
+  } else {
+    app.draft = doc;
+    app.draftError = res;
+    app.staticDirty = true;
+    showEditError(res);
+  }
+  return res;
+}
+
+function toggleBlock(cell) {
+  const i = app.blocked.findIndex((b) => b[0] === cell[0] && b[1] === cell[1]);
+  const next = app.blocked.map((b) => [b[0], b[1]]);
+  if (i >= 0) next.splice(i, 1); else next.push(cell);
+  try {
+    app.nav.set_blocked(Int32Array.from(next.flat()));
+    app.blocked = next;
+    app.staticDirty = true;
+    showStatus(`${i >= 0 ? 'unblocked' : 'blocked'} (col ${cell[0]}, row ${cell[1]})` +
+      (app.tour && !app.tour.finished ? ' — the robot finds out when it gets there' : ''));
+  } catch (e) {
+    showStatus(`cannot block there: ${e.message ?? e}`, true);
+    app.error = null; // a refused click is not a page error
+  }
+}
+
+function uniqueGoalName(doc, base) {
+  let name = base.replace(/[^A-Za-z0-9_-]/g, '').slice(0, 32) || 'goal';
+  if (!(name in doc.goals)) return name;
+  for (let i = 2; ; i++) if (!(`${name}${i}` in doc.goals)) return `${name}${i}`;
+}
+
+let stroke = null;
+canvas.addEventListener('pointerdown', (ev) => {
+  const cell = cellOf(ev);
+  if (!cell || !app.maze || app.busy) return;
+  const m = mode();
+  if (m === 'block') return toggleBlock(cell);
+  const doc = currentDoc();
+  if (m === 'walls') {
+    app.history.push(doc);
+    const open = !ed.isOpen(doc, cell);
+    stroke = { open, last: cell.join(',') };
+    canvas.setPointerCapture(ev.pointerId);
+    tryDoc(ed.setOpen(doc, cell, open));
+  } else if (m === 'goals') {
+    const at = ed.goalAt(doc, cell);
+    if (at !== null) {
+      app.selected = { kind: 'goal', name: at, cell };
+      $('goal-name').value = at;
+    } else {
+      app.history.push(doc);
+      const name = uniqueGoalName(doc, $('goal-name').value);
+      app.selected = { kind: 'goal', name, cell };
+      tryDoc(ed.placeGoal(doc, cell, name));
+    }
+  } else if (m === 'starts') {
+    if (ed.startAt(doc, cell) >= 0) {
+      app.selected = { kind: 'start', cell };
+    } else {
+      app.history.push(doc);
+      app.selected = { kind: 'start', cell };
+      tryDoc(ed.placeStart(doc, cell, $('start-heading').value));
+    }
+  }
+  $('selected').textContent = app.selected ? (app.selected.kind === 'goal' ? `goal ${app.selected.name}` :
+    `start at (col ${cell[0]}, row ${cell[1]})`) : 'none';
+  app.staticDirty = true;
+});
+canvas.addEventListener('pointermove', (ev) => {
+  if (!stroke) return;
+  const cell = cellOf(ev);
+  if (!cell || cell.join(',') === stroke.last) return;
+  stroke.last = cell.join(',');
+  const doc = currentDoc();
+  if (ed.isOpen(doc, cell) !== stroke.open) tryDoc(ed.setOpen(doc, cell, stroke.open));
+});
+const endStroke = () => { stroke = null; };
+canvas.addEventListener('pointerup', endStroke);
+canvas.addEventListener('pointercancel', endStroke);
+
+// ---------------------------------------------------------------------------------------
+// Controls
+
+function seedValue() {
+  return Math.max(0, Math.floor(Number($('train-seed').value) || 0));
+}
+
+function wireControls() {
+  $('maze-select').addEventListener('change', async (ev) => {
+    const [kind, name] = ev.target.value.split(/:(.*)/s);
+    try {
+      const text = kind === 'saved' ? savedMazes()[name] : await fetchText(`mazes/${name}.json`);
+      const res = loadMazeText(kind === 'saved' ? `saved:${name}` : `mazes/${name}.json`, text);
+      if (!res.ok) showStatus(res.error, true);
+    } catch (e) {
+      showStatus(String(e.message ?? e), true);
+    }
+  });
+  $('maze-import').addEventListener('click', () => $('maze-file').click());
+  $('maze-file').addEventListener('change', async (ev) => {
+    const f = ev.target.files?.[0];
+    if (!f) return;
+    const res = loadMazeText(f.name, await f.text());
+    if (!res.ok) showStatus(`${res.error}\n(the current maze stays)`, true);
+    ev.target.value = '';
+  });
+  $('maze-export').addEventListener('click', () => {
+    const blob = new Blob([app.maze.file], { type: 'application/json' });
+    const a = document.createElement('a');
+    a.href = URL.createObjectURL(blob);
+    a.download = `${app.maze.name}.json`;
+    a.click();
+    setTimeout(() => URL.revokeObjectURL(a.href), 1000);
+  });
+  $('maze-save').addEventListener('click', () => {
+    const all = savedMazes();
+    all[app.maze.name] = app.maze.file;
+    localStorage.setItem(SAVED_KEY, JSON.stringify(all));
+    fillMazePicker(`saved:${app.maze.name}`);
+    showStatus(`saved "${app.maze.name}" in this browser`);
+  });
+
+  document.querySelectorAll('input[name=mode]').forEach((r) => r.addEventListener('change', () => {
+    if (mode() !== 'block') $('edit-panel').open = true;
+  }));
+  $('edit-undo').addEventListener('click', () => {
+    const prev = app.history.pop();
+    if (prev) tryDoc(prev);
+  });
+  $('edit-delete').addEventListener('click', () => {
+    const s = app.selected;
+    if (!s) return;
+    const doc = currentDoc();
+    app.history.push(doc);
+    app.selected = null;
+    $('selected').textContent = 'none';
+    tryDoc(s.kind === 'goal' ? ed.deleteGoal(doc, s.name) : ed.deleteStart(doc, s.cell));
+  });
+  $('edit-rename').addEventListener('click', () => {
+    const s = app.selected;
+    if (!s || s.kind !== 'goal') return;
+    const doc = currentDoc();
+    app.history.push(doc);
+    const to = $('goal-name').value.trim();
+    app.selected = { ...s, name: to };
+    $('selected').textContent = `goal ${to}`;
+    tryDoc(ed.renameGoal(doc, s.name, to));
+  });
+
+  $('train-run').addEventListener('click', async () => {
+    try {
+      const r = await runTraining({
+        goal: $('train-goal').value, episodes: Math.max(1, Number($('train-episodes').value) || 300),
+        seed: seedValue(), lowLevel: $('low-level').value,
+      });
+      showTrainReport(r);
+      showStatus(`trained: ${r.greedy.filter((g) => g.reached).length} of ${r.greedy.length} starts reach ${r.goal}`);
+    } catch (e) {
+      showStatus(`training failed: ${e.message ?? e}`, true);
+    }
+  });
+  $('tour-play').addEventListener('click', async () => {
+    if (app.tour && app.tour.paused && !app.tour.finished) {
+      app.tour.paused = false;
+      return;
+    }
+    try {
+      await playTour({ route: $('tour-route').value, seed: seedValue(), planner: $('tour-planner').value, lowLevel: $('low-level').value });
+    } catch (e) {
+      showStatus(`tour failed: ${e.message ?? e}`, true);
+    }
+  });
+  $('tour-pause').addEventListener('click', () => {
+    if (app.tour) app.tour.paused = !app.tour.paused;
+  });
+  $('tour-step').addEventListener('click', async () => {
+    try {
+      if (!app.tour || app.tour.finished) {
+        await playTour({ route: $('tour-route').value, seed: seedValue(), planner: $('tour-planner').value, lowLevel: $('low-level').value });
+        app.tour.paused = true;
+      }
+      stepTour();
+    } catch (e) {
+      showStatus(`tour failed: ${e.message ?? e}`, true);
+    }
+  });
+  window.addEventListener('resize', () => { app.staticDirty = true; drawCharts(); });
+}
+
+// ---------------------------------------------------------------------------------------
+// Start
+
+function mazeParam() {
+  const name = new URLSearchParams(location.search).get('maze') ?? 'city';
+  if (!/^[A-Za-z0-9_-]{1,64}$/.test(name)) throw new Error(`maze name "${name}" is not [A-Za-z0-9_-]`);
+  return name;
+}
+
+function state() {
+  const T = app.tour;
+  return {
+    maze: app.maze?.name ?? null,
+    source: app.source,
+    error: app.error,
+    tables: { ok: app.tables.ok, error: app.tables.error },
+    busy: app.busy,
+    trained: app.trained ? { goal: app.trained.report.goal ?? null, episodes: app.trained.episodes, multi: app.trained.multi, wall_s: app.trained.wallS } : null,
+    pose: app.robot?.pose ?? null,
+    readings: app.robot?.sense?.slice(0, 6) ?? null,
+    levels: app.robot?.sense?.slice(6) ?? null,
+    hl_state: T?.seg?.r?.from ?? null,
+    skill: skillOf(T?.seg?.r),
+    blocked: app.blocked,
+    draft_error: app.draftError ? { error: app.draftError.error, cell: app.draftError.cell } : null,
+    tour: T ? { route: T.route, paused: T.paused, finished: T.finished, decisions: T.decisions, sim_time_s: T.simTime, legs: T.rows, report: T.report } : null,
+    frames: app.frames,
+    fps: app.fps,
+  };
 }
 
 async function main() {
-  const name = mazeName();
-  live.maze = name;
-  document.getElementById('maze-name').textContent = `mazes/${name}.json`;
-  const [pkg, file] = await Promise.all([loadWasm(), loadMaze(name)]);
-  let world;
-  try {
-    world = new pkg.World(file.url, file.text, 1n);
-  } catch (e) {
-    throw new Error(`the maze was refused: ${e.message ?? e}`);
-  }
-  live.world = world;
-  const walls = world.walls();
-  const rays = world.sensor_angles();
-  const radius = world.body_radius();
-  statusEl.textContent = `${file.url}: ${world.cols()}×${world.rows()} cells, ${walls.length / 4} wall segments, wheels (${ACTION.join(', ')}) rad/s`;
-
-  fitCanvas(world);
-  window.addEventListener('resize', () => fitCanvas(world));
-  draw(world, walls, rays, radius);
-
-  let t0 = null;
-  let simOffset = world.time_s();
-  const frame = (now) => {
-    if (t0 === null) t0 = now;
-    const target = simOffset + ((now - t0) / 1000) * SPEED;
-    let n = 0;
-    while (world.time_s() < target && n < MAX_STEPS_PER_FRAME) {
-      live.steps++;
-      n++;
-      if (world.step(ACTION[0], ACTION[1])) {
-        world.reset();
-        live.resets++;
-      }
-    }
-    if (n === MAX_STEPS_PER_FRAME) { // fell behind: don't try to catch up later
-      t0 = now;
-      simOffset = world.time_s();
-    }
-    live.frames++;
-    draw(world, walls, rays, radius);
-    requestAnimationFrame(frame);
-  };
+  const name = mazeParam();
+  const [{ pkg, memory }, text, tables] = await Promise.all([loadWasm(), fetchText(`mazes/${name}.json`), loadTables()]);
+  app.pkg = pkg;
+  app.memory = memory;
+  const geo = pkg.robot_geometry();
+  app.angles = Array.from(geo.slice(0, 6));
+  app.radius = geo[6];
+  app.tables = tables;
+  showTables();
+  fillMazePicker(SHIPPED.includes(name) ? `file:${name}` : undefined);
+  const res = loadMazeText(`mazes/${name}.json`, text);
+  if (!res.ok) throw new Error(`the maze was refused: ${res.error}`);
+  wireControls();
+  draw();
   requestAnimationFrame(frame);
+  try {
+    app.gw = setupGridWorld(pkg, memory);
+  } catch (e) {
+    $('gw-error').textContent = `GridWorld unavailable: ${e.message ?? e}`;
+  }
   return state();
 }
 
 const ready = main().catch((e) => {
-  showError(e.message ?? String(e));
+  showStatus(e.message ?? String(e), true);
   throw e;
 });
 ready.catch(() => {}); // the failure is shown in the page; awaiting `ready` still rejects
-window.hrlnav = { ready, state };
+
+window.hrlnav = {
+  ready,
+  state,
+  /** Validates and loads a maze (file text or object); rejects with the validator's error. */
+  async loadMaze(json) {
+    await ready;
+    const text = typeof json === 'string' ? json : JSON.stringify(json);
+    const res = loadMazeText('hrlnav.loadMaze', text);
+    if (!res.ok) throw new Error(res.error);
+    return res.maze;
+  },
+  /** `hrlnav train --json`'s object, trained in the page. */
+  async train({ goal = '', episodes = 300, seed = 1, lowLevel = 'topo' } = {}) {
+    await ready;
+    const r = await runTraining({ goal, episodes, seed, lowLevel });
+    showTrainReport(r);
+    return r;
+  },
+  /** `hrlnav tour --json`'s object: trains like the CLI (Alg. 6), then drives the route at once. */
+  async tour({ route = DEFAULT_ROUTE, seed = 1, episodes = 600, planner = 'memorised', lowLevel = 'topo' } = {}) {
+    await ready;
+    const r = Array.isArray(route) ? route.join(',') : route;
+    if (!(app.trained?.multi && app.trained.seed === seed && app.trained.episodes === episodes && app.trained.lowLevel === lowLevel)) {
+      await runTraining({ goal: '', episodes, seed, lowLevel, multi: true });
+    }
+    beginTour(r, planner);
+    advanceTour(Infinity);
+    return app.tour.report;
+  },
+  /** Sets the dynamic obstacles, `[[col, row], …]`; rejects a cell that is not a straight corridor. */
+  async block(cells) {
+    await ready;
+    app.nav.set_blocked(Int32Array.from(cells.flat()));
+    app.blocked = cells.map((c) => [c[0], c[1]]);
+    app.staticDirty = true;
+  },
+  gridworld: () => app.gw?.state() ?? null,
+};

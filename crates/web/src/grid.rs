@@ -1,0 +1,118 @@
+//! [`GridView`]: the §2.1.3 GridWorld experiment (`gridworld::Experiment`) seen from the
+//! page — advanced a few steps per frame so that learning can be watched: the agent, the
+//! visits heat map (Fig. 2.4), the greedy arrows (Fig. 2.5) and the steps and reward
+//! curves (Fig. 2.3). The Q values are read straight out of wasm memory
+//! ([`GridView::q_ptr`]).
+
+use gridworld::{Config, Experiment, Grid, evaluate};
+use serde_json::json;
+use wasm_bindgen::prelude::*;
+
+use crate::err;
+
+/// A GridWorld experiment (see the module docs).
+#[wasm_bindgen]
+pub struct GridView {
+    exp: Experiment,
+}
+
+#[wasm_bindgen]
+impl GridView {
+    /// A fresh experiment on the built-in grid `name` (`A`–`D`) or, when `rows_json` is
+    /// not empty, on that grid file text (`{"name", "rows"}`, `#` `.` `G`); thesis
+    /// parameters (§2.1.3) but `episodes`, `epsilon` and `seed`. Throws the gridworld
+    /// crate's message for a refused grid.
+    #[wasm_bindgen(constructor)]
+    pub fn new(name: &str, rows_json: &str, episodes: usize, epsilon: f32, seed: u64) -> Result<GridView, JsError> {
+        let grid = if rows_json.is_empty() {
+            gridworld::builtin(name).ok_or_else(|| JsError::new(&format!("no built-in grid {name:?} (A, B, C or D)")))?
+        } else {
+            Grid::from_json(name, rows_json).map_err(err)?
+        };
+        let config = Config { episodes, epsilon, seed, ..Config::default() };
+        Ok(GridView { exp: Experiment::new(grid, config) })
+    }
+
+    /// Columns.
+    pub fn cols(&self) -> usize {
+        self.exp.grid().cols()
+    }
+
+    /// Rows.
+    pub fn rows(&self) -> usize {
+        self.exp.grid().rows()
+    }
+
+    /// The grid as one character per cell, row-major (`#`, `.`, `G`).
+    pub fn cells(&self) -> String {
+        self.exp.grid().to_rows().concat()
+    }
+
+    /// Runs `n` steps (fewer once all episodes are done); returns the steps run.
+    pub fn run_steps(&mut self, n: usize) -> usize {
+        let mut k = 0;
+        while k < n && !self.exp.is_done() {
+            self.exp.step();
+            k += 1;
+        }
+        k
+    }
+
+    /// Whether all episodes are done.
+    pub fn is_done(&self) -> bool {
+        self.exp.is_done()
+    }
+
+    /// The agent's cell index (`row · cols + col`).
+    pub fn agent(&self) -> usize {
+        self.exp.agent()
+    }
+
+    /// Episodes finished.
+    pub fn episodes_done(&self) -> usize {
+        self.exp.episodes_done()
+    }
+
+    /// Visits per cell (Fig. 2.4).
+    pub fn visits(&self) -> Vec<u32> {
+        self.exp.visits().to_vec()
+    }
+
+    /// Where the Q table (`cells × 4`, actions N, E, S, W) starts in wasm memory; valid
+    /// until the next call that steps.
+    pub fn q_ptr(&self) -> *const f32 {
+        self.exp.table().values().as_ptr()
+    }
+
+    /// The Q table's length in `f32`s.
+    pub fn q_len(&self) -> usize {
+        self.exp.table().values().len()
+    }
+
+    /// The greedy action per cell (`N`/`E`/`S`/`W`, `#`, `G`), Fig. 2.5.
+    pub fn policy(&self) -> String {
+        self.exp.policy().into_iter().collect()
+    }
+
+    /// Steps of each finished episode from `from` on (Fig. 2.3).
+    pub fn steps_since(&self, from: usize) -> Vec<u32> {
+        self.exp.steps_per_episode().get(from..).unwrap_or(&[]).to_vec()
+    }
+
+    /// Reward sum of each finished episode from `from` on (Fig. 2.3).
+    pub fn rewards_since(&self, from: usize) -> Vec<f32> {
+        self.exp.reward_per_episode().get(from..).unwrap_or(&[]).to_vec()
+    }
+
+    /// The greedy policy against breadth-first shortest paths (JSON: cells, reached,
+    /// optimal, optimal_ratio, mean_excess_steps).
+    pub fn evaluation(&self) -> String {
+        let e = evaluate(self.exp.grid(), self.exp.table());
+        json!({
+            "cells": e.cells, "reached": e.reached, "reached_all": e.reached_all, "optimal": e.optimal,
+            "optimal_ratio": e.optimal_ratio, "mean_excess_steps": e.mean_excess_steps,
+            "episodes": self.exp.episodes_done(), "capped": self.exp.capped_episodes(), "total_steps": self.exp.total_steps(),
+        })
+        .to_string()
+    }
+}

@@ -1,0 +1,404 @@
+//! [`Nav`]: one maze with its high level, seen from the page — train (in slices of
+//! decisions the page schedules), report, tour one decision at a time with the trail the
+//! robot drove, place obstacles. Every number comes from `hierarchy`; the reports are
+//! `hierarchy::report`'s, the same objects `hrlnav train` / `hrlnav tour --json` print.
+//! The page measures wall-clock time itself (`performance.now`) and passes it in.
+
+use hierarchy::report::{TourContext, train_json, tour_json};
+use hierarchy::{
+    LowLevel, Oracle, Planner, SimLowLevel, TopoConfig, TopologicalLowLevel, Tour, TourConfig, TourEvent, Trainer,
+    World,
+};
+use maze::{Cell, Maze};
+use serde_json::{Value, json};
+use sim::{Pose, Sim, SimConfig};
+use skills::Skills;
+use wasm_bindgen::prelude::*;
+
+use crate::{err, maze_summary};
+
+/// Which low level drives the high-level actions.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    Topo,
+    Sim,
+}
+
+/// The seed offsets the CLI uses for the oracle's and the tour's low levels
+/// (crates/cli/src/train.rs, tour.rs), so that a `sim` run agrees with the CLI's.
+const ORACLE_SEED_XOR: u64 = 0x6f72_6163;
+
+/// Seconds between two recorded trail points of the simulator (it records every 4th
+/// control step of 64 ms).
+const SIM_TRAIL_DT_S: f32 = 4.0 * 0.064;
+
+struct TourRun {
+    tour: Tour,
+    ll: Box<dyn LowLevel>,
+    planner: Planner,
+    started_blocked: Vec<Cell>,
+}
+
+/// A maze, its state space and what was learned on it (see the module docs).
+#[wasm_bindgen]
+pub struct Nav {
+    maze: Maze,
+    world: World,
+    skills: Option<Skills>,
+    display: Sim,
+    blocked: Vec<Cell>,
+    kind: Kind,
+    seed: u64,
+    trainer: Option<Trainer>,
+    train_ll: Option<Box<dyn LowLevel>>,
+    target_episodes: usize,
+    multi: bool,
+    tour: Option<TourRun>,
+}
+
+fn low_level(kind: Kind, maze: &Maze, skills: Option<&Skills>, seed: u64) -> Result<Box<dyn LowLevel>, JsError> {
+    match kind {
+        Kind::Topo => Ok(Box::new(TopologicalLowLevel::new(maze, TopoConfig::default()))),
+        Kind::Sim => {
+            let skills = skills.ok_or_else(|| JsError::new("the low-level tables are not loaded: the simulated robot cannot drive"))?;
+            Ok(Box::new(SimLowLevel::new(maze, skills.clone(), SimConfig::default(), skills::DriverConfig::default(), seed)))
+        }
+    }
+}
+
+#[wasm_bindgen]
+impl Nav {
+    /// Parses and validates a maze file; throws the maze crate's message when refused.
+    #[wasm_bindgen(constructor)]
+    pub fn new(source: &str, maze_json: &str) -> Result<Nav, JsError> {
+        let maze = Maze::from_json(source, maze_json.as_bytes()).map_err(err)?;
+        let world = World::new(&maze);
+        let cfg = SimConfig { voltage_noise: 0.0, slip_sigma: 0.0, ..SimConfig::default() };
+        let display = Sim::new(&maze, cfg, 1);
+        let blocked = maze.blocked.clone();
+        Ok(Nav {
+            maze,
+            world,
+            skills: None,
+            display,
+            blocked,
+            kind: Kind::Topo,
+            seed: 1,
+            trainer: None,
+            train_ll: None,
+            target_episodes: 0,
+            multi: false,
+            tour: None,
+        })
+    }
+
+    /// The maze as the page draws it (JSON: grid, classes, walls, junctions, doors,
+    /// goals, starts, blocks, the file text).
+    pub fn summary(&self) -> String {
+        maze_summary(&self.maze).to_string()
+    }
+
+    /// The high-level state labels, in state order (JSON array).
+    pub fn state_labels(&self) -> String {
+        json!(self.world.states().iter().map(|s| s.label.clone()).collect::<Vec<_>>()).to_string()
+    }
+
+    /// The high-level states as JSON `[{label, cell:[c,r], heading, door}]`.
+    pub fn states(&self) -> String {
+        let v: Vec<Value> = self
+            .world
+            .states()
+            .iter()
+            .map(|s| {
+                let door = matches!(s.kind, hierarchy::StateKind::Door(_));
+                json!({"label": s.label, "cell": [s.cell.col, s.cell.row], "heading": s.heading.to_string(), "door": door})
+            })
+            .collect();
+        Value::Array(v).to_string()
+    }
+
+    /// Hands over the three pretrained low-level tables (the bytes of
+    /// `web/tables/{forward,left,right}.table`); throws the skills crate's message when
+    /// one is corrupt or of the wrong size.
+    pub fn set_tables(&mut self, forward: &[u8], left: &[u8], right: &[u8]) -> Result<(), JsError> {
+        self.skills = Some(Skills::from_bytes(forward, left, right).map_err(err)?);
+        Ok(())
+    }
+
+    /// Whether the low-level tables are loaded.
+    pub fn has_tables(&self) -> bool {
+        self.skills.is_some()
+    }
+
+    /// Starts training: `goal` by name (empty: the maze's only goal, or for `multi` the
+    /// `gym` or the last goal), `episodes`, `seed`; `multi` trains like `hrlnav tour`
+    /// (starts at the other goals, Alg. 6), otherwise like `hrlnav train` (the maze's
+    /// starts). `low_level` is `"topo"` or `"sim"`.
+    pub fn train_begin(&mut self, goal: &str, episodes: usize, seed: u64, multi: bool, low_level_name: &str) -> Result<(), JsError> {
+        let kind = match low_level_name {
+            "topo" | "" => Kind::Topo,
+            "sim" => Kind::Sim,
+            other => return Err(JsError::new(&format!("unknown low level {other:?} (topo or sim)"))),
+        };
+        let g = if !goal.is_empty() {
+            hierarchy::goal_index(&self.maze, goal).map_err(err)?
+        } else if multi {
+            self.maze.goal_index("gym").unwrap_or(self.maze.goals.len().saturating_sub(1))
+        } else if self.maze.goals.len() == 1 {
+            0
+        } else {
+            return Err(JsError::new(&format!(
+                "maze {:?} has {} goals; pick one ({})",
+                self.maze.name,
+                self.maze.goals.len(),
+                self.maze.goals.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", ")
+            )));
+        };
+        let starts: Vec<usize> = if multi {
+            (0..self.maze.goals.len()).filter(|&x| x != g).filter_map(|x| self.world.goal_states(x)).flatten().collect()
+        } else {
+            self.world.start_states().to_vec()
+        };
+        let trainer = Trainer::new(self.world.clone(), g, starts, hierarchy::HlConfig::default(), seed).map_err(err)?;
+        self.train_ll = Some(low_level(kind, &self.maze, self.skills.as_ref(), seed)?);
+        self.trainer = Some(trainer);
+        self.kind = kind;
+        self.seed = seed;
+        self.target_episodes = episodes;
+        self.multi = multi;
+        self.tour = None;
+        Ok(())
+    }
+
+    /// Runs at most `decisions` high-level decisions of training (stopping at the episode
+    /// target); returns the episodes finished so far.
+    pub fn train_run(&mut self, decisions: u32) -> Result<usize, JsError> {
+        let (Some(t), Some(ll)) = (self.trainer.as_mut(), self.train_ll.as_mut()) else {
+            return Err(JsError::new("train_run before train_begin"));
+        };
+        for _ in 0..decisions {
+            if t.episodes().len() >= self.target_episodes {
+                break;
+            }
+            t.step(ll.as_mut()).map_err(err)?;
+        }
+        Ok(t.episodes().len())
+    }
+
+    /// Whether the episode target is reached.
+    pub fn train_done(&self) -> bool {
+        self.trainer.as_ref().is_some_and(|t| t.episodes().len() >= self.target_episodes)
+    }
+
+    /// Episodes finished so far.
+    pub fn episodes_done(&self) -> usize {
+        self.trainer.as_ref().map_or(0, |t| t.episodes().len())
+    }
+
+    /// Decisions (steps) of each finished episode from `from` on (Fig. 4.4).
+    pub fn steps_since(&self, from: usize) -> Vec<u32> {
+        let Some(t) = self.trainer.as_ref() else { return Vec::new() };
+        t.episodes().get(from..).unwrap_or(&[]).iter().map(|e| u32::try_from(e.steps).unwrap_or(u32::MAX)).collect()
+    }
+
+    /// Reward sum of each finished episode from `from` on (Fig. 4.5).
+    pub fn rewards_since(&self, from: usize) -> Vec<f32> {
+        let Some(t) = self.trainer.as_ref() else { return Vec::new() };
+        t.episodes().get(from..).unwrap_or(&[]).iter().map(|e| e.reward_sum).collect()
+    }
+
+    /// Visits per high-level state, in state order (Fig. 4.3).
+    pub fn visits(&self) -> Vec<f64> {
+        self.trainer.as_ref().map_or_else(Vec::new, |t| t.visits().iter().map(|&v| v as f64).collect())
+    }
+
+    /// The training report, exactly `hrlnav train --json`'s object (the greedy run from
+    /// every start next to the oracle included); `wall_s` is the page's measured time.
+    pub fn train_report(&mut self, wall_s: f64) -> Result<String, JsError> {
+        let (Some(t), Some(ll)) = (self.trainer.as_ref(), self.train_ll.as_mut()) else {
+            return Err(JsError::new("no training to report"));
+        };
+        let mut oll = low_level(self.kind, &self.maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
+        let oracle = Oracle::measure(&self.world, oll.as_mut(), 600.0);
+        Ok(train_json(t, ll.as_mut(), &oracle, wall_s).to_string())
+    }
+
+    /// The greedy path from every start as state indices (JSON `[[s0, s1, …], …]`), for
+    /// drawing Fig. 4.6.
+    pub fn greedy_states(&mut self) -> Result<String, JsError> {
+        let (Some(t), Some(ll)) = (self.trainer.as_ref(), self.train_ll.as_mut()) else {
+            return Err(JsError::new("nothing trained yet"));
+        };
+        let runs: Vec<Value> = t.starts().iter().map(|&s| json!(t.greedy(ll.as_mut(), s).states)).collect();
+        Ok(Value::Array(runs).to_string())
+    }
+
+    /// Places the dynamic obstacles (flat `[col, row, …]`); refused with the maze
+    /// crate's message if a cell is not a straight corridor cell. A running tour sees
+    /// them from its next decision on.
+    pub fn set_blocked(&mut self, cells: &[i32]) -> Result<(), JsError> {
+        let cells: Vec<Cell> = cells.chunks_exact(2).map(|c| Cell::new(c[0], c[1])).collect();
+        let physical = self.maze.with_blocked(cells.clone()).map_err(err)?;
+        self.display.set_maze(&physical);
+        if let Some(run) = self.tour.as_mut() {
+            run.ll.set_blocked(&cells);
+        }
+        self.blocked = cells;
+        Ok(())
+    }
+
+    /// Starts a tour over `route` (comma-separated goal names) with what the last
+    /// training learned; `planner` is `"memorised"` (the thesis) or `"graph"`.
+    pub fn tour_begin(&mut self, route: &str, planner: &str) -> Result<(), JsError> {
+        let Some(trainer) = self.trainer.as_ref() else {
+            return Err(JsError::new("train the high level before a tour"));
+        };
+        let route: Vec<usize> =
+            route.split(',').map(|n| hierarchy::goal_index(&self.maze, n.trim()).map_err(err)).collect::<Result<_, _>>()?;
+        if route.len() < 2 {
+            return Err(JsError::new("a route needs at least two goals"));
+        }
+        let planner = match planner {
+            "memorised" | "" => Planner::Memorised,
+            "graph" => Planner::Graph,
+            other => return Err(JsError::new(&format!("unknown planner {other:?} (memorised or graph)"))),
+        };
+        let blocked_maze = self.maze.with_blocked(self.blocked.clone()).map_err(err)?;
+        let mut ll = low_level(self.kind, &blocked_maze, self.skills.as_ref(), self.seed.wrapping_add(1))?;
+        ll.set_blocked(&self.blocked);
+        let mut oll = low_level(self.kind, &blocked_maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
+        let oracle = Oracle::measure(&self.world, oll.as_mut(), 600.0);
+        ll.record_trail(true);
+        let cfg = TourConfig { planner, invert: true, ..TourConfig::default() };
+        let tour = Tour::new(trainer, route, cfg, Some(oracle)).map_err(err)?;
+        self.tour = Some(TourRun { tour, ll, planner, started_blocked: self.blocked.clone() });
+        Ok(())
+    }
+
+    /// One decision of the tour. Returns JSON `{event: "moved" | "leg" | "finished",
+    /// from, to (state labels), action, trail: [x, y, t, …] (metres, seconds since the
+    /// decision began; NaN x: a supervisor jump), leg (a finished leg's result)}`.
+    pub fn tour_step(&mut self) -> Result<String, JsError> {
+        let Some(run) = self.tour.as_mut() else { return Err(JsError::new("no tour under way")) };
+        let s = run.tour.state();
+        let event = run.tour.step(run.ll.as_mut()).map_err(err)?;
+        let n = run.tour.state();
+        let trail = match run.ll.take_trail() {
+            Some(points) => sim_trail(&points),
+            None => topo_trail(&self.world, &run.started_blocked, &self.blocked, s, n),
+        };
+        let (name, leg) = match &event {
+            TourEvent::Moved => ("moved", Value::Null),
+            TourEvent::LegDone(l) => ("leg", json!(l)),
+            TourEvent::Finished => ("finished", Value::Null),
+        };
+        let action = (0..2)
+            .find(|&a| self.world.truth(s, a).is_some_and(|t| t.next == n))
+            .map(|a| self.world.actions(s)[a].name())
+            .or_else(|| (self.world.flip(s) == Some(n)).then_some("invert"));
+        Ok(json!({
+            "event": name, "from": self.world.label(s), "to": self.world.label(n), "state": n,
+            "action": action, "trail": trail, "leg": leg,
+        })
+        .to_string())
+    }
+
+    /// The tour report, exactly `hrlnav tour --json`'s object; `train_wall_s` is the
+    /// page's measured training time.
+    pub fn tour_report(&self, train_wall_s: f64) -> Result<String, JsError> {
+        let (Some(run), Some(trainer)) = (self.tour.as_ref(), self.trainer.as_ref()) else {
+            return Err(JsError::new("no tour to report"));
+        };
+        let report = run.tour.report();
+        let ctx = TourContext {
+            planner: run.planner,
+            low_level: run.ll.name(),
+            episodes: Some(self.target_episodes),
+            loaded: false,
+            train_wall_s: Some(train_wall_s),
+            blocked: &run.started_blocked,
+        };
+        Ok(tour_json(trainer, &report, &ctx).to_string())
+    }
+
+    /// The six IR readings (m) and their Table 3.2 levels (1–6) the robot would have at
+    /// pose `(x, y, θ)` with the current obstacles: 12 numbers, or none if the pose does
+    /// not fit (noise-free, for drawing the rays).
+    pub fn sense_at(&mut self, x: f32, y: f32, theta: f32) -> Vec<f32> {
+        if self.display.set_pose(Pose::new(x, y, theta)).is_err() {
+            return Vec::new();
+        }
+        let r = *self.display.readings();
+        let lv = skills::discretize::levels(&r);
+        r.iter().copied().chain(lv.iter().map(|&l| f32::from(l))).collect()
+    }
+}
+
+/// The simulator's recorded points as `[x, y, t]` triples, `t` at the recording rate.
+fn sim_trail(points: &[(f32, f32)]) -> Vec<Value> {
+    let mut out = Vec::with_capacity(points.len() * 3);
+    let mut t = 0.0f32;
+    for &(x, y) in points {
+        if x.is_nan() {
+            out.extend([Value::Null, Value::Null, json!(t)]);
+        } else {
+            out.extend([json!(x), json!(y), json!(t)]);
+            t += SIM_TRAIL_DT_S;
+        }
+    }
+    out
+}
+
+/// The stand-in's drive from state `s` to `n` as cell centres at its nominal speed: the
+/// corridor the topology walks; up to the block and back when a blocked cell stops it;
+/// a jump when the supervisor moved the robot.
+fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s: usize, n: usize) -> Vec<Value> {
+    let maze = world.maze();
+    let speed = TopoConfig::default().speed_mps;
+    let centre = |c: Cell| maze.cell_center(c);
+    let is_blocked = |c: &Cell| blocked_now.contains(c) || blocked_at_start.contains(c);
+    let mut cells: Option<Vec<Cell>> = None;
+    for a in 0..2 {
+        let Some(t) = world.truth(s, a) else { continue };
+        if t.next == n && !t.cells.iter().any(is_blocked) {
+            cells = Some(std::iter::once(world.state(s).cell).chain(t.cells.iter().copied()).collect());
+            break;
+        }
+        if let Some(k) = t.cells.iter().position(is_blocked) {
+            let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell).chain(t.cells[..k].iter().copied()).collect();
+            let back: Vec<Cell> = walk.iter().rev().skip(1).copied().collect();
+            walk.extend(back);
+            walk.push(world.state(n).cell);
+            cells = Some(walk);
+            break;
+        }
+    }
+    let mut out = Vec::new();
+    let Some(cells) = cells else {
+        // An invert (in place) or a supervisor jump.
+        let (x0, y0) = centre(world.state(s).cell);
+        let (x1, y1) = centre(world.state(n).cell);
+        let jump = world.state(s).cell != world.state(n).cell;
+        out.extend([json!(x0), json!(y0), json!(0.0)]);
+        if jump {
+            out.extend([Value::Null, Value::Null, json!(0.0)]);
+        }
+        out.extend([json!(x1), json!(y1), json!(if jump { 0.0 } else { 1.3 })]);
+        return out;
+    };
+    let mut t = 0.0f32;
+    let mut prev: Option<(f32, f32)> = None;
+    for c in cells {
+        let (x, y) = centre(c);
+        if let Some((px, py)) = prev {
+            let d = ((x - px).powi(2) + (y - py).powi(2)).sqrt();
+            if d < 1e-6 {
+                continue;
+            }
+            t += d / speed;
+        }
+        out.extend([json!(x), json!(y), json!(t)]);
+        prev = Some((x, y));
+    }
+    out
+}
