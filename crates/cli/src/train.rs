@@ -128,7 +128,8 @@ pub struct Args {
     /// Training episodes (thesis: 300 for maze 1, 500 for maze 2).
     #[arg(long, default_value_t = 300)]
     episodes: usize,
-    /// Save the learned Q table here (tabular file format).
+    /// Save the learned Q table here (tabular file format; the memorised paths, the
+    /// experience graph and the blocked memory ride in its metadata).
     #[arg(long)]
     out: Option<PathBuf>,
     /// Write the Fig. 4.3–4.6 pictures into this folder.
@@ -162,7 +163,8 @@ pub fn run(args: Args) -> CmdResult {
     // One report builder for the CLI and the page (hierarchy::report).
     let json = hierarchy::report::train_json(&trainer, ll.as_mut(), &oracle, wall_s);
     if let Some(path) = &args.out {
-        save_table(trainer.q(), path)?;
+        // The Q table with the paths, graph and memory in its metadata (`tour --q` reads it).
+        save_table(&trainer.knowledge_table(), path)?;
     }
     if let Some(dir) = &args.svg {
         // Fig. 4.6 superposes ten runs per start; the stand-in is deterministic: one.

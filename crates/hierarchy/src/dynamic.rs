@@ -41,6 +41,8 @@ pub struct BlockedDoor {
     /// The decisions `(state, action)` taken before it in the episode that found the
     /// block, loops erased: the old route to it.
     pub via: Vec<(usize, usize)>,
+    /// Whether its corridor has been driven through open since.
+    pub open_seen: bool,
 }
 
 /// One memory entry, by label, as written to the file.
@@ -53,6 +55,9 @@ pub struct BlockedEntry {
     /// The decisions on the way to it, as `[state label, action name]`.
     #[serde(default)]
     pub via: Vec<[String; 2]>,
+    /// Whether the corridor has been seen open again since.
+    #[serde(default)]
+    pub open_seen: bool,
 }
 
 #[derive(Serialize, serde::Deserialize)]
@@ -81,7 +86,7 @@ impl BlockedMemory {
             if let Some(p) = v.iter().position(|&(y, _)| y == s) {
                 v.truncate(p);
             }
-            self.entries.push(BlockedDoor { state: s, action: a, via: v });
+            self.entries.push(BlockedDoor { state: s, action: a, via: v, open_seen: false });
         }
     }
 
@@ -95,15 +100,31 @@ impl BlockedMemory {
         self.entries.iter().any(|e| (e.state, e.action) == (s, a))
     }
 
-    /// `(s, a)` was driven through: forget it once the old route to it and it are the
-    /// greedy choices again.
-    pub fn reopened(&mut self, _world: &World, q: &Table, s: usize, a: usize) {
-        self.entries.retain(|e| {
-            let back = (e.state, e.action) == (s, a)
-                && q.best_action(s) == a
-                && e.via.iter().all(|&(x, b)| q.best_action(x) == b);
-            !back
-        });
+    /// `(s, a)` was driven through: its corridor is open again (the entries of that
+    /// corridor are marked; [`BlockedMemory::prune`] forgets them once preferred again).
+    pub fn reopened(&mut self, world: &World, q: &Table, s: usize, a: usize) {
+        let corridor = world.same_corridor(s, a);
+        for e in &mut self.entries {
+            if corridor.contains(&(e.state, e.action)) {
+                e.open_seen = true;
+            }
+        }
+        self.prune(world, q);
+    }
+
+    /// Forgets the corridors seen open again whose old route (and the action into
+    /// them) is the greedy choice again — all entries of such a corridor at once.
+    pub fn prune(&mut self, world: &World, q: &Table) {
+        let done: Vec<(usize, usize)> = self
+            .entries
+            .iter()
+            .filter(|e| e.open_seen && q.best_action(e.state) == e.action && e.via.iter().all(|&(x, b)| q.best_action(x) == b))
+            .map(|e| (e.state, e.action))
+            .collect();
+        for (s, a) in done {
+            let corridor = world.same_corridor(s, a);
+            self.entries.retain(|e| !corridor.contains(&(e.state, e.action)));
+        }
     }
 
     /// The entries.
@@ -119,6 +140,7 @@ impl BlockedMemory {
                 state: world.label(e.state).to_string(),
                 action: world.actions(e.state)[e.action].name().to_string(),
                 via: e.via.iter().map(|&(x, b)| [world.label(x).to_string(), world.actions(x)[b].name().to_string()]).collect(),
+                open_seen: e.open_seen,
             })
             .collect()
     }
@@ -160,6 +182,9 @@ impl BlockedMemory {
                 .ok_or_else(|| bad(format!("state {} has no action {:?}", e.state, e.action)))?;
             let via = e.via.iter().map(|[v, b]| find(v).and_then(|x| Ok((x, act(x, b)?)))).collect::<Result<Vec<_>, _>>()?;
             memory.insert(world, s, a, &via);
+            if let Some(last) = memory.entries.last_mut() {
+                last.open_seen = e.open_seen;
+            }
         }
         Ok(memory)
     }

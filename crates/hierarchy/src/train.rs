@@ -41,6 +41,9 @@ pub struct HlConfig {
     pub episode_cap_s: f32,
     /// … or after this many decisions.
     pub max_decisions: usize,
+    /// One high-level action that recognises no landmark within this many simulated
+    /// seconds ends the episode (the robot is lost or stuck).
+    pub leg_cap_s: f32,
     /// Whether a corridor state may invert direction (Alg. 8); false gives §4.2's
     /// robot that drives forward until the first door.
     pub invert: bool,
@@ -70,6 +73,7 @@ impl Default for HlConfig {
             charge_final_leg: true,
             episode_cap_s: 3600.0,
             max_decisions: 400,
+            leg_cap_s: 300.0,
             invert: true,
             blocked_epsilon: 0.3,
             q_init: 100.0,
@@ -250,7 +254,8 @@ impl Trainer {
     /// Starts an episode at a start drawn uniformly from [`Trainer::starts`] (a supervisor reset).
     pub fn begin_episode(&mut self, ll: &mut dyn LowLevel) -> Result<usize, HierError> {
         use rand::Rng;
-        let start = self.starts[self.rng.random_range(0..self.starts.len())];
+        // Drawn as u32: a usize range samples differently on 32-bit wasm than on 64-bit hosts.
+        let start = self.starts[self.rng.random_range(0..self.starts.len() as u32) as usize];
         self.begin_at(ll, start)?;
         Ok(start)
     }
@@ -282,7 +287,7 @@ impl Trainer {
             choice.action = 1 - choice.action;
         }
         let a = choice.action;
-        let remaining = (self.cfg.episode_cap_s - run.time_s).max(0.0);
+        let remaining = (self.cfg.episode_cap_s - run.time_s).clamp(0.0, self.cfg.leg_cap_s);
         let (next, dt) = match self.world.actions(s)[a] {
             HlAction::Invert => match ll.invert() {
                 Ok(t) => (self.world.flip(s), t),
@@ -332,6 +337,7 @@ impl Trainer {
         let info = StepInfo { state: s, action: a, exploratory: choice.exploratory, next, time_s: dt, reward, blocked };
         let capped = next.is_none() || run.time_s >= self.cfg.episode_cap_s || run.steps >= self.cfg.max_decisions;
         if at_goal || capped {
+            self.blocked.prune(&self.world, &self.q);
             let stats = EpisodeStats {
                 episode: self.episodes.len(),
                 start: self.world.label(run.start).to_string(),
@@ -515,7 +521,7 @@ pub fn greedy_run(world: &World, q: &Table, goal: usize, ll: &mut dyn LowLevel, 
         if !cfg.invert && world.actions(s)[a] == HlAction::Invert {
             a = 1 - a;
         }
-        let remaining = (cfg.episode_cap_s - run.time_s).max(0.0);
+        let remaining = (cfg.episode_cap_s - run.time_s).clamp(0.0, cfg.leg_cap_s);
         let (next, dt) = match world.actions(s)[a] {
             HlAction::Invert => match ll.invert() {
                 Ok(t) => (world.flip(s), t),
