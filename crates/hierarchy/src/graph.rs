@@ -45,14 +45,13 @@ pub fn time_to(n: usize, edges: &[[Option<GraphEdge>; 2]], targets: &[usize], bl
                 continue;
             }
             for (a, e) in row.iter().enumerate() {
-                if let Some(e) = e {
-                    if e.next == u && !blocked.contains(&(s, a)) {
+                if let Some(e) = e
+                    && e.next == u && !blocked.contains(&(s, a)) {
                         let d = dist[u] + e.time_s;
                         if d < dist[s] {
                             dist[s] = d;
                         }
                     }
-                }
             }
         }
     }
@@ -137,11 +136,10 @@ impl ExperienceGraph {
     fn with_inverts(&self, world: &World) -> Vec<[Option<GraphEdge>; 2]> {
         let mut edges = self.edges.clone();
         for (s, row) in edges.iter_mut().enumerate() {
-            if let (Some(a), Some(f)) = (world.action_index(s, HlAction::Invert), world.flip(s)) {
-                if row[a].is_none() {
+            if let (Some(a), Some(f)) = (world.action_index(s, HlAction::Invert), world.flip(s))
+                && row[a].is_none() {
                     row[a] = Some(GraphEdge { next: f, time_s: self.invert_s, count: 0 });
                 }
-            }
         }
         edges
     }
@@ -188,11 +186,10 @@ pub fn reverse_edges(world: &World, s: usize, a: usize, next: usize) -> Vec<(usi
                     continue;
                 }
                 for (k, act) in world.actions(x).iter().enumerate() {
-                    if let HlAction::Exit(e) = act {
-                        if e.heading(xs.heading) == leave {
+                    if let HlAction::Exit(e) = act
+                        && e.heading(xs.heading) == leave {
                             out.push((x, k, arrive));
                         }
-                    }
                 }
             }
         }

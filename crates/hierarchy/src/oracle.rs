@@ -20,10 +20,10 @@ pub struct Oracle {
 impl Oracle {
     /// Drives every state-action of `world` once with `ll` (each capped at `cap_s`).
     pub fn measure(world: &World, ll: &mut dyn LowLevel, cap_s: f32) -> Oracle {
-        let mut edges = vec![[None, None]; world.len()];
+        let mut edges: Vec<[Option<GraphEdge>; 2]> = vec![[None, None]; world.len()];
         let mut mismatches = 0;
-        for s in 0..world.len() {
-            for a in 0..2 {
+        for (s, row) in edges.iter_mut().enumerate() {
+            for (a, slot) in row.iter_mut().enumerate() {
                 let Some(truth) = world.truth(s, a) else { continue };
                 if world.place(ll, s).is_err() {
                     mismatches += 1;
@@ -48,7 +48,7 @@ impl Oracle {
                 if next != truth.next {
                     mismatches += 1;
                 }
-                edges[s][a] = Some(GraphEdge { next, time_s, count: 1 });
+                *slot = Some(GraphEdge { next, time_s, count: 1 });
             }
         }
         Oracle { edges, mismatches }

@@ -100,11 +100,10 @@ impl PathMemory {
             return;
         };
         if self.from_goal.is_some() {
-            if self.cfg.erase_loops {
-                if let Some(p) = self.current.iter().position(|x| x.state == state) {
+            if self.cfg.erase_loops
+                && let Some(p) = self.current.iter().position(|x| x.state == state) {
                     self.current.truncate(p);
                 }
-            }
             self.current.push(PathStep { state, action, time_s });
         }
         let Some(g) = world.goal_of(next) else { return };
@@ -169,12 +168,11 @@ pub fn forward_policy(world: &World, path: &MemorisedPath, invert: bool) -> Path
     for st in &path.steps {
         actions.insert(st.state, st.action);
     }
-    if let Some(first) = path.steps.iter().find(|st| world.goal_of(st.state) == Some(path.from)) {
-        if let Some(other) = world.flip(first.state) {
+    if let Some(first) = path.steps.iter().find(|st| world.goal_of(st.state) == Some(path.from))
+        && let Some(other) = world.flip(first.state) {
             let a = if invert { invert_index(world, other) } else { forward_index(world, other) };
             actions.entry(other).or_insert(a);
         }
-    }
     PathPolicy { target: path.to, actions, estimate_s: path.time_s(), reversed: false }
 }
 

@@ -76,12 +76,11 @@ impl LowLevel for SimLowLevel {
 
     fn take(&mut self, exit: Exit, cap_s: f32) -> Arrival {
         let mut driver = Driver::with_config(&self.skills, &self.maze, self.cfg);
-        if self.at_door.is_none() {
-            if let Some(d) = driver.door_here(self.sim.pose()) {
+        if self.at_door.is_none()
+            && let Some(d) = driver.door_here(self.sim.pose()) {
                 self.at_door = Some(d);
                 return Arrival { landmark: Some(Landmark::Door(d)), time_s: 0.0 };
             }
-        }
         driver.begin(&self.sim, exit);
         let (t0, c0) = (self.sim.time_s(), self.sim.collisions());
         let mut landmark = None;
@@ -89,12 +88,11 @@ impl LowLevel for SimLowLevel {
         while ((self.sim.time_s() - t0) as f32) < cap_s {
             let seen = driver.tick(&mut self.sim);
             k += 1;
-            if let Some(t) = self.trail.as_mut() {
-                if k % self.trail_every == 0 || seen.is_some() {
+            if let Some(t) = self.trail.as_mut()
+                && (k.is_multiple_of(self.trail_every) || seen.is_some()) {
                     let p = self.sim.pose();
                     t.push((p.x, p.y));
                 }
-            }
             if let Some(l) = seen {
                 landmark = Some(match l {
                     skills::Landmark::Door(d) => Landmark::Door(d),

@@ -146,12 +146,11 @@ impl TopologicalLowLevel {
             }
             let n = back.len();
             let arrive_h = heading_between(back[n - 2], back[n - 1]).unwrap_or(Heading::E);
-            if origin_is_junction {
-                if let Some(d) = topo.door_approached(back[n - 2], arrive_h) {
+            if origin_is_junction
+                && let Some(d) = topo.door_approached(back[n - 2], arrive_h) {
                     self.pos = Pos::Door(d);
                     return Arrival { landmark: Some(Landmark::Door(d)), time_s: t };
                 }
-            }
             let start = back[n - 1];
             if let Some(g) = topo.goal_at(start) {
                 self.pos = Pos::Corridor(start, arrive_h);
