@@ -6,6 +6,7 @@
 
 use std::path::PathBuf;
 
+use hierarchy::paths::{PathConfig, PathCriterion};
 use hierarchy::{Planner, Tour, TourConfig, TourEvent, Trainer, World};
 
 use crate::output::{CmdResult, Report};
@@ -45,6 +46,10 @@ pub struct Args {
     /// it exists, else train and save it there.
     #[arg(long)]
     q: Option<PathBuf>,
+    /// Alg. 6 as written: keep the path with fewer decisions, loops included (default:
+    /// less time, loops erased).
+    #[arg(long)]
+    thesis_paths: bool,
     /// Write the superposed leg trajectories here (Fig. 4.7).
     #[arg(long)]
     svg: Option<PathBuf>,
@@ -65,6 +70,7 @@ pub fn multi_goal_trainer(
     train_goal: usize,
     episodes: usize,
     q: Option<&std::path::Path>,
+    thesis_paths: bool,
 ) -> Result<(Trainer, Option<f64>, bool), String> {
     let starts: Vec<usize> = (0..maze.goals.len())
         .filter(|&g| g != train_goal)
@@ -73,6 +79,9 @@ pub fn multi_goal_trainer(
         .collect();
     let mut trainer =
         Trainer::new(world.clone(), train_goal, starts, common.config(), common.seed).map_err(|e| e.to_string())?;
+    if thesis_paths {
+        trainer.set_path_config(PathConfig { criterion: PathCriterion::Decisions, erase_loops: false });
+    }
     if let Some(path) = q.filter(|p| p.exists()) {
         let table = tabular::Table::read_file(path).map_err(|e| e.to_string())?;
         trainer.load_knowledge(table).map_err(|e| format!("{}: {e}", path.display()))?;
@@ -100,7 +109,7 @@ pub fn run(args: Args) -> CmdResult {
         None => maze.goal_index("gym").unwrap_or(maze.goals.len().saturating_sub(1)),
     };
     let (trainer, wall, loaded) =
-        multi_goal_trainer(&args.common, &maze, &world, train_goal, args.episodes, args.q.as_deref())?;
+        multi_goal_trainer(&args.common, &maze, &world, train_goal, args.episodes, args.q.as_deref(), args.thesis_paths)?;
     let blocked_maze = maze.with_blocked(args.block.clone()).map_err(|e| e.to_string())?;
     let mut ll = low_level(&args.common, &blocked_maze, args.common.seed.wrapping_add(1))?;
     ll.set_blocked(&args.block);

@@ -194,6 +194,11 @@ impl Trainer {
         })
     }
 
+    /// Replaces Alg. 6's path memory settings (before training; the memory is emptied).
+    pub fn set_path_config(&mut self, cfg: PathConfig) {
+        self.paths = PathMemory::new(cfg);
+    }
+
     /// The state space.
     pub fn world(&self) -> &World {
         &self.world
