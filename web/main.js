@@ -31,7 +31,7 @@ const app = {
   history: new ed.History(), selected: null, blocked: [],
   tables: { ok: false, error: 'not loaded yet', bytes: null },
   busy: null, trained: null, visits: [], steps: [], rewards: [], trainWallS: 0,
-  tour: null, robot: null, frames: 0, fps: 0, frameTimes: [], error: null,
+  tour: null, robot: null, frames: 0, fps: 0, frameMs: 0, frameTimes: [], error: null,
   staticLayer: document.createElement('canvas'), staticDirty: true, view: null, gw: null,
 };
 
@@ -514,8 +514,13 @@ function draw() {
     lines.push(`tour ${T.route.replaceAll(',', ' → ')}  ·  ${T.finished ? 'finished' : T.paused ? 'paused' : 'playing'}  ·  ` +
       `high-level state ${r ? r.from : '-'}  ·  skill ${skillOf(r)}  ·  ${T.simTime.toFixed(1)} s simulated, ${T.decisions} decisions`);
   }
-  lines.push(`${app.fps.toFixed(0)} frames/s`);
-  $('readout').textContent = lines.join('\n');
+  lines.push(`${app.fps.toFixed(0)} frames/s, ${app.frameMs.toFixed(1)} ms of work per frame`);
+  // Text changes cost a layout and a paint: at most five a second.
+  const now = performance.now();
+  if (now - (app.readoutAt ?? 0) > 200) {
+    app.readoutAt = now;
+    $('readout').textContent = lines.join('\n');
+  }
 }
 
 function skillOf(r) {
@@ -534,9 +539,12 @@ function frame(now) {
   if (app.frameTimes.length > 1) app.fps = 1000 * (app.frameTimes.length - 1) / (now - app.frameTimes[0]);
   app.frames++;
   try {
+    const t0 = performance.now();
     const sp = tourSpeed();
     advanceTour(sp === Infinity ? Infinity : dt * sp);
     draw();
+    // Work per frame (ms), smoothed: what the 60 frames/s budget (16.7 ms) is spent on.
+    app.frameMs = 0.9 * app.frameMs + 0.1 * (performance.now() - t0);
   } catch (e) {
     app.tour = null;
     showStatus(`tour stopped: ${e.message ?? e}`, true);
@@ -784,7 +792,10 @@ function state() {
     error: app.error,
     tables: { ok: app.tables.ok, error: app.tables.error },
     busy: app.busy,
-    trained: app.trained ? { goal: app.trained.report.goal ?? null, episodes: app.trained.episodes, multi: app.trained.multi, wall_s: app.trained.wallS } : null,
+    trained: app.trained ? {
+      goal: app.trained.report.goal ?? null, episodes: app.trained.episodes, multi: app.trained.multi, wall_s: app.trained.wallS,
+      greedy: app.trained.report.greedy.map((g) => ({ start: g.start, reached: g.reached, path: g.path })),
+    } : null,
     pose: app.robot?.pose ?? null,
     readings: app.robot?.sense?.slice(0, 6) ?? null,
     levels: app.robot?.sense?.slice(6) ?? null,
@@ -795,6 +806,7 @@ function state() {
     tour: T ? { route: T.route, paused: T.paused, finished: T.finished, decisions: T.decisions, sim_time_s: T.simTime, legs: T.rows, report: T.report } : null,
     frames: app.frames,
     fps: app.fps,
+    frame_ms: app.frameMs,
   };
 }
 
@@ -865,4 +877,11 @@ window.hrlnav = {
     app.staticDirty = true;
   },
   gridworld: () => app.gw?.state() ?? null,
+  /** The page (client) coordinates of the centre of maze cell (col, row), for scripted clicks. */
+  cellClient(col, row) {
+    const v = app.view;
+    const rect = canvas.getBoundingClientRect();
+    const dpr = window.devicePixelRatio || 1;
+    return { x: rect.left + (v.cx(col) + v.cs / 2) / dpr, y: rect.top + (v.cy(row) + v.cs / 2) / dpr };
+  },
 };

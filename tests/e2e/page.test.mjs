@@ -2,13 +2,18 @@
 //
 // Each test serves the repository on 127.0.0.1 (a free port, scripts/serve.mjs), opens
 // the page in /usr/bin/chromium through playwright-core, and checks what a user would
-// see: no console error, `hrlnav.ready` resolves, the canvas has ink on it, and the robot
-// moves. A screenshot of every page lands in target/e2e/<name>.png. Needs web/pkg
-// (`make wasm`).
+// see, driving the page through its controls (clicks on buttons and on the maze) and
+// reading the results through `window.hrlnav.state()`: no console error, tables
+// loaded, training maze1 reaches the goal from every start, a city tour reaches every
+// goal, an invalid edit is shown and keeps the old maze while a valid one retrains and
+// tours, a blocked corridor on the route makes the robot reroute, the GridWorld
+// learns. A screenshot of every test lands in target/e2e/<name>.png. Needs web/pkg
+// (`make wasm`). Timings (ready, training speed, frames per second) are printed.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
+import { execFileSync } from 'node:child_process';
 import { chromium } from 'playwright-core';
 import { startServer, REPO_ROOT } from '../../scripts/serve.mjs';
 
@@ -34,8 +39,8 @@ after(async () => {
 });
 
 /** Opens `query` on the served page; collects console errors and failed requests. */
-async function open(query = '') {
-  const page = await browser.newPage({ viewport: { width: 900, height: 1000 }, deviceScaleFactor: 2 });
+async function open(query = '', viewport = { width: 1200, height: 1000 }) {
+  const page = await browser.newPage({ viewport, deviceScaleFactor: 2 });
   const problems = [];
   page.on('console', (m) => {
     if (m.type() === 'error') problems.push(`console: ${m.text()} (${m.location().url || 'no url'})`);
@@ -43,53 +48,62 @@ async function open(query = '') {
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
   page.on('requestfailed', (r) => problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`));
   page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()}: ${r.url()}`); });
+  const t0 = Date.now();
   await page.goto(server.url + query, { waitUntil: 'load' });
-  return { page, problems };
+  return { page, problems, t0 };
 }
 
-/** Waits for `hrlnav.ready`; returns `{ ok, value | error }` instead of throwing. */
-async function ready(page) {
+/** Waits for `hrlnav.ready`; returns `{ ok, value | error, ms }` instead of throwing. */
+async function ready(page, t0 = Date.now()) {
   await page.waitForFunction(() => window.hrlnav !== undefined, null, { timeout: 10_000 });
-  return page.evaluate(() => window.hrlnav.ready.then(
+  const r = await page.evaluate(() => window.hrlnav.ready.then(
     (value) => ({ ok: true, value }),
     (e) => ({ ok: false, error: String(e && e.message || e) })));
+  return { ...r, ms: Date.now() - t0 };
+}
+
+const state = (page) => page.evaluate(() => window.hrlnav.state());
+
+/** Clicks the centre of maze cell (col, row) on the canvas. */
+async function clickCell(page, col, row) {
+  const p = await page.evaluate(([c, r]) => window.hrlnav.cellClient(c, r), [col, row]);
+  await page.mouse.click(p.x, p.y);
 }
 
 /** Counts canvas pixels that are not (near) white, reading the canvas's own pixels. */
-function inkedPixels(page) {
-  return page.evaluate(() => {
-    const c = document.getElementById('world');
+function inkedPixels(page, id = 'world') {
+  return page.evaluate((id) => {
+    const c = document.getElementById(id);
     const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
     let n = 0;
     for (let i = 0; i < data.length; i += 4) {
       if (data[i + 3] > 0 && (data[i] < 240 || data[i + 1] < 240 || data[i + 2] < 240)) n++;
     }
     return { n, total: c.width * c.height, width: c.width, height: c.height };
-  });
+  }, id);
 }
 
-test('maze1 loads, draws, and the robot moves', async () => {
-  const { page, problems } = await open();
-  const r = await ready(page);
-  assert.ok(r.ok, `hrlnav.ready rejected: ${r.error}`);
-  assert.equal(r.value.maze, 'maze1');
+function noProblems(problems) {
+  assert.deepEqual(problems, [], `the page reported problems:\n${problems.join('\n')}`);
+}
 
+test('the page loads city with no console error, tables loaded, within 2 s', async () => {
+  const { page, problems, t0 } = await open();
+  const r = await ready(page, t0);
+  assert.ok(r.ok, `hrlnav.ready rejected: ${r.error}`);
+  console.log(`# ready ${r.ms} ms after navigation`);
+  assert.ok(r.ms < 2000, `ready took ${r.ms} ms (bar: 2000 ms)`);
+  assert.equal(r.value.maze, 'city');
+  assert.equal(r.value.tables.ok, true, `tables did not load: ${r.value.tables.error}`);
   const ink = await inkedPixels(page);
   assert.ok(ink.width >= 1000, `canvas not scaled by devicePixelRatio: ${ink.width}px wide`);
-  assert.ok(ink.n > ink.total * 0.01, `canvas looks blank: ${ink.n} of ${ink.total} pixels inked`);
-
-  const a = await page.evaluate(() => window.hrlnav.state());
-  await page.waitForTimeout(1000);
-  const b = await page.evaluate(() => window.hrlnav.state());
-  assert.ok(b.steps > a.steps, `no control steps in 1 s (${a.steps} → ${b.steps})`);
-  assert.ok(b.time_s > a.time_s + 0.5, `simulated time barely moved: ${a.time_s} → ${b.time_s}`);
-  const moved = Math.hypot(b.pose[0] - a.pose[0], b.pose[1] - a.pose[1]);
-  assert.ok(moved > 0.005 || b.resets > a.resets, `robot did not move in 1 s: ${JSON.stringify([a.pose, b.pose])}`);
-  assert.equal(b.readings.length, 6);
-  for (const d of b.readings) assert.ok(d >= 0.04 - 1e-6 && d <= 0.30 + 1e-6, `IR reading out of range: ${d}`);
-
-  await page.screenshot({ path: path.join(SHOTS, 'maze1.png'), fullPage: true });
-  assert.deepEqual(problems, [], `the page reported problems:\n${problems.join('\n')}`);
+  assert.ok(ink.n > ink.total * 0.05, `canvas looks blank: ${ink.n} of ${ink.total} pixels inked`);
+  const s = await state(page);
+  assert.equal(s.readings.length, 6, 'no IR readings for the robot');
+  for (const d of s.readings) assert.ok(d >= 0.04 - 1e-6 && d <= 0.30 + 1e-6, `IR reading out of range: ${d}`);
+  for (const l of s.levels) assert.ok(l >= 1 && l <= 6, `IR level out of range: ${l}`);
+  await page.screenshot({ path: path.join(SHOTS, 'city-ready.png'), fullPage: true });
+  noProblems(problems);
   await page.close();
 });
 
@@ -101,8 +115,186 @@ test('a missing maze is reported in the page, not silently', async () => {
   const shown = await page.locator('#status.error').textContent();
   assert.match(shown, /no-such-maze/);
   await page.screenshot({ path: path.join(SHOTS, 'missing-maze.png') });
-  // The 404 and the page's own error line are expected; nothing else.
   const unexpected = problems.filter((p) => !/no-such-maze/.test(p) && !/404/.test(p));
   assert.deepEqual(unexpected, [], `unexpected problems:\n${unexpected.join('\n')}`);
+  await page.close();
+});
+
+test('training maze1 through the UI reaches the goal from every start', async () => {
+  const { page, problems } = await open('?maze=maze1');
+  assert.ok((await ready(page)).ok);
+  await page.fill('#train-episodes', '300');
+  await page.fill('#train-seed', '1');
+  await page.click('#train-run');
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null, null, { timeout: 30_000 });
+  const s = await state(page);
+  assert.equal(s.trained.episodes, 300);
+  assert.ok(s.trained.greedy.length >= 4, `only ${s.trained.greedy.length} greedy runs`);
+  for (const g of s.trained.greedy) assert.ok(g.reached, `greedy run from ${g.start} did not reach: ${g.path.join(' ')}`);
+  const text = await page.locator('#train-result').textContent();
+  assert.match(text, /Greedy runs/);
+  const bars = await inkedPixels(page, 'chart-visits');
+  assert.ok(bars.n > bars.total * 0.01, 'the visits histogram is blank');
+  await page.screenshot({ path: path.join(SHOTS, 'maze1-trained.png'), fullPage: true });
+  noProblems(problems);
+  await page.close();
+});
+
+/** The native CLI binary: $HRLNAV_BIN, or one built under target/ (cargo test builds target/debug/hrlnav). */
+function nativeCli() {
+  if (process.env.HRLNAV_BIN && fs.existsSync(process.env.HRLNAV_BIN)) return process.env.HRLNAV_BIN;
+  for (const p of ['target/release/hrlnav', 'target/debug/hrlnav']) {
+    const f = path.join(REPO_ROOT, p);
+    if (fs.existsSync(f)) return f;
+  }
+  return null;
+}
+
+test('the page trains maze2 like the native CLI: same greedy paths, and its speed', async (t) => {
+  const { page, problems } = await open('?maze=maze2');
+  assert.ok((await ready(page)).ok);
+  const runs = [];
+  for (let i = 0; i < 3; i++) runs.push(await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7 })));
+  const r = runs[runs.length - 1];
+  const best = Math.min(...runs.map((x) => x.train_wall_s));
+  console.log(`# in-page training, maze2, 500 episodes: ${(best * 1000).toFixed(2)} ms (best of 3)`);
+  assert.equal(r.episodes, 500);
+  assert.ok(r.greedy.every((g) => g.reached), 'a greedy run failed in the page');
+  const cli = nativeCli();
+  if (!cli) {
+    t.diagnostic('no native hrlnav binary under target/: the comparison with the CLI was not run');
+  } else {
+    const nat = [];
+    for (let i = 0; i < 3; i++) {
+      nat.push(JSON.parse(execFileSync(cli, ['train', '--maze', path.join(REPO_ROOT, 'mazes/maze2.json'),
+        '--episodes', '500', '--seed', '7', '--json'], { encoding: 'utf8' })));
+    }
+    const n = nat[0];
+    const nbest = Math.min(...nat.map((x) => x.train_wall_s));
+    console.log(`# native ${cli.replace(REPO_ROOT + '/', '')}, same run: ${(nbest * 1000).toFixed(2)} ms; page/native speed ${(nbest / best * 100).toFixed(0)} %`);
+    assert.deepEqual(r.greedy.map((g) => g.path), n.greedy.map((g) => g.path), 'greedy paths differ from the CLI');
+    assert.deepEqual(r.steps_per_episode, n.steps_per_episode, 'per-episode steps differ from the CLI');
+    assert.deepEqual(Object.keys(r).sort(), Object.keys(n).sort(), 'the report fields differ from the CLI');
+  }
+  noProblems(problems);
+  await page.close();
+});
+
+test('a city tour through the UI reaches every goal', async () => {
+  const { page, problems } = await open();
+  assert.ok((await ready(page)).ok);
+  assert.equal(await page.inputValue('#tour-route'), 'home,library,gym,restaurant,home');
+  await page.selectOption('#tour-speed', '200');
+  await page.click('#tour-play');
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 60_000 });
+  const s = await state(page);
+  const rep = s.tour.report;
+  assert.equal(rep.legs.length, 4);
+  for (const l of rep.legs) assert.ok(l.reached, `leg ${l.from} → ${l.to} not reached: ${l.note}`);
+  assert.equal(rep.all_reached, true);
+  const rows = await page.locator('#tour-table tbody tr').count();
+  assert.equal(rows, 4, 'the result table should list four legs');
+  await page.screenshot({ path: path.join(SHOTS, 'city-tour.png'), fullPage: true });
+  noProblems(problems);
+  await page.close();
+});
+
+test('a 1× tour animates: the robot moves every frame (frames per second printed)', async () => {
+  const { page, problems } = await open();
+  assert.ok((await ready(page)).ok);
+  await page.selectOption('#tour-speed', '1');
+  await page.click('#tour-play');
+  await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 30_000 });
+  await page.waitForTimeout(500);
+  const a = await state(page);
+  await page.waitForTimeout(2000);
+  const b = await state(page);
+  const fps = (b.frames - a.frames) / 2;
+  console.log(`# 1× tour: ${fps.toFixed(1)} frames/s in headless Chromium (software rendering), ${b.frame_ms.toFixed(2)} ms of page work per frame`);
+  const sim = b.tour.sim_time_s - a.tour.sim_time_s;
+  assert.ok(sim > 1.5 && sim < 2.6, `1× should advance ~2 simulated seconds in 2 s, got ${sim}`);
+  assert.ok(Math.hypot(b.pose[0] - a.pose[0], b.pose[1] - a.pose[1]) > 0.05, 'the robot did not move');
+  assert.ok(b.frame_ms < 8, `page work per frame ${b.frame_ms} ms leaves no room for 60 frames/s`);
+  noProblems(problems);
+  await page.close();
+});
+
+test('an invalid edit shows the error and keeps the maze; a valid edit retrains and tours', async () => {
+  const { page, problems } = await open('?maze=maze1');
+  assert.ok((await ready(page)).ok);
+  await page.click('#train-run');
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null, null, { timeout: 30_000 });
+  await page.check('input[name=mode][value=walls]');
+  // Opening (col 2, row 2) makes a 2×2 block of open cells with (1,1), (2,1), (1,2): rule 4.
+  await clickCell(page, 2, 2);
+  const err = page.locator('#edit-error');
+  await err.waitFor({ state: 'visible' });
+  assert.match(await err.textContent(), /rule 4/);
+  let s = await state(page);
+  assert.equal(s.maze, 'maze1');
+  assert.ok(s.draft_error, 'no draft error in the state');
+  assert.ok(s.trained !== null, 'the invalid draft threw the learned high level away');
+  await page.screenshot({ path: path.join(SHOTS, 'edit-invalid.png'), fullPage: false });
+  const refused = await page.evaluate(() => window.hrlnav.loadMaze('{"name": "bad", "rows": ["#x#"]}').then(() => 'accepted', (e) => String(e.message)));
+  assert.match(refused, /rule 2/);
+  assert.equal((await state(page)).maze, 'maze1', 'loadMaze replaced the maze with an invalid one');
+  await page.click('#edit-undo');
+  await err.waitFor({ state: 'hidden' });
+  // A valid edit: a second goal on the straight corridor cell (col 7, row 1).
+  await page.check('input[name=mode][value=goals]');
+  await page.fill('#goal-name', 'shop');
+  await clickCell(page, 7, 1);
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 30_000 });
+  s = await state(page);
+  assert.equal(s.draft_error, null, `the valid edit was refused: ${JSON.stringify(s.draft_error)}`);
+  assert.ok(s.trained.greedy.every((g) => g.reached), 'retrained greedy runs fail after the edit');
+  assert.equal(await page.inputValue('#tour-route'), 'goal,shop');
+  await page.selectOption('#tour-speed', 'instant');
+  await page.click('#tour-play');
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 30_000 });
+  s = await state(page);
+  assert.equal(s.tour.report.all_reached, true, `the tour on the edited maze failed: ${JSON.stringify(s.tour.report.legs)}`);
+  await page.screenshot({ path: path.join(SHOTS, 'edit-valid-tour.png'), fullPage: false });
+  noProblems(problems);
+  await page.close();
+});
+
+test('blocking a corridor of the route during a tour makes the robot reroute', async () => {
+  const { page, problems } = await open();
+  assert.ok((await ready(page)).ok);
+  // Leg 1, home → library, drives north from home through (col 1, row 5).
+  const free = await page.evaluate(() => window.hrlnav.tour({}));
+  assert.ok(free.legs[0].path.includes('fr4') && free.legs[0].path.includes('fr1'), `unexpected first leg ${free.legs[0].path}`);
+  await page.selectOption('#tour-speed', '5');
+  await page.click('#tour-play');
+  await clickCell(page, 1, 5); // block mode is the default
+  assert.deepEqual((await state(page)).blocked, [[1, 5]]);
+  await page.waitForFunction(() => (window.hrlnav.state().tour?.legs.length ?? 0) >= 1, null, { timeout: 60_000 });
+  await page.screenshot({ path: path.join(SHOTS, 'city-blocked-reroute.png'), fullPage: false });
+  await page.selectOption('#tour-speed', 'instant');
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 60_000 });
+  const rep = (await state(page)).tour.report;
+  const leg = rep.legs[0];
+  assert.ok(leg.blocked_detections >= 1, `the block was not detected: ${JSON.stringify(leg)}`);
+  assert.ok(leg.reached, `the robot did not reach the library around the block: ${leg.note}`);
+  assert.notDeepEqual(leg.path, free.legs[0].path, 'the route did not change');
+  assert.equal(rep.all_reached, true);
+  noProblems(problems);
+  await page.close();
+});
+
+test('the GridWorld view learns grid A', async () => {
+  const { page, problems } = await open();
+  assert.ok((await ready(page)).ok);
+  await page.selectOption('#gw-speed', '10000');
+  await page.click('#gw-run');
+  await page.waitForFunction(() => window.hrlnav.gridworld()?.done, null, { timeout: 60_000 });
+  const g = await page.evaluate(() => window.hrlnav.gridworld());
+  assert.equal(g.episodes, 500);
+  assert.equal(g.evaluation.reached_all, true, 'the greedy policy does not reach the goal from every cell');
+  const ink = await inkedPixels(page, 'gw-canvas');
+  assert.ok(ink.n > ink.total * 0.2, 'the GridWorld canvas looks blank');
+  await page.locator('.gridworld').screenshot({ path: path.join(SHOTS, 'gridworld-A.png') });
+  noProblems(problems);
   await page.close();
 });

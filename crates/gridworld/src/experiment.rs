@@ -111,7 +111,9 @@ impl StartRotation {
         if self.next == self.order.len() {
             // Fisher–Yates shuffle for a fresh round.
             for i in (1..self.order.len()).rev() {
-                let j = rng.random_range(0..=i);
+                // Drawn as u32: a usize range samples differently on 32-bit wasm than
+                // on 64-bit hosts.
+                let j = rng.random_range(0..=i as u32) as usize;
                 self.order.swap(i, j);
             }
             self.next = 0;

@@ -331,8 +331,11 @@ impl Trainer {
                 self.graph.observe(&self.world, s, a, n, dt);
                 if self.world.truth(s, a).is_some_and(|t| t.next == n) {
                     // Driven through: the corridor is open again (§4.4's re-check).
-                    for sa in self.world.same_corridor(s, a) {
-                        self.graph.blocked.remove(&sa);
+                    // (Nothing to reopen when nothing is blocked: skips an O(states) scan.)
+                    if !self.graph.blocked.is_empty() {
+                        for sa in self.world.same_corridor(s, a) {
+                            self.graph.blocked.remove(&sa);
+                        }
                     }
                     self.blocked.reopened(&self.world, &self.q, s, a);
                 }

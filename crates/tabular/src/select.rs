@@ -44,7 +44,9 @@ pub fn select(table: &Table, s: usize, how: Selection, rng: &mut impl Rng) -> Ch
         Selection::Greedy => greedy,
         Selection::EpsilonGreedy { epsilon } => {
             if n > 1 && rng.random::<f32>() < epsilon {
-                rng.random_range(0..n)
+                // Drawn as u32: a usize range samples differently on 32-bit wasm than on
+                // 64-bit hosts, and one seed must give one run on both.
+                rng.random_range(0..n as u32) as usize
             } else {
                 greedy
             }

@@ -73,3 +73,113 @@ fn refused_mazes_throw_the_core_message() {
     let two_by_two = format!("{{\"name\":\"b\",\"rows\":[{}]}}", rows.join(","));
     check_refused(&two_by_two, &["bad.json", "rule 4", "(col "]);
 }
+
+const CITY: &str = include_str!("../../../mazes/city.json");
+
+fn json(s: &str) -> serde_json::Value {
+    serde_json::from_str(s).expect("the web crate returns JSON")
+}
+
+#[track_caller]
+fn check_maze_result(text: &str, ok: bool, wanted: &[&str], cells: &[[i32; 2]]) {
+    let v = json(&web::check_maze("m.json", text));
+    assert_eq!(v["ok"], ok, "{v}");
+    let msg = v["error"].as_str().unwrap_or("");
+    for w in wanted {
+        assert!(msg.contains(w), "message {msg:?} lacks {w:?}");
+    }
+    if !ok && !cells.is_empty() {
+        assert!(cells.iter().any(|c| v["cell"] == serde_json::json!(c)), "cell {} not one of {cells:?}", v["cell"]);
+    }
+}
+
+#[wasm_bindgen_test]
+fn check_maze_returns_the_summary_or_the_error_with_its_cell() {
+    check_maze_result(MAZE1, true, &[], &[]);
+    check_maze_result("{", false, &["m.json", "rule 1"], &[]);
+    let rows = ["######", "#....#", "#..#.#", "#....#", "######"].map(|r| format!("\"{r}\""));
+    check_maze_result(&format!("{{\"name\":\"b\",\"rows\":[{}]}}", rows.join(",")), false, &["rule 4"], &[[1, 1], [2, 1], [1, 2], [2, 2]]);
+    let v = json(&web::check_maze("mazes/city.json", CITY));
+    let m = maze::Maze::from_json("c", CITY.as_bytes()).expect("city is valid");
+    let s = &v["maze"];
+    assert_eq!(s["doors"].as_array().map(Vec::len), Some(m.topology().doors().len()));
+    assert_eq!(s["junctions"].as_array().map(Vec::len), Some(m.topology().junctions().len()));
+    assert_eq!(s["goals"].as_array().map(Vec::len), Some(m.goals.len()));
+    assert_eq!(s["classes"].as_array().map(Vec::len), Some((m.cols() * m.rows()) as usize));
+    assert_eq!(s["file"].as_str(), Some(m.to_json().as_str()));
+}
+
+/// The page's training report is hierarchy::report's for the same trainer and seed.
+#[wasm_bindgen_test]
+fn nav_training_matches_the_core_trainer() {
+    let mut nav = web::Nav::new("mazes/maze1.json", MAZE1).map_err(|e| message(e.into())).expect("maze1");
+    nav.train_begin("", 300, 3, false, "topo").map_err(|e| message(e.into())).expect("train_begin");
+    let mut guard = 0;
+    while !nav.train_done() {
+        nav.train_run(17).map_err(|e| message(e.into())).expect("train_run");
+        guard += 1;
+        assert!(guard < 100_000, "training never ends");
+    }
+    let page = json(&nav.train_report(0.0).map_err(|e| message(e.into())).expect("report"));
+
+    let m = maze::Maze::from_json("mazes/maze1.json", MAZE1.as_bytes()).expect("maze1");
+    let world = hierarchy::World::new(&m);
+    let mut ll = hierarchy::TopologicalLowLevel::new(&m, hierarchy::TopoConfig::default());
+    let mut t = hierarchy::Trainer::new(world.clone(), 0, world.start_states().to_vec(), hierarchy::HlConfig::default(), 3)
+        .expect("trainer");
+    for _ in 0..300 {
+        t.run_episode(&mut ll).expect("episode");
+    }
+    let mut oll = hierarchy::TopologicalLowLevel::new(&m, hierarchy::TopoConfig::default());
+    let oracle = hierarchy::Oracle::measure(&world, &mut oll, 600.0);
+    let core = hierarchy::report::train_json(&t, &mut ll, &oracle, 0.0);
+    assert_eq!(page, core);
+    assert!(page["greedy"].as_array().is_some_and(|g| g.iter().all(|r| r["reached"] == true)), "{}", page["greedy"]);
+}
+
+#[wasm_bindgen_test]
+fn nav_tours_city_and_refuses_bad_blocks() {
+    let mut nav = web::Nav::new("mazes/city.json", CITY).map_err(|e| message(e.into())).expect("city");
+    nav.train_begin("", 600, 1, true, "topo").map_err(|e| message(e.into())).expect("train_begin");
+    while !nav.train_done() {
+        nav.train_run(1000).map_err(|e| message(e.into())).expect("train_run");
+    }
+    nav.tour_begin("home,library,gym,restaurant,home", "memorised").map_err(|e| message(e.into())).expect("tour");
+    let mut legs = 0;
+    for _ in 0..1000 {
+        let step = json(&nav.tour_step().map_err(|e| message(e.into())).expect("step"));
+        let trail = step["trail"].as_array().map_or(0, Vec::len);
+        assert_eq!(trail % 3, 0, "trail is x, y, t triples");
+        if step["event"] == "leg" {
+            legs += 1;
+            assert_eq!(step["leg"]["reached"], true, "{step}");
+        }
+        if step["event"] == "finished" {
+            break;
+        }
+    }
+    assert_eq!(legs, 4);
+    let report = json(&nav.tour_report(0.0).map_err(|e| message(e.into())).expect("report"));
+    assert_eq!(report["all_reached"], true);
+    // A junction is not a straight corridor cell: refused with the maze crate's message.
+    let Err(e) = nav.set_blocked(&[1, 7]) else { panic!("blocked a junction") };
+    assert!(message(e.into()).contains("rule 7"));
+    assert!(nav.set_blocked(&[1, 5]).is_ok());
+    assert_eq!(nav.sense_at(-1.0, -1.0, 0.0).len(), 0, "a pose outside the maze senses nothing");
+    assert_eq!(nav.sense_at(0.45, 1.65, 1.57).len(), 12);
+}
+
+#[wasm_bindgen_test]
+fn gridview_learns_grid_a() {
+    let mut g = web::GridView::new("A", "", 200, 0.1, 1).map_err(|e| message(e.into())).expect("grid A");
+    assert_eq!((g.cols(), g.rows()), (10, 10));
+    while !g.is_done() {
+        g.run_steps(10_000);
+    }
+    assert_eq!(g.episodes_done(), 200);
+    assert_eq!(g.q_len(), 400);
+    let e = json(&g.evaluation());
+    assert_eq!(e["reached_all"], true, "{e}");
+    assert!(web::GridView::new("Z", "", 1, 0.1, 1).is_err());
+    assert!(web::GridView::new("hand", "{\"name\":\"x\",\"rows\":[\"..\",\"..\"]}", 1, 0.1, 1).is_err(), "a grid without a goal");
+}
