@@ -85,7 +85,8 @@ impl Panel for MazePanel<'_> {
             let (sx, sy) = px(x as f64, y as f64);
             let _ = write!(out, r##"<circle cx="{sx:.1}" cy="{sy:.1}" r="{:.1}" fill="none" stroke="#2ca02c" stroke-width="2"/><text x="{sx:.1}" y="{:.1}" text-anchor="middle" font-size="10" fill="#2ca02c">{}</text>"##, s * k * 0.35, sy - s * k * 0.45, escape(&g.name));
         }
-        for (i, (name, color, pts)) in self.paths.iter().enumerate() {
+        let mut row = 0;
+        for (name, color, pts) in &self.paths {
             let mut d = String::new();
             let mut pen = false;
             for &(x, y) in pts {
@@ -102,7 +103,11 @@ impl Panel for MazePanel<'_> {
                 let (sx, sy) = px(x as f64, y as f64);
                 let _ = write!(out, r#"<circle cx="{sx:.1}" cy="{sy:.1}" r="4" fill="{color}"/>"#);
             }
-            let ly = a.y + 40.0 + i as f64 * 16.0;
+            if name.is_empty() {
+                continue;
+            }
+            let ly = a.y + 40.0 + row as f64 * 16.0;
+            row += 1;
             let lx = a.x + a.w - legend;
             let _ = write!(out, r#"<line x1="{lx}" y1="{ly}" x2="{}" y2="{ly}" stroke="{color}" stroke-width="3"/><text x="{}" y="{}" font-size="10">{}</text>"#, lx + 18.0, lx + 22.0, ly + 3.0, escape(name));
         }
@@ -169,7 +174,13 @@ pub fn train_figures(
         .map(|(i, (r, trail))| {
             let k = starts.iter().position(|s| s == &r.start).unwrap_or(i);
             let pts = trail.clone().unwrap_or_else(|| route_points(world, &r.states));
-            (format!("{} {:.0} s{}", r.start, r.time_s, if r.reached { "" } else { " ✗" }), color(k), pts)
+            // One legend entry per start (the first of its runs; the others superpose).
+            let first = runs.iter().position(|(x, _)| x.start == r.start) == Some(i);
+            let same: Vec<&GreedyRun> = runs.iter().map(|(x, _)| x).filter(|x| x.start == r.start).collect();
+            let reached = same.iter().filter(|x| x.reached).count();
+            let mean = same.iter().map(|x| x.time_s).sum::<f32>() / same.len().max(1) as f32;
+            let name = if first { format!("{} {reached}/{} reached, mean {mean:.0} s", r.start, same.len()) } else { String::new() };
+            (name, color(k), pts)
         })
         .collect();
     let panel = MazePanel { title: format!("Greedy trajectories per start (Fig. 4.6), {tag}"), world, paths, blocked: Vec::new() };
