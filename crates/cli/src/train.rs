@@ -56,6 +56,9 @@ pub struct Common {
     /// (at most this many times; 0 = plain Q-learning).
     #[arg(long, default_value_t = HlConfig::default().block_replays)]
     pub block_replays: usize,
+    /// On a detected block, update the other doors entering the same corridor too.
+    #[arg(long)]
+    pub block_siblings: bool,
     /// No invert-direction action (§4.2's robot, Alg. 7 for reversed paths).
     #[arg(long)]
     pub no_invert: bool,
@@ -72,6 +75,7 @@ impl Common {
             invert: !self.no_invert,
             q_init: self.q_init,
             block_replays: self.block_replays,
+            block_siblings: self.block_siblings,
             ..HlConfig::default()
         }
     }

@@ -21,7 +21,7 @@ pub fn config_json(c: &HlConfig) -> Value {
         "alpha": c.alpha, "gamma": c.gamma, "epsilon": c.epsilon,
         "goal_reward": c.goal_reward, "time_penalty": c.time_penalty,
         "charge_final_leg": c.charge_final_leg, "episode_cap_s": c.episode_cap_s,
-        "max_decisions": c.max_decisions, "leg_cap_s": c.leg_cap_s, "invert": c.invert, "q_init": c.q_init, "block_replays": c.block_replays, "blocked_epsilon": c.blocked_epsilon,
+        "max_decisions": c.max_decisions, "leg_cap_s": c.leg_cap_s, "invert": c.invert, "q_init": c.q_init, "block_replays": c.block_replays, "block_siblings": c.block_siblings, "blocked_epsilon": c.blocked_epsilon,
     })
 }
 

@@ -60,6 +60,10 @@ pub struct HlConfig {
     /// "updated … so that the robot prioritizes another action"); 0 leaves plain
     /// Q-learning, which needs many round trips.
     pub block_replays: usize,
+    /// Apply that update to the other doors that enter the same corridor too (they
+    /// are other states of the same junction, §4.4 finds the block from each); default
+    /// false — on maze 2 it did not shorten the adaptation.
+    pub block_siblings: bool,
 }
 
 impl Default for HlConfig {
@@ -78,6 +82,7 @@ impl Default for HlConfig {
             blocked_epsilon: 0.3,
             q_init: 100.0,
             block_replays: 50,
+            block_siblings: false,
         }
     }
 }
@@ -318,11 +323,17 @@ impl Trainer {
                 run.detections += 1;
                 self.blocked.insert(&self.world, s, a, &run.trace);
                 // §4.4: update the state that led there until another action is preferred.
-                for _ in 0..self.cfg.block_replays {
-                    if self.q.best_action(s) != a {
-                        break;
+                // With `block_siblings`, the other doors of the junction whose exit
+                // enters the same corridor get the same sample (they would come back to
+                // the same door after the same round trip).
+                let siblings = if self.cfg.block_siblings { self.world.same_corridor(s, a) } else { vec![(s, a)] };
+                for (x, b) in siblings {
+                    for _ in 0..self.cfg.block_replays {
+                        if self.q.best_action(x) != b {
+                            break;
+                        }
+                        learner.update(&mut self.q, x, b, reward, Some(n));
                     }
-                    learner.update(&mut self.q, s, a, reward, Some(n));
                 }
                 for sa in self.world.same_corridor(s, a) {
                     self.graph.blocked.insert(sa);
