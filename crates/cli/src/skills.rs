@@ -61,11 +61,15 @@ struct TrainOpts {
     #[arg(long, default_value_t = 20)]
     checkpoints: u32,
     /// Fine-tuning steps after Alg. 5 (0: the pure transform).
-    #[arg(long, default_value_t = 6_000_000)]
+    #[arg(long, default_value_t = 2_000_000)]
     finetune_steps: u64,
-    /// Also fine-tune the forward table's door rows (states no corridor pose produces).
-    #[arg(long, default_value_t = true, action = clap::ArgAction::Set)]
-    finetune_forward: bool,
+    /// Independent fine-tuning restarts (run in parallel); the best on validation wins.
+    #[arg(long, default_value_t = 4)]
+    finetune_restarts: usize,
+    /// Fine-tune the forward table at Front-Right/Front-Left doors: `off`, `door-rows`
+    /// (states no corridor pose produces) or `all` (every state met there).
+    #[arg(long, default_value = "door-rows")]
+    finetune_forward: String,
     /// Mazes for fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
     finetune_mazes: String,
@@ -79,6 +83,9 @@ struct TrainArgs {
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Also write the raw corridor table (before Alg. 5 and fine-tuning) as corridor.table.
+    #[arg(long)]
+    save_corridor: bool,
     #[command(flatten)]
     opts: TrainOpts,
 }
@@ -178,13 +185,53 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
     let mut ft = json!(null);
     if opts.finetune_steps > 0 {
         let mazes = opts.finetune_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
-        let fcfg = FinetuneConfig { steps: opts.finetune_steps, forward: opts.finetune_forward, ..FinetuneConfig::default() };
+        let (forward, forward_all) = match opts.finetune_forward.as_str() {
+            "off" => (false, false),
+            "door-rows" => (true, false),
+            "all" => (true, true),
+            other => return Err(format!("--finetune-forward {other}: expected off, door-rows or all")),
+        };
+        let fcfg = FinetuneConfig { steps: opts.finetune_steps, forward, forward_all, ..FinetuneConfig::default() };
         let vseed = seed.wrapping_mul(104_729).wrapping_add(7);
-        let rep = finetune(&mut skills, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4), &mut |_| {}, &|s| {
-            skills::eval::doors_score(s, &mazes, 30, vseed)
-        });
-        ft = json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes, "mazes": opts.finetune_mazes,
-                    "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v}))});
+        // Independent restarts from the same transformed tables, in parallel; each keeps
+        // its best validation checkpoint, the best restart (re-scored on more trials)
+        // wins. Validation uses the fine-tuning mazes only, never the evaluation mazes.
+        let initial = skills.clone();
+        let restarts: Vec<(Skills, skills::finetune::FinetuneReport)> = (0..opts.finetune_restarts.max(1))
+            .into_par_iter()
+            .map(|r| {
+                let mut s = initial.clone();
+                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
+                    validation_score(t, &mazes, &corridor, 30, vseed)
+                });
+                (s, rep)
+            })
+            .collect();
+        let final_seed = vseed.wrapping_add(1);
+        let scored: Vec<(f32, usize)> = restarts
+            .par_iter()
+            .enumerate()
+            .map(|(i, (s, _))| (validation_score(s, &mazes, &corridor, 100, final_seed), i))
+            .collect();
+        let (best_score, best_i) = scored.iter().copied().fold((f32::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b });
+        let initial_score = validation_score(&initial, &mazes, &corridor, 100, final_seed);
+        let reports: Vec<Value> = restarts
+            .iter()
+            .zip(&scored)
+            .map(|((_, rep), (score, _))| {
+                json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes,
+                       "collisions": rep.collisions, "wrong_way": rep.wrong_way,
+                       "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
+                       "final_score": score})
+            })
+            .collect();
+        if best_score > initial_score {
+            if let Some((s, _)) = restarts.into_iter().nth(best_i) {
+                skills = s;
+            }
+        }
+        ft = json!({"mazes": opts.finetune_mazes, "restarts": reports, "chosen": best_i,
+                    "validation_trials": 100 * 3 * mazes.len(), "initial_score": initial_score, "best_score": best_score});
     }
     for (name, t) in [("forward", &mut skills.forward), ("left", &mut skills.left), ("right", &mut skills.right)] {
         t.set_meta("name", name);
@@ -219,6 +266,15 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
     Ok(Trained { skills, rewards, run, report })
 }
 
+/// Fine-tuning validation: successful door trials in the fine-tuning mazes plus, so that
+/// door rows are not bought with corridor quality, the convergence trials (weighted as
+/// one door trial per door action and maze each).
+fn validation_score(s: &Skills, mazes: &[Maze], corridor: &Maze, laps: usize, seed: u64) -> f32 {
+    let doors = skills::eval::doors_score(s, mazes, laps, seed);
+    let conv = converge(&s.forward, corridor, &ConvergeConfig::default(), seed).map_or(0, |r| r.converged());
+    doors + (conv * 3 * mazes.len()) as f32 * laps as f32 / 48.0
+}
+
 fn curve_svg(run: &CorridorRun) -> String {
     let mut rho = LineChart::new("Average reward ρ (R-learning)", "steps (millions)", "ρ");
     rho.add(Series::new("ρ", run.curve.iter().map(|p| (p.step as f64 / 1e6, p.rho as f64)).collect()));
@@ -240,6 +296,10 @@ fn train(a: TrainArgs) -> CmdResult {
     let t = train_all(&a.opts, Learner::R, a.seed, Some(&bar))?;
     bar.finish_and_clear();
     t.skills.save(&a.out).map_err(|e| e.to_string())?;
+    if a.save_corridor {
+        let p = a.out.join("corridor.table");
+        t.run.table.write_file(&p, tabular::Format::Sparse).map_err(|e| e.to_string())?;
+    }
     let svg_path = a.out.join("curve.svg");
     std::fs::write(&svg_path, curve_svg(&t.run)).map_err(|e| format!("{}: {e}", svg_path.display()))?;
     let mut report = t.report;

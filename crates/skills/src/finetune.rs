@@ -35,8 +35,12 @@ pub struct FinetuneConfig {
     /// the corridor's average reward, and a moving ρ diverged (to ±400) because the
     /// episode ends bootstrap from a different table (measured).
     pub beta: f32,
-    /// ε-greedy exploration.
+    /// ε-greedy exploration at the start…
     pub epsilon: f32,
+    /// … decaying linearly to this at the end: greedy episodes let the learner pay for
+    /// the two-state limit cycles (§3.5, "stuck in-between two states") that random
+    /// actions would otherwise break for it.
+    pub epsilon_end: f32,
     /// Largest |lateral offset| of a start, metres.
     pub max_offset_m: f32,
     /// Largest |heading error| of a start, radians.
@@ -44,8 +48,12 @@ pub struct FinetuneConfig {
     /// Time cap per episode, seconds.
     pub cap_s: f32,
     /// Also tune the forward table in forward door situations (rows no corridor pose
-    /// produces only).
+    /// produces only, unless `forward_all`).
     pub forward: bool,
+    /// Tune every forward row met in a forward door situation, corridor states too
+    /// (measured: fewer forward door failures, but the corridor rows it changes cost
+    /// convergence from the large offsets of Fig. 3.11).
+    pub forward_all: bool,
     /// Skill switching.
     pub driver: DriverConfig,
     /// Validation checkpoints: this many times the tables are scored by the `validate`
@@ -56,14 +64,16 @@ pub struct FinetuneConfig {
 impl Default for FinetuneConfig {
     fn default() -> Self {
         FinetuneConfig {
-            steps: 6_000_000,
+            steps: 2_000_000,
             alpha: 0.2,
             beta: 0.0,
             epsilon: 0.05,
+            epsilon_end: 0.0,
             max_offset_m: 0.05,
             max_heading: 15f32.to_radians(),
             cap_s: 40.0,
-            forward: false,
+            forward: true,
+            forward_all: false,
             driver: DriverConfig::default(),
             checkpoints: 12,
         }
@@ -141,6 +151,14 @@ pub struct FinetuneReport {
     pub successes: u64,
     /// Steps run.
     pub steps: u64,
+    /// Episodes ended by a collision.
+    pub collisions: u64,
+    /// Episodes ended by leaving the route.
+    pub wrong_way: u64,
+    /// Failed episodes by the mode they ended in: corridor, corner, door.
+    pub fail_modes: [u64; 3],
+    /// Failed episodes by situation: corner, door.
+    pub fail_kinds: [u64; 2],
     /// Final ρ.
     pub rho: f32,
     /// The checkpoint kept (steps, validation score); `None` for the initial tables or
@@ -178,7 +196,6 @@ pub fn finetune(
     let cap_steps = cfg.cap_s / SimConfig::default().control_dt();
     let worst_step = 200.0 + rho0.abs();
     let fail_value = if floor.is_finite() { floor } else { 0.0 } - worst_step * cap_steps;
-    let eps = Selection::EpsilonGreedy { epsilon: cfg.epsilon };
     let mut rho = rho0;
     let mut steps = 0u64;
     let mut next_report = 1u64 << 16;
@@ -194,6 +211,8 @@ pub fn finetune(
         if sim.set_pose(f.world(Local { x: x0, along: u0, theta: t0 })).is_err() {
             continue;
         }
+        let progress_frac = steps as f32 / cfg.steps.max(1) as f32;
+        let eps = Selection::EpsilonGreedy { epsilon: cfg.epsilon + (cfg.epsilon_end - cfg.epsilon) * progress_frac };
         let mut switch = Switch::new();
         if let Some(e) = sit.door_exit {
             switch.door(e);
@@ -203,11 +222,12 @@ pub fn finetune(
         let mut lv = discretize::levels(sim.readings());
         switch.update(&lv, &cfg.driver);
         rep.episodes += 1;
+        let mut done_ok = false;
         for _ in 0..cap {
             let s = discretize::state_of_levels(&lv);
             let skill = switch.skill();
             let learn = match skill {
-                Skill::Forward => cfg.forward && matches!(switch.mode, Mode::Door(_)) && !corridor_state(s),
+                Skill::Forward => cfg.forward && matches!(switch.mode, Mode::Door(_)) && (cfg.forward_all || !corridor_state(s)),
                 _ => true,
             };
             let choice = if learn { select(skills.table(skill), s, eps, &mut rng) } else { select(skills.table(skill), s, Selection::Greedy, &mut rng) };
@@ -222,8 +242,14 @@ pub fn finetune(
             let k = maze.cell_at(p.x, p.y).and_then(|c| sit.route.iter().position(|&(rc, _)| rc == c));
             // Reward and terminal value.
             let (reward, terminal): (f32, Option<f32>) = match k {
-                _ if out.collided => (-150.0, Some(fail_value)),
-                None => (-150.0, Some(fail_value)),
+                _ if out.collided => {
+                    rep.collisions += 1;
+                    (-150.0, Some(fail_value))
+                }
+                None => {
+                    rep.wrong_way += 1;
+                    (-150.0, Some(fail_value))
+                }
                 Some(k) => {
                     let (cell, h) = sit.route[k];
                     let l = Frame::through(maze, cell, h).local(p);
@@ -267,9 +293,19 @@ pub fn finetune(
             if terminal.is_some() {
                 if k.is_some() && !out.collided && sim.collisions() == c0 && next.mode == Mode::Corridor {
                     rep.successes += 1;
+                    done_ok = true;
                 }
                 break;
             }
+        }
+        if !done_ok {
+            let m = match switch.mode {
+                Mode::Corridor | Mode::Invert => 0,
+                Mode::Corner => 1,
+                Mode::Door(_) => 2,
+            };
+            rep.fail_modes[m] += 1;
+            rep.fail_kinds[usize::from(sit.door_exit.is_some())] += 1;
         }
         if steps >= next_report {
             progress(steps);
