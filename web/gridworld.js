@@ -74,8 +74,8 @@ export function setupGridWorld(pkg, memory) {
         const ch = cells[i];
         if (ch === '#') ctx.fillStyle = '#4b5563';
         else if (visits) {
-          // Heat map: log-scaled visits, white → deep orange.
-          const t = Math.log1p(visits[i]) / Math.log1p(maxV);
+          // Heat map: visits on a square-root scale, white → deep orange.
+          const t = Math.sqrt(visits[i] / maxV);
           ctx.fillStyle = `rgb(255, ${Math.round(255 - 150 * t)}, ${Math.round(255 - 230 * t)})`;
         } else ctx.fillStyle = '#fff';
         ctx.fillRect(x, y, cs, cs);

@@ -165,6 +165,7 @@ function setMaze(summary, source, doc, keepHistory) {
   if (!keepHistory) app.history = new ed.History();
   app.blocked = summary.blocked.map((c) => [c[0], c[1]]);
   app.trained = null;
+  app.greedyTrails = null;
   app.visits = [];
   app.steps = [];
   app.rewards = [];
@@ -237,6 +238,7 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
   app.rewards = [];
   app.visits = [];
   app.trained = null;
+  app.greedyTrails = null;
   const bar = $('train-progress');
   bar.max = episodes;
   $('train-run').disabled = true;
@@ -269,6 +271,10 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
     const t0 = performance.now();
     const report = JSON.parse(nav.train_report(wallMs / 1000));
     app.trained = { goal, episodes, seed, lowLevel, multi, report, wallS: wallMs / 1000, reportMs: performance.now() - t0 };
+    // Fig. 4.6: the greedy trajectory from every start, drawn while no tour plays.
+    app.greedyTrails = JSON.parse(nav.greedy_trails()).map((g, i) => ({
+      colour: LEG_COLOURS[i % LEG_COLOURS.length] + 'aa', points: g.points.map((x) => x ?? NaN), start: g.start,
+    }));
     app.trainWallS = wallMs / 1000;
     return report;
   } finally {
@@ -481,6 +487,7 @@ function draw() {
   const ctx = canvas.getContext('2d');
   ctx.drawImage(layer, 0, 0);
   const T = app.tour;
+  if (!T && app.greedyTrails && !app.draft) drawTrails(ctx, v, app.greedyTrails);
   if (T) {
     const legs = T.legs.map((l) => ({ colour: l.colour, points: l.points }));
     if (T.seg) {

@@ -154,10 +154,10 @@ test('the page trains maze2 like the native CLI: same greedy paths, and its spee
   const { page, problems } = await open('?maze=maze2');
   assert.ok((await ready(page)).ok);
   const runs = [];
-  for (let i = 0; i < 3; i++) runs.push(await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7 })));
+  for (let i = 0; i < 7; i++) runs.push(await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7 })));
   const r = runs[runs.length - 1];
   const best = Math.min(...runs.map((x) => x.train_wall_s));
-  console.log(`# in-page training, maze2, 500 episodes: ${(best * 1000).toFixed(2)} ms (best of 3)`);
+  console.log(`# in-page training, maze2, 500 episodes: ${(best * 1000).toFixed(2)} ms (best of 7)`);
   assert.equal(r.episodes, 500);
   assert.ok(r.greedy.every((g) => g.reached), 'a greedy run failed in the page');
   const cli = nativeCli();
@@ -165,13 +165,13 @@ test('the page trains maze2 like the native CLI: same greedy paths, and its spee
     t.diagnostic('no native hrlnav binary under target/: the comparison with the CLI was not run');
   } else {
     const nat = [];
-    for (let i = 0; i < 3; i++) {
+    for (let i = 0; i < 7; i++) {
       nat.push(JSON.parse(execFileSync(cli, ['train', '--maze', path.join(REPO_ROOT, 'mazes/maze2.json'),
         '--episodes', '500', '--seed', '7', '--json'], { encoding: 'utf8' })));
     }
     const n = nat[0];
     const nbest = Math.min(...nat.map((x) => x.train_wall_s));
-    console.log(`# native ${cli.replace(REPO_ROOT + '/', '')}, same run: ${(nbest * 1000).toFixed(2)} ms; page/native speed ${(nbest / best * 100).toFixed(0)} %`);
+    console.log(`# native ${cli.replace(REPO_ROOT + '/', '')}, same run: ${(nbest * 1000).toFixed(2)} ms (best of 7); page/native speed ${(nbest / best * 100).toFixed(0)} %`);
     assert.deepEqual(r.greedy.map((g) => g.path), n.greedy.map((g) => g.path), 'greedy paths differ from the CLI');
     assert.deepEqual(r.steps_per_episode, n.steps_per_episode, 'per-episode steps differ from the CLI');
     assert.deepEqual(Object.keys(r).sort(), Object.keys(n).sort(), 'the report fields differ from the CLI');
@@ -269,6 +269,7 @@ test('blocking a corridor of the route during a tour makes the robot reroute', a
   await page.click('#tour-play');
   await clickCell(page, 1, 5); // block mode is the default
   assert.deepEqual((await state(page)).blocked, [[1, 5]]);
+  await page.selectOption('#tour-speed', '50');
   await page.waitForFunction(() => (window.hrlnav.state().tour?.legs.length ?? 0) >= 1, null, { timeout: 60_000 });
   await page.screenshot({ path: path.join(SHOTS, 'city-blocked-reroute.png'), fullPage: false });
   await page.selectOption('#tour-speed', 'instant');

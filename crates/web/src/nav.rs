@@ -223,14 +223,32 @@ impl Nav {
         Ok(train_json(t, ll.as_mut(), &oracle, wall_s).to_string())
     }
 
-    /// The greedy path from every start as state indices (JSON `[[s0, s1, …], …]`), for
-    /// drawing Fig. 4.6.
-    pub fn greedy_states(&mut self) -> Result<String, JsError> {
+    /// The greedy trajectory from every start (Fig. 4.6), JSON `[{start, reached,
+    /// points: [x, y, …]}]` in metres (null pairs: a gap): the simulator's recorded
+    /// path, or the stand-in's corridors.
+    pub fn greedy_trails(&mut self) -> Result<String, JsError> {
         let (Some(t), Some(ll)) = (self.trainer.as_ref(), self.train_ll.as_mut()) else {
             return Err(JsError::new("nothing trained yet"));
         };
-        let runs: Vec<Value> = t.starts().iter().map(|&s| json!(t.greedy(ll.as_mut(), s).states)).collect();
-        Ok(Value::Array(runs).to_string())
+        let mut out = Vec::new();
+        for &s in t.starts() {
+            ll.record_trail(true);
+            let run = t.greedy(ll.as_mut(), s);
+            let points: Vec<Value> = match ll.take_trail() {
+                Some(p) => p.iter().flat_map(|&(x, y)| [x, y]).map(|v| if v.is_nan() { Value::Null } else { json!(v) }).collect(),
+                None => run
+                    .states
+                    .windows(2)
+                    .flat_map(|w| {
+                        let tr = topo_trail(&self.world, &self.maze.blocked, &self.maze.blocked, w[0], w[1]);
+                        tr.chunks(3).flat_map(|c| [c[0].clone(), c[1].clone()]).collect::<Vec<_>>()
+                    })
+                    .collect(),
+            };
+            ll.record_trail(false);
+            out.push(json!({"start": run.start, "reached": run.reached, "points": points}));
+        }
+        Ok(Value::Array(out).to_string())
     }
 
     /// Places the dynamic obstacles (flat `[col, row, …]`); refused with the maze
@@ -294,6 +312,7 @@ impl Nav {
         };
         let action = (0..2)
             .find(|&a| self.world.truth(s, a).is_some_and(|t| t.next == n))
+            .or_else(|| (0..2).find(|&a| self.world.is_blocked_return(s, a, n)))
             .map(|a| self.world.actions(s)[a].name())
             .or_else(|| (self.world.flip(s) == Some(n)).then_some("invert"));
         Ok(json!({
@@ -358,19 +377,26 @@ fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s:
     let centre = |c: Cell| maze.cell_center(c);
     let is_blocked = |c: &Cell| blocked_now.contains(c) || blocked_at_start.contains(c);
     let mut cells: Option<Vec<Cell>> = None;
+    // Driven through to the landmark the topology names …
     for a in 0..2 {
         let Some(t) = world.truth(s, a) else { continue };
         if t.next == n && !t.cells.iter().any(is_blocked) {
             cells = Some(std::iter::once(world.state(s).cell).chain(t.cells.iter().copied()).collect());
             break;
         }
+    }
+    // … or up to a block and back to the junction it left (§4.4's test).
+    for a in 0..2 {
+        if cells.is_some() || !world.is_blocked_return(s, a, n) {
+            continue;
+        }
+        let Some(t) = world.truth(s, a) else { continue };
         if let Some(k) = t.cells.iter().position(is_blocked) {
             let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell).chain(t.cells[..k].iter().copied()).collect();
             let back: Vec<Cell> = walk.iter().rev().skip(1).copied().collect();
             walk.extend(back);
             walk.push(world.state(n).cell);
             cells = Some(walk);
-            break;
         }
     }
     let mut out = Vec::new();

@@ -132,7 +132,11 @@ fn nav_training_matches_the_core_trainer() {
     }
     let mut oll = hierarchy::TopologicalLowLevel::new(&m, hierarchy::TopoConfig::default());
     let oracle = hierarchy::Oracle::measure(&world, &mut oll, 600.0);
-    let core = hierarchy::report::train_json(&t, &mut ll, &oracle, 0.0);
+    // Both through the same JSON text (serde_json's parser is not exactly round-trip for floats).
+    let core = json(&hierarchy::report::train_json(&t, &mut ll, &oracle, 0.0).to_string());
+    for (k, v) in core.as_object().into_iter().flatten() {
+        assert_eq!(&page[k], v, "field {k} differs: page {} core {}", page[k], v);
+    }
     assert_eq!(page, core);
     assert!(page["greedy"].as_array().is_some_and(|g| g.iter().all(|r| r["reached"] == true)), "{}", page["greedy"]);
 }
@@ -171,12 +175,12 @@ fn nav_tours_city_and_refuses_bad_blocks() {
 
 #[wasm_bindgen_test]
 fn gridview_learns_grid_a() {
-    let mut g = web::GridView::new("A", "", 200, 0.1, 1).map_err(|e| message(e.into())).expect("grid A");
+    let mut g = web::GridView::new("A", "", 500, 0.1, 1).map_err(|e| message(e.into())).expect("grid A");
     assert_eq!((g.cols(), g.rows()), (10, 10));
     while !g.is_done() {
         g.run_steps(10_000);
     }
-    assert_eq!(g.episodes_done(), 200);
+    assert_eq!(g.episodes_done(), 500);
     assert_eq!(g.q_len(), 400);
     let e = json(&g.evaluation());
     assert_eq!(e["reached_all"], true, "{e}");
