@@ -392,12 +392,16 @@ function headingNear(seg, i) {
   return null;
 }
 
-/** Advances the tour by `simDt` simulated seconds (or to the end when instant). */
-function advanceTour(simDt) {
+/**
+ * Advances the tour by `simDt` simulated seconds (Infinity: as far as `budgetMs` of
+ * work allows, so an instant tour with the simulated robot never freezes the page).
+ */
+function advanceTour(simDt, budgetMs = SLICE_MS) {
   const T = app.tour;
   if (!T || T.paused) return;
+  const t0 = performance.now();
   let guard = 0;
-  while ((simDt > 0 || simDt === Infinity) && guard++ < 10000) {
+  while ((simDt > 0 || simDt === Infinity) && guard++ < 10000 && performance.now() - t0 < budgetMs) {
     if (!T.seg) {
       if (T.finished) break;
       nextDecision();
@@ -439,7 +443,6 @@ function tourSpeed() {
 async function playTour({ route, seed, planner, lowLevel }) {
   await ensureTourTraining(seed, lowLevel);
   beginTour(route, planner);
-  if (tourSpeed() === Infinity) advanceTour(Infinity);
 }
 
 // ---------------------------------------------------------------------------------------
@@ -873,8 +876,13 @@ window.hrlnav = {
       await runTraining({ goal: '', episodes, seed, lowLevel, multi: true });
     }
     beginTour(r, planner);
-    advanceTour(Infinity);
-    return app.tour.report;
+    const T = app.tour;
+    while (!T.finished) {
+      advanceTour(Infinity);
+      if (app.tour !== T) throw new Error('the tour was replaced before it finished');
+      if (!T.finished) await yieldToBrowser();
+    }
+    return T.report;
   },
   /** Sets the dynamic obstacles, `[[col, row], …]`; rejects a cell that is not a straight corridor. */
   async block(cells) {
