@@ -251,9 +251,13 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
       while (!nav.train_done() && performance.now() - slice0 < SLICE_MS - 2) {
         const t0 = performance.now();
         nav.train_run(batch);
-        const dt = performance.now() - t0;
-        wallMs += dt;
-        if (dt < 1) batch *= 2; else if (dt > 4 && batch > 1) batch >>= 1;
+        const t1 = performance.now();
+        wallMs += t1 - t0;
+        // Next batch: what fits in the rest of the slice at the measured rate (growing
+        // at most 8× a call: the timer is coarse, and a simulated decision is slow).
+        const perDecision = Math.max((t1 - t0) / batch, 1e-4);
+        const room = Math.max(0.5, SLICE_MS - 2 - (t1 - slice0));
+        batch = Math.max(1, Math.min(batch * 8, Math.floor(room / perDecision)));
       }
       const now = performance.now();
       if (now - lastDraw > 100) {

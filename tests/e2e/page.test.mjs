@@ -107,6 +107,28 @@ test('the page loads city with no console error, tables loaded, within 2 s', asy
   await page.close();
 });
 
+test('a missing or corrupt low-level table is reported, and the page still works', async () => {
+  for (const [name, fulfil] of [['missing', { status: 404, body: 'not found' }], ['corrupt', { status: 200, body: 'not a table' }]]) {
+    const page = await browser.newPage({ viewport: { width: 1200, height: 1000 }, deviceScaleFactor: 2 });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.route('**/web/tables/left.table', (route) => route.fulfill(fulfil));
+    await page.goto(server.url + '?maze=maze1');
+    const r = await ready(page);
+    assert.ok(r.ok, `${name} table: the page did not get ready: ${r.error}`);
+    assert.equal(r.value.tables.ok, false, `${name} table: reported as loaded`);
+    const shown = await page.locator('#tables.error').textContent();
+    assert.match(shown, /tables unavailable/, `${name} table: no message in the page`);
+    assert.match(shown, name === 'missing' ? /404/ : /corrupt|left/);
+    assert.equal(await page.locator('#low-level option[value=sim]').isDisabled(), true);
+    const rep = await page.evaluate(() => window.hrlnav.train({ episodes: 300 }));
+    assert.ok(rep.greedy.every((g) => g.reached), `${name} table: the stand-in no longer trains`);
+    await page.screenshot({ path: path.join(SHOTS, `table-${name}.png`) });
+    assert.deepEqual(errors, [], `page errors: ${errors.join('\n')}`);
+    await page.close();
+  }
+});
+
 test('a missing maze is reported in the page, not silently', async () => {
   const { page, problems } = await open('?maze=no-such-maze');
   const r = await ready(page);
@@ -140,17 +162,19 @@ test('training maze1 through the UI reaches the goal from every start', async ()
   await page.close();
 });
 
-/** The native CLI binary: $HRLNAV_BIN, or one built under target/ (cargo test builds target/debug/hrlnav). */
+/**
+ * The native CLI binary: $HRLNAV_BIN, or target/release/hrlnav, built here
+ * (`cargo build --release -p cli`) when missing.
+ */
 function nativeCli() {
   if (process.env.HRLNAV_BIN && fs.existsSync(process.env.HRLNAV_BIN)) return process.env.HRLNAV_BIN;
-  for (const p of ['target/release/hrlnav', 'target/debug/hrlnav']) {
-    const f = path.join(REPO_ROOT, p);
-    if (fs.existsSync(f)) return f;
-  }
-  return null;
+  const f = path.join(REPO_ROOT, 'target', 'release', 'hrlnav');
+  console.log('# building the native CLI for the comparison: cargo build --release -p cli');
+  execFileSync('cargo', ['build', '--release', '--quiet', '-p', 'cli'], { cwd: REPO_ROOT, stdio: 'inherit' });
+  return fs.existsSync(f) ? f : null;
 }
 
-test('the page trains maze2 like the native CLI: same greedy paths, and its speed', async (t) => {
+test('the page trains maze2 like the native CLI: same greedy paths, and its speed', async () => {
   const { page, problems } = await open('?maze=maze2');
   assert.ok((await ready(page)).ok);
   const runs = [];
@@ -161,9 +185,8 @@ test('the page trains maze2 like the native CLI: same greedy paths, and its spee
   assert.equal(r.episodes, 500);
   assert.ok(r.greedy.every((g) => g.reached), 'a greedy run failed in the page');
   const cli = nativeCli();
-  if (!cli) {
-    t.diagnostic('no native hrlnav binary under target/: the comparison with the CLI was not run');
-  } else {
+  assert.ok(cli, 'no native hrlnav binary to compare with');
+  {
     const nat = [];
     for (let i = 0; i < 7; i++) {
       nat.push(JSON.parse(execFileSync(cli, ['train', '--maze', path.join(REPO_ROOT, 'mazes/maze2.json'),
