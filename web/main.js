@@ -617,8 +617,14 @@ function toggleBlock(cell) {
     app.nav.set_blocked(Int32Array.from(next.flat()));
     app.blocked = next;
     app.staticDirty = true;
+    const T = app.tour;
+    // The decision under way was taken (and driven, in wasm) before this click: a block on
+    // its remaining stretch shows from the next decision on.
+    const ahead = i < 0 && T?.seg && T.seg.pts.some(([x, y, t]) => t > T.seg.t && !Number.isNaN(x) &&
+      Math.floor(x / app.maze.cell_size) === cell[0] && app.maze.rows - 1 - Math.floor(y / app.maze.cell_size) === cell[1]);
     showStatus(`${i >= 0 ? 'unblocked' : 'blocked'} (col ${cell[0]}, row ${cell[1]})` +
-      (app.tour && !app.tour.finished ? ' — the robot finds out when it gets there' : ''));
+      (ahead ? ' — the robot is already driving this stretch; the block counts from its next decision'
+        : T && !T.finished ? ' — the robot finds out when it gets there' : ''));
   } catch (e) {
     showStatus(`cannot block there: ${e.message ?? e}`, true);
     app.error = null; // a refused click is not a page error
