@@ -349,10 +349,8 @@ impl<'a> Driver<'a> {
         let pose = sim.pose();
         self.quiet_cell = self.maze.cell_at(pose.x, pose.y);
         self.switch = Switch::new();
-        if let Some(d) = self.door_here(pose) {
-            if self.maze.topology().exits(d).contains(&exit) {
-                self.switch.door(exit);
-            }
+        if self.door_here(pose).is_some_and(|d| self.maze.topology().exits(d).contains(&exit)) {
+            self.switch.door(exit);
         }
     }
 

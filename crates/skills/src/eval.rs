@@ -156,11 +156,9 @@ fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &Conve
         } else {
             since = None;
         }
-        if let Some((t0, p0)) = since {
-            if travel - t0 >= cfg.hold_m {
-                result = Some((t0, p0));
-                break;
-            }
+        if let Some(start) = since.filter(|&(t0, _)| travel - t0 >= cfg.hold_m) {
+            result = Some(start);
+            break;
         }
         if since.is_none() && travel > cfg.within_m {
             break;

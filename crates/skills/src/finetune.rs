@@ -170,6 +170,7 @@ pub struct FinetuneReport {
 /// if configured) in the corner and door situations of `mazes`. `corridor_state` tells
 /// the states corridor poses produce, whose forward rows stay frozen. `progress` gets
 /// the steps done.
+#[allow(clippy::too_many_arguments)]
 pub fn finetune(
     skills: &mut Skills,
     mazes: &[Maze],
@@ -189,7 +190,7 @@ pub fn finetune(
         return rep;
     }
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sims: Vec<Sim> = mazes.iter().enumerate().map(|(i, m)| Sim::new(m, SimConfig::default(), seed ^ (i as u64 + 1) * 0x9e37)).collect();
+    let mut sims: Vec<Sim> = mazes.iter().enumerate().map(|(i, m)| Sim::new(m, SimConfig::default(), seed ^ ((i as u64 + 1) * 0x9e37))).collect();
     // A failure is worth less than any state of the forward table, minus the most an
     // episode can cost before its time cap.
     let floor = skills.forward.touched_states().map(|s| skills.forward.max(s)).fold(f32::INFINITY, f32::min);

@@ -167,7 +167,7 @@ pub(crate) fn state_at(sim: &mut Sim, pose: Pose) -> Option<usize> {
 
 /// `from..=to` by `step`, computed by index so rounding does not drift.
 pub(crate) fn steps(from: f32, to: f32, step: f32) -> Vec<f32> {
-    if !(step > 0.0) || to < from {
+    if step.is_nan() || step <= 0.0 || to < from {
         return vec![from];
     }
     let n = libm::roundf((to - from) / step) as usize;
