@@ -241,6 +241,7 @@ test('a 1× tour animates: the robot moves every frame (frames per second printe
   assert.ok(sim > 1.5 && sim < 2.6, `1× should advance ~2 simulated seconds in 2 s, got ${sim}`);
   assert.ok(Math.hypot(b.pose[0] - a.pose[0], b.pose[1] - a.pose[1]) > 0.05, 'the robot did not move');
   assert.ok(b.frame_ms < 8, `page work per frame ${b.frame_ms} ms leaves no room for 60 frames/s`);
+  await page.screenshot({ path: path.join(SHOTS, 'city-tour-1x.png'), fullPage: false });
   noProblems(problems);
   await page.close();
 });
