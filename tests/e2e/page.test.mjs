@@ -206,6 +206,25 @@ test('the page trains maze2 like the native CLI: same greedy paths, and its spee
   await page.close();
 });
 
+test('the simulated E-puck with the pretrained tables drives in the page', async () => {
+  const { page, problems } = await open('?maze=maze1');
+  assert.ok((await ready(page)).ok);
+  await page.selectOption('#low-level', 'sim');
+  await page.fill('#train-episodes', '50');
+  await page.click('#train-run');
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null, null, { timeout: 120_000 });
+  const r = await page.evaluate(() => window.hrlnav.train({ episodes: 50, seed: 1, lowLevel: 'sim' }));
+  assert.equal(r.low_level, 'sim');
+  assert.equal(r.episodes, 50);
+  assert.ok(r.time_per_episode_s.every((t) => t > 0), 'an episode took no simulated time');
+  // Driven, not modelled: the simulator's times are not the stand-in's round numbers.
+  const topo = await page.evaluate(() => window.hrlnav.train({ episodes: 50, seed: 1 }));
+  assert.notDeepEqual(r.time_per_episode_s, topo.time_per_episode_s);
+  await page.screenshot({ path: path.join(SHOTS, 'maze1-sim.png'), fullPage: false });
+  noProblems(problems);
+  await page.close();
+});
+
 test('a city tour through the UI reaches every goal', async () => {
   const { page, problems } = await open();
   assert.ok((await ready(page)).ok);
