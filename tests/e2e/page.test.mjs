@@ -305,6 +305,38 @@ test('an invalid edit shows the error and keeps the maze; a valid edit retrains 
   await page.close();
 });
 
+test('mazes are picked, imported, exported and saved in the browser', async () => {
+  const { page, problems } = await open('?maze=maze1');
+  assert.ok((await ready(page)).ok);
+  // Picker: any shipped file.
+  await page.selectOption('#maze-select', 'file:tmaze');
+  await page.waitForFunction(() => window.hrlnav.state().maze === 'tmaze');
+  // Export: the current maze file.
+  const [download] = await Promise.all([page.waitForEvent('download'), page.click('#maze-export')]);
+  const exported = JSON.parse(fs.readFileSync(await download.path(), 'utf8'));
+  assert.equal(exported.name, 'tmaze');
+  // Import: an invalid file is refused and the maze kept; a valid one replaces it.
+  await page.setInputFiles('#maze-file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from('{"name":"bad","rows":["###","#.#","###","#x#"]}') });
+  await page.waitForFunction(() => /bad\.json/.test(document.getElementById('status').textContent));
+  assert.match(await page.locator('#status').textContent(), /rule 2/);
+  assert.equal((await state(page)).maze, 'tmaze');
+  const maze2 = fs.readFileSync(path.join(REPO_ROOT, 'mazes', 'maze2.json'));
+  await page.setInputFiles('#maze-file', { name: 'maze2.json', mimeType: 'application/json', buffer: maze2 });
+  await page.waitForFunction(() => window.hrlnav.state().maze === 'maze2');
+  // Save in the browser, reload, pick it again.
+  await page.click('#maze-save');
+  await page.reload();
+  assert.ok((await ready(page)).ok);
+  assert.ok(await page.locator('#maze-select option[value="saved:maze2"]').count() === 1, 'the saved maze is not offered');
+  await page.selectOption('#maze-select', 'saved:maze2');
+  await page.waitForFunction(() => window.hrlnav.state().maze === 'maze2');
+  await page.screenshot({ path: path.join(SHOTS, 'maze-saved.png'), fullPage: false });
+  // The refused import logs the page's own error line; nothing else may go wrong.
+  const unexpected = problems.filter((p) => !/bad\.json/.test(p));
+  assert.deepEqual(unexpected, [], `unexpected problems:\n${unexpected.join('\n')}`);
+  await page.close();
+});
+
 test('blocking a corridor of the route during a tour makes the robot reroute', async () => {
   const { page, problems } = await open();
   assert.ok((await ready(page)).ok);
