@@ -381,7 +381,14 @@ fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s:
     for a in 0..2 {
         let Some(t) = world.truth(s, a) else { continue };
         if t.next == n && !t.cells.iter().any(is_blocked) {
-            cells = Some(std::iter::once(world.state(s).cell).chain(t.cells.iter().copied()).collect());
+            let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell).chain(t.cells.iter().copied()).collect();
+            // A door is recognised in its approach cell, before the junction the walk ends in.
+            let target = world.state(n).cell;
+            match walk.iter().rposition(|c| *c == target) {
+                Some(p) => walk.truncate(p + 1),
+                None => walk.push(target),
+            }
+            cells = Some(walk);
             break;
         }
     }
@@ -392,10 +399,21 @@ fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s:
         }
         let Some(t) = world.truth(s, a) else { continue };
         if let Some(k) = t.cells.iter().position(is_blocked) {
+            // Up to the block, then back the same way until the arrival door's cell.
             let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell).chain(t.cells[..k].iter().copied()).collect();
-            let back: Vec<Cell> = walk.iter().rev().skip(1).copied().collect();
-            walk.extend(back);
-            walk.push(world.state(n).cell);
+            let target = world.state(n).cell;
+            if walk.last() != Some(&target) {
+                let back: Vec<Cell> = walk.iter().rev().skip(1).copied().collect();
+                for c in back {
+                    walk.push(c);
+                    if c == target {
+                        break;
+                    }
+                }
+                if walk.last() != Some(&target) {
+                    walk.push(target);
+                }
+            }
             cells = Some(walk);
         }
     }
@@ -425,6 +443,11 @@ fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s:
         }
         out.extend([json!(x), json!(y), json!(t)]);
         prev = Some((x, y));
+    }
+    if out.len() == 3 && s != n {
+        // An in-place 180° turn (Eq. 4.4): no distance, the stand-in's turn time.
+        let (x, y) = prev.unwrap_or((0.0, 0.0));
+        out.extend([json!(x), json!(y), json!(TopoConfig::default().uturn_s)]);
     }
     out
 }

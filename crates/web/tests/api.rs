@@ -149,11 +149,20 @@ fn nav_tours_city_and_refuses_bad_blocks() {
         nav.train_run(1000).map_err(|e| message(e.into())).expect("train_run");
     }
     nav.tour_begin("home,library,gym,restaurant,home", "memorised").map_err(|e| message(e.into())).expect("tour");
+    let states = json(&nav.states());
     let mut legs = 0;
     for _ in 0..1000 {
         let step = json(&nav.tour_step().map_err(|e| message(e.into())).expect("step"));
         let trail = step["trail"].as_array().map_or(0, Vec::len);
         assert_eq!(trail % 3, 0, "trail is x, y, t triples");
+        if step["event"] != "finished" {
+            // Every drive ends in the cell of the state it arrives at.
+            let t: Vec<f64> = step["trail"].as_array().into_iter().flatten().filter_map(|v| v.as_f64()).collect();
+            let last = t.chunks(3).last().expect("a trail point");
+            let end = [(last[0] / 0.3).floor() as i64, (16.0 - 1.0 - (last[1] / 0.3).floor()) as i64];
+            let to = states.as_array().and_then(|a| a.iter().find(|x| x["label"] == step["to"])).expect("arrival state");
+            assert_eq!(to["cell"], serde_json::json!(end), "{step}");
+        }
         if step["event"] == "leg" {
             legs += 1;
             assert_eq!(step["leg"]["reached"], true, "{step}");
@@ -186,4 +195,37 @@ fn gridview_learns_grid_a() {
     assert_eq!(e["reached_all"], true, "{e}");
     assert!(web::GridView::new("Z", "", 1, 0.1, 1).is_err());
     assert!(web::GridView::new("hand", "{\"name\":\"x\",\"rows\":[\"..\",\"..\"]}", 1, 0.1, 1).is_err(), "a grid without a goal");
+}
+
+/// The stand-in's trail of a decision that meets a block goes up to it and back.
+#[wasm_bindgen_test]
+fn a_blocked_decision_drives_up_to_the_block_and_back() {
+    let mut nav = web::Nav::new("mazes/city.json", CITY).map_err(|e| message(e.into())).expect("city");
+    nav.train_begin("", 600, 1, true, "topo").map_err(|e| message(e.into())).expect("train_begin");
+    while !nav.train_done() {
+        nav.train_run(1000).map_err(|e| message(e.into())).expect("train_run");
+    }
+    nav.set_blocked(&[1, 5]).map_err(|e| message(e.into())).expect("(1, 5) is a corridor cell");
+    nav.tour_begin("home,library", "memorised").map_err(|e| message(e.into())).expect("tour");
+    let rows = 16.0;
+    for _ in 0..20 {
+        let step = json(&nav.tour_step().map_err(|e| message(e.into())).expect("step"));
+        if step["from"] != "fr4" {
+            continue;
+        }
+        assert!(step["action"].is_string(), "no action named for {step}");
+        let t: Vec<f64> = step["trail"].as_array().expect("trail").iter().filter_map(|v| v.as_f64()).collect();
+        let cell_rows: Vec<i32> = t.chunks(3).map(|p| (rows - 1.0 - (p[1] / 0.3).floor()) as i32).collect();
+        assert!(cell_rows.iter().all(|&r| r > 5), "the trail enters the blocked row: {cell_rows:?}");
+        assert!(cell_rows.contains(&6), "the trail does not reach the block: {cell_rows:?}");
+        // It ends where the arrival door is (here the door of the same junction facing back).
+        let states = json(&nav.states());
+        let to = states.as_array().and_then(|a| a.iter().find(|x| x["label"] == step["to"])).expect("arrival state");
+        let last = t.chunks(3).last().expect("points");
+        let end = [(last[0] / 0.3).floor() as i64, (rows - 1.0 - (last[1] / 0.3).floor()) as i64];
+        assert_eq!(to["cell"], serde_json::json!(end), "the trail ends elsewhere than {}", step["to"]);
+        assert!(cell_rows.windows(2).all(|w| (w[0] - w[1]).abs() <= 1), "the trail jumps: {cell_rows:?}");
+        return;
+    }
+    panic!("the tour never left fr4");
 }
