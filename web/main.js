@@ -181,6 +181,8 @@ function setMaze(summary, source, doc, keepHistory) {
   const names = summary.goals.map((g) => g.name);
   $('tour-route').value = DEFAULT_ROUTE.split(',').every((n) => names.includes(n)) ? DEFAULT_ROUTE : names.join(',');
   $('tour-table').tBodies[0].innerHTML = '';
+  // The thesis trains maze 1 (12 doors) for 300 episodes and maze 2 (33 doors) for 500.
+  $('train-episodes').value = summary.doors.length > 12 ? 500 : 300;
   $('train-result').textContent = '';
   $('train-progress').value = 0;
   canvas.style.aspectRatio = `${summary.cols} / ${summary.rows}`;
