@@ -30,9 +30,9 @@ pub struct Common {
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Which low level: the topological stand-in or the simulator with skills. The
-    /// default stays `topo` while the learned skills miss many door exits (see
-    /// `cargo run -p hierarchy --example probe_sim`); every report names the one used.
-    #[arg(long = "low-level", value_enum, default_value_t = LowLevelKind::Topo)]
+    /// simulator needs `--skills DIR` (default web/tables); `topo` is the fast model.
+    /// Every report names the one used.
+    #[arg(long = "low-level", value_enum, default_value_t = LowLevelKind::Sim)]
     pub low_level: LowLevelKind,
     /// The low-level tables (forward/left/right.table) for `--low-level sim`.
     #[arg(long, default_value = "web/tables")]
@@ -59,6 +59,10 @@ pub struct Common {
     /// On a detected block, update the other doors entering the same corridor too.
     #[arg(long)]
     pub block_siblings: bool,
+    /// Charge a decision after which the robot got lost (no landmark within the leg cap)
+    /// with a terminal backup.
+    #[arg(long)]
+    pub penalize_lost: bool,
     /// No invert-direction action (§4.2's robot, Alg. 7 for reversed paths).
     #[arg(long)]
     pub no_invert: bool,
@@ -76,6 +80,7 @@ impl Common {
             q_init: self.q_init,
             block_replays: self.block_replays,
             block_siblings: self.block_siblings,
+            penalize_lost: self.penalize_lost,
             ..HlConfig::default()
         }
     }
@@ -114,7 +119,9 @@ pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<usize, String>
 /// Measures the oracle with a fresh low level of the same kind.
 pub fn oracle(common: &Common, maze: &maze::Maze, world: &World) -> Result<Oracle, String> {
     let mut ll = low_level(common, maze, common.seed ^ 0x6f72_6163)?;
-    let mut o = Oracle::measure(world, ll.as_mut(), 600.0);
+    // The simulator is noisy (sensors, slip): the mean of five drives per edge.
+    let repeats = if ll.name() == "sim" { 5 } else { 1 };
+    let mut o = Oracle::measure_repeated(world, ll.as_mut(), 600.0, repeats);
     if common.no_invert {
         o.drop_inverts(world);
     }

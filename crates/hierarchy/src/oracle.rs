@@ -13,13 +13,42 @@ use crate::world::{HlAction, World};
 #[derive(Clone, Debug)]
 pub struct Oracle {
     edges: Vec<[Option<GraphEdge>; 2]>,
-    /// Edges whose drive did not end where the topology says (blocks, failures).
+    /// Drives that did not end where the topology says (blocks, failures), summed over repeats.
     pub mismatches: usize,
 }
 
 impl Oracle {
     /// Drives every state-action of `world` once with `ll` (each capped at `cap_s`).
     pub fn measure(world: &World, ll: &mut dyn LowLevel, cap_s: f32) -> Oracle {
+        Oracle::measure_repeated(world, ll, cap_s, 1)
+    }
+
+    /// Drives every state-action `repeats` times and keeps the mean time of the drives
+    /// that ended at the most frequent landmark (a noisy low level needs a few).
+    pub fn measure_repeated(world: &World, ll: &mut dyn LowLevel, cap_s: f32, repeats: usize) -> Oracle {
+        let repeats = repeats.max(1);
+        let mut runs: Vec<Oracle> = Vec::with_capacity(repeats);
+        for _ in 0..repeats {
+            runs.push(Oracle::measure_once(world, ll, cap_s));
+        }
+        let mut edges: Vec<[Option<GraphEdge>; 2]> = vec![[None, None]; world.len()];
+        for (s, row) in edges.iter_mut().enumerate() {
+            for (a, slot) in row.iter_mut().enumerate() {
+                let drives: Vec<GraphEdge> = runs.iter().filter_map(|o| o.edges[s][a]).collect();
+                let Some(next) = drives.iter().map(|e| e.next).max_by_key(|&n| drives.iter().filter(|e| e.next == n).count())
+                else {
+                    continue;
+                };
+                let same: Vec<f32> = drives.iter().filter(|e| e.next == next).map(|e| e.time_s).collect();
+                let time_s = same.iter().sum::<f32>() / same.len() as f32;
+                *slot = Some(GraphEdge { next, time_s, count: same.len() as u32 });
+            }
+        }
+        let mismatches = runs.iter().map(|o| o.mismatches).sum();
+        Oracle { edges, mismatches }
+    }
+
+    fn measure_once(world: &World, ll: &mut dyn LowLevel, cap_s: f32) -> Oracle {
         let mut edges: Vec<[Option<GraphEdge>; 2]> = vec![[None, None]; world.len()];
         let mut mismatches = 0;
         for (s, row) in edges.iter_mut().enumerate() {

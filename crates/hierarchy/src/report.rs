@@ -21,7 +21,7 @@ pub fn config_json(c: &HlConfig) -> Value {
         "alpha": c.alpha, "gamma": c.gamma, "epsilon": c.epsilon,
         "goal_reward": c.goal_reward, "time_penalty": c.time_penalty,
         "charge_final_leg": c.charge_final_leg, "episode_cap_s": c.episode_cap_s,
-        "max_decisions": c.max_decisions, "leg_cap_s": c.leg_cap_s, "invert": c.invert, "q_init": c.q_init, "block_replays": c.block_replays, "block_siblings": c.block_siblings, "blocked_epsilon": c.blocked_epsilon,
+        "max_decisions": c.max_decisions, "leg_cap_s": c.leg_cap_s, "invert": c.invert, "q_init": c.q_init, "block_replays": c.block_replays, "block_siblings": c.block_siblings, "penalize_lost": c.penalize_lost, "blocked_epsilon": c.blocked_epsilon,
     })
 }
 
@@ -32,10 +32,13 @@ pub fn greedy_row(trainer: &Trainer, ll: &mut dyn LowLevel, oracle: &Oracle, sta
     let run = trainer.greedy(ll, start);
     let o = oracle.time(world, start, goal);
     let within = o.map(|o| run.reached && run.time_s <= o * 1.05);
+    let oracle_path = oracle.route(world, start, goal);
+    // Whether the high level chose the oracle's route (whatever the low level then did).
+    let same_route = run.path.len() <= oracle_path.len() && oracle_path.starts_with(&run.path) || run.path == oracle_path;
     let row = json!({
         "start": run.start, "reached": run.reached, "time_s": run.time_s,
         "oracle_time_s": o, "within_5pct": within, "path": run.path,
-        "oracle_path": oracle.route(world, start, goal), "failure": run.failure,
+        "oracle_path": oracle_path, "on_oracle_route": same_route, "failure": run.failure,
     });
     (run, row)
 }

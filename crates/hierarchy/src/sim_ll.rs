@@ -47,8 +47,13 @@ impl SimLowLevel {
         self.collisions
     }
 
-    fn place(&mut self, cell: Cell, heading: Heading) -> Result<(), HierError> {
-        let (x, y) = self.maze.cell_center(cell);
+    /// Puts the robot in `cell` facing `heading`: at the centre, or with `at_entry` just
+    /// inside the cell's entry edge — where the emulated vision recognises a door (its
+    /// approach cell) or a goal, i.e. where the robot stands when the high level decides.
+    fn place(&mut self, cell: Cell, heading: Heading, at_entry: bool) -> Result<(), HierError> {
+        let (cx, cy) = self.maze.cell_center(cell);
+        let back = if at_entry { self.maze.cell_size / 2.0 - 0.01 } else { 0.0 };
+        let (x, y) = (cx - back * libm::cosf(heading.angle()), cy - back * libm::sinf(heading.angle()));
         self.sim
             .set_pose(Pose::new(x, y, heading.angle()))
             .map_err(|e| HierError::Pose { cell, heading, why: e.to_string() })?;
@@ -62,14 +67,16 @@ impl SimLowLevel {
 
 impl LowLevel for SimLowLevel {
     fn reset(&mut self, cell: Cell, heading: Heading) -> Result<(), HierError> {
-        self.place(cell, heading)?;
+        // A goal is where a leg ends: the robot stands at its entry edge, as on arrival.
+        let at_goal = self.maze.topology().goal_at(cell).is_some();
+        self.place(cell, heading, at_goal)?;
         self.at_door = None;
         Ok(())
     }
 
     fn reset_at_door(&mut self, door: usize) -> Result<(), HierError> {
         let d = *self.maze.topology().doors().get(door).ok_or_else(|| HierError::LowLevel(format!("no door {door}")))?;
-        self.place(d.approach, d.heading)?;
+        self.place(d.approach, d.heading, true)?;
         self.at_door = Some(door);
         Ok(())
     }

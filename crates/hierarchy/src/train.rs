@@ -64,6 +64,11 @@ pub struct HlConfig {
     /// are other states of the same junction, §4.4 finds the block from each); default
     /// false — on maze 2 it did not shorten the adaptation.
     pub block_siblings: bool,
+    /// A decision after which no landmark is recognised (lost, stuck, out of time) gets
+    /// a terminal backup with its time penalty. Default false: with the simulator it
+    /// cut maze 2's lost episodes by two thirds but one unlucky loss of a good action
+    /// then drove maze 1's routes off the oracle's (13 of 20 seeds within 5 %, not 20).
+    pub penalize_lost: bool,
 }
 
 impl Default for HlConfig {
@@ -83,6 +88,7 @@ impl Default for HlConfig {
             q_init: 100.0,
             block_replays: 50,
             block_siblings: false,
+            penalize_lost: false,
         }
     }
 }
@@ -315,6 +321,12 @@ impl Trainer {
         run.reward_sum += reward;
         let learner = QLearning { alpha: self.cfg.alpha, gamma: self.cfg.gamma };
         let mut blocked = false;
+        if next.is_none() && self.cfg.penalize_lost {
+            // No landmark within the leg cap: the robot is lost or stuck. The decision
+            // is charged its time and ends there (a terminal backup), so that actions
+            // the low level cannot carry out lose value.
+            learner.update(&mut self.q, s, a, reward, None);
+        }
         if let Some(n) = next {
             self.visits[n] += 1;
             learner.update(&mut self.q, s, a, reward, if at_goal { None } else { Some(n) });
