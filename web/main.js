@@ -38,10 +38,12 @@ const app = {
 // ---------------------------------------------------------------------------------------
 // Messages
 
-function showStatus(message, isError = false) {
+/** Shows a message; an error is also logged and kept in `state().error`, unless it is a
+ *  refused user input (`refused`: shown in red, nothing broke). */
+function showStatus(message, isError = false, refused = false) {
   statusEl.textContent = message;
   statusEl.classList.toggle('error', isError);
-  if (isError) {
+  if (isError && !refused) {
     app.error = message;
     console.error(`hrlnav: ${message}`);
   }
@@ -628,8 +630,7 @@ function toggleBlock(cell) {
       (ahead ? ' — the robot is already driving this stretch; the block counts from its next decision'
         : T && !T.finished ? ' — the robot finds out when it gets there' : ''));
   } catch (e) {
-    showStatus(`cannot block there: ${e.message ?? e}`, true);
-    app.error = null; // a refused click is not a page error
+    showStatus(`cannot block there: ${e.message ?? e}`, true, true);
   }
 }
 
@@ -711,7 +712,7 @@ function wireControls() {
     const f = ev.target.files?.[0];
     if (!f) return;
     const res = loadMazeText(f.name, await f.text());
-    if (!res.ok) showStatus(`${res.error}\n(the current maze stays)`, true);
+    if (!res.ok) showStatus(`${res.error}\n(the current maze stays)`, true, true);
     ev.target.value = '';
   });
   $('maze-export').addEventListener('click', () => {

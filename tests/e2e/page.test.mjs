@@ -340,6 +340,10 @@ test('mazes are picked, imported, exported and saved in the browser', async () =
 test('blocking a corridor of the route during a tour makes the robot reroute', async () => {
   const { page, problems } = await open();
   assert.ok((await ready(page)).ok);
+  // A junction cannot be blocked: refused in the page, nothing breaks.
+  await clickCell(page, 1, 7);
+  assert.match(await page.locator('#status').textContent(), /cannot block there.*rule 7/s);
+  assert.deepEqual((await state(page)).blocked, []);
   // Leg 1, home → library, drives north from home through (col 1, row 5).
   const free = await page.evaluate(() => window.hrlnav.tour({}));
   assert.ok(free.legs[0].path.includes('fr4') && free.legs[0].path.includes('fr1'), `unexpected first leg ${free.legs[0].path}`);
