@@ -174,34 +174,46 @@ function nativeCli() {
   return fs.existsSync(f) ? f : null;
 }
 
-test('the page trains maze2 like the native CLI: same greedy paths, and its speed', async () => {
+/** Runs `hrlnav train --json` on maze2 (cwd: the repository, so `--skills` finds web/tables). */
+function cliTrain(cli, args) {
+  return JSON.parse(execFileSync(cli, ['train', '--maze', 'mazes/maze2.json', '--json', ...args], { encoding: 'utf8', cwd: REPO_ROOT }));
+}
+
+test('the page trains maze2 like the native CLI: same runs with either low level, and their speed', async () => {
   const { page, problems } = await open('?maze=maze2');
   assert.ok((await ready(page)).ok);
-  const runs = [];
-  for (let i = 0; i < 7; i++) runs.push(await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7 })));
-  const r = runs[runs.length - 1];
-  const best = Math.min(...runs.map((x) => x.train_wall_s));
-  console.log(`# in-page training, maze2, 500 episodes: ${(best * 1000).toFixed(2)} ms (best of 7)`);
-  assert.equal(r.episodes, 500);
-  assert.ok(r.greedy.every((g) => g.reached), 'a greedy run failed in the page');
   const cli = nativeCli();
   assert.ok(cli, 'no native hrlnav binary to compare with');
-  {
-    const nat = [];
-    for (let i = 0; i < 7; i++) {
-      nat.push(JSON.parse(execFileSync(cli, ['train', '--maze', path.join(REPO_ROOT, 'mazes/maze2.json'),
-        '--episodes', '500', '--seed', '7', '--json'], { encoding: 'utf8' })));
-    }
-    const n = nat[0];
-    const nbest = Math.min(...nat.map((x) => x.train_wall_s));
-    console.log(`# native ${cli.replace(REPO_ROOT + '/', '')}, same run: ${(nbest * 1000).toFixed(2)} ms (best of 7); page/native speed ${(nbest / best * 100).toFixed(0)} %`);
-    // The bar is 40 % (measured ~60 % on a quiet machine); the test guards against a
-    // gross regression (a debug build, a copy per decision) without flaking under load.
-    assert.ok(nbest / best > 0.25, `the page trains at ${(nbest / best * 100).toFixed(0)} % of native speed`);
-    assert.deepEqual(r.greedy.map((g) => g.path), n.greedy.map((g) => g.path), 'greedy paths differ from the CLI');
-    assert.deepEqual(r.steps_per_episode, n.steps_per_episode, 'per-episode steps differ from the CLI');
-    assert.deepEqual(Object.keys(r).sort(), Object.keys(n).sort(), 'the report fields differ from the CLI');
-  }
+  // The stand-in: 500 episodes (the thesis's maze 2), best of 7 on both sides.
+  const runs = [];
+  for (let i = 0; i < 7; i++) runs.push(await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'topo' })));
+  const r = runs[runs.length - 1];
+  const best = Math.min(...runs.map((x) => x.train_wall_s));
+  const nat = [];
+  for (let i = 0; i < 7; i++) nat.push(cliTrain(cli, ['--episodes', '500', '--seed', '7', '--low-level', 'topo']));
+  const n = nat[0];
+  const nbest = Math.min(...nat.map((x) => x.train_wall_s));
+  console.log(`# topo, maze2, 500 episodes: page ${(best * 1000).toFixed(2)} ms, native ${(nbest * 1000).toFixed(2)} ms ` +
+    `(best of 7): the page at ${(nbest / best * 100).toFixed(0)} % of native speed`);
+  assert.equal(r.episodes, 500);
+  assert.ok(r.greedy.every((g) => g.reached), 'a greedy run failed in the page');
+  assert.deepEqual(r.greedy.map((g) => g.path), n.greedy.map((g) => g.path), 'greedy paths differ from the CLI');
+  assert.deepEqual(r.steps_per_episode, n.steps_per_episode, 'per-episode steps differ from the CLI');
+  assert.deepEqual(Object.keys(r).sort(), Object.keys(n).sort(), 'the report fields differ from the CLI');
+  // The bar is 40 % (measured ~60 % on a quiet machine); the test guards against a
+  // gross regression (a debug build, a copy per decision) without flaking under load.
+  assert.ok(nbest / best > 0.25, `the page trains at ${(nbest / best * 100).toFixed(0)} % of native speed`);
+
+  // The simulated E-puck (the CLI's default low level): the same physics, noise and
+  // slip draws in wasm as natively, so the very same episodes.
+  const rs = await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'sim' }));
+  const ns = cliTrain(cli, ['--episodes', '500', '--seed', '7', '--low-level', 'sim']);
+  console.log(`# sim, maze2, 500 episodes: page ${rs.train_wall_s.toFixed(3)} s, native ${ns.train_wall_s.toFixed(3)} s: ` +
+    `the page at ${(ns.train_wall_s / rs.train_wall_s * 100).toFixed(0)} % of native speed`);
+  assert.equal(rs.low_level, 'sim');
+  assert.deepEqual(rs.steps_per_episode, ns.steps_per_episode, 'sim: per-episode steps differ from the CLI');
+  assert.deepEqual(rs.time_per_episode_s, ns.time_per_episode_s, 'sim: per-episode simulated times differ from the CLI');
+  assert.deepEqual(rs.greedy.map((g) => g.path), ns.greedy.map((g) => g.path), 'sim: greedy paths differ from the CLI');
   noProblems(problems);
   await page.close();
 });

@@ -219,7 +219,7 @@ impl Nav {
             return Err(JsError::new("no training to report"));
         };
         let mut oll = low_level(self.kind, &self.maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
-        let oracle = Oracle::measure(&self.world, oll.as_mut(), 600.0);
+        let oracle = measure_oracle(&self.world, oll.as_mut());
         Ok(train_json(t, ll.as_mut(), &oracle, wall_s).to_string())
     }
 
@@ -285,7 +285,7 @@ impl Nav {
         let mut ll = low_level(self.kind, &blocked_maze, self.skills.as_ref(), self.seed.wrapping_add(1))?;
         ll.set_blocked(&self.blocked);
         let mut oll = low_level(self.kind, &blocked_maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
-        let oracle = Oracle::measure(&self.world, oll.as_mut(), 600.0);
+        let oracle = measure_oracle(&self.world, oll.as_mut());
         ll.record_trail(true);
         let cfg = TourConfig { planner, invert: true, ..TourConfig::default() };
         let tour = Tour::new(trainer, route, cfg, Some(oracle)).map_err(err)?;
@@ -351,6 +351,13 @@ impl Nav {
         let lv = skills::discretize::levels(&r);
         r.iter().copied().chain(lv.iter().map(|&l| f32::from(l))).collect()
     }
+}
+
+/// The oracle as `hrlnav` measures it (crates/cli/src/train.rs `oracle`): one drive per
+/// edge with the stand-in, the mean of five with the noisy simulator.
+fn measure_oracle(world: &World, ll: &mut dyn LowLevel) -> Oracle {
+    let repeats = if ll.name() == "sim" { 5 } else { 1 };
+    Oracle::measure_repeated(world, ll, 600.0, repeats)
 }
 
 /// The simulator's recorded points as `[x, y, t]` triples, `t` at the recording rate.
