@@ -57,10 +57,6 @@ struct TrainOpts {
     /// Reward source: `state-table` (the thesis) or `pose` (Eq. 3.1 at the supervisor pose).
     #[arg(long, default_value = "pose")]
     reward: String,
-    /// Independent corridor trainings (seeds S, S+1000, …, in parallel); the best on the
-    /// validation convergence trials is kept.
-    #[arg(long, default_value_t = 3)]
-    corridor_restarts: usize,
     /// Validation checkpoints during corridor training (0: keep the final table).
     #[arg(long, default_value_t = 20)]
     checkpoints: u32,
@@ -68,11 +64,11 @@ struct TrainOpts {
     #[arg(long, default_value_t = 2_000_000)]
     finetune_steps: u64,
     /// Independent fine-tuning restarts (run in parallel); the best on validation wins.
-    #[arg(long, default_value_t = 6)]
+    #[arg(long, default_value_t = 4)]
     finetune_restarts: usize,
     /// Fine-tune the forward table at Front-Right/Front-Left doors: `off`, `door-rows`
     /// (states no corridor pose produces) or `all` (every state met there).
-    #[arg(long, default_value = "all")]
+    #[arg(long, default_value = "door-rows")]
     finetune_forward: String,
     /// Mazes for fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
@@ -174,26 +170,14 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         checkpoints: opts.checkpoints,
         ..CorridorConfig::default()
     };
+    let mut tick = |n: u64| {
+        if let Some(b) = bar {
+            b.set_position(n);
+        }
+    };
     let validation_seed = seed.wrapping_mul(7919).wrapping_add(100_000);
-    // Run 0 drives the progress bar; the others train alongside on their own seeds.
-    // The run whose best checkpoint scores highest on the validation trials wins.
-    let n = opts.corridor_restarts.max(1);
-    let mut runs: Vec<Result<CorridorRun, String>> = (0..n)
-        .into_par_iter()
-        .map(|r| {
-            let s = seed.wrapping_add(1000 * r as u64);
-            let mut quiet = |_: u64| {};
-            let progress: &mut dyn FnMut(u64) = if r == 0 { &mut |n| { if let Some(b) = bar { b.set_position(n) } } } else { &mut quiet };
-            train_corridor(&corridor, &rewards, &cfg, s, progress, &|t| converge_score(t, &corridor, validation_seed))
-                .map_err(|e| e.to_string())
-        })
-        .collect();
-    let scores: Vec<f32> = runs
-        .iter()
-        .map(|r| r.as_ref().ok().map_or(f32::NEG_INFINITY, |run| converge_score(&run.table, &corridor, validation_seed ^ 0x5eed)))
-        .collect();
-    let chosen = (0..n).fold(0, |b, i| if scores[i] > scores[b] { i } else { b });
-    let run = runs.swap_remove(chosen)?;
+    let run = train_corridor(&corridor, &rewards, &cfg, seed, &mut tick, &|t| converge_score(t, &corridor, validation_seed))
+        .map_err(|e| e.to_string())?;
     let corridor_s = t0.elapsed().as_secs_f32();
     let is_corridor = |s: usize| rewards.filled.get(s).copied().unwrap_or(false);
     let tr = transform(&run.table, &is_corridor, &TransformConfig::default());
@@ -269,7 +253,6 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             "dead_end_poses_skipped": rewards.dead_end_poses_skipped,
             "of": skills::STATES,
         },
-        "corridor_restarts": {"chosen": chosen, "validation_scores": scores},
         "rho": run.rho,
         "rho_median": run.rho_median,
         "resets": {"centre": run.centre_resets, "collision": run.collision_resets, "timeout": run.timeout_resets},

@@ -21,7 +21,6 @@ fn main() {
         let (o, _) = door_trial(&skills, &maze, door, exit, &cfg, seed).expect("trial");
         if o == skills::eval::DoorOutcome::Success { continue; }
         found += 1;
-        if std::env::var("LIST").is_ok() { let d = maze.topology().doors()[door]; println!("fail trial {i} door {door} {:?} {:?}", d.label.kind, o); continue; }
         if found <= skip { continue; }
         let d = maze.topology().doors()[door];
         println!("trial {i} door {door} {:?} approach {} heading {:?}: {:?}", d.label.kind, d.approach, d.heading, o);

@@ -151,8 +151,8 @@ pub enum Mode {
 pub struct DriverConfig {
     /// Consecutive corridor-looking IR states that end a corner or door skill.
     pub corridor_hold: u32,
-    /// Consecutive side-open IR states that count as having entered the junction (a
-    /// side ray grazing the junction's edge flickers for a step or two).
+    /// Consecutive non-corridor IR states that count as having entered the junction
+    /// (a side ray grazing the junction's edge flickers for a step or two).
     pub junction_hold: u32,
     /// A corner needs the front reading at or below this level (5: < 25 cm).
     pub corner_front_level: u8,
@@ -173,15 +173,6 @@ impl Default for DriverConfig {
 #[inline]
 pub fn is_corridor(lv: &[u8; 6]) -> bool {
     lv[1] <= 5 && lv[2] <= 5 && lv[4] <= 5 && lv[5] <= 5
-}
-
-/// The IR state of a junction (or corner) around the robot: a side sensor (±90°) open,
-/// nothing within 25 cm. A robot merely turned 10° in a corridor has a diagonal ray
-/// open but both side rays on the walls, so this does not fire there (measured: with
-/// the negation of [`is_corridor`] instead, a door skill ended in the approach cell).
-#[inline]
-pub fn is_side_open(lv: &[u8; 6]) -> bool {
-    lv[2] == 6 || lv[4] == 6
 }
 
 /// The IR state of a corner ahead turning to `side` (Left or Right): a wall ahead at or
@@ -206,7 +197,7 @@ pub struct Switch {
     pub left_corridor: bool,
     /// Consecutive corridor IR states.
     pub corridor_run: u32,
-    /// Consecutive IR states with a side open ([`is_side_open`]).
+    /// Consecutive non-corridor IR states.
     pub open_run: u32,
 }
 
@@ -229,7 +220,7 @@ impl Switch {
     pub fn update(&mut self, lv: &[u8; 6], cfg: &DriverConfig) {
         let corridor = is_corridor(lv);
         self.corridor_run = if corridor { self.corridor_run + 1 } else { 0 };
-        self.open_run = if is_side_open(lv) { self.open_run + 1 } else { 0 };
+        self.open_run = if corridor { 0 } else { self.open_run + 1 };
         match self.mode {
             Mode::Corridor | Mode::Invert => {
                 self.mode = Mode::Corridor;
@@ -484,14 +475,6 @@ mod tests {
             sw.update(&corridor, &cfg);
             assert_eq!(sw.mode, Mode::Door(Exit::Right));
         }
-        // Turned 10° in the approach corridor (a diagonal open): not the junction.
-        for _ in 0..10 {
-            sw.update(&[6, 6, 4, 6, 3, 5], &cfg);
-        }
-        for _ in 0..10 {
-            sw.update(&corridor, &cfg);
-        }
-        assert_eq!(sw.mode, Mode::Door(Exit::Right));
         // A flicker shorter than the junction hold does not count.
         sw.update(&junction, &cfg);
         sw.update(&corridor, &cfg);

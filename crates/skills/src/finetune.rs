@@ -50,10 +50,9 @@ pub struct FinetuneConfig {
     /// Also tune the forward table in forward door situations (rows no corridor pose
     /// produces only, unless `forward_all`).
     pub forward: bool,
-    /// Tune every forward row met in a forward door situation, corridor states too: the
-    /// approach to a Front-Left/Front-Right door shows corridor states whose corridor
-    /// action drifts into the side opening (measured: 12 % forward failures with door
-    /// rows only). The CLI guards convergence by validating on it too.
+    /// Tune every forward row met in a forward door situation, corridor states too
+    /// (measured: fewer forward door failures, but the corridor rows it changes cost
+    /// convergence from the large offsets of Fig. 3.11).
     pub forward_all: bool,
     /// Skill switching.
     pub driver: DriverConfig,
