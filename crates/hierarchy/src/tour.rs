@@ -292,16 +292,7 @@ impl Tour {
             a = 1 - a;
         }
         let remaining = (self.cfg.leg_cap_s - run.result.time_s).max(0.0);
-        let (next, dt) = match self.world.actions(s)[a] {
-            HlAction::Invert => match ll.invert() {
-                Ok(t) => (self.world.flip(s), t),
-                Err(_) => (None, 0.0),
-            },
-            HlAction::Exit(e) => {
-                let arr = ll.take(e, remaining);
-                (arr.landmark.and_then(|l| self.world.state_of(l)), arr.time_s)
-            }
-        };
+        let (next, dt) = self.world.execute(ll, s, a, remaining);
         run.result.time_s += dt;
         run.decisions += 1;
         let Some(n) = next else {

@@ -304,16 +304,7 @@ impl Trainer {
         }
         let a = choice.action;
         let remaining = (self.cfg.episode_cap_s - run.time_s).clamp(0.0, self.cfg.leg_cap_s);
-        let (next, dt) = match self.world.actions(s)[a] {
-            HlAction::Invert => match ll.invert() {
-                Ok(t) => (self.world.flip(s), t),
-                Err(_) => (None, 0.0),
-            },
-            HlAction::Exit(e) => {
-                let arr = ll.take(e, remaining);
-                (arr.landmark.and_then(|l| self.world.state_of(l)), arr.time_s)
-            }
-        };
+        let (next, dt) = self.world.execute(ll, s, a, remaining);
         run.steps += 1;
         run.time_s += dt;
         let at_goal = next.is_some_and(|n| self.world.goal_of(n) == Some(self.goal));
@@ -553,16 +544,7 @@ pub fn greedy_run(world: &World, q: &Table, goal: usize, ll: &mut dyn LowLevel, 
             a = 1 - a;
         }
         let remaining = (cfg.episode_cap_s - run.time_s).clamp(0.0, cfg.leg_cap_s);
-        let (next, dt) = match world.actions(s)[a] {
-            HlAction::Invert => match ll.invert() {
-                Ok(t) => (world.flip(s), t),
-                Err(_) => (None, 0.0),
-            },
-            HlAction::Exit(e) => {
-                let arr = ll.take(e, remaining);
-                (arr.landmark.and_then(|l| world.state_of(l)), arr.time_s)
-            }
-        };
+        let (next, dt) = world.execute(ll, s, a, remaining);
         run.time_s += dt;
         let Some(n) = next else {
             run.failure = if run.time_s >= cfg.episode_cap_s { "cap" } else { "lost" }.into();

@@ -241,6 +241,23 @@ impl World {
         self.flip.get(s).copied().flatten()
     }
 
+    /// Runs action `a` of state `s` on the low level — an exit driven to the next
+    /// landmark within `cap_s` simulated seconds, or the atomic invert (Eq. 4.4) — and
+    /// returns the state it ends in (`None`: lost, out of time, or the invert refused)
+    /// and the simulated seconds it took: one SMDP transition (§4.2).
+    pub fn execute(&self, ll: &mut dyn crate::LowLevel, s: usize, a: usize, cap_s: f32) -> (Option<usize>, f32) {
+        match self.actions(s)[a] {
+            HlAction::Invert => match ll.invert() {
+                Ok(t) => (self.flip(s), t),
+                Err(_) => (None, 0.0),
+            },
+            HlAction::Exit(e) => {
+                let arr = ll.take(e, cap_s);
+                (arr.landmark.and_then(|l| self.state_of(l)), arr.time_s)
+            }
+        }
+    }
+
     /// The true outcome of action `a` in state `s` over the maze without blocks.
     pub fn truth(&self, s: usize, a: usize) -> Option<&Transition> {
         self.truth.get(s)?.get(a)?.as_ref()
