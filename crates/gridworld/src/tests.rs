@@ -187,26 +187,54 @@ fn greedy_paths_detect_bumps_and_loops() {
     assert!(!eval.reached_all);
 }
 
-#[test]
-fn defaults_learn_every_builtin_maze() {
-    // The issue's bar: with the defaults, every free cell's greedy path reaches the goal
-    // on all four mazes, and at least 90 % of them are shortest paths. Maze A, the open
-    // room, misses the 90 % (about 0.84 over seeds 1–20, see the report): its many
-    // near-equal routes leave actions that looked bad early untried, because zeros are a
-    // pessimistic start for values near +100 and ε = 0.1 retries one given action in
-    // 2.5 % of visits. More episodes do not change its greedy policy. So A is held to
-    // `reached_all` only.
-    for name in builtin_names() {
-        let grid = builtin(name).expect("builtin");
-        let mut e = Experiment::new(grid.clone(), Config::default());
+/// Over seeds 1–20: whether every run reaches the goal from every cell with no capped
+/// episode, the mean optimal ratio and the mean excess steps.
+fn over_seeds(name: &str, config: Config) -> (bool, f64, f64) {
+    let grid = builtin(name).expect("builtin");
+    let (mut all, mut ratio, mut excess) = (true, 0.0, 0.0);
+    for seed in 1..=20 {
+        let mut e = Experiment::new(grid.clone(), Config { seed, ..config });
         e.run();
         let eval = evaluate(&grid, e.table());
-        assert!(eval.reached_all, "maze {name}: {} of {} reach", eval.reached, eval.cells);
-        assert_eq!(e.capped_episodes(), 0, "maze {name}");
-        if name != "A" {
-            assert!(eval.optimal_ratio >= 0.9, "maze {name}: optimal ratio {}", eval.optimal_ratio);
-        }
+        all &= eval.reached_all && e.capped_episodes() == 0;
+        ratio += eval.optimal_ratio / 20.0;
+        excess += eval.mean_excess_steps / 20.0;
     }
+    (all, ratio, excess)
+}
+
+#[test]
+fn defaults_learn_every_builtin_maze_over_seeds() {
+    // The issue's bar, over seeds 1–20 rather than one lucky or unlucky seed: with the
+    // defaults every greedy path reaches the goal on all four mazes, and on B, C and D at
+    // least 90 % of them are shortest (means now 0.97, 1, 1; the least seed of B 0.93).
+    //
+    // Maze A, the open room, misses 90 % (mean 0.84, seeds range 0.64–0.99) for a reason
+    // of the algorithm, not of the code: with α = 0.3 the first route that carries the
+    // goal's value to a cell is pulled 30 % of the way to its target on every visit,
+    // while the cell's other moves keep the values of about −2 they got in the first
+    // long episodes (zeros are pessimistic for values near +100), and ε = 0.1 retries
+    // one given move in 2.5 % of visits. In a corridor maze a wrong first route ends in
+    // a dead end or a loop and is corrected; in a room it is a detour of 2 or 4 steps
+    // and stays: the greedy policy stops changing after about 400 episodes. The thesis
+    // says as much (§2.1.3: a high learning rate "may cause the agent to not converge
+    // correctly"; "for some positions, the final path is not optimal but still very
+    // close to optimal"), so A is held to "very close" here, and α = 0.1 (mean 0.97) shows the cause.
+    #[track_caller]
+    fn check(name: &str, config: Config, need_all: bool, min_ratio: f64, max_excess: f64) {
+        let (all, ratio, excess) = over_seeds(name, config);
+        assert!(all || !need_all, "maze {name}: some seed does not reach the goal from every cell");
+        assert!(ratio >= min_ratio, "maze {name}: mean optimal ratio {ratio:.3} < {min_ratio}");
+        assert!(excess <= max_excess, "maze {name}: mean excess {excess:.3} > {max_excess}");
+    }
+    let d = Config::default();
+    check("A", d, true, 0.75, 0.6);
+    check("B", d, true, 0.9, 0.2);
+    check("C", d, true, 0.9, 0.2);
+    check("D", d, true, 0.9, 0.2);
+    // Slower learning is more often shortest but, after 500 episodes, not always done:
+    // a few far cells of some seeds still loop.
+    check("A", Config { alpha: 0.1, ..d }, false, 0.9, 0.2);
 }
 
 #[test]
