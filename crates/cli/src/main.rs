@@ -7,6 +7,7 @@
 mod bench;
 mod check;
 mod dynamic;
+mod generate;
 mod gridworld;
 mod hl_svg;
 mod output;
@@ -34,6 +35,8 @@ enum Command {
     Gridworld(gridworld::Args),
     /// Validate maze files and print their topology.
     Check(check::Args),
+    /// Write a random valid maze (T-junctions, corners, dead ends, a goal, four starts).
+    Generate(generate::Args),
     /// Drive the robot with random actions and measure simulator speed.
     Bench(bench::Args),
     /// Learn the high level towards one goal (§4.2) and judge it against the oracle.
@@ -51,6 +54,7 @@ fn main() {
     let result = match cli.command {
         Command::Gridworld(args) => gridworld::run(args),
         Command::Check(args) => check::run(args),
+        Command::Generate(args) => generate::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Train(args) => train::run(args),
         Command::Tour(args) => tour::run(args),

@@ -11,6 +11,7 @@ mod error;
 mod file;
 mod geom;
 mod maze;
+pub mod random;
 mod topology;
 
 pub use error::{MazeError, Rule};

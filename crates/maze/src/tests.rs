@@ -453,3 +453,22 @@ fn shipped_mazes_hold_invariants() {
         assert!(!wasm.is_empty());
     }
 }
+
+#[test]
+fn random_mazes_are_valid_and_reproducible() {
+    let mut made = 0;
+    for seed in 0..30u64 {
+        let Some(m) = crate::random::generate(seed, 5, 4) else { continue };
+        made += 1;
+        // Valid by construction, and the file round-trips through the validator.
+        let again = Maze::from_json("again", m.to_json().as_bytes()).expect("a generated maze reloads");
+        assert_eq!(again.row_strings(), m.row_strings(), "seed {seed}");
+        assert_eq!(crate::random::generate(seed, 5, 4).map(|x| x.to_json()), Some(m.to_json()), "seed {seed}");
+        assert!(m.topology().junctions().len() >= 2, "seed {seed}");
+        assert_eq!(m.starts.len(), 4, "seed {seed}");
+        let goal = m.goals[0].cell;
+        assert!(m.starts.iter().all(|s| s.cell != goal && m.class(s.cell) == CellClass::Corridor), "seed {seed}");
+    }
+    assert!(made >= 20, "only {made} of 30 seeds gave a maze");
+    assert!(crate::random::generate(0, 1, 4).is_none() && crate::random::generate(0, 40, 4).is_none());
+}
