@@ -32,7 +32,8 @@ const app = {
   tables: { ok: false, error: 'not loaded yet', bytes: null },
   busy: null, trained: null, visits: [], steps: [], rewards: [], trainWallS: 0,
   tour: null, robot: null, frames: 0, fps: 0, frameMs: 0, frameTimes: [], error: null,
-  staticLayer: document.createElement('canvas'), staticDirty: true, view: null, gw: null,
+  base: document.createElement('canvas'), staticDirty: true, view: null, gw: null,
+  pen: null, baseFor: null, robotBox: null,
 };
 
 // ---------------------------------------------------------------------------------------
@@ -474,53 +475,165 @@ function currentPose() {
   return null;
 }
 
+// The world canvas is drawn in layers so that a playing tour repaints only a small
+// rectangle per frame (a full repaint of a high-DPI canvas costs the compositor a whole
+// frame's upload on a software-rendered page):
+// * `app.base`, an offscreen canvas: the static maze (walls, labels, goals, blocks) plus
+//   every trail piece drawn so far. Rebuilt only when the maze, the blocks, the edit
+//   draft, the canvas size, the tour or the greedy trails change (`app.staticDirty`, or a
+//   change of identity of `app.tour` / `app.greedyTrails`).
+// * the visible canvas: the base, with the robot (body, heading, IR rays) on top. Each
+//   frame copies back from the base only the rectangle the robot covered last frame and
+//   the new trail pieces, then draws the robot; nothing at all when nothing moved.
+
+/** The pixel rectangle `[x0, y0, x1, y1]` covering both (either may be null). */
+function union(a, b) {
+  if (!a) return b;
+  if (!b) return a;
+  return [Math.min(a[0], b[0]), Math.min(a[1], b[1]), Math.max(a[2], b[2]), Math.max(a[3], b[3])];
+}
+
+/** Copies rectangle `box` from the base layer onto the visible canvas. */
+function restore(ctx, box) {
+  const W = canvas.width;
+  const H = canvas.height;
+  const x0 = Math.max(0, Math.floor(box[0]));
+  const y0 = Math.max(0, Math.floor(box[1]));
+  const x1 = Math.min(W, Math.ceil(box[2]));
+  const y1 = Math.min(H, Math.ceil(box[3]));
+  if (x1 > x0 && y1 > y0) ctx.drawImage(app.base, x0, y0, x1 - x0, y1 - y0, x0, y0, x1 - x0, y1 - y0);
+}
+
+/**
+ * Draws onto the base the tour's trail pieces added since the last call (`app.pen`
+ * remembers where: leg, number of trail points drawn, last pen position); returns the
+ * pixel box they cover, or null. The trail of leg `i` is its finished points followed,
+ * for the current leg, by the points of the decision under way up to its time, so a
+ * point's index never changes and each is drawn once.
+ */
+function drawNewTrail(bctx, v, T) {
+  let box = null;
+  const lw = 2.5 * v.dpr;
+  bctx.lineWidth = lw;
+  bctx.lineJoin = 'round';
+  bctx.lineCap = 'round';
+  const pen = app.pen;
+  const seg = (i) => (i === T.leg ? T.seg : null);
+  const to = (x, y) => {
+    const px = v.x(x);
+    const py = v.y(y);
+    if (pen.at) {
+      bctx.beginPath();
+      bctx.moveTo(pen.at[0], pen.at[1]);
+      bctx.lineTo(px, py);
+      bctx.stroke();
+      box = union(box, [Math.min(pen.at[0], px) - lw, Math.min(pen.at[1], py) - lw, Math.max(pen.at[0], px) + lw, Math.max(pen.at[1], py) + lw]);
+    }
+    pen.at = [px, py];
+  };
+  for (let i = pen.leg; i < T.legs.length; i++) {
+    if (i !== pen.leg) {
+      pen.leg = i;
+      pen.k = 0;
+      pen.at = null;
+    }
+    const leg = T.legs[i];
+    bctx.strokeStyle = leg.colour;
+    const done = leg.points.length / 2;
+    const s = seg(i);
+    let total = done;
+    if (s) while (total - done < s.pts.length && s.pts[total - done][2] <= s.t) total++;
+    for (; pen.k < total; pen.k++) {
+      const [x, y] = pen.k < done ? [leg.points[2 * pen.k], leg.points[2 * pen.k + 1]] : s.pts[pen.k - done];
+      if (Number.isNaN(x)) pen.at = null; else to(x, y);
+    }
+    if (s) {
+      const p = poseAt(s, s.t);
+      if (p && pen.at) to(p[0], p[1]);
+    }
+  }
+  return box;
+}
+
+/** The pixel box the robot at `pose` covers, its IR rays (≤ 30 cm) included. */
+function robotBox(v, pose) {
+  const r = Math.max(0.3, app.radius) * v.scale + 5 * v.dpr;
+  const x = v.x(pose[0]);
+  const y = v.y(pose[1]);
+  return [x - r, y - r, x + r, y + r];
+}
+
+function rebuildBase(v, T) {
+  const layer = app.base;
+  const bctx = layer.getContext('2d');
+  drawMaze(bctx, v, app.maze, {
+    grid: app.draft ? app.draft.rows : null,
+    blocked: app.blocked,
+    highlight: app.draftError?.cell ?? null,
+    selected: app.selected?.cell ?? null,
+  });
+  if (!T && app.greedyTrails && !app.draft) drawTrails(bctx, v, app.greedyTrails);
+  app.pen = { leg: 0, k: 0, at: null };
+  if (T) drawNewTrail(bctx, v, T);
+  app.baseFor = { tour: T, greedy: app.greedyTrails };
+  app.staticDirty = false;
+}
+
 function draw() {
   const maze = app.maze;
   if (!maze) return;
-  fitCanvas(canvas);
-  const layer = app.staticLayer;
-  if (layer.width !== canvas.width || layer.height !== canvas.height) {
-    layer.width = canvas.width;
-    layer.height = canvas.height;
+  if (app.staticDirty || !app.view) {
+    fitCanvas(canvas);
+    app.view = makeView(canvas, maze);
+    if (app.base.width !== canvas.width || app.base.height !== canvas.height) {
+      app.base.width = canvas.width;
+      app.base.height = canvas.height;
+    }
     app.staticDirty = true;
   }
-  const v = makeView(canvas, maze);
-  app.view = v;
-  if (app.staticDirty) {
-    drawMaze(layer.getContext('2d'), v, maze, {
-      grid: app.draft ? app.draft.rows : null,
-      blocked: app.blocked,
-      highlight: app.draftError?.cell ?? null,
-      selected: app.selected?.cell ?? null,
-    });
-    app.staticDirty = false;
-  }
-  const ctx = canvas.getContext('2d');
-  ctx.drawImage(layer, 0, 0);
+  const v = app.view;
   const T = app.tour;
-  if (!T && app.greedyTrails && !app.draft) drawTrails(ctx, v, app.greedyTrails);
-  if (T) {
-    const legs = T.legs.map((l) => ({ colour: l.colour, points: l.points }));
-    if (T.seg) {
-      const cur = legs[legs.length - 1];
-      const extra = [];
-      for (const [x, y, t] of T.seg.pts) {
-        if (t > T.seg.t) break;
-        extra.push(x, y);
-      }
-      const p = poseAt(T.seg, T.seg.t);
-      if (p) extra.push(p[0], p[1]);
-      legs[legs.length - 1] = { colour: cur.colour, points: cur.points.concat(extra) };
-    }
-    drawTrails(ctx, v, legs);
-  }
+  const ctx = canvas.getContext('2d');
   const pose = app.draft ? null : currentPose();
-  let sense = [];
-  if (pose) {
-    sense = Array.from(app.nav.sense_at(pose[0], pose[1], pose[2]));
-    drawRobot(ctx, v, pose, app.radius, app.angles, sense);
+  const rebuild = app.staticDirty || app.baseFor?.tour !== T || app.baseFor?.greedy !== app.greedyTrails;
+  const moved = rebuild || !samePose(pose, app.robot?.pose);
+  if (rebuild) {
+    rebuildBase(v, T);
+    ctx.drawImage(app.base, 0, 0);
+    app.robotBox = null;
+  } else if (T && moved) {
+    const box = union(drawNewTrail(app.base.getContext('2d'), v, T), app.robotBox);
+    if (box) restore(ctx, box);
+  } else if (moved && app.robotBox) {
+    restore(ctx, app.robotBox);
   }
-  app.robot = pose ? { pose, sense } : null;
+  if (moved) {
+    let sense = [];
+    if (pose) {
+      sense = Array.from(app.nav.sense_at(pose[0], pose[1], pose[2]));
+      drawRobot(ctx, v, pose, app.radius, app.angles, sense);
+      app.robotBox = robotBox(v, pose);
+    } else {
+      app.robotBox = null;
+    }
+    app.robot = pose ? { pose, sense } : null;
+  }
+  drawReadout(T);
+}
+
+function samePose(a, b) {
+  if (!a || !b) return !a && !b;
+  return a[0] === b[0] && a[1] === b[1] && a[2] === b[2];
+}
+
+function drawReadout(T) {
+  const now = performance.now();
+  // Text changes cost a style and layout pass (kept inside the readout's box by CSS
+  // containment): at most five a second.
+  if (now - (app.readoutAt ?? 0) < 200) return;
+  app.readoutAt = now;
+  const pose = app.robot?.pose;
+  const sense = app.robot?.sense ?? [];
   const cm = (m) => (m * 100).toFixed(1);
   const lines = [];
   if (pose) {
@@ -533,12 +646,9 @@ function draw() {
       `high-level state ${r ? r.from : '-'}  ·  skill ${skillOf(r)}  ·  ${T.simTime.toFixed(1)} s simulated, ${T.decisions} decisions`);
   }
   lines.push(`${app.fps.toFixed(0)} frames/s, ${app.frameMs.toFixed(1)} ms of work per frame`);
-  // Text changes cost a layout and a paint: at most five a second.
-  const now = performance.now();
-  if (now - (app.readoutAt ?? 0) > 200) {
-    app.readoutAt = now;
-    $('readout').textContent = lines.join('\n');
-  }
+  const text = lines.join('\n');
+  const el = $('readout');
+  if (el.textContent !== text) el.textContent = text;
 }
 
 function skillOf(r) {
@@ -796,6 +906,9 @@ function wireControls() {
     }
   });
   window.addEventListener('resize', () => { app.staticDirty = true; drawCharts(); });
+  // The canvas's CSS box can change without a window resize (the panel's content, a
+  // scroll bar): refit then too.
+  new ResizeObserver(() => { app.staticDirty = true; }).observe(canvas);
 }
 
 // ---------------------------------------------------------------------------------------

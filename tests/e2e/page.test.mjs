@@ -256,7 +256,49 @@ test('a city tour through the UI reaches every goal', async () => {
   await page.close();
 });
 
-test('a 1× tour animates: the robot moves every frame (frames per second printed)', async () => {
+/**
+ * Records requestAnimationFrame timestamps in the page for `ms` milliseconds; returns the
+ * frame rate's median and 5th percentile (from the frame-to-frame deltas), the share of
+ * frames that took longer than 20 ms, and the frame count.
+ */
+async function frameRate(page, ms) {
+  const d = await page.evaluate((ms) => new Promise((resolve) => {
+    const deltas = [];
+    let last = null;
+    const t0 = performance.now();
+    const tick = (now) => {
+      if (last !== null) deltas.push(now - last);
+      last = now;
+      if (now - t0 < ms) requestAnimationFrame(tick); else resolve(deltas);
+    };
+    requestAnimationFrame(tick);
+  }), ms);
+  const fps = d.map((x) => 1000 / x).sort((a, b) => a - b);
+  return {
+    median: fps[Math.floor(fps.length / 2)], p5: fps[Math.floor(fps.length * 0.05)],
+    slow: d.filter((x) => x > 20).length / d.length, frames: d.length,
+  };
+}
+
+/** Keeps a copy of the canvas's pixels in the page (`window.__pixels`). */
+const keepPixels = (page, id = 'world') => page.evaluate((id) => {
+  const c = document.getElementById(id);
+  window.__pixels = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+}, id);
+/** Pixels whose colour now differs (beyond anti-aliasing noise) from the kept copy, and the total. */
+const changedPixels = (page, id = 'world') => page.evaluate((id) => {
+  const c = document.getElementById(id);
+  const b = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  const a = window.__pixels;
+  let n = 0;
+  for (let i = 0; i < a.length; i += 4) {
+    if (Math.abs(a[i] - b[i]) + Math.abs(a[i + 1] - b[i + 1]) + Math.abs(a[i + 2] - b[i + 2]) > 30) n++;
+  }
+  return { n, total: a.length / 4 };
+}, id);
+const twoFrames = (page) => page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+
+test('a 1× tour animates at 60 frames per second, drawn right by small repaints', async () => {
   const { page, problems } = await open();
   assert.ok((await ready(page)).ok);
   await page.selectOption('#tour-speed', '1');
@@ -264,15 +306,32 @@ test('a 1× tour animates: the robot moves every frame (frames per second printe
   await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 30_000 });
   await page.waitForTimeout(500);
   const a = await state(page);
-  await page.waitForTimeout(2000);
+  const t0 = Date.now();
+  const f = await frameRate(page, 5000);
+  const elapsed = (Date.now() - t0) / 1000;
   const b = await state(page);
-  const fps = (b.frames - a.frames) / 2;
-  console.log(`# 1× tour: ${fps.toFixed(1)} frames/s in headless Chromium (software rendering), ${b.frame_ms.toFixed(2)} ms of page work per frame`);
+  console.log(`# 1× tour, ${f.frames} frames in 5 s (requestAnimationFrame deltas, headless Chromium, software ` +
+    `rendering): median ${f.median.toFixed(1)} frames/s, 5th percentile ${f.p5.toFixed(1)}, ` +
+    `${(f.slow * 100).toFixed(1)} % of frames over 20 ms; ${b.frame_ms.toFixed(2)} ms of page work per frame`);
   const sim = b.tour.sim_time_s - a.tour.sim_time_s;
-  assert.ok(sim > 1.5 && sim < 2.6, `1× should advance ~2 simulated seconds in 2 s, got ${sim}`);
+  assert.ok(Math.abs(sim - elapsed) < 0.35 * elapsed, `1× should advance ~${elapsed.toFixed(1)} simulated seconds, got ${sim}`);
   assert.ok(Math.hypot(b.pose[0] - a.pose[0], b.pose[1] - a.pose[1]) > 0.05, 'the robot did not move');
   assert.ok(b.frame_ms < 8, `page work per frame ${b.frame_ms} ms leaves no room for 60 frames/s`);
+  // The bar is 60 frames/s; the median is what the page controls (a loaded machine drops
+  // single frames, which the 5th percentile shows).
+  assert.ok(f.median > 50, `median frame rate ${f.median.toFixed(1)} frames/s during a 1× tour`);
   await page.screenshot({ path: path.join(SHOTS, 'city-tour-1x.png'), fullPage: false });
+  // Frames repaint only what moved (the robot, the new trail): paused, the canvas must
+  // equal a full redraw (a resize rebuilds every layer) but for anti-aliasing at joints.
+  await page.selectOption('#tour-speed', '20');
+  await page.waitForTimeout(1500);
+  await page.click('#tour-pause');
+  await twoFrames(page);
+  await keepPixels(page);
+  await page.evaluate(() => window.dispatchEvent(new Event('resize')));
+  await twoFrames(page);
+  const d = await changedPixels(page);
+  assert.ok(d.n < d.total * 0.002, `${d.n} of ${d.total} pixels differ between the incremental drawing and a full redraw`);
   noProblems(problems);
   await page.close();
 });
