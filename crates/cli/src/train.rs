@@ -119,9 +119,7 @@ pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<usize, String>
 /// Measures the oracle with a fresh low level of the same kind.
 pub fn oracle(common: &Common, maze: &maze::Maze, world: &World) -> Result<Oracle, String> {
     let mut ll = low_level(common, maze, common.seed ^ 0x6f72_6163)?;
-    // The simulator is noisy (sensors, slip): the mean of five drives per edge.
-    let repeats = if ll.name() == "sim" { 5 } else { 1 };
-    let mut o = Oracle::measure_repeated(world, ll.as_mut(), 600.0, repeats);
+    let mut o = Oracle::judge(world, ll.as_mut());
     if common.no_invert {
         o.drop_inverts(world);
     }

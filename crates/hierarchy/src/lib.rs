@@ -33,7 +33,7 @@ pub mod world;
 pub use dynamic::{BlockedMemory, DynamicConfig, DynamicReport, run_dynamic};
 pub use graph::ExperienceGraph;
 pub use lowlevel::{Arrival, Landmark, LowLevel};
-pub use oracle::Oracle;
+pub use oracle::{ORACLE_CAP_S, Oracle};
 pub use sim_ll::SimLowLevel;
 pub use topo::{TopoConfig, TopologicalLowLevel};
 pub use tour::{LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};

@@ -46,6 +46,11 @@ pub trait LowLevel {
     fn set_blocked(&mut self, blocked: &[Cell]);
     /// A short name for reports (`"topo"`, `"sim"`).
     fn name(&self) -> &'static str;
+    /// How many drives of each edge the oracle averages ([`crate::Oracle::judge`]): one
+    /// for a deterministic low level, more for a noisy one.
+    fn oracle_repeats(&self) -> usize {
+        1
+    }
     /// Starts (or stops) recording the robot's path for drawing, if the low level can.
     fn record_trail(&mut self, _on: bool) {}
     /// The positions (x, y in m) recorded since the last call; a NaN pair separates

@@ -17,7 +17,17 @@ pub struct Oracle {
     pub mismatches: usize,
 }
 
+/// Simulated seconds after which the oracle gives up on one drive of an edge.
+pub const ORACLE_CAP_S: f32 = 600.0;
+
 impl Oracle {
+    /// The oracle every report judges by: each edge driven
+    /// [`LowLevel::oracle_repeats`] times with `ll`, each drive capped at [`ORACLE_CAP_S`].
+    pub fn judge(world: &World, ll: &mut dyn LowLevel) -> Oracle {
+        let repeats = ll.oracle_repeats();
+        Oracle::measure_repeated(world, ll, ORACLE_CAP_S, repeats)
+    }
+
     /// Drives every state-action of `world` once with `ll` (each capped at `cap_s`).
     pub fn measure(world: &World, ll: &mut dyn LowLevel, cap_s: f32) -> Oracle {
         Oracle::measure_repeated(world, ll, cap_s, 1)

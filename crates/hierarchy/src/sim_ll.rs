@@ -133,6 +133,11 @@ impl LowLevel for SimLowLevel {
         "sim"
     }
 
+    /// Sensor noise and wheel slip make each drive differ: the mean of five.
+    fn oracle_repeats(&self) -> usize {
+        5
+    }
+
     fn record_trail(&mut self, on: bool) {
         self.trail = on.then(Vec::new);
     }
