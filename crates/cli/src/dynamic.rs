@@ -17,6 +17,9 @@ use crate::train::{Common, config_json, load_maze, low_level, pick_goal, train};
 /// Arguments of `hrlnav dynamic`.
 #[derive(clap::Args)]
 pub struct Args {
+    /// The maze file.
+    #[arg(long)]
+    maze: PathBuf,
     #[command(flatten)]
     common: Common,
     /// The goal (may be left out when the maze has one goal).
@@ -42,7 +45,7 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
-    let maze = load_maze(&args.common.maze)?;
+    let maze = load_maze(&args.maze)?;
     let goal = pick_goal(&maze, args.goal.as_deref())?;
     maze.with_blocked(args.block.clone()).map_err(|e| e.to_string())?;
     let world = World::new(&maze);

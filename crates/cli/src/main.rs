@@ -15,6 +15,7 @@ mod skills;
 mod svg;
 mod tour;
 mod train;
+mod unseen;
 
 use clap::{Parser, Subcommand};
 
@@ -45,6 +46,8 @@ enum Command {
     Tour(tour::Args),
     /// Blocked-path adaptation (§4.4): block a corridor, adapt, reopen, rediscover.
     Dynamic(dynamic::Args),
+    /// The high level on random mazes nobody tuned it on, judged against the oracle.
+    Unseen(unseen::Args),
     /// Low-level skills (ch. 3): train, evaluate, compare learners.
     Skills(skills::Args),
 }
@@ -59,6 +62,7 @@ fn main() {
         Command::Train(args) => train::run(args),
         Command::Tour(args) => tour::run(args),
         Command::Dynamic(args) => dynamic::run(args),
+        Command::Unseen(args) => unseen::run(args),
         Command::Skills(args) => skills::run(args),
     };
     std::process::exit(output::finish(cli.json, result));

@@ -24,6 +24,9 @@ pub enum PlannerArg {
 /// Arguments of `hrlnav tour`.
 #[derive(clap::Args)]
 pub struct Args {
+    /// The maze file.
+    #[arg(long)]
+    maze: PathBuf,
     #[command(flatten)]
     common: Common,
     /// The goals to visit, comma-separated, e.g. home,library,gym,restaurant,home.
@@ -97,7 +100,7 @@ pub fn multi_goal_trainer(
 
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
-    let maze = load_maze(&args.common.maze)?;
+    let maze = load_maze(&args.maze)?;
     let world = World::new(&maze);
     let route: Vec<usize> =
         args.route.iter().map(|n| hierarchy::goal_index(&maze, n).map_err(|e| e.to_string())).collect::<Result<_, _>>()?;

@@ -23,9 +23,6 @@ pub enum LowLevelKind {
 /// Flags shared by `train`, `tour` and `dynamic`.
 #[derive(clap::Args, Clone, Debug)]
 pub struct Common {
-    /// The maze file.
-    #[arg(long)]
-    pub maze: PathBuf,
     /// Random seed (episodes' starts, ε-greedy draws).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
@@ -129,6 +126,9 @@ pub fn oracle(common: &Common, maze: &maze::Maze, world: &World) -> Result<Oracl
 /// Arguments of `hrlnav train`.
 #[derive(clap::Args)]
 pub struct Args {
+    /// The maze file.
+    #[arg(long)]
+    maze: PathBuf,
     #[command(flatten)]
     common: Common,
     /// The goal to learn (may be left out when the maze has one goal).
@@ -157,7 +157,7 @@ pub fn train(trainer: &mut Trainer, ll: &mut dyn LowLevel, episodes: usize) -> R
 
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
-    let maze = load_maze(&args.common.maze)?;
+    let maze = load_maze(&args.maze)?;
     let goal = pick_goal(&maze, args.goal.as_deref())?;
     let world = World::new(&maze);
     let mut ll = low_level(&args.common, &maze, args.common.seed)?;

@@ -1,0 +1,122 @@
+//! `hrlnav unseen`: the high level on mazes nobody tuned it on (issue 4). Generates `N`
+//! random valid mazes (`maze::random`), trains on each from its starts towards its goal
+//! — episodes scaled with the door count as the thesis's 300 for 12 doors and 500 for
+//! 33 — and judges every start's greedy run against the oracle. The mazes run in
+//! parallel (rayon); each is the same as `hrlnav train` on the file `hrlnav generate`
+//! writes for its seed.
+
+use std::time::Instant;
+
+use hierarchy::{Trainer, World};
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::{Value, json};
+
+use crate::output::{CmdResult, Report};
+use crate::train::{Common, low_level, oracle, train};
+
+/// Arguments of `hrlnav unseen`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// How many random mazes (their seeds are `--seed`, `--seed + 1`, …; a seed whose
+    /// draw is unusable is skipped for the next).
+    #[arg(long, default_value_t = 20)]
+    mazes: usize,
+    /// Lattice nodes per maze, `WxH` (see `hrlnav generate`).
+    #[arg(long, default_value = "5x4")]
+    nodes: String,
+    /// Training episodes per door (at least 300 in all, the thesis's maze-1 count).
+    #[arg(long, default_value_t = 15)]
+    episodes_per_door: usize,
+    /// The learner's and the low level's flags, as for `hrlnav train` (each maze's
+    /// seed replaces `--seed`).
+    #[command(flatten)]
+    common: Common,
+}
+
+/// Runs `hrlnav unseen`.
+pub fn run(args: Args) -> CmdResult {
+    let (w, h) = args
+        .nodes
+        .split_once(['x', 'X'])
+        .and_then(|(w, h)| Some((w.trim().parse::<i32>().ok()?, h.trim().parse::<i32>().ok()?)))
+        .filter(|(w, h)| maze::random::NODES.contains(w) && maze::random::NODES.contains(h))
+        .ok_or_else(|| format!("--nodes {}: expected WxH, each in {:?}", args.nodes, maze::random::NODES))?;
+    let mut mazes = Vec::with_capacity(args.mazes);
+    let mut seed = args.common.seed;
+    while mazes.len() < args.mazes {
+        let (s, m) = maze::random::generate_from(seed, w, h).ok_or_else(|| format!("no valid {w}x{h} maze from seed {seed}"))?;
+        mazes.push((s, m));
+        seed = s + 1;
+    }
+    let bar = ProgressBar::new(mazes.len() as u64).with_style(
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} mazes {elapsed}").map_err(|e| e.to_string())?,
+    );
+    bar.set_prefix("unseen");
+    let t0 = Instant::now();
+    let rows: Vec<Result<Value, String>> = mazes
+        .par_iter()
+        .map(|(s, m)| {
+            let r = one(&args, *s, m);
+            bar.inc(1);
+            r
+        })
+        .collect();
+    bar.finish_and_clear();
+    let rows: Vec<Value> = rows.into_iter().collect::<Result<_, _>>()?;
+    let count = |key: &str| rows.iter().filter(|r| r[key] == Value::Bool(true)).count();
+    let (reached, within) = (count("all_reached"), count("all_within_5pct"));
+    let mut text = String::new();
+    for r in &rows {
+        text.push_str(&format!(
+            "  {:<18} {:>3} doors {:>4} episodes  reached {:<5} within 5 % {:<5} worst ratio {}\n",
+            r["maze"].as_str().unwrap_or(""),
+            r["doors"],
+            r["episodes"],
+            r["all_reached"],
+            r["all_within_5pct"],
+            r["worst_ratio"].as_f64().map_or("-".into(), |x| format!("{x:.3}"))
+        ));
+    }
+    text.push_str(&format!(
+        "{} random {w}x{h} mazes, low level {:?}: every start reached on {reached}, every start within 5 % of the oracle on {within} ({:.2} s wall)\n",
+        rows.len(),
+        args.common.low_level,
+        t0.elapsed().as_secs_f64()
+    ));
+    let json = json!({
+        "nodes": [w, h], "mazes": rows.len(), "all_reached": reached, "all_within_5pct": within,
+        "wall_s": t0.elapsed().as_secs_f64(), "results": rows,
+    });
+    Ok(Report { json, text, status: 0 })
+}
+
+/// Trains and judges one random maze; its row of the report.
+fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<Value, String> {
+    let common = Common { seed, ..args.common.clone() };
+    let world = World::new(m);
+    let doors = m.topology().doors().len();
+    let episodes = 300.max(args.episodes_per_door * doors);
+    let mut ll = low_level(&common, m, seed)?;
+    let starts = world.start_states().to_vec();
+    let mut trainer = Trainer::new(world.clone(), 0, starts, common.config(), seed).map_err(|e| e.to_string())?;
+    let wall_s = train(&mut trainer, ll.as_mut(), episodes)?;
+    let oracle = oracle(&common, m, &world)?;
+    let mut greedy = Vec::new();
+    let (mut all_reached, mut all_within, mut worst) = (true, true, None::<f64>);
+    for &s in trainer.starts() {
+        let (run, row) = hierarchy::report::greedy_row(&trainer, ll.as_mut(), &oracle, s);
+        all_reached &= run.reached;
+        all_within &= row["within_5pct"] == Value::Bool(true);
+        if let (true, Some(o)) = (run.reached, row["oracle_time_s"].as_f64()) {
+            let ratio = f64::from(run.time_s) / o;
+            worst = Some(worst.map_or(ratio, |w: f64| w.max(ratio)));
+        }
+        greedy.push(row);
+    }
+    Ok(json!({
+        "maze": m.name, "seed": seed, "doors": doors, "episodes": episodes, "wall_s": wall_s,
+        "capped_episodes": trainer.episodes().iter().filter(|e| e.capped).count(),
+        "all_reached": all_reached, "all_within_5pct": all_within, "worst_ratio": worst, "greedy": greedy,
+    }))
+}
