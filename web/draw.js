@@ -228,8 +228,9 @@ export function drawRobot(ctx, v, pose, radius, angles, sense) {
   ctx.stroke();
 }
 
-/** A bar chart of `values` with `labels` (Fig. 4.3's visits per door). */
-export function drawBars(canvas, labels, values, title) {
+/** A bar chart of `values` with `labels` (Fig. 4.3's visits per door); `empty` is
+ *  written across it while every value is 0. */
+export function drawBars(canvas, labels, values, title, empty = '') {
   const dpr = fitCanvas(canvas);
   const ctx = canvas.getContext('2d');
   const W = canvas.width;
@@ -250,6 +251,7 @@ export function drawBars(canvas, labels, values, title) {
   });
   text(ctx, String(max), left - 3 * dpr, top, 9 * dpr, '#555', 'right');
   text(ctx, '0', left - 3 * dpr, H - bottom, 9 * dpr, '#555', 'right');
+  if (empty && values.every((x) => !x)) text(ctx, empty, W / 2, (top + H - bottom) / 2, 11 * dpr, '#888');
   ctx.save();
   const fs = Math.min(9 * dpr, bw * 0.9);
   labels.forEach((l, i) => {
@@ -266,8 +268,9 @@ export function drawBars(canvas, labels, values, title) {
   ctx.restore();
 }
 
-/** A line chart of `values` (per episode), with a running mean over `smooth` points. */
-export function drawCurve(canvas, values, title, colour = '#1f77b4', smooth = 10) {
+/** A line chart of `values` (per episode), with a running mean over `smooth` points;
+ *  `empty` is written across it while there are no values. */
+export function drawCurve(canvas, values, title, colour = '#1f77b4', smooth = 10, empty = '') {
   const dpr = fitCanvas(canvas);
   const ctx = canvas.getContext('2d');
   const W = canvas.width;
@@ -279,7 +282,10 @@ export function drawCurve(canvas, values, title, colour = '#1f77b4', smooth = 10
   const left = 40 * dpr;
   const right = 6 * dpr;
   text(ctx, title, left, 9 * dpr, 11 * dpr, '#333', 'left', '600');
-  if (values.length === 0) return;
+  if (values.length === 0) {
+    if (empty) text(ctx, empty, W / 2, (top + H - bottom) / 2, 11 * dpr, '#888');
+    return;
+  }
   let lo = Infinity;
   let hi = -Infinity;
   for (const x of values) { if (x < lo) lo = x; if (x > hi) hi = x; }

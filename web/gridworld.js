@@ -110,13 +110,18 @@ export function setupGridWorld(pkg, memory) {
       st.lastCurves = now;
       st.steps.push(...v.steps_since(st.steps.length));
       st.rewards.push(...v.rewards_since(st.rewards.length));
-      drawCurve($('gw-steps'), st.steps, 'steps per episode (Fig. 2.3)', '#1f77b4');
-      drawCurve($('gw-reward'), st.rewards, 'reward sum per episode', '#d62728');
+      drawCurves();
       const e = JSON.parse(v.evaluation());
       $('gw-eval').textContent = `episode ${e.episodes} of ${$('gw-episodes').value}, ${e.total_steps} steps` +
         (e.episodes ? ` — greedy policy reaches the goal from ${e.reached} of ${e.cells} cells, ` +
           `${e.optimal} by a shortest path (${(100 * e.optimal_ratio).toFixed(0)} %)` : '');
     }
+  }
+
+  function drawCurves() {
+    const empty = 'filled while the agent learns (Run)';
+    drawCurve($('gw-steps'), st.steps, 'steps per episode (Fig. 2.3, top)', '#1f77b4', 10, empty);
+    drawCurve($('gw-reward'), st.rewards, 'reward sum per episode (Fig. 2.3, bottom)', '#d62728', 10, empty);
   }
 
   function arrow(ctx, x, y, len, dir, dpr) {
@@ -164,7 +169,11 @@ export function setupGridWorld(pkg, memory) {
     $('gw-run').textContent = 'Run';
     st.view?.free();
     st.view = null;
+    st.steps = [];
+    st.rewards = [];
+    $('gw-eval').textContent = '';
     draw();
+    drawCurves();
   });
   $('gw-grid').addEventListener('change', () => {
     st.custom = null;
@@ -192,8 +201,9 @@ export function setupGridWorld(pkg, memory) {
     }
     draw();
   });
-  window.addEventListener('resize', draw);
+  window.addEventListener('resize', () => { draw(); drawCurves(); });
   draw();
+  drawCurves();
   requestAnimationFrame(frame);
   return {
     state: () => ({

@@ -18,6 +18,8 @@ import { setupGridWorld } from './gridworld.js';
 const SHIPPED = ['city', 'maze1', 'maze2', 'tmaze', 'corridor', 'lowlevel'];
 const DEFAULT_ROUTE = 'home,library,gym,restaurant,home';
 const SAVED_KEY = 'hrlnav.saved-mazes';
+/** localStorage key of a maze's blocked-door memory (§4.4; the `--memory FILE` format). */
+const memoryKey = (maze) => `hrlnav.blocked-memory.${maze}`;
 /** A training slice stops after this many milliseconds (the page stays responsive). */
 const SLICE_MS = 12;
 
@@ -159,6 +161,7 @@ function setMaze(summary, source, doc, keepHistory) {
   }
   app.nav?.free();
   app.nav = nav;
+  loadMemory(summary.name);
   app.maze = summary;
   app.states = JSON.parse(nav.states());
   app.source = source;
@@ -195,6 +198,50 @@ function setMaze(summary, source, doc, keepHistory) {
 }
 
 // ---------------------------------------------------------------------------------------
+// The blocked-door memory (§4.4), kept per maze in localStorage
+
+/** Hands the maze's saved memory to wasm; a refused one is shown and dropped. */
+function loadMemory(name) {
+  let text = null;
+  try {
+    text = localStorage.getItem(memoryKey(name));
+  } catch {
+    text = null;
+  }
+  if (text) {
+    try {
+      app.nav.set_memory(text);
+    } catch (e) {
+      localStorage.removeItem(memoryKey(name));
+      showStatus(`the blocked-door memory saved for ${name} does not fit this maze and was dropped: ${e.message ?? e}`, true, true);
+    }
+  }
+  showMemory();
+}
+
+/** Writes wasm's memory to localStorage (an empty one removes the key) and shows it. */
+function saveMemory() {
+  const entries = showMemory();
+  try {
+    if (entries.length) localStorage.setItem(memoryKey(app.maze.name), app.nav.memory_json());
+    else localStorage.removeItem(memoryKey(app.maze.name));
+  } catch (e) {
+    showStatus(`could not keep the blocked-door memory in this browser: ${e.message ?? e}`, true, true);
+  }
+}
+
+/** Shows the memory's entries; returns them. */
+function showMemory() {
+  const entries = JSON.parse(app.nav.memory_json()).blocked;
+  app.memory = entries;
+  $('memory').textContent = entries.length
+    ? entries.map((e) => `${e.state} → ${e.action}${e.open_seen ? ' (seen open again)' : ''}`).join(', ')
+    : 'empty';
+  $('memory-clear').disabled = entries.length === 0;
+  return entries;
+}
+
+// ---------------------------------------------------------------------------------------
 // Training in time slices
 
 const channel = new MessageChannel();
@@ -224,9 +271,10 @@ function drawCharts() {
       counts.push(app.visits[i] ?? 0);
     }
   });
-  drawBars($('chart-visits'), doors, counts, 'visits per door (Fig. 4.3)');
-  drawCurve($('chart-steps'), app.steps, 'decisions per episode (Fig. 4.4)', '#1f77b4');
-  drawCurve($('chart-reward'), app.rewards, 'reward sum per episode (Fig. 4.5)', '#d62728');
+  const empty = 'filled while the high level trains (Train or Play tour)';
+  drawBars($('chart-visits'), doors, counts, 'visits per door (Fig. 4.3)', empty);
+  drawCurve($('chart-steps'), app.steps, 'decisions per episode (Fig. 4.4)', '#1f77b4', 10, empty);
+  drawCurve($('chart-reward'), app.rewards, 'reward sum per episode (Fig. 4.5)', '#d62728', 10, empty);
 }
 
 /**
@@ -234,7 +282,7 @@ function drawCharts() {
  * `multi` the trainer of a tour). Refuses to start while another run is busy.
  */
 async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'topo', multi = false } = {}) {
-  if (app.busy) throw new Error(`busy: ${app.busy}`);
+  if (app.busy) throw new Error(`the page is still ${app.busy}; wait for it to finish`);
   const nav = app.nav;
   stopTour();
   nav.train_begin(goal, episodes, BigInt(seed), multi, lowLevel);
@@ -277,6 +325,7 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
     bar.value = nav.episodes_done();
     pullCurves();
     drawCharts();
+    saveMemory();
     const t0 = performance.now();
     const report = JSON.parse(nav.train_report(wallMs / 1000));
     app.trained = { goal, episodes, seed, lowLevel, multi, report, wallS: wallMs / 1000, reportMs: performance.now() - t0 };
@@ -327,6 +376,11 @@ function nextDecision() {
   const T = app.tour;
   const r = JSON.parse(app.nav.tour_step());
   T.decisions++;
+  if (r.blocked) {
+    saveMemory();
+    showStatus(`the robot found the corridor blocked and came back to ${r.to}: door ${r.from} → ${r.action} ` +
+      'enters the blocked-door memory, and the leg is replanned around it');
+  }
   if (r.event === 'finished') {
     T.finished = true;
     T.seg = null;
@@ -452,6 +506,8 @@ function tourSpeed() {
 async function playTour({ route, seed, planner, lowLevel }) {
   await ensureTourTraining(seed, lowLevel);
   beginTour(route, planner);
+  showStatus(`touring ${route.replaceAll(',', ' → ')} (${$('tour-speed').selectedOptions[0].textContent}); ` +
+    'click a white corridor cell to block it');
 }
 
 // ---------------------------------------------------------------------------------------
@@ -753,7 +809,11 @@ function uniqueGoalName(doc, base) {
 let stroke = null;
 canvas.addEventListener('pointerdown', (ev) => {
   const cell = cellOf(ev);
-  if (!cell || !app.maze || app.busy) return;
+  if (!cell || !app.maze) return;
+  if (app.busy) {
+    showStatus(`the page is ${app.busy}: click the maze again when it has finished`, true, true);
+    return;
+  }
   const m = mode();
   if (m === 'block') return toggleBlock(cell);
   const doc = currentDoc();
@@ -905,6 +965,11 @@ function wireControls() {
       showStatus(`tour failed: ${e.message ?? e}`, true);
     }
   });
+  $('memory-clear').addEventListener('click', () => {
+    app.nav.set_memory('');
+    saveMemory();
+    showStatus(`blocked-door memory of ${app.maze.name} forgotten`);
+  });
   window.addEventListener('resize', () => { app.staticDirty = true; drawCharts(); });
   // The canvas's CSS box can change without a window resize (the panel's content, a
   // scroll bar): refit then too.
@@ -938,6 +1003,7 @@ function state() {
     hl_state: T?.seg?.r?.from ?? null,
     skill: skillOf(T?.seg?.r),
     blocked: app.blocked,
+    blocked_memory: app.memory ?? [],
     draft_error: app.draftError ? { error: app.draftError.error, cell: app.draftError.cell } : null,
     tour: T ? { route: T.route, paused: T.paused, finished: T.finished, decisions: T.decisions, sim_time_s: T.simTime, legs: T.rows, report: T.report } : null,
     frames: app.frames,

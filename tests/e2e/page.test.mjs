@@ -433,6 +433,20 @@ test('blocking a corridor of the route during a tour makes the robot reroute', a
   assert.ok(leg.reached, `the robot did not reach the library around the block: ${leg.note}`);
   assert.notDeepEqual(leg.path, free.legs[0].path, 'the route did not change');
   assert.equal(rep.all_reached, true);
+  // §4.4's blocked-door memory: kept per maze in localStorage (the `--memory FILE`
+  // format), shown after a reload, and forgotten on request.
+  const memory = (await state(page)).blocked_memory;
+  assert.ok(memory.length >= 1, 'the detected block is not in the blocked-door memory');
+  const saved = JSON.parse(await page.evaluate(() => localStorage.getItem('hrlnav.blocked-memory.city')));
+  assert.equal(saved.format, 'hrlnav-blocked-memory');
+  assert.deepEqual(saved.blocked, memory);
+  await page.reload();
+  assert.ok((await ready(page)).ok);
+  assert.deepEqual((await state(page)).blocked_memory, memory, 'the memory did not survive a reload');
+  assert.match(await page.locator('#memory').textContent(), new RegExp(`${memory[0].state} → ${memory[0].action}`));
+  await page.click('#memory-clear');
+  assert.deepEqual((await state(page)).blocked_memory, []);
+  assert.equal(await page.evaluate(() => localStorage.getItem('hrlnav.blocked-memory.city')), null);
   noProblems(problems);
   await page.close();
 });

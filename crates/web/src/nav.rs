@@ -3,10 +3,14 @@
 //! robot drove, place obstacles. Every number comes from `hierarchy`; the reports are
 //! `hierarchy::report`'s, the same objects `hrlnav train` / `hrlnav tour --json` print.
 //! The page measures wall-clock time itself (`performance.now`) and passes it in.
+//! The blocked-door memory (§4.4) lives here between runs, in the file format of
+//! `hrlnav dynamic --memory FILE`: the page keeps it per maze in localStorage
+//! ([`Nav::memory_json`], [`Nav::set_memory`]); a tour adds the blocks it detects, and
+//! training honours it (and prunes it) as the CLI's next run does.
 
 use hierarchy::report::{TourContext, train_json, tour_json};
 use hierarchy::{
-    LowLevel, Oracle, Planner, SimLowLevel, TopoConfig, TopologicalLowLevel, Tour, TourConfig, TourEvent, Trainer,
+    BlockedMemory, LowLevel, Oracle, Planner, SimLowLevel, TopoConfig, TopologicalLowLevel, Tour, TourConfig, TourEvent, Trainer,
     World,
 };
 use maze::{Cell, Maze};
@@ -37,6 +41,8 @@ struct TourRun {
     ll: Box<dyn LowLevel>,
     planner: Planner,
     started_blocked: Vec<Cell>,
+    /// The decisions `(state, action)` of the current leg so far (a blocked entry's way).
+    trace: Vec<(usize, usize)>,
 }
 
 /// A maze, its state space and what was learned on it (see the module docs).
@@ -54,6 +60,9 @@ pub struct Nav {
     target_episodes: usize,
     multi: bool,
     tour: Option<TourRun>,
+    /// §4.4's blocked-door memory between runs (training starts from it and leaves its
+    /// pruned state here; tours add what they detect).
+    memory: BlockedMemory,
 }
 
 fn low_level(kind: Kind, maze: &Maze, skills: Option<&Skills>, seed: u64) -> Result<Box<dyn LowLevel>, JsError> {
@@ -89,6 +98,7 @@ impl Nav {
             target_episodes: 0,
             multi: false,
             tour: None,
+            memory: BlockedMemory::default(),
         })
     }
 
@@ -159,7 +169,8 @@ impl Nav {
         } else {
             self.world.start_states().to_vec()
         };
-        let trainer = Trainer::new(self.world.clone(), g, starts, hierarchy::HlConfig::default(), seed).map_err(err)?;
+        let mut trainer = Trainer::new(self.world.clone(), g, starts, hierarchy::HlConfig::default(), seed).map_err(err)?;
+        trainer.blocked = self.memory.clone();
         self.train_ll = Some(low_level(kind, &self.maze, self.skills.as_ref(), seed)?);
         self.trainer = Some(trainer);
         self.kind = kind;
@@ -181,6 +192,9 @@ impl Nav {
                 break;
             }
             t.step(ll.as_mut()).map_err(err)?;
+        }
+        if t.episodes().len() >= self.target_episodes {
+            self.memory = t.blocked.clone();
         }
         Ok(t.episodes().len())
     }
@@ -219,7 +233,7 @@ impl Nav {
             return Err(JsError::new("no training to report"));
         };
         let mut oll = low_level(self.kind, &self.maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
-        let oracle = measure_oracle(&self.world, oll.as_mut());
+        let oracle = Oracle::judge(&self.world, oll.as_mut());
         Ok(train_json(t, ll.as_mut(), &oracle, wall_s).to_string())
     }
 
@@ -285,11 +299,11 @@ impl Nav {
         let mut ll = low_level(self.kind, &blocked_maze, self.skills.as_ref(), self.seed.wrapping_add(1))?;
         ll.set_blocked(&self.blocked);
         let mut oll = low_level(self.kind, &blocked_maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
-        let oracle = measure_oracle(&self.world, oll.as_mut());
+        let oracle = Oracle::judge(&self.world, oll.as_mut());
         ll.record_trail(true);
         let cfg = TourConfig { planner, invert: true, ..TourConfig::default() };
         let tour = Tour::new(trainer, route, cfg, Some(oracle)).map_err(err)?;
-        self.tour = Some(TourRun { tour, ll, planner, started_blocked: self.blocked.clone() });
+        self.tour = Some(TourRun { tour, ll, planner, started_blocked: self.blocked.clone(), trace: Vec::new() });
         Ok(())
     }
 
@@ -310,16 +324,48 @@ impl Nav {
             TourEvent::LegDone(l) => ("leg", json!(l)),
             TourEvent::Finished => ("finished", Value::Null),
         };
-        let action = (0..2)
-            .find(|&a| self.world.truth(s, a).is_some_and(|t| t.next == n))
-            .or_else(|| (0..2).find(|&a| self.world.is_blocked_return(s, a, n)))
+        let driven = (0..2).find(|&a| self.world.truth(s, a).is_some_and(|t| t.next == n));
+        let returned = (0..2).find(|&a| self.world.is_blocked_return(s, a, n));
+        let taken = driven.or(returned);
+        let action = taken
             .map(|a| self.world.actions(s)[a].name())
             .or_else(|| (self.world.flip(s) == Some(n)).then_some("invert"));
+        let blocked = driven.is_none() && returned.is_some();
+        if let (true, Some(a)) = (blocked, returned) {
+            // §4.4: the blocked door enters the memory, with the leg's way to it.
+            self.memory.insert(&self.world, s, a, &run.trace);
+        }
+        if matches!(event, TourEvent::Moved) {
+            if let Some(a) = taken {
+                run.trace.push((s, a));
+            }
+        } else {
+            run.trace.clear();
+        }
         Ok(json!({
             "event": name, "from": self.world.label(s), "to": self.world.label(n), "state": n,
-            "action": action, "trail": trail, "leg": leg,
+            "action": action, "trail": trail, "leg": leg, "blocked": blocked,
         })
         .to_string())
+    }
+
+    /// The blocked-door memory as the file `hrlnav dynamic --memory FILE` reads and
+    /// writes (`{"format": "hrlnav-blocked-memory", "version": 1, "maze", "blocked":
+    /// [{state, action, via, open_seen}]}`).
+    pub fn memory_json(&self) -> String {
+        self.memory.to_json(&self.world)
+    }
+
+    /// Replaces the blocked-door memory with a memory file's text (empty: forget it);
+    /// throws the hierarchy crate's message for a file of another maze or a bad label,
+    /// and keeps the current memory then.
+    pub fn set_memory(&mut self, text: &str) -> Result<(), JsError> {
+        self.memory = if text.trim().is_empty() {
+            BlockedMemory::default()
+        } else {
+            BlockedMemory::from_json(&self.world, "the saved blocked-door memory", text).map_err(err)?
+        };
+        Ok(())
     }
 
     /// The tour report, exactly `hrlnav tour --json`'s object; `train_wall_s` is the
@@ -351,13 +397,6 @@ impl Nav {
         let lv = skills::discretize::levels(&r);
         r.iter().copied().chain(lv.iter().map(|&l| f32::from(l))).collect()
     }
-}
-
-/// The oracle as `hrlnav` measures it (crates/cli/src/train.rs `oracle`): one drive per
-/// edge with the stand-in, the mean of five with the noisy simulator.
-fn measure_oracle(world: &World, ll: &mut dyn LowLevel) -> Oracle {
-    let repeats = if ll.name() == "sim" { 5 } else { 1 };
-    Oracle::measure_repeated(world, ll, 600.0, repeats)
 }
 
 /// The simulator's recorded points as `[x, y, t]` triples, `t` at the recording rate.
