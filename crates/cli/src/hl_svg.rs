@@ -27,22 +27,31 @@ impl Panel for Bars {
         let (l, r, t, b) = (50.0, 10.0, 30.0, 70.0);
         let w = a.w - l - r;
         let h = a.h - t - b;
-        let max = self.values.iter().copied().fold(1.0, f64::max);
+        // The axis ends at the first nice tick at or above the tallest bar.
+        let top = self.values.iter().copied().fold(1.0, f64::max);
+        let ticks = crate::svg::nice_ticks(0.0, top, 5);
+        let step = ticks.get(1).map_or(top, |t| t - ticks[0]);
+        let max = (top / step).ceil() * step;
+        let ticks = crate::svg::nice_ticks(0.0, max, 5);
         let n = self.values.len().max(1) as f64;
         let bw = w / n;
         let _ = write!(out, r#"<text x="{}" y="{}" text-anchor="middle" font-size="13">{}</text>"#, a.x + a.w / 2.0, a.y + 18.0, escape(&self.title));
         let (x0, y0) = (a.x + l, a.y + t + h);
         let _ = write!(out, r##"<line x1="{x0}" y1="{y0}" x2="{}" y2="{y0}" stroke="#333"/><line x1="{x0}" y1="{}" x2="{x0}" y2="{y0}" stroke="#333"/>"##, x0 + w, a.y + t);
-        for k in 0..=4 {
-            let v = max * k as f64 / 4.0;
-            let y = y0 - h * k as f64 / 4.0;
+        for &v in &ticks {
+            let y = y0 - h * v / max;
             let _ = write!(out, r##"<text x="{}" y="{}" text-anchor="end" font-size="10">{:.0}</text><line x1="{x0}" y1="{y}" x2="{}" y2="{y}" stroke="#ddd"/>"##, x0 - 4.0, y + 3.0, v, x0 + w);
         }
         for (i, (&v, label)) in self.values.iter().zip(&self.labels).enumerate() {
             let x = x0 + i as f64 * bw;
             let bh = h * v / max;
             let _ = write!(out, r##"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="#3b75af"/>"##, x + bw * 0.1, y0 - bh, bw * 0.8, bh);
-            let _ = write!(out, r#"<text transform="translate({:.1},{:.1}) rotate(-60)" text-anchor="end" font-size="9">{}</text>"#, x + bw / 2.0, y0 + 10.0, escape(label));
+            // A state never visited is marked, so it is not mistaken for a small bar.
+            let ink = if v == 0.0 { "#d62728" } else { "#222" };
+            if v == 0.0 {
+                let _ = write!(out, r##"<text x="{:.1}" y="{:.1}" text-anchor="middle" font-size="9" fill="{ink}">0</text>"##, x + bw / 2.0, y0 - 3.0);
+            }
+            let _ = write!(out, r#"<text transform="translate({:.1},{:.1}) rotate(-60)" text-anchor="end" font-size="9" fill="{ink}">{}</text>"#, x + bw / 2.0, y0 + 10.0, escape(label));
         }
     }
 }
