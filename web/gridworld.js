@@ -31,6 +31,7 @@ export function setupGridWorld(pkg, memory) {
     st.view = null;
     st.steps = [];
     st.rewards = [];
+    st.excess = null;
     const name = $('gw-grid').value;
     const episodes = Math.max(1, Number($('gw-episodes').value) || 500);
     const epsilon = Math.min(1, Math.max(0, Number($('gw-epsilon').value)));
@@ -55,6 +56,20 @@ export function setupGridWorld(pkg, memory) {
     ctx.fillRect(0, 0, canvas.width, canvas.height);
     const rows = st.view ? null : rowsOf($('gw-grid').value);
     const v = st.view;
+    const now = performance.now();
+    if (v && now - st.lastCurves > 150) {
+      st.lastCurves = now;
+      st.steps.push(...v.steps_since(st.steps.length));
+      st.rewards.push(...v.rewards_since(st.rewards.length));
+      drawCurves();
+      const e = JSON.parse(v.evaluation());
+      st.excess = e.episodes ? Array.from(v.excess()) : null;
+      $('gw-eval').textContent = `episode ${e.episodes} of ${$('gw-episodes').value}, ${e.total_steps} steps` +
+        (e.episodes ? ` — greedy policy reaches the goal from ${e.reached} of ${e.cells} cells, ` +
+          `${e.optimal} by a shortest path (optimal ratio ${e.optimal_ratio.toFixed(3)}, ` +
+          `${e.mean_excess_steps.toFixed(2)} extra moves on average; red +n on a cell: n moves longer than the shortest, ` +
+          '× : bumps or loops)' : '');
+    }
     const R = v ? v.rows() : rows.length;
     const C = v ? v.cols() : rows[0].length;
     const cs = Math.min(canvas.width / C, canvas.height / R);
@@ -92,6 +107,15 @@ export function setupGridWorld(pkg, memory) {
           const a = policy[i];
           const touched = q[i * 4] !== 0 || q[i * 4 + 1] !== 0 || q[i * 4 + 2] !== 0 || q[i * 4 + 3] !== 0;
           if (touched) arrow(ctx, x + cs / 2, y + cs / 2, cs * 0.32, a, dpr);
+          const ex = st.excess?.[i] ?? 0;
+          if (ex !== 0 && ex !== -1) {
+            // Not a shortest path from here: +n moves, or × for a bump or a loop.
+            ctx.fillStyle = '#b91c1c';
+            ctx.font = `600 ${cs * 0.26}px system-ui`;
+            ctx.textAlign = 'right';
+            ctx.textBaseline = 'top';
+            ctx.fillText(ex > 0 ? `+${ex}` : '×', x + cs - 2 * dpr, y + 2 * dpr);
+          }
         }
       }
     }
@@ -105,17 +129,7 @@ export function setupGridWorld(pkg, memory) {
       ctx.fill();
     }
     st.geom = { ox, oy, cs, R, C };
-    const now = performance.now();
-    if (v && now - st.lastCurves > 150) {
-      st.lastCurves = now;
-      st.steps.push(...v.steps_since(st.steps.length));
-      st.rewards.push(...v.rewards_since(st.rewards.length));
-      drawCurves();
-      const e = JSON.parse(v.evaluation());
-      $('gw-eval').textContent = `episode ${e.episodes} of ${$('gw-episodes').value}, ${e.total_steps} steps` +
-        (e.episodes ? ` — greedy policy reaches the goal from ${e.reached} of ${e.cells} cells, ` +
-          `${e.optimal} by a shortest path (${(100 * e.optimal_ratio).toFixed(0)} %)` : '');
-    }
+
   }
 
   function drawCurves() {
@@ -171,6 +185,7 @@ export function setupGridWorld(pkg, memory) {
     st.view = null;
     st.steps = [];
     st.rewards = [];
+    st.excess = null;
     $('gw-eval').textContent = '';
     draw();
     drawCurves();

@@ -187,6 +187,7 @@ function setMaze(summary, source, doc, keepHistory) {
   const names = summary.goals.map((g) => g.name);
   $('tour-route').value = DEFAULT_ROUTE.split(',').every((n) => names.includes(n)) ? DEFAULT_ROUTE : names.join(',');
   $('tour-table').tBodies[0].innerHTML = '';
+  showGoalHints(summary);
   // The thesis trains maze 1 (12 doors) for 300 episodes and maze 2 (33 doors) for 500.
   $('train-episodes').value = summary.doors.length > 12 ? 500 : 300;
   $('train-result').textContent = '';
@@ -195,6 +196,22 @@ function setMaze(summary, source, doc, keepHistory) {
   app.staticDirty = true;
   drawCharts();
   showStatus(`${source}: ${summary.description || summary.name}`);
+}
+
+/** Training needs a goal and a tour two: say so (and disable the buttons) instead of
+ *  failing on a click. */
+function showGoalHints(summary) {
+  const n = summary.goals.length;
+  const how = 'add one with “Click on the maze to: goals” (on a straight corridor cell)';
+  const train = $('train-hint');
+  train.hidden = n > 0;
+  train.textContent = n > 0 ? '' : `This maze has no goal to learn: ${how}, or pick city, maze1 or maze2.`;
+  $('train-run').disabled = n === 0;
+  const tour = $('tour-hint');
+  tour.hidden = n > 1;
+  tour.textContent = n > 1 ? '' : `A tour needs at least two goals and this maze has ${n}: ${how}, or pick city.`;
+  $('tour-play').disabled = n < 2;
+  $('tour-step').disabled = n < 2;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -337,7 +354,7 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
     return report;
   } finally {
     app.busy = null;
-    $('train-run').disabled = false;
+    $('train-run').disabled = (app.maze?.goals.length ?? 0) === 0;
   }
 }
 
@@ -505,7 +522,16 @@ function tourSpeed() {
 
 async function playTour({ route, seed, planner, lowLevel }) {
   await ensureTourTraining(seed, lowLevel);
-  beginTour(route, planner);
+  try {
+    beginTour(route, planner);
+  } catch (e) {
+    // A route the maze does not have: the visitor's input, shown, not a page error.
+    const msg = `cannot tour "${route}": ${e.message ?? e}`;
+    showStatus(msg, true, true);
+    Object.assign($('tour-hint'), { hidden: false, textContent: msg });
+    return;
+  }
+  if (app.maze.goals.length > 1) $('tour-hint').hidden = true;
   showStatus(`touring ${route.replaceAll(',', ' → ')} (${$('tour-speed').selectedOptions[0].textContent}); ` +
     'click a white corridor cell to block it');
 }
@@ -701,7 +727,7 @@ function drawReadout(T) {
     lines.push(`tour ${T.route.replaceAll(',', ' → ')}  ·  ${T.finished ? 'finished' : T.paused ? 'paused' : 'playing'}  ·  ` +
       `high-level state ${r ? r.from : '-'}  ·  skill ${skillOf(r)}  ·  ${T.simTime.toFixed(1)} s simulated, ${T.decisions} decisions`);
   }
-  lines.push(`${app.fps.toFixed(0)} frames/s, ${app.frameMs.toFixed(1)} ms of work per frame`);
+  if (T && !T.finished) lines.push(`${app.fps.toFixed(0)} frames/s, ${app.frameMs.toFixed(1)} ms of work per frame`);
   const text = lines.join('\n');
   const el = $('readout');
   if (el.textContent !== text) el.textContent = text;
@@ -796,7 +822,8 @@ function toggleBlock(cell) {
       (ahead ? ' — the robot is already driving this stretch; the block counts from its next decision'
         : T && !T.finished ? ' — the robot finds out when it gets there' : ''));
   } catch (e) {
-    showStatus(`cannot block there: ${e.message ?? e}`, true, true);
+    showStatus('cannot block there: only a white cell of a straight corridor can be blocked (not a wall, a corner, ' +
+      `a junction, a goal or a start).\n${e.message ?? e}`, true, true);
   }
 }
 
@@ -958,6 +985,7 @@ function wireControls() {
     try {
       if (!app.tour || app.tour.finished) {
         await playTour({ route: $('tour-route').value, seed: seedValue(), planner: $('tour-planner').value, lowLevel: $('low-level').value });
+        if (!app.tour) return;
         app.tour.paused = true;
       }
       stepTour();

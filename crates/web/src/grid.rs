@@ -104,6 +104,24 @@ impl GridView {
         self.exp.reward_per_episode().get(from..).unwrap_or(&[]).to_vec()
     }
 
+    /// Per cell, how many moves longer than the shortest path the greedy path is: 0 for
+    /// a shortest path, `-1` for an obstacle or the goal, `-2` where the greedy path
+    /// bumps or loops (row-major; what the page marks on the arrows).
+    pub fn excess(&self) -> Vec<i32> {
+        let e = evaluate(self.exp.grid(), self.exp.table());
+        (0..self.exp.grid().states())
+            .map(|s| {
+                if !self.exp.grid().is_free(s) || s == self.exp.grid().goal() {
+                    return -1;
+                }
+                match (e.greedy_lengths[s], e.shortest_lengths[s]) {
+                    (Some(g), Some(b)) => g.saturating_sub(b) as i32,
+                    _ => -2,
+                }
+            })
+            .collect()
+    }
+
     /// The greedy policy against breadth-first shortest paths (JSON: cells, reached,
     /// optimal, optimal_ratio, mean_excess_steps).
     pub fn evaluation(&self) -> String {
