@@ -16,6 +16,10 @@ pub struct Args {
     /// Lattice nodes, `WxH` (each node is 3 cells; 5x4 gives a 15×12 maze).
     #[arg(long, default_value = "5x4", value_parser = parse_nodes)]
     nodes: (i32, i32),
+    /// Cells from one lattice node to the next (`pitch − 1` corridor cells between
+    /// neighbouring junctions or corners; DESIGN §3 rule 6 needs at least one).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(i32).range(3..=10))]
+    pitch: i32,
     /// Write the maze here (atomically) instead of printing it.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -31,8 +35,8 @@ fn parse_nodes(s: &str) -> Result<(i32, i32), String> {
 /// Runs `hrlnav generate`.
 pub fn run(args: Args) -> CmdResult {
     let (w, h) = args.nodes;
-    let (seed, m) = maze::random::generate_from(args.seed, w, h)
-        .ok_or_else(|| format!("no valid {w}x{h} maze for seeds {}..{}", args.seed, args.seed.saturating_add(1000)))?;
+    let (seed, m) = maze::random::generate_from(args.seed, w, h, args.pitch)
+        .ok_or_else(|| format!("no valid {w}x{h} maze of pitch {} for seeds {}..{}", args.pitch, args.seed, args.seed.saturating_add(1000)))?;
     let text = m.to_json();
     let maze_json: Value = serde_json::from_str(&text).map_err(|e| format!("internal: generated maze is not JSON: {e}"))?;
     let summary = format!(

@@ -25,6 +25,9 @@ pub struct Args {
     /// Lattice nodes per maze, `WxH` (see `hrlnav generate`).
     #[arg(long, default_value = "5x4")]
     nodes: String,
+    /// Cells from one lattice node to the next (see `hrlnav generate`).
+    #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(i32).range(3..=10))]
+    pitch: i32,
     /// Training episodes per door (at least 300 in all, the thesis's maze-1 count).
     #[arg(long, default_value_t = 15)]
     episodes_per_door: usize,
@@ -45,7 +48,7 @@ pub fn run(args: Args) -> CmdResult {
     let mut mazes = Vec::with_capacity(args.mazes);
     let mut seed = args.common.seed;
     while mazes.len() < args.mazes {
-        let (s, m) = maze::random::generate_from(seed, w, h).ok_or_else(|| format!("no valid {w}x{h} maze from seed {seed}"))?;
+        let (s, m) = maze::random::generate_from(seed, w, h, args.pitch).ok_or_else(|| format!("no valid {w}x{h} maze from seed {seed}"))?;
         mazes.push((s, m));
         seed = s + 1;
     }
@@ -85,7 +88,7 @@ pub fn run(args: Args) -> CmdResult {
         t0.elapsed().as_secs_f64()
     ));
     let json = json!({
-        "nodes": [w, h], "mazes": rows.len(), "all_reached": reached, "all_within_5pct": within,
+        "nodes": [w, h], "pitch": args.pitch, "mazes": rows.len(), "all_reached": reached, "all_within_5pct": within,
         "wall_s": t0.elapsed().as_secs_f64(), "results": rows,
     });
     Ok(Report { json, text, status: 0 })

@@ -1,7 +1,8 @@
 //! Random valid mazes, for testing learners on mazes nobody tuned them on.
 //!
-//! Nodes sit on a lattice of pitch 3 cells, so two corridor cells separate neighbours:
-//! rule 6 (corridor width) holds and no 2×2 open block can appear. A random spanning tree
+//! Nodes sit on a lattice of pitch 3 cells (or more, [`generate_with`]), so two corridor
+//! cells (or more) separate neighbours: rule 6 (a straight cell between two junctions or
+//! corners) holds with a margin and no 2×2 open block can appear. A random spanning tree
 //! (depth-first) links every node, then up to `w·h` extra links add loops; no node gets
 //! more than three links, so junctions are T-junctions and no 4-way crossing appears.
 //! The goal and four starts are placed on straight corridor cells between nodes.
@@ -16,13 +17,23 @@ use crate::{Cell, CellClass, Goal, Heading, Maze, Start};
 
 /// Node-lattice sizes [`generate`] accepts: at least 2×2 nodes, and at most as many as
 /// fit in [`crate::MAX_SIDE`] cells (3 cells per node).
-pub const NODES: std::ops::RangeInclusive<i32> = 2..=(crate::MAX_SIDE as i32 + 1) / 3;
+pub const NODES: std::ops::RangeInclusive<i32> = 2..=crate::MAX_SIDE as i32 / 3;
+
+/// Lattice pitches [`generate_with`] accepts (cells from one node to the next).
+pub const PITCHES: std::ops::RangeInclusive<i32> = 3..=10;
 
 /// A random valid maze of `w × h` lattice nodes (`3w` × `3h` cells with the border), one goal named `goal` and four starts, or `None` when this seed's draw has
 /// fewer than two junctions or six straight corridor cells (try the next seed) or when
 /// `w`/`h` lie outside [`NODES`].
 pub fn generate(seed: u64, w: i32, h: i32) -> Option<Maze> {
-    if !NODES.contains(&w) || !NODES.contains(&h) {
+    generate_with(seed, w, h, 3)
+}
+
+/// [`generate`] with `pitch` cells from node to node (`pitch − 1` corridor cells between
+/// neighbouring nodes), `pitch` in [`PITCHES`] and `pitch · w`, `pitch · h` at most
+/// [`crate::MAX_SIDE`]. The same seed draws the same links at every pitch.
+pub fn generate_with(seed: u64, w: i32, h: i32, pitch: i32) -> Option<Maze> {
+    if w < 2 || h < 2 || !PITCHES.contains(&pitch) || pitch * w > crate::MAX_SIDE as i32 || pitch * h > crate::MAX_SIDE as i32 {
         return None;
     }
     let mut rng = Pcg32::seed_from_u64(seed);
@@ -72,24 +83,25 @@ pub fn generate(seed: u64, w: i32, h: i32) -> Option<Maze> {
         links.push(((i, j), (a, b)));
     }
 
-    let (cols, rows) = (3 * w, 3 * h);
-    let node = |i: i32, j: i32| (i * 3 + 1, j * 3 + 1);
+    let (cols, rows) = (pitch * w - pitch + 3, pitch * h - pitch + 3);
+    let node = |i: i32, j: i32| (i * pitch + 1, j * pitch + 1);
     let mut grid = vec![vec!['#'; cols as usize]; rows as usize];
     let mut between = Vec::new();
     for &((i, j), (a, b)) in &links {
         let (x0, y0) = node(i, j);
         let (x1, y1) = node(a, b);
-        for t in 0..=3 {
-            let (x, y) = (x0 + (x1 - x0) * t / 3, y0 + (y1 - y0) * t / 3);
+        for t in 0..=pitch {
+            let (x, y) = (x0 + (x1 - x0) * t / pitch, y0 + (y1 - y0) * t / pitch);
             grid[y as usize][x as usize] = '.';
-            if t == 1 || t == 2 {
+            if t > 0 && t < pitch {
                 between.push((Cell::new(x, y), if y0 == y1 { Heading::E } else { Heading::N }));
             }
         }
     }
     let rows_s: Vec<String> = grid.iter().map(|r| r.iter().collect()).collect();
     let refs: Vec<&str> = rows_s.iter().map(String::as_str).collect();
-    let m = Maze::from_rows(&format!("random-{w}x{h}-{seed}"), &refs).ok()?;
+    let name = if pitch == 3 { format!("random-{w}x{h}-{seed}") } else { format!("random-{w}x{h}p{pitch}-{seed}") };
+    let m = Maze::from_rows(&name, &refs).ok()?;
     let straight: Vec<(Cell, Heading)> = between.into_iter().filter(|&(c, _)| m.class(c) == CellClass::Corridor).collect();
     if straight.len() < 6 || m.topology().junctions().len() < 2 {
         return None;
@@ -105,12 +117,12 @@ pub fn generate(seed: u64, w: i32, h: i32) -> Option<Maze> {
         }
     }
     let mut m = m.with_starts(starts).ok()?;
-    m.description = format!("random maze of {w}×{h} lattice nodes, seed {seed} (maze::random)");
+    m.description = format!("random maze of {w}×{h} lattice nodes, pitch {pitch}, seed {seed} (maze::random)");
     Some(m)
 }
 
-/// The first valid maze of [`generate`] at `seed`, `seed + 1`, … (at most 1 000 tries),
+/// The first valid maze of [`generate_with`] at `seed`, `seed + 1`, … (at most 1 000 tries),
 /// with the seed that produced it.
-pub fn generate_from(seed: u64, w: i32, h: i32) -> Option<(u64, Maze)> {
-    (seed..seed.saturating_add(1000)).find_map(|s| generate(s, w, h).map(|m| (s, m)))
+pub fn generate_from(seed: u64, w: i32, h: i32, pitch: i32) -> Option<(u64, Maze)> {
+    (seed..seed.saturating_add(1000)).find_map(|s| generate_with(s, w, h, pitch).map(|m| (s, m)))
 }
