@@ -12,7 +12,7 @@ use maze::{Exit, Maze};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource, train_corridor};
-use skills::eval::{ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, converge, converge_score, doors};
+use skills::eval::{ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, LegStats, LegsConfig, TurnStats, converge, converge_score, dead_end_cells, dead_ends, doors, leg_specs, legs};
 use skills::finetune::{FinetuneConfig, finetune};
 use skills::transform::{TransformConfig, transform};
 use skills::{RewardTable, RewardTableConfig, Skills};
@@ -70,6 +70,12 @@ struct TrainOpts {
     /// (states no corridor pose produces) or `all` (every state met there).
     #[arg(long, default_value = "door-rows")]
     finetune_forward: String,
+    /// Dead-end fine-tuning steps (phase 2, after the corner and door fine-tuning; 0: none).
+    #[arg(long, default_value_t = 8_000_000)]
+    deadend_steps: u64,
+    /// Mazes for the dead-end fine-tuning, comma-separated.
+    #[arg(long, default_value = "mazes/corridor.json,mazes/tmaze.json")]
+    deadend_mazes: String,
     /// Mazes for fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
     finetune_mazes: String,
@@ -180,9 +186,11 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         .map_err(|e| e.to_string())?;
     let corridor_s = t0.elapsed().as_secs_f32();
     let is_corridor = |s: usize| rewards.filled.get(s).copied().unwrap_or(false);
+    let is_corridor_pose = |s: usize| rewards.from_corridor.get(s).copied().unwrap_or(false);
     let tr = transform(&run.table, &is_corridor, &TransformConfig::default());
     let mut skills = Skills::from_forward_right(tr.forward, tr.right);
     let mut ft = json!(null);
+    let mut de = json!(null);
     if opts.finetune_steps > 0 {
         let mazes = opts.finetune_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
         let (forward, forward_all) = match opts.finetune_forward.as_str() {
@@ -191,7 +199,7 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             "all" => (true, true),
             other => return Err(format!("--finetune-forward {other}: expected off, door-rows or all")),
         };
-        let fcfg = FinetuneConfig { steps: opts.finetune_steps, forward, forward_all, ..FinetuneConfig::default() };
+        let fcfg = FinetuneConfig { steps: opts.finetune_steps, forward, forward_all, dead_ends: false, ..FinetuneConfig::default() };
         let vseed = seed.wrapping_mul(104_729).wrapping_add(7);
         // Independent restarts from the same transformed tables, in parallel; each keeps
         // its best validation checkpoint, the best restart (re-scored on more trials)
@@ -201,7 +209,7 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             .into_par_iter()
             .map(|r| {
                 let mut s = initial.clone();
-                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
+                let rep = finetune(&mut s, &mazes, &is_corridor, &is_corridor_pose, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
                     validation_score(t, &mazes, &corridor, 30, vseed)
                 });
                 (s, rep)
@@ -233,6 +241,48 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         ft = json!({"mazes": opts.finetune_mazes, "restarts": reports, "chosen": best_i,
                     "validation_trials": 100 * 3 * mazes.len(), "initial_score": initial_score, "best_score": best_score});
     }
+    if opts.deadend_steps > 0 {
+        // Phase 2: dead-end turnarounds of the forward table alone (rows no corridor pose
+        // produces, which no door or corner uses); restarts in parallel, the best on
+        // turnaround and convergence trials wins.
+        let mazes = opts.deadend_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
+        let fcfg = FinetuneConfig { steps: opts.deadend_steps, junctions: false, dead_ends: true, ..FinetuneConfig::default() };
+        let vseed = seed.wrapping_mul(15_485_863).wrapping_add(11);
+        let score = |t: &Skills, laps: usize, vs: u64| -> f32 {
+            let turns: usize = mazes
+                .iter()
+                .filter_map(|m| dead_ends(t, m, &DoorsConfig::default(), 0..laps, vs).ok())
+                .map(|t| t.trials - t.fails)
+                .sum();
+            let conv = converge(&t.forward, &corridor, &ConvergeConfig::default(), vs).map_or(0, |r| r.converged());
+            turns as f32 + conv as f32 * laps as f32 / 48.0
+        };
+        let initial = skills.clone();
+        let restarts: Vec<(Skills, skills::finetune::FinetuneReport)> = (0..opts.finetune_restarts.max(1))
+            .into_par_iter()
+            .map(|r| {
+                let mut s = initial.clone();
+                let rep = finetune(&mut s, &mazes, &is_corridor, &is_corridor_pose, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| score(t, 30, vseed));
+                (s, rep)
+            })
+            .collect();
+        let scored: Vec<f32> = restarts.par_iter().map(|(s, _)| score(s, 100, vseed.wrapping_add(1))).collect();
+        let (best_score, best_i) = scored.iter().copied().zip(0..).fold((f32::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b });
+        let initial_score = score(&initial, 100, vseed.wrapping_add(1));
+        let reports: Vec<Value> = restarts
+            .iter()
+            .zip(&scored)
+            .map(|((_, rep), score)| {
+                json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes, "collisions": rep.collisions,
+                       "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})), "final_score": score})
+            })
+            .collect();
+        if best_score > initial_score
+            && let Some((s, _)) = restarts.into_iter().nth(best_i) {
+                skills = s;
+            }
+        de = json!({"mazes": opts.deadend_mazes, "restarts": reports, "chosen": best_i, "initial_score": initial_score, "best_score": best_score});
+    }
     for (name, t) in [("forward", &mut skills.forward), ("left", &mut skills.left), ("right", &mut skills.right)] {
         t.set_meta("name", name);
         t.set_meta("rho", format!("{}", run.rho_median));
@@ -258,6 +308,7 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         "resets": {"centre": run.centre_resets, "collision": run.collision_resets, "timeout": run.timeout_resets},
         "best_checkpoint": run.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
         "alg5": {"poses": tr.poses, "right_rows": tr.right_rows, "forward_rows": tr.forward_rows},
+        "dead_end_finetune": de,
         "finetune": ft,
         "corridor_seconds": corridor_s,
         "train_seconds": t0.elapsed().as_secs_f32(),
@@ -266,13 +317,20 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
     Ok(Trained { skills, rewards, run, report })
 }
 
-/// Fine-tuning validation: successful door trials in the fine-tuning mazes plus, so that
-/// door rows are not bought with corridor quality, the convergence trials (weighted as
-/// one door trial per door action and maze each).
+/// Fine-tuning validation: successful door trials, whole legs (through every corner and
+/// dead-end to the next landmark) and dead-end turnarounds in the fine-tuning mazes plus,
+/// so that door rows are not bought with corridor quality, the convergence trials
+/// (weighted as one door trial per door action and maze each).
 fn validation_score(s: &Skills, mazes: &[Maze], corridor: &Maze, laps: usize, seed: u64) -> f32 {
     let doors = skills::eval::doors_score(s, mazes, laps, seed);
+    let legs = skills::eval::legs_score(s, mazes, laps, seed);
+    let turns: usize = mazes
+        .iter()
+        .filter_map(|m| dead_ends(s, m, &DoorsConfig::default(), 0..laps, seed).ok())
+        .map(|t| t.trials - t.fails)
+        .sum();
     let conv = converge(&s.forward, corridor, &ConvergeConfig::default(), seed).map_or(0, |r| r.converged());
-    doors + (conv * 3 * mazes.len()) as f32 * laps as f32 / 48.0
+    doors + legs + turns as f32 + (conv * 3 * mazes.len()) as f32 * laps as f32 / 48.0
 }
 
 fn curve_svg(run: &CorridorRun) -> String {
@@ -337,7 +395,16 @@ fn door_json(s: &DoorStats) -> Value {
     })
 }
 
-/// Convergence and the three door actions, trials split over rayon's threads.
+fn legs_json(s: &LegStats) -> Value {
+    json!({
+        "trials": s.trials, "fails": s.fails, "fail_rate": s.fail_rate(),
+        "collisions": s.collisions, "wrong_landmark": s.wrong_landmark, "timeouts": s.timeouts,
+        "dead_end": {"trials": s.dead_end_trials, "fails": s.dead_end_fails},
+        "mean_time_s": s.mean_time_s,
+    })
+}
+
+/// Convergence, the three door actions and the whole legs, trials split over rayon's threads.
 fn evaluate(skills: &Skills, corridor: &Maze, maze: &Maze, laps: usize, seed: u64) -> Result<Value, String> {
     let cfg = DoorsConfig { laps, ..DoorsConfig::default() };
     let chunk = laps.div_ceil(4).max(1);
@@ -349,27 +416,63 @@ fn evaluate(skills: &Skills, corridor: &Maze, maze: &Maze, laps: usize, seed: u6
             i += chunk;
         }
     }
+    enum Job {
+        Conv,
+        Door(Exit, std::ops::Range<usize>),
+        Legs(std::ops::Range<usize>),
+        Turn(std::ops::Range<usize>),
+    }
+    let mut jobs: Vec<Job> = jobs
+        .into_iter()
+        .map(|(e, r)| match e {
+            None => Job::Conv,
+            Some(e) => Job::Door(e, r),
+        })
+        .collect();
+    let leg_trials = laps.max(leg_specs(maze).len());
+    let leg_chunk = leg_trials.div_ceil(8).max(1);
+    let mut i = 0;
+    while i < leg_trials {
+        jobs.push(Job::Legs(i..(i + leg_chunk).min(leg_trials)));
+        i += leg_chunk;
+    }
+    if !dead_end_cells(maze).is_empty() {
+        let mut i = 0;
+        while i < laps {
+            jobs.push(Job::Turn(i..(i + chunk).min(laps)));
+            i += chunk;
+        }
+    }
     enum Out {
         Conv(ConvergeReport),
         Door(Exit, DoorStats),
+        Legs(LegStats),
+        Turn(TurnStats),
     }
+    let lcfg = LegsConfig::default();
     let results: Vec<Result<Out, String>> = jobs
         .into_par_iter()
-        .map(|(e, range)| match e {
-            None => converge(&skills.forward, corridor, &ConvergeConfig::default(), seed).map(Out::Conv).map_err(|e| e.to_string()),
-            Some(e) => doors(skills, maze, e, &cfg, range, seed).map(|s| Out::Door(e, s)).map_err(|e| e.to_string()),
+        .map(|job| match job {
+            Job::Conv => converge(&skills.forward, corridor, &ConvergeConfig::default(), seed).map(Out::Conv).map_err(|e| e.to_string()),
+            Job::Door(e, range) => doors(skills, maze, e, &cfg, range, seed).map(|s| Out::Door(e, s)).map_err(|e| e.to_string()),
+            Job::Legs(range) => legs(skills, maze, &lcfg, range, seed).map(Out::Legs).map_err(|e| e.to_string()),
+            Job::Turn(range) => dead_ends(skills, maze, &cfg, range, seed).map(Out::Turn).map_err(|e| e.to_string()),
         })
         .collect();
     let mut conv = None;
     let mut stats = [DoorStats::default(); 3];
+    let mut leg_stats = LegStats::default();
+    let mut turn_stats = TurnStats::default();
     for r in results {
         match r? {
             Out::Conv(c) => conv = Some(c),
             Out::Door(e, s) => stats[e as usize].merge(&s),
+            Out::Legs(s) => leg_stats.merge(&s),
+            Out::Turn(s) => turn_stats.merge(&s),
         }
     }
     let conv = conv.ok_or("no convergence result")?;
-    let door_collisions: usize = stats.iter().map(|s| s.collisions).sum();
+    let door_collisions: usize = stats.iter().map(|s| s.collisions).sum::<usize>() + leg_stats.collisions + turn_stats.collisions;
     Ok(json!({
         "maze": maze.source(),
         "laps": laps,
@@ -379,6 +482,9 @@ fn evaluate(skills: &Skills, corridor: &Maze, maze: &Maze, laps: usize, seed: u6
             "left": door_json(&stats[Exit::Left as usize]),
             "right": door_json(&stats[Exit::Right as usize]),
         },
+        "legs": legs_json(&leg_stats),
+        "dead_ends": {"trials": turn_stats.trials, "fails": turn_stats.fails, "fail_rate": turn_stats.fail_rate(),
+                      "collisions": turn_stats.collisions, "mean_time_s": turn_stats.mean_time_s},
         "collisions": conv.collisions() + door_collisions as u64,
     }))
 }
@@ -392,7 +498,7 @@ fn eval(a: EvalArgs) -> CmdResult {
     v["seconds"] = json!(t.elapsed().as_secs_f32());
     let d = &v["doors"];
     let text = format!(
-        "converge {}/{}  (max travel {:.3} m, mean |offset| {:.4} m)\nfail rates on {}: forward {:.1}%  left {:.1}%  right {:.1}%  collisions {}\n",
+        "converge {}/{}  (max travel {:.3} m, mean |offset| {:.4} m)\nfail rates on {}: forward {:.1}%  left {:.1}%  right {:.1}%  collisions {}\nlegs: {} of {} failed ({} through a dead-end: {} failed); dead-end turnarounds {} of {} failed\n",
         v["converge"]["converged"], v["converge"]["trials"],
         v["converge"]["max_travel_m"].as_f64().unwrap_or(0.0),
         v["converge"]["mean_abs_offset_m"].as_f64().unwrap_or(f64::NAN),
@@ -401,6 +507,8 @@ fn eval(a: EvalArgs) -> CmdResult {
         d["left"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
         d["right"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
         v["collisions"],
+        v["legs"]["fails"], v["legs"]["trials"], v["legs"]["dead_end"]["trials"], v["legs"]["dead_end"]["fails"],
+        v["dead_ends"]["fails"], v["dead_ends"]["trials"],
     );
     Ok(Report { json: v, text, status: 0 })
 }

@@ -151,8 +151,8 @@ pub enum Mode {
 pub struct DriverConfig {
     /// Consecutive corridor-looking IR states that end a corner or door skill.
     pub corridor_hold: u32,
-    /// Consecutive non-corridor IR states that count as having entered the junction
-    /// (a side ray grazing the junction's edge flickers for a step or two).
+    /// Consecutive side-open IR states that count as having entered the junction (a
+    /// side ray grazing the junction's edge flickers for a step or two).
     pub junction_hold: u32,
     /// A corner needs the front reading at or below this level (5: < 25 cm).
     pub corner_front_level: u8,
@@ -175,15 +175,28 @@ pub fn is_corridor(lv: &[u8; 6]) -> bool {
     lv[1] <= 5 && lv[2] <= 5 && lv[4] <= 5 && lv[5] <= 5
 }
 
+/// The IR state of a junction (or corner) around the robot: a side sensor (±90°) open,
+/// nothing within 25 cm. A robot merely turned 10° in a corridor has a diagonal ray
+/// open but both side rays on the walls, so this does not fire there (measured: with
+/// the negation of [`is_corridor`] instead, a door skill ended in the approach cell).
+#[inline]
+pub fn is_side_open(lv: &[u8; 6]) -> bool {
+    lv[2] == 6 || lv[4] == 6
+}
+
 /// The IR state of a corner ahead turning to `side` (Left or Right): a wall ahead at or
-/// below `front_level`, the `side` sensor open (level 6), the other side a wall.
+/// below `front_level`, the `side` sensor open (level 6), the other side a wall, and the
+/// corridor the robot came along open behind it (level 6). Without the last condition a
+/// robot turning round in a dead-end looked like a corner half-way (one side looking out
+/// of the dead-end, the other at its end wall) and the corner table took over and drove
+/// it into the side wall (measured).
 #[inline]
 pub fn is_corner(lv: &[u8; 6], side: Exit, front_level: u8) -> bool {
     let (open, wall) = match side {
         Exit::Right => (lv[4], lv[2]),
         _ => (lv[2], lv[4]),
     };
-    lv[0] <= front_level && open == 6 && wall <= 5
+    lv[0] <= front_level && open == 6 && wall <= 5 && lv[3] == 6
 }
 
 /// The skill-switching state machine of §4.1, shared by the driver and fine-tuning.
@@ -197,7 +210,7 @@ pub struct Switch {
     pub left_corridor: bool,
     /// Consecutive corridor IR states.
     pub corridor_run: u32,
-    /// Consecutive non-corridor IR states.
+    /// Consecutive IR states with a side open ([`is_side_open`]).
     pub open_run: u32,
 }
 
@@ -220,7 +233,7 @@ impl Switch {
     pub fn update(&mut self, lv: &[u8; 6], cfg: &DriverConfig) {
         let corridor = is_corridor(lv);
         self.corridor_run = if corridor { self.corridor_run + 1 } else { 0 };
-        self.open_run = if corridor { 0 } else { self.open_run + 1 };
+        self.open_run = if is_side_open(lv) { self.open_run + 1 } else { 0 };
         match self.mode {
             Mode::Corridor | Mode::Invert => {
                 self.mode = Mode::Corridor;
@@ -461,6 +474,8 @@ mod tests {
         check_corner([6, 5, 4, 6, 6, 6], Exit::Right, false);
         // Both sides open (a Left-Right door): not a corner.
         check_corner([4, 6, 6, 6, 6, 6], Exit::Right, false);
+        // Turned 90° in a dead-end: a wall behind too, not a corner.
+        check_corner([3, 3, 2, 3, 6, 5], Exit::Right, false);
     }
 
     #[test]
@@ -475,6 +490,14 @@ mod tests {
             sw.update(&corridor, &cfg);
             assert_eq!(sw.mode, Mode::Door(Exit::Right));
         }
+        // Turned 10° in the approach corridor (a diagonal open): not the junction.
+        for _ in 0..10 {
+            sw.update(&[6, 6, 4, 6, 3, 5], &cfg);
+        }
+        for _ in 0..10 {
+            sw.update(&corridor, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::Door(Exit::Right));
         // A flicker shorter than the junction hold does not count.
         sw.update(&junction, &cfg);
         sw.update(&corridor, &cfg);

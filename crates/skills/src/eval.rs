@@ -1,6 +1,8 @@
 //! The low-level evaluation of §3.5: convergence to the centre line from 6 offsets ×
 //! 8 headings (Fig. 3.11), and per-door-action fail rates (Table 3.4).
 
+use core::f32::consts::PI;
+
 use maze::{Cell, Exit, Heading, Maze};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
@@ -10,7 +12,7 @@ use tabular::Table;
 use crate::SkillsError;
 use crate::action::Action;
 use crate::discretize;
-use crate::driver::{Driver, DriverConfig, Mode, Skills};
+use crate::driver::{Driver, DriverConfig, Landmark, Mode, Skills};
 use crate::frame::{Frame, Local};
 use crate::run::StraightRun;
 
@@ -386,4 +388,308 @@ pub fn doors_score(skills: &Skills, mazes: &[Maze], laps: usize, seed: u64) -> f
         }
     }
     ok as f32
+}
+
+/// Whole-leg trial settings: what the high level really asks of the low level.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegsConfig {
+    /// Largest |lateral offset| of the start, metres (±3 cm, as the door trials).
+    pub max_offset_m: f32,
+    /// Largest |heading error| of the start, radians (±10°).
+    pub max_heading: f32,
+    /// The start lies this far at most behind the approach cell's centre, metres (the
+    /// high level puts the robot just inside the cell's entry edge, 14 cm behind it).
+    pub max_back_m: f32,
+    /// Time cap: this many seconds…
+    pub cap_base_s: f32,
+    /// … plus this many per metre of the topological route (the forward action drives
+    /// at 4.1 cm/s, about 24 s per metre).
+    pub cap_per_m_s: f32,
+    /// The driver's switching settings.
+    pub driver: DriverConfig,
+}
+
+impl Default for LegsConfig {
+    fn default() -> Self {
+        LegsConfig {
+            max_offset_m: 0.03,
+            max_heading: 10f32.to_radians(),
+            max_back_m: 0.14,
+            cap_base_s: 60.0,
+            cap_per_m_s: 50.0,
+            driver: DriverConfig::default(),
+        }
+    }
+}
+
+/// One leg of a maze: a door, an exit it offers, and where the topology says the
+/// robot must arrive next (after turning around in a dead-end on the way, if any).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LegSpec {
+    /// The door the leg starts at.
+    pub door: usize,
+    /// The exit commanded there.
+    pub exit: Exit,
+    /// The landmark the leg must end on.
+    pub expect: Landmark,
+    /// The route turns around in a dead-end.
+    pub dead_end: bool,
+    /// Route length, metres (both ways through a dead-end).
+    pub length_m: f32,
+}
+
+/// Every (door, exit) leg of `maze` whose end the topology defines: the next door or
+/// goal, or, past a dead-end, the door or goal met on the way back. Legs whose way back
+/// from a dead-end meets another dead-end are left out (no landmark to arrive at).
+pub fn leg_specs(maze: &Maze) -> Vec<LegSpec> {
+    use maze::Place;
+    let topo = maze.topology();
+    let mut out = Vec::new();
+    for (door, d) in topo.doors().iter().enumerate() {
+        for exit in d.label.kind.exits() {
+            let edge = topo.follow(door, exit);
+            let mut length_m = edge.length_m;
+            let mut dead_end = false;
+            let mut to = edge.to;
+            if let Place::DeadEnd(c) = to {
+                let n = edge.cells.len();
+                if n < 2 {
+                    continue;
+                }
+                let (a, b) = (edge.cells[n - 1], edge.cells[n - 2]);
+                let Some(back) = Heading::ALL.into_iter().find(|&h| a.step(h) == b) else { continue };
+                let ret = topo.follow_from(c, back);
+                length_m += ret.length_m;
+                dead_end = true;
+                to = ret.to;
+            }
+            let expect = match to {
+                Place::Door(x) => Landmark::Door(x),
+                Place::Goal(g, h) => Landmark::Goal(g, h),
+                Place::DeadEnd(_) => continue,
+            };
+            out.push(LegSpec { door, exit, expect, dead_end, length_m });
+        }
+    }
+    out
+}
+
+/// How one leg trial ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum LegOutcome {
+    /// Arrived at the expected landmark without collision.
+    Success,
+    /// A collision on the way (the driver does not stop for it; the leg is failed).
+    Collision,
+    /// Arrived at another landmark (a wrong turn, or a dead-end turnaround missed).
+    WrongLandmark,
+    /// No landmark within the time cap (stalled in a corner, a junction or a dead-end).
+    Timeout,
+}
+
+/// The `"legs"` figures.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LegStats {
+    /// Trials run.
+    pub trials: usize,
+    /// Trials that did not succeed.
+    pub fails: usize,
+    /// Of the fails: collisions.
+    pub collisions: usize,
+    /// Of the fails: arrived at a wrong landmark.
+    pub wrong_landmark: usize,
+    /// Of the fails: time cap.
+    pub timeouts: usize,
+    /// Trials whose route turns around in a dead-end.
+    pub dead_end_trials: usize,
+    /// Of those, the failed ones.
+    pub dead_end_fails: usize,
+    /// Mean simulated seconds of the successful trials.
+    pub mean_time_s: f32,
+}
+
+impl LegStats {
+    /// `fails / trials`.
+    pub fn fail_rate(&self) -> f32 {
+        if self.trials == 0 { 0.0 } else { self.fails as f32 / self.trials as f32 }
+    }
+
+    /// Adds another batch.
+    pub fn merge(&mut self, o: &LegStats) {
+        let ok_a = (self.trials - self.fails) as f32;
+        let ok_b = (o.trials - o.fails) as f32;
+        self.mean_time_s = if ok_a + ok_b > 0.0 { (self.mean_time_s * ok_a + o.mean_time_s * ok_b) / (ok_a + ok_b) } else { 0.0 };
+        self.trials += o.trials;
+        self.fails += o.fails;
+        self.collisions += o.collisions;
+        self.wrong_landmark += o.wrong_landmark;
+        self.timeouts += o.timeouts;
+        self.dead_end_trials += o.dead_end_trials;
+        self.dead_end_fails += o.dead_end_fails;
+    }
+}
+
+/// Runs leg trials `range` in `maze`: trial `i` drives leg `i mod n` of
+/// [`leg_specs`] with seed `seed + i`. An empty statistic if the maze has no leg.
+pub fn legs(skills: &Skills, maze: &Maze, cfg: &LegsConfig, range: std::ops::Range<usize>, seed: u64) -> Result<LegStats, SkillsError> {
+    let specs = leg_specs(maze);
+    let mut stats = LegStats::default();
+    if specs.is_empty() {
+        return Ok(stats);
+    }
+    let mut time_sum = 0f64;
+    for i in range {
+        let spec = specs[i % specs.len()];
+        let (outcome, t) = leg_trial(skills, maze, &spec, cfg, seed.wrapping_add(i as u64))?;
+        stats.trials += 1;
+        stats.dead_end_trials += usize::from(spec.dead_end);
+        match outcome {
+            LegOutcome::Success => time_sum += t as f64,
+            LegOutcome::Collision => stats.collisions += 1,
+            LegOutcome::WrongLandmark => stats.wrong_landmark += 1,
+            LegOutcome::Timeout => stats.timeouts += 1,
+        }
+        if outcome != LegOutcome::Success {
+            stats.fails += 1;
+            stats.dead_end_fails += usize::from(spec.dead_end);
+        }
+    }
+    let ok = stats.trials - stats.fails;
+    stats.mean_time_s = if ok > 0 { (time_sum / ok as f64) as f32 } else { 0.0 };
+    Ok(stats)
+}
+
+/// One leg trial: a random start in the door's approach cell (offset, heading, and
+/// how far behind the cell's centre, within the limits), [`Driver::take`] with the
+/// leg's exit, judged by the landmark it ends on. Returns the outcome and the seconds.
+pub fn leg_trial(skills: &Skills, maze: &Maze, spec: &LegSpec, cfg: &LegsConfig, seed: u64) -> Result<(LegOutcome, f32), SkillsError> {
+    let mut rng = Pcg32::seed_from_u64(seed);
+    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x2545_f491_4f6c_dd1d);
+    let no_door = || SkillsError::NoDoor { maze: maze.source().to_string(), action: spec.exit.name() };
+    let d = *maze.topology().doors().get(spec.door).ok_or_else(no_door)?;
+    let f = Frame::through(maze, d.approach, d.heading);
+    let x = if cfg.max_offset_m > 0.0 { rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m) } else { 0.0 };
+    let theta = if cfg.max_heading > 0.0 { rng.random_range(-cfg.max_heading..=cfg.max_heading) } else { 0.0 };
+    let along = if cfg.max_back_m > 0.0 { -rng.random_range(0.0..=cfg.max_back_m) } else { 0.0 };
+    sim.set_pose(f.world(Local { x, along, theta }))?;
+    let mut driver = Driver::with_config(skills, maze, cfg.driver);
+    let cap = cfg.cap_base_s + cfg.cap_per_m_s * spec.length_m;
+    let leg = driver.take(&mut sim, spec.exit, cap);
+    let outcome = if leg.collisions > 0 {
+        LegOutcome::Collision
+    } else {
+        match (leg.arrived, spec.expect) {
+            (None, _) => LegOutcome::Timeout,
+            (Some(Landmark::Goal(g, _)), Landmark::Goal(e, _)) if g == e => LegOutcome::Success,
+            (Some(a), e) if a == e => LegOutcome::Success,
+            _ => LegOutcome::WrongLandmark,
+        }
+    };
+    Ok((outcome, leg.time_s))
+}
+
+/// A validation score from the leg trials: successful legs over `mazes`, `laps`
+/// trials each (at least every leg once), seeds of its own.
+pub fn legs_score(skills: &Skills, mazes: &[Maze], laps: usize, seed: u64) -> f32 {
+    let cfg = LegsConfig::default();
+    let mut ok = 0usize;
+    for m in mazes {
+        let n = laps.max(leg_specs(m).len());
+        if let Ok(s) = legs(skills, m, &cfg, 0..n, seed) {
+            ok += s.trials - s.fails;
+        }
+    }
+    ok as f32
+}
+
+/// The `"dead_ends"` figures: turnaround trials in the dead-ends of a maze.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct TurnStats {
+    /// Trials run.
+    pub trials: usize,
+    /// Trials that did not turn around in time.
+    pub fails: usize,
+    /// Of the fails: collisions.
+    pub collisions: usize,
+    /// Mean simulated seconds of the successful trials.
+    pub mean_time_s: f32,
+}
+
+impl TurnStats {
+    /// `fails / trials`.
+    pub fn fail_rate(&self) -> f32 {
+        if self.trials == 0 { 0.0 } else { self.fails as f32 / self.trials as f32 }
+    }
+
+    /// Adds another batch.
+    pub fn merge(&mut self, o: &TurnStats) {
+        let ok_a = (self.trials - self.fails) as f32;
+        let ok_b = (o.trials - o.fails) as f32;
+        self.mean_time_s = if ok_a + ok_b > 0.0 { (self.mean_time_s * ok_a + o.mean_time_s * ok_b) / (ok_a + ok_b) } else { 0.0 };
+        self.trials += o.trials;
+        self.fails += o.fails;
+        self.collisions += o.collisions;
+    }
+}
+
+/// The dead-end cells of `maze` and the heading out of each.
+pub fn dead_end_cells(maze: &Maze) -> Vec<(Cell, Heading)> {
+    maze.cells()
+        .filter(|&c| maze.class(c) == maze::CellClass::DeadEnd)
+        .filter_map(|c| Heading::ALL.into_iter().find(|&h| maze.is_open(c.step(h))).map(|h| (c, h)))
+        .collect()
+}
+
+/// Dead-end turnaround trials `range`: trial `i` uses the `i`-th dead-end of `maze`
+/// (cyclically) and seed `seed + i`. The robot starts in the cell before the dead-end
+/// facing it (±3 cm, ±10°, as the door trials) and drives with the skill switching of
+/// the driver; it succeeds when, within 60 simulated seconds and without collision, it
+/// is back at least as far from the wall as it started and heads out of the dead-end
+/// (within 30°). An empty statistic if the maze has no dead-end.
+pub fn dead_ends(skills: &Skills, maze: &Maze, cfg: &DoorsConfig, range: std::ops::Range<usize>, seed: u64) -> Result<TurnStats, SkillsError> {
+    let cells = dead_end_cells(maze);
+    let mut stats = TurnStats::default();
+    if cells.is_empty() {
+        return Ok(stats);
+    }
+    let mut time_sum = 0f64;
+    for i in range {
+        let (c, out) = cells[i % cells.len()];
+        let s = seed.wrapping_add(i as u64);
+        let mut rng = Pcg32::seed_from_u64(s);
+        let mut sim = Sim::new(maze, SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3);
+        // The frame of the way in, origin at the start cell's centre.
+        let f = Frame::through(maze, c.step(out), out.opposite());
+        let x = if cfg.max_offset_m > 0.0 { rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m) } else { 0.0 };
+        let t = if cfg.max_heading > 0.0 { rng.random_range(-cfg.max_heading..=cfg.max_heading) } else { 0.0 };
+        sim.set_pose(f.world(Local { x, along: 0.0, theta: t }))?;
+        let mut driver = Driver::with_config(skills, maze, cfg.driver);
+        driver.begin(&sim, Exit::Forward);
+        let c0 = sim.collisions();
+        let steps = (cfg.cap_s / sim.config().control_dt()) as u32;
+        let mut ok = false;
+        let mut left_start = false;
+        for _ in 0..steps {
+            driver.tick(&mut sim);
+            if sim.collisions() > c0 {
+                break;
+            }
+            let l = f.local(sim.pose());
+            left_start |= l.along > 0.05;
+            if left_start && l.along <= 0.0 && wrap_angle(l.theta - PI).abs() < 30f32.to_radians() {
+                ok = true;
+                break;
+            }
+        }
+        stats.trials += 1;
+        if ok {
+            time_sum += sim.time_s();
+        } else {
+            stats.fails += 1;
+            stats.collisions += usize::from(sim.collisions() > c0);
+        }
+    }
+    let ok = stats.trials - stats.fails;
+    stats.mean_time_s = if ok > 0 { (time_sum / ok as f64) as f32 } else { 0.0 };
+    Ok(stats)
 }

@@ -54,6 +54,23 @@ pub struct FinetuneConfig {
     /// (measured: fewer forward door failures, but the corridor rows it changes cost
     /// convergence from the large offsets of Fig. 3.11).
     pub forward_all: bool,
+    /// Run the dead-end turnarounds, tuning the forward table there (the rows no
+    /// corridor pose produces): the corridor training alone left two-state limit cycles
+    /// facing the dead-end wall (measured: 0 of 50 turnarounds).
+    pub dead_ends: bool,
+    /// Also run the corner and door situations (false: a dead-end-only phase).
+    pub junctions: bool,
+    /// ε at the start of dead-end episodes (decaying to `epsilon_end` too): a turnaround
+    /// takes some 30 steps of turning through coarse states, and with the door ε the
+    /// greedy two-state limit cycle facing the wall was never broken (0 successes in
+    /// 3 800 episodes, measured).
+    pub dead_end_epsilon: f32,
+    /// Share of dead-end episodes started at a random pose in the dead-end (any heading)
+    /// instead of in front of it.
+    pub dead_end_random_starts: f32,
+    /// Share of episodes spent in dead-end situations (when the mazes have both kinds):
+    /// a turnaround needs far more episodes than a door or a corner (measured).
+    pub dead_end_share: f32,
     /// Skill switching.
     pub driver: DriverConfig,
     /// Validation checkpoints: this many times the tables are scored by the `validate`
@@ -74,6 +91,11 @@ impl Default for FinetuneConfig {
             cap_s: 40.0,
             forward: true,
             forward_all: false,
+            dead_ends: true,
+            junctions: true,
+            dead_end_epsilon: 0.3,
+            dead_end_random_starts: 0.5,
+            dead_end_share: 0.4,
             driver: DriverConfig::default(),
             checkpoints: 12,
         }
@@ -85,8 +107,12 @@ impl Default for FinetuneConfig {
 pub struct Situation {
     /// Index of the maze in the list given to [`finetune`].
     pub maze: usize,
-    /// `Some(exit)` for a door action, `None` for an automatic corner.
+    /// `Some(exit)` for a door action, `None` for an automatic corner or a dead-end.
     pub door_exit: Option<Exit>,
+    /// A dead-end turnaround: the route is the cell before the dead-end (heading into
+    /// it) and the dead-end cell (heading out); only the forward table learns, in the
+    /// states no corridor pose produces.
+    pub dead_end: bool,
     /// The route: approach cell, junction or corner cell, exit corridor cells, each with
     /// its heading of travel.
     pub route: Vec<(Cell, Heading)>,
@@ -118,7 +144,7 @@ pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
             }
             for e in d.label.kind.exits() {
                 let r = route(maze, d.approach, d.heading, d.junction, e.heading(d.heading));
-                out.push(Situation { maze: m, door_exit: Some(e), route: r });
+                out.push(Situation { maze: m, door_exit: Some(e), dead_end: false, route: r });
             }
         }
         for c in maze.cells() {
@@ -135,11 +161,36 @@ pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
                     continue;
                 }
                 let r = route(maze, approach, side.opposite(), c, open[1 - i]);
-                out.push(Situation { maze: m, door_exit: None, route: r });
+                out.push(Situation { maze: m, door_exit: None, dead_end: false, route: r });
             }
+        }
+        for c in maze.cells() {
+            if maze.class(c) != CellClass::DeadEnd {
+                continue;
+            }
+            let Some(out_h) = Heading::ALL.into_iter().find(|&h| maze.is_open(c.step(h))) else { continue };
+            let approach = c.step(out_h);
+            if maze.class(approach) != CellClass::Corridor {
+                continue;
+            }
+            out.push(Situation { maze: m, door_exit: None, dead_end: true, route: vec![(approach, out_h.opposite()), (c, out_h)] });
         }
     }
     out
+}
+
+/// Eq. 3.1 for a dead-end turnaround, in the frame `out` through the cell before the
+/// dead-end pointing out of it: within reach of the wall (the sensors see it,
+/// [`crate::run::DEAD_END_REACH_M`]) the full circle counts, farther out the pose is
+/// folded by corridor symmetry — the reward the corridor training uses (§3.4.1).
+fn dead_end_reward(l: Local, cell_size: f32) -> f32 {
+    let from_wall = l.along + 1.5 * cell_size;
+    if from_wall < crate::run::DEAD_END_REACH_M {
+        eq_3_1(l.x, l.theta)
+    } else {
+        let (x, t) = crate::frame::fold(l.x, l.theta);
+        eq_3_1(x, t)
+    }
 }
 
 /// What fine-tuning did.
@@ -157,8 +208,8 @@ pub struct FinetuneReport {
     pub wrong_way: u64,
     /// Failed episodes by the mode they ended in: corridor, corner, door.
     pub fail_modes: [u64; 3],
-    /// Failed episodes by situation: corner, door.
-    pub fail_kinds: [u64; 2],
+    /// Failed episodes by situation: corner, door, dead-end.
+    pub fail_kinds: [u64; 3],
     /// Final ρ.
     pub rho: f32,
     /// The checkpoint kept (steps, validation score); `None` for the initial tables or
@@ -167,14 +218,17 @@ pub struct FinetuneReport {
 }
 
 /// Fine-tunes `skills.right` (and `skills.left` as its mirror; `skills.forward` door rows
-/// if configured) in the corner and door situations of `mazes`. `corridor_state` tells
-/// the states corridor poses produce, whose forward rows stay frozen. `progress` gets
-/// the steps done.
+/// if configured) in the corner, door and dead-end situations of `mazes`.
+/// `corridor_state` tells the states the reward table's sweeps produce (corridor and
+/// dead-end poses), whose forward rows stay frozen at doors; `corridor_pose_state` the
+/// states corridor poses alone produce, whose forward rows stay frozen in dead-ends.
+/// `progress` gets the steps done.
 #[allow(clippy::too_many_arguments)]
 pub fn finetune(
     skills: &mut Skills,
     mazes: &[Maze],
     corridor_state: &dyn Fn(usize) -> bool,
+    corridor_pose_state: &dyn Fn(usize) -> bool,
     cfg: &FinetuneConfig,
     rho0: f32,
     seed: u64,
@@ -184,11 +238,14 @@ pub fn finetune(
     let check_every = if cfg.checkpoints > 0 { (cfg.steps / cfg.checkpoints as u64).max(1) } else { u64::MAX };
     let mut next_check = check_every;
     let mut best: Option<(f32, Skills)> = if cfg.checkpoints > 0 { Some((validate(skills), skills.clone())) } else { None };
-    let sits = situations(mazes);
+    let sits: Vec<Situation> =
+        situations(mazes).into_iter().filter(|s| if s.dead_end { cfg.dead_ends } else { cfg.junctions }).collect();
     let mut rep = FinetuneReport { rho: rho0, ..FinetuneReport::default() };
     if sits.is_empty() {
         return rep;
     }
+    let dead: Vec<usize> = (0..sits.len()).filter(|&i| sits[i].dead_end).collect();
+    let other: Vec<usize> = (0..sits.len()).filter(|&i| !sits[i].dead_end).collect();
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sims: Vec<Sim> = mazes.iter().enumerate().map(|(i, m)| Sim::new(m, SimConfig::default(), seed ^ ((i as u64 + 1) * 0x9e37))).collect();
     // A failure is worth less than any state of the forward table, minus the most an
@@ -201,7 +258,12 @@ pub fn finetune(
     let mut steps = 0u64;
     let mut next_report = 1u64 << 16;
     while steps < cfg.steps {
-        let sit = &sits[rng.random_range(0..sits.len())];
+        let sit = if !dead.is_empty() && !other.is_empty() {
+            let pool = if rng.random_bool(cfg.dead_end_share as f64) { &dead } else { &other };
+            &sits[pool[rng.random_range(0..pool.len())]]
+        } else {
+            &sits[rng.random_range(0..sits.len())]
+        };
         let maze = &mazes[sit.maze];
         let sim = &mut sims[sit.maze];
         let (approach, arrival) = sit.route[0];
@@ -209,11 +271,23 @@ pub fn finetune(
         let x0 = rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m);
         let t0 = rng.random_range(-cfg.max_heading..=cfg.max_heading);
         let u0 = rng.random_range(-0.10..=0.05);
-        if sim.set_pose(f.world(Local { x: x0, along: u0, theta: t0 })).is_err() {
+        let random_start = sit.dead_end && rng.random_bool(cfg.dead_end_random_starts as f64);
+        let start = if random_start {
+            // Anywhere in the dead-end cell or the cell before it, any heading: the later
+            // parts of a turnaround get experience of their own, so the value of having
+            // turned round reaches the wall-facing states sooner.
+            let x = rng.random_range(-0.08..=0.08);
+            let u = rng.random_range(0.0..=0.40);
+            f.world(Local { x, along: u, theta: rng.random_range(-core::f32::consts::PI..core::f32::consts::PI) })
+        } else {
+            f.world(Local { x: x0, along: u0, theta: t0 })
+        };
+        if sim.set_pose(start).is_err() {
             continue;
         }
         let progress_frac = steps as f32 / cfg.steps.max(1) as f32;
-        let eps = Selection::EpsilonGreedy { epsilon: cfg.epsilon + (cfg.epsilon_end - cfg.epsilon) * progress_frac };
+        let eps0 = if sit.dead_end { cfg.dead_end_epsilon } else { cfg.epsilon };
+        let eps = Selection::EpsilonGreedy { epsilon: eps0 + (cfg.epsilon_end - eps0) * progress_frac };
         let mut switch = Switch::new();
         if let Some(e) = sit.door_exit {
             switch.door(e);
@@ -224,12 +298,17 @@ pub fn finetune(
         switch.update(&lv, &cfg.driver);
         rep.episodes += 1;
         let mut done_ok = false;
+        let mut left_start = random_start;
         for _ in 0..cap {
             let s = discretize::state_of_levels(&lv);
             let skill = switch.skill();
-            let learn = match skill {
-                Skill::Forward => cfg.forward && matches!(switch.mode, Mode::Door(_)) && (cfg.forward_all || !corridor_state(s)),
-                _ => true,
+            let learn = if sit.dead_end {
+                skill == Skill::Forward && !corridor_pose_state(s)
+            } else {
+                match skill {
+                    Skill::Forward => cfg.forward && matches!(switch.mode, Mode::Door(_)) && (cfg.forward_all || !corridor_state(s)),
+                    _ => true,
+                }
             };
             let choice = if learn { select(skills.table(skill), s, eps, &mut rng) } else { select(skills.table(skill), s, Selection::Greedy, &mut rng) };
             let (l, r) = Action::from_index(choice.action).wheel_speeds();
@@ -241,6 +320,10 @@ pub fn finetune(
             next.update(&lv, &cfg.driver);
             let y = discretize::state_of_levels(&lv);
             let k = maze.cell_at(p.x, p.y).and_then(|c| sit.route.iter().position(|&(rc, _)| rc == c));
+            if sit.dead_end {
+                let l = Frame::through(maze, sit.route[0].0, sit.route[1].1).local(p);
+                left_start |= l.along < -0.05;
+            }
             // Reward and terminal value.
             let (reward, terminal): (f32, Option<f32>) = match k {
                 _ if out.collided => {
@@ -250,6 +333,12 @@ pub fn finetune(
                 None => {
                     rep.wrong_way += 1;
                     (-150.0, Some(fail_value))
+                }
+                Some(_) if sit.dead_end => {
+                    let l = Frame::through(maze, sit.route[0].0, sit.route[1].1).local(p);
+                    let r = dead_end_reward(l, maze.cell_size);
+                    let done = left_start && l.along >= 0.0 && l.theta.abs() < 30f32.to_radians() && next.mode == Mode::Corridor;
+                    if done { (r, Some(skills.forward.max(y))) } else { (r, None) }
                 }
                 Some(k) => {
                     let (cell, h) = sit.route[k];
@@ -306,7 +395,7 @@ pub fn finetune(
                 Mode::Door(_) => 2,
             };
             rep.fail_modes[m] += 1;
-            rep.fail_kinds[usize::from(sit.door_exit.is_some())] += 1;
+            rep.fail_kinds[if sit.dead_end { 2 } else { usize::from(sit.door_exit.is_some()) }] += 1;
         }
         if steps >= next_report {
             progress(steps);
