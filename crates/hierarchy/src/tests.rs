@@ -2,7 +2,7 @@
 //! blocked detection, learning against the oracle, multi-goal paths and tours, the
 //! dynamic experiment and the memory and knowledge files.
 
-use maze::{Cell, Heading, Maze, Start};
+use maze::{Cell, Exit, Heading, Maze, Start};
 
 use crate::dynamic::{BlockedMemory, DynamicConfig, run_dynamic};
 use crate::paths::{PathConfig, PathMemory, reverse_path};
@@ -239,16 +239,50 @@ fn a_looping_greedy_policy_is_reported() {
     let m = maze_file("maze1.json");
     let w = World::new(&m);
     let mut ll = topo(&m);
-    // An all-zero table with invert first everywhere turns on the spot forever.
+    // Every state prefers an action that does not lead to the goal: the deterministic
+    // stand-in can only go round in circles.
+    let mut q = tabular::Table::new(w.len(), 2);
+    for s in 0..w.len() {
+        let avoid = (0..2).find(|&a| w.truth(s, a).is_some_and(|t| w.goal_of(t.next).is_none()));
+        let a = avoid.unwrap_or(0);
+        q.set(s, a, 1.0);
+    }
+    let run = greedy_run(&w, &q, 0, &mut ll, w.start_states()[0], &HlConfig::default());
+    assert!(!run.reached, "{:?}", run.path);
+    assert_eq!(run.failure, "loop", "{:?}", run.path);
+}
+
+#[test]
+fn an_invert_is_followed_by_forward() {
+    let m = maze_file("maze1.json");
+    let w = World::new(&m);
+    let mut ll = topo(&m);
+    // Invert preferred everywhere: the robot inverts once, then must drive on (a second
+    // invert would only undo the first), and training bootstraps accordingly.
     let mut q = tabular::Table::new(w.len(), 2);
     for s in 0..w.len() {
         if let Some(a) = w.action_index(s, HlAction::Invert) {
             q.set(s, a, 1.0);
         }
     }
-    let run = greedy_run(&w, &q, 0, &mut ll, w.start_states()[0], &HlConfig::default());
-    assert!(!run.reached);
-    assert_eq!(run.failure, "loop");
+    let start = w.start_states()[0];
+    let run = greedy_run(&w, &q, 0, &mut ll, start, &HlConfig::default());
+    let flips = run.states.windows(2).filter(|p| w.flip(p[0]) == Some(p[1])).count();
+    assert!(run.states.len() > 2 && w.flip(run.states[0]) == Some(run.states[1]), "{:?}", run.path);
+    assert!(run.states.windows(3).all(|p| !(w.flip(p[0]) == Some(p[1]) && w.flip(p[1]) == Some(p[2]))), "{:?}", run.path);
+    assert!(flips >= 1);
+    // Random exploration (off-policy Q-learning still converges on the deterministic stand-in).
+    let cfg = HlConfig { gamma: 1.0, epsilon: 1.0, ..HlConfig::default() };
+    let mut t = Trainer::new(w.clone(), 0, vec![start], cfg, 3).expect("trainer");
+    for _ in 0..300 {
+        t.run_episode(&mut ll).expect("episode");
+    }
+    let inv = w.action_index(start, HlAction::Invert).expect("a start can invert");
+    let fwd = w.action_index(w.flip(start).expect("two facings"), HlAction::Exit(Exit::Forward)).expect("forward");
+    // Q(start, invert) backs up the other facing's forward value minus the turn's cost
+    // (Eq. 4.1 for the 2 s or so of an in-place half turn: about −0.3).
+    let gap = t.q().get(start, inv) - t.q().get(w.flip(start).expect("two facings"), fwd);
+    assert!(gap < 0.0 && gap > -1.0, "Q(invert) − Q(other facing, forward) = {gap}");
 }
 
 fn city_trainer(seed: u64) -> Trainer {

@@ -302,6 +302,9 @@ impl Trainer {
         if !self.cfg.invert && self.world.actions(s)[choice.action] == HlAction::Invert {
             choice.action = 1 - choice.action;
         }
+        if let Some(f) = run.trace.last().and_then(|&(ps, pa)| self.world.after(ps, pa, s)) {
+            choice.action = f;
+        }
         let a = choice.action;
         let remaining = (self.cfg.episode_cap_s - run.time_s).clamp(0.0, self.cfg.leg_cap_s);
         let (next, dt) = self.world.execute(ll, s, a, remaining);
@@ -320,7 +323,11 @@ impl Trainer {
         }
         if let Some(n) = next {
             self.visits[n] += 1;
-            learner.update(&mut self.q, s, a, reward, if at_goal { None } else { Some(n) });
+            let next_value = (!at_goal).then(|| match self.world.after(s, a, n) {
+                Some(f) => self.q.get(n, f),
+                None => self.q.max(n),
+            });
+            learner.update_to(&mut self.q, s, a, reward, next_value);
             blocked = self.detect_blocks && self.world.is_blocked_return(s, a, n);
             if blocked {
                 run.detections += 1;
@@ -538,11 +545,16 @@ pub fn greedy_run(world: &World, q: &Table, goal: usize, ll: &mut dyn LowLevel, 
     let mut seen = vec![0u8; world.len()];
     let mut s = start;
     seen[s] = 1;
+    let mut prev: Option<(usize, usize)> = None;
     for _ in 0..cfg.max_decisions {
         let mut a = q.best_action(s);
         if !cfg.invert && world.actions(s)[a] == HlAction::Invert {
             a = 1 - a;
         }
+        if let Some(f) = prev.and_then(|(ps, pa)| world.after(ps, pa, s)) {
+            a = f;
+        }
+        prev = Some((s, a));
         let remaining = (cfg.episode_cap_s - run.time_s).clamp(0.0, cfg.leg_cap_s);
         let (next, dt) = world.execute(ll, s, a, remaining);
         run.time_s += dt;

@@ -280,6 +280,14 @@ impl World {
         }
     }
 
+    /// The one action allowed after action `a` of state `s` led to `n`, if constrained:
+    /// after an invert, forward (a second invert would only undo the first, and with
+    /// γ = 1 and optimistic values the two facings' inverts could chase each other).
+    /// The learner bootstraps on that action and the policies follow it.
+    pub fn after(&self, s: usize, a: usize, n: usize) -> Option<usize> {
+        (self.actions(s).get(a) == Some(&HlAction::Invert)).then(|| self.action_index(n, HlAction::Exit(Exit::Forward))).flatten()
+    }
+
     /// The action index of `action` in state `s`.
     pub fn action_index(&self, s: usize, action: HlAction) -> Option<usize> {
         self.actions.get(s)?.iter().position(|&x| x == action)

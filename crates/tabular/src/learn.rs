@@ -19,10 +19,16 @@ impl QLearning {
     /// `r + γ max Q(s',·) − Q(s,a)` before the update.
     #[inline]
     pub fn update(&self, t: &mut Table, s: usize, a: usize, r: f32, next: Option<usize>) -> f32 {
-        let future = match next {
-            Some(y) => self.gamma as f64 * t.max(y) as f64,
-            None => 0.0,
-        };
+        let next_value = next.map(|y| t.max(y));
+        self.update_to(t, s, a, r, next_value)
+    }
+
+    /// The same backup with the next state's value given: `r + γ v − Q(s,a)`, for a
+    /// learner whose next decision is constrained (`v` = the value of the one action
+    /// allowed there instead of the max). `None` ends the episode.
+    #[inline]
+    pub fn update_to(&self, t: &mut Table, s: usize, a: usize, r: f32, next_value: Option<f32>) -> f32 {
+        let future = next_value.map_or(0.0, |v| self.gamma as f64 * v as f64);
         let q = t.get(s, a) as f64;
         let td = r as f64 + future - q;
         t.set(s, a, (q + self.alpha as f64 * td) as f32);
