@@ -187,6 +187,31 @@ fn greedy_paths_detect_bumps_and_loops() {
     assert!(!eval.reached_all);
 }
 
+#[test]
+fn any_shortest_path_counts_as_optimal() {
+    // (0,0) has two shortest routes to G at (1,1), through (1,0) or (0,1); either choice
+    // counts; a move that bumps does not.
+    let grid = Grid::from_rows("t", "t", &["...", ".G.", "..."]).expect("valid");
+    #[track_caller]
+    fn check(grid: &Grid, first: Action, optimal: bool) {
+        let mut t = tabular::Table::new(grid.states(), ACTIONS);
+        let best = |t: &mut tabular::Table, col, row, a: Action| t.set(grid.state(col, row), a as usize, 1.0);
+        best(&mut t, 0, 0, first);
+        best(&mut t, 1, 0, Action::S);
+        best(&mut t, 0, 1, Action::E);
+        // W and N bump at the border: neither optimal nor reached.
+        let s = grid.state(0, 0);
+        let e = evaluate(grid, &t);
+        let (len, shortest) = (e.greedy_lengths[s], e.shortest_lengths[s]);
+        assert_eq!(len, greedy_path(grid, &t, s));
+        assert_eq!(len == shortest, optimal, "{first:?}: greedy {len:?}, shortest {shortest:?}");
+    }
+    check(&grid, Action::E, true);
+    check(&grid, Action::S, true);
+    check(&grid, Action::W, false);
+    check(&grid, Action::N, false);
+}
+
 /// Over seeds 1–20: whether every run reaches the goal from every cell with no capped
 /// episode, the mean optimal ratio and the mean excess steps.
 fn over_seeds(name: &str, config: Config) -> (bool, f64, f64) {
