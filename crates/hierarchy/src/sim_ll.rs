@@ -52,7 +52,10 @@ impl SimLowLevel {
     /// approach cell) or a goal, i.e. where the robot stands when the high level decides.
     fn place(&mut self, cell: Cell, heading: Heading, at_entry: bool) -> Result<(), HierError> {
         let (cx, cy) = self.maze.cell_center(cell);
-        let back = if at_entry { self.maze.cell_size / 2.0 - 0.01 } else { 0.0 };
+        // A dead-end cell has no entry edge behind the robot (a door seen on the way
+        // out of a one-cell stub): its centre then.
+        let entry_open = self.maze.is_open(cell.step(heading.opposite()));
+        let back = if at_entry && entry_open { self.maze.cell_size / 2.0 - 0.01 } else { 0.0 };
         let (x, y) = (cx - back * libm::cosf(heading.angle()), cy - back * libm::sinf(heading.angle()));
         self.sim
             .set_pose(Pose::new(x, y, heading.angle()))
