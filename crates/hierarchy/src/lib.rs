@@ -38,7 +38,7 @@ pub use sim_ll::SimLowLevel;
 pub use topo::{TopoConfig, TopologicalLowLevel};
 pub use tour::{LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};
 pub use train::{EpisodeStats, GreedyRun, HlConfig, StepInfo, Trainer, greedy_run};
-pub use world::{HlAction, HlState, StateKind, Transition, World};
+pub use world::{HlAction, HlState, LOST_SLOWEST_M_PER_S, StateKind, Transition, World};
 
 use maze::{Cell, Heading};
 

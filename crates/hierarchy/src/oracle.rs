@@ -22,10 +22,12 @@ pub const ORACLE_CAP_S: f32 = 600.0;
 
 impl Oracle {
     /// The oracle every report judges by: each edge driven
-    /// [`LowLevel::oracle_repeats`] times with `ll`, each drive capped at [`ORACLE_CAP_S`].
+    /// [`LowLevel::oracle_repeats`] times with `ll`, each drive capped at [`ORACLE_CAP_S`]
+    /// (or longer on a maze whose longest corridor needs it, as the learner's leg cap).
     pub fn judge(world: &World, ll: &mut dyn LowLevel) -> Oracle {
         let repeats = ll.oracle_repeats();
-        Oracle::measure_repeated(world, ll, ORACLE_CAP_S, repeats)
+        let cap = ORACLE_CAP_S.max(world.longest_action_m() / crate::LOST_SLOWEST_M_PER_S);
+        Oracle::measure_repeated(world, ll, cap, repeats)
     }
 
     /// Drives every state-action of `world` once with `ll` (each capped at `cap_s`).

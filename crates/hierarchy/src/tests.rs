@@ -484,3 +484,19 @@ fn gamma_bias_rate_on_random_mazes() {
     assert!(stats[1].0 + 2 >= stats[1].1, "γ 1: {}/{} within 5 %", stats[1].0, stats[1].1);
     assert!(stats[1].0 >= stats[0].0, "γ 1 worse than γ 0.99");
 }
+
+#[test]
+fn the_leg_cap_grows_with_the_longest_corridor() {
+    let cfg = HlConfig::default();
+    let m1 = maze_file("maze1.json");
+    let w = World::new(&m1);
+    // maze1's longest action is its 7.5 m outer corridor: at 1 cm/s that is 750 s.
+    assert!((w.longest_action_m() - 7.5).abs() < 1e-3, "{}", w.longest_action_m());
+    assert!((w.leg_cap_s(&cfg) - 750.0).abs() < 0.5, "{}", w.leg_cap_s(&cfg));
+    // A T whose arms are 1.2 m dead ends (2.4 m round trips): the configured cap stays.
+    let t = Maze::from_rows("t", &["#########", "#.......#", "####.####", "####.####", "####.####", "####.####", "#########"])
+        .expect("valid");
+    let wt = World::new(&t);
+    assert!(wt.longest_action_m() > 1.0 && wt.longest_action_m() * 100.0 < cfg.leg_cap_s, "{}", wt.longest_action_m());
+    assert_eq!(wt.leg_cap_s(&cfg), cfg.leg_cap_s);
+}

@@ -42,7 +42,8 @@ pub struct HlConfig {
     /// … or after this many decisions.
     pub max_decisions: usize,
     /// One high-level action that recognises no landmark within this many simulated
-    /// seconds ends the episode (the robot is lost or stuck).
+    /// seconds ends the episode (the robot is lost or stuck); raised on mazes with
+    /// longer corridors ([`crate::World::leg_cap_s`]).
     pub leg_cap_s: f32,
     /// Whether a corridor state may invert direction (Alg. 8); false gives §4.2's
     /// robot that drives forward until the first door.
@@ -306,7 +307,7 @@ impl Trainer {
             choice.action = f;
         }
         let a = choice.action;
-        let remaining = (self.cfg.episode_cap_s - run.time_s).clamp(0.0, self.cfg.leg_cap_s);
+        let remaining = (self.cfg.episode_cap_s - run.time_s).clamp(0.0, self.world.leg_cap_s(&self.cfg));
         let (next, dt) = self.world.execute(ll, s, a, remaining);
         run.steps += 1;
         run.time_s += dt;
@@ -555,7 +556,7 @@ pub fn greedy_run(world: &World, q: &Table, goal: usize, ll: &mut dyn LowLevel, 
             a = f;
         }
         prev = Some((s, a));
-        let remaining = (cfg.episode_cap_s - run.time_s).clamp(0.0, cfg.leg_cap_s);
+        let remaining = (cfg.episode_cap_s - run.time_s).clamp(0.0, world.leg_cap_s(cfg));
         let (next, dt) = world.execute(ll, s, a, remaining);
         run.time_s += dt;
         let Some(n) = next else {

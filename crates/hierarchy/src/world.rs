@@ -70,6 +70,11 @@ pub struct Transition {
     pub dead_end: bool,
 }
 
+/// A speed below any the learned skills drive at along a corridor (measured 2–3 cm/s
+/// with the shipped tables): an action slower than this over the longest corridor of
+/// the maze is lost, not slow ([`World::leg_cap_s`]).
+pub const LOST_SLOWEST_M_PER_S: f32 = 0.01;
+
 /// The high-level state space of one maze.
 #[derive(Clone, Debug)]
 pub struct World {
@@ -80,6 +85,7 @@ pub struct World {
     start_states: Vec<usize>,
     flip: Vec<Option<usize>>,
     truth: Vec<[Option<Transition>; 2]>,
+    longest_m: f32,
 }
 
 impl World {
@@ -132,8 +138,9 @@ impl World {
             };
             start_states.push(index);
         }
-        let mut world = World { maze: maze.clone(), states, actions, goal_states, start_states, flip, truth: Vec::new() };
+        let mut world = World { maze: maze.clone(), states, actions, goal_states, start_states, flip, truth: Vec::new(), longest_m: 0.0 };
         world.truth = (0..world.states.len()).map(|s| [0, 1].map(|a| world.compute_truth(s, a))).collect();
+        world.longest_m = world.truth.iter().flatten().flatten().map(|t| t.length_m).fold(0.0, f32::max);
         world
     }
 
@@ -256,6 +263,19 @@ impl World {
                 (arr.landmark.and_then(|l| self.state_of(l)), arr.time_s)
             }
         }
+    }
+
+    /// The longest single action over the true topology, in metres (a dead-end round
+    /// trip counts both ways).
+    pub fn longest_action_m(&self) -> f32 {
+        self.longest_m
+    }
+
+    /// The seconds after which one action that recognises no landmark counts as lost:
+    /// `cfg.leg_cap_s`, or more on a maze whose longest action would take the robot
+    /// longer at [`LOST_SLOWEST_M_PER_S`].
+    pub fn leg_cap_s(&self, cfg: &crate::HlConfig) -> f32 {
+        cfg.leg_cap_s.max(self.longest_action_m() / LOST_SLOWEST_M_PER_S)
     }
 
     /// The true outcome of action `a` in state `s` over the maze without blocks.
