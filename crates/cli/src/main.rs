@@ -10,6 +10,8 @@ mod dynamic;
 mod generate;
 mod gridworld;
 mod hl_svg;
+#[cfg(feature = "localise")]
+mod localise;
 mod output;
 mod skills;
 mod svg;
@@ -50,6 +52,9 @@ enum Command {
     Unseen(unseen::Args),
     /// Low-level skills (ch. 3): train, evaluate, compare learners.
     Skills(skills::Args),
+    /// Appendix B: localise a Khepera IV from its range readings (collect, train, eval).
+    #[cfg(feature = "localise")]
+    Localise(localise::Args),
 }
 
 fn main() {
@@ -64,6 +69,8 @@ fn main() {
         Command::Dynamic(args) => dynamic::run(args),
         Command::Unseen(args) => unseen::run(args),
         Command::Skills(args) => skills::run(args),
+        #[cfg(feature = "localise")]
+        Command::Localise(args) => localise::run(args),
     };
     std::process::exit(output::finish(cli.json, result));
 }

@@ -2,7 +2,9 @@
 //! GP2Y0A41SK0F rays cast with parry2d against the walls near the robot only, the
 //! voltage model (Eq. A.6 inverted, Gaussian noise of 0.5 % of the voltage, converted
 //! back with Eq. A.6), wheel slip, collision stop and count, 16 ms physics sub-steps
-//! under a 64 ms control step, and the supervisor's pose get/set.
+//! under a 64 ms control step, and the supervisor's pose get/set. Beside it, through the
+//! same machinery ([`Platform`]), the Khepera IV of Appendix B ([`KheperaConfig`]): a
+//! 140.8 mm body, eight infrared and five ultrasonic sensors as Webots lookup tables.
 //!
 //! Build a [`Sim`] from a validated [`maze::Maze`], drive it with [`Sim::step`] and read
 //! [`Sim::readings`]. One seed gives one run, natively and in wasm alike (PCG32, `libm`
@@ -16,8 +18,14 @@ mod sim;
 mod walls;
 
 pub use noise::Gaussian;
-pub use robot::{EPuck, Pose, SimConfig, wrap_angle};
-pub use sensor::{SENSOR_ANGLES, SENSOR_COUNT, SharpSensor, eq_a6_cm, inverse_eq_a6_cm};
+pub use robot::{
+    DiffDrive, EPuck, KHEPERA_IR_COUNT, KHEPERA_SENSOR_ANGLES, KHEPERA_SENSOR_COUNT, KheperaConfig,
+    Mount, Platform, Pose, SimConfig, wrap_angle,
+};
+pub use sensor::{
+    KHEPERA_IR_TABLE, KHEPERA_US_TABLE, LookupSensor, RangeSensor, SENSOR_ANGLES, SENSOR_COUNT,
+    SharpSensor, eq_a6_cm, inverse_eq_a6_cm, measure,
+};
 pub use sim::{Sim, SimError, StepOutcome};
 
 use parry2d::math::Vector;
@@ -25,7 +33,7 @@ use walls::Walls;
 
 /// The simulator's view of a maze: its physical walls (blocked cells included), bucketed
 /// per cell for the reaches `config` needs.
-fn walls_of(maze: &maze::Maze, config: &SimConfig) -> Walls {
+fn walls_of<C: Platform>(maze: &maze::Maze, config: &C) -> Walls {
     let (cols, rows) = (maze.cols(), maze.rows());
     let solid = (0..rows)
         .flat_map(|row| (0..cols).map(move |col| maze::Cell::new(col, row)))
@@ -52,11 +60,24 @@ fn initial_pose(maze: &maze::Maze) -> Pose {
     Pose::new(x, y, 0.0)
 }
 
-impl Sim {
+impl<C: Platform> Sim<C> {
     /// A simulator of `maze` with the robot at the maze's first start (or its first open
     /// cell, heading east), random draws from `Pcg32::seed_from_u64(seed)`.
-    pub fn new(maze: &maze::Maze, config: SimConfig, seed: u64) -> Sim {
+    pub fn new(maze: &maze::Maze, config: C, seed: u64) -> Sim<C> {
         Sim::from_walls(walls_of(maze, &config), config, seed, initial_pose(maze))
+    }
+
+    /// A simulator in an empty square room of `side` metres (Appendix B's arena: no maze
+    /// file can hold it, corridors being one cell wide): walls on the four sides of
+    /// `[0, side]²`, the robot at the centre heading east.
+    pub fn room(side: f32, config: C, seed: u64) -> Sim<C> {
+        let side = if side.is_finite() && side > 0.0 { side } else { 1.0 };
+        let v = Vector::new;
+        let (o, a, b, c) = (v(0.0, 0.0), v(side, 0.0), v(side, side), v(0.0, side));
+        let segments = [(o, a), (a, b), (b, c), (c, o)];
+        let (ray, body) = Sim::reaches(&config);
+        let walls = Walls::new(1, 1, side, vec![false], &segments, ray, body);
+        Sim::from_walls(walls, config, seed, Pose::new(side / 2.0, side / 2.0, 0.0))
     }
 
     /// Rebuilds the walls from `maze` (e.g. blocked cells changed), keeping the pose,

@@ -1,7 +1,13 @@
-//! The E-puck's constants, its pose, and the simulator configuration (thesis §3.1.1–3.1.2,
-//! DESIGN §4).
+//! The robots' constants, their pose, and the simulator configurations (thesis §3.1.1–3.1.2,
+//! DESIGN §4): the E-puck's [`SimConfig`] and the Khepera IV's [`KheperaConfig`] (Appendix B),
+//! both differential-drive disks ([`DiffDrive`]) that the one simulator drives through the
+//! [`Platform`] trait.
 
-use crate::sensor::SharpSensor;
+use core::f32::consts::{FRAC_1_SQRT_2, FRAC_PI_2, FRAC_PI_4, PI};
+
+use crate::sensor::{
+    KHEPERA_IR_TABLE, KHEPERA_US_TABLE, LookupSensor, RangeSensor, SENSOR_DIRS, SharpSensor,
+};
 
 /// A robot pose in the world frame: centre `(x, y)` in metres (x east, y north, origin
 /// at the grid's south-west corner) and heading `theta` in radians, counter-clockwise
@@ -38,27 +44,42 @@ pub fn wrap_angle(theta: f32) -> f32 {
     t
 }
 
-/// The GCTronic E-puck's geometry and motor limit (§3.1.2).
+/// A differential-drive disk robot's geometry and motor limit: the E-puck
+/// ([`DiffDrive::EPUCK`], its `Default`) or the Khepera IV ([`DiffDrive::KHEPERA_IV`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct EPuck {
-    /// Body radius, metres (diameter 71 mm → 0.0355).
+pub struct DiffDrive {
+    /// Body radius, metres (E-puck: diameter 71 mm → 0.0355).
     pub body_radius: f32,
-    /// Wheel radius, metres (0.0205, the Webots E-puck model).
+    /// Wheel radius, metres (E-puck: 0.0205, the Webots E-puck model).
     pub wheel_radius: f32,
-    /// Distance between the wheels, metres (52 mm → 0.052).
+    /// Distance between the wheels, metres (E-puck: 52 mm → 0.052).
     pub axle: f32,
-    /// Wheel speed limit, rad/s (6.14).
+    /// Wheel speed limit, rad/s (E-puck: 6.14).
     pub max_wheel_speed: f32,
 }
 
-impl Default for EPuck {
-    /// Thesis §3.1.2: diameter 71 mm, wheel separation 52 mm, 6.14 rad/s.
+/// The E-puck's geometry under its historical name.
+pub type EPuck = DiffDrive;
+
+impl Default for DiffDrive {
+    /// The E-puck ([`DiffDrive::EPUCK`]).
     fn default() -> Self {
-        EPuck { body_radius: 0.0355, wheel_radius: 0.0205, axle: 0.052, max_wheel_speed: 6.14 }
+        DiffDrive::EPUCK
     }
 }
 
-impl EPuck {
+impl DiffDrive {
+    /// The GCTronic E-puck, thesis §3.1.2: diameter 71 mm, wheel separation 52 mm,
+    /// 6.14 rad/s.
+    pub const EPUCK: DiffDrive =
+        DiffDrive { body_radius: 0.0355, wheel_radius: 0.0205, axle: 0.052, max_wheel_speed: 6.14 };
+
+    /// The K-Team Khepera IV: diameter 140.8 mm and wheel separation 105.4 mm (thesis
+    /// §3.1.2); wheel radius 21 mm and wheel speed limit 47.61 rad/s (≈ 1.0 m/s) as in
+    /// Webots' `Khepera4.proto`, the model the thesis' Appendix B ran.
+    pub const KHEPERA_IV: DiffDrive =
+        DiffDrive { body_radius: 0.0704, wheel_radius: 0.021, axle: 0.1054, max_wheel_speed: 47.61 };
+
     /// Forward speed (m/s) and turn rate (rad/s) of the wheel speeds `(left, right)` in
     /// rad/s: `v = r(ωR + ωL)/2`, `ω = r(ωR − ωL)/axle`.
     pub fn body_velocity(&self, left: f32, right: f32) -> (f32, f32) {
@@ -71,7 +92,7 @@ impl EPuck {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SimConfig {
     /// The robot.
-    pub robot: EPuck,
+    pub robot: DiffDrive,
     /// The six Sharp sensors (all alike).
     pub sensor: SharpSensor,
     /// Physics sub-step, seconds (Webots `basicTimeStep` = 16 ms, §3.1.1). Collisions are
@@ -94,7 +115,7 @@ impl Default for SimConfig {
     /// slip on.
     fn default() -> Self {
         SimConfig {
-            robot: EPuck::default(),
+            robot: DiffDrive::EPUCK,
             sensor: SharpSensor::default(),
             physics_dt: 0.016,
             substeps: 4,
@@ -118,6 +139,266 @@ impl SimConfig {
     /// The farthest the body centre can move in one physics sub-step, metres.
     pub fn max_substep_travel(&self) -> f32 {
         self.robot.max_wheel_speed.abs() * self.robot.wheel_radius.abs() * self.physics_dt.abs()
+    }
+}
+
+/// One range sensor as mounted on a robot: its direction relative to the heading, as
+/// `(cos, sin)`, and how far from the body centre it sits along that direction, metres.
+/// The ray starts at the centre; the sensor reads the distance beyond its mount.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Mount {
+    /// `(cos, sin)` of the sensor's angle, counter-clockwise from the heading.
+    pub dir: (f32, f32),
+    /// Distance from the body centre to the sensor, metres (0 for the E-puck's rays).
+    pub offset: f32,
+}
+
+impl Mount {
+    /// A sensor at `angle` (radians, counter-clockwise from the heading), `offset` metres
+    /// out from the centre.
+    pub fn at(angle: f32, offset: f32) -> Mount {
+        let (s, c) = libm::sincosf(angle);
+        Mount { dir: (c, s), offset }
+    }
+}
+
+/// What the simulator needs of a robot configuration: the body, the physics step and slip,
+/// and a fixed set of range sensors. The E-puck ([`SimConfig`]) and the Khepera IV
+/// ([`KheperaConfig`]) implement it; [`crate::Sim`] is generic over it, so both robots go
+/// through one kinematics, one collision stop, one ray caster and one noise stream.
+pub trait Platform: Clone + core::fmt::Debug {
+    /// One `f32` per sensor (`[f32; N]`).
+    type Values: Copy + core::fmt::Debug + PartialEq + AsRef<[f32]> + AsMut<[f32]>;
+    /// One world point per sensor (`[(f32, f32); N]`).
+    type Points: Copy + core::fmt::Debug + AsMut<[(f32, f32)]>;
+    /// Are the readings distances in metres (then rays are drawn to them)?
+    const READINGS_ARE_DISTANCES: bool;
+    /// `v` for every sensor.
+    fn values(v: f32) -> Self::Values;
+    /// `p` for every sensor.
+    fn points(p: (f32, f32)) -> Self::Points;
+    /// The body.
+    fn body(&self) -> &DiffDrive;
+    /// Physics sub-step, seconds.
+    fn physics_dt(&self) -> f32;
+    /// Physics sub-steps per control step.
+    fn substeps(&self) -> u32;
+    /// Wheel slip σ (fraction of the command), 0 = off.
+    fn slip_sigma(&self) -> f32;
+    /// Where sensor `i` sits.
+    fn mount(&self, i: usize) -> Mount;
+    /// The longest distance sensor `i` reports, metres beyond its mount.
+    fn max_range(&self, i: usize) -> f32;
+    /// Does sensor `i` need the wall's incidence (a sonar)? Then its ray cast also finds
+    /// the wall normal.
+    fn needs_incidence(&self, _i: usize) -> bool {
+        false
+    }
+    /// The reach a ray needs from the body centre: the largest `offset + max_range`.
+    fn ray_reach(&self) -> f32 {
+        let n = Self::values(0.0).as_ref().len();
+        (0..n).map(|i| self.mount(i).offset + self.max_range(i)).fold(0.0, f32::max)
+    }
+    /// Sensor `i`'s measurement of a wall `distance` metres beyond its mount (the ray's
+    /// `incidence` cosine with the wall normal, 1 = head-on): `(true distance clipped to
+    /// the range, noisy raw signal, reading)`. Noise draws come from `gauss` over `rng`.
+    fn measure(
+        &self,
+        i: usize,
+        distance: f32,
+        incidence: f32,
+        gauss: &mut crate::Gaussian,
+        rng: &mut rand_pcg::Pcg32,
+    ) -> (f32, f32, f32);
+}
+
+impl Platform for SimConfig {
+    type Values = [f32; 6];
+    type Points = [(f32, f32); 6];
+    const READINGS_ARE_DISTANCES: bool = true;
+    fn values(v: f32) -> [f32; 6] {
+        [v; 6]
+    }
+    fn points(p: (f32, f32)) -> [(f32, f32); 6] {
+        [p; 6]
+    }
+    fn body(&self) -> &DiffDrive {
+        &self.robot
+    }
+    fn physics_dt(&self) -> f32 {
+        self.physics_dt
+    }
+    fn substeps(&self) -> u32 {
+        self.substeps
+    }
+    fn slip_sigma(&self) -> f32 {
+        self.slip_sigma
+    }
+    fn mount(&self, i: usize) -> Mount {
+        Mount { dir: SENSOR_DIRS[i], offset: 0.0 }
+    }
+    fn max_range(&self, _: usize) -> f32 {
+        self.sensor.max_range
+    }
+    fn measure(
+        &self,
+        _: usize,
+        distance: f32,
+        incidence: f32,
+        gauss: &mut crate::Gaussian,
+        rng: &mut rand_pcg::Pcg32,
+    ) -> (f32, f32, f32) {
+        crate::sensor::measure(&self.sensor, self.voltage_noise, distance, incidence, gauss, rng)
+    }
+}
+
+/// Number of Khepera IV range sensors used here: 8 infrared + 5 ultrasonic (Appendix B).
+pub const KHEPERA_SENSOR_COUNT: usize = 13;
+
+/// Number of Khepera IV infrared proximity sensors around the body.
+pub const KHEPERA_IR_COUNT: usize = 8;
+
+/// Khepera IV sensor directions relative to the heading, radians, in index order: the
+/// eight infrared sensors every 45° counter-clockwise from the front (front, front-left,
+/// left, rear-left, rear, rear-right, right, front-right), then the five ultrasonic
+/// sensors over the front half (front, front-left, left, right, front-right). K-Team's
+/// Khepera IV user manual places them so (IR every 45° around the body, US at 0°, ±45°,
+/// ±90°); the Webots `Khepera4.proto` mounts agree.
+pub const KHEPERA_SENSOR_ANGLES: [f32; KHEPERA_SENSOR_COUNT] = [
+    0.0,
+    FRAC_PI_4,
+    FRAC_PI_2,
+    3.0 * FRAC_PI_4,
+    PI,
+    -3.0 * FRAC_PI_4,
+    -FRAC_PI_2,
+    -FRAC_PI_4,
+    0.0,
+    FRAC_PI_4,
+    FRAC_PI_2,
+    -FRAC_PI_2,
+    -FRAC_PI_4,
+];
+
+/// `(cos, sin)` of [`KHEPERA_SENSOR_ANGLES`], written out so that no trigonometry runs.
+const KHEPERA_DIRS: [(f32, f32); KHEPERA_SENSOR_COUNT] = [
+    (1.0, 0.0),
+    (FRAC_1_SQRT_2, FRAC_1_SQRT_2),
+    (0.0, 1.0),
+    (-FRAC_1_SQRT_2, FRAC_1_SQRT_2),
+    (-1.0, 0.0),
+    (-FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
+    (0.0, -1.0),
+    (FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
+    (1.0, 0.0),
+    (FRAC_1_SQRT_2, FRAC_1_SQRT_2),
+    (0.0, 1.0),
+    (0.0, -1.0),
+    (FRAC_1_SQRT_2, -FRAC_1_SQRT_2),
+];
+
+/// The simulated Khepera IV of Appendix B: the same simulator as the E-puck's (kinematics,
+/// collision stop, ray casts, Gaussian noise stream), a bigger body and thirteen range
+/// sensors. Readings are the devices' raw values, as a Webots controller gets them:
+/// infrared in counts (0–1023, high = near), ultrasonic in metres (0.25–2 m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct KheperaConfig {
+    /// The robot ([`DiffDrive::KHEPERA_IV`]).
+    pub robot: DiffDrive,
+    /// The eight infrared proximity sensors (all alike).
+    pub ir: LookupSensor,
+    /// The five ultrasonic sensors (all alike).
+    pub us: LookupSensor,
+    /// Distance from the body centre to every sensor, metres (0.07: Webots' mounts at
+    /// 70 mm, on the shell of the 140.8 mm body).
+    pub sensor_offset: f32,
+    /// Physics sub-step, seconds (16 ms as for the E-puck, §3.1.1).
+    pub physics_dt: f32,
+    /// Physics sub-steps per control step (4 → 64 ms).
+    pub substeps: u32,
+    /// Scales every sensor's noise σ (1 = the tables' noise, 0 = noiseless).
+    pub noise_scale: f32,
+    /// Wheel slip σ, as for the E-puck (0.02).
+    pub slip_sigma: f32,
+}
+
+impl Default for KheperaConfig {
+    /// The Khepera IV with the Webots sensor tables, noise and slip on.
+    fn default() -> Self {
+        KheperaConfig {
+            robot: DiffDrive::KHEPERA_IV,
+            ir: LookupSensor { table: KHEPERA_IR_TABLE, max_incidence: None },
+            us: LookupSensor { table: KHEPERA_US_TABLE, max_incidence: Some(libm::cosf(PI / 8.0)) },
+            sensor_offset: 0.07,
+            physics_dt: 0.016,
+            substeps: 4,
+            noise_scale: 1.0,
+            slip_sigma: 0.02,
+        }
+    }
+}
+
+impl KheperaConfig {
+    /// The default with sensor noise and wheel slip off.
+    pub fn noiseless() -> Self {
+        KheperaConfig { noise_scale: 0.0, slip_sigma: 0.0, ..KheperaConfig::default() }
+    }
+
+    /// Duration of one control step, seconds.
+    pub fn control_dt(&self) -> f32 {
+        self.substeps as f32 * self.physics_dt
+    }
+
+    /// Is sensor `i` an infrared one (else ultrasonic)?
+    pub fn is_infrared(i: usize) -> bool {
+        i < KHEPERA_IR_COUNT
+    }
+
+    fn sensor(&self, i: usize) -> &LookupSensor {
+        if Self::is_infrared(i) { &self.ir } else { &self.us }
+    }
+}
+
+impl Platform for KheperaConfig {
+    type Values = [f32; KHEPERA_SENSOR_COUNT];
+    type Points = [(f32, f32); KHEPERA_SENSOR_COUNT];
+    const READINGS_ARE_DISTANCES: bool = false;
+    fn values(v: f32) -> Self::Values {
+        [v; KHEPERA_SENSOR_COUNT]
+    }
+    fn points(p: (f32, f32)) -> Self::Points {
+        [p; KHEPERA_SENSOR_COUNT]
+    }
+    fn body(&self) -> &DiffDrive {
+        &self.robot
+    }
+    fn physics_dt(&self) -> f32 {
+        self.physics_dt
+    }
+    fn substeps(&self) -> u32 {
+        self.substeps
+    }
+    fn slip_sigma(&self) -> f32 {
+        self.slip_sigma
+    }
+    fn mount(&self, i: usize) -> Mount {
+        Mount { dir: KHEPERA_DIRS[i % KHEPERA_SENSOR_COUNT], offset: self.sensor_offset }
+    }
+    fn max_range(&self, i: usize) -> f32 {
+        self.sensor(i).max_range()
+    }
+    fn needs_incidence(&self, i: usize) -> bool {
+        self.sensor(i).needs_incidence()
+    }
+    fn measure(
+        &self,
+        i: usize,
+        distance: f32,
+        incidence: f32,
+        gauss: &mut crate::Gaussian,
+        rng: &mut rand_pcg::Pcg32,
+    ) -> (f32, f32, f32) {
+        crate::sensor::measure(self.sensor(i), self.noise_scale, distance, incidence, gauss, rng)
     }
 }
 

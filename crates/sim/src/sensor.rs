@@ -1,4 +1,6 @@
-//! The Sharp GP2Y0A41SK0F infrared range sensor (thesis §3.1.2, Appendix A).
+//! The range sensors: the E-puck's Sharp GP2Y0A41SK0F infrared sensor (thesis §3.1.2,
+//! Appendix A) and the Khepera IV's infrared and ultrasonic sensors (Appendix B) as
+//! lookup tables, behind one [`RangeSensor`] trait and one noise model ([`measure`]).
 //!
 //! The robot carries six of them, at [`SENSOR_ANGLES`] relative to its heading. The
 //! simulator knows the true distance to the nearest wall along each ray; it turns that
@@ -115,6 +117,162 @@ impl SharpSensor {
     /// the range.
     pub fn distance_from_voltage(&self, voltage: f32) -> f32 {
         self.clip(eq_a6_cm(voltage) * 0.01)
+    }
+}
+
+/// A range sensor model: the true distance beyond the sensor's mount becomes the raw
+/// signal the device outputs, Gaussian noise proportional to that signal is added, and the
+/// robot turns the noisy signal into its reading.
+pub trait RangeSensor {
+    /// The longest distance the sensor reports, metres.
+    fn max_range(&self) -> f32;
+    /// A true distance clipped to the sensor's range; NaN reads as the maximum.
+    fn clip(&self, distance: f32) -> f32;
+    /// The noiseless raw signal at a (clipped) distance.
+    fn signal(&self, distance: f32) -> f32;
+    /// σ of the signal noise as a fraction of the signal at `distance`, before the
+    /// configuration's noise scale (the Sharp sensor: 1, the scale is its 0.5 %).
+    fn noise_fraction(&self, distance: f32) -> f32;
+    /// What the robot reads from a noisy signal.
+    fn reading(&self, signal: f32) -> f32;
+    /// Is the echo lost at this incidence (cosine between ray and wall normal)? Only a
+    /// sonar loses echoes; it then reports its maximum range.
+    fn lost(&self, _incidence: f32) -> bool {
+        false
+    }
+    /// Does [`RangeSensor::lost`] need the incidence (a ray cast that also finds the
+    /// wall normal)?
+    fn needs_incidence(&self) -> bool {
+        false
+    }
+}
+
+impl RangeSensor for SharpSensor {
+    fn max_range(&self) -> f32 {
+        self.max_range
+    }
+    fn clip(&self, distance: f32) -> f32 {
+        SharpSensor::clip(self, distance)
+    }
+    fn signal(&self, distance: f32) -> f32 {
+        self.voltage_at(distance)
+    }
+    fn noise_fraction(&self, _: f32) -> f32 {
+        1.0
+    }
+    fn reading(&self, signal: f32) -> f32 {
+        self.distance_from_voltage(signal)
+    }
+}
+
+/// One measurement by any sensor model, the one noise model for every robot: clip the
+/// distance, take the signal (at the maximum range if the echo is lost), add
+/// `N(0, (scale · noise_fraction · signal)²)` unless that σ factor is 0 (then no draw is
+/// made), read. Returns `(clipped true distance, noisy signal, reading)`.
+pub fn measure<S: RangeSensor + ?Sized>(
+    sensor: &S,
+    scale: f32,
+    distance: f32,
+    incidence: f32,
+    gauss: &mut crate::Gaussian,
+    rng: &mut rand_pcg::Pcg32,
+) -> (f32, f32, f32) {
+    let d = sensor.clip(distance);
+    let at = if sensor.lost(incidence) { sensor.max_range() } else { d };
+    let mut v = sensor.signal(at);
+    let frac = scale * sensor.noise_fraction(at);
+    if frac != 0.0 {
+        v += frac * v * gauss.sample(rng);
+    }
+    (d, v, sensor.reading(v))
+}
+
+/// A sensor given by a Webots-style lookup table: rows `(distance m, response, noise σ as
+/// a fraction of the response)`, distances increasing; linear interpolation between rows,
+/// clipped to the first and last distance. The reading is the raw response. With
+/// `max_incidence = Some(c)` it is a sonar: a ray meeting the wall with an incidence
+/// cosine below `c` is lost and reads the last row (Webots' sonar, π/8).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LookupSensor {
+    /// The table; at least one row, distances strictly increasing.
+    pub table: &'static [(f32, f32, f32)],
+    /// Sonar echo loss: the smallest incidence cosine that still returns.
+    pub max_incidence: Option<f32>,
+}
+
+/// The Khepera IV infrared proximity sensor (long-range mode), Webots'
+/// `Khepera4InfraredSensor.proto`: 1023 counts touching the wall down to 120 at 20 cm,
+/// noise σ 0.5 % at 1 cm rising to 10 % at 20 cm. K-Team's Khepera IV user manual gives
+/// the same order of range for these TCRT-type reflective sensors (a few mm to about
+/// 20–25 cm).
+pub const KHEPERA_IR_TABLE: &[(f32, f32, f32)] = &[
+    (0.0, 1023.0, 0.0),
+    (0.01, 1010.0, 0.005),
+    (0.02, 1000.0, 0.01),
+    (0.03, 990.0, 0.015),
+    (0.04, 800.0, 0.02),
+    (0.05, 500.0, 0.025),
+    (0.06, 400.0, 0.03),
+    (0.07, 350.0, 0.035),
+    (0.08, 280.0, 0.04),
+    (0.09, 250.0, 0.055),
+    (0.1, 220.0, 0.05),
+    (0.15, 180.0, 0.075),
+    (0.2, 120.0, 0.1),
+];
+
+/// The Khepera IV ultrasonic sensor, Webots' `Khepera4.proto`: the distance itself from
+/// 0.25 to 2 m (K-Team's user manual: 25 cm – 2 m), noise σ 8 % at 0.25 m falling to 1 %
+/// at 2 m.
+pub const KHEPERA_US_TABLE: &[(f32, f32, f32)] = &[(0.25, 0.25, 0.08), (2.0, 2.0, 0.01)];
+
+impl LookupSensor {
+    /// The table row pair around `d` and the interpolation weight of the upper one.
+    fn locate(&self, d: f32) -> ((f32, f32, f32), (f32, f32, f32), f32) {
+        let t = self.table;
+        let (Some(&first), Some(&last)) = (t.first(), t.last()) else {
+            return ((0.0, 0.0, 0.0), (0.0, 0.0, 0.0), 0.0);
+        };
+        if d <= first.0 {
+            return (first, first, 0.0);
+        }
+        for w in t.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            if d <= b.0 {
+                let span = b.0 - a.0;
+                let u = if span > 0.0 { (d - a.0) / span } else { 1.0 };
+                return (a, b, u);
+            }
+        }
+        (last, last, 0.0)
+    }
+}
+
+impl RangeSensor for LookupSensor {
+    fn max_range(&self) -> f32 {
+        self.table.last().map_or(0.0, |r| r.0)
+    }
+    fn clip(&self, distance: f32) -> f32 {
+        let lo = self.table.first().map_or(0.0, |r| r.0);
+        let hi = self.max_range();
+        if distance.is_nan() { hi } else { distance.clamp(lo, hi) }
+    }
+    fn signal(&self, distance: f32) -> f32 {
+        let (a, b, u) = self.locate(distance);
+        a.1 + (b.1 - a.1) * u
+    }
+    fn noise_fraction(&self, distance: f32) -> f32 {
+        let (a, b, u) = self.locate(distance);
+        a.2 + (b.2 - a.2) * u
+    }
+    fn reading(&self, signal: f32) -> f32 {
+        signal
+    }
+    fn lost(&self, incidence: f32) -> bool {
+        self.max_incidence.is_some_and(|c| incidence < c)
+    }
+    fn needs_incidence(&self) -> bool {
+        self.max_incidence.is_some()
     }
 }
 

@@ -1,19 +1,20 @@
-//! The simulator proper: one E-puck in one maze, stepped by wheel-speed commands.
+//! The simulator proper: one robot (the E-puck by default, or any [`Platform`] such as
+//! the Khepera IV) in one maze, stepped by wheel-speed commands.
 //!
 //! A control step (64 ms by default) draws the wheel slip, integrates the exact
 //! differential-drive arc over each physics sub-step (16 ms), stops a sub-step's move at
 //! contact when the body would overlap a wall (the rotation still applies; the step
-//! counts as a collision), and finally senses: six rays from the body centre, their
-//! true distances turned into voltages by the inverse of Eq. A.6, noise added, and
-//! converted back by Eq. A.6 into what the robot reads. Nothing here allocates.
+//! counts as a collision), and finally senses: one ray per sensor from the body centre,
+//! its true distance beyond the sensor's mount turned into the raw signal (for the
+//! E-puck: a voltage by the inverse of Eq. A.6), noise added, and converted into what
+//! the robot reads (Eq. A.6 back to a distance). Nothing here allocates.
 
 use parry2d::math::Vector;
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
 
 use crate::noise::Gaussian;
-use crate::robot::{Pose, SimConfig, wrap_angle};
-use crate::sensor::{SENSOR_COUNT, SENSOR_DIRS};
+use crate::robot::{Platform, Pose, SimConfig, wrap_angle};
 use crate::walls::Walls;
 
 /// Bisection iterations that locate the contact point of a blocked sub-step move
@@ -66,15 +67,16 @@ pub struct StepOutcome {
     pub collided: bool,
 }
 
-/// One simulated E-puck in one maze (see the module doc).
+/// One simulated robot in one maze (see the module doc): `Sim` alone is the E-puck,
+/// `Sim<KheperaConfig>` the Khepera IV.
 #[derive(Clone, Debug)]
-pub struct Sim {
-    config: SimConfig,
+pub struct Sim<C: Platform = SimConfig> {
+    config: C,
     walls: Walls,
     pose: Pose,
-    readings: [f32; SENSOR_COUNT],
-    voltages: [f32; SENSOR_COUNT],
-    true_distances: [f32; SENSOR_COUNT],
+    readings: C::Values,
+    voltages: C::Values,
+    true_distances: C::Values,
     rng: Pcg32,
     gauss: Gaussian,
     physics_steps: u64,
@@ -94,17 +96,17 @@ fn clamp_speed(w: f32, max: f32) -> f32 {
     if w.is_nan() { 0.0 } else { w.clamp(-max, max) }
 }
 
-impl Sim {
+impl<C: Platform> Sim<C> {
     /// A simulator over `walls` with the robot at `pose`. A pose `set_pose` would refuse
     /// is kept anyway (the robot then cannot translate until teleported).
-    pub(crate) fn from_walls(walls: Walls, config: SimConfig, seed: u64, pose: Pose) -> Sim {
+    pub(crate) fn from_walls(walls: Walls, config: C, seed: u64, pose: Pose) -> Sim<C> {
         let mut sim = Sim {
+            readings: C::values(config.max_range(0)),
+            voltages: C::values(0.0),
+            true_distances: C::values(config.max_range(0)),
             config,
             walls,
             pose,
-            readings: [config.sensor.max_range; SENSOR_COUNT],
-            voltages: [0.0; SENSOR_COUNT],
-            true_distances: [config.sensor.max_range; SENSOR_COUNT],
             rng: Pcg32::seed_from_u64(seed),
             gauss: Gaussian::new(),
             physics_steps: 0,
@@ -119,9 +121,11 @@ impl Sim {
     }
 
     /// The per-cell reaches a configuration needs: `(ray, body)` in metres.
-    pub(crate) fn reaches(config: &SimConfig) -> (f32, f32) {
-        let ray = config.sensor.max_range + REACH_MARGIN;
-        let body = config.robot.body_radius + config.max_substep_travel() + REACH_MARGIN;
+    pub(crate) fn reaches(config: &C) -> (f32, f32) {
+        let ray = config.ray_reach() + REACH_MARGIN;
+        let robot = config.body();
+        let travel = robot.max_wheel_speed.abs() * robot.wheel_radius.abs() * config.physics_dt().abs();
+        let body = robot.body_radius + travel + REACH_MARGIN;
         (ray, body)
     }
 
@@ -145,7 +149,7 @@ impl Sim {
             return Err(SimError::NotFinite { x, y, theta });
         }
         let clearance = self.walls.clearance(x, y).ok_or(SimError::NotInOpenCell { x, y })?;
-        let radius = self.config.robot.body_radius;
+        let radius = self.config.body().body_radius;
         if clearance < radius {
             return Err(SimError::Overlap { x, y, clearance, radius });
         }
@@ -158,14 +162,14 @@ impl Sim {
     pub fn fits(&self, x: f32, y: f32) -> bool {
         x.is_finite()
             && y.is_finite()
-            && self.walls.clearance(x, y).is_some_and(|c| c >= self.config.robot.body_radius)
+            && self.walls.clearance(x, y).is_some_and(|c| c >= self.config.body().body_radius)
     }
 
     /// One control step: wheel speeds `left`, `right` in rad/s (clamped to the motor
     /// limit; NaN means 0), slip drawn once, `substeps` physics sub-steps, then sensing.
     pub fn step(&mut self, left: f32, right: f32) -> StepOutcome {
         let (l, r) = self.command(left, right);
-        let collided = self.integrate(l, r, self.config.substeps);
+        let collided = self.integrate(l, r, self.config.substeps());
         self.sense();
         self.steps += 1;
         if collided {
@@ -190,43 +194,49 @@ impl Sim {
 
     /// The whole physics sub-steps [`Sim::run_for`] takes for `seconds`.
     pub fn substeps_for(&self, seconds: f32) -> u32 {
-        let n = libm::roundf(seconds / self.config.physics_dt);
+        let n = libm::roundf(seconds / self.config.physics_dt());
         if n.is_finite() && n > 0.0 { n.min(u32::MAX as f32) as u32 } else { 0 }
     }
 
-    /// What the robot sees: per sensor (index order of [`crate::SENSOR_ANGLES`]), the
-    /// distance in metres that Eq. A.6 gives for the noisy voltage, clipped to the range.
-    pub fn readings(&self) -> &[f32; SENSOR_COUNT] {
+    /// What the robot sees, per sensor in the platform's index order. The E-puck
+    /// ([`crate::SENSOR_ANGLES`]): the distance in metres that Eq. A.6 gives for the noisy
+    /// voltage, clipped to the range. The Khepera IV ([`crate::KHEPERA_SENSOR_ANGLES`]):
+    /// the raw device values (infrared counts, ultrasonic metres).
+    pub fn readings(&self) -> &C::Values {
         &self.readings
     }
 
-    /// The noisy sensor voltages the readings were converted from.
-    pub fn voltages(&self) -> &[f32; SENSOR_COUNT] {
+    /// The noisy raw signals the readings were converted from (the E-puck's voltages).
+    pub fn voltages(&self) -> &C::Values {
         &self.voltages
     }
 
-    /// The noiseless geometric ranges, clipped to the sensor range (supervisor and
-    /// evaluation use only).
-    pub fn true_distances(&self) -> [f32; SENSOR_COUNT] {
+    /// The noiseless geometric ranges beyond each sensor's mount, clipped to the sensor
+    /// range (supervisor and evaluation use only).
+    pub fn true_distances(&self) -> C::Values {
         self.true_distances
     }
 
-    /// World-frame end points `(x, y)` of the six rays at the robot's readings (for
-    /// drawing; they start at the body centre, [`Sim::pose`]).
-    pub fn ray_ends(&self) -> [(f32, f32); SENSOR_COUNT] {
+    /// World-frame end points `(x, y)` of the rays at the robot's true distances for a
+    /// platform whose readings are not distances, at its readings otherwise (the E-puck;
+    /// for drawing; they start at the body centre, [`Sim::pose`]).
+    pub fn ray_ends(&self) -> C::Points {
         let Pose { x, y, theta } = self.pose;
         let (s, c) = libm::sincosf(theta);
-        let mut out = [(x, y); SENSOR_COUNT];
-        for (i, &(dc, ds)) in SENSOR_DIRS.iter().enumerate() {
-            let d = self.readings[i];
-            out[i] = (x + d * (c * dc - s * ds), y + d * (s * dc + c * ds));
+        let mut out = C::points((x, y));
+        let readings = self.readings.as_ref();
+        for (i, end) in out.as_mut().iter_mut().enumerate() {
+            let m = self.config.mount(i);
+            let (dc, ds) = m.dir;
+            let d = m.offset + if C::READINGS_ARE_DISTANCES { readings[i] } else { self.true_distances.as_ref()[i] };
+            *end = (x + d * (c * dc - s * ds), y + d * (s * dc + c * ds));
         }
         out
     }
 
     /// Simulated time since construction, seconds.
     pub fn time_s(&self) -> f64 {
-        self.physics_steps as f64 * self.config.physics_dt as f64
+        self.physics_steps as f64 * self.config.physics_dt() as f64
     }
 
     /// Control steps (or `run_for` calls) in which a move was stopped at a wall.
@@ -245,7 +255,7 @@ impl Sim {
     }
 
     /// The configuration.
-    pub fn config(&self) -> &SimConfig {
+    pub fn config(&self) -> &C {
         &self.config
     }
 
@@ -256,9 +266,9 @@ impl Sim {
 
     /// Clamps the command and applies this step's slip.
     fn command(&mut self, left: f32, right: f32) -> (f32, f32) {
-        let max = self.config.robot.max_wheel_speed;
+        let max = self.config.body().max_wheel_speed;
         let (mut l, mut r) = (clamp_speed(left, max), clamp_speed(right, max));
-        let sigma = self.config.slip_sigma;
+        let sigma = self.config.slip_sigma();
         if sigma != 0.0 {
             l = clamp_speed(l * (1.0 + sigma * self.gauss.sample(&mut self.rng)), max);
             r = clamp_speed(r * (1.0 + sigma * self.gauss.sample(&mut self.rng)), max);
@@ -269,9 +279,9 @@ impl Sim {
     /// `n` physics sub-steps at constant wheel speeds; returns whether a move was
     /// stopped at contact.
     fn integrate(&mut self, left: f32, right: f32, n: u32) -> bool {
-        let (v, w) = self.config.robot.body_velocity(left, right);
-        let dt = self.config.physics_dt;
-        let radius = self.config.robot.body_radius;
+        let (v, w) = self.config.body().body_velocity(left, right);
+        let dt = self.config.physics_dt();
+        let radius = self.config.body().body_radius;
         // Exact arc: the chord of length v·dt·sinc(ω·dt/2), along the mid-step heading.
         let half = 0.5 * w * dt;
         let chord = v * dt * sinc(half);
@@ -310,24 +320,27 @@ impl Sim {
         collided
     }
 
-    /// Casts the six rays and fills true distances, voltages and readings.
+    /// Casts one ray per sensor and fills true distances, signals and readings.
     fn sense(&mut self) {
         let Pose { x, y, theta } = self.pose;
         let (s, c) = libm::sincosf(theta);
         let origin = Vector::new(x, y);
-        let sensor = self.config.sensor;
         let segs = self.walls.ray_segments(x, y);
-        let noise = self.config.voltage_noise;
-        for (i, &(dc, ds)) in SENSOR_DIRS.iter().enumerate() {
+        let n = self.readings.as_ref().len();
+        for i in 0..n {
+            let m = self.config.mount(i);
+            let (dc, ds) = m.dir;
             let dir = Vector::new(c * dc - s * ds, s * dc + c * ds);
-            let d = sensor.clip(Walls::cast(segs, origin, dir, sensor.max_range));
-            self.true_distances[i] = d;
-            let mut v = sensor.voltage_at(d);
-            if noise != 0.0 {
-                v += noise * v * self.gauss.sample(&mut self.rng);
-            }
-            self.voltages[i] = v;
-            self.readings[i] = sensor.distance_from_voltage(v);
+            let reach = m.offset + self.config.max_range(i);
+            let (hit, incidence) = if self.config.needs_incidence(i) {
+                Walls::cast_with_incidence(segs, origin, dir, reach)
+            } else {
+                (Walls::cast(segs, origin, dir, reach), 1.0)
+            };
+            let (d, v, r) = self.config.measure(i, hit - m.offset, incidence, &mut self.gauss, &mut self.rng);
+            self.true_distances.as_mut()[i] = d;
+            self.voltages.as_mut()[i] = v;
+            self.readings.as_mut()[i] = r;
         }
     }
 }

@@ -370,3 +370,73 @@ mod property {
         }
     }
 }
+
+/// The Khepera IV in the 1 m arena of Appendix B, `[0, 1]²`.
+fn khepera(config: KheperaConfig) -> (Sim<KheperaConfig>, ()) {
+    (Sim::room(1.0, config, 1), ())
+}
+
+#[test]
+fn khepera_reads_counts_and_metres_from_its_shell() {
+    let (mut s, _) = khepera(KheperaConfig::noiseless());
+    // Centre of the arena facing east: every wall is 0.5 m from the centre, 0.43 m from
+    // the sensors on the 70 mm shell.
+    s.set_pose(Pose::new(0.5, 0.5, 0.0)).expect("free");
+    let r = *s.readings();
+    for (i, &v) in r[..KHEPERA_IR_COUNT].iter().enumerate() {
+        assert_eq!(v, 120.0, "IR {i} beyond 20 cm reads the table's last value: {r:?}");
+    }
+    for i in [8, 10, 11] {
+        assert!((r[i] - 0.43).abs() < 1e-5, "US {i} head-on: {r:?}");
+    }
+    // The ±45° sonars meet the walls 45° off the normal: echo lost, 2 m.
+    assert_eq!((r[9], r[12]), (2.0, 2.0), "{r:?}");
+    // 5 cm in front of the east wall: front IR 500 counts (table row 0.05 m).
+    s.set_pose(Pose::new(1.0 - 0.07 - 0.05, 0.5, 0.0)).expect("free");
+    let r = *s.readings();
+    assert!((r[0] - 500.0).abs() < 1e-2, "{r:?}");
+    // 0.05 m is below the sonar's 0.25 m: it reads 0.25.
+    assert_eq!(r[8], 0.25);
+    assert!((s.true_distances()[0] - 0.05).abs() < 1e-5);
+    // Rays are drawn from the centre through the shell to the true hit.
+    assert!((s.ray_ends()[0].0 - 1.0).abs() < 1e-5, "{:?}", s.ray_ends()[0]);
+}
+
+#[test]
+fn khepera_noise_scales_with_the_table_and_the_seed() {
+    let (mut s, _) = khepera(KheperaConfig { slip_sigma: 0.0, ..KheperaConfig::default() });
+    let (mut sum, mut sum2, n) = (0.0f64, 0.0f64, 4000);
+    for _ in 0..n {
+        s.set_pose(Pose::new(0.5, 0.5, 0.0)).expect("free");
+        let v = s.readings()[8] as f64; // front sonar, 0.43 m
+        sum += v;
+        sum2 += v * v;
+    }
+    let mean = sum / n as f64;
+    let sd = (sum2 / n as f64 - mean * mean).sqrt();
+    // σ fraction interpolated between 8 % at 0.25 m and 1 % at 2 m: 7.28 % at 0.43 m.
+    let want = 0.43 * (0.08 + (0.01 - 0.08) * (0.43 - 0.25) / 1.75);
+    assert!((mean - 0.43).abs() < 2e-3, "mean {mean}");
+    assert!((sd - want).abs() < 0.1 * want, "sd {sd}, want {want}");
+}
+
+#[test]
+fn khepera_drives_with_its_own_geometry_and_stops_at_walls() {
+    let (mut s, _) = khepera(KheperaConfig::noiseless());
+    s.set_pose(Pose::new(0.5, 0.5, 0.0)).expect("free");
+    let w = 5.0;
+    for _ in 0..10 {
+        s.step(w, w);
+    }
+    let want = 0.5 + 0.021 * w * 0.064 * 10.0;
+    assert!((s.pose().x - want).abs() < 1e-5, "{:?}", s.pose());
+    for _ in 0..200 {
+        s.step(w, w);
+    }
+    assert!((s.pose().x - (1.0 - 0.0704)).abs() < 1e-4, "stopped at the body radius: {:?}", s.pose());
+    assert!(s.collisions() > 0);
+    // Turning in place: ω = r(ωR − ωL)/axle with the 105.4 mm axle.
+    s.set_pose(Pose::new(0.5, 0.5, 0.0)).expect("free");
+    s.step(-2.0, 2.0);
+    assert!((s.pose().theta - 0.021 * 4.0 / 0.1054 * 0.064).abs() < 1e-5);
+}

@@ -194,6 +194,23 @@ impl Walls {
         Some(d2.sqrt())
     }
 
+    /// Like [`Walls::cast`], also giving the incidence: `|cos|` of the angle between the
+    /// ray and the normal of the wall it hits (1 when nothing is hit).
+    #[inline]
+    pub(crate) fn cast_with_incidence(segs: &[Segment], origin: Vector, dir: Vector, max: f32) -> (f32, f32) {
+        let ray = Ray::new(origin, dir);
+        let (mut best, mut incidence) = (max, 1.0f32);
+        for s in segs {
+            if let Some(hit) = s.cast_local_ray_and_get_normal(&ray, best, true)
+                && hit.time_of_impact < best
+            {
+                best = hit.time_of_impact;
+                incidence = hit.normal.dot(dir).abs();
+            }
+        }
+        (best, incidence)
+    }
+
     /// Distance along the ray from `origin` in the unit direction `dir` to the first of
     /// `segs`, or `max` if none is nearer.
     #[inline]

@@ -1,0 +1,125 @@
+//! How a pose becomes the network's four outputs and back, and how far an estimate is
+//! from the truth.
+//!
+//! **Heading.** θ is encoded as `(cos kθ, sin kθ)`: no jump at ±π, and the loss sees the
+//! angle on the unit circle. **Symmetry.** `k` is the arena's rotational symmetry
+//! ([`crate::Arena::symmetry`]): in the square arena (k = 4) the readings at `(x, y, θ)`
+//! and at that pose turned by 90° about the centre are the same, so no estimator can tell
+//! them apart and a network trained on absolute poses learns their average (the centre).
+//! The targets are therefore chosen invariant under those rotations: the heading as
+//! `(cos 4θ, sin 4θ)` and the position as the arena centre seen from the robot, in the
+//! robot's frame, `(u, v) = R(−θ)·(c − p)`. Both are continuous, and together they fix the
+//! pose up to the symmetry: `θ̂ = atan2(sin, cos)/k`, `p̂ = c − R(θ̂)·(u, v)`. With k = 1
+//! this is simply `(u, v, cos θ, sin θ)`.
+//!
+//! **Error.** Position and heading errors are measured against the nearest of the `k`
+//! symmetric images of the true pose ([`pose_error`]); for k = 1 they are the plain
+//! errors. The thesis reported neither (only an "accuracy").
+
+use core::f32::consts::TAU;
+
+use sim::{Pose, wrap_angle};
+
+use crate::OUTPUTS;
+
+/// The pose ↔ output map of one arena (see the module doc).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Encoding {
+    /// The symmetry centre, metres.
+    pub centre: (f32, f32),
+    /// The rotational symmetry order k ≥ 1.
+    pub symmetry: u32,
+}
+
+impl Encoding {
+    /// The encoding for `arena`.
+    pub fn of(arena: &crate::Arena) -> Encoding {
+        Encoding { centre: arena.centre, symmetry: arena.symmetry.max(1) }
+    }
+
+    /// The four targets of a pose.
+    pub fn encode(&self, p: Pose) -> [f32; OUTPUTS] {
+        let (s, c) = libm::sincosf(p.theta);
+        let (dx, dy) = (self.centre.0 - p.x, self.centre.1 - p.y);
+        let k = self.symmetry as f32;
+        let (sk, ck) = libm::sincosf(k * p.theta);
+        [c * dx + s * dy, -s * dx + c * dy, ck, sk]
+    }
+
+    /// The pose (one of its `k` symmetric images) that four outputs stand for.
+    pub fn decode(&self, out: &[f32]) -> Pose {
+        let (u, v, ck, sk) = (out[0], out[1], out[2], out[3]);
+        let theta = libm::atan2f(sk, ck) / self.symmetry as f32;
+        let (s, c) = libm::sincosf(theta);
+        Pose::new(self.centre.0 - (c * u - s * v), self.centre.1 - (s * u + c * v), wrap_angle(theta))
+    }
+}
+
+/// `(position error m, heading error rad)` of `estimate` against the nearest of the
+/// `k` images of `truth` under the rotations about `enc.centre` (see the module doc).
+pub fn pose_error(enc: &Encoding, estimate: Pose, truth: Pose) -> (f32, f32) {
+    let (cx, cy) = enc.centre;
+    let mut best = (f32::INFINITY, 0.0f32);
+    for j in 0..enc.symmetry.max(1) {
+        let a = TAU * j as f32 / enc.symmetry.max(1) as f32;
+        let (s, c) = libm::sincosf(a);
+        let (dx, dy) = (truth.x - cx, truth.y - cy);
+        let (x, y) = (cx + c * dx - s * dy, cy + s * dx + c * dy);
+        let d = libm::hypotf(estimate.x - x, estimate.y - y);
+        let h = wrap_angle(estimate.theta - (truth.theta + a)).abs();
+        // The nearest image; on a tie in position (a pose at the centre) the nearer heading.
+        if d < best.0 - 1e-6 || (d <= best.0 + 1e-6 && h < best.1) {
+            best = (d.min(best.0), h);
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use core::f32::consts::{FRAC_PI_2, PI};
+
+    #[track_caller]
+    fn check_roundtrip(enc: Encoding, p: Pose) {
+        let back = enc.decode(&enc.encode(p));
+        let (d, h) = pose_error(&enc, back, p);
+        assert!(d < 1e-5 && h < 1e-5, "{p:?} → {back:?}: {d} m, {h} rad");
+    }
+
+    #[test]
+    fn decode_inverts_encode_up_to_the_symmetry() {
+        for k in [1, 2, 4] {
+            let enc = Encoding { centre: (1.5, 1.5), symmetry: k };
+            for p in [(1.2, 1.3, 0.3), (1.9, 1.1, -2.9), (1.5, 1.5, PI), (1.1, 1.8, 1.6), (1.3, 1.7, -0.78)] {
+                check_roundtrip(enc, Pose::new(p.0, p.1, p.2));
+            }
+        }
+    }
+
+    #[test]
+    fn symmetric_poses_have_the_same_targets() {
+        let enc = Encoding { centre: (1.5, 1.5), symmetry: 4 };
+        let p = Pose::new(1.2, 1.3, 0.3);
+        // Turned by 90° about the centre: (dx, dy) = (−0.3, −0.2) → (0.2, −0.3).
+        let q = Pose::new(1.7, 1.2, 0.3 + FRAC_PI_2);
+        let (a, b) = (enc.encode(p), enc.encode(q));
+        for i in 0..4 {
+            assert!((a[i] - b[i]).abs() < 1e-5, "{a:?} vs {b:?}");
+        }
+        let (d, h) = pose_error(&enc, p, q);
+        assert!(d < 1e-5 && h < 1e-5, "{d} {h}");
+    }
+
+    #[test]
+    fn errors_are_against_the_nearest_image() {
+        let enc1 = Encoding { centre: (1.5, 1.5), symmetry: 1 };
+        let (d, h) = pose_error(&enc1, Pose::new(1.0, 1.0, 0.1), Pose::new(1.3, 1.4, -0.1));
+        assert!((d - 0.5).abs() < 1e-6 && (h - 0.2).abs() < 1e-6);
+        let (_, h) = pose_error(&enc1, Pose::new(1.0, 1.0, 3.1), Pose::new(1.0, 1.0, -3.1));
+        assert!((h - (2.0 * PI - 6.2)).abs() < 1e-5, "the heading error wraps: {h}");
+        let enc4 = Encoding { centre: (1.5, 1.5), symmetry: 4 };
+        let (d, h) = pose_error(&enc4, Pose::new(1.7, 1.2, 0.3 + FRAC_PI_2), Pose::new(1.2, 1.3, 0.3));
+        assert!(d < 1e-5 && h < 1e-5, "{d} {h}");
+    }
+}
