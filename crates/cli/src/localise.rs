@@ -290,7 +290,7 @@ fn eval(a: EvalArgs) -> CmdResult {
     }
     spinner.finish_and_clear();
     let mut text = format!(
-        "{} (symmetry {}: errors against the nearest of the {} equivalent poses), k-NN k = {}\n",
+        "{} (symmetry {}: errors against the one of the {} equivalent true poses that the estimated heading picks), k-NN k = {}\n",
         a.model.display(),
         model.symmetry,
         model.symmetry,

@@ -1,7 +1,7 @@
 //! Test-set errors (§B.3, in centimetres and degrees rather than the thesis' "accuracy"):
 //! mean and 95th-percentile position and heading error of the network and of the two
-//! baselines, all against the nearest symmetric image of the true pose
-//! ([`crate::target::pose_error`]).
+//! baselines, all against the symmetric image of the true pose that the estimated heading
+//! picks ([`crate::target::pose_error`]).
 
 use sim::Pose;
 

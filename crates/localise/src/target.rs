@@ -12,9 +12,9 @@
 //! pose up to the symmetry: `θ̂ = atan2(sin, cos)/k`, `p̂ = c − R(θ̂)·(u, v)`. With k = 1
 //! this is simply `(u, v, cos θ, sin θ)`.
 //!
-//! **Error.** Position and heading errors are measured against the nearest of the `k`
-//! symmetric images of the true pose ([`pose_error`]); for k = 1 they are the plain
-//! errors. The thesis reported neither (only an "accuracy").
+//! **Error.** Position and heading errors are measured against the one of the `k`
+//! symmetric images of the true pose whose heading is nearest the estimate's
+//! ([`pose_error`]); for k = 1 they are the plain errors. The thesis reported neither (only an "accuracy").
 
 use core::f32::consts::TAU;
 
@@ -55,21 +55,24 @@ impl Encoding {
     }
 }
 
-/// `(position error m, heading error rad)` of `estimate` against the nearest of the
-/// `k` images of `truth` under the rotations about `enc.centre` (see the module doc).
+/// `(position error m, heading error rad)` of `estimate` against the one of the `k`
+/// images of `truth` (under the rotations about `enc.centre`) whose heading is nearest the
+/// estimate's: the heading tells the images apart (they differ by 360°/k), so the heading
+/// error lies in `[0, 180°/k]` and the position error is that of the same image. On a
+/// heading tie the nearer position wins. For k = 1 these are the plain errors.
 pub fn pose_error(enc: &Encoding, estimate: Pose, truth: Pose) -> (f32, f32) {
     let (cx, cy) = enc.centre;
-    let mut best = (f32::INFINITY, 0.0f32);
-    for j in 0..enc.symmetry.max(1) {
-        let a = TAU * j as f32 / enc.symmetry.max(1) as f32;
+    let k = enc.symmetry.max(1);
+    let mut best = (f32::INFINITY, f32::INFINITY);
+    for j in 0..k {
+        let a = TAU * j as f32 / k as f32;
         let (s, c) = libm::sincosf(a);
         let (dx, dy) = (truth.x - cx, truth.y - cy);
         let (x, y) = (cx + c * dx - s * dy, cy + s * dx + c * dy);
         let d = libm::hypotf(estimate.x - x, estimate.y - y);
         let h = wrap_angle(estimate.theta - (truth.theta + a)).abs();
-        // The nearest image; on a tie in position (a pose at the centre) the nearer heading.
-        if d < best.0 - 1e-6 || (d <= best.0 + 1e-6 && h < best.1) {
-            best = (d.min(best.0), h);
+        if h < best.1 - 1e-6 || (h <= best.1 + 1e-6 && d < best.0) {
+            best = (d, h);
         }
     }
     best
@@ -112,7 +115,7 @@ mod tests {
     }
 
     #[test]
-    fn errors_are_against_the_nearest_image() {
+    fn errors_are_against_the_image_of_the_nearest_heading() {
         let enc1 = Encoding { centre: (1.5, 1.5), symmetry: 1 };
         let (d, h) = pose_error(&enc1, Pose::new(1.0, 1.0, 0.1), Pose::new(1.3, 1.4, -0.1));
         assert!((d - 0.5).abs() < 1e-6 && (h - 0.2).abs() < 1e-6);
@@ -121,5 +124,13 @@ mod tests {
         let enc4 = Encoding { centre: (1.5, 1.5), symmetry: 4 };
         let (d, h) = pose_error(&enc4, Pose::new(1.7, 1.2, 0.3 + FRAC_PI_2), Pose::new(1.2, 1.3, 0.3));
         assert!(d < 1e-5 && h < 1e-5, "{d} {h}");
+        // Near the centre the heading, not the nearest position, picks the image: the
+        // estimate is 1 cm off the true image and 10° off its heading.
+        let (d, h) = pose_error(&enc4, Pose::new(1.51, 1.5, 0.1745), Pose::new(1.5, 1.5, 0.0));
+        assert!((d - 0.01).abs() < 1e-5 && (h - 0.1745).abs() < 1e-5, "{d} {h}");
+        let (d, h) = pose_error(&enc4, Pose::new(1.5, 1.52, 1.0), Pose::new(1.5, 1.51, 0.0));
+        // Heading 1.0 rad is nearest the truth turned by 90°: position (1.49, 1.5).
+        assert!((d - (0.01f32.powi(2) + 0.02f32.powi(2)).sqrt()).abs() < 1e-5, "{d}");
+        assert!((h - (FRAC_PI_2 - 1.0)).abs() < 1e-5, "{h}");
     }
 }
