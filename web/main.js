@@ -103,6 +103,11 @@ async function loadTables() {
   }
 }
 
+/** The low level a run uses when none is named: the simulated E-puck when its tables loaded (as `hrlnav`'s default), else the stand-in. */
+function defaultLowLevel() {
+  return app.tables?.ok ? 'sim' : 'topo';
+}
+
 function showTables() {
   const el = $('tables');
   const sim = document.querySelector('#low-level option[value=sim]');
@@ -115,6 +120,7 @@ function showTables() {
       '(build them with `make tables`); the topological stand-in still trains and tours.';
     el.classList.add('error');
     sim.disabled = true;
+    $('low-level').value = 'topo';
   }
 }
 
@@ -1082,14 +1088,14 @@ window.hrlnav = {
     return res.maze;
   },
   /** `hrlnav train --json`'s object, trained in the page. */
-  async train({ goal = '', episodes = 300, seed = 1, lowLevel = 'topo' } = {}) {
+  async train({ goal = '', episodes = 300, seed = 1, lowLevel = defaultLowLevel() } = {}) {
     await ready;
     const r = await runTraining({ goal, episodes, seed, lowLevel });
     showTrainReport(r);
     return r;
   },
   /** `hrlnav tour --json`'s object: trains like the CLI (Alg. 6), then drives the route at once. */
-  async tour({ route = DEFAULT_ROUTE, seed = 1, episodes = 600, planner = 'memorised', lowLevel = 'topo' } = {}) {
+  async tour({ route = DEFAULT_ROUTE, seed = 1, episodes = 600, planner = 'memorised', lowLevel = defaultLowLevel() } = {}) {
     await ready;
     const r = Array.isArray(route) ? route.join(',') : route;
     if (!(app.trained?.multi && app.trained.seed === seed && app.trained.episodes === episodes && app.trained.lowLevel === lowLevel)) {
