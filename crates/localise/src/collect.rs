@@ -122,9 +122,9 @@ pub fn collect(
             stats.collisions += 1;
         }
         step += 1;
-        if step % cfg.log_every as u64 == 0 {
+        if step.is_multiple_of(cfg.log_every as u64) {
             data.push(*sim.readings(), sim.pose());
-            if data.len() % 1000 == 0 {
+            if data.len().is_multiple_of(1000) {
                 progress(data.len());
             }
         }

@@ -135,6 +135,9 @@ pub struct Model {
 /// The format tag of model files.
 pub const MODEL_FORMAT: &str = "hrlnav-localise-model";
 
+/// Per layer, the weights (row-major) and the biases, as plain vectors.
+type Snapshot = (Vec<Vec<f32>>, Vec<Vec<f32>>);
+
 /// The network's parameters as candle variables.
 struct Net {
     layers: Vec<(Var, Var)>,
@@ -181,7 +184,7 @@ impl Net {
         self.layers.iter().flat_map(|(w, b)| [w.clone(), b.clone()]).collect()
     }
 
-    fn snapshot(&self) -> crate::Result<(Vec<Vec<f32>>, Vec<Vec<f32>>)> {
+    fn snapshot(&self) -> crate::Result<Snapshot> {
         let mut ws = Vec::new();
         let mut bs = Vec::new();
         for (w, b) in &self.layers {
