@@ -57,6 +57,12 @@ struct TrainOpts {
     /// Reward source: `state-table` (the thesis) or `pose` (Eq. 3.1 at the supervisor pose).
     #[arg(long, default_value = "pose")]
     reward: String,
+    /// Independent corridor trainings (seeds S, S+1000, …, in parallel); the best on the
+    /// validation convergence trials is kept. (Measured with 3 runs of 20 M steps: 48/48
+    /// convergence, but the fine-tuned tables built on that corridor table failed 6.2 % of
+    /// the forward door trials; the default keeps the run that gives the best whole.)
+    #[arg(long, default_value_t = 1)]
+    corridor_restarts: usize,
     /// Validation checkpoints during corridor training (0: keep the final table).
     #[arg(long, default_value_t = 20)]
     checkpoints: u32,
@@ -89,6 +95,14 @@ struct TrainArgs {
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Corridor learner: `sarsa` (default: the one `skills compare` measured reaching the
+    /// issue's numbers — 48/48 convergence, no door failure on the low-level maze), `r`
+    /// (R-learning, Alg. 4, the thesis) or `q` (Q-learning).
+    #[arg(long, default_value = "sarsa")]
+    learner: String,
+    /// Discount of Q-learning and SARSA.
+    #[arg(long, default_value_t = 0.99)]
+    gamma: f32,
     /// Also write the raw corridor table (before Alg. 5 and fine-tuning) as corridor.table.
     #[arg(long)]
     save_corridor: bool,
@@ -107,12 +121,19 @@ struct EvalArgs {
     /// Corridor maze for the convergence trials.
     #[arg(long, default_value = "mazes/corridor.json")]
     corridor: PathBuf,
-    /// Trials per door action.
+    /// Trials per door action (and at least this many legs and dead-end turnarounds), per maze.
     #[arg(long, default_value_t = 100)]
     laps: usize,
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Instead of `--maze`, this many random valid mazes never tuned on (`maze::random`,
+    /// lattice pitch 3, 30 cm corridors); the figures are summed over them.
+    #[arg(long, default_value_t = 0)]
+    random: usize,
+    /// Size of the random mazes in lattice nodes, `W×H`.
+    #[arg(long, default_value = "5x4")]
+    random_size: String,
 }
 
 #[derive(clap::Args)]
@@ -176,14 +197,32 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         checkpoints: opts.checkpoints,
         ..CorridorConfig::default()
     };
-    let mut tick = |n: u64| {
-        if let Some(b) = bar {
-            b.set_position(n);
-        }
-    };
     let validation_seed = seed.wrapping_mul(7919).wrapping_add(100_000);
-    let run = train_corridor(&corridor, &rewards, &cfg, seed, &mut tick, &|t| converge_score(t, &corridor, validation_seed))
-        .map_err(|e| e.to_string())?;
+    // Independent corridor trainings on seeds S, S+1000, … in parallel; run 0 drives the
+    // progress bar. The run whose best checkpoint scores highest on fresh validation
+    // trials wins.
+    let n = opts.corridor_restarts.max(1);
+    let mut runs: Vec<Result<CorridorRun, String>> = (0..n)
+        .into_par_iter()
+        .map(|r| {
+            let s = seed.wrapping_add(1000 * r as u64);
+            let mut quiet = |_: u64| {};
+            let mut shown = |k: u64| {
+                if let Some(b) = bar {
+                    b.set_position(k);
+                }
+            };
+            let progress: &mut dyn FnMut(u64) = if r == 0 { &mut shown } else { &mut quiet };
+            train_corridor(&corridor, &rewards, &cfg, s, progress, &|t| converge_score(t, &corridor, validation_seed))
+                .map_err(|e| e.to_string())
+        })
+        .collect();
+    let corridor_scores: Vec<f32> = runs
+        .iter()
+        .map(|r| r.as_ref().ok().map_or(f32::NEG_INFINITY, |run| converge_score(&run.table, &corridor, validation_seed ^ 0x5eed)))
+        .collect();
+    let chosen = (0..n).fold(0, |b, i| if corridor_scores[i] > corridor_scores[b] { i } else { b });
+    let run = runs.swap_remove(chosen)?;
     let corridor_s = t0.elapsed().as_secs_f32();
     let is_corridor = |s: usize| rewards.filled.get(s).copied().unwrap_or(false);
     let is_corridor_pose = |s: usize| rewards.from_corridor.get(s).copied().unwrap_or(false);
@@ -303,6 +342,7 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             "dead_end_poses_skipped": rewards.dead_end_poses_skipped,
             "of": skills::STATES,
         },
+        "corridor_restarts": {"chosen": chosen, "validation_scores": corridor_scores},
         "rho": run.rho,
         "rho_median": run.rho_median,
         "resets": {"centre": run.centre_resets, "collision": run.collision_resets, "timeout": run.timeout_resets},
@@ -351,7 +391,13 @@ fn train(a: TrainArgs) -> CmdResult {
         ProgressStyle::with_template("corridor {bar:40} {pos}/{len} steps {per_sec} eta {eta}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let t = train_all(&a.opts, Learner::R, a.seed, Some(&bar))?;
+    let learner = match a.learner.as_str() {
+        "r" | "r-learning" => Learner::R,
+        "q" | "q-learning" => Learner::Q { gamma: a.gamma },
+        "sarsa" => Learner::Sarsa { gamma: a.gamma },
+        other => return Err(format!("--learner {other}: expected r, q or sarsa")),
+    };
+    let t = train_all(&a.opts, learner, a.seed, Some(&bar))?;
     bar.finish_and_clear();
     t.skills.save(&a.out).map_err(|e| e.to_string())?;
     if a.save_corridor {
@@ -384,6 +430,9 @@ fn converge_json(r: &ConvergeReport) -> Value {
         "max_path_m": r.max_path_m(),
         "mean_abs_offset_m": r.mean_abs_offset_m(),
         "collisions": r.collisions(),
+        "failed": r.trials.iter().filter(|t| t.travel_m.is_none() || t.collisions > 0)
+            .map(|t| json!({"offset_m": t.offset_m, "heading_deg": t.heading.to_degrees(), "collisions": t.collisions}))
+            .collect::<Vec<_>>(),
     })
 }
 
@@ -405,42 +454,27 @@ fn legs_json(s: &LegStats) -> Value {
 }
 
 /// Convergence, the three door actions and the whole legs, trials split over rayon's threads.
-fn evaluate(skills: &Skills, corridor: &Maze, maze: &Maze, laps: usize, seed: u64) -> Result<Value, String> {
+fn evaluate(skills: &Skills, corridor: &Maze, mazes: &[Maze], laps: usize, seed: u64) -> Result<Value, String> {
     let cfg = DoorsConfig { laps, ..DoorsConfig::default() };
     let chunk = laps.div_ceil(4).max(1);
-    let mut jobs: Vec<(Option<Exit>, std::ops::Range<usize>)> = vec![(None, 0..0)];
-    for e in [Exit::Forward, Exit::Left, Exit::Right] {
-        let mut i = 0;
-        while i < laps {
-            jobs.push((Some(e), i..(i + chunk).min(laps)));
-            i += chunk;
-        }
-    }
     enum Job {
         Conv,
-        Door(Exit, std::ops::Range<usize>),
-        Legs(std::ops::Range<usize>),
-        Turn(std::ops::Range<usize>),
+        Door(usize, Exit, std::ops::Range<usize>),
+        Legs(usize, std::ops::Range<usize>),
+        Turn(usize, std::ops::Range<usize>),
     }
-    let mut jobs: Vec<Job> = jobs
-        .into_iter()
-        .map(|(e, r)| match e {
-            None => Job::Conv,
-            Some(e) => Job::Door(e, r),
-        })
-        .collect();
-    let leg_trials = laps.max(leg_specs(maze).len());
-    let leg_chunk = leg_trials.div_ceil(8).max(1);
-    let mut i = 0;
-    while i < leg_trials {
-        jobs.push(Job::Legs(i..(i + leg_chunk).min(leg_trials)));
-        i += leg_chunk;
-    }
-    if !dead_end_cells(maze).is_empty() {
-        let mut i = 0;
-        while i < laps {
-            jobs.push(Job::Turn(i..(i + chunk).min(laps)));
-            i += chunk;
+    let split = |n: usize, c: usize| (0..n.div_ceil(c)).map(move |k| k * c..((k + 1) * c).min(n));
+    let mut jobs = vec![Job::Conv];
+    for (m, maze) in mazes.iter().enumerate() {
+        for e in [Exit::Forward, Exit::Left, Exit::Right] {
+            if !skills::eval::doors_offering(maze, e).is_empty() {
+                jobs.extend(split(laps, chunk).map(|r| Job::Door(m, e, r)));
+            }
+        }
+        let leg_trials = laps.max(leg_specs(maze).len());
+        jobs.extend(split(leg_trials, leg_trials.div_ceil(8).max(1)).map(|r| Job::Legs(m, r)));
+        if !dead_end_cells(maze).is_empty() {
+            jobs.extend(split(laps, chunk).map(|r| Job::Turn(m, r)));
         }
     }
     enum Out {
@@ -454,9 +488,9 @@ fn evaluate(skills: &Skills, corridor: &Maze, maze: &Maze, laps: usize, seed: u6
         .into_par_iter()
         .map(|job| match job {
             Job::Conv => converge(&skills.forward, corridor, &ConvergeConfig::default(), seed).map(Out::Conv).map_err(|e| e.to_string()),
-            Job::Door(e, range) => doors(skills, maze, e, &cfg, range, seed).map(|s| Out::Door(e, s)).map_err(|e| e.to_string()),
-            Job::Legs(range) => legs(skills, maze, &lcfg, range, seed).map(Out::Legs).map_err(|e| e.to_string()),
-            Job::Turn(range) => dead_ends(skills, maze, &cfg, range, seed).map(Out::Turn).map_err(|e| e.to_string()),
+            Job::Door(m, e, range) => doors(skills, &mazes[m], e, &cfg, range, seed).map(|s| Out::Door(e, s)).map_err(|e| e.to_string()),
+            Job::Legs(m, range) => legs(skills, &mazes[m], &lcfg, range, seed).map(Out::Legs).map_err(|e| e.to_string()),
+            Job::Turn(m, range) => dead_ends(skills, &mazes[m], &cfg, range, seed).map(Out::Turn).map_err(|e| e.to_string()),
         })
         .collect();
     let mut conv = None;
@@ -473,8 +507,9 @@ fn evaluate(skills: &Skills, corridor: &Maze, maze: &Maze, laps: usize, seed: u6
     }
     let conv = conv.ok_or("no convergence result")?;
     let door_collisions: usize = stats.iter().map(|s| s.collisions).sum::<usize>() + leg_stats.collisions + turn_stats.collisions;
+    let names: Vec<&str> = mazes.iter().map(|m| m.source()).collect();
     Ok(json!({
-        "maze": maze.source(),
+        "maze": if names.len() == 1 { json!(names[0]) } else { json!(names) },
         "laps": laps,
         "converge": converge_json(&conv),
         "doors": {
@@ -489,12 +524,31 @@ fn evaluate(skills: &Skills, corridor: &Maze, maze: &Maze, laps: usize, seed: u6
     }))
 }
 
+/// `n` random valid mazes (`maze::random`, lattice pitch 3) of `size` = `W×H` lattice
+/// nodes, drawn from seeds that no training uses (`1 000 003 · seed + 7 919 · k`).
+fn random_mazes(n: usize, seed: u64, size: &str) -> Result<Vec<Maze>, String> {
+    let (w, h) = size
+        .split_once(['x', '×'])
+        .and_then(|(w, h)| Some((w.trim().parse::<i32>().ok()?, h.trim().parse::<i32>().ok()?)))
+        .ok_or_else(|| format!("--random-size {size}: expected W×H lattice nodes, e.g. 5x4"))?;
+    (0..n as u64)
+        .map(|k| {
+            let s = seed.wrapping_mul(1_000_003).wrapping_add(7_919 * k);
+            maze::random::generate_from(s, w, h, 3).map(|(_, m)| m).ok_or_else(|| format!("no random {w}×{h} maze from seed {s}"))
+        })
+        .collect()
+}
+
 fn eval(a: EvalArgs) -> CmdResult {
     let skills = Skills::load(&a.tables).map_err(|e| e.to_string())?;
     let corridor = load(&a.corridor)?;
-    let maze = load(&a.maze)?;
+    let mazes = if a.random > 0 {
+        random_mazes(a.random, a.seed, &a.random_size)?
+    } else {
+        vec![load(&a.maze)?]
+    };
     let t = Instant::now();
-    let mut v = evaluate(&skills, &corridor, &maze, a.laps, a.seed)?;
+    let mut v = evaluate(&skills, &corridor, &mazes, a.laps, a.seed)?;
     v["seconds"] = json!(t.elapsed().as_secs_f32());
     let d = &v["doors"];
     let text = format!(
@@ -502,7 +556,7 @@ fn eval(a: EvalArgs) -> CmdResult {
         v["converge"]["converged"], v["converge"]["trials"],
         v["converge"]["max_travel_m"].as_f64().unwrap_or(0.0),
         v["converge"]["mean_abs_offset_m"].as_f64().unwrap_or(f64::NAN),
-        maze.source(),
+        if mazes.len() == 1 { mazes[0].source().to_string() } else { format!("{} random mazes", mazes.len()) },
         d["forward"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
         d["left"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
         d["right"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
@@ -521,7 +575,7 @@ fn compare(a: CompareArgs) -> CmdResult {
         .par_iter()
         .map(|&l| {
             let t = train_all(&a.opts, l, a.seed, None)?;
-            let mut v = evaluate(&t.skills, &corridor, &maze, a.laps, a.seed)?;
+            let mut v = evaluate(&t.skills, &corridor, std::slice::from_ref(&maze), a.laps, a.seed)?;
             v["learner"] = json!(l.name());
             v["train_seconds"] = t.report["train_seconds"].clone();
             Ok(v)

@@ -29,7 +29,7 @@ fn main() {
         let cfg = skills::finetune::FinetuneConfig { steps: ft_steps, alpha: env("FA", 0.1), epsilon: env("FE", 0.1), forward: env("FF", 0.0) > 0.5, forward_all: env("FF", 0.0) > 1.5, epsilon_end: env("FEE", 0.0), beta: env("FB", 0.01), ..Default::default() };
         let t = Instant::now();
         let rho0 = env("RHO", 0.0);
-        let rep = skills::finetune::finetune(&mut skills, &mazes, &|s| corridor_states[s], &cfg, rho0, 5, &mut |_| {}, &|s| skills::eval::doors_score(s, &mazes, 30, 99));
+        let rep = skills::finetune::finetune(&mut skills, &mazes, &|s| corridor_states[s], &|s| corridor_states[s], &cfg, rho0, 5, &mut |_| {}, &|s| skills::eval::doors_score(s, &mazes, 30, 99));
         println!("finetune: {:?} in {:?}", rep, t.elapsed());
     }
     for exit in [Exit::Forward, Exit::Left, Exit::Right] {

@@ -1,5 +1,8 @@
 //! The low-level evaluation of §3.5: convergence to the centre line from 6 offsets ×
-//! 8 headings (Fig. 3.11), and per-door-action fail rates (Table 3.4).
+//! 8 headings (Fig. 3.11), and per-door-action fail rates (Table 3.4) — plus what the
+//! high level really asks of the low level and a door trial does not see: whole legs
+//! ([`legs`]: from a door through every corner and dead-end to the next landmark, by
+//! [`Driver::take`]) and dead-end turnarounds ([`dead_ends`]).
 
 use core::f32::consts::PI;
 
@@ -183,15 +186,22 @@ fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &Conve
 
 
 /// A validation score for checkpoint selection: converged trials, minus the mean
-/// offset after convergence in centimetres / 10 as a tie-break. Uses its own seeds.
+/// offset after convergence in centimetres / 10 as a tie-break, summed over four seeds
+/// of its own (`seed`, `seed + 1000`, …): with one seed the simulator's noise decided
+/// the last trial as often as the table did (measured: 47/48 on the evaluation seeds,
+/// the failing start changing with the run).
 pub fn converge_score(forward: &Table, maze: &Maze, seed: u64) -> f32 {
-    match converge(forward, maze, &ConvergeConfig::default(), seed) {
-        Ok(r) => {
-            let off = r.mean_abs_offset_m();
-            r.converged() as f32 - if off.is_finite() { off * 10.0 } else { 1.0 }
+    let mut total = 0.0;
+    for k in 0..4u64 {
+        match converge(forward, maze, &ConvergeConfig::default(), seed.wrapping_add(1000 * k)) {
+            Ok(r) => {
+                let off = r.mean_abs_offset_m();
+                total += r.converged() as f32 - if off.is_finite() { off * 10.0 } else { 1.0 };
+            }
+            Err(_) => return f32::NEG_INFINITY,
         }
-        Err(_) => f32::NEG_INFINITY,
     }
+    total
 }
 
 /// Door-trial settings (§3.5, Table 3.4).
@@ -692,4 +702,49 @@ pub fn dead_ends(skills: &Skills, maze: &Maze, cfg: &DoorsConfig, range: std::op
     let ok = stats.trials - stats.fails;
     stats.mean_time_s = if ok > 0 { (time_sum / ok as f64) as f32 } else { 0.0 };
     Ok(stats)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[track_caller]
+    fn check_legs(rows: &[&str], expect: &[(usize, Exit, Landmark, bool)]) {
+        let maze = Maze::from_rows("legs-test", rows).expect("valid maze");
+        let got: Vec<(usize, Exit, Landmark, bool)> = leg_specs(&maze).iter().map(|l| (l.door, l.exit, l.expect, l.dead_end)).collect();
+        assert_eq!(got, expect);
+    }
+
+    #[test]
+    fn leg_specs_follow_the_topology_through_dead_ends() {
+        // One T-junction whose three arms end in dead-ends: every leg turns round in a
+        // dead-end and comes back to the door of the arm it drove into.
+        let tee = ["#############", "#...........#", "######.######", "######.######", "######.######", "#############"];
+        let maze = Maze::from_rows("legs-test", &tee).expect("valid maze");
+        let topo = maze.topology();
+        let door_from = |h: Heading| (0..topo.doors().len()).find(|&d| topo.doors()[d].heading == h).expect("door");
+        let (from_w, from_e, from_s) = (door_from(Heading::E), door_from(Heading::W), door_from(Heading::N));
+        check_legs(
+            &tee,
+            &[
+                // fr (arriving from the west): forward into the east arm, back to the
+                // door met arriving from the east; right into the stem.
+                (from_w, Exit::Forward, Landmark::Door(from_e), true),
+                (from_w, Exit::Right, Landmark::Door(from_s), true),
+                (from_e, Exit::Forward, Landmark::Door(from_w), true),
+                (from_e, Exit::Left, Landmark::Door(from_s), true),
+                (from_s, Exit::Left, Landmark::Door(from_w), true),
+                (from_s, Exit::Right, Landmark::Door(from_e), true),
+            ],
+        );
+    }
+
+    #[test]
+    fn dead_end_cells_face_out() {
+        let tee = ["#############", "#...........#", "######.######", "######.######", "######.######", "#############"];
+        let maze = Maze::from_rows("dead-ends", &tee).expect("valid maze");
+        let mut got = dead_end_cells(&maze);
+        got.sort_by_key(|(c, _)| (c.col, c.row));
+        assert_eq!(got, vec![(Cell::new(1, 1), Heading::E), (Cell::new(6, 4), Heading::N), (Cell::new(11, 1), Heading::W)]);
+    }
 }

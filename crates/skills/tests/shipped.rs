@@ -1,11 +1,12 @@
 //! The shipped tables in `web/tables` load and drive: a short evaluation on the
-//! low-level maze (convergence trials and a few trials per door action).
+//! low-level maze (convergence trials and a few trials per door action), whole legs
+//! through corners (low-level maze) and dead-ends (maze 2), and dead-end turnarounds.
 
 use std::path::PathBuf;
 
 use maze::{Exit, Maze};
 use skills::Skills;
-use skills::eval::{ConvergeConfig, DoorsConfig, converge, doors};
+use skills::eval::{ConvergeConfig, DoorsConfig, LegsConfig, converge, dead_ends, doors, leg_specs, legs};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -27,6 +28,24 @@ fn shipped_tables_converge_and_take_doors() {
         assert!(s.fails <= 1, "{}: {} of 20 failed", exit.name(), s.fails);
         assert_eq!(s.collisions, 0, "{}", exit.name());
     }
+}
+
+#[test]
+fn shipped_tables_drive_whole_legs_and_turn_round_in_dead_ends() {
+    let skills = Skills::load(&root().join("web/tables")).expect("tables");
+    for (name, min_dead_end_legs) in [("lowlevel", 0), ("maze2", 6)] {
+        let maze = Maze::load(&root().join(format!("mazes/{name}.json"))).expect("maze");
+        let n = leg_specs(&maze).len();
+        let s = legs(&skills, &maze, &LegsConfig::default(), 0..n, 9).expect("leg trials");
+        assert_eq!(s.trials, n);
+        assert!(s.dead_end_trials >= min_dead_end_legs, "{name}: {} legs through a dead-end", s.dead_end_trials);
+        assert!(s.fails <= 1, "{name}: {} of {n} legs failed ({s:?})", s.fails);
+        assert_eq!(s.collisions, 0, "{name}");
+    }
+    let maze2 = Maze::load(&root().join("mazes/maze2.json")).expect("maze 2");
+    let t = dead_ends(&skills, &maze2, &DoorsConfig::default(), 0..12, 4).expect("turnarounds");
+    assert_eq!(t.trials, 12);
+    assert!(t.fails <= 1, "{} of 12 dead-end turnarounds failed", t.fails);
 }
 
 #[test]
