@@ -272,10 +272,10 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
                        "final_score": score})
             })
             .collect();
-        if best_score > initial_score {
-            if let Some((s, _)) = restarts.into_iter().nth(best_i) {
-                skills = s;
-            }
+        if best_score > initial_score
+            && let Some((s, _)) = restarts.into_iter().nth(best_i)
+        {
+            skills = s;
         }
         ft = json!({"mazes": opts.finetune_mazes, "restarts": reports, "chosen": best_i,
                     "validation_trials": 100 * 3 * mazes.len(), "initial_score": initial_score, "best_score": best_score});
