@@ -45,7 +45,7 @@ test: tools
 
 test-native:
 	@mkdir -p $(LOGS)
-	cargo test --workspace --no-fail-fast 2>&1 | tee $(LOGS)/cargo-test.log
+	cargo test --workspace --features cli/localise --no-fail-fast 2>&1 | tee $(LOGS)/cargo-test.log
 
 test-wasm:
 	@$(ENSURE) wasm-target wasm-pack wasm-bindgen

@@ -55,6 +55,14 @@ enum Command {
     /// Appendix B: localise a Khepera IV from its range readings (collect, train, eval).
     #[cfg(feature = "localise")]
     Localise(localise::Args),
+    /// Appendix B: localise a Khepera IV (not in this build: `cargo build --release -p cli
+    /// --features localise`; the deep-learning crate is left out by default).
+    #[cfg(not(feature = "localise"))]
+    Localise {
+        /// The arguments the full build would take.
+        #[arg(trailing_var_arg = true, allow_hyphen_values = true, hide = true)]
+        args: Vec<String>,
+    },
 }
 
 fn main() {
@@ -71,6 +79,10 @@ fn main() {
         Command::Skills(args) => skills::run(args),
         #[cfg(feature = "localise")]
         Command::Localise(args) => localise::run(args),
+        #[cfg(not(feature = "localise"))]
+        Command::Localise { .. } => Err("this hrlnav was built without `hrlnav localise` (it brings the deep-learning crate \
+             candle into the build); rebuild it with `cargo build --release -p cli --features localise`"
+            .to_string()),
     };
     std::process::exit(output::finish(cli.json, result));
 }

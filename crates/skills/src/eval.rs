@@ -581,6 +581,9 @@ pub fn leg_trial(skills: &Skills, maze: &Maze, spec: &LegSpec, cfg: &LegsConfig,
     let x = if cfg.max_offset_m > 0.0 { rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m) } else { 0.0 };
     let theta = if cfg.max_heading > 0.0 { rng.random_range(-cfg.max_heading..=cfg.max_heading) } else { 0.0 };
     let along = if cfg.max_back_m > 0.0 { -rng.random_range(0.0..=cfg.max_back_m) } else { 0.0 };
+    // Approached from a one-cell dead-end (a stub next to the junction), nothing lies
+    // behind the cell: the robot starts no further back than its centre.
+    let along = if maze.is_open(d.approach.step(d.heading.opposite())) { along } else { 0.0 };
     sim.set_pose(f.world(Local { x, along, theta }))?;
     let mut driver = Driver::with_config(skills, maze, cfg.driver);
     let cap = cfg.cap_base_s + cfg.cap_per_m_s * spec.length_m;
