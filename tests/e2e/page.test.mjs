@@ -417,9 +417,8 @@ test('blocking a corridor of the route during a tour makes the robot reroute', a
   await clickCell(page, 1, 7);
   assert.match(await page.locator('#status').textContent(), /cannot block there.*rule 7/s);
   assert.deepEqual((await state(page)).blocked, []);
-  // The stand-in: the simulated E-puck turns round in the one-cell stub this block
-  // leaves next to junction 4 slowly and not always (`hrlnav tour --maze mazes/city.json
-  // --block 1,5`: 1 011–1 065 s instead of 505 s, once lost in three seeds).
+  // The stand-in keeps this test about the page (click, block, reroute, memory) and
+  // fast; `hrlnav tour --maze mazes/city.json --block 1,5` checks the simulated E-puck.
   await page.selectOption('#low-level', 'topo');
   // Leg 1, home → library, drives north from home through (col 1, row 5).
   const free = await page.evaluate(() => window.hrlnav.tour({ lowLevel: 'topo' }));
