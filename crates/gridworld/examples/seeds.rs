@@ -1,5 +1,5 @@
 //! Seed spread of the default experiment on the four mazes:
-//! `cargo run --release -p gridworld --example probe [episodes] [epsilon] [initial_q]`.
+//! `cargo run --release -p gridworld --example seeds [episodes] [epsilon] [initial_q]`.
 
 use gridworld::{Config, Experiment, builtin, builtin_names, evaluate};
 
