@@ -259,14 +259,12 @@ pub struct DoorStats {
 impl DoorStats {
     /// `fails / trials`.
     pub fn fail_rate(&self) -> f32 {
-        if self.trials == 0 { 0.0 } else { self.fails as f32 / self.trials as f32 }
+        fail_rate(self.fails, self.trials)
     }
 
     /// Adds another batch.
     pub fn merge(&mut self, o: &DoorStats) {
-        let ok_a = (self.trials - self.fails) as f32;
-        let ok_b = (o.trials - o.fails) as f32;
-        self.mean_time_s = if ok_a + ok_b > 0.0 { (self.mean_time_s * ok_a + o.mean_time_s * ok_b) / (ok_a + ok_b) } else { 0.0 };
+        self.mean_time_s = pooled_mean(self.mean_time_s, self.trials - self.fails, o.mean_time_s, o.trials - o.fails);
         self.trials += o.trials;
         self.fails += o.fails;
         self.collisions += o.collisions;
@@ -521,14 +519,12 @@ pub struct LegStats {
 impl LegStats {
     /// `fails / trials`.
     pub fn fail_rate(&self) -> f32 {
-        if self.trials == 0 { 0.0 } else { self.fails as f32 / self.trials as f32 }
+        fail_rate(self.fails, self.trials)
     }
 
     /// Adds another batch.
     pub fn merge(&mut self, o: &LegStats) {
-        let ok_a = (self.trials - self.fails) as f32;
-        let ok_b = (o.trials - o.fails) as f32;
-        self.mean_time_s = if ok_a + ok_b > 0.0 { (self.mean_time_s * ok_a + o.mean_time_s * ok_b) / (ok_a + ok_b) } else { 0.0 };
+        self.mean_time_s = pooled_mean(self.mean_time_s, self.trials - self.fails, o.mean_time_s, o.trials - o.fails);
         self.trials += o.trials;
         self.fails += o.fails;
         self.collisions += o.collisions;
@@ -631,18 +627,27 @@ pub struct TurnStats {
 impl TurnStats {
     /// `fails / trials`.
     pub fn fail_rate(&self) -> f32 {
-        if self.trials == 0 { 0.0 } else { self.fails as f32 / self.trials as f32 }
+        fail_rate(self.fails, self.trials)
     }
 
     /// Adds another batch.
     pub fn merge(&mut self, o: &TurnStats) {
-        let ok_a = (self.trials - self.fails) as f32;
-        let ok_b = (o.trials - o.fails) as f32;
-        self.mean_time_s = if ok_a + ok_b > 0.0 { (self.mean_time_s * ok_a + o.mean_time_s * ok_b) / (ok_a + ok_b) } else { 0.0 };
+        self.mean_time_s = pooled_mean(self.mean_time_s, self.trials - self.fails, o.mean_time_s, o.trials - o.fails);
         self.trials += o.trials;
         self.fails += o.fails;
         self.collisions += o.collisions;
     }
+}
+
+/// `fails / trials`, 0 without trials (shared by the trial statistics).
+fn fail_rate(fails: usize, trials: usize) -> f32 {
+    if trials == 0 { 0.0 } else { fails as f32 / trials as f32 }
+}
+
+/// The mean of two batches' means weighted by their successful trials, 0 without any.
+fn pooled_mean(mean_a: f32, ok_a: usize, mean_b: f32, ok_b: usize) -> f32 {
+    let (a, b) = (ok_a as f32, ok_b as f32);
+    if a + b > 0.0 { (mean_a * a + mean_b * b) / (a + b) } else { 0.0 }
 }
 
 /// The dead-end cells of `maze` and the heading out of each.
