@@ -3,7 +3,7 @@
 
 use crate::output::{CmdResult, Report};
 use crate::svg::{self, ArrowGrid, HeatMap, LineChart, Mark, Series, Svg};
-use gridworld::{Action, Cell, Config, Evaluation, Experiment, Grid, builtin, evaluate};
+use gridworld::{Action, Cell, Config, Evaluation, Experiment, GoalUpdate, Grid, builtin, evaluate};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -37,6 +37,11 @@ pub struct Args {
     /// Initial Q value of every entry (Algorithm 3: 0).
     #[arg(long)]
     initial_q: Option<f32>,
+    /// How the goal is backed up: `row` (Algorithm 3 as written: the goal's row of the
+    /// Q table is written with the reward on arrival, the move into the goal bootstraps
+    /// from it) or `terminal` (the goal ends the backup, target r alone).
+    #[arg(long, default_value = "row")]
+    goal_update: String,
     /// Seed of the run.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -88,6 +93,8 @@ fn config(args: &Args) -> Result<Config, String> {
         episodes: args.episodes.unwrap_or(d.episodes),
         max_steps_per_episode: args.max_steps.unwrap_or(d.max_steps_per_episode),
         initial_q: args.initial_q.unwrap_or(d.initial_q),
+        goal_update: GoalUpdate::parse(&args.goal_update)
+            .ok_or_else(|| format!("--goal-update {:?}: use row or terminal", args.goal_update))?,
         seed: args.seed,
         ..d
     };
@@ -156,6 +163,7 @@ fn run_json(grid: &Grid, run: &Run) -> Value {
         "seed": c.seed,
         "max_steps_per_episode": c.max_steps_per_episode,
         "initial_q": dec(c.initial_q),
+        "goal_update": c.goal_update.name(),
         "steps_per_episode": e.steps_per_episode(),
         "reward_per_episode": e.reward_per_episode(),
         "visits": rows_of(grid, e.visits()),

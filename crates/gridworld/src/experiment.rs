@@ -43,6 +43,41 @@ impl Rewards {
     }
 }
 
+/// How the goal enters the Q-learning backup (Algorithm 3, lines 9 and 19).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum GoalUpdate {
+    /// Algorithm 3 as written: the move into the goal is backed up like any other,
+    /// `r + γ max Q(goal, ·)` (line 19 makes no exception for the goal), and on arrival
+    /// the goal's row is written with the reward, `Q(goal, a) = r` for all four `a`
+    /// (line 9, "update Q-table in goal position and all actions with reward r", read as
+    /// line 20's "update … with" = write). So the first arrival backs up 100 and later
+    /// ones 100 + γ · 100.
+    #[default]
+    Row,
+    /// The textbook episodic reading: the goal is terminal, the move into it has the
+    /// target `r` alone and the goal's row is never written.
+    Terminal,
+}
+
+impl GoalUpdate {
+    /// Parses `row` or `terminal` (the CLI's and the page's spelling).
+    pub fn parse(text: &str) -> Option<GoalUpdate> {
+        match text {
+            "row" => Some(GoalUpdate::Row),
+            "terminal" => Some(GoalUpdate::Terminal),
+            _ => None,
+        }
+    }
+
+    /// `row` or `terminal`.
+    pub fn name(self) -> &'static str {
+        match self {
+            GoalUpdate::Row => "row",
+            GoalUpdate::Terminal => "terminal",
+        }
+    }
+}
+
 /// Parameters of the experiment; `Default` is the thesis' final choice (§2.1.3).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Config {
@@ -66,6 +101,8 @@ pub struct Config {
     pub initial_q: f32,
     /// The reward function.
     pub rewards: Rewards,
+    /// How the goal is backed up (Algorithm 3, line 9).
+    pub goal_update: GoalUpdate,
     /// Seed of the experiment's `Pcg32` (exploration and start order).
     pub seed: u64,
 }
@@ -80,6 +117,7 @@ impl Default for Config {
             max_steps_per_episode: 10_000,
             initial_q: 0.0,
             rewards: Rewards::default(),
+            goal_update: GoalUpdate::default(),
             seed: 1,
         }
     }
@@ -227,9 +265,14 @@ impl Experiment {
         let choice = select(&self.table, s, how, &mut self.rng);
         let m = self.grid.step(s, choice.action);
         let reward = self.config.rewards.of(m);
-        let next = (!m.goal).then_some(m.to);
+        let terminal = m.goal && self.config.goal_update == GoalUpdate::Terminal;
+        let next = (!terminal).then_some(m.to);
         self.learner
             .update(&mut self.table, s, choice.action, reward, next);
+        if m.goal && self.config.goal_update == GoalUpdate::Row {
+            // Algorithm 3, line 9: the goal's row for all actions, with the reward.
+            self.table.row_mut(m.to).fill(reward);
+        }
         self.episode_steps += 1;
         self.episode_reward += reward as f64;
         self.total_steps += 1;
@@ -324,7 +367,10 @@ impl Experiment {
         &self.steps_per_episode
     }
 
-    /// Reward sum of every completed episode (Fig. 2.3, bottom).
+    /// Reward sum of every completed episode (Fig. 2.3, bottom). The goal's reward is
+    /// counted once: Algorithm 3 adds `r` on the move into the goal (line 18) and again
+    /// at line 8, read here as the same reward named twice (it would shift every sum by
+    /// +100, nothing else).
     pub fn reward_per_episode(&self) -> &[f32] {
         &self.reward_per_episode
     }

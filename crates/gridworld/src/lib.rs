@@ -4,8 +4,9 @@
 //! goal (the four 10×10 mazes A–D of Fig. 2.2 ship with the crate, see [`builtin`]).
 //! The agent moves N, E, S or W (no diagonals); it earns +100 on reaching the goal,
 //! −10 for bumping into an obstacle or the border (and stays), −1 for any other move
-//! ([`Rewards`]). An [`Experiment`] runs Q-learning (Algorithm 3, Eq. 2.4) with ε-greedy
-//! exploration for a number of episodes; each episode starts in a different free cell
+//! ([`Rewards`]). An [`Experiment`] runs Q-learning (Algorithm 3, Eq. 2.7 = Eq. 2.4) with ε-greedy
+//! exploration for a number of episodes, the goal backed up as line 9 of the algorithm
+//! says ([`GoalUpdate`]); each episode starts in a different free cell
 //! until every free cell has been a start, then the starts repeat ([`StartRotation`]).
 //! The experiment can be advanced a step, an episode or to the end, so that a page can
 //! animate it; it records the steps and reward sum of every episode (Fig. 2.3) and the
@@ -17,7 +18,7 @@ mod experiment;
 mod grid;
 
 pub use eval::{Evaluation, bfs_distances, evaluate, greedy_path};
-pub use experiment::{Config, EpisodeEnd, Experiment, Rewards, StartRotation, StepEvent};
+pub use experiment::{Config, EpisodeEnd, Experiment, GoalUpdate, Rewards, StartRotation, StepEvent};
 pub use grid::{ACTIONS, Action, Cell, Grid, GridError, Move, builtin, builtin_names};
 
 #[cfg(test)]

@@ -275,3 +275,35 @@ fn learning_shortens_episodes() {
         assert!(last * 2 < first, "maze {name}: first 100 episodes {first} steps, last 100 {last}");
     }
 }
+
+#[test]
+fn the_goal_is_backed_up_as_algorithm_3_line_9_says() {
+    // One start cell east of the goal: every episode ends with the move W into it. Under
+    // `Row` the goal's row holds the reward after the first arrival and later arrivals
+    // back up r + γ · r; under `Terminal` the target is r alone and the row stays zero.
+    #[track_caller]
+    fn check(goal_update: GoalUpdate, episodes: usize) {
+        let grid = Grid::from_rows("t", "t", &["G."]).expect("valid");
+        let config = Config { episodes, goal_update, ..Config::default() };
+        let mut e = Experiment::new(grid, config);
+        e.run();
+        let (a, g, r) = (config.alpha as f64, config.gamma as f64, config.rewards.goal as f64);
+        let mut q = 0.0;
+        for k in 0..episodes {
+            let future = if goal_update == GoalUpdate::Row && k > 0 { g * r } else { 0.0 };
+            q += a * (r + future - q);
+        }
+        let got = e.table().get(1, Action::W as usize) as f64;
+        assert!((got - q).abs() < 1e-3, "{goal_update:?} after {episodes}: Q(1, W) {got}, expected {q}");
+        let row = e.table().row(0).to_vec();
+        let want = if goal_update == GoalUpdate::Row { r as f32 } else { 0.0 };
+        assert!(row.iter().all(|&v| v == want), "{goal_update:?}: goal row {row:?}");
+    }
+    for n in [1, 2, 5, 40] {
+        check(GoalUpdate::Row, n);
+        check(GoalUpdate::Terminal, n);
+    }
+    assert_eq!(GoalUpdate::parse("row"), Some(GoalUpdate::Row));
+    assert_eq!(GoalUpdate::parse(GoalUpdate::Terminal.name()), Some(GoalUpdate::Terminal));
+    assert_eq!(GoalUpdate::parse("goal"), None);
+}
