@@ -3,7 +3,7 @@
 
 use crate::output::{CmdResult, Report};
 use crate::svg::{self, ArrowGrid, HeatMap, LineChart, Mark, Series, Svg};
-use gridworld::{Action, Cell, Config, Evaluation, Experiment, GoalUpdate, Grid, builtin, evaluate};
+use gridworld::{Action, Cell, Config, Difficulty, Evaluation, Experiment, GoalUpdate, Grid, builtin, difficulty, evaluate};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -180,6 +180,17 @@ fn run_json(grid: &Grid, run: &Run) -> Value {
     })
 }
 
+/// The grid's difficulty figures (`gridworld::difficulty`) as JSON.
+fn difficulty_json(d: &Difficulty) -> Value {
+    json!({
+        "free_cells": d.free_cells,
+        "mean_distance": d.mean_distance,
+        "longest_path": d.longest_path,
+        "dead_ends": d.dead_ends,
+        "loops": d.loops,
+    })
+}
+
 fn label(c: &Config) -> String {
     format!("α {} γ {} ε {}", c.alpha, c.gamma, c.epsilon)
 }
@@ -251,6 +262,8 @@ fn single(grid: &Grid, config: Config, svg_dir: Option<&Path>) -> CmdResult {
     let mut json = run_json(grid, &run);
     json["ok"] = json!(true);
     json["maze"] = json!(grid.name());
+    let dif = difficulty(grid);
+    json["difficulty"] = difficulty_json(&dif);
     let mut written = Vec::new();
     if let Some(dir) = svg_dir {
         let tag = format!("gridworld_{}", grid.name());
@@ -264,6 +277,7 @@ fn single(grid: &Grid, config: Config, svg_dir: Option<&Path>) -> CmdResult {
     let e = &run.experiment;
     let mut text = String::new();
     let _ = writeln!(text, "maze {} ({} free cells), {}, {} episodes, seed {}", grid.name(), run.eval.cells, label(e.config()), e.config().episodes, e.config().seed);
+    let _ = writeln!(text, "  difficulty: mean distance to the goal {:.2}, longest {}, {} dead ends, {} loops", dif.mean_distance, dif.longest_path, dif.dead_ends, dif.loops);
     let _ = writeln!(text, "  {} steps in {:.2} ms; {} capped episodes; mean steps of the last 50 episodes {:.1}", e.total_steps(), run.elapsed_ms, e.capped_episodes(), mean_last(e.steps_per_episode(), 50));
     let _ = writeln!(text, "  reached_all {} ({} of {}), optimal_ratio {:.3}, mean_excess_steps {:.3}", run.eval.reached_all, run.eval.reached, run.eval.cells, run.eval.optimal_ratio, run.eval.mean_excess_steps);
     for row in policy_rows(grid, &e.policy()) {
@@ -338,6 +352,7 @@ fn sweep(grid: &Grid, base: Config, svg_dir: Option<&Path>) -> CmdResult {
     let json = json!({
         "ok": true,
         "maze": grid.name(),
+        "difficulty": difficulty_json(&difficulty(grid)),
         "episodes": base.episodes,
         "seed": base.seed,
         "wall_clock_ms": wall_ms,

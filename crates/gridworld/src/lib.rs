@@ -11,12 +11,15 @@
 //! The experiment can be advanced a step, an episode or to the end, so that a page can
 //! animate it; it records the steps and reward sum of every episode (Fig. 2.3) and the
 //! visits of every cell (Fig. 2.4). [`evaluate`] compares the greedy policy (Fig. 2.5)
-//! with breadth-first shortest paths.
+//! with breadth-first shortest paths; [`difficulty`] measures a grid (how far and how
+//! tortuous the way to the goal is, how many alternative routes there are).
 
+mod difficulty;
 mod eval;
 mod experiment;
 mod grid;
 
+pub use difficulty::{Difficulty, difficulty};
 pub use eval::{Evaluation, bfs_distances, evaluate, greedy_path};
 pub use experiment::{Config, EpisodeEnd, Experiment, GoalUpdate, Rewards, StartRotation, StepEvent};
 pub use grid::{ACTIONS, Action, Cell, Grid, GridError, Move, builtin, builtin_names};
