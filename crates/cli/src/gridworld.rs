@@ -3,7 +3,7 @@
 
 use crate::output::{CmdResult, Report};
 use crate::svg::{self, ArrowGrid, HeatMap, LineChart, Mark, Series, Svg};
-use gridworld::{Action, Cell, Config, Difficulty, Evaluation, Experiment, GoalUpdate, Grid, builtin, difficulty, evaluate};
+use gridworld::{Action, Cell, Config, ConfigError, Difficulty, Evaluation, Experiment, GoalUpdate, Grid, builtin, difficulty, evaluate};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -98,19 +98,13 @@ fn config(args: &Args) -> Result<Config, String> {
         seed: args.seed,
         ..d
     };
-    let in_range = |name: &str, v: f32, lo: f32, hi: f32, lo_open: bool| {
-        let ok = v.is_finite() && v <= hi && if lo_open { v > lo } else { v >= lo };
-        if ok { Ok(()) } else { Err(format!("--{name} {v} is outside {}{lo}, {hi}]", if lo_open { "(" } else { "[" })) }
-    };
-    in_range("alpha", c.alpha, 0.0, 1.0, true)?;
-    in_range("gamma", c.gamma, 0.0, 1.0, false)?;
-    in_range("epsilon", c.epsilon, 0.0, 1.0, false)?;
-    if c.episodes == 0 || c.max_steps_per_episode == 0 {
-        return Err("--episodes and --max-steps must be at least 1".into());
-    }
-    if !c.initial_q.is_finite() {
-        return Err("--initial-q must be finite".into());
-    }
+    c.check().map_err(|e| match e {
+        // The CLI names its flags: --alpha, --max-steps, --initial-q.
+        ConfigError::OutOfRange { name, .. } | ConfigError::Zero { name } => {
+            let flag = if name == "max_steps_per_episode" { "max-steps".to_owned() } else { name.replace('_', "-") };
+            format!("--{flag}: {e}")
+        }
+    })?;
     Ok(c)
 }
 

@@ -5,6 +5,7 @@ use crate::grid::{ACTIONS, Grid, Move};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 use tabular::{QLearning, Selection, Table, select};
+use thiserror::Error;
 
 /// The reward of a move (§2.1.3). The three cases are exclusive: entering the goal
 /// pays `goal` (no step cost on top), a bump pays `bump` (no step cost on top), any
@@ -120,6 +121,54 @@ impl Default for Config {
             goal_update: GoalUpdate::default(),
             seed: 1,
         }
+    }
+}
+
+/// Why a [`Config`] was refused by [`Config::check`]; `name` is the field (`alpha`,
+/// `gamma`, `epsilon`, `episodes`, `max_steps_per_episode`, `initial_q`).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ConfigError {
+    /// A number outside its range, or not a number at all.
+    #[error("{name} must be a number in {range}, got {value}")]
+    OutOfRange {
+        /// The field.
+        name: &'static str,
+        /// The range, e.g. `(0, 1]`.
+        range: &'static str,
+        /// The value given.
+        value: f32,
+    },
+    /// A count that must be at least 1.
+    #[error("{name} must be at least 1")]
+    Zero {
+        /// The field.
+        name: &'static str,
+    },
+}
+
+impl Config {
+    /// Checks the ranges: α ∈ (0, 1], γ ∈ [0, 1], ε ∈ [0, 1], at least one episode and
+    /// one step per episode, a finite initial Q value. The first field out of range is
+    /// named in the error.
+    pub fn check(&self) -> Result<(), ConfigError> {
+        let unit = |name, value: f32, open_low: bool| {
+            let ok = value.is_finite() && value <= 1.0 && if open_low { value > 0.0 } else { value >= 0.0 };
+            let range = if open_low { "(0, 1]" } else { "[0, 1]" };
+            if ok { Ok(()) } else { Err(ConfigError::OutOfRange { name, range, value }) }
+        };
+        unit("alpha", self.alpha, true)?;
+        unit("gamma", self.gamma, false)?;
+        unit("epsilon", self.epsilon, false)?;
+        if self.episodes == 0 {
+            return Err(ConfigError::Zero { name: "episodes" });
+        }
+        if self.max_steps_per_episode == 0 {
+            return Err(ConfigError::Zero { name: "max_steps_per_episode" });
+        }
+        if !self.initial_q.is_finite() {
+            return Err(ConfigError::OutOfRange { name: "initial_q", range: "(−∞, ∞)", value: self.initial_q });
+        }
+        Ok(())
     }
 }
 

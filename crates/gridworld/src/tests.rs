@@ -338,3 +338,31 @@ fn the_goal_is_backed_up_as_algorithm_3_line_9_says() {
     assert_eq!(GoalUpdate::parse(GoalUpdate::Terminal.name()), Some(GoalUpdate::Terminal));
     assert_eq!(GoalUpdate::parse("goal"), None);
 }
+
+#[test]
+fn configs_out_of_range_are_refused_naming_the_field() {
+    #[track_caller]
+    fn check(config: Config, expect: Option<&str>) {
+        let got = config.check().err().map(|e| e.to_string());
+        match expect {
+            None => assert_eq!(got, None, "{config:?}"),
+            Some(want) => {
+                let got = got.unwrap_or_else(|| panic!("{config:?} accepted, expected {want:?}"));
+                assert!(got.contains(want), "expected {want:?} in {got:?}");
+            }
+        }
+    }
+    let d = Config::default();
+    check(d, None);
+    check(Config { alpha: 1.0, gamma: 0.0, epsilon: 1.0, ..d }, None);
+    check(Config { epsilon: 0.0, gamma: 1.0, ..d }, None);
+    check(Config { alpha: 0.0, ..d }, Some("alpha must be a number in (0, 1], got 0"));
+    check(Config { alpha: 1.5, ..d }, Some("alpha must be a number in (0, 1], got 1.5"));
+    check(Config { alpha: f32::NAN, ..d }, Some("alpha must be a number in (0, 1], got NaN"));
+    check(Config { gamma: -0.1, ..d }, Some("gamma must be a number in [0, 1], got -0.1"));
+    check(Config { gamma: f32::INFINITY, ..d }, Some("gamma must be a number in [0, 1], got inf"));
+    check(Config { epsilon: 1.01, ..d }, Some("epsilon must be a number in [0, 1]"));
+    check(Config { episodes: 0, ..d }, Some("episodes must be at least 1"));
+    check(Config { max_steps_per_episode: 0, ..d }, Some("max_steps_per_episode must be at least 1"));
+    check(Config { initial_q: f32::NAN, ..d }, Some("initial_q must be a number"));
+}
