@@ -1,7 +1,8 @@
 // gridworld.js — the §2.1.3 GridWorld view: a wasm `GridView` experiment advanced a few
 // steps per animation frame; draws the visits heat map (Fig. 2.4), the greedy arrows
 // (Fig. 2.5), the agent, and the steps and reward curves (Fig. 2.3). The Q values are
-// read straight out of wasm memory. Cells can be toggled by hand (click: obstacle/free,
+// read straight out of wasm memory. α, γ and ε come from inputs that start at the thesis's
+// values and are checked by the Rust side (a bad one shows its message). Cells can be toggled by hand (click: obstacle/free,
 // shift-click: the goal) before a run; the Rust grid validator judges the result.
 
 import { fitCanvas, drawCurve } from './draw.js';
@@ -15,9 +16,22 @@ export function setupGridWorld(pkg, memory) {
     view: null, running: false, custom: null, steps: [], rewards: [], error: null, lastCurves: 0,
   };
 
+  // The thesis's α, γ, ε (§2.1.3) from the gridworld crate, shown in the inputs.
+  const defaults = Array.from(pkg.GridView.defaults(), (x) => Number(x.toPrecision(6)));
+  [['gw-alpha', 0], ['gw-gamma', 1], ['gw-epsilon', 2]].forEach(([id, k]) => {
+    if ($(id).value === '') $(id).value = String(defaults[k]);
+  });
+
+  /** The number in input `id`, NaN when it is empty or not a number (the Rust side
+   * refuses it with a message naming the parameter). */
+  function number(id) {
+    const text = $(id).value.trim();
+    return text === '' ? NaN : Number(text);
+  }
+
   function rowsOf(name) {
     if (st.custom) return st.custom;
-    const v = new pkg.GridView(name, '', 1, 0.1, 1n);
+    const v = new pkg.GridView(name, '', 1, ...defaults, 1n);
     const cells = v.cells();
     const cols = v.cols();
     const rows = [];
@@ -34,14 +48,18 @@ export function setupGridWorld(pkg, memory) {
     st.excess = null;
     const name = $('gw-grid').value;
     const episodes = Math.max(1, Number($('gw-episodes').value) || 500);
-    const epsilon = Math.min(1, Math.max(0, Number($('gw-epsilon').value)));
+    const alpha = number('gw-alpha');
+    const gamma = number('gw-gamma');
+    const epsilon = number('gw-epsilon');
     const seed = BigInt(Math.max(0, Math.floor(Number($('gw-seed').value) || 1)));
     try {
       const text = st.custom ? JSON.stringify({ name: 'hand-drawn', rows: st.custom }) : '';
-      st.view = new pkg.GridView(st.custom ? 'hand-drawn grid' : name, text, episodes, epsilon, seed);
+      st.view = new pkg.GridView(st.custom ? 'hand-drawn grid' : name, text, episodes, alpha, gamma, epsilon, seed);
       st.error = null;
       $('gw-error').textContent = '';
     } catch (e) {
+      // A refused grid or parameter: the gridworld crate's message, e.g. "alpha must be
+      // a number in (0, 1], got 1.5".
       st.error = String(e.message ?? e);
       $('gw-error').textContent = st.error;
     }
@@ -208,7 +226,7 @@ export function setupGridWorld(pkg, memory) {
     } else if (rows[r][c] !== 'G') rows[r][c] = rows[r][c] === '#' ? '.' : '#';
     st.custom = rows.map((x) => x.join(''));
     try {
-      const probe = new pkg.GridView('hand-drawn grid', JSON.stringify({ name: 'hand-drawn', rows: st.custom }), 1, 0.1, 1n);
+      const probe = new pkg.GridView('hand-drawn grid', JSON.stringify({ name: 'hand-drawn', rows: st.custom }), 1, ...defaults, 1n);
       probe.free();
       $('gw-error').textContent = '';
     } catch (e) {

@@ -7,7 +7,7 @@
 // loaded, training maze1 reaches the goal from every start, a city tour reaches every
 // goal, an invalid edit is shown and keeps the old maze while a valid one retrains and
 // tours, a blocked corridor on the route makes the robot reroute, the GridWorld
-// learns. A screenshot of every test lands in target/e2e/<name>.png. Needs web/pkg
+// learns (and refuses a bad α). A screenshot of every test lands in target/e2e/<name>.png. Needs web/pkg
 // (`make wasm`). Timings (ready, training speed, frames per second) are printed.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -459,6 +459,16 @@ test('blocking a corridor of the route during a tour makes the robot reroute', a
 test('the GridWorld view learns grid A', async () => {
   const { page, problems } = await open();
   assert.ok((await ready(page)).ok);
+  // α, γ, ε start at the thesis's values; a bad one is refused with a message naming it.
+  const inputs = await page.evaluate(() => ['gw-alpha', 'gw-gamma', 'gw-epsilon'].map((id) => document.getElementById(id).value));
+  assert.deepEqual(inputs, ['0.3', '0.99', '0.1']);
+  await page.fill('#gw-alpha', '1.5');
+  await page.click('#gw-run');
+  const refused = await page.evaluate(() => window.hrlnav.gridworld());
+  assert.equal(refused.running, false, 'a run started with α 1.5');
+  assert.match(refused.error ?? '', /alpha must be a number in \(0, 1\], got 1\.5/);
+  await page.fill('#gw-alpha', '0.3');
+  await page.fill('#gw-gamma', '0.99');
   await page.selectOption('#gw-speed', '10000');
   await page.click('#gw-run');
   await page.waitForFunction(() => window.hrlnav.gridworld()?.done, null, { timeout: 60_000 });

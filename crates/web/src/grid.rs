@@ -20,17 +20,33 @@ pub struct GridView {
 impl GridView {
     /// A fresh experiment on the built-in grid `name` (`A`–`D`) or, when `rows_json` is
     /// not empty, on that grid file text (`{"name", "rows"}`, `#` `.` `G`); thesis
-    /// parameters (§2.1.3) but `episodes`, `epsilon` and `seed`. Throws the gridworld
-    /// crate's message for a refused grid.
+    /// parameters (§2.1.3) but `episodes`, `alpha`, `gamma`, `epsilon` and `seed`. Throws
+    /// the gridworld crate's message for a refused grid or a parameter out of range
+    /// (`gridworld::Config::check`, e.g. "alpha must be a number in (0, 1], got 1.5").
     #[wasm_bindgen(constructor)]
-    pub fn new(name: &str, rows_json: &str, episodes: usize, epsilon: f32, seed: u64) -> Result<GridView, JsError> {
+    pub fn new(
+        name: &str,
+        rows_json: &str,
+        episodes: usize,
+        alpha: f32,
+        gamma: f32,
+        epsilon: f32,
+        seed: u64,
+    ) -> Result<GridView, JsError> {
         let grid = if rows_json.is_empty() {
             gridworld::builtin(name).ok_or_else(|| JsError::new(&format!("no built-in grid {name:?} (A, B, C or D)")))?
         } else {
             Grid::from_json(name, rows_json).map_err(err)?
         };
-        let config = Config { episodes, epsilon, seed, ..Config::default() };
+        let config = Config { episodes, alpha, gamma, epsilon, seed, ..Config::default() };
+        config.check().map_err(err)?;
         Ok(GridView { exp: Experiment::new(grid, config) })
+    }
+
+    /// The thesis's α, γ and ε (§2.1.3), `[0.3, 0.99, 0.1]`, for the page's defaults.
+    pub fn defaults() -> Vec<f32> {
+        let d = Config::default();
+        vec![d.alpha, d.gamma, d.epsilon]
     }
 
     /// Columns.

@@ -184,7 +184,8 @@ fn nav_tours_city_and_refuses_bad_blocks() {
 
 #[wasm_bindgen_test]
 fn gridview_learns_grid_a() {
-    let mut g = web::GridView::new("A", "", 500, 0.1, 1).map_err(|e| message(e.into())).expect("grid A");
+    let [alpha, gamma, epsilon] = web::GridView::defaults()[..] else { panic!("three defaults") };
+    let mut g = web::GridView::new("A", "", 500, alpha, gamma, epsilon, 1).map_err(|e| message(e.into())).expect("grid A");
     assert_eq!((g.cols(), g.rows()), (10, 10));
     while !g.is_done() {
         g.run_steps(10_000);
@@ -193,8 +194,12 @@ fn gridview_learns_grid_a() {
     assert_eq!(g.q_len(), 400);
     let e = json(&g.evaluation());
     assert_eq!(e["reached_all"], true, "{e}");
-    assert!(web::GridView::new("Z", "", 1, 0.1, 1).is_err());
-    assert!(web::GridView::new("hand", "{\"name\":\"x\",\"rows\":[\"..\",\"..\"]}", 1, 0.1, 1).is_err(), "a grid without a goal");
+    assert!(web::GridView::new("Z", "", 1, alpha, gamma, epsilon, 1).is_err());
+    assert!(web::GridView::new("hand", "{\"name\":\"x\",\"rows\":[\"..\",\"..\"]}", 1, alpha, gamma, epsilon, 1).is_err(), "a grid without a goal");
+    // Parameters out of range are refused with the gridworld crate's message.
+    let Err(e) = web::GridView::new("A", "", 1, 1.5, gamma, epsilon, 1) else { panic!("alpha 1.5 accepted") };
+    assert!(message(e.into()).contains("alpha must be a number in (0, 1], got 1.5"));
+    assert!(web::GridView::new("A", "", 1, alpha, f32::NAN, epsilon, 1).is_err(), "gamma NaN accepted");
 }
 
 /// The stand-in's trail of a decision that meets a block goes up to it and back.
