@@ -87,9 +87,9 @@ async function fetchText(url) {
   return res.text();
 }
 
-/** Fetches the three low-level tables; never throws (the page works without them). */
+/** Fetches the four low-level tables; never throws (the page works without them). */
 async function loadTables() {
-  const names = ['forward', 'left', 'right'];
+  const names = ['forward', 'left', 'right', 'turnaround'];
   try {
     const bytes = await Promise.all(names.map(async (n) => {
       const url = `web/tables/${n}.table`;
@@ -112,7 +112,7 @@ function showTables() {
   const el = $('tables');
   const sim = document.querySelector('#low-level option[value=sim]');
   if (app.tables.ok) {
-    el.textContent = `Low-level tables loaded (forward, left, right: ${app.tables.bytes.map((b) => (b.length / 1024).toFixed(0)).join(', ')} KiB).`;
+    el.textContent = `Low-level tables loaded (forward, left, right, turnaround: ${app.tables.bytes.map((b) => (b.length / 1024).toFixed(0)).join(', ')} KiB).`;
     el.classList.remove('error');
     sim.disabled = false;
   } else {

@@ -15,6 +15,7 @@ use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource, train
 use skills::eval::{ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, LegStats, LegsConfig, TurnStats, converge, converge_score, dead_end_cells, dead_ends, doors, leg_specs, legs};
 use skills::finetune::{FinetuneConfig, finetune};
 use skills::transform::{TransformConfig, transform};
+use skills::driver::Skill;
 use skills::{RewardTable, RewardTableConfig, Skills};
 
 use crate::output::{CmdResult, Report};
@@ -80,7 +81,7 @@ struct TrainOpts {
     #[arg(long, default_value_t = 8_000_000)]
     deadend_steps: u64,
     /// Mazes for the dead-end fine-tuning, comma-separated.
-    #[arg(long, default_value = "mazes/corridor.json,mazes/tmaze.json")]
+    #[arg(long, default_value = "mazes/corridor.json,mazes/tmaze.json,mazes/deadends.json")]
     deadend_mazes: String,
     /// Mazes for fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
@@ -225,7 +226,6 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
     let run = runs.swap_remove(chosen)?;
     let corridor_s = t0.elapsed().as_secs_f32();
     let is_corridor = |s: usize| rewards.filled.get(s).copied().unwrap_or(false);
-    let is_corridor_pose = |s: usize| rewards.from_corridor.get(s).copied().unwrap_or(false);
     let tr = transform(&run.table, &is_corridor, &TransformConfig::default());
     let mut skills = Skills::from_forward_right(tr.forward, tr.right);
     let mut ft = json!(null);
@@ -248,7 +248,7 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             .into_par_iter()
             .map(|r| {
                 let mut s = initial.clone();
-                let rep = finetune(&mut s, &mazes, &is_corridor, &is_corridor_pose, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
+                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
                     validation_score(t, &mazes, &corridor, 30, vseed)
                 });
                 (s, rep)
@@ -296,12 +296,14 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             let conv = converge(&t.forward, &corridor, &ConvergeConfig::default(), vs).map_or(0, |r| r.converged());
             turns as f32 + conv as f32 * laps as f32 / 48.0
         };
+        // The turnaround table starts as the forward table after the door fine-tuning.
+        skills.turnaround = skills.forward.clone();
         let initial = skills.clone();
         let restarts: Vec<(Skills, skills::finetune::FinetuneReport)> = (0..opts.finetune_restarts.max(1))
             .into_par_iter()
             .map(|r| {
                 let mut s = initial.clone();
-                let rep = finetune(&mut s, &mazes, &is_corridor, &is_corridor_pose, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| score(t, 30, vseed));
+                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| score(t, 30, vseed));
                 (s, rep)
             })
             .collect();
@@ -322,8 +324,9 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             }
         de = json!({"mazes": opts.deadend_mazes, "restarts": reports, "chosen": best_i, "initial_score": initial_score, "best_score": best_score});
     }
-    for (name, t) in [("forward", &mut skills.forward), ("left", &mut skills.left), ("right", &mut skills.right)] {
-        t.set_meta("name", name);
+    for skill in Skill::ALL {
+        let t = skills.table_mut(skill);
+        t.set_meta("name", skill.name());
         t.set_meta("rho", format!("{}", run.rho_median));
         t.set_meta("learner", learner.name());
         t.set_meta("seed", format!("{seed}"));
@@ -352,7 +355,8 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         "finetune": ft,
         "corridor_seconds": corridor_s,
         "train_seconds": t0.elapsed().as_secs_f32(),
-        "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count()},
+        "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count(),
+                    "turnaround": skills.turnaround.touched_count()},
     });
     Ok(Trained { skills, rewards, run, report })
 }

@@ -12,21 +12,32 @@ fn main() {
     let n: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(50);
     let s = dead_ends(&skills, &maze, &DoorsConfig::default(), 0..n, 1).expect("trials");
     println!("{s:?}");
-    if let Some(k) = std::env::var("TRACE").ok().and_then(|v| v.parse::<usize>().ok()) {
-        let cells = skills::eval::dead_end_cells(&maze);
-        let (c, out) = cells[k % cells.len()];
-        let mut sim = sim::Sim::new(&maze, sim::SimConfig::default(), 7);
-        let f = skills::frame::Frame::through(&maze, c.step(out), out.opposite());
-        sim.set_pose(f.world(skills::frame::Local { x: 0.01, along: 0.0, theta: 0.05 })).expect("pose");
+    let cells = skills::eval::dead_end_cells(&maze);
+    for (k, (c, out)) in cells.iter().enumerate() {
+        let failed: Vec<usize> = (0..n).filter(|i| i % cells.len() == k).filter(|&i| dead_ends(&skills, &maze, &DoorsConfig::default(), i..i + 1, 1).map_or(true, |t| t.fails > 0)).collect();
+        println!("dead end {k} {c} out {out:?}: {} fails {failed:?}", failed.len());
+    }
+    // TRACE=i replays trial i of the run above (same seeds as `dead_ends`), one line per 4 steps.
+    if let Some(i) = std::env::var("TRACE").ok().and_then(|v| v.parse::<usize>().ok()) {
+        use rand::{Rng, SeedableRng};
+        let aps = skills::eval::dead_end_approaches(&maze);
+        let a = &aps[i % aps.len()];
+        let s = 1u64.wrapping_add(i as u64);
+        let mut rng = rand_pcg::Pcg32::seed_from_u64(s);
+        let mut sim = sim::Sim::new(&maze, sim::SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3);
+        let (c0, h0) = a.start();
+        let x = rng.random_range(-0.03f32..=0.03);
+        let t = rng.random_range(-10f32.to_radians()..=10f32.to_radians());
+        sim.set_pose(skills::frame::Frame::through(&maze, c0, h0).world(skills::frame::Local { x, along: 0.0, theta: t })).expect("pose");
+        let f = skills::frame::Frame::through(&maze, a.before(), a.out.opposite());
         let mut d = skills::Driver::new(&skills, &maze);
-        d.begin(&sim, maze::Exit::Forward);
-        for i in 0..600 {
+        d.begin(&sim, a.door_exit.unwrap_or(maze::Exit::Forward));
+        println!("trial {i}: {a:?}");
+        for k in 0..940 {
             let lv = skills::discretize::levels(sim.readings());
-            let st = skills::discretize::state_of_levels(&lv);
-            let a = skills.forward.best_action(st);
             let l = f.local(sim.pose());
-            if i % 4 == 0 {
-                println!("{i:4} along={:.3} x={:.3} th={:4.0}° lv={lv:?} a={:?} {:?} coll={}", l.along, l.x, l.theta.to_degrees(), skills::Action::from_index(a), d.mode(), sim.collisions());
+            if k % 4 == 0 {
+                println!("{k:4} along={:.3} x={:.3} th={:4.0}° lv={lv:?} {:?} coll={}", l.along, l.x, l.theta.to_degrees(), d.mode(), sim.collisions());
             }
             d.tick(&mut sim);
         }

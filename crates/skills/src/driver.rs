@@ -5,9 +5,11 @@
 //! state says so ([`is_corner`]: a wall ahead within 25 cm, one side open, the other
 //! side a wall); its table (`right` or `left`) runs until the IR state says corridor
 //! again ([`is_corridor`]: both side walls within 25 cm, for
-//! [`DriverConfig::corridor_hold`] steps). A door action is commanded from above; its
-//! table runs until the IR state has left the corridor (entered the junction) and then
-//! says corridor again.
+//! [`DriverConfig::corridor_hold`] steps). A dead end is taken automatically too
+//! ([`is_dead_end`]: walls ahead, on both diagonals and on both sides); the
+//! `turnaround` table runs until the IR state says corridor with nothing ahead
+//! ([`is_way_out`]). A door action is commanded from above; its table runs until the
+//! IR state has left the corridor (entered the junction) and then says corridor again.
 //!
 //! Landmarks are the "emulated vision" of §4.1, from the supervisor pose and the maze
 //! topology: a door is recognised when the robot's cell becomes the approach cell of a
@@ -27,7 +29,13 @@ use crate::action::{ACTIONS, Action};
 use crate::discretize::{self, STATES};
 use crate::transform::mirror_table;
 
-/// The three final low-level tables of §3.5.
+/// The three final low-level tables of §3.5, and the dead-end turnaround.
+///
+/// The thesis turns round in dead ends with the forward table (its reward table covers
+/// dead-end poses, §3.4.1). Here the turnaround has a table of its own, a copy of the
+/// forward table fine-tuned in dead ends only: learning the turnaround in the forward
+/// table's rows changed rows that corridor following and doors share, and dead ends
+/// next to a junction failed 218 times in 500 (measured, see the README).
 #[derive(Clone, Debug, PartialEq)]
 pub struct Skills {
     /// Corridors and the forward action at doors.
@@ -36,6 +44,8 @@ pub struct Skills {
     pub left: Table,
     /// Right corners and the right action at doors.
     pub right: Table,
+    /// Turning round in a dead end (its own mirror image).
+    pub turnaround: Table,
 }
 
 /// Which of the three tables.
@@ -47,6 +57,13 @@ pub enum Skill {
     Left,
     /// The right table.
     Right,
+    /// The dead-end turnaround table.
+    Turnaround,
+}
+
+impl Skill {
+    /// Every skill, in table-file order.
+    pub const ALL: [Skill; 4] = [Skill::Forward, Skill::Left, Skill::Right, Skill::Turnaround];
 }
 
 impl Skill {
@@ -59,21 +76,24 @@ impl Skill {
         }
     }
 
-    /// `"forward"`, `"left"` or `"right"` (also the table file stem).
+    /// `"forward"`, `"left"`, `"right"` or `"turnaround"` (also the table file stem).
     pub fn name(self) -> &'static str {
         match self {
             Skill::Forward => "forward",
             Skill::Left => "left",
             Skill::Right => "right",
+            Skill::Turnaround => "turnaround",
         }
     }
 }
 
 impl Skills {
-    /// The forward and right tables, and the left one by mirror symmetry (§3.5).
+    /// The forward and right tables, the left one by mirror symmetry (§3.5), and the
+    /// turnaround as a copy of the forward table (to be fine-tuned in dead ends).
     pub fn from_forward_right(forward: Table, right: Table) -> Skills {
         let left = mirror_table(&right);
-        Skills { forward, left, right }
+        let turnaround = forward.clone();
+        Skills { forward, left, right, turnaround }
     }
 
     /// The table of a skill.
@@ -82,6 +102,7 @@ impl Skills {
             Skill::Forward => &self.forward,
             Skill::Left => &self.left,
             Skill::Right => &self.right,
+            Skill::Turnaround => &self.turnaround,
         }
     }
 
@@ -91,10 +112,12 @@ impl Skills {
             Skill::Forward => &mut self.forward,
             Skill::Left => &mut self.left,
             Skill::Right => &mut self.right,
+            Skill::Turnaround => &mut self.turnaround,
         }
     }
 
-    /// Loads `forward.table`, `left.table` and `right.table` from `dir`.
+    /// Loads `forward.table`, `left.table`, `right.table` and `turnaround.table` from
+    /// `dir`.
     pub fn load(dir: &Path) -> Result<Skills, SkillsError> {
         let read = |name: &str| -> Result<Table, SkillsError> {
             let path = dir.join(format!("{name}.table"));
@@ -104,11 +127,12 @@ impl Skills {
             }
             Ok(t)
         };
-        Ok(Skills { forward: read("forward")?, left: read("left")?, right: read("right")? })
+        Ok(Skills { forward: read("forward")?, left: read("left")?, right: read("right")?, turnaround: read("turnaround")? })
     }
 
-    /// Loads the three tables from their file bytes (e.g. fetched by the page).
-    pub fn from_bytes(forward: &[u8], left: &[u8], right: &[u8]) -> Result<Skills, SkillsError> {
+    /// Loads the four tables from their file bytes (e.g. fetched by the page), in the
+    /// order of [`Skill::ALL`].
+    pub fn from_bytes(forward: &[u8], left: &[u8], right: &[u8], turnaround: &[u8]) -> Result<Skills, SkillsError> {
         let read = |name: &str, b: &[u8]| -> Result<Table, SkillsError> {
             let t = Table::from_bytes(b).map_err(|source| SkillsError::Table { path: name.to_string(), source })?;
             if t.states() != STATES || t.actions() != ACTIONS {
@@ -116,16 +140,21 @@ impl Skills {
             }
             Ok(t)
         };
-        Ok(Skills { forward: read("forward", forward)?, left: read("left", left)?, right: read("right", right)? })
+        Ok(Skills {
+            forward: read("forward", forward)?,
+            left: read("left", left)?,
+            right: read("right", right)?,
+            turnaround: read("turnaround", turnaround)?,
+        })
     }
 
-    /// Writes the three tables to `dir` (sparse format), creating it.
+    /// Writes the four tables to `dir` (sparse format), creating it.
     pub fn save(&self, dir: &Path) -> Result<(), SkillsError> {
         let err = |path: &Path, source| SkillsError::Table { path: path.display().to_string(), source };
         std::fs::create_dir_all(dir).map_err(|e| {
             err(dir, tabular::TableError::Io { path: dir.display().to_string(), message: e.to_string() })
         })?;
-        for s in [Skill::Forward, Skill::Left, Skill::Right] {
+        for s in Skill::ALL {
             let path = dir.join(format!("{}.table", s.name()));
             self.table(s).write_file(&path, Format::Sparse).map_err(|e| err(&path, e))?;
         }
@@ -142,6 +171,8 @@ pub enum Mode {
     Corner,
     /// A door action commanded by the high level.
     Door(Exit),
+    /// Turning round in a dead end (automatic, [`is_dead_end`]).
+    DeadEnd,
     /// The invert-direction action (atomic).
     Invert,
 }
@@ -158,11 +189,13 @@ pub struct DriverConfig {
     pub corner_front_level: u8,
     /// Wheel speed of the invert-direction turn, rad/s (Table 3.3's hard turn, 2).
     pub invert_wheel_speed: f32,
+    /// Consecutive dead-end IR states that start the turnaround.
+    pub dead_end_hold: u32,
 }
 
 impl Default for DriverConfig {
     fn default() -> Self {
-        DriverConfig { corridor_hold: 5, junction_hold: 5, corner_front_level: 5, invert_wheel_speed: 2.0 }
+        DriverConfig { corridor_hold: 5, junction_hold: 5, corner_front_level: 5, invert_wheel_speed: 2.0, dead_end_hold: 2 }
     }
 }
 
@@ -199,6 +232,25 @@ pub fn is_corner(lv: &[u8; 6], side: Exit, front_level: u8) -> bool {
     lv[0] <= front_level && open == 6 && wall <= 5 && lv[3] == 6
 }
 
+/// The IR state of a dead end ahead: the front, both diagonal (±45°) and both side
+/// (±90°) sensors see a wall within 25 cm. A straight corridor never gives it (a heading
+/// that brings the front ray within 25 cm of a side wall leaves a diagonal or a side ray
+/// looking along the corridor), nor does a corner or a junction (a side open).
+#[inline]
+pub fn is_dead_end(lv: &[u8; 6]) -> bool {
+    lv[0] <= 5 && is_corridor(lv)
+}
+
+/// The IR state that ends a turnaround: nothing ahead within 25 cm, and either a
+/// corridor around ([`is_corridor`]: the robot faces down the corridor out of a long
+/// dead end) or both diagonals open (it looks out of a short stub into the junction
+/// beyond; in a corridor both diagonals are never open at once). A stub that ends at
+/// a corner hands over to the corner skill instead ([`is_corner`]).
+#[inline]
+pub fn is_way_out(lv: &[u8; 6]) -> bool {
+    lv[0] == 6 && (is_corridor(lv) || (lv[1] == 6 && lv[5] == 6))
+}
+
 /// The skill-switching state machine of §4.1, shared by the driver and fine-tuning.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Switch {
@@ -212,12 +264,15 @@ pub struct Switch {
     pub corridor_run: u32,
     /// Consecutive IR states with a side open ([`is_side_open`]).
     pub open_run: u32,
+    /// Consecutive dead-end IR states in corridor mode, or consecutive way-out IR states
+    /// in a turnaround.
+    pub dead_end_run: u32,
 }
 
 impl Switch {
     /// Corridor mode.
     pub fn new() -> Switch {
-        Switch { mode: Mode::Corridor, corner_side: Exit::Right, left_corridor: false, corridor_run: 0, open_run: 0 }
+        Switch { mode: Mode::Corridor, corner_side: Exit::Right, left_corridor: false, corridor_run: 0, open_run: 0, dead_end_run: 0 }
     }
 
     /// Starts the door skill of `exit`.
@@ -226,6 +281,12 @@ impl Switch {
         self.left_corridor = false;
         self.corridor_run = 0;
         self.open_run = 0;
+    }
+
+    /// Starts the turnaround (as if the dead end had just been seen).
+    pub fn dead_end(&mut self) {
+        self.mode = Mode::DeadEnd;
+        self.dead_end_run = 0;
     }
 
     /// Updates the mode from the current IR levels.
@@ -237,6 +298,11 @@ impl Switch {
         match self.mode {
             Mode::Corridor | Mode::Invert => {
                 self.mode = Mode::Corridor;
+                self.dead_end_run = if is_dead_end(lv) { self.dead_end_run + 1 } else { 0 };
+                if self.dead_end_run >= cfg.dead_end_hold {
+                    self.dead_end();
+                    return;
+                }
                 for side in [Exit::Right, Exit::Left] {
                     if is_corner(lv, side, cfg.corner_front_level) {
                         self.mode = Mode::Corner;
@@ -248,6 +314,26 @@ impl Switch {
             Mode::Corner => {
                 if self.corridor_run >= cfg.corridor_hold {
                     self.mode = Mode::Corridor;
+                }
+            }
+            Mode::DeadEnd => {
+                self.dead_end_run = if is_way_out(lv) { self.dead_end_run + 1 } else { 0 };
+                if self.dead_end_run >= cfg.corridor_hold {
+                    self.mode = Mode::Corridor;
+                    self.dead_end_run = 0;
+                    return;
+                }
+                // A corner's far wall just come into range (front exactly at the corner
+                // level): a nearer front reading is the dead end's own wall, seen
+                // half-way through the turn with the back ray looking out (measured:
+                // handed over there, the corner table stalled).
+                for side in [Exit::Right, Exit::Left] {
+                    if lv[0] == cfg.corner_front_level && is_corner(lv, side, cfg.corner_front_level) {
+                        self.mode = Mode::Corner;
+                        self.corner_side = side;
+                        self.dead_end_run = 0;
+                        break;
+                    }
                 }
             }
             Mode::Door(_) => {
@@ -267,6 +353,7 @@ impl Switch {
             Mode::Corridor | Mode::Invert => Skill::Forward,
             Mode::Corner => Skill::of_exit(self.corner_side),
             Mode::Door(e) => Skill::of_exit(e),
+            Mode::DeadEnd => Skill::Turnaround,
         }
     }
 }

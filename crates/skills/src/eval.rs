@@ -658,31 +658,102 @@ pub fn dead_end_cells(maze: &Maze) -> Vec<(Cell, Heading)> {
         .collect()
 }
 
+/// How a robot arrives at a dead end, as a leg would: from the nearest straight
+/// corridor cell on the way in, through any corners, in corridor mode; or, for a stub
+/// off a junction with no straight cell before it, from a door of that junction with
+/// the exit into the stub.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DeadEndApproach {
+    /// The dead-end cell.
+    pub dead_end: Cell,
+    /// The heading out of the dead end.
+    pub out: Heading,
+    /// The cells from the start to the dead end, each with the heading of travel in.
+    pub path: Vec<(Cell, Heading)>,
+    /// The door action to command at the start (a stub off a junction), or `None`.
+    pub door_exit: Option<Exit>,
+}
+
+impl DeadEndApproach {
+    /// The start cell and heading.
+    pub fn start(&self) -> (Cell, Heading) {
+        self.path[0]
+    }
+
+    /// The cell before the dead end (origin of the turnaround's frame, which points out).
+    pub fn before(&self) -> Cell {
+        self.dead_end.step(self.out)
+    }
+}
+
+/// The approach of the dead end `dead_end` whose way out is `out` (see
+/// [`DeadEndApproach`]); `None` when no straight corridor cell or door leads in.
+pub fn dead_end_approach(maze: &Maze, dead_end: Cell, out: Heading) -> Option<DeadEndApproach> {
+    use maze::CellClass;
+    let mut path = vec![(dead_end, out.opposite())];
+    let (mut prev, mut c) = (dead_end, dead_end.step(out));
+    for _ in 0..(maze.cols() * maze.rows()).max(0) as usize {
+        let inward = Heading::ALL.into_iter().find(|&h| c.step(h) == prev)?;
+        match maze.class(c) {
+            CellClass::Corridor => {
+                path.push((c, inward));
+                path.reverse();
+                return Some(DeadEndApproach { dead_end, out, path, door_exit: None });
+            }
+            CellClass::Corner => {
+                path.push((c, inward));
+                let next = Heading::ALL.into_iter().map(|h| c.step(h)).find(|&n| n != prev && maze.is_open(n))?;
+                (prev, c) = (c, next);
+            }
+            CellClass::Junction => {
+                let topo = maze.topology();
+                let (d, e) = topo.doors().iter().filter(|d| d.junction == c && d.approach != prev).find_map(|d| {
+                    d.label.kind.exits().into_iter().find(|e| e.heading(d.heading) == inward).map(|e| (d, e))
+                })?;
+                path.push((c, inward));
+                path.push((d.approach, d.heading));
+                path.reverse();
+                return Some(DeadEndApproach { dead_end, out, path, door_exit: Some(e) });
+            }
+            _ => return None,
+        }
+    }
+    None
+}
+
+/// The approaches of every dead end of `maze` (see [`dead_end_approach`]).
+pub fn dead_end_approaches(maze: &Maze) -> Vec<DeadEndApproach> {
+    dead_end_cells(maze).into_iter().filter_map(|(c, out)| dead_end_approach(maze, c, out)).collect()
+}
+
 /// Dead-end turnaround trials `range`: trial `i` uses the `i`-th dead-end of `maze`
-/// (cyclically) and seed `seed + i`. The robot starts in the cell before the dead-end
-/// facing it (±3 cm, ±10°, as the door trials) and drives with the skill switching of
-/// the driver; it succeeds when, within 60 simulated seconds and without collision, it
-/// is back at least as far from the wall as it started and heads out of the dead-end
-/// (within 30°). An empty statistic if the maze has no dead-end.
+/// (cyclically) and seed `seed + i`. The robot starts where [`dead_end_approach`] says
+/// (±3 cm, ±10°, as the door trials) and drives with the skill switching of the driver;
+/// it succeeds when, within 60 simulated seconds and without collision, it has gone
+/// into the dead end (5 cm past the centre of the cell before it), has handed the
+/// turnaround over to another skill, and is either back at the centre of the cell
+/// before the dead end heading out (within 30°) or in a cell farther out. An empty
+/// statistic if the maze has no dead-end.
 pub fn dead_ends(skills: &Skills, maze: &Maze, cfg: &DoorsConfig, range: std::ops::Range<usize>, seed: u64) -> Result<TurnStats, SkillsError> {
-    let cells = dead_end_cells(maze);
+    let approaches = dead_end_approaches(maze);
     let mut stats = TurnStats::default();
-    if cells.is_empty() {
+    if approaches.is_empty() {
         return Ok(stats);
     }
     let mut time_sum = 0f64;
     for i in range {
-        let (c, out) = cells[i % cells.len()];
+        let a = &approaches[i % approaches.len()];
         let s = seed.wrapping_add(i as u64);
         let mut rng = Pcg32::seed_from_u64(s);
         let mut sim = Sim::new(maze, SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3);
-        // The frame of the way in, origin at the start cell's centre.
-        let f = Frame::through(maze, c.step(out), out.opposite());
+        let (c0, h0) = a.start();
         let x = if cfg.max_offset_m > 0.0 { rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m) } else { 0.0 };
         let t = if cfg.max_heading > 0.0 { rng.random_range(-cfg.max_heading..=cfg.max_heading) } else { 0.0 };
-        sim.set_pose(f.world(Local { x, along: 0.0, theta: t }))?;
+        sim.set_pose(Frame::through(maze, c0, h0).world(Local { x, along: 0.0, theta: t }))?;
+        // The frame of the way in, origin at the centre of the cell before the dead end.
+        let f = Frame::through(maze, a.before(), a.out.opposite());
         let mut driver = Driver::with_config(skills, maze, cfg.driver);
-        driver.begin(&sim, Exit::Forward);
+        driver.begin(&sim, a.door_exit.unwrap_or(Exit::Forward));
         let c0 = sim.collisions();
         let steps = (cfg.cap_s / sim.config().control_dt()) as u32;
         let mut ok = false;
@@ -692,9 +763,14 @@ pub fn dead_ends(skills: &Skills, maze: &Maze, cfg: &DoorsConfig, range: std::op
             if sim.collisions() > c0 {
                 break;
             }
-            let l = f.local(sim.pose());
+            let p = sim.pose();
+            let l = f.local(p);
             left_start |= l.along > 0.05;
-            if left_start && l.along <= 0.0 && wrap_angle(l.theta - PI).abs() < 30f32.to_radians() {
+            if !left_start || driver.mode() == Mode::DeadEnd {
+                continue;
+            }
+            let farther = maze.cell_at(p.x, p.y).is_some_and(|c| c != a.dead_end && c != a.before());
+            if farther || (l.along <= 0.0 && wrap_angle(l.theta - PI).abs() < 30f32.to_radians()) {
                 ok = true;
                 break;
             }

@@ -11,6 +11,11 @@
 //!
 //! Left experiences train the right table through mirror symmetry, so the left table
 //! stays the exact mirror image of the right one (§3.5).
+//!
+//! Dead-end turnarounds train the `turnaround` table alone, which the driver runs from
+//! the moment the IR state says dead end ([`crate::driver::is_dead_end`]) until it says
+//! corridor with the way out ahead; the dead end may be entered from a corridor, a
+//! corner or a junction (a stub).
 
 use maze::{Cell, CellClass, Exit, Heading, Maze};
 use rand::{Rng, SeedableRng};
@@ -20,6 +25,7 @@ use tabular::{Selection, Table, select};
 
 use crate::action::{ACTIONS, Action, mirror_action};
 use crate::discretize::{self, mirror_state};
+use crate::eval::dead_end_approaches;
 use crate::driver::{DriverConfig, Mode, Skill, Skills, Switch};
 use crate::frame::{Frame, Local};
 use crate::reward::eq_3_1;
@@ -54,9 +60,9 @@ pub struct FinetuneConfig {
     /// (measured: fewer forward door failures, but the corridor rows it changes cost
     /// convergence from the large offsets of Fig. 3.11).
     pub forward_all: bool,
-    /// Run the dead-end turnarounds, tuning the forward table there (the rows no
-    /// corridor pose produces): the corridor training alone left two-state limit cycles
-    /// facing the dead-end wall (measured: 0 of 50 turnarounds).
+    /// Run the dead-end turnarounds, tuning the turnaround table: the corridor training
+    /// alone left two-state limit cycles facing the dead-end wall (measured: 0 of 50
+    /// turnarounds).
     pub dead_ends: bool,
     /// Also run the corner and door situations (false: a dead-end-only phase).
     pub junctions: bool,
@@ -109,13 +115,20 @@ pub struct Situation {
     pub maze: usize,
     /// `Some(exit)` for a door action, `None` for an automatic corner or a dead-end.
     pub door_exit: Option<Exit>,
-    /// A dead-end turnaround: the route is the cell before the dead-end (heading into
-    /// it) and the dead-end cell (heading out); only the forward table learns, in the
-    /// states no corridor pose produces.
-    pub dead_end: bool,
+    /// A dead-end turnaround: the cell before the dead end and the heading out of it
+    /// (the frame of the turnaround's reward). The route is the dead end's
+    /// [`crate::eval::DeadEndApproach`] path; only the turnaround table learns.
+    pub turn: Option<(Cell, Heading)>,
     /// The route: approach cell, junction or corner cell, exit corridor cells, each with
     /// its heading of travel.
     pub route: Vec<(Cell, Heading)>,
+}
+
+impl Situation {
+    /// Whether this is a dead-end turnaround.
+    pub fn is_dead_end(&self) -> bool {
+        self.turn.is_some()
+    }
 }
 
 /// The route from `approach` (heading `arrival`) through `junction` out along `out`.
@@ -133,7 +146,7 @@ pub fn route(maze: &Maze, approach: Cell, arrival: Heading, junction: Cell, out:
 }
 
 /// Every door action and every corner (both directions) of the mazes whose approach is
-/// a straight corridor cell.
+/// a straight corridor cell, and every dead end.
 pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
     let mut out = Vec::new();
     for (m, maze) in mazes.iter().enumerate() {
@@ -144,7 +157,7 @@ pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
             }
             for e in d.label.kind.exits() {
                 let r = route(maze, d.approach, d.heading, d.junction, e.heading(d.heading));
-                out.push(Situation { maze: m, door_exit: Some(e), dead_end: false, route: r });
+                out.push(Situation { maze: m, door_exit: Some(e), turn: None, route: r });
             }
         }
         for c in maze.cells() {
@@ -161,19 +174,11 @@ pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
                     continue;
                 }
                 let r = route(maze, approach, side.opposite(), c, open[1 - i]);
-                out.push(Situation { maze: m, door_exit: None, dead_end: false, route: r });
+                out.push(Situation { maze: m, door_exit: None, turn: None, route: r });
             }
         }
-        for c in maze.cells() {
-            if maze.class(c) != CellClass::DeadEnd {
-                continue;
-            }
-            let Some(out_h) = Heading::ALL.into_iter().find(|&h| maze.is_open(c.step(h))) else { continue };
-            let approach = c.step(out_h);
-            if maze.class(approach) != CellClass::Corridor {
-                continue;
-            }
-            out.push(Situation { maze: m, door_exit: None, dead_end: true, route: vec![(approach, out_h.opposite()), (c, out_h)] });
+        for a in dead_end_approaches(maze) {
+            out.push(Situation { maze: m, door_exit: a.door_exit, turn: Some((a.before(), a.out)), route: a.path });
         }
     }
     out
@@ -206,7 +211,7 @@ pub struct FinetuneReport {
     pub collisions: u64,
     /// Episodes ended by leaving the route.
     pub wrong_way: u64,
-    /// Failed episodes by the mode they ended in: corridor, corner, door.
+    /// Failed episodes by the mode they ended in: corridor, corner or dead end, door.
     pub fail_modes: [u64; 3],
     /// Failed episodes by situation: corner, door, dead-end.
     pub fail_kinds: [u64; 3],
@@ -218,17 +223,15 @@ pub struct FinetuneReport {
 }
 
 /// Fine-tunes `skills.right` (and `skills.left` as its mirror; `skills.forward` door rows
-/// if configured) in the corner, door and dead-end situations of `mazes`.
-/// `corridor_state` tells the states the reward table's sweeps produce (corridor and
-/// dead-end poses), whose forward rows stay frozen at doors; `corridor_pose_state` the
-/// states corridor poses alone produce, whose forward rows stay frozen in dead-ends.
-/// `progress` gets the steps done.
+/// if configured) in the corner and door situations of `mazes`, and
+/// `skills.turnaround` in their dead ends. `corridor_state` tells the states the reward
+/// table's sweeps produce (corridor and dead-end poses), whose forward rows stay frozen
+/// at doors. `progress` gets the steps done.
 #[allow(clippy::too_many_arguments)]
 pub fn finetune(
     skills: &mut Skills,
     mazes: &[Maze],
     corridor_state: &dyn Fn(usize) -> bool,
-    corridor_pose_state: &dyn Fn(usize) -> bool,
     cfg: &FinetuneConfig,
     rho0: f32,
     seed: u64,
@@ -239,13 +242,13 @@ pub fn finetune(
     let mut next_check = check_every;
     let mut best: Option<(f32, Skills)> = if cfg.checkpoints > 0 { Some((validate(skills), skills.clone())) } else { None };
     let sits: Vec<Situation> =
-        situations(mazes).into_iter().filter(|s| if s.dead_end { cfg.dead_ends } else { cfg.junctions }).collect();
+        situations(mazes).into_iter().filter(|s| if s.is_dead_end() { cfg.dead_ends } else { cfg.junctions }).collect();
     let mut rep = FinetuneReport { rho: rho0, ..FinetuneReport::default() };
     if sits.is_empty() {
         return rep;
     }
-    let dead: Vec<usize> = (0..sits.len()).filter(|&i| sits[i].dead_end).collect();
-    let other: Vec<usize> = (0..sits.len()).filter(|&i| !sits[i].dead_end).collect();
+    let dead: Vec<usize> = (0..sits.len()).filter(|&i| sits[i].is_dead_end()).collect();
+    let other: Vec<usize> = (0..sits.len()).filter(|&i| !sits[i].is_dead_end()).collect();
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sims: Vec<Sim> = mazes.iter().enumerate().map(|(i, m)| Sim::new(m, SimConfig::default(), seed ^ ((i as u64 + 1) * 0x9e37))).collect();
     // A failure is worth less than any state of the forward table, minus the most an
@@ -271,8 +274,9 @@ pub fn finetune(
         let x0 = rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m);
         let t0 = rng.random_range(-cfg.max_heading..=cfg.max_heading);
         let u0 = rng.random_range(-0.10..=0.05);
-        let random_start = sit.dead_end && rng.random_bool(cfg.dead_end_random_starts as f64);
-        let start = if random_start {
+        let random_start = sit.is_dead_end() && rng.random_bool(cfg.dead_end_random_starts as f64);
+        let start = if let (true, Some((before, out))) = (random_start, sit.turn) {
+            let f = Frame::through(maze, before, out.opposite());
             // Anywhere in the dead-end cell or the cell before it, any heading: the later
             // parts of a turnaround get experience of their own, so the value of having
             // turned round reaches the wall-facing states sooner.
@@ -286,10 +290,12 @@ pub fn finetune(
             continue;
         }
         let progress_frac = steps as f32 / cfg.steps.max(1) as f32;
-        let eps0 = if sit.dead_end { cfg.dead_end_epsilon } else { cfg.epsilon };
+        let eps0 = if sit.is_dead_end() { cfg.dead_end_epsilon } else { cfg.epsilon };
         let eps = Selection::EpsilonGreedy { epsilon: eps0 + (cfg.epsilon_end - eps0) * progress_frac };
         let mut switch = Switch::new();
-        if let Some(e) = sit.door_exit {
+        if random_start {
+            switch.dead_end();
+        } else if let Some(e) = sit.door_exit {
             switch.door(e);
         }
         let c0 = sim.collisions();
@@ -298,15 +304,15 @@ pub fn finetune(
         switch.update(&lv, &cfg.driver);
         rep.episodes += 1;
         let mut done_ok = false;
-        let mut left_start = random_start;
         for _ in 0..cap {
             let s = discretize::state_of_levels(&lv);
             let skill = switch.skill();
-            let learn = if sit.dead_end {
-                skill == Skill::Forward && !corridor_pose_state(s)
+            let learn = if sit.is_dead_end() {
+                skill == Skill::Turnaround
             } else {
                 match skill {
                     Skill::Forward => cfg.forward && matches!(switch.mode, Mode::Door(_)) && (cfg.forward_all || !corridor_state(s)),
+                    Skill::Turnaround => false,
                     _ => true,
                 }
             };
@@ -320,10 +326,6 @@ pub fn finetune(
             next.update(&lv, &cfg.driver);
             let y = discretize::state_of_levels(&lv);
             let k = maze.cell_at(p.x, p.y).and_then(|c| sit.route.iter().position(|&(rc, _)| rc == c));
-            if sit.dead_end {
-                let l = Frame::through(maze, sit.route[0].0, sit.route[1].1).local(p);
-                left_start |= l.along < -0.05;
-            }
             // Reward and terminal value.
             let (reward, terminal): (f32, Option<f32>) = match k {
                 _ if out.collided => {
@@ -334,11 +336,17 @@ pub fn finetune(
                     rep.wrong_way += 1;
                     (-150.0, Some(fail_value))
                 }
-                Some(_) if sit.dead_end => {
-                    let l = Frame::through(maze, sit.route[0].0, sit.route[1].1).local(p);
+                Some(_) if let Some((before, out)) = sit.turn => {
+                    let l = Frame::through(maze, before, out).local(p);
                     let r = dead_end_reward(l, maze.cell_size);
-                    let done = left_start && l.along >= 0.0 && l.theta.abs() < 30f32.to_radians() && next.mode == Mode::Corridor;
-                    if done { (r, Some(skills.forward.max(y))) } else { (r, None) }
+                    // The turnaround ends when the switch hands over (to corridor
+                    // following or a corner); the skill taking over values the state.
+                    let done = switch.mode == Mode::DeadEnd && next.mode != Mode::DeadEnd;
+                    let max_next = || match next.skill() {
+                        Skill::Left => skills.right.max(mirror_state(y)),
+                        ns => skills.table(ns).max(y),
+                    };
+                    if done { (r, Some(max_next())) } else { (r, None) }
                 }
                 Some(k) => {
                     let (cell, h) = sit.route[k];
@@ -376,12 +384,13 @@ pub fn finetune(
                 match tbl {
                     Skill::Right => skills.left.set(mirror_state(xs), mirror_action(xa), v),
                     Skill::Forward => skills.forward.set(mirror_state(xs), mirror_action(xa), v),
+                    Skill::Turnaround => skills.turnaround.set(mirror_state(xs), mirror_action(xa), v),
                     Skill::Left => {}
                 }
             }
             switch = next;
             if terminal.is_some() {
-                if k.is_some() && !out.collided && sim.collisions() == c0 && next.mode == Mode::Corridor {
+                if k.is_some() && !out.collided && sim.collisions() == c0 && (next.mode == Mode::Corridor || sit.is_dead_end()) {
                     rep.successes += 1;
                     done_ok = true;
                 }
@@ -391,11 +400,11 @@ pub fn finetune(
         if !done_ok {
             let m = match switch.mode {
                 Mode::Corridor | Mode::Invert => 0,
-                Mode::Corner => 1,
+                Mode::Corner | Mode::DeadEnd => 1,
                 Mode::Door(_) => 2,
             };
             rep.fail_modes[m] += 1;
-            rep.fail_kinds[if sit.dead_end { 2 } else { usize::from(sit.door_exit.is_some()) }] += 1;
+            rep.fail_kinds[if sit.is_dead_end() { 2 } else { usize::from(sit.door_exit.is_some()) }] += 1;
         }
         if steps >= next_report {
             progress(steps);

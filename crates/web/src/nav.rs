@@ -127,11 +127,11 @@ impl Nav {
         Value::Array(v).to_string()
     }
 
-    /// Hands over the three pretrained low-level tables (the bytes of
-    /// `web/tables/{forward,left,right}.table`); throws the skills crate's message when
-    /// one is corrupt or of the wrong size.
-    pub fn set_tables(&mut self, forward: &[u8], left: &[u8], right: &[u8]) -> Result<(), JsError> {
-        self.skills = Some(Skills::from_bytes(forward, left, right).map_err(err)?);
+    /// Hands over the four pretrained low-level tables (the bytes of
+    /// `web/tables/{forward,left,right,turnaround}.table`); throws the skills crate's
+    /// message when one is corrupt or of the wrong size.
+    pub fn set_tables(&mut self, forward: &[u8], left: &[u8], right: &[u8], turnaround: &[u8]) -> Result<(), JsError> {
+        self.skills = Some(Skills::from_bytes(forward, left, right, turnaround).map_err(err)?);
         Ok(())
     }
 
