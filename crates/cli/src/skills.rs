@@ -80,6 +80,18 @@ struct TrainOpts {
     /// Dead-end fine-tuning steps (phase 2, after the corner and door fine-tuning; 0: none).
     #[arg(long, default_value_t = 8_000_000)]
     deadend_steps: u64,
+    /// Independent dead-end fine-tuning restarts (in parallel); the best on validation wins.
+    #[arg(long, default_value_t = 4)]
+    deadend_restarts: usize,
+    /// α of the dead-end fine-tuning.
+    #[arg(long, default_value_t = 0.2)]
+    deadend_alpha: f32,
+    /// ε at the start of the dead-end fine-tuning (decaying to 0).
+    #[arg(long, default_value_t = 0.3)]
+    deadend_epsilon: f32,
+    /// Dead-end turnaround trials per maze at each validation checkpoint of phase 2.
+    #[arg(long, default_value_t = 30)]
+    deadend_validation_laps: usize,
     /// Mazes for the dead-end fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/corridor.json,mazes/tmaze.json,mazes/deadends.json")]
     deadend_mazes: String,
@@ -285,7 +297,14 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         // produces, which no door or corner uses); restarts in parallel, the best on
         // turnaround and convergence trials wins.
         let mazes = opts.deadend_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
-        let fcfg = FinetuneConfig { steps: opts.deadend_steps, junctions: false, dead_ends: true, ..FinetuneConfig::default() };
+        let fcfg = FinetuneConfig {
+            steps: opts.deadend_steps,
+            alpha: opts.deadend_alpha,
+            dead_end_epsilon: opts.deadend_epsilon,
+            junctions: false,
+            dead_ends: true,
+            ..FinetuneConfig::default()
+        };
         let vseed = seed.wrapping_mul(15_485_863).wrapping_add(11);
         let score = |t: &Skills, laps: usize, vs: u64| -> f32 {
             let turns: usize = mazes
@@ -299,11 +318,13 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         // The turnaround table starts as the forward table after the door fine-tuning.
         skills.turnaround = skills.forward.clone();
         let initial = skills.clone();
-        let restarts: Vec<(Skills, skills::finetune::FinetuneReport)> = (0..opts.finetune_restarts.max(1))
+        let restarts: Vec<(Skills, skills::finetune::FinetuneReport)> = (0..opts.deadend_restarts.max(1))
             .into_par_iter()
             .map(|r| {
                 let mut s = initial.clone();
-                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| score(t, 30, vseed));
+                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| {
+                    score(t, opts.deadend_validation_laps, vseed)
+                });
                 (s, rep)
             })
             .collect();

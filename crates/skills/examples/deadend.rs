@@ -17,6 +17,42 @@ fn main() {
         let failed: Vec<usize> = (0..n).filter(|i| i % cells.len() == k).filter(|&i| dead_ends(&skills, &maze, &DoorsConfig::default(), i..i + 1, 1).map_or(true, |t| t.fails > 0)).collect();
         println!("dead end {k} {c} out {out:?}: {} fails {failed:?}", failed.len());
     }
+    // MODES=1: the mode and pose each failing trial ends in.
+    if std::env::var("MODES").is_ok() {
+        use rand::{Rng, SeedableRng};
+        let aps = skills::eval::dead_end_approaches(&maze);
+        for i in 0..n {
+            if dead_ends(&skills, &maze, &DoorsConfig::default(), i..i + 1, 1).map_or(true, |t| t.fails == 0) {
+                continue;
+            }
+            let a = &aps[i % aps.len()];
+            let s = 1u64.wrapping_add(i as u64);
+            let mut rng = rand_pcg::Pcg32::seed_from_u64(s);
+            let mut sim = sim::Sim::new(&maze, sim::SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3);
+            let (c0, h0) = a.start();
+            let x = rng.random_range(-0.03f32..=0.03);
+            let t = rng.random_range(-10f32.to_radians()..=10f32.to_radians());
+            sim.set_pose(skills::frame::Frame::through(&maze, c0, h0).world(skills::frame::Local { x, along: 0.0, theta: t })).expect("pose");
+            let f = skills::frame::Frame::through(&maze, a.before(), a.out.opposite());
+            let mut d = skills::Driver::new(&skills, &maze);
+            d.begin(&sim, a.door_exit.unwrap_or(maze::Exit::Forward));
+            let mut modes = Vec::new();
+            for _ in 0..937 {
+                d.tick(&mut sim);
+                let m = format!("{:?}", d.mode());
+                if modes.last() != Some(&m) {
+                    modes.push(m);
+                }
+                if sim.collisions() > 0 {
+                    modes.push("COLLISION".into());
+                    break;
+                }
+            }
+            let l = f.local(sim.pose());
+            let lv = skills::discretize::levels(sim.readings());
+            println!("fail {i} at {}: along={:.3} x={:.3} th={:.0}° lv={lv:?} modes {}", a.dead_end, l.along, l.x, l.theta.to_degrees(), modes.join(">"));
+        }
+    }
     // TRACE=i replays trial i of the run above (same seeds as `dead_ends`), one line per 4 steps.
     if let Some(i) = std::env::var("TRACE").ok().and_then(|v| v.parse::<usize>().ok()) {
         use rand::{Rng, SeedableRng};

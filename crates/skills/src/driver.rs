@@ -44,7 +44,8 @@ pub struct Skills {
     pub left: Table,
     /// Right corners and the right action at doors.
     pub right: Table,
-    /// Turning round in a dead end (its own mirror image).
+    /// Turning round in a dead end (every entry fine-tuning writes, it writes in
+    /// mirror image too).
     pub turnaround: Table,
 }
 
@@ -323,12 +324,12 @@ impl Switch {
                     self.dead_end_run = 0;
                     return;
                 }
-                // A corner's far wall just come into range (front exactly at the corner
-                // level): a nearer front reading is the dead end's own wall, seen
-                // half-way through the turn with the back ray looking out (measured:
-                // handed over there, the corner table stalled).
+                // A corner ahead hands over to the corner skill (a dead end one cell past
+                // a corner). Half-way round in a stub the IR state can be a corner's too
+                // (the back ray and a side ray look out); the corner table then finishes
+                // the turn, mostly — see the README for what that costs.
                 for side in [Exit::Right, Exit::Left] {
-                    if lv[0] == cfg.corner_front_level && is_corner(lv, side, cfg.corner_front_level) {
+                    if is_corner(lv, side, cfg.corner_front_level) {
                         self.mode = Mode::Corner;
                         self.corner_side = side;
                         self.dead_end_run = 0;
@@ -563,6 +564,60 @@ mod tests {
         check_corner([4, 6, 6, 6, 6, 6], Exit::Right, false);
         // Turned 90° in a dead-end: a wall behind too, not a corner.
         check_corner([3, 3, 2, 3, 6, 5], Exit::Right, false);
+    }
+
+    #[track_caller]
+    fn check_dead_end(lv: [u8; 6], dead_end: bool, way_out: bool) {
+        assert_eq!((is_dead_end(&lv), is_way_out(&lv)), (dead_end, way_out), "{lv:?}");
+    }
+
+    #[test]
+    fn dead_end_and_way_out_ir_states() {
+        // Walls ahead, on both diagonals and both sides: a dead end.
+        check_dead_end([5, 5, 4, 6, 4, 5], true, false);
+        check_dead_end([3, 4, 4, 5, 4, 4], true, false);
+        // A corner (one side open) and the end of a T-junction's stem (both open).
+        check_dead_end([5, 5, 4, 6, 6, 6], false, false);
+        check_dead_end([4, 6, 6, 6, 6, 6], false, false);
+        // Down a corridor: the way out of a long dead end, not a dead end.
+        check_dead_end([6, 5, 4, 5, 4, 5], false, true);
+        // Looking out of a one-cell stub into the junction: both diagonals open.
+        check_dead_end([6, 6, 5, 4, 6, 6], false, true);
+        // Half-way round, one diagonal on the side wall: neither.
+        check_dead_end([6, 6, 6, 6, 3, 3], false, false);
+    }
+
+    #[test]
+    fn switch_turns_round_in_a_dead_end_until_the_way_out() {
+        let cfg = DriverConfig::default();
+        let mut sw = Switch::new();
+        let dead_end = [5, 5, 4, 6, 4, 5];
+        for _ in 1..cfg.dead_end_hold {
+            sw.update(&dead_end, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::Corridor, "one step short of the hold");
+        sw.update(&dead_end, &cfg);
+        assert_eq!((sw.mode, sw.skill()), (Mode::DeadEnd, Skill::Turnaround));
+        // Turning, a wall behind or a diagonal on a wall: still turning round.
+        for lv in [[3, 3, 2, 3, 6, 5], [3, 3, 5, 5, 6, 5], [6, 6, 6, 6, 3, 3]] {
+            for _ in 0..10 {
+                sw.update(&lv, &cfg);
+            }
+            assert_eq!(sw.mode, Mode::DeadEnd, "{lv:?}");
+        }
+        let out = [6, 5, 4, 5, 4, 5];
+        for _ in 1..cfg.corridor_hold {
+            sw.update(&out, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::DeadEnd, "one step short of the hold");
+        sw.update(&out, &cfg);
+        assert_eq!(sw.mode, Mode::Corridor);
+        // Facing out of a dead end that ends at a corner: the corner's far wall coming
+        // into range hands over to the corner skill.
+        let mut sw = Switch::new();
+        sw.dead_end();
+        sw.update(&[5, 6, 6, 6, 4, 5], &cfg);
+        assert_eq!((sw.mode, sw.skill()), (Mode::Corner, Skill::Left));
     }
 
     #[test]

@@ -824,6 +824,48 @@ mod tests {
     }
 
     #[test]
+    fn dead_ends_are_approached_as_a_leg_would() {
+        // Stubs of one and two cells off the top corridor, and a dead end one cell past
+        // the corner at (12, 3).
+        let rows = [
+            "#################",
+            "#...............#",
+            "#.##.####.##.##.#",
+            "#..#.######..##.#",
+            "#.############..#",
+            "#.##...########.#",
+            "#.####.######.#.#",
+            "#...............#",
+            "#################",
+        ];
+        let maze = Maze::from_rows("approaches", &rows).expect("valid maze");
+        let approach = |col, row| {
+            let (c, out) = dead_end_cells(&maze).into_iter().find(|&(c, _)| c == Cell::new(col, row)).expect("a dead end");
+            dead_end_approach(&maze, c, out).expect("an approach")
+        };
+        // Two cells deep: from the straight cell before it, in corridor mode.
+        let two = approach(4, 3);
+        assert_eq!((two.path.clone(), two.door_exit, two.before()), (vec![(Cell::new(4, 2), Heading::S), (Cell::new(4, 3), Heading::S)], None, Cell::new(4, 2)));
+        // One cell past a corner: from the straight cell before the corner.
+        let corner = approach(11, 3);
+        assert_eq!(
+            (corner.path.clone(), corner.door_exit),
+            (vec![(Cell::new(12, 2), Heading::S), (Cell::new(12, 3), Heading::W), (Cell::new(11, 3), Heading::W)], None)
+        );
+        // One cell off the junction at (9, 1): from a door of the junction, turning into
+        // the stub (right when arriving eastwards, left westwards).
+        let stub = approach(9, 2);
+        let expected_exit = match stub.start() {
+            (c, Heading::E) if c == Cell::new(8, 1) => Exit::Right,
+            (c, Heading::W) if c == Cell::new(10, 1) => Exit::Left,
+            other => panic!("the stub is approached from {other:?}"),
+        };
+        assert_eq!(stub.door_exit, Some(expected_exit));
+        assert_eq!(&stub.path[1..], &[(Cell::new(9, 1), Heading::S), (Cell::new(9, 2), Heading::S)]);
+        assert_eq!(dead_end_approaches(&maze).len(), 7);
+    }
+
+    #[test]
     fn dead_end_cells_face_out() {
         let tee = ["#############", "#...........#", "######.######", "######.######", "######.######", "#############"];
         let maze = Maze::from_rows("dead-ends", &tee).expect("valid maze");

@@ -157,6 +157,11 @@ pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
             }
             for e in d.label.kind.exits() {
                 let r = route(maze, d.approach, d.heading, d.junction, e.heading(d.heading));
+                // An exit straight into a one-cell stub has no corridor to end the door
+                // skill in: the turnaround's situation, not a door's.
+                if r.len() == 3 && maze.class(r[2].0) == CellClass::DeadEnd {
+                    continue;
+                }
                 out.push(Situation { maze: m, door_exit: Some(e), turn: None, route: r });
             }
         }
@@ -257,6 +262,7 @@ pub fn finetune(
     let cap_steps = cfg.cap_s / SimConfig::default().control_dt();
     let worst_step = 200.0 + rho0.abs();
     let fail_value = if floor.is_finite() { floor } else { 0.0 } - worst_step * cap_steps;
+
     let mut rho = rho0;
     let mut steps = 0u64;
     let mut next_report = 1u64 << 16;

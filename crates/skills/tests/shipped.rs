@@ -1,6 +1,8 @@
 //! The shipped tables in `web/tables` load and drive: a short evaluation on the
 //! low-level maze (convergence trials and a few trials per door action), whole legs
-//! through corners (low-level maze) and dead-ends (maze 2), and dead-end turnarounds.
+//! through corners (low-level maze) and dead-ends (maze 2), and dead-end turnarounds
+//! (maze 2, and the stubs next to junctions of `mazes/stubs.json`, which no training
+//! uses).
 
 use std::path::PathBuf;
 
@@ -14,7 +16,7 @@ fn root() -> PathBuf {
 
 #[test]
 fn shipped_tables_converge_and_take_doors() {
-    let skills = Skills::load(&root().join("web/tables")).expect("web/tables holds forward, left and right tables");
+    let skills = Skills::load(&root().join("web/tables")).expect("web/tables holds the forward, left, right and turnaround tables");
     let corridor = Maze::load(&root().join("mazes/corridor.json")).expect("corridor maze");
     let conv = converge(&skills.forward, &corridor, &ConvergeConfig::default(), 3).expect("convergence trials");
     assert_eq!(conv.trials.len(), 48);
@@ -46,6 +48,30 @@ fn shipped_tables_drive_whole_legs_and_turn_round_in_dead_ends() {
     let t = dead_ends(&skills, &maze2, &DoorsConfig::default(), 0..12, 4).expect("turnarounds");
     assert_eq!(t.trials, 12);
     assert!(t.fails <= 1, "{} of 12 dead-end turnarounds failed", t.fails);
+    let stubs = Maze::load(&root().join("mazes/stubs.json")).expect("stubs");
+    let t = dead_ends(&skills, &stubs, &DoorsConfig::default(), 0..14, 4).expect("turnarounds");
+    assert_eq!(t.trials, 14);
+    assert!(t.fails <= 1, "{} of 14 turnarounds in stubs failed", t.fails);
+    assert_eq!(t.collisions, 0);
+}
+
+#[test]
+fn turnaround_learning_kept_its_mirror_images_in_step() {
+    // The turnaround table starts as a copy of the forward table; every entry the
+    // dead-end fine-tuning wrote, it wrote in mirror image too.
+    let skills = Skills::load(&root().join("web/tables")).expect("tables");
+    let (t, f) = (&skills.turnaround, &skills.forward);
+    let mut tuned = 0;
+    for s in t.touched_states() {
+        let ms = skills::discretize::mirror_state(s);
+        for a in 0..skills::ACTIONS {
+            if t.get(s, a) != f.get(s, a) {
+                tuned += 1;
+                assert_eq!(t.get(s, a), t.get(ms, skills::action::mirror_action(a)), "state {s}, action {a}");
+            }
+        }
+    }
+    assert!(tuned > 100, "only {tuned} entries tuned in dead ends");
 }
 
 #[test]
