@@ -30,7 +30,7 @@ pub struct Args {
 
 #[derive(clap::Subcommand)]
 enum Cmd {
-    /// Train the forward, left and right tables and write them with a JSON report.
+    /// Train the forward, left, right and turnaround tables and write them with a JSON report.
     Train(TrainArgs),
     /// Evaluate tables: convergence (Fig. 3.11) and door fail rates (Table 3.4).
     Eval(EvalArgs),

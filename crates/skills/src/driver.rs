@@ -49,7 +49,7 @@ pub struct Skills {
     pub turnaround: Table,
 }
 
-/// Which of the three tables.
+/// Which of the four tables.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum Skill {
     /// The forward table.
@@ -399,7 +399,7 @@ pub fn compass(theta: f32) -> Heading {
     }
 }
 
-/// Drives the robot with the three tables, switching skills (see the module doc).
+/// Drives the robot with the four tables, switching skills (see the module doc).
 pub struct Driver<'a> {
     skills: &'a Skills,
     maze: &'a Maze,
