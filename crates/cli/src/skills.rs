@@ -15,6 +15,7 @@ use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource, train
 use skills::eval::{ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, LegStats, LegsConfig, TurnStats, converge, converge_score, dead_end_cells, dead_ends, doors, leg_specs, legs};
 use skills::finetune::{FinetuneConfig, finetune};
 use skills::transform::{TransformConfig, transform};
+use skills::driver::Skill;
 use skills::{RewardTable, RewardTableConfig, Skills};
 
 use crate::output::{CmdResult, Report};
@@ -29,7 +30,7 @@ pub struct Args {
 
 #[derive(clap::Subcommand)]
 enum Cmd {
-    /// Train the forward, left and right tables and write them with a JSON report.
+    /// Train the forward, left, right and turnaround tables and write them with a JSON report.
     Train(TrainArgs),
     /// Evaluate tables: convergence (Fig. 3.11) and door fail rates (Table 3.4).
     Eval(EvalArgs),
@@ -79,8 +80,20 @@ struct TrainOpts {
     /// Dead-end fine-tuning steps (phase 2, after the corner and door fine-tuning; 0: none).
     #[arg(long, default_value_t = 8_000_000)]
     deadend_steps: u64,
+    /// Independent dead-end fine-tuning restarts (in parallel); the best on validation wins.
+    #[arg(long, default_value_t = 4)]
+    deadend_restarts: usize,
+    /// α of the dead-end fine-tuning.
+    #[arg(long, default_value_t = 0.2)]
+    deadend_alpha: f32,
+    /// ε at the start of the dead-end fine-tuning (decaying to 0).
+    #[arg(long, default_value_t = 0.3)]
+    deadend_epsilon: f32,
+    /// Dead-end turnaround trials per maze at each validation checkpoint of phase 2.
+    #[arg(long, default_value_t = 30)]
+    deadend_validation_laps: usize,
     /// Mazes for the dead-end fine-tuning, comma-separated.
-    #[arg(long, default_value = "mazes/corridor.json,mazes/tmaze.json")]
+    #[arg(long, default_value = "mazes/corridor.json,mazes/tmaze.json,mazes/deadends.json")]
     deadend_mazes: String,
     /// Mazes for fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
@@ -225,7 +238,6 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
     let run = runs.swap_remove(chosen)?;
     let corridor_s = t0.elapsed().as_secs_f32();
     let is_corridor = |s: usize| rewards.filled.get(s).copied().unwrap_or(false);
-    let is_corridor_pose = |s: usize| rewards.from_corridor.get(s).copied().unwrap_or(false);
     let tr = transform(&run.table, &is_corridor, &TransformConfig::default());
     let mut skills = Skills::from_forward_right(tr.forward, tr.right);
     let mut ft = json!(null);
@@ -248,7 +260,7 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             .into_par_iter()
             .map(|r| {
                 let mut s = initial.clone();
-                let rep = finetune(&mut s, &mazes, &is_corridor, &is_corridor_pose, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
+                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
                     validation_score(t, &mazes, &corridor, 30, vseed)
                 });
                 (s, rep)
@@ -285,7 +297,14 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         // produces, which no door or corner uses); restarts in parallel, the best on
         // turnaround and convergence trials wins.
         let mazes = opts.deadend_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
-        let fcfg = FinetuneConfig { steps: opts.deadend_steps, junctions: false, dead_ends: true, ..FinetuneConfig::default() };
+        let fcfg = FinetuneConfig {
+            steps: opts.deadend_steps,
+            alpha: opts.deadend_alpha,
+            dead_end_epsilon: opts.deadend_epsilon,
+            junctions: false,
+            dead_ends: true,
+            ..FinetuneConfig::default()
+        };
         let vseed = seed.wrapping_mul(15_485_863).wrapping_add(11);
         let score = |t: &Skills, laps: usize, vs: u64| -> f32 {
             let turns: usize = mazes
@@ -296,12 +315,16 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             let conv = converge(&t.forward, &corridor, &ConvergeConfig::default(), vs).map_or(0, |r| r.converged());
             turns as f32 + conv as f32 * laps as f32 / 48.0
         };
+        // The turnaround table starts as the forward table after the door fine-tuning.
+        skills.turnaround = skills.forward.clone();
         let initial = skills.clone();
-        let restarts: Vec<(Skills, skills::finetune::FinetuneReport)> = (0..opts.finetune_restarts.max(1))
+        let restarts: Vec<(Skills, skills::finetune::FinetuneReport)> = (0..opts.deadend_restarts.max(1))
             .into_par_iter()
             .map(|r| {
                 let mut s = initial.clone();
-                let rep = finetune(&mut s, &mazes, &is_corridor, &is_corridor_pose, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| score(t, 30, vseed));
+                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| {
+                    score(t, opts.deadend_validation_laps, vseed)
+                });
                 (s, rep)
             })
             .collect();
@@ -322,8 +345,9 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             }
         de = json!({"mazes": opts.deadend_mazes, "restarts": reports, "chosen": best_i, "initial_score": initial_score, "best_score": best_score});
     }
-    for (name, t) in [("forward", &mut skills.forward), ("left", &mut skills.left), ("right", &mut skills.right)] {
-        t.set_meta("name", name);
+    for skill in Skill::ALL {
+        let t = skills.table_mut(skill);
+        t.set_meta("name", skill.name());
         t.set_meta("rho", format!("{}", run.rho_median));
         t.set_meta("learner", learner.name());
         t.set_meta("seed", format!("{seed}"));
@@ -352,7 +376,8 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         "finetune": ft,
         "corridor_seconds": corridor_s,
         "train_seconds": t0.elapsed().as_secs_f32(),
-        "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count()},
+        "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count(),
+                    "turnaround": skills.turnaround.touched_count()},
     });
     Ok(Trained { skills, rewards, run, report })
 }
