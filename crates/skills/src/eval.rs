@@ -726,6 +726,19 @@ pub fn dead_end_approaches(maze: &Maze) -> Vec<DeadEndApproach> {
     dead_end_cells(maze).into_iter().filter_map(|(c, out)| dead_end_approach(maze, c, out)).collect()
 }
 
+/// The start of the dead-end trial with seed `s` at approach `a`: the simulator with the
+/// robot placed (±`max_offset_m`, ±`max_heading` from the start cell's centre line) and
+/// the frame of the way in, origin at the centre of the cell before the dead end.
+pub fn dead_end_trial(maze: &Maze, a: &DeadEndApproach, cfg: &DoorsConfig, s: u64) -> Result<(Sim, Frame), SkillsError> {
+    let mut rng = Pcg32::seed_from_u64(s);
+    let mut sim = Sim::new(maze, SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3);
+    let (c0, h0) = a.start();
+    let x = if cfg.max_offset_m > 0.0 { rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m) } else { 0.0 };
+    let t = if cfg.max_heading > 0.0 { rng.random_range(-cfg.max_heading..=cfg.max_heading) } else { 0.0 };
+    sim.set_pose(Frame::through(maze, c0, h0).world(Local { x, along: 0.0, theta: t }))?;
+    Ok((sim, Frame::through(maze, a.before(), a.out.opposite())))
+}
+
 /// Dead-end turnaround trials `range`: trial `i` uses the `i`-th dead-end of `maze`
 /// (cyclically) and seed `seed + i`. The robot starts where [`dead_end_approach`] says
 /// (±3 cm, ±10°, as the door trials) and drives with the skill switching of the driver;
@@ -743,15 +756,7 @@ pub fn dead_ends(skills: &Skills, maze: &Maze, cfg: &DoorsConfig, range: std::op
     let mut time_sum = 0f64;
     for i in range {
         let a = &approaches[i % approaches.len()];
-        let s = seed.wrapping_add(i as u64);
-        let mut rng = Pcg32::seed_from_u64(s);
-        let mut sim = Sim::new(maze, SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3);
-        let (c0, h0) = a.start();
-        let x = if cfg.max_offset_m > 0.0 { rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m) } else { 0.0 };
-        let t = if cfg.max_heading > 0.0 { rng.random_range(-cfg.max_heading..=cfg.max_heading) } else { 0.0 };
-        sim.set_pose(Frame::through(maze, c0, h0).world(Local { x, along: 0.0, theta: t }))?;
-        // The frame of the way in, origin at the centre of the cell before the dead end.
-        let f = Frame::through(maze, a.before(), a.out.opposite());
+        let (mut sim, f) = dead_end_trial(maze, a, cfg, seed.wrapping_add(i as u64))?;
         let mut driver = Driver::with_config(skills, maze, cfg.driver);
         driver.begin(&sim, a.door_exit.unwrap_or(Exit::Forward));
         let c0 = sim.collisions();
