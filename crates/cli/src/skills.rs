@@ -15,7 +15,7 @@ use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource, train
 use skills::eval::{ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, LegStats, LegsConfig, TurnStats, converge, converge_score, dead_end_cells, dead_ends, doors, leg_specs, legs};
 use skills::finetune::{FinetuneConfig, finetune};
 use skills::transform::{TransformConfig, transform};
-use skills::driver::Skill;
+use skills::driver::{DriverConfig, Skill};
 use skills::{RewardTable, RewardTableConfig, Skills};
 
 use crate::output::{CmdResult, Report};
@@ -250,7 +250,12 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             "all" => (true, true),
             other => return Err(format!("--finetune-forward {other}: expected off, door-rows or all")),
         };
-        let fcfg = FinetuneConfig { steps: opts.finetune_steps, forward, forward_all, dead_ends: false, ..FinetuneConfig::default() };
+        // The turnaround table is tuned only in phase 2; until then the forward table
+        // turns round in dead ends, as in the thesis. (With an untuned turnaround in
+        // place, this phase's choice of tables followed that table's quirks: measured,
+        // a restart with 2.8 % forward door failures won.)
+        let driver = DriverConfig { dead_end_hold: u32::MAX, ..DriverConfig::default() };
+        let fcfg = FinetuneConfig { steps: opts.finetune_steps, forward, forward_all, dead_ends: false, driver, ..FinetuneConfig::default() };
         let vseed = seed.wrapping_mul(104_729).wrapping_add(7);
         // Independent restarts from the same transformed tables, in parallel; each keeps
         // its best validation checkpoint, the best restart (re-scored on more trials)
@@ -261,7 +266,7 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             .map(|r| {
                 let mut s = initial.clone();
                 let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
-                    validation_score(t, &mazes, &corridor, 30, vseed)
+                    validation_score(t, &mazes, &corridor, 30, vseed, driver)
                 });
                 (s, rep)
             })
@@ -270,10 +275,10 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
         let scored: Vec<(f32, usize)> = restarts
             .par_iter()
             .enumerate()
-            .map(|(i, (s, _))| (validation_score(s, &mazes, &corridor, 100, final_seed), i))
+            .map(|(i, (s, _))| (validation_score(s, &mazes, &corridor, 100, final_seed, driver), i))
             .collect();
         let (best_score, best_i) = scored.iter().copied().fold((f32::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b });
-        let initial_score = validation_score(&initial, &mazes, &corridor, 100, final_seed);
+        let initial_score = validation_score(&initial, &mazes, &corridor, 100, final_seed, driver);
         let reports: Vec<Value> = restarts
             .iter()
             .zip(&scored)
@@ -386,12 +391,12 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
 /// dead-end to the next landmark) and dead-end turnarounds in the fine-tuning mazes plus,
 /// so that door rows are not bought with corridor quality, the convergence trials
 /// (weighted as one door trial per door action and maze each).
-fn validation_score(s: &Skills, mazes: &[Maze], corridor: &Maze, laps: usize, seed: u64) -> f32 {
-    let doors = skills::eval::doors_score(s, mazes, laps, seed);
-    let legs = skills::eval::legs_score(s, mazes, laps, seed);
+fn validation_score(s: &Skills, mazes: &[Maze], corridor: &Maze, laps: usize, seed: u64, driver: DriverConfig) -> f32 {
+    let doors = skills::eval::doors_score(s, mazes, laps, seed, driver);
+    let legs = skills::eval::legs_score(s, mazes, laps, seed, driver);
     let turns: usize = mazes
         .iter()
-        .filter_map(|m| dead_ends(s, m, &DoorsConfig::default(), 0..laps, seed).ok())
+        .filter_map(|m| dead_ends(s, m, &DoorsConfig { driver, ..DoorsConfig::default() }, 0..laps, seed).ok())
         .map(|t| t.trials - t.fails)
         .sum();
     let conv = converge(&s.forward, corridor, &ConvergeConfig::default(), seed).map_or(0, |r| r.converged());

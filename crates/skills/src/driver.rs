@@ -190,7 +190,9 @@ pub struct DriverConfig {
     pub corner_front_level: u8,
     /// Wheel speed of the invert-direction turn, rad/s (Table 3.3's hard turn, 2).
     pub invert_wheel_speed: f32,
-    /// Consecutive dead-end IR states that start the turnaround.
+    /// Consecutive dead-end IR states that start the turnaround; `u32::MAX`: no
+    /// turnaround skill, the forward table turns round as in the thesis (§3.4.1) — the
+    /// corner and door fine-tuning runs so, before the turnaround table exists.
     pub dead_end_hold: u32,
 }
 
@@ -268,12 +270,14 @@ pub struct Switch {
     /// Consecutive dead-end IR states in corridor mode, or consecutive way-out IR states
     /// in a turnaround.
     pub dead_end_run: u32,
+    /// In a turnaround: the IR state has shown nothing ahead between two side walls.
+    pub faced_out: bool,
 }
 
 impl Switch {
     /// Corridor mode.
     pub fn new() -> Switch {
-        Switch { mode: Mode::Corridor, corner_side: Exit::Right, left_corridor: false, corridor_run: 0, open_run: 0, dead_end_run: 0 }
+        Switch { mode: Mode::Corridor, corner_side: Exit::Right, left_corridor: false, corridor_run: 0, open_run: 0, dead_end_run: 0, faced_out: false }
     }
 
     /// Starts the door skill of `exit`.
@@ -288,6 +292,7 @@ impl Switch {
     pub fn dead_end(&mut self) {
         self.mode = Mode::DeadEnd;
         self.dead_end_run = 0;
+        self.faced_out = false;
     }
 
     /// Updates the mode from the current IR levels.
@@ -325,11 +330,13 @@ impl Switch {
                     return;
                 }
                 // A corner ahead hands over to the corner skill (a dead end one cell past
-                // a corner). Half-way round in a stub the IR state can be a corner's too
-                // (the back ray and a side ray look out); the corner table then finishes
-                // the turn, mostly — see the README for what that costs.
+                // a corner), but only once the robot has faced out (nothing ahead, walls
+                // on both sides): half-way round in a stub the back ray and a side ray
+                // look out of it and the IR state is a corner's (measured: handed over
+                // there, the corner table drove into the stub's wall now and then).
+                self.faced_out |= lv[0] == 6 && lv[2] <= 5 && lv[4] <= 5;
                 for side in [Exit::Right, Exit::Left] {
-                    if is_corner(lv, side, cfg.corner_front_level) {
+                    if self.faced_out && is_corner(lv, side, cfg.corner_front_level) {
                         self.mode = Mode::Corner;
                         self.corner_side = side;
                         self.dead_end_run = 0;
@@ -612,12 +619,24 @@ mod tests {
         assert_eq!(sw.mode, Mode::DeadEnd, "one step short of the hold");
         sw.update(&out, &cfg);
         assert_eq!(sw.mode, Mode::Corridor);
-        // Facing out of a dead end that ends at a corner: the corner's far wall coming
-        // into range hands over to the corner skill.
+        // Half-way round in a stub, the IR state of a left corner: not before the robot
+        // has faced out. Facing out of a dead end that ends at a corner: the corner's
+        // far wall coming into range hands over to the corner skill.
         let mut sw = Switch::new();
         sw.dead_end();
-        sw.update(&[5, 6, 6, 6, 4, 5], &cfg);
+        let corner = [5, 6, 6, 6, 4, 5];
+        sw.update(&corner, &cfg);
+        assert_eq!(sw.mode, Mode::DeadEnd);
+        sw.update(&[6, 6, 4, 6, 4, 4], &cfg);
+        sw.update(&corner, &cfg);
         assert_eq!((sw.mode, sw.skill()), (Mode::Corner, Skill::Left));
+        // Without the turnaround skill the forward table drives on in a dead end.
+        let off = DriverConfig { dead_end_hold: u32::MAX, ..cfg };
+        let mut sw = Switch::new();
+        for _ in 0..20 {
+            sw.update(&dead_end, &off);
+        }
+        assert_eq!(sw.mode, Mode::Corridor);
     }
 
     #[test]

@@ -385,8 +385,8 @@ pub fn door_trial(
 
 /// A validation score for fine-tuning checkpoints: successful door trials (all three
 /// actions, `laps` each) in the given training mazes, seeds of its own.
-pub fn doors_score(skills: &Skills, mazes: &[Maze], laps: usize, seed: u64) -> f32 {
-    let cfg = DoorsConfig { laps, ..DoorsConfig::default() };
+pub fn doors_score(skills: &Skills, mazes: &[Maze], laps: usize, seed: u64, driver: DriverConfig) -> f32 {
+    let cfg = DoorsConfig { laps, driver, ..DoorsConfig::default() };
     let mut ok = 0usize;
     for m in mazes {
         for e in [Exit::Forward, Exit::Left, Exit::Right] {
@@ -599,8 +599,8 @@ pub fn leg_trial(skills: &Skills, maze: &Maze, spec: &LegSpec, cfg: &LegsConfig,
 
 /// A validation score from the leg trials: successful legs over `mazes`, `laps`
 /// trials each (at least every leg once), seeds of its own.
-pub fn legs_score(skills: &Skills, mazes: &[Maze], laps: usize, seed: u64) -> f32 {
-    let cfg = LegsConfig::default();
+pub fn legs_score(skills: &Skills, mazes: &[Maze], laps: usize, seed: u64, driver: DriverConfig) -> f32 {
+    let cfg = LegsConfig { driver, ..LegsConfig::default() };
     let mut ok = 0usize;
     for m in mazes {
         let n = laps.max(leg_specs(m).len());
