@@ -298,9 +298,8 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
                     "validation_trials": 100 * 3 * mazes.len(), "initial_score": initial_score, "best_score": best_score});
     }
     if opts.deadend_steps > 0 {
-        // Phase 2: dead-end turnarounds of the forward table alone (rows no corridor pose
-        // produces, which no door or corner uses); restarts in parallel, the best on
-        // turnaround and convergence trials wins.
+        // Phase 2: dead-end turnarounds, tuning the turnaround table alone; restarts in
+        // parallel, the best on turnaround and convergence trials wins.
         let mazes = opts.deadend_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
         let fcfg = FinetuneConfig {
             steps: opts.deadend_steps,

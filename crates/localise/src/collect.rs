@@ -10,7 +10,7 @@
 
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
-use sim::{KheperaConfig, Pose};
+use sim::{KheperaConfig, Platform, Pose};
 
 use crate::arena::Arena;
 use crate::data::Dataset;

@@ -97,7 +97,7 @@ pub struct SimConfig {
     pub sensor: SharpSensor,
     /// Physics sub-step, seconds (Webots `basicTimeStep` = 16 ms, §3.1.1). Collisions are
     /// checked at the end of each sub-step, so the travel per sub-step
-    /// ([`SimConfig::max_substep_travel`], 2.0 mm by default) must stay well below the
+    /// ([`Platform::max_substep_travel`], 2.0 mm by default) must stay well below the
     /// body radius.
     pub physics_dt: f32,
     /// Physics sub-steps per control step (4 → the controller's 64 ms `TIME_STEP`).
@@ -131,15 +131,6 @@ impl SimConfig {
         SimConfig { voltage_noise: 0.0, slip_sigma: 0.0, ..SimConfig::default() }
     }
 
-    /// Duration of one control step, seconds (`substeps × physics_dt`).
-    pub fn control_dt(&self) -> f32 {
-        self.substeps as f32 * self.physics_dt
-    }
-
-    /// The farthest the body centre can move in one physics sub-step, metres.
-    pub fn max_substep_travel(&self) -> f32 {
-        self.robot.max_wheel_speed.abs() * self.robot.wheel_radius.abs() * self.physics_dt.abs()
-    }
 }
 
 /// One range sensor as mounted on a robot: its direction relative to the heading, as
@@ -183,6 +174,15 @@ pub trait Platform: Clone + core::fmt::Debug {
     fn physics_dt(&self) -> f32;
     /// Physics sub-steps per control step.
     fn substeps(&self) -> u32;
+    /// Duration of one control step, seconds (`substeps × physics_dt`).
+    fn control_dt(&self) -> f32 {
+        self.substeps() as f32 * self.physics_dt()
+    }
+    /// The farthest the body centre can move in one physics sub-step, metres.
+    fn max_substep_travel(&self) -> f32 {
+        let b = self.body();
+        b.max_wheel_speed.abs() * b.wheel_radius.abs() * self.physics_dt().abs()
+    }
     /// Wheel slip σ (fraction of the command), 0 = off.
     fn slip_sigma(&self) -> f32;
     /// Where sensor `i` sits.
@@ -342,11 +342,6 @@ impl KheperaConfig {
     /// The default with sensor noise and wheel slip off.
     pub fn noiseless() -> Self {
         KheperaConfig { noise_scale: 0.0, slip_sigma: 0.0, ..KheperaConfig::default() }
-    }
-
-    /// Duration of one control step, seconds.
-    pub fn control_dt(&self) -> f32 {
-        self.substeps as f32 * self.physics_dt
     }
 
     /// Is sensor `i` an infrared one (else ultrasonic)?

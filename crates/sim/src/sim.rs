@@ -123,9 +123,7 @@ impl<C: Platform> Sim<C> {
     /// The per-cell reaches a configuration needs: `(ray, body)` in metres.
     pub(crate) fn reaches(config: &C) -> (f32, f32) {
         let ray = config.ray_reach() + REACH_MARGIN;
-        let robot = config.body();
-        let travel = robot.max_wheel_speed.abs() * robot.wheel_radius.abs() * config.physics_dt().abs();
-        let body = robot.body_radius + travel + REACH_MARGIN;
+        let body = config.body().body_radius + config.max_substep_travel() + REACH_MARGIN;
         (ray, body)
     }
 

@@ -9,7 +9,7 @@ use core::f32::consts::PI;
 use maze::{Cell, Exit, Heading, Maze};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
-use sim::{Pose, Sim, SimConfig, wrap_angle};
+use sim::{Platform, Pose, Sim, SimConfig, wrap_angle};
 use tabular::Table;
 
 use crate::SkillsError;

@@ -20,10 +20,10 @@
 use maze::{Cell, CellClass, Exit, Heading, Maze};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
-use sim::{Sim, SimConfig, wrap_angle};
+use sim::{Platform, Sim, SimConfig, wrap_angle};
 use tabular::{Selection, Table, select};
 
-use crate::action::{ACTIONS, Action, mirror_action};
+use crate::action::{Action, mirror_action};
 use crate::discretize::{self, mirror_state};
 use crate::eval::dead_end_approaches;
 use crate::driver::{DriverConfig, Mode, Skill, Skills, Switch};
@@ -431,6 +431,5 @@ pub fn finetune(
     progress(steps);
     rep.steps = steps;
     rep.rho = rho;
-    let _ = ACTIONS;
     rep
 }

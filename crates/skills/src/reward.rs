@@ -73,8 +73,6 @@ pub struct RewardTable {
     pub rewards: Vec<f32>,
     /// Whether some swept pose produced the state.
     pub filled: Vec<bool>,
-    /// Whether a corridor pose (not only a dead-end one) produced the state.
-    pub from_corridor: Vec<bool>,
     /// States produced by corridor poses.
     pub corridor_states: usize,
     /// States produced only by dead-end poses.
@@ -142,7 +140,6 @@ impl RewardTable {
         RewardTable {
             rewards,
             filled,
-            from_corridor: in_corridor,
             corridor_states,
             dead_end_states: total - corridor_states,
             dead_end_poses_skipped: skipped,
