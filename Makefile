@@ -36,9 +36,12 @@ tools:
 	@$(ENSURE) wasm-target wasm-pack wasm-bindgen chromium e2e-deps
 
 ## test: all tests (each part runs even if an earlier one fails); the closing lines
-## summarise every part.
+## summarise every part. Incremental caches are off for the test parts: they are no use on
+## a fresh clone and would double what target/ takes on disk.
+test test-native test-wasm test-e2e: export CARGO_INCREMENTAL = 0
 test: tools
 	@mkdir -p $(LOGS) && rm -f $(LOGS)/*.log
+	@scripts/disk.sh start
 	@rc=0; $(MAKE) --no-print-directory -k test-native test-wasm test-e2e || rc=$$?; \
 	  $(MAKE) --no-print-directory summary; \
 	  if [ $$rc != 0 ]; then echo "make test: FAILED (see above)"; fi; exit $$rc
@@ -63,6 +66,7 @@ test-e2e: wasm
 
 summary:
 	@echo
+	@scripts/disk.sh end
 	@echo "== summary: cargo test --workspace"
 	@grep -E '^test result:' $(LOGS)/cargo-test.log || echo "(no cargo test results)"
 	@echo "== summary: wasm-pack test --node ($(WASM_TEST_CRATES))"
