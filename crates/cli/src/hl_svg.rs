@@ -56,14 +56,20 @@ impl Panel for Bars {
     }
 }
 
+/// A recorded trajectory: (x, y) in m, NaN pairs break the line.
+pub type Trail = Vec<(f32, f32)>;
+
+/// A greedy run with its trail, when the low level recorded one.
+pub type TrailedRun = (GreedyRun, Option<Trail>);
+
 /// The maze with superposed trajectories.
 pub struct MazePanel<'a> {
     /// Title.
     pub title: String,
     /// The state space (maze, labels, door positions).
     pub world: &'a World,
-    /// Trajectories: name, colour, points (x, y in m; NaN pairs break the line).
-    pub paths: Vec<(String, String, Vec<(f32, f32)>)>,
+    /// Trajectories: name, colour, points.
+    pub paths: Vec<(String, String, Trail)>,
     /// Blocked cells to mark.
     pub blocked: Vec<maze::Cell>,
 }
@@ -149,7 +155,7 @@ fn color(i: usize) -> String {
 pub fn train_figures(
     dir: &Path,
     trainer: &Trainer,
-    runs: &[(GreedyRun, Option<Vec<(f32, f32)>>)],
+    runs: &[TrailedRun],
     low_level: &str,
 ) -> Result<(), String> {
     std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -231,7 +237,7 @@ pub fn tour_figure(
 pub fn dynamic_figure(
     path: &Path,
     world: &World,
-    runs: &[(&str, &GreedyRun, Option<Vec<(f32, f32)>>)],
+    runs: &[(&str, &GreedyRun, Option<Trail>)],
     low_level: &str,
     block: &[maze::Cell],
 ) -> Result<(), String> {

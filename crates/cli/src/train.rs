@@ -210,7 +210,7 @@ pub fn greedy_runs(
     trainer: &Trainer,
     ll: &mut dyn LowLevel,
     per_start: usize,
-) -> Vec<(hierarchy::GreedyRun, Option<Vec<(f32, f32)>>)> {
+) -> Vec<crate::hl_svg::TrailedRun> {
     let mut out = Vec::new();
     for &s in trainer.starts() {
         for _ in 0..per_start {
