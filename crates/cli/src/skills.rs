@@ -1,22 +1,21 @@
 //! `hrlnav skills …`: train the low-level tables (reward table, corridor R-learning,
 //! Alg. 5, fine-tuning), evaluate them (§3.5: convergence, door fail rates), and compare
 //! R-learning with Q-learning and SARSA (§5.2). All computing happens in the `skills`
-//! crate; this module parses, runs batches in parallel with rayon, prints and draws the
-//! learning curve.
+//! crate (training: `skills::pipeline`); this module parses, runs evaluation batches in
+//! parallel with rayon, prints and draws the learning curve.
 
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
 use maze::{Exit, Maze};
 use rayon::prelude::*;
 use serde_json::{Value, json};
-use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource, train_corridor};
-use skills::eval::{ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, LegStats, LegsConfig, TurnStats, converge, converge_score, dead_end_cells, dead_ends, doors, leg_specs, legs};
-use skills::finetune::{FinetuneConfig, finetune};
-use skills::transform::{TransformConfig, transform};
-use skills::driver::{DriverConfig, Skill};
-use skills::{RewardTable, RewardTableConfig, Skills};
+use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource};
+use skills::eval::{ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, LegStats, LegsConfig, TurnStats, converge, dead_end_cells, dead_ends, doors, leg_specs, legs};
+use skills::pipeline::{ForwardTuning, PipelineConfig, PipelineMazes, Stage, Trained, train_pipeline};
+use skills::Skills;
 
 use crate::output::{CmdResult, Report};
 use crate::svg::{LineChart, Rect, Series, Svg};
@@ -188,218 +187,87 @@ fn reward_source(name: &str) -> Result<RewardSource, String> {
     }
 }
 
-/// Everything one training produced.
-struct Trained {
-    skills: Skills,
-    rewards: RewardTable,
-    run: CorridorRun,
-    report: Value,
+impl TrainOpts {
+    /// The pipeline configuration these options ask for.
+    fn config(&self, learner: Learner) -> Result<PipelineConfig, String> {
+        let d = PipelineConfig::default();
+        Ok(PipelineConfig {
+            corridor: CorridorConfig {
+                steps: self.steps,
+                alpha: self.alpha,
+                beta: self.beta,
+                epsilon: self.epsilon,
+                learner,
+                reward: reward_source(&self.reward)?,
+                checkpoints: self.checkpoints,
+                ..d.corridor
+            },
+            corridor_restarts: self.corridor_restarts,
+            finetune_steps: self.finetune_steps,
+            finetune_restarts: self.finetune_restarts,
+            finetune_forward: ForwardTuning::parse(&self.finetune_forward)
+                .ok_or_else(|| format!("--finetune-forward {}: expected off, door-rows or all", self.finetune_forward))?,
+            deadend_steps: self.deadend_steps,
+            deadend_restarts: self.deadend_restarts,
+            deadend_alpha: self.deadend_alpha,
+            deadend_epsilon: self.deadend_epsilon,
+            deadend_validation_laps: self.deadend_validation_laps,
+        })
+    }
 }
 
+fn learner(name: &str, gamma: f32) -> Result<Learner, String> {
+    match name {
+        "r" | "r-learning" => Ok(Learner::R),
+        "q" | "q-learning" => Ok(Learner::Q { gamma }),
+        "sarsa" => Ok(Learner::Sarsa { gamma }),
+        other => Err(format!("--learner {other}: expected r, q or sarsa")),
+    }
+}
+
+/// Loads a comma-separated list of maze files.
+fn load_list(paths: &str) -> Result<Vec<Maze>, String> {
+    paths.split(',').map(|p| load(Path::new(p.trim()))).collect()
+}
+
+/// Runs the training pipeline (`skills::pipeline`) with the options' mazes; the report
+/// gains the maze paths and the wall-clock timings.
 fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&ProgressBar>) -> Result<Trained, String> {
     let t0 = Instant::now();
+    let cfg = opts.config(learner)?;
     let corridor = load(&opts.corridor)?;
-    let rewards = RewardTable::fill(&RewardTableConfig::default());
-    let cfg = CorridorConfig {
-        steps: opts.steps,
-        alpha: opts.alpha,
-        beta: opts.beta,
-        epsilon: opts.epsilon,
-        learner,
-        reward: reward_source(&opts.reward)?,
-        checkpoints: opts.checkpoints,
-        ..CorridorConfig::default()
-    };
-    let validation_seed = seed.wrapping_mul(7919).wrapping_add(100_000);
-    // Independent corridor trainings on seeds S, S+1000, … in parallel; run 0 drives the
-    // progress bar. The run whose best checkpoint scores highest on fresh validation
-    // trials wins.
-    let n = opts.corridor_restarts.max(1);
-    let mut runs: Vec<Result<CorridorRun, String>> = (0..n)
-        .into_par_iter()
-        .map(|r| {
-            let s = seed.wrapping_add(1000 * r as u64);
-            let mut quiet = |_: u64| {};
-            let mut shown = |k: u64| {
-                if let Some(b) = bar {
-                    b.set_position(k);
-                }
-            };
-            let progress: &mut dyn FnMut(u64) = if r == 0 { &mut shown } else { &mut quiet };
-            train_corridor(&corridor, &rewards, &cfg, s, progress, &|t| converge_score(t, &corridor, validation_seed))
-                .map_err(|e| e.to_string())
-        })
-        .collect();
-    let corridor_scores: Vec<f32> = runs
-        .iter()
-        .map(|r| r.as_ref().ok().map_or(f32::NEG_INFINITY, |run| converge_score(&run.table, &corridor, validation_seed ^ 0x5eed)))
-        .collect();
-    let chosen = (0..n).fold(0, |b, i| if corridor_scores[i] > corridor_scores[b] { i } else { b });
-    let run = runs.swap_remove(chosen)?;
-    let corridor_s = t0.elapsed().as_secs_f32();
-    let is_corridor = |s: usize| rewards.filled.get(s).copied().unwrap_or(false);
-    let tr = transform(&run.table, &is_corridor, &TransformConfig::default());
-    let mut skills = Skills::from_forward_right(tr.forward, tr.right);
-    let mut ft = json!(null);
-    let mut de = json!(null);
-    if opts.finetune_steps > 0 {
-        let mazes = opts.finetune_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
-        let (forward, forward_all) = match opts.finetune_forward.as_str() {
-            "off" => (false, false),
-            "door-rows" => (true, false),
-            "all" => (true, true),
-            other => return Err(format!("--finetune-forward {other}: expected off, door-rows or all")),
-        };
-        // The turnaround table is tuned only in phase 2; until then the forward table
-        // turns round in dead ends, as in the thesis. (With an untuned turnaround in
-        // place, this phase's choice of tables followed that table's quirks: measured,
-        // a restart with 2.8 % forward door failures won.)
-        let driver = DriverConfig { dead_end_hold: u32::MAX, ..DriverConfig::default() };
-        let fcfg = FinetuneConfig { steps: opts.finetune_steps, forward, forward_all, dead_ends: false, driver, ..FinetuneConfig::default() };
-        let vseed = seed.wrapping_mul(104_729).wrapping_add(7);
-        // Independent restarts from the same transformed tables, in parallel; each keeps
-        // its best validation checkpoint, the best restart (re-scored on more trials)
-        // wins. Validation uses the fine-tuning mazes only, never the evaluation mazes.
-        let initial = skills.clone();
-        let restarts: Vec<(Skills, skills::finetune::FinetuneReport)> = (0..opts.finetune_restarts.max(1))
-            .into_par_iter()
-            .map(|r| {
-                let mut s = initial.clone();
-                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
-                    validation_score(t, &mazes, &corridor, 30, vseed, driver)
-                });
-                (s, rep)
-            })
-            .collect();
-        let final_seed = vseed.wrapping_add(1);
-        let scored: Vec<(f32, usize)> = restarts
-            .par_iter()
-            .enumerate()
-            .map(|(i, (s, _))| (validation_score(s, &mazes, &corridor, 100, final_seed, driver), i))
-            .collect();
-        let (best_score, best_i) = scored.iter().copied().fold((f32::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b });
-        let initial_score = validation_score(&initial, &mazes, &corridor, 100, final_seed, driver);
-        let reports: Vec<Value> = restarts
-            .iter()
-            .zip(&scored)
-            .map(|((_, rep), (score, _))| {
-                json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes,
-                       "collisions": rep.collisions, "wrong_way": rep.wrong_way,
-                       "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
-                       "final_score": score})
-            })
-            .collect();
-        if best_score > initial_score
-            && let Some((s, _)) = restarts.into_iter().nth(best_i)
-        {
-            skills = s;
-        }
-        ft = json!({"mazes": opts.finetune_mazes, "restarts": reports, "chosen": best_i,
-                    "validation_trials": 100 * 3 * mazes.len(), "initial_score": initial_score, "best_score": best_score});
-    }
-    if opts.deadend_steps > 0 {
-        // Phase 2: dead-end turnarounds, tuning the turnaround table alone; restarts in
-        // parallel, the best on turnaround and convergence trials wins.
-        let mazes = opts.deadend_mazes.split(',').map(|p| load(Path::new(p.trim()))).collect::<Result<Vec<_>, _>>()?;
-        let fcfg = FinetuneConfig {
-            steps: opts.deadend_steps,
-            alpha: opts.deadend_alpha,
-            dead_end_epsilon: opts.deadend_epsilon,
-            junctions: false,
-            dead_ends: true,
-            ..FinetuneConfig::default()
-        };
-        let vseed = seed.wrapping_mul(15_485_863).wrapping_add(11);
-        let score = |t: &Skills, laps: usize, vs: u64| -> f32 {
-            let turns: usize = mazes
-                .iter()
-                .filter_map(|m| dead_ends(t, m, &DoorsConfig::default(), 0..laps, vs).ok())
-                .map(|t| t.trials - t.fails)
-                .sum();
-            let conv = converge(&t.forward, &corridor, &ConvergeConfig::default(), vs).map_or(0, |r| r.converged());
-            turns as f32 + conv as f32 * laps as f32 / 48.0
-        };
-        // The turnaround table starts as the forward table after the door fine-tuning.
-        skills.turnaround = skills.forward.clone();
-        let initial = skills.clone();
-        let restarts: Vec<(Skills, skills::finetune::FinetuneReport)> = (0..opts.deadend_restarts.max(1))
-            .into_par_iter()
-            .map(|r| {
-                let mut s = initial.clone();
-                let rep = finetune(&mut s, &mazes, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| {
-                    score(t, opts.deadend_validation_laps, vseed)
-                });
-                (s, rep)
-            })
-            .collect();
-        let scored: Vec<f32> = restarts.par_iter().map(|(s, _)| score(s, 100, vseed.wrapping_add(1))).collect();
-        let (best_score, best_i) = scored.iter().copied().zip(0..).fold((f32::NEG_INFINITY, 0), |b, x| if x.0 > b.0 { x } else { b });
-        let initial_score = score(&initial, 100, vseed.wrapping_add(1));
-        let reports: Vec<Value> = restarts
-            .iter()
-            .zip(&scored)
-            .map(|((_, rep), score)| {
-                json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes, "collisions": rep.collisions,
-                       "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})), "final_score": score})
-            })
-            .collect();
-        if best_score > initial_score
-            && let Some((s, _)) = restarts.into_iter().nth(best_i) {
-                skills = s;
+    let finetune = if cfg.finetune_steps > 0 { load_list(&opts.finetune_mazes)? } else { Vec::new() };
+    let dead_ends = if cfg.deadend_steps > 0 { load_list(&opts.deadend_mazes)? } else { Vec::new() };
+    let corridor_s = OnceLock::new();
+    let progress = |stage: Stage| match stage {
+        Stage::Corridor(k) => {
+            if let Some(b) = bar {
+                b.set_position(k);
             }
-        de = json!({"mazes": opts.deadend_mazes, "restarts": reports, "chosen": best_i, "initial_score": initial_score, "best_score": best_score});
+        }
+        Stage::Finetune => {
+            let _ = corridor_s.set(t0.elapsed().as_secs_f32());
+            if let Some(b) = bar {
+                b.set_message("phase 1: corners and doors");
+            }
+        }
+        Stage::DeadEnds => {
+            if let Some(b) = bar {
+                b.set_message("phase 2: dead ends");
+            }
+        }
+    };
+    let mazes = PipelineMazes { corridor: &corridor, finetune: &finetune, dead_ends: &dead_ends };
+    let mut t = train_pipeline(mazes, &cfg, seed, &progress).map_err(|e| e.to_string())?;
+    if cfg.finetune_steps > 0 {
+        t.report["finetune"]["mazes"] = json!(opts.finetune_mazes);
     }
-    for skill in Skill::ALL {
-        let t = skills.table_mut(skill);
-        t.set_meta("name", skill.name());
-        t.set_meta("rho", format!("{}", run.rho_median));
-        t.set_meta("learner", learner.name());
-        t.set_meta("seed", format!("{seed}"));
-        t.set_meta("discretizer", "table-3.2");
+    if cfg.deadend_steps > 0 {
+        t.report["dead_end_finetune"]["mazes"] = json!(opts.deadend_mazes);
     }
-    let report = json!({
-        "seed": seed,
-        "learner": learner.name(),
-        "reward_source": cfg.reward.name(),
-        "steps": cfg.steps,
-        "alpha": cfg.alpha, "beta": cfg.beta, "epsilon": cfg.epsilon,
-        "reward_table": {
-            "filled_states": rewards.filled_count(),
-            "corridor_states": rewards.corridor_states,
-            "dead_end_states": rewards.dead_end_states,
-            "dead_end_poses_skipped": rewards.dead_end_poses_skipped,
-            "of": skills::STATES,
-        },
-        "corridor_restarts": {"chosen": chosen, "validation_scores": corridor_scores},
-        "rho": run.rho,
-        "rho_median": run.rho_median,
-        "resets": {"centre": run.centre_resets, "collision": run.collision_resets, "timeout": run.timeout_resets},
-        "best_checkpoint": run.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
-        "alg5": {"poses": tr.poses, "right_rows": tr.right_rows, "forward_rows": tr.forward_rows},
-        "dead_end_finetune": de,
-        "finetune": ft,
-        "corridor_seconds": corridor_s,
-        "train_seconds": t0.elapsed().as_secs_f32(),
-        "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count(),
-                    "turnaround": skills.turnaround.touched_count()},
-    });
-    Ok(Trained { skills, rewards, run, report })
-}
-
-/// Fine-tuning validation: successful door trials, whole legs (through every corner and
-/// dead-end to the next landmark) and dead-end turnarounds in the fine-tuning mazes plus,
-/// so that door rows are not bought with corridor quality, the convergence trials
-/// (weighted as one door trial per door action and maze each).
-fn validation_score(s: &Skills, mazes: &[Maze], corridor: &Maze, laps: usize, seed: u64, driver: DriverConfig) -> f32 {
-    let doors = skills::eval::doors_score(s, mazes, laps, seed, driver);
-    let legs = skills::eval::legs_score(s, mazes, laps, seed, driver);
-    let turns: usize = mazes
-        .iter()
-        .filter_map(|m| dead_ends(s, m, &DoorsConfig { driver, ..DoorsConfig::default() }, 0..laps, seed).ok())
-        .map(|t| t.trials - t.fails)
-        .sum();
-    let conv = converge(&s.forward, corridor, &ConvergeConfig::default(), seed).map_or(0, |r| r.converged());
-    doors + legs + turns as f32 + (conv * 3 * mazes.len()) as f32 * laps as f32 / 48.0
+    t.report["corridor_seconds"] = json!(corridor_s.get().copied().unwrap_or(0.0));
+    t.report["train_seconds"] = json!(t0.elapsed().as_secs_f32());
+    Ok(t)
 }
 
 fn curve_svg(run: &CorridorRun) -> String {
@@ -417,15 +285,10 @@ fn curve_svg(run: &CorridorRun) -> String {
 fn train(a: TrainArgs) -> CmdResult {
     let bar = ProgressBar::new(a.opts.steps);
     bar.set_style(
-        ProgressStyle::with_template("corridor {bar:40} {pos}/{len} steps {per_sec} eta {eta}")
+        ProgressStyle::with_template("corridor {bar:40} {pos}/{len} steps {per_sec} eta {eta}  {msg}")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let learner = match a.learner.as_str() {
-        "r" | "r-learning" => Learner::R,
-        "q" | "q-learning" => Learner::Q { gamma: a.gamma },
-        "sarsa" => Learner::Sarsa { gamma: a.gamma },
-        other => return Err(format!("--learner {other}: expected r, q or sarsa")),
-    };
+    let learner = learner(&a.learner, a.gamma)?;
     let t = train_all(&a.opts, learner, a.seed, Some(&bar))?;
     bar.finish_and_clear();
     t.skills.save(&a.out).map_err(|e| e.to_string())?;
@@ -624,4 +487,32 @@ fn compare(a: CompareArgs) -> CmdResult {
         );
     }
     Ok(Report { json: json!({"steps": a.opts.steps, "seed": a.seed, "learners": rows}), text, status: 0 })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::Parser;
+
+    #[derive(Parser)]
+    struct Train {
+        #[command(flatten)]
+        a: TrainArgs,
+    }
+
+    /// `hrlnav skills train` without options is `make tables`: the pipeline's defaults.
+    #[test]
+    fn train_defaults_are_the_pipeline_defaults() {
+        let t = Train::try_parse_from(["train", "--out", "x"]).expect("parses");
+        let got = t.a.opts.config(learner(&t.a.learner, t.a.gamma).expect("learner")).expect("config");
+        assert_eq!(got, PipelineConfig::default());
+    }
+
+    #[test]
+    fn bad_options_are_named() {
+        let t = Train::try_parse_from(["train", "--out", "x", "--finetune-forward", "rows", "--reward", "pose"]).expect("parses");
+        let e = t.a.opts.config(Learner::R).expect_err("refused");
+        assert!(e.contains("--finetune-forward rows"), "{e}");
+        assert!(learner("td", 0.9).expect_err("refused").contains("--learner td"));
+    }
 }

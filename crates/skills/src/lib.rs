@@ -10,7 +10,9 @@
 //! * [`driver`]: skill switching (§4.1) and the invert-direction action (Eq. 4.4), the
 //!   one driver the high level calls;
 //! * [`eval`]: the evaluation of §3.5 (convergence, Fig. 3.11; door fail rates,
-//!   Table 3.4).
+//!   Table 3.4);
+//! * [`finetune`]: R-learning of the transformed tables at corners, doors and dead ends;
+//! * [`pipeline`]: all of the above in order, from a seed to the four shipped tables.
 //!
 //! Invariant: the policy sees only discretized sensor readings; the supervisor pose is
 //! used for reward tables, resets, landmark recognition and evaluation only.
@@ -22,6 +24,7 @@ pub mod driver;
 pub mod eval;
 pub mod finetune;
 pub mod frame;
+pub mod pipeline;
 pub mod reward;
 pub mod run;
 pub mod transform;

@@ -1,0 +1,360 @@
+//! The whole low-level training of §3.5 as one call, from a seed to the four tables:
+//!
+//! 1. the state reward table (§3.4.1);
+//! 2. corridor learning in `corridor.json` (Alg. 4, or Q-learning / SARSA), possibly
+//!    several independent runs in parallel, the best on fresh convergence trials kept;
+//! 3. Alg. 5 and mirror symmetry: forward, right and left tables from the corridor table;
+//! 4. phase 1 fine-tuning at corners and doors (restarts in parallel, the best on
+//!    validation trials in the fine-tuning mazes kept, and only if it beats the transform);
+//! 5. phase 2: the turnaround table, a copy of the forward table fine-tuned at dead ends.
+//!
+//! `hrlnav skills train` and `make tables` are this function plus file writing; the report
+//! it returns is what `report.json` holds (without the timings, which the caller measures).
+//!
+//! Invariant: one seed and one configuration give the same tables, bit for bit, on any
+//! number of threads. Parallel restarts have their own seeds and are chosen by score, with
+//! ties going to the lowest index; validation only ever uses the training mazes.
+
+use maze::Maze;
+use rayon::prelude::*;
+use serde_json::{Value, json};
+
+use crate::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource, train_corridor};
+use crate::driver::{DriverConfig, Skill, Skills};
+use crate::eval::{ConvergeConfig, DoorsConfig, converge, converge_score, dead_ends, doors_score, legs_score};
+use crate::finetune::{FinetuneConfig, FinetuneReport, finetune};
+use crate::reward::{RewardTable, RewardTableConfig};
+use crate::transform::{TransformConfig, transform};
+use crate::{STATES, SkillsError};
+
+/// How phase 1 tunes the forward table at Front-Right/Front-Left doors.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ForwardTuning {
+    /// Only the right and left tables are tuned.
+    Off,
+    /// The forward table's rows that no corridor pose produces (door states only).
+    DoorRows,
+    /// Every forward-table state met at a door.
+    All,
+}
+
+impl ForwardTuning {
+    /// The name on the command line: `off`, `door-rows` or `all`.
+    pub fn name(self) -> &'static str {
+        match self {
+            ForwardTuning::Off => "off",
+            ForwardTuning::DoorRows => "door-rows",
+            ForwardTuning::All => "all",
+        }
+    }
+
+    /// The inverse of [`ForwardTuning::name`].
+    pub fn parse(name: &str) -> Option<Self> {
+        [ForwardTuning::Off, ForwardTuning::DoorRows, ForwardTuning::All].into_iter().find(|t| t.name() == name)
+    }
+}
+
+/// Every knob of the pipeline. `Default` is what `make tables` uses.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PipelineConfig {
+    /// Corridor learning (step 2). The defaults differ from `CorridorConfig`'s own:
+    /// 10 M steps, SARSA (γ 0.99), the pose reward and 20 validation checkpoints, the
+    /// combination `hrlnav skills compare` measured reaching the numbers.
+    pub corridor: CorridorConfig,
+    /// Independent corridor runs (seeds S, S+1000, …).
+    pub corridor_restarts: usize,
+    /// Phase 1 steps (0: the pure transform).
+    pub finetune_steps: u64,
+    /// Phase 1 restarts.
+    pub finetune_restarts: usize,
+    /// Phase 1's treatment of the forward table.
+    pub finetune_forward: ForwardTuning,
+    /// Phase 2 steps (0: the turnaround table stays the forward table).
+    pub deadend_steps: u64,
+    /// Phase 2 restarts.
+    pub deadend_restarts: usize,
+    /// α of phase 2.
+    pub deadend_alpha: f32,
+    /// ε at the start of phase 2, decaying to 0.
+    pub deadend_epsilon: f32,
+    /// Turnaround trials per maze at each validation checkpoint of phase 2.
+    pub deadend_validation_laps: usize,
+}
+
+impl Default for PipelineConfig {
+    fn default() -> Self {
+        PipelineConfig {
+            corridor: CorridorConfig {
+                steps: 10_000_000,
+                learner: Learner::Sarsa { gamma: 0.99 },
+                reward: RewardSource::Pose,
+                checkpoints: 20,
+                ..CorridorConfig::default()
+            },
+            corridor_restarts: 1,
+            finetune_steps: 2_000_000,
+            finetune_restarts: 4,
+            finetune_forward: ForwardTuning::DoorRows,
+            deadend_steps: 8_000_000,
+            deadend_restarts: 4,
+            deadend_alpha: 0.2,
+            deadend_epsilon: 0.3,
+            deadend_validation_laps: 30,
+        }
+    }
+}
+
+/// The mazes the pipeline learns in; none of them should be an evaluation maze.
+#[derive(Clone, Copy)]
+pub struct PipelineMazes<'a> {
+    /// The straight corridor of Fig. 3.5 (corridor learning, convergence validation).
+    pub corridor: &'a Maze,
+    /// Phase 1 (corners and doors); the defaults: maze1 and the T-maze.
+    pub finetune: &'a [Maze],
+    /// Phase 2 (dead ends); the defaults: corridor, T-maze and `deadends.json`.
+    pub dead_ends: &'a [Maze],
+}
+
+/// Where the pipeline is, for a progress display.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Stage {
+    /// Corridor learning, this many steps done (of the first run).
+    Corridor(u64),
+    /// Alg. 5 and phase 1 started.
+    Finetune,
+    /// Phase 2 started.
+    DeadEnds,
+}
+
+/// Everything one training produced.
+pub struct Trained {
+    /// The four tables, with their metadata set.
+    pub skills: Skills,
+    /// The state reward table of §3.4.1.
+    pub rewards: RewardTable,
+    /// The chosen corridor run (its table before Alg. 5, learning curve, ρ).
+    pub run: CorridorRun,
+    /// What `report.json` holds: configuration, restarts and their scores, table sizes.
+    pub report: Value,
+}
+
+/// Runs the pipeline. `progress` is called from worker threads.
+///
+/// # Errors
+/// A corridor maze without a straight corridor ([`SkillsError::NoCorridor`]).
+pub fn train_pipeline(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progress: &(dyn Fn(Stage) + Sync)) -> Result<Trained, SkillsError> {
+    let corridor = mazes.corridor;
+    let rewards = RewardTable::fill(&RewardTableConfig::default());
+    let ccfg = &cfg.corridor;
+    let validation_seed = seed.wrapping_mul(7919).wrapping_add(100_000);
+    // Independent corridor runs in parallel; run 0 reports progress.
+    let n = cfg.corridor_restarts.max(1);
+    let mut runs: Vec<Result<CorridorRun, SkillsError>> = (0..n)
+        .into_par_iter()
+        .map(|r| {
+            let s = seed.wrapping_add(1000 * r as u64);
+            let mut report = |k: u64| {
+                if r == 0 {
+                    progress(Stage::Corridor(k));
+                }
+            };
+            train_corridor(corridor, &rewards, ccfg, s, &mut report, &|t| converge_score(t, corridor, validation_seed))
+        })
+        .collect();
+    let corridor_scores: Vec<f32> = runs
+        .iter()
+        .map(|r| r.as_ref().ok().map_or(f32::NEG_INFINITY, |run| converge_score(&run.table, corridor, validation_seed ^ 0x5eed)))
+        .collect();
+    let chosen = best_index(&corridor_scores);
+    let run = runs.swap_remove(chosen)?;
+    progress(Stage::Finetune);
+    let is_corridor = |s: usize| rewards.filled.get(s).copied().unwrap_or(false);
+    let tr = transform(&run.table, &is_corridor, &TransformConfig::default());
+    let mut skills = Skills::from_forward_right(tr.forward, tr.right);
+    let names = |ms: &[Maze]| ms.iter().map(|m| m.name.clone()).collect::<Vec<_>>();
+    let mut ft = json!(null);
+    if cfg.finetune_steps > 0 {
+        let ms = mazes.finetune;
+        // The turnaround table is tuned only in phase 2; until then the forward table
+        // turns round in dead ends, as in the thesis. (With an untuned turnaround in
+        // place, this phase's choice of tables followed that table's quirks: measured,
+        // a restart with 2.8 % forward door failures won.)
+        let driver = DriverConfig { dead_end_hold: u32::MAX, ..DriverConfig::default() };
+        let fcfg = FinetuneConfig {
+            steps: cfg.finetune_steps,
+            forward: cfg.finetune_forward != ForwardTuning::Off,
+            forward_all: cfg.finetune_forward == ForwardTuning::All,
+            dead_ends: false,
+            driver,
+            ..FinetuneConfig::default()
+        };
+        let vseed = seed.wrapping_mul(104_729).wrapping_add(7);
+        let initial = skills.clone();
+        let restarts: Vec<(Skills, FinetuneReport)> = (0..cfg.finetune_restarts.max(1))
+            .into_par_iter()
+            .map(|r| {
+                let mut s = initial.clone();
+                let rep = finetune(&mut s, ms, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
+                    validation_score(t, ms, corridor, 30, vseed, driver)
+                });
+                (s, rep)
+            })
+            .collect();
+        // Re-scored on more, fresh trials; the transform itself competes.
+        let final_seed = vseed.wrapping_add(1);
+        let scored: Vec<f32> = restarts.par_iter().map(|(s, _)| validation_score(s, ms, corridor, 100, final_seed, driver)).collect();
+        let best_i = best_index(&scored);
+        let best_score = scored[best_i];
+        let initial_score = validation_score(&initial, ms, corridor, 100, final_seed, driver);
+        let reports: Vec<Value> = restarts
+            .iter()
+            .zip(&scored)
+            .map(|((_, rep), score)| {
+                json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes,
+                       "collisions": rep.collisions, "wrong_way": rep.wrong_way,
+                       "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
+                       "final_score": score})
+            })
+            .collect();
+        if best_score > initial_score
+            && let Some((s, _)) = restarts.into_iter().nth(best_i)
+        {
+            skills = s;
+        }
+        ft = json!({"mazes": names(ms), "restarts": reports, "chosen": best_i,
+                    "validation_trials": 100 * 3 * ms.len(), "initial_score": initial_score, "best_score": best_score});
+    }
+    // The turnaround table starts as the forward table after the door fine-tuning.
+    skills.turnaround = skills.forward.clone();
+    let mut de = json!(null);
+    if cfg.deadend_steps > 0 {
+        progress(Stage::DeadEnds);
+        let ms = mazes.dead_ends;
+        let fcfg = FinetuneConfig {
+            steps: cfg.deadend_steps,
+            alpha: cfg.deadend_alpha,
+            dead_end_epsilon: cfg.deadend_epsilon,
+            junctions: false,
+            dead_ends: true,
+            ..FinetuneConfig::default()
+        };
+        let vseed = seed.wrapping_mul(15_485_863).wrapping_add(11);
+        // Successful turnarounds plus the convergence trials, weighted as `laps` trials.
+        let score = |t: &Skills, laps: usize, vs: u64| -> f32 {
+            let turns: usize = ms
+                .iter()
+                .filter_map(|m| dead_ends(t, m, &DoorsConfig::default(), 0..laps, vs).ok())
+                .map(|t| t.trials - t.fails)
+                .sum();
+            let conv = converge(&t.forward, corridor, &ConvergeConfig::default(), vs).map_or(0, |r| r.converged());
+            turns as f32 + conv as f32 * laps as f32 / 48.0
+        };
+        let initial = skills.clone();
+        let restarts: Vec<(Skills, FinetuneReport)> = (0..cfg.deadend_restarts.max(1))
+            .into_par_iter()
+            .map(|r| {
+                let mut s = initial.clone();
+                let rep = finetune(&mut s, ms, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| {
+                    score(t, cfg.deadend_validation_laps, vseed)
+                });
+                (s, rep)
+            })
+            .collect();
+        let scored: Vec<f32> = restarts.par_iter().map(|(s, _)| score(s, 100, vseed.wrapping_add(1))).collect();
+        let best_i = best_index(&scored);
+        let best_score = scored[best_i];
+        let initial_score = score(&initial, 100, vseed.wrapping_add(1));
+        let reports: Vec<Value> = restarts
+            .iter()
+            .zip(&scored)
+            .map(|((_, rep), score)| {
+                json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes, "collisions": rep.collisions,
+                       "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})), "final_score": score})
+            })
+            .collect();
+        if best_score > initial_score
+            && let Some((s, _)) = restarts.into_iter().nth(best_i)
+        {
+            skills = s;
+        }
+        de = json!({"mazes": names(ms), "restarts": reports, "chosen": best_i, "initial_score": initial_score, "best_score": best_score});
+    }
+    for skill in Skill::ALL {
+        let t = skills.table_mut(skill);
+        t.set_meta("name", skill.name());
+        t.set_meta("rho", format!("{}", run.rho_median));
+        t.set_meta("learner", ccfg.learner.name());
+        t.set_meta("seed", format!("{seed}"));
+        t.set_meta("discretizer", "table-3.2");
+    }
+    let report = json!({
+        "seed": seed,
+        "learner": ccfg.learner.name(),
+        "reward_source": ccfg.reward.name(),
+        "steps": ccfg.steps,
+        "alpha": ccfg.alpha, "beta": ccfg.beta, "epsilon": ccfg.epsilon,
+        "reward_table": {
+            "filled_states": rewards.filled_count(),
+            "corridor_states": rewards.corridor_states,
+            "dead_end_states": rewards.dead_end_states,
+            "dead_end_poses_skipped": rewards.dead_end_poses_skipped,
+            "of": STATES,
+        },
+        "corridor_restarts": {"chosen": chosen, "validation_scores": corridor_scores},
+        "rho": run.rho,
+        "rho_median": run.rho_median,
+        "resets": {"centre": run.centre_resets, "collision": run.collision_resets, "timeout": run.timeout_resets},
+        "best_checkpoint": run.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
+        "alg5": {"poses": tr.poses, "right_rows": tr.right_rows, "forward_rows": tr.forward_rows},
+        "finetune_forward": cfg.finetune_forward.name(),
+        "finetune": ft,
+        "dead_end_finetune": de,
+        "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count(),
+                    "turnaround": skills.turnaround.touched_count()},
+    });
+    Ok(Trained { skills, rewards, run, report })
+}
+
+/// Phase 1 validation: successful door trials, whole legs (through every corner and
+/// dead end to the next landmark) and dead-end turnarounds in the fine-tuning mazes plus,
+/// so that door rows are not bought with corridor quality, the convergence trials
+/// (weighted as one door trial per door action and maze each).
+pub fn validation_score(s: &Skills, mazes: &[Maze], corridor: &Maze, laps: usize, seed: u64, driver: DriverConfig) -> f32 {
+    let doors = doors_score(s, mazes, laps, seed, driver);
+    let legs = legs_score(s, mazes, laps, seed, driver);
+    let turns: usize = mazes
+        .iter()
+        .filter_map(|m| dead_ends(s, m, &DoorsConfig { driver, ..DoorsConfig::default() }, 0..laps, seed).ok())
+        .map(|t| t.trials - t.fails)
+        .sum();
+    let conv = converge(&s.forward, corridor, &ConvergeConfig::default(), seed).map_or(0, |r| r.converged());
+    doors + legs + turns as f32 + (conv * 3 * mazes.len()) as f32 * laps as f32 / 48.0
+}
+
+/// The index of the highest score, the first one on ties (0 for an empty slice).
+fn best_index(scores: &[f32]) -> usize {
+    (0..scores.len()).fold(0, |b, i| if scores[i] > scores[b] { i } else { b })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn best_index_takes_the_first_of_equal_scores() {
+        let check = |scores: &[f32], want: usize| assert_eq!(best_index(scores), want, "{scores:?}");
+        check(&[], 0);
+        check(&[1.0], 0);
+        check(&[1.0, 3.0, 3.0], 1);
+        check(&[f32::NEG_INFINITY, 2.0, 1.0], 1);
+        check(&[5.0, 2.0, 5.0], 0);
+    }
+
+    #[test]
+    fn forward_tuning_names_round_trip() {
+        for t in [ForwardTuning::Off, ForwardTuning::DoorRows, ForwardTuning::All] {
+            assert_eq!(ForwardTuning::parse(t.name()), Some(t));
+        }
+        assert_eq!(ForwardTuning::parse("door_rows"), None);
+    }
+}
