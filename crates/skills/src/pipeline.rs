@@ -189,40 +189,22 @@ pub fn train_pipeline(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64,
             ..FinetuneConfig::default()
         };
         let vseed = seed.wrapping_mul(104_729).wrapping_add(7);
-        let initial = skills.clone();
-        let restarts: Vec<(Skills, FinetuneReport)> = (0..cfg.finetune_restarts.max(1))
-            .into_par_iter()
-            .map(|r| {
-                let mut s = initial.clone();
-                let rep = finetune(&mut s, ms, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r as u64), &mut |_| {}, &|t| {
-                    validation_score(t, ms, corridor, 30, vseed, driver)
-                });
-                (s, rep)
-            })
-            .collect();
-        // Re-scored on more, fresh trials; the transform itself competes.
         let final_seed = vseed.wrapping_add(1);
-        let scored: Vec<f32> = restarts.par_iter().map(|(s, _)| validation_score(s, ms, corridor, 100, final_seed, driver)).collect();
-        let best_i = best_index(&scored);
-        let best_score = scored[best_i];
-        let initial_score = validation_score(&initial, ms, corridor, 100, final_seed, driver);
-        let reports: Vec<Value> = restarts
-            .iter()
-            .zip(&scored)
-            .map(|((_, rep), score)| {
-                json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes,
-                       "collisions": rep.collisions, "wrong_way": rep.wrong_way,
-                       "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
-                       "final_score": score})
-            })
-            .collect();
-        if best_score > initial_score
-            && let Some((s, _)) = restarts.into_iter().nth(best_i)
-        {
-            skills = s;
-        }
-        ft = json!({"mazes": names(ms), "restarts": reports, "chosen": best_i,
-                    "validation_trials": 100 * 3 * ms.len(), "initial_score": initial_score, "best_score": best_score});
+        let (best, mut report) = best_restart(
+            &skills,
+            cfg.finetune_restarts,
+            &|s, r| {
+                finetune(s, ms, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r), &mut |_| {}, &|t| {
+                    validation_score(t, ms, corridor, 30, vseed, driver)
+                })
+            },
+            // Re-scored on more, fresh trials.
+            &|s| validation_score(s, ms, corridor, 100, final_seed, driver),
+        );
+        skills = best;
+        report["mazes"] = json!(names(ms));
+        report["validation_trials"] = json!(100 * 3 * ms.len());
+        ft = report;
     }
     // The turnaround table starts as the forward table after the door fine-tuning.
     skills.turnaround = skills.forward.clone();
@@ -249,35 +231,19 @@ pub fn train_pipeline(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64,
             let conv = converge(&t.forward, corridor, &ConvergeConfig::default(), vs).map_or(0, |r| r.converged());
             turns as f32 + conv as f32 * laps as f32 / 48.0
         };
-        let initial = skills.clone();
-        let restarts: Vec<(Skills, FinetuneReport)> = (0..cfg.deadend_restarts.max(1))
-            .into_par_iter()
-            .map(|r| {
-                let mut s = initial.clone();
-                let rep = finetune(&mut s, ms, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(40 + r as u64), &mut |_| {}, &|t| {
+        let (best, mut report) = best_restart(
+            &skills,
+            cfg.deadend_restarts,
+            &|s, r| {
+                finetune(s, ms, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(40 + r), &mut |_| {}, &|t| {
                     score(t, cfg.deadend_validation_laps, vseed)
-                });
-                (s, rep)
-            })
-            .collect();
-        let scored: Vec<f32> = restarts.par_iter().map(|(s, _)| score(s, 100, vseed.wrapping_add(1))).collect();
-        let best_i = best_index(&scored);
-        let best_score = scored[best_i];
-        let initial_score = score(&initial, 100, vseed.wrapping_add(1));
-        let reports: Vec<Value> = restarts
-            .iter()
-            .zip(&scored)
-            .map(|((_, rep), score)| {
-                json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes, "collisions": rep.collisions,
-                       "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})), "final_score": score})
-            })
-            .collect();
-        if best_score > initial_score
-            && let Some((s, _)) = restarts.into_iter().nth(best_i)
-        {
-            skills = s;
-        }
-        de = json!({"mazes": names(ms), "restarts": reports, "chosen": best_i, "initial_score": initial_score, "best_score": best_score});
+                })
+            },
+            &|s| score(s, 100, vseed.wrapping_add(1)),
+        );
+        skills = best;
+        report["mazes"] = json!(names(ms));
+        de = report;
     }
     for skill in Skill::ALL {
         let t = skills.table_mut(skill);
@@ -329,6 +295,46 @@ pub fn validation_score(s: &Skills, mazes: &[Maze], corridor: &Maze, laps: usize
         .sum();
     let conv = converge(&s.forward, corridor, &ConvergeConfig::default(), seed).map_or(0, |r| r.converged());
     doors + legs + turns as f32 + (conv * 3 * mazes.len()) as f32 * laps as f32 / 48.0
+}
+
+/// Independent fine-tuning restarts from `initial`, in parallel: restart `r` runs
+/// `tune(tables, r)` (which keeps its own best validation checkpoint), then every restart
+/// and `initial` itself are scored by `final_score`. Returns the best — `initial` unless a
+/// restart beats it — and a report of each restart and the choice.
+fn best_restart(
+    initial: &Skills,
+    restarts: usize,
+    tune: &(dyn Fn(&mut Skills, u64) -> FinetuneReport + Sync),
+    final_score: &(dyn Fn(&Skills) -> f32 + Sync),
+) -> (Skills, Value) {
+    let runs: Vec<(Skills, FinetuneReport)> = (0..restarts.max(1) as u64)
+        .into_par_iter()
+        .map(|r| {
+            let mut s = initial.clone();
+            let rep = tune(&mut s, r);
+            (s, rep)
+        })
+        .collect();
+    let scored: Vec<f32> = runs.par_iter().map(|(s, _)| final_score(s)).collect();
+    let best_i = best_index(&scored);
+    let best_score = scored[best_i];
+    let initial_score = final_score(initial);
+    let reports: Vec<Value> = runs
+        .iter()
+        .zip(&scored)
+        .map(|((_, rep), score)| {
+            json!({"steps": rep.steps, "episodes": rep.episodes, "successes": rep.successes,
+                   "collisions": rep.collisions, "wrong_way": rep.wrong_way,
+                   "best_checkpoint": rep.best_checkpoint.map(|(s, v)| json!({"step": s, "score": v})),
+                   "final_score": score})
+        })
+        .collect();
+    let report = json!({"restarts": reports, "chosen": best_i, "initial_score": initial_score, "best_score": best_score});
+    let best = match runs.into_iter().nth(best_i) {
+        Some((s, _)) if best_score > initial_score => s,
+        _ => initial.clone(),
+    };
+    (best, report)
 }
 
 /// The index of the highest score, the first one on ties (0 for an empty slice).
