@@ -103,7 +103,7 @@ struct GridFile {
     rows: Vec<String>,
 }
 
-/// A validated GridWorld: rectangular, at most [`MAX_SIDE`] per side, only `#`, `.` and
+/// A validated GridWorld: rectangular, at most `MAX_SIDE` (32) per side, only `#`, `.` and
 /// exactly one `G`, and every free cell connected to the goal.
 ///
 /// States are cell indices `row · cols + col`.

@@ -2,7 +2,7 @@
 //! Khepera IV in a 1 m × 1 m arena from its 8 infrared and 5 ultrasonic readings.
 //!
 //! The pipeline, one module per stage: [`arena`] (the square arena and its symmetry),
-//! [`collect`] (a hand-written random wander that logs readings and the supervisor's pose,
+//! [`collect`](mod@collect) (a hand-written random wander that logs readings and the supervisor's pose,
 //! §B.1), [`data`] (the CSV file, the 64/16/20 split and the scaler fitted on the training
 //! part only, §B.1.1), [`target`] (how a pose becomes the network's four outputs and back,
 //! and the pose error), [`model`] (the 13 → 250 … 100 → 4 ReLU network, He-uniform

@@ -92,7 +92,7 @@ pub struct SharpSensor {
 }
 
 impl Default for SharpSensor {
-    /// GP2Y0A41SK0F, 4–30 cm (§3.1.2, [46]).
+    /// GP2Y0A41SK0F, 4–30 cm (§3.1.2, \[46\]).
     fn default() -> Self {
         SharpSensor { min_range: 0.04, max_range: 0.30 }
     }

@@ -5,7 +5,7 @@
 //!   were touched, with a metadata list of key/value strings;
 //! * [`select`] — greedy, ε-greedy and softmax (Eq. 2.6) action selection;
 //! * [`QLearning`] (Eq. 2.4), [`Sarsa`] (Eq. 2.5) and [`RLearning`] (Alg. 4);
-//! * the table file format ([`Format::Dense`] / [`Format::Sparse`], see [`format`]),
+//! * the table file format ([`Format::Dense`] / [`Format::Sparse`], see [`format`](mod@format)),
 //!   with magic number, version, dimensions and a CRC-32, whose loader refuses a
 //!   truncated, corrupted or mismatched file with a [`TableError`] naming the byte
 //!   offset or the field.
