@@ -103,9 +103,18 @@ async function loadTables() {
   }
 }
 
-/** The low level a run uses when none is named: the simulated E-puck when its tables loaded (as `hrlnav`'s default), else the stand-in. */
+/** The low level a run uses when none is named: the simulated E-puck when its tables loaded (as `hrlnav`'s default), else the corridor-time model. */
 function defaultLowLevel() {
   return app.tables?.ok ? 'sim' : 'topo';
+}
+
+/** What the page calls each low level (the reports' `low_level` field is `topo` or `sim`). */
+const LOW_LEVEL_NAMES = { topo: 'corridor-time model', sim: 'simulated E-puck' };
+
+/** `[[col, row], …]` as words: "1 blocked cell (col 1, row 5)", "2 blocked cells (…), (…)". */
+function blockedWords(cells) {
+  const list = cells.map(([c, r]) => `(col ${c}, row ${r})`).join(', ');
+  return `${cells.length} blocked cell${cells.length === 1 ? '' : 's'} ${list}`;
 }
 
 function showTables() {
@@ -117,7 +126,7 @@ function showTables() {
     sim.disabled = false;
   } else {
     el.textContent = `Low-level tables unavailable — ${app.tables.error}. The simulated robot cannot drive ` +
-      '(build them with `make tables`); the topological stand-in still trains and tours.';
+      '(build them with `make tables`); the corridor-time model (fast, no physics) still trains and tours.';
     el.classList.add('error');
     sim.disabled = true;
     $('low-level').value = 'topo';
@@ -199,6 +208,7 @@ function setMaze(summary, source, doc, keepHistory) {
   $('train-result').textContent = '';
   $('train-progress').value = 0;
   canvas.style.aspectRatio = `${summary.cols} / ${summary.rows}`;
+  canvas.style.setProperty('--maze-aspect', String(summary.cols / summary.rows));
   app.staticDirty = true;
   drawCharts();
   showStatus(`${source}: ${summary.description || summary.name}`);
@@ -309,6 +319,17 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
   const nav = app.nav;
   stopTour();
   nav.train_begin(goal, episodes, BigInt(seed), multi, lowLevel);
+  // The cells this training drives around (wasm's word: the page's blocks towards one
+  // goal, the maze file's for a tour), said in the status line with the progress.
+  const flat = Array.from(nav.train_blocked());
+  const blocked = [];
+  for (let i = 0; i + 1 < flat.length; i += 2) blocked.push([flat[i], flat[i + 1]]);
+  const left = multi ? app.blocked.filter((b) => !blocked.some((c) => c[0] === b[0] && c[1] === b[1])) : [];
+  const what = `training ${multi ? 'for the tour' : `towards ${goal || 'the goal'}`} with the ${LOW_LEVEL_NAMES[lowLevel] ?? lowLevel}` +
+    (blocked.length ? `, ${blockedWords(blocked)} as walls` : '') +
+    (left.length ? ` (${blockedWords(left)} left for the robot to find while it tours)` : '');
+  const progress = () => showStatus(`${what}: ${nav.episodes_done()} of ${episodes} episodes…`);
+  progress();
   app.busy = 'training';
   app.steps = [];
   app.rewards = [];
@@ -339,6 +360,7 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
       if (now - lastDraw > 100) {
         lastDraw = now;
         bar.value = nav.episodes_done();
+        progress();
         pullCurves();
         drawCharts();
       }
@@ -351,7 +373,7 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
     saveMemory();
     const t0 = performance.now();
     const report = JSON.parse(nav.train_report(wallMs / 1000));
-    app.trained = { goal, episodes, seed, lowLevel, multi, report, wallS: wallMs / 1000, reportMs: performance.now() - t0 };
+    app.trained = { goal, episodes, seed, lowLevel, multi, report, blocked, wallS: wallMs / 1000, reportMs: performance.now() - t0 };
     // Fig. 4.6: the greedy trajectory from every start, drawn while no tour plays.
     app.greedyTrails = JSON.parse(nav.greedy_trails()).map((g, i) => ({
       colour: LEG_COLOURS[i % LEG_COLOURS.length] + 'aa', points: g.points.map((x) => x ?? NaN), start: g.start,
@@ -367,8 +389,10 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
 function showTrainReport(r) {
   const rows = r.greedy.map((g) => `${g.start}: ${g.reached ? 'reached' : `not reached (${g.failure})`} in ${g.time_s.toFixed(1)} s` +
     (g.oracle_time_s != null ? ` (oracle ${g.oracle_time_s.toFixed(1)} s)` : '') + ` — ${g.path.join(' → ')}`);
+  const blocked = app.trained?.blocked ?? [];
   $('train-result').textContent = `${r.maze} → ${r.goal}: ${r.episodes} episodes in ${(r.train_wall_s * 1000).toFixed(1)} ms ` +
-    `(${r.low_level}), ${r.capped_episodes} capped. Greedy runs:\n${rows.join('\n')}`;
+    `(${LOW_LEVEL_NAMES[r.low_level] ?? r.low_level}${blocked.length ? `, ${blockedWords(blocked)} as walls` : ''}), ` +
+    `${r.capped_episodes} capped. Greedy runs:\n${rows.join('\n')}`;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -381,7 +405,6 @@ function stopTour() {
 async function ensureTourTraining(seed, lowLevel) {
   const t = app.trained;
   if (t && t.multi && t.seed === seed && t.lowLevel === lowLevel) return;
-  showStatus('training the high level for tours (Alg. 6: starts at the other goals, 600 episodes)…');
   await runTraining({ goal: '', episodes: 600, seed, lowLevel, multi: true });
 }
 
@@ -539,6 +562,7 @@ async function playTour({ route, seed, planner, lowLevel }) {
   }
   if (app.maze.goals.length > 1) $('tour-hint').hidden = true;
   showStatus(`touring ${route.replaceAll(',', ' → ')} (${$('tour-speed').selectedOptions[0].textContent}); ` +
+    (app.blocked.length ? `${blockedWords(app.blocked)} for the robot to find; ` : '') +
     'click a white corridor cell to block it');
 }
 
@@ -824,12 +848,14 @@ function toggleBlock(cell) {
     // its remaining stretch shows from the next decision on.
     const ahead = i < 0 && T?.seg && T.seg.pts.some(([x, y, t]) => t > T.seg.t && !Number.isNaN(x) &&
       Math.floor(x / app.maze.cell_size) === cell[0] && app.maze.rows - 1 - Math.floor(y / app.maze.cell_size) === cell[1]);
+    const touring = T && !T.finished;
     showStatus(`${i >= 0 ? 'unblocked' : 'blocked'} (col ${cell[0]}, row ${cell[1]})` +
       (ahead ? ' — the robot is already driving this stretch; the block counts from its next decision'
-        : T && !T.finished ? ' — the robot finds out when it gets there' : ''));
+        : touring ? ' — the robot finds out when it gets there'
+          : ` — ${next.length ? `${blockedWords(next)} now: the next Train drives around them; a tour finds them as it drives`
+            : 'no blocked cell now'}`));
   } catch (e) {
-    showStatus('cannot block there: only a white cell of a straight corridor can be blocked (not a wall, a corner, ' +
-      `a junction, a goal or a start).\n${e.message ?? e}`, true, true);
+    showStatus(`cannot block there: only a straight corridor cell can be blocked.\n${e.message ?? e}`, true, true);
   }
 }
 
@@ -968,7 +994,9 @@ function wireControls() {
         seed: seedValue(), lowLevel: $('low-level').value,
       });
       showTrainReport(r);
-      showStatus(`trained: ${r.greedy.filter((g) => g.reached).length} of ${r.greedy.length} starts reach ${r.goal}`);
+      const blocked = app.trained?.blocked ?? [];
+      showStatus(`trained${blocked.length ? ` with ${blockedWords(blocked)} as walls` : ''}: ` +
+        `${r.greedy.filter((g) => g.reached).length} of ${r.greedy.length} starts reach ${r.goal}`);
     } catch (e) {
       showStatus(`training failed: ${e.message ?? e}`, true);
     }
@@ -1030,6 +1058,7 @@ function state() {
     trained: app.trained ? {
       goal: app.trained.report.goal ?? null, episodes: app.trained.episodes, multi: app.trained.multi, wall_s: app.trained.wallS,
       greedy: app.trained.report.greedy.map((g) => ({ start: g.start, reached: g.reached, path: g.path })),
+      blocked: app.trained.blocked,
     } : null,
     pose: app.robot?.pose ?? null,
     readings: app.robot?.sense?.slice(0, 6) ?? null,

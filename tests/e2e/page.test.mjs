@@ -7,7 +7,9 @@
 // loaded, training maze1 reaches the goal from every start, a city tour reaches every
 // goal, an invalid edit is shown and keeps the old maze while a valid one retrains and
 // tours, a blocked corridor on the route makes the robot reroute, the GridWorld
-// learns (and refuses a bad α). A screenshot of every test lands in target/e2e/<name>.png. Needs web/pkg
+// learns (and refuses a bad α), the low levels are named in words a visitor knows, the
+// status line stays next to the maze while the panel scrolls, and a training towards one
+// goal drives around the blocked cells (and says so). A screenshot of every test lands in target/e2e/<name>.png. Needs web/pkg
 // (`make wasm`). Timings (ready, training speed, frames per second) are printed.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -122,7 +124,7 @@ test('a missing or corrupt low-level table is reported, and the page still works
     assert.match(shown, name === 'missing' ? /404/ : /corrupt|left/);
     assert.equal(await page.locator('#low-level option[value=sim]').isDisabled(), true);
     const rep = await page.evaluate(() => window.hrlnav.train({ episodes: 300 }));
-    assert.ok(rep.greedy.every((g) => g.reached), `${name} table: the stand-in no longer trains`);
+    assert.ok(rep.greedy.every((g) => g.reached), `${name} table: the corridor-time model no longer trains`);
     await page.screenshot({ path: path.join(SHOTS, `table-${name}.png`) });
     assert.deepEqual(errors, [], `page errors: ${errors.join('\n')}`);
     await page.close();
@@ -184,7 +186,7 @@ test('the page trains maze2 like the native CLI: same runs with either low level
   assert.ok((await ready(page)).ok);
   const cli = nativeCli();
   assert.ok(cli, 'no native hrlnav binary to compare with');
-  // The stand-in: 500 episodes (the thesis's maze 2), best of 7 on both sides.
+  // The corridor-time model: 500 episodes (the thesis's maze 2), best of 7 on both sides.
   const runs = [];
   for (let i = 0; i < 7; i++) runs.push(await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'topo' })));
   const r = runs[runs.length - 1];
@@ -229,7 +231,7 @@ test('the simulated E-puck with the pretrained tables drives in the page', async
   assert.equal(r.low_level, 'sim');
   assert.equal(r.episodes, 50);
   assert.ok(r.time_per_episode_s.every((t) => t > 0), 'an episode took no simulated time');
-  // Driven, not modelled: the simulator's times are not the stand-in's round numbers.
+  // Driven, not modelled: the simulator's times are not the corridor-time model's round numbers.
   const topo = await page.evaluate(() => window.hrlnav.train({ episodes: 50, seed: 1, lowLevel: 'topo' }));
   assert.notDeepEqual(r.time_per_episode_s, topo.time_per_episode_s);
   await page.screenshot({ path: path.join(SHOTS, 'maze1-sim.png'), fullPage: false });
@@ -417,7 +419,7 @@ test('blocking a corridor of the route during a tour makes the robot reroute', a
   await clickCell(page, 1, 7);
   assert.match(await page.locator('#status').textContent(), /cannot block there.*rule 7/s);
   assert.deepEqual((await state(page)).blocked, []);
-  // The stand-in keeps this test about the page (click, block, reroute, memory) and
+  // The corridor-time model keeps this test about the page (click, block, reroute, memory) and
   // fast; `hrlnav tour --maze mazes/city.json --block 1,5` checks the simulated E-puck.
   await page.selectOption('#low-level', 'topo');
   // Leg 1, home → library, drives north from home through (col 1, row 5).
@@ -478,6 +480,99 @@ test('the GridWorld view learns grid A', async () => {
   const ink = await inkedPixels(page, 'gw-canvas');
   assert.ok(ink.n > ink.total * 0.2, 'the GridWorld canvas looks blank');
   await page.locator('.gridworld').screenshot({ path: path.join(SHOTS, 'gridworld-A.png') });
+  noProblems(problems);
+  await page.close();
+});
+
+test('the low levels are named for what they are, with no "stand-in" anywhere on the page', async () => {
+  const { page, problems } = await open();
+  assert.ok((await ready(page)).ok);
+  const options = await page.locator('#low-level option').allTextContents();
+  assert.deepEqual(options.map((o) => o.trim()).sort(), ['corridor-time model (fast, no physics)', 'simulated E-puck + learned skills']);
+  assert.equal(await page.locator('#low-level option[value=topo]').textContent(), 'corridor-time model (fast, no physics)');
+  await page.selectOption('#low-level', 'topo');
+  await page.click('#train-run');
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 30_000 });
+  assert.match(await page.locator('#train-result').textContent(), /\(corridor-time model\)/);
+  // Every text the page shows, tooltips included.
+  const words = await page.evaluate(() => document.body.innerText + ' ' +
+    Array.from(document.querySelectorAll('[title]')).map((e) => e.title).join(' '));
+  assert.doesNotMatch(words, /stand-in|\btopo\b|topological/i, 'developer jargon on the page');
+  noProblems(problems);
+  await page.close();
+});
+
+test('the status line sits by the maze and stays in view (errors styled) while the panel scrolls', async () => {
+  for (const viewport of [{ width: 1366, height: 768 }, { width: 1920, height: 1080 }]) {
+    const { page, problems } = await open('', viewport);
+    assert.ok((await ready(page)).ok);
+    const boxes = () => page.evaluate(() => {
+      const box = (el) => { const r = el.getBoundingClientRect(); return { top: r.top, bottom: r.bottom, left: r.left, right: r.right }; };
+      return {
+        status: box(document.getElementById('status')), canvas: box(document.getElementById('world')),
+        stage: box(document.querySelector('.stage')), inStage: document.querySelector('.stage').contains(document.getElementById('status')),
+        play: box(document.getElementById('tour-play')), vh: window.innerHeight,
+      };
+    });
+    let b = await boxes();
+    const tag = `${viewport.width}×${viewport.height}`;
+    assert.ok(b.inStage, `${tag}: the status line is not in the maze's column`);
+    assert.ok(b.status.bottom <= b.canvas.top + 1 && b.canvas.top - b.status.bottom < 40,
+      `${tag}: the status line is not right above the canvas: ${JSON.stringify(b)}`);
+    assert.ok(Math.abs(b.status.left - b.canvas.left) <= 2 && b.status.right > b.canvas.left + 0.5 * (b.canvas.right - b.canvas.left),
+      `${tag}: the status line is not over the canvas: ${JSON.stringify(b)}`);
+    assert.ok(b.status.top >= 0 && b.status.bottom <= b.vh, `${tag}: the status line is off screen on load`);
+    assert.ok(b.play.bottom <= b.vh, `${tag}: "Start here" points at Play tour, which is below the fold (${b.play.bottom} px of ${b.vh})`);
+    // A refused click: an error, styled as one, next to the maze.
+    await clickCell(page, 1, 7);
+    const style = await page.evaluate(() => {
+      const el = document.getElementById('status');
+      return { cls: el.className, bg: getComputedStyle(el).backgroundColor };
+    });
+    assert.match(style.cls, /\berror\b/);
+    assert.notEqual(style.bg, 'rgba(0, 0, 0, 0)', `${tag}: the error has no background`);
+    // Scrolled down to the training charts: the maze and its status line are still in view.
+    await page.evaluate(() => document.getElementById('chart-reward').scrollIntoView({ block: 'end' }));
+    b = await boxes();
+    assert.ok(b.status.top >= 0 && b.status.bottom <= b.vh, `${tag}: the status line scrolled away: ${JSON.stringify(b.status)}`);
+    assert.ok(b.canvas.top >= 0 && b.canvas.bottom <= b.vh + 1, `${tag}: the maze does not fit the window while it sticks: ${JSON.stringify(b.canvas)} in ${b.vh}`);
+    await page.screenshot({ path: path.join(SHOTS, `status-by-maze-${viewport.width}.png`) });
+    noProblems(problems);
+    await page.close();
+  }
+});
+
+test('a training towards one goal drives around the clicked blocks and says so', async () => {
+  const { page, problems } = await open();
+  assert.ok((await ready(page)).ok);
+  await page.selectOption('#low-level', 'topo');
+  await page.selectOption('#train-goal', 'library');
+  await page.fill('#train-episodes', '500');
+  // Open: home's way to the library runs north from junction 4 to junction 1 through (col 1, row 5).
+  const free = await page.evaluate(() => window.hrlnav.train({ goal: 'library', episodes: 500, lowLevel: 'topo' }));
+  const home = (r) => r.greedy.find((g) => g.start.startsWith('home')).path;
+  const through = (p) => p.some((x, i) => x === 'fr4' && p[i + 1] === 'fr1');
+  assert.ok(through(home(free)), `unexpected open route ${home(free).join(' ')}`);
+  await clickCell(page, 1, 5);
+  assert.deepEqual((await state(page)).blocked, [[1, 5]]);
+  assert.match(await page.locator('#status').textContent(), /the next Train drives around/);
+  await page.click('#train-run');
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 30_000 });
+  const s = await state(page);
+  assert.deepEqual(s.trained.blocked, [[1, 5]], 'the training did not use the block');
+  const path2 = s.trained.greedy.find((g) => g.start.startsWith('home')).path;
+  assert.ok(!through(path2), `the greedy run still drives through the block: ${path2.join(' ')}`);
+  assert.ok(s.trained.greedy.every((g) => g.reached), 'a greedy run fails around the block');
+  assert.match(await page.locator('#status').textContent(), /trained with 1 blocked cell \(col 1, row 5\) as walls/);
+  assert.match(await page.locator('#train-result').textContent(), /1 blocked cell \(col 1, row 5\) as walls/);
+  // A tour's training leaves the block for the tour to find (as `hrlnav tour --block`), and says so.
+  await page.selectOption('#tour-speed', 'instant');
+  await page.click('#tour-play');
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 60_000 });
+  const t = await state(page);
+  assert.deepEqual(t.trained.blocked, [], 'the tour trained with the block');
+  assert.ok(t.tour.report.legs[0].blocked_detections >= 1, 'the tour did not find the block');
+  await page.screenshot({ path: path.join(SHOTS, 'city-trained-with-block.png') });
   noProblems(problems);
   await page.close();
 });

@@ -7,6 +7,9 @@
 //! `hrlnav dynamic --memory FILE`: the page keeps it per maze in localStorage
 //! ([`Nav::memory_json`], [`Nav::set_memory`]); a tour adds the blocks it detects, and
 //! training honours it (and prunes it) as the CLI's next run does.
+//! The cells blocked in the page are obstacles to a training towards one goal (as
+//! `hrlnav train` on the maze file with those `blocked` cells), while a tour's training
+//! is `hrlnav tour --block`'s: on the maze file, the blocks left for the tour to find.
 
 use hierarchy::report::{TourContext, train_json, tour_json};
 use hierarchy::{
@@ -59,6 +62,9 @@ pub struct Nav {
     train_ll: Option<Box<dyn LowLevel>>,
     target_episodes: usize,
     multi: bool,
+    /// The maze the current training's low level drives in (its `blocked` cells are
+    /// obstacles), for the training's oracle and greedy trails.
+    train_maze: Maze,
     tour: Option<TourRun>,
     /// §4.4's blocked-door memory between runs (training starts from it and leaves its
     /// pruned state here; tours add what they detect).
@@ -86,6 +92,7 @@ impl Nav {
         let display = Sim::new(&maze, cfg, 1);
         let blocked = maze.blocked.clone();
         Ok(Nav {
+            train_maze: maze.clone(),
             maze,
             world,
             skills: None,
@@ -142,8 +149,10 @@ impl Nav {
 
     /// Starts training: `goal` by name (empty: the maze's only goal, or for `multi` the
     /// `gym` or the last goal), `episodes`, `seed`; `multi` trains like `hrlnav tour`
-    /// (starts at the other goals, Alg. 6), otherwise like `hrlnav train` (the maze's
-    /// starts). `low_level` is `"topo"` or `"sim"`.
+    /// (starts at the other goals, Alg. 6; the maze file's blocks only, the page's are
+    /// left for the tour to find), otherwise like `hrlnav train` (the maze's starts,
+    /// with the cells of [`Nav::set_blocked`] as obstacles). `low_level` is `"topo"`
+    /// (the corridor-time model) or `"sim"` (the simulated E-puck).
     pub fn train_begin(&mut self, goal: &str, episodes: usize, seed: u64, multi: bool, low_level_name: &str) -> Result<(), JsError> {
         let kind = match low_level_name {
             "topo" | "" => Kind::Topo,
@@ -171,7 +180,9 @@ impl Nav {
         };
         let mut trainer = Trainer::new(self.world.clone(), g, starts, hierarchy::HlConfig::default(), seed).map_err(err)?;
         trainer.blocked = self.memory.clone();
-        self.train_ll = Some(low_level(kind, &self.maze, self.skills.as_ref(), seed)?);
+        let train_maze = if multi { self.maze.clone() } else { self.maze.with_blocked(self.blocked.clone()).map_err(err)? };
+        self.train_ll = Some(low_level(kind, &train_maze, self.skills.as_ref(), seed)?);
+        self.train_maze = train_maze;
         self.trainer = Some(trainer);
         self.kind = kind;
         self.seed = seed;
@@ -197,6 +208,12 @@ impl Nav {
             self.memory = t.blocked.clone();
         }
         Ok(t.episodes().len())
+    }
+
+    /// The cells the current (or last) training treats as obstacles, flat `[col, row, …]`:
+    /// the page's blocks for a training towards one goal, the maze file's for a tour's.
+    pub fn train_blocked(&self) -> Vec<i32> {
+        self.train_maze.blocked.iter().flat_map(|c| [c.col, c.row]).collect()
     }
 
     /// Whether the episode target is reached.
@@ -232,14 +249,14 @@ impl Nav {
         let (Some(t), Some(ll)) = (self.trainer.as_ref(), self.train_ll.as_mut()) else {
             return Err(JsError::new("no training to report"));
         };
-        let mut oll = low_level(self.kind, &self.maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
+        let mut oll = low_level(self.kind, &self.train_maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
         let oracle = Oracle::judge(&self.world, oll.as_mut());
         Ok(train_json(t, ll.as_mut(), &oracle, wall_s).to_string())
     }
 
     /// The greedy trajectory from every start (Fig. 4.6), JSON `[{start, reached,
     /// points: [x, y, …]}]` in metres (null pairs: a gap): the simulator's recorded
-    /// path, or the stand-in's corridors.
+    /// path, or the corridor-time model's corridors.
     pub fn greedy_trails(&mut self) -> Result<String, JsError> {
         let (Some(t), Some(ll)) = (self.trainer.as_ref(), self.train_ll.as_mut()) else {
             return Err(JsError::new("nothing trained yet"));
@@ -254,7 +271,7 @@ impl Nav {
                     .states
                     .windows(2)
                     .flat_map(|w| {
-                        let tr = topo_trail(&self.world, &self.maze.blocked, &self.maze.blocked, w[0], w[1]);
+                        let tr = topo_trail(&self.world, &self.train_maze.blocked, &self.train_maze.blocked, w[0], w[1]);
                         tr.chunks(3).flat_map(|c| [c[0].clone(), c[1].clone()]).collect::<Vec<_>>()
                     })
                     .collect(),
@@ -414,7 +431,7 @@ fn sim_trail(points: &[(f32, f32)]) -> Vec<Value> {
     out
 }
 
-/// The stand-in's drive from state `s` to `n` as cell centres at its nominal speed: the
+/// The corridor-time model's drive from state `s` to `n` as cell centres at its nominal speed: the
 /// corridor the topology walks; up to the block and back when a blocked cell stops it;
 /// a jump when the supervisor moved the robot.
 fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s: usize, n: usize) -> Vec<Value> {
@@ -491,7 +508,7 @@ fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s:
         prev = Some((x, y));
     }
     if out.len() == 3 && s != n {
-        // An in-place 180° turn (Eq. 4.4): no distance, the stand-in's turn time.
+        // An in-place 180° turn (Eq. 4.4): no distance, the corridor-time model's turn time.
         let (x, y) = prev.unwrap_or((0.0, 0.0));
         out.extend([json!(x), json!(y), json!(TopoConfig::default().uturn_s)]);
     }

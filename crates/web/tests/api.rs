@@ -202,7 +202,7 @@ fn gridview_learns_grid_a() {
     assert!(web::GridView::new("A", "", 1, alpha, f32::NAN, epsilon, 1).is_err(), "gamma NaN accepted");
 }
 
-/// The stand-in's trail of a decision that meets a block goes up to it and back.
+/// The corridor-time model's trail of a decision that meets a block goes up to it and back.
 #[wasm_bindgen_test]
 fn a_blocked_decision_drives_up_to_the_block_and_back() {
     let mut nav = web::Nav::new("mazes/city.json", CITY).map_err(|e| message(e.into())).expect("city");
@@ -233,4 +233,45 @@ fn a_blocked_decision_drives_up_to_the_block_and_back() {
         return;
     }
     panic!("the tour never left fr4");
+}
+
+/// A training towards one goal drives in the maze with the page's blocks (as `hrlnav
+/// train` on the maze file with those cells blocked); a tour's training does not (the
+/// tour finds them, as `hrlnav tour --block`).
+#[wasm_bindgen_test]
+fn training_towards_a_goal_sees_the_blocked_cells() {
+    let train = |nav: &mut web::Nav, multi: bool| {
+        nav.train_begin("library", 500, 1, multi, "topo").map_err(|e| message(e.into())).expect("train_begin");
+        while !nav.train_done() {
+            nav.train_run(1000).map_err(|e| message(e.into())).expect("train_run");
+        }
+        json(&nav.train_report(0.0).map_err(|e| message(e.into())).expect("report"))
+    };
+    let mut nav = web::Nav::new("mazes/city.json", CITY).map_err(|e| message(e.into())).expect("city");
+    let open = train(&mut nav, false);
+    nav.set_blocked(&[1, 5]).map_err(|e| message(e.into())).expect("(1, 5) is a corridor cell");
+    let blocked = train(&mut nav, false);
+    assert_eq!(nav.train_blocked(), vec![1, 5]);
+
+    let m = maze::Maze::from_json("mazes/city.json", CITY.as_bytes()).expect("city");
+    let mb = m.with_blocked(vec![maze::Cell::new(1, 5)]).expect("a valid block");
+    let world = hierarchy::World::new(&m);
+    let g = hierarchy::goal_index(&m, "library").expect("library");
+    let mut ll = hierarchy::TopologicalLowLevel::new(&mb, hierarchy::TopoConfig::default());
+    let mut t = hierarchy::Trainer::new(world.clone(), g, world.start_states().to_vec(), hierarchy::HlConfig::default(), 1)
+        .expect("trainer");
+    for _ in 0..500 {
+        t.run_episode(&mut ll).expect("episode");
+    }
+    let core: Vec<Vec<String>> = t.starts().iter().map(|&s| t.greedy(&mut ll, s).path).collect();
+    let page: Vec<Vec<String>> = blocked["greedy"].as_array().expect("greedy").iter()
+        .map(|g| g["path"].as_array().expect("path").iter().map(|x| x.as_str().unwrap_or("").to_string()).collect())
+        .collect();
+    assert_eq!(page, core, "the page's greedy paths are not those of the core trained with the block");
+    assert_ne!(blocked["greedy"], open["greedy"], "the block changed nothing");
+    assert_ne!(blocked["steps_per_episode"], open["steps_per_episode"], "the block changed no episode");
+
+    // A tour's training leaves the page's blocks to the tour.
+    train(&mut nav, true);
+    assert_eq!(nav.train_blocked(), Vec::<i32>::new());
 }
