@@ -686,7 +686,7 @@ function rebuildBase(v, T) {
   });
   if (!T && app.greedyTrails && !app.draft) drawTrails(bctx, v, app.greedyTrails);
   app.pen = { leg: 0, k: 0, at: null };
-  if (T) drawNewTrail(bctx, v, T);
+  if (T && !app.draft) drawNewTrail(bctx, v, T);
   app.baseFor = { tour: T, greedy: app.greedyTrails };
   app.staticDirty = false;
 }
@@ -755,7 +755,8 @@ function drawReadout(T) {
   if (T) {
     const r = T.seg?.r;
     lines.push(`tour ${T.route.replaceAll(',', ' → ')}  ·  ${T.finished ? 'finished' : T.paused ? 'paused' : 'playing'}  ·  ` +
-      `high-level state ${r ? r.from : '-'}  ·  skill ${skillOf(r)}  ·  ${T.simTime.toFixed(1)} s simulated, ${T.decisions} decisions`);
+      (T.finished ? '' : `high-level state ${r ? r.from : '-'}  ·  skill ${skillOf(r)}  ·  `) +
+      `${T.simTime.toFixed(1)} s simulated, ${T.decisions} decisions`);
   }
   if (T && !T.finished) lines.push(`${app.fps.toFixed(0)} frames/s, ${app.frameMs.toFixed(1)} ms of work per frame`);
   const text = lines.join('\n');
@@ -816,12 +817,16 @@ async function tryDoc(doc) {
   const res = JSON.parse(app.pkg.check_maze(app.source || 'edited maze', text));
   if (res.ok) {
     const retrain = app.trained;
+    const before = app.blocked;
     setMaze(res.maze, app.source, ed.normalise(doc), true);
+    const dropped = keepBlocks(before);
+    const lost = dropped.length ? `; ${blockedWords(dropped)} no longer on a straight corridor, unblocked` : '';
+    if (lost) showStatus(`edited maze accepted${lost}`);
     if (retrain && !app.busy) {
       try {
         const r = await runTraining(retrain);
         if (!retrain.multi) showTrainReport(r);
-        showStatus(`edited maze accepted and retrained (${r.episodes ?? retrain.episodes} episodes)`);
+        showStatus(`edited maze accepted and retrained (${r.episodes ?? retrain.episodes} episodes)${lost}`);
       } catch (e) {
         showStatus(`edited maze accepted, retraining failed: ${e.message ?? e}`, true);
       }
@@ -833,6 +838,25 @@ async function tryDoc(doc) {
     showEditError(res);
   }
   return res;
+}
+
+/** Blocks again, on the maze just edited, the cells blocked before the edit that wasm still
+ *  accepts (a straight corridor cell each); returns the ones it refused. */
+function keepBlocks(cells) {
+  const kept = [];
+  const dropped = [];
+  for (const c of cells) {
+    try {
+      app.nav.set_blocked(Int32Array.from([...kept, c].flat()));
+      kept.push(c);
+    } catch {
+      dropped.push(c);
+    }
+  }
+  app.nav.set_blocked(Int32Array.from(kept.flat()));
+  app.blocked = kept;
+  app.staticDirty = true;
+  return dropped;
 }
 
 function toggleBlock(cell) {

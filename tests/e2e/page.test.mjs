@@ -572,6 +572,14 @@ test('a training towards one goal drives around the clicked blocks and says so',
   const t = await state(page);
   assert.deepEqual(t.trained.blocked, [], 'the tour trained with the block');
   assert.ok(t.tour.report.legs[0].blocked_detections >= 1, 'the tour did not find the block');
+  // An edit of the maze keeps the blocks that are still on a straight corridor.
+  await page.check('input[name=mode][value=goals]');
+  await page.fill('#goal-name', 'shop');
+  await clickCell(page, 1, 3);
+  await page.waitForFunction(() => document.getElementById('train-goal').textContent.includes('shop'), null, { timeout: 10_000 });
+  const e = await state(page);
+  assert.equal(e.draft_error, null, `placing the goal was refused: ${JSON.stringify(e.draft_error)}`);
+  assert.deepEqual(e.blocked, [[1, 5]], 'the edit dropped the block');
   await page.screenshot({ path: path.join(SHOTS, 'city-trained-with-block.png') });
   noProblems(problems);
   await page.close();
