@@ -549,15 +549,26 @@ function tourSpeed() {
   return v === 'instant' ? Infinity : Number(v);
 }
 
+/** A route the maze does not have: the visitor's input, shown, not a page error. */
+function refuseRoute(route, e) {
+  const msg = `cannot tour "${route}": ${e.message ?? e}`;
+  showStatus(msg, true, true);
+  Object.assign($('tour-hint'), { hidden: false, textContent: msg });
+}
+
 async function playTour({ route, seed, planner, lowLevel }) {
+  // Checked before the training, which takes seconds with the simulated E-puck.
+  try {
+    app.nav.check_route(route);
+  } catch (e) {
+    refuseRoute(route, e);
+    return;
+  }
   await ensureTourTraining(seed, lowLevel);
   try {
     beginTour(route, planner);
   } catch (e) {
-    // A route the maze does not have: the visitor's input, shown, not a page error.
-    const msg = `cannot tour "${route}": ${e.message ?? e}`;
-    showStatus(msg, true, true);
-    Object.assign($('tour-hint'), { hidden: false, textContent: msg });
+    refuseRoute(route, e);
     return;
   }
   if (app.maze.goals.length > 1) $('tour-hint').hidden = true;
@@ -760,6 +771,10 @@ function drawReadout(T) {
   }
   if (T && !T.finished) lines.push(`${app.fps.toFixed(0)} frames/s, ${app.frameMs.toFixed(1)} ms of work per frame`);
   const text = lines.join('\n');
+  // Pause toggles: while a tour is paused it reads Resume.
+  const pause = T && T.paused && !T.finished ? 'Resume' : 'Pause';
+  const btn = $('tour-pause');
+  if (btn.textContent !== pause) btn.textContent = pause;
   const el = $('readout');
   if (el.textContent !== text) el.textContent = text;
 }
@@ -945,8 +960,18 @@ canvas.addEventListener('pointercancel', endStroke);
 // ---------------------------------------------------------------------------------------
 // Controls
 
+/** The value of number field `id` if it is a whole number in [min, max]; otherwise shows
+ *  why it is refused (naming the field) and returns null. */
+function wholeNumber(id, name, min, max) {
+  const text = $(id).value.trim();
+  const v = Number(text);
+  if (text !== '' && Number.isInteger(v) && v >= min && v <= max) return v;
+  showStatus(`${name} must be a whole number from ${min} to ${max}, not "${text}"`, true, true);
+  return null;
+}
+
 function seedValue() {
-  return Math.max(0, Math.floor(Number($('train-seed').value) || 0));
+  return wholeNumber('train-seed', 'Seed', 0, Number.MAX_SAFE_INTEGER);
 }
 
 function wireControls() {
@@ -1012,11 +1037,11 @@ function wireControls() {
   });
 
   $('train-run').addEventListener('click', async () => {
+    const episodes = wholeNumber('train-episodes', 'Episodes', 1, 100000);
+    const seed = episodes === null ? null : seedValue();
+    if (seed === null) return;
     try {
-      const r = await runTraining({
-        goal: $('train-goal').value, episodes: Math.max(1, Number($('train-episodes').value) || 300),
-        seed: seedValue(), lowLevel: $('low-level').value,
-      });
+      const r = await runTraining({ goal: $('train-goal').value, episodes, seed, lowLevel: $('low-level').value });
       showTrainReport(r);
       const blocked = app.trained?.blocked ?? [];
       showStatus(`trained${blocked.length ? ` with ${blockedWords(blocked)} as walls` : ''}: ` +
@@ -1030,8 +1055,10 @@ function wireControls() {
       app.tour.paused = false;
       return;
     }
+    const seed = seedValue();
+    if (seed === null) return;
     try {
-      await playTour({ route: $('tour-route').value, seed: seedValue(), planner: $('tour-planner').value, lowLevel: $('low-level').value });
+      await playTour({ route: $('tour-route').value, seed, planner: $('tour-planner').value, lowLevel: $('low-level').value });
     } catch (e) {
       showStatus(`tour failed: ${e.message ?? e}`, true);
     }
@@ -1042,7 +1069,9 @@ function wireControls() {
   $('tour-step').addEventListener('click', async () => {
     try {
       if (!app.tour || app.tour.finished) {
-        await playTour({ route: $('tour-route').value, seed: seedValue(), planner: $('tour-planner').value, lowLevel: $('low-level').value });
+        const seed = seedValue();
+        if (seed === null) return;
+        await playTour({ route: $('tour-route').value, seed, planner: $('tour-planner').value, lowLevel: $('low-level').value });
         if (!app.tour) return;
         app.tour.paused = true;
       }

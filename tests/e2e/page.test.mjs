@@ -9,7 +9,8 @@
 // tours, a blocked corridor on the route makes the robot reroute, the GridWorld
 // learns (and refuses a bad α), the low levels are named in words a visitor knows, the
 // status line stays next to the maze while the panel scrolls, and a training towards one
-// goal drives around the blocked cells (and says so). A screenshot of every test lands in target/e2e/<name>.png. Needs web/pkg
+// goal drives around the blocked cells (and says so), a wrong route or episode count is
+// refused before any training, and Pause reads Resume while paused. A screenshot of every test lands in target/e2e/<name>.png. Needs web/pkg
 // (`make wasm`). Timings (ready, training speed, frames per second) are printed.
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
@@ -581,6 +582,39 @@ test('a training towards one goal drives around the clicked blocks and says so',
   assert.equal(e.draft_error, null, `placing the goal was refused: ${JSON.stringify(e.draft_error)}`);
   assert.deepEqual(e.blocked, [[1, 5]], 'the edit dropped the block');
   await page.screenshot({ path: path.join(SHOTS, 'city-trained-with-block.png') });
+  noProblems(problems);
+  await page.close();
+});
+
+test('a wrong route or episode count is refused before any training, and a paused tour offers Resume', async () => {
+  const { page, problems } = await open();
+  assert.ok((await ready(page)).ok);
+  await page.selectOption('#low-level', 'topo');
+  // An unknown goal: refused at once (not after the seconds of a tour's training).
+  await page.fill('#tour-route', 'home,nowhere');
+  await page.click('#tour-play');
+  assert.match(await page.locator('#status.error').textContent(), /cannot tour "home,nowhere": .*no goal named "nowhere"/);
+  let s = await state(page);
+  assert.equal(s.trained, null, 'the page trained for a route it cannot tour');
+  assert.equal(s.busy, null);
+  // Episodes out of range: refused with the field's name, not silently replaced.
+  for (const bad of ['-5', '0', '2.5']) {
+    await page.fill('#train-episodes', bad);
+    await page.click('#train-run');
+    assert.match(await page.locator('#status.error').textContent(), /Episodes must be a whole number from 1 to 100000/);
+    assert.equal((await state(page)).trained, null, `episodes ${bad} trained`);
+  }
+  // Pause reads Resume while the tour is paused.
+  await page.fill('#tour-route', 'home,library');
+  await page.selectOption('#tour-speed', '1');
+  await page.click('#tour-play');
+  await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 30_000 });
+  await page.click('#tour-pause');
+  await page.waitForFunction(() => document.getElementById('tour-pause').textContent === 'Resume', null, { timeout: 2_000 });
+  assert.equal((await state(page)).tour.paused, true);
+  await page.click('#tour-pause');
+  await page.waitForFunction(() => document.getElementById('tour-pause').textContent === 'Pause', null, { timeout: 2_000 });
+  assert.equal((await state(page)).tour.paused, false);
   noProblems(problems);
   await page.close();
 });

@@ -299,14 +299,10 @@ impl Nav {
     /// Starts a tour over `route` (comma-separated goal names) with what the last
     /// training learned; `planner` is `"memorised"` (the thesis) or `"graph"`.
     pub fn tour_begin(&mut self, route: &str, planner: &str) -> Result<(), JsError> {
+        let route = self.route(route)?;
         let Some(trainer) = self.trainer.as_ref() else {
             return Err(JsError::new("train the high level before a tour"));
         };
-        let route: Vec<usize> =
-            route.split(',').map(|n| hierarchy::goal_index(&self.maze, n.trim()).map_err(err)).collect::<Result<_, _>>()?;
-        if route.len() < 2 {
-            return Err(JsError::new("a route needs at least two goals"));
-        }
         let planner = match planner {
             "memorised" | "" => Planner::Memorised,
             "graph" => Planner::Graph,
@@ -322,6 +318,12 @@ impl Nav {
         let tour = Tour::new(trainer, route, cfg, Some(oracle)).map_err(err)?;
         self.tour = Some(TourRun { tour, ll, planner, started_blocked: self.blocked.clone(), trace: Vec::new() });
         Ok(())
+    }
+
+    /// Checks a route (comma-separated goal names) before anything is trained for it;
+    /// throws the message [`Nav::tour_begin`] would (an unknown goal, fewer than two).
+    pub fn check_route(&self, route: &str) -> Result<(), JsError> {
+        self.route(route).map(|_| ())
     }
 
     /// One decision of the tour. Returns JSON `{event: "moved" | "leg" | "finished",
@@ -413,6 +415,18 @@ impl Nav {
         let r = *self.display.readings();
         let lv = skills::discretize::levels(&r);
         r.iter().copied().chain(lv.iter().map(|&l| f32::from(l))).collect()
+    }
+}
+
+impl Nav {
+    /// The goal indices of a comma-separated route of goal names.
+    fn route(&self, route: &str) -> Result<Vec<usize>, JsError> {
+        let route: Vec<usize> =
+            route.split(',').map(|n| hierarchy::goal_index(&self.maze, n.trim()).map_err(err)).collect::<Result<_, _>>()?;
+        if route.len() < 2 {
+            return Err(JsError::new("a route needs at least two goals"));
+        }
+        Ok(route)
     }
 }
 

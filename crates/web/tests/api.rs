@@ -275,3 +275,16 @@ fn training_towards_a_goal_sees_the_blocked_cells() {
     train(&mut nav, true);
     assert_eq!(nav.train_blocked(), Vec::<i32>::new());
 }
+
+/// A route is checked before any training: an unknown goal or a single goal is refused
+/// with the message `tour_begin` gives.
+#[wasm_bindgen_test]
+fn routes_are_checked_before_training() {
+    let nav = web::Nav::new("mazes/city.json", CITY).map_err(|e| message(e.into())).expect("city");
+    assert!(nav.check_route("home, library,gym").is_ok());
+    for (route, wanted) in [("home,nowhere", "nowhere"), ("home", "at least two goals"), ("", "")] {
+        let Err(e) = nav.check_route(route) else { panic!("route {route:?} accepted") };
+        let m = message(e.into());
+        assert!(m.contains(wanted), "route {route:?}: {m}");
+    }
+}
