@@ -772,9 +772,12 @@ function drawReadout(T) {
   if (T && !T.finished) lines.push(`${app.fps.toFixed(0)} frames/s, ${app.frameMs.toFixed(1)} ms of work per frame`);
   const text = lines.join('\n');
   // Pause toggles: while a tour is paused it reads Resume.
+  // and with no tour under way there is nothing to pause.
   const pause = T && T.paused && !T.finished ? 'Resume' : 'Pause';
   const btn = $('tour-pause');
   if (btn.textContent !== pause) btn.textContent = pause;
+  const idle = !T || T.finished;
+  if (btn.disabled !== idle) btn.disabled = idle;
   const el = $('readout');
   if (el.textContent !== text) el.textContent = text;
 }

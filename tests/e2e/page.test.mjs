@@ -604,7 +604,8 @@ test('a wrong route or episode count is refused before any training, and a pause
     assert.match(await page.locator('#status.error').textContent(), /Episodes must be a whole number from 1 to 100000/);
     assert.equal((await state(page)).trained, null, `episodes ${bad} trained`);
   }
-  // Pause reads Resume while the tour is paused.
+  // Pause reads Resume while the tour is paused (and is off while no tour is under way).
+  assert.equal(await page.locator('#tour-pause').isDisabled(), true, 'Pause is on with no tour');
   await page.fill('#tour-route', 'home,library');
   await page.selectOption('#tour-speed', '1');
   await page.click('#tour-play');
