@@ -390,7 +390,7 @@ function showTrainReport(r) {
   const rows = r.greedy.map((g) => `${g.start}: ${g.reached ? 'reached' : `not reached (${g.failure})`} in ${g.time_s.toFixed(1)} s` +
     (g.oracle_time_s != null ? ` (oracle ${g.oracle_time_s.toFixed(1)} s)` : '') + ` — ${g.path.join(' → ')}`);
   const blocked = app.trained?.blocked ?? [];
-  $('train-result').textContent = `${r.maze} → ${r.goal}: ${r.episodes} episodes in ${(r.train_wall_s * 1000).toFixed(1)} ms ` +
+  $('train-result').textContent = `${r.maze} → ${r.goal}: ${r.episodes} episode${r.episodes === 1 ? '' : 's'} in ${(r.train_wall_s * 1000).toFixed(1)} ms ` +
     `(${LOW_LEVEL_NAMES[r.low_level] ?? r.low_level}${blocked.length ? `, ${blockedWords(blocked)} as walls` : ''}), ` +
     `${r.capped_episodes} capped. Greedy runs:\n${rows.join('\n')}`;
 }
