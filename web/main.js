@@ -310,6 +310,17 @@ function drawCharts() {
   drawCurve($('chart-reward'), app.rewards, 'reward sum per episode (Fig. 4.5)', '#d62728', 10, empty);
 }
 
+/** A run given up because the visitor started something else (another maze): said as
+ *  such, not as a failure. */
+class Superseded extends Error {}
+
+/** Shows why `what` (training, tour, …) did not finish: a plain note when it was superseded,
+ *  an error otherwise. */
+function showFailure(what, e) {
+  if (e instanceof Superseded) showStatus(`${what} stopped: ${e.message}`);
+  else showStatus(`${what} failed: ${e.message ?? e}`, true);
+}
+
 /**
  * Trains in slices; resolves to the report (`hrlnav train --json`'s object, or for
  * `multi` the trainer of a tour). Refuses to start while another run is busy.
@@ -343,7 +354,10 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
   let batch = 16;
   let lastDraw = 0;
   try {
-    while (!nav.train_done()) {
+    for (;;) {
+      // Another maze loaded meanwhile freed this one's wasm object: stop before touching it.
+      if (nav !== app.nav) throw new Superseded('another maze was loaded');
+      if (nav.train_done()) break;
       const slice0 = performance.now();
       while (!nav.train_done() && performance.now() - slice0 < SLICE_MS - 2) {
         const t0 = performance.now();
@@ -364,7 +378,6 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
         pullCurves();
         drawCharts();
       }
-      if (nav !== app.nav) throw new Error('the maze changed during training');
       if (!nav.train_done()) await yieldToBrowser();
     }
     bar.value = nav.episodes_done();
@@ -846,7 +859,7 @@ async function tryDoc(doc) {
         if (!retrain.multi) showTrainReport(r);
         showStatus(`edited maze accepted and retrained (${r.episodes ?? retrain.episodes} episodes)${lost}`);
       } catch (e) {
-        showStatus(`edited maze accepted, retraining failed: ${e.message ?? e}`, true);
+        showFailure('edited maze accepted, retraining', e);
       }
     }
   } else {
@@ -1050,7 +1063,7 @@ function wireControls() {
       showStatus(`trained${blocked.length ? ` with ${blockedWords(blocked)} as walls` : ''}: ` +
         `${r.greedy.filter((g) => g.reached).length} of ${r.greedy.length} starts reach ${r.goal}`);
     } catch (e) {
-      showStatus(`training failed: ${e.message ?? e}`, true);
+      showFailure('training', e);
     }
   });
   $('tour-play').addEventListener('click', async () => {
@@ -1063,7 +1076,7 @@ function wireControls() {
     try {
       await playTour({ route: $('tour-route').value, seed, planner: $('tour-planner').value, lowLevel: $('low-level').value });
     } catch (e) {
-      showStatus(`tour failed: ${e.message ?? e}`, true);
+      showFailure('tour', e);
     }
   });
   $('tour-pause').addEventListener('click', () => {
@@ -1080,7 +1093,7 @@ function wireControls() {
       }
       stepTour();
     } catch (e) {
-      showStatus(`tour failed: ${e.message ?? e}`, true);
+      showFailure('tour', e);
     }
   });
   $('memory-clear').addEventListener('click', () => {

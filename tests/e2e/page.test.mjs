@@ -619,3 +619,24 @@ test('a wrong route or episode count is refused before any training, and a pause
   noProblems(problems);
   await page.close();
 });
+
+test('picking another maze during a training stops it cleanly, with no raw error', async () => {
+  const { page, problems } = await open('?maze=maze2');
+  assert.ok((await ready(page)).ok);
+  await page.selectOption('#low-level', 'sim');
+  await page.click('#train-run');
+  await page.waitForFunction(() => window.hrlnav.state().busy === 'training', null, { timeout: 10_000 });
+  await page.selectOption('#maze-select', 'file:maze1');
+  await page.waitForFunction(() => window.hrlnav.state().busy === null, null, { timeout: 10_000 });
+  const shown = await page.locator('#status').textContent();
+  assert.match(shown, /training stopped: another maze was loaded/);
+  assert.doesNotMatch(shown, /null pointer|rust/i);
+  assert.equal(await page.locator('#status.error').count(), 0, 'a stopped training is shown as an error');
+  // The new maze trains.
+  await page.selectOption('#low-level', 'topo');
+  await page.click('#train-run');
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 30_000 });
+  assert.equal((await state(page)).maze, 'maze1');
+  noProblems(problems);
+  await page.close();
+});
