@@ -907,8 +907,9 @@ function toggleBlock(cell) {
     showStatus(`${i >= 0 ? 'unblocked' : 'blocked'} (col ${cell[0]}, row ${cell[1]})` +
       (ahead ? ' — the robot is already driving this stretch; the block counts from its next decision'
         : touring ? ' — the robot finds out when it gets there'
-          : ` — ${next.length ? `${blockedWords(next)} now: the next Train drives around them; a tour finds them as it drives`
-            : 'no blocked cell now'}`));
+          : ` — ${next.length === 0 ? 'no blocked cell now'
+            : `${next.length === 1 ? 'the next Train drives around it; a tour finds it'
+              : `${next.length} blocked cells now: the next Train drives around them; a tour finds them`} as the robot drives`}`));
   } catch (e) {
     showStatus(`cannot block there: only a straight corridor cell can be blocked.\n${e.message ?? e}`, true, true);
   }
