@@ -774,7 +774,7 @@ function drawReadout(T) {
   const lines = [];
   if (pose) {
     lines.push(`pose x ${cm(pose[0])} cm  y ${cm(pose[1])} cm  θ ${(pose[2] * 180 / Math.PI).toFixed(0)}°` +
-      (sense.length ? `   IR levels (front, front-left, left, back, right, front-right) ${sense.slice(6).join(' ')}` : ''));
+      (sense.length ? `   IR levels ${sense.slice(6).join(' ')} (front, front-left, left, back, right, front-right)` : ''));
   }
   if (T) {
     const r = T.seg?.r;
