@@ -103,9 +103,18 @@ async function loadTables() {
   }
 }
 
-/** The low level a run uses when none is named: the simulated E-puck when its tables loaded (as `hrlnav`'s default), else the stand-in. */
+/** The low level a run uses when none is named: the simulated E-puck when its tables loaded (as `hrlnav`'s default), else the corridor-time model. */
 function defaultLowLevel() {
   return app.tables?.ok ? 'sim' : 'topo';
+}
+
+/** What the page calls each low level (the reports' `low_level` field is `topo` or `sim`). */
+const LOW_LEVEL_NAMES = { topo: 'corridor-time model', sim: 'simulated E-puck' };
+
+/** `[[col, row], …]` as words: "1 blocked cell (col 1, row 5)", "2 blocked cells (…), (…)". */
+function blockedWords(cells) {
+  const list = cells.map(([c, r]) => `(col ${c}, row ${r})`).join(', ');
+  return `${cells.length} blocked cell${cells.length === 1 ? '' : 's'} ${list}`;
 }
 
 function showTables() {
@@ -117,7 +126,7 @@ function showTables() {
     sim.disabled = false;
   } else {
     el.textContent = `Low-level tables unavailable — ${app.tables.error}. The simulated robot cannot drive ` +
-      '(build them with `make tables`); the topological stand-in still trains and tours.';
+      '(build them with `make tables`); the corridor-time model (fast, no physics) still trains and tours.';
     el.classList.add('error');
     sim.disabled = true;
     $('low-level').value = 'topo';
@@ -199,6 +208,7 @@ function setMaze(summary, source, doc, keepHistory) {
   $('train-result').textContent = '';
   $('train-progress').value = 0;
   canvas.style.aspectRatio = `${summary.cols} / ${summary.rows}`;
+  canvas.style.setProperty('--maze-aspect', String(summary.cols / summary.rows));
   app.staticDirty = true;
   drawCharts();
   showStatus(`${source}: ${summary.description || summary.name}`);
@@ -300,6 +310,17 @@ function drawCharts() {
   drawCurve($('chart-reward'), app.rewards, 'reward sum per episode (Fig. 4.5)', '#d62728', 10, empty);
 }
 
+/** A run given up because the visitor started something else (another maze): said as
+ *  such, not as a failure. */
+class Superseded extends Error {}
+
+/** Shows why `what` (training, tour, …) did not finish: a plain note when it was superseded,
+ *  an error otherwise. */
+function showFailure(what, e) {
+  if (e instanceof Superseded) showStatus(`${what} stopped: ${e.message}`);
+  else showStatus(`${what} failed: ${e.message ?? e}`, true);
+}
+
 /**
  * Trains in slices; resolves to the report (`hrlnav train --json`'s object, or for
  * `multi` the trainer of a tour). Refuses to start while another run is busy.
@@ -309,6 +330,17 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
   const nav = app.nav;
   stopTour();
   nav.train_begin(goal, episodes, BigInt(seed), multi, lowLevel);
+  // The cells this training drives around (wasm's word: the page's blocks towards one
+  // goal, the maze file's for a tour), said in the status line with the progress.
+  const flat = Array.from(nav.train_blocked());
+  const blocked = [];
+  for (let i = 0; i + 1 < flat.length; i += 2) blocked.push([flat[i], flat[i + 1]]);
+  const left = multi ? app.blocked.filter((b) => !blocked.some((c) => c[0] === b[0] && c[1] === b[1])) : [];
+  const what = `training ${multi ? 'for the tour' : `towards ${goal || 'the goal'}`} with the ${LOW_LEVEL_NAMES[lowLevel] ?? lowLevel}` +
+    (blocked.length ? `, ${blockedWords(blocked)} as walls` : '') +
+    (left.length ? ` (${blockedWords(left)} left for the robot to find while it tours)` : '');
+  const progress = () => showStatus(`${what}: ${nav.episodes_done()} of ${episodes} episodes…`);
+  progress();
   app.busy = 'training';
   app.steps = [];
   app.rewards = [];
@@ -322,7 +354,10 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
   let batch = 16;
   let lastDraw = 0;
   try {
-    while (!nav.train_done()) {
+    for (;;) {
+      // Another maze loaded meanwhile freed this one's wasm object: stop before touching it.
+      if (nav !== app.nav) throw new Superseded('another maze was loaded');
+      if (nav.train_done()) break;
       const slice0 = performance.now();
       while (!nav.train_done() && performance.now() - slice0 < SLICE_MS - 2) {
         const t0 = performance.now();
@@ -339,10 +374,10 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
       if (now - lastDraw > 100) {
         lastDraw = now;
         bar.value = nav.episodes_done();
+        progress();
         pullCurves();
         drawCharts();
       }
-      if (nav !== app.nav) throw new Error('the maze changed during training');
       if (!nav.train_done()) await yieldToBrowser();
     }
     bar.value = nav.episodes_done();
@@ -351,7 +386,7 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
     saveMemory();
     const t0 = performance.now();
     const report = JSON.parse(nav.train_report(wallMs / 1000));
-    app.trained = { goal, episodes, seed, lowLevel, multi, report, wallS: wallMs / 1000, reportMs: performance.now() - t0 };
+    app.trained = { goal, episodes, seed, lowLevel, multi, report, blocked, wallS: wallMs / 1000, reportMs: performance.now() - t0 };
     // Fig. 4.6: the greedy trajectory from every start, drawn while no tour plays.
     app.greedyTrails = JSON.parse(nav.greedy_trails()).map((g, i) => ({
       colour: LEG_COLOURS[i % LEG_COLOURS.length] + 'aa', points: g.points.map((x) => x ?? NaN), start: g.start,
@@ -367,8 +402,10 @@ async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'to
 function showTrainReport(r) {
   const rows = r.greedy.map((g) => `${g.start}: ${g.reached ? 'reached' : `not reached (${g.failure})`} in ${g.time_s.toFixed(1)} s` +
     (g.oracle_time_s != null ? ` (oracle ${g.oracle_time_s.toFixed(1)} s)` : '') + ` — ${g.path.join(' → ')}`);
-  $('train-result').textContent = `${r.maze} → ${r.goal}: ${r.episodes} episodes in ${(r.train_wall_s * 1000).toFixed(1)} ms ` +
-    `(${r.low_level}), ${r.capped_episodes} capped. Greedy runs:\n${rows.join('\n')}`;
+  const blocked = app.trained?.blocked ?? [];
+  $('train-result').textContent = `${r.maze} → ${r.goal}: ${r.episodes} episode${r.episodes === 1 ? '' : 's'} in ${(r.train_wall_s * 1000).toFixed(1)} ms ` +
+    `(${LOW_LEVEL_NAMES[r.low_level] ?? r.low_level}${blocked.length ? `, ${blockedWords(blocked)} as walls` : ''}), ` +
+    `${r.capped_episodes} capped. Greedy runs:\n${rows.join('\n')}`;
 }
 
 // ---------------------------------------------------------------------------------------
@@ -381,7 +418,6 @@ function stopTour() {
 async function ensureTourTraining(seed, lowLevel) {
   const t = app.trained;
   if (t && t.multi && t.seed === seed && t.lowLevel === lowLevel) return;
-  showStatus('training the high level for tours (Alg. 6: starts at the other goals, 600 episodes)…');
   await runTraining({ goal: '', episodes: 600, seed, lowLevel, multi: true });
 }
 
@@ -526,19 +562,31 @@ function tourSpeed() {
   return v === 'instant' ? Infinity : Number(v);
 }
 
+/** A route the maze does not have: the visitor's input, shown, not a page error. */
+function refuseRoute(route, e) {
+  const msg = `cannot tour "${route}": ${e.message ?? e}`;
+  showStatus(msg, true, true);
+  Object.assign($('tour-hint'), { hidden: false, textContent: msg });
+}
+
 async function playTour({ route, seed, planner, lowLevel }) {
+  // Checked before the training, which takes seconds with the simulated E-puck.
+  try {
+    app.nav.check_route(route);
+  } catch (e) {
+    refuseRoute(route, e);
+    return;
+  }
   await ensureTourTraining(seed, lowLevel);
   try {
     beginTour(route, planner);
   } catch (e) {
-    // A route the maze does not have: the visitor's input, shown, not a page error.
-    const msg = `cannot tour "${route}": ${e.message ?? e}`;
-    showStatus(msg, true, true);
-    Object.assign($('tour-hint'), { hidden: false, textContent: msg });
+    refuseRoute(route, e);
     return;
   }
   if (app.maze.goals.length > 1) $('tour-hint').hidden = true;
   showStatus(`touring ${route.replaceAll(',', ' → ')} (${$('tour-speed').selectedOptions[0].textContent}); ` +
+    (app.blocked.length ? `${blockedWords(app.blocked)} for the robot to find; ` : '') +
     'click a white corridor cell to block it');
 }
 
@@ -662,7 +710,7 @@ function rebuildBase(v, T) {
   });
   if (!T && app.greedyTrails && !app.draft) drawTrails(bctx, v, app.greedyTrails);
   app.pen = { leg: 0, k: 0, at: null };
-  if (T) drawNewTrail(bctx, v, T);
+  if (T && !app.draft) drawNewTrail(bctx, v, T);
   app.baseFor = { tour: T, greedy: app.greedyTrails };
   app.staticDirty = false;
 }
@@ -726,15 +774,23 @@ function drawReadout(T) {
   const lines = [];
   if (pose) {
     lines.push(`pose x ${cm(pose[0])} cm  y ${cm(pose[1])} cm  θ ${(pose[2] * 180 / Math.PI).toFixed(0)}°` +
-      (sense.length ? `   IR levels (front, front-left, left, back, right, front-right) ${sense.slice(6).join(' ')}` : ''));
+      (sense.length ? `   IR levels ${sense.slice(6).join(' ')} (front, front-left, left, back, right, front-right)` : ''));
   }
   if (T) {
     const r = T.seg?.r;
     lines.push(`tour ${T.route.replaceAll(',', ' → ')}  ·  ${T.finished ? 'finished' : T.paused ? 'paused' : 'playing'}  ·  ` +
-      `high-level state ${r ? r.from : '-'}  ·  skill ${skillOf(r)}  ·  ${T.simTime.toFixed(1)} s simulated, ${T.decisions} decisions`);
+      (T.finished ? '' : `high-level state ${r ? r.from : '-'}  ·  skill ${skillOf(r)}  ·  `) +
+      `${T.simTime.toFixed(1)} s simulated, ${T.decisions} decisions`);
   }
   if (T && !T.finished) lines.push(`${app.fps.toFixed(0)} frames/s, ${app.frameMs.toFixed(1)} ms of work per frame`);
   const text = lines.join('\n');
+  // Pause toggles: while a tour is paused it reads Resume.
+  // and with no tour under way there is nothing to pause.
+  const pause = T && T.paused && !T.finished ? 'Resume' : 'Pause';
+  const btn = $('tour-pause');
+  if (btn.textContent !== pause) btn.textContent = pause;
+  const idle = !T || T.finished;
+  if (btn.disabled !== idle) btn.disabled = idle;
   const el = $('readout');
   if (el.textContent !== text) el.textContent = text;
 }
@@ -792,14 +848,18 @@ async function tryDoc(doc) {
   const res = JSON.parse(app.pkg.check_maze(app.source || 'edited maze', text));
   if (res.ok) {
     const retrain = app.trained;
+    const before = app.blocked;
     setMaze(res.maze, app.source, ed.normalise(doc), true);
+    const dropped = keepBlocks(before);
+    const lost = dropped.length ? `; ${blockedWords(dropped)} no longer on a straight corridor, unblocked` : '';
+    if (lost) showStatus(`edited maze accepted${lost}`);
     if (retrain && !app.busy) {
       try {
         const r = await runTraining(retrain);
         if (!retrain.multi) showTrainReport(r);
-        showStatus(`edited maze accepted and retrained (${r.episodes ?? retrain.episodes} episodes)`);
+        showStatus(`edited maze accepted and retrained (${r.episodes ?? retrain.episodes} episodes)${lost}`);
       } catch (e) {
-        showStatus(`edited maze accepted, retraining failed: ${e.message ?? e}`, true);
+        showFailure('edited maze accepted, retraining', e);
       }
     }
   } else {
@@ -809,6 +869,25 @@ async function tryDoc(doc) {
     showEditError(res);
   }
   return res;
+}
+
+/** Blocks again, on the maze just edited, the cells blocked before the edit that wasm still
+ *  accepts (a straight corridor cell each); returns the ones it refused. */
+function keepBlocks(cells) {
+  const kept = [];
+  const dropped = [];
+  for (const c of cells) {
+    try {
+      app.nav.set_blocked(Int32Array.from([...kept, c].flat()));
+      kept.push(c);
+    } catch {
+      dropped.push(c);
+    }
+  }
+  app.nav.set_blocked(Int32Array.from(kept.flat()));
+  app.blocked = kept;
+  app.staticDirty = true;
+  return dropped;
 }
 
 function toggleBlock(cell) {
@@ -824,12 +903,15 @@ function toggleBlock(cell) {
     // its remaining stretch shows from the next decision on.
     const ahead = i < 0 && T?.seg && T.seg.pts.some(([x, y, t]) => t > T.seg.t && !Number.isNaN(x) &&
       Math.floor(x / app.maze.cell_size) === cell[0] && app.maze.rows - 1 - Math.floor(y / app.maze.cell_size) === cell[1]);
+    const touring = T && !T.finished;
     showStatus(`${i >= 0 ? 'unblocked' : 'blocked'} (col ${cell[0]}, row ${cell[1]})` +
       (ahead ? ' — the robot is already driving this stretch; the block counts from its next decision'
-        : T && !T.finished ? ' — the robot finds out when it gets there' : ''));
+        : touring ? ' — the robot finds out when it gets there'
+          : ` — ${next.length === 0 ? 'no blocked cell now'
+            : `${next.length === 1 ? 'the next Train drives around it; a tour finds it'
+              : `${next.length} blocked cells now: the next Train drives around them; a tour finds them`} as the robot drives`}`));
   } catch (e) {
-    showStatus('cannot block there: only a white cell of a straight corridor can be blocked (not a wall, a corner, ' +
-      `a junction, a goal or a start).\n${e.message ?? e}`, true, true);
+    showStatus(`cannot block there: only a straight corridor cell can be blocked.\n${e.message ?? e}`, true, true);
   }
 }
 
@@ -895,8 +977,18 @@ canvas.addEventListener('pointercancel', endStroke);
 // ---------------------------------------------------------------------------------------
 // Controls
 
+/** The value of number field `id` if it is a whole number in [min, max]; otherwise shows
+ *  why it is refused (naming the field) and returns null. */
+function wholeNumber(id, name, min, max) {
+  const text = $(id).value.trim();
+  const v = Number(text);
+  if (text !== '' && Number.isInteger(v) && v >= min && v <= max) return v;
+  showStatus(`${name} must be a whole number from ${min} to ${max}, not "${text}"`, true, true);
+  return null;
+}
+
 function seedValue() {
-  return Math.max(0, Math.floor(Number($('train-seed').value) || 0));
+  return wholeNumber('train-seed', 'Seed', 0, Number.MAX_SAFE_INTEGER);
 }
 
 function wireControls() {
@@ -962,15 +1054,17 @@ function wireControls() {
   });
 
   $('train-run').addEventListener('click', async () => {
+    const episodes = wholeNumber('train-episodes', 'Episodes', 1, 100000);
+    const seed = episodes === null ? null : seedValue();
+    if (seed === null) return;
     try {
-      const r = await runTraining({
-        goal: $('train-goal').value, episodes: Math.max(1, Number($('train-episodes').value) || 300),
-        seed: seedValue(), lowLevel: $('low-level').value,
-      });
+      const r = await runTraining({ goal: $('train-goal').value, episodes, seed, lowLevel: $('low-level').value });
       showTrainReport(r);
-      showStatus(`trained: ${r.greedy.filter((g) => g.reached).length} of ${r.greedy.length} starts reach ${r.goal}`);
+      const blocked = app.trained?.blocked ?? [];
+      showStatus(`trained${blocked.length ? ` with ${blockedWords(blocked)} as walls` : ''}: ` +
+        `${r.greedy.filter((g) => g.reached).length} of ${r.greedy.length} starts reach ${r.goal}`);
     } catch (e) {
-      showStatus(`training failed: ${e.message ?? e}`, true);
+      showFailure('training', e);
     }
   });
   $('tour-play').addEventListener('click', async () => {
@@ -978,10 +1072,12 @@ function wireControls() {
       app.tour.paused = false;
       return;
     }
+    const seed = seedValue();
+    if (seed === null) return;
     try {
-      await playTour({ route: $('tour-route').value, seed: seedValue(), planner: $('tour-planner').value, lowLevel: $('low-level').value });
+      await playTour({ route: $('tour-route').value, seed, planner: $('tour-planner').value, lowLevel: $('low-level').value });
     } catch (e) {
-      showStatus(`tour failed: ${e.message ?? e}`, true);
+      showFailure('tour', e);
     }
   });
   $('tour-pause').addEventListener('click', () => {
@@ -990,13 +1086,15 @@ function wireControls() {
   $('tour-step').addEventListener('click', async () => {
     try {
       if (!app.tour || app.tour.finished) {
-        await playTour({ route: $('tour-route').value, seed: seedValue(), planner: $('tour-planner').value, lowLevel: $('low-level').value });
+        const seed = seedValue();
+        if (seed === null) return;
+        await playTour({ route: $('tour-route').value, seed, planner: $('tour-planner').value, lowLevel: $('low-level').value });
         if (!app.tour) return;
         app.tour.paused = true;
       }
       stepTour();
     } catch (e) {
-      showStatus(`tour failed: ${e.message ?? e}`, true);
+      showFailure('tour', e);
     }
   });
   $('memory-clear').addEventListener('click', () => {
@@ -1030,6 +1128,7 @@ function state() {
     trained: app.trained ? {
       goal: app.trained.report.goal ?? null, episodes: app.trained.episodes, multi: app.trained.multi, wall_s: app.trained.wallS,
       greedy: app.trained.report.greedy.map((g) => ({ start: g.start, reached: g.reached, path: g.path })),
+      blocked: app.trained.blocked,
     } : null,
     pose: app.robot?.pose ?? null,
     readings: app.robot?.sense?.slice(0, 6) ?? null,
