@@ -94,6 +94,12 @@ struct TrainOpts {
     /// Mazes for the dead-end fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/corridor.json,mazes/tmaze.json,mazes/deadends.json")]
     deadend_mazes: String,
+    /// Independent whole trainings (seeds S, S+1000003, …, in parallel); the one that
+    /// does best on fresh trials in the fine-tuning and dead-end mazes is kept (see
+    /// README: 3 rescues seeds whose single run fails doors, but its score does not see
+    /// turning back at a blocked corridor).
+    #[arg(long, default_value_t = 1)]
+    restarts: usize,
     /// Mazes for fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
     finetune_mazes: String,
@@ -212,6 +218,7 @@ impl TrainOpts {
             deadend_alpha: self.deadend_alpha,
             deadend_epsilon: self.deadend_epsilon,
             deadend_validation_laps: self.deadend_validation_laps,
+            restarts: self.restarts,
         })
     }
 }

@@ -79,6 +79,13 @@ pub struct PipelineConfig {
     pub deadend_epsilon: f32,
     /// Turnaround trials per maze at each validation checkpoint of phase 2.
     pub deadend_validation_laps: usize,
+    /// Independent whole trainings (corridor to phase 2); the best on
+    /// [`training_score`] is kept. One run's outcome depends much on its seed: measured
+    /// with one run, seed 2 fails 48 % of the forward doors on `lowlevel.json`, and three
+    /// runs rescue it. The default stays 1 because the score does not see everything:
+    /// with three runs, seed 1's pick turned back at a blocked corridor in 2 of 6
+    /// `hrlnav dynamic` runs, where the single run's tables do in 6 of 6.
+    pub restarts: usize,
 }
 
 impl Default for PipelineConfig {
@@ -100,6 +107,7 @@ impl Default for PipelineConfig {
             deadend_alpha: 0.2,
             deadend_epsilon: 0.3,
             deadend_validation_laps: 30,
+            restarts: 1,
         }
     }
 }
@@ -138,11 +146,52 @@ pub struct Trained {
     pub report: Value,
 }
 
-/// Runs the pipeline. `progress` is called from worker threads.
+/// Runs the pipeline: [`PipelineConfig::restarts`] whole trainings in parallel, run `k`
+/// on seed `seed + k·1 000 003` (run 0 on `seed` itself), the best on fresh trials in the
+/// training mazes kept ([`training_score`]). `progress` follows run 0 and is called from
+/// worker threads.
 ///
 /// # Errors
 /// A corridor maze without a straight corridor ([`SkillsError::NoCorridor`]).
 pub fn train_pipeline(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progress: &(dyn Fn(Stage) + Sync)) -> Result<Trained, SkillsError> {
+    let n = cfg.restarts.max(1);
+    let seeds: Vec<u64> = (0..n as u64).map(|k| seed.wrapping_add(k.wrapping_mul(1_000_003))).collect();
+    let quiet = |_: Stage| {};
+    let mut runs: Vec<Trained> = seeds
+        .par_iter()
+        .enumerate()
+        .map(|(k, &s)| train_once(mazes, cfg, s, if k == 0 { progress } else { &quiet }))
+        .collect::<Result<_, _>>()?;
+    let score_seed = seed.wrapping_mul(2_654_435_761).wrapping_add(13);
+    let scores: Vec<f32> = if n > 1 { runs.par_iter().map(|t| training_score(&t.skills, mazes, score_seed)).collect() } else { vec![0.0] };
+    let chosen = best_index(&scores);
+    let mut best = runs.swap_remove(chosen);
+    best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "trials_per_action": TRAINING_SCORE_LAPS});
+    best.report["seed"] = json!(seed);
+    Ok(best)
+}
+
+/// Trials per door action, leg and dead end in each training maze for [`training_score`].
+pub const TRAINING_SCORE_LAPS: usize = 100;
+
+/// How well a set of tables does in the mazes it was trained in (fine-tuning and
+/// dead-end mazes, each once): successful door trials, whole legs and turnarounds,
+/// [`TRAINING_SCORE_LAPS`] of each, with the full driver (turnaround skill on), plus the
+/// corridor's convergence trials weighted as one door trial per door action and maze.
+/// Never an evaluation maze: this chooses between whole trainings.
+pub fn training_score(s: &Skills, mazes: PipelineMazes<'_>, seed: u64) -> f32 {
+    let mut ms: Vec<&Maze> = Vec::new();
+    for m in mazes.finetune.iter().chain(mazes.dead_ends) {
+        if !ms.iter().any(|o| o.source() == m.source()) {
+            ms.push(m);
+        }
+    }
+    let ms: Vec<Maze> = ms.into_iter().cloned().collect();
+    validation_score(s, &ms, mazes.corridor, TRAINING_SCORE_LAPS, seed, DriverConfig::default())
+}
+
+/// One whole training from `seed`.
+fn train_once(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progress: &(dyn Fn(Stage) + Sync)) -> Result<Trained, SkillsError> {
     let corridor = mazes.corridor;
     let rewards = RewardTable::fill(&RewardTableConfig::default());
     let ccfg = &cfg.corridor;
