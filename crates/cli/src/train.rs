@@ -14,7 +14,7 @@ use crate::output::{CmdResult, Report};
 /// Which low level drives the high-level actions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum LowLevelKind {
-    /// The fast topological stand-in (a model: corridor length / speed + turn penalties).
+    /// The corridor-time model: fast, no physics (corridor length / speed + turn penalties).
     Topo,
     /// The simulated E-puck with the learned skills.
     Sim,
@@ -26,8 +26,8 @@ pub struct Common {
     /// Random seed (episodes' starts, ε-greedy draws).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Which low level: the topological stand-in or the simulator with skills. The
-    /// simulator needs `--skills DIR` (default web/tables); `topo` is the fast model.
+    /// Which low level: the simulated E-puck with the learned skills (needs `--skills
+    /// DIR`, default web/tables) or `topo`, the corridor-time model (fast, no physics).
     /// Every report names the one used.
     #[arg(long = "low-level", value_enum, default_value_t = LowLevelKind::Sim)]
     pub low_level: LowLevelKind,
@@ -176,7 +176,7 @@ pub fn run(args: Args) -> CmdResult {
         save_table(&trainer.knowledge_table(), path)?;
     }
     if let Some(dir) = &args.svg {
-        // Fig. 4.6 superposes ten runs per start; the stand-in is deterministic: one.
+        // Fig. 4.6 superposes ten runs per start; the corridor-time model is deterministic: one.
         let per_start = if ll.name() == "sim" { 10 } else { 1 };
         let runs = greedy_runs(&trainer, ll.as_mut(), per_start);
         crate::hl_svg::train_figures(dir, &trainer, &runs, ll.name())?;
