@@ -39,10 +39,19 @@ tools:
 ## summarise every part. Incremental caches are off for the test parts: they are no use on
 ## a fresh clone and would double what target/ takes on disk.
 test test-native test-wasm test-e2e: export CARGO_INCREMENTAL = 0
+# PRUNE=1 (CI: .ci/run) deletes each part's build once it has run, so that the disk holds
+# one part's build at a time (measured: 2.0 GB at the end of a run without it).
+PRUNE ?=
+prune = if [ -n "$(PRUNE)" ]; then echo "== PRUNE: removing $(1) ($$(du -sh $(1) 2>/dev/null | cut -f1))"; rm -rf $(1); fi
 test: tools
 	@mkdir -p $(LOGS) && rm -f $(LOGS)/*.log
 	@scripts/disk.sh start
-	@rc=0; $(MAKE) --no-print-directory -k test-native test-wasm test-e2e || rc=$$?; \
+	@rc=0; \
+	  $(MAKE) --no-print-directory test-native || rc=$$?; \
+	  $(call prune,target/debug); \
+	  $(MAKE) --no-print-directory test-wasm || rc=$$?; \
+	  $(call prune,target/wasm32-unknown-unknown/debug); \
+	  $(MAKE) --no-print-directory test-e2e || rc=$$?; \
 	  $(MAKE) --no-print-directory summary; \
 	  if [ $$rc != 0 ]; then echo "make test: FAILED (see above)"; fi; exit $$rc
 
