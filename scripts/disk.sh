@@ -4,7 +4,7 @@
 # is free, so that a run that runs out of space says so before the compiler does.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-NEED_MB=2500  # measured: target/ peaks at 1.9 GB, plus the tools cargo install builds on a fresh machine
+NEED_MB=2500  # measured: target/ peaks at 2.0 GB (0.8 GB with PRUNE=1), plus what cargo install builds on a fresh machine
 free_mb=$(df -Pm "$ROOT" | awk 'NR == 2 { print $4 }')
 used_mb=$( (du -sm "$ROOT/target" 2>/dev/null || echo 0) | awk '{ print $1 }')
 case "${1:-}" in
