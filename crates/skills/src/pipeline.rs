@@ -163,7 +163,8 @@ pub fn train_pipeline(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64,
         .map(|(k, &s)| train_once(mazes, cfg, s, if k == 0 { progress } else { &quiet }))
         .collect::<Result<_, _>>()?;
     let score_seed = seed.wrapping_mul(2_654_435_761).wrapping_add(13);
-    let scores: Vec<f32> = if n > 1 { runs.par_iter().map(|t| training_score(&t.skills, mazes, score_seed)).collect() } else { vec![0.0] };
+    // A single run is kept unscored (its report lists no scores).
+    let scores: Vec<f32> = if n > 1 { runs.par_iter().map(|t| training_score(&t.skills, mazes, score_seed)).collect() } else { Vec::new() };
     let chosen = best_index(&scores);
     let mut best = runs.swap_remove(chosen);
     best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "trials_per_action": TRAINING_SCORE_LAPS});
