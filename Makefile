@@ -12,12 +12,13 @@ PORT ?= 8000
 WASM_TEST_CRATES := maze sim tabular web
 LOGS := target/ci
 
-.PHONY: demo serve wasm test test-native test-wasm test-e2e tools summary help tables
+.PHONY: demo serve wasm test test-scripts test-native test-wasm test-e2e tools summary help tables fresh-check
 
 help:
 	@echo "make demo   build the wasm package and serve the page on http://127.0.0.1:$(PORT)/"
 	@echo "make test   native tests, wasm tests under node, browser tests in headless Chromium"
-	@echo "parts: make wasm | serve | test-native | test-wasm | test-e2e | tools"
+	@echo "parts: make wasm | serve | test-scripts | test-native | test-wasm | test-e2e | tools"
+	@echo "make fresh-check   install every tool into an empty temporary root and build (minutes; not in CI)"
 
 ## demo: install what is missing, build web/pkg, serve the page until Ctrl-C.
 demo: wasm serve
@@ -47,6 +48,7 @@ test: tools
 	@mkdir -p $(LOGS) && rm -f $(LOGS)/*.log
 	@scripts/disk.sh start
 	@rc=0; \
+	  $(MAKE) --no-print-directory test-scripts || rc=$$?; \
 	  $(MAKE) --no-print-directory test-native || rc=$$?; \
 	  $(call prune,target/debug); \
 	  $(MAKE) --no-print-directory test-wasm || rc=$$?; \
@@ -54,6 +56,11 @@ test: tools
 	  $(MAKE) --no-print-directory test-e2e || rc=$$?; \
 	  $(MAKE) --no-print-directory summary; \
 	  if [ $$rc != 0 ]; then echo "make test: FAILED (see above)"; fi; exit $$rc
+
+## test-scripts: the install script's fallback, against a stub cargo (no network).
+test-scripts:
+	@mkdir -p $(LOGS)
+	bash scripts/test-ensure.sh 2>&1 | tee $(LOGS)/scripts-test.log
 
 test-native:
 	@mkdir -p $(LOGS)
@@ -76,6 +83,8 @@ test-e2e: wasm
 summary:
 	@echo
 	@scripts/disk.sh end
+	@echo "== summary: scripts/test-ensure.sh"
+	@grep -E '^[0-9]+ passed, [0-9]+ failed' $(LOGS)/scripts-test.log || echo "(no install-script results)"
 	@echo "== summary: cargo test --workspace"
 	@grep -E '^test result:' $(LOGS)/cargo-test.log || echo "(no cargo test results)"
 	@echo "== summary: wasm-pack test --node ($(WASM_TEST_CRATES))"
@@ -88,3 +97,12 @@ summary:
 tables:
 	cargo run --release -p cli -- skills train --out web/tables --seed 1 --json > /dev/null
 	@echo "web/tables: $$(du -ch web/tables/*.table | tail -1)"
+
+## fresh-check: the fresh-machine path for real, for whoever changes scripts/ensure.sh. A clone
+## of HEAD in a temporary folder, with an empty CARGO_HOME (registry included), an empty
+## CARGO_INSTALL_ROOT, an empty npm cache and a PATH holding only rustup's cargo/rustc/rustup
+## and the system's tools, installs wasm-pack, wasm-bindgen-cli and the npm packages and
+## builds the page's wasm package. Chromium is a system package (apt-get) and is not
+## re-installed. The temporary folder is removed afterwards (KEEP=1 keeps it).
+fresh-check:
+	@scripts/fresh-check.sh

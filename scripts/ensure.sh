@@ -14,11 +14,16 @@
 set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-LOGDIR="$ROOT/target/install-logs"
+# ENSURE_LOG_DIR moves the logs (scripts/test-ensure.sh keeps its stub runs out of target/).
+LOGDIR="${ENSURE_LOG_DIR:-$ROOT/target/install-logs}"
 mkdir -p "$LOGDIR"
+# `cargo install` puts tools in $CARGO_INSTALL_ROOT/bin when set (make fresh-check), else in
+# ~/.cargo/bin; either must be on PATH for the checks below to see what was installed.
+[ -n "${CARGO_INSTALL_ROOT:-}" ] && export PATH="$CARGO_INSTALL_ROOT/bin:$PATH"
 export PATH="$HOME/.cargo/bin:$PATH"
 
-# run_logged NAME CMD... — run CMD with its output in a log; print it all if CMD fails.
+# run_logged NAME CMD... — run CMD with its output in a log; on failure name the step, the
+# command and the log, print the log and exit non-zero.
 run_logged() {
   local name="$1"; shift
   local log="$LOGDIR/$name.log" t0=$SECONDS
@@ -27,10 +32,36 @@ run_logged() {
     echo "ensure: $name installed in $((SECONDS - t0)) s"
   else
     local rc=$?
-    echo "ensure: FAILED to install $name (exit $rc) — command: $*" >&2
+    echo "ensure: FAILED to install $name (exit $rc) — command: $* — log: $log" >&2
     cat "$log" >&2
     exit "$rc"
   fi
+}
+
+# cargo_install NAME ARGS... — `cargo install ARGS --locked` (the tool's own lock file, so the
+# build is reproducible); when that resolution fails (a registry may not serve every version a
+# tool's lock file names), once more without `--locked`, said on one line. Both attempts go to
+# the same log; a failure of both names the step, the commands and the log.
+cargo_install() {
+  local name="$1"; shift
+  local log="$LOGDIR/$name.log" t0=$SECONDS
+  echo "ensure: installing $name (log: ${log#"$ROOT"/})"
+  echo "== attempt 1: cargo install $* --locked" >"$log"
+  if cargo install "$@" --locked >>"$log" 2>&1 </dev/null; then
+    echo "ensure: $name installed in $((SECONDS - t0)) s"
+    return 0
+  fi
+  echo "ensure: $name: the locked build failed (its lock file does not resolve here); retrying without --locked"
+  echo "== attempt 2: cargo install $*" >>"$log"
+  local rc=0
+  cargo install "$@" >>"$log" 2>&1 </dev/null || rc=$?
+  if [ "$rc" = 0 ]; then
+    echo "ensure: $name installed in $((SECONDS - t0)) s (without --locked)"
+    return 0
+  fi
+  echo "ensure: FAILED to install $name (exit $rc) — commands: cargo install $* [--locked] — log: $log" >&2
+  cat "$log" >&2
+  exit "$rc"
 }
 
 # as_root CMD... — run CMD as root (directly, or through sudo when available).
@@ -71,7 +102,7 @@ ensure_wasm_pack() {
   command -v wasm-pack >/dev/null && return 0
   wait_for "cargo install wasm-pack"
   command -v wasm-pack >/dev/null && return 0
-  run_logged wasm-pack cargo install wasm-pack --locked
+  cargo_install wasm-pack wasm-pack
 }
 
 ensure_wasm_bindgen() {
@@ -82,7 +113,12 @@ ensure_wasm_bindgen() {
   have && return 0
   wait_for "cargo install wasm-bindgen-cli"
   have && return 0
-  run_logged "wasm-bindgen-cli-$want" cargo install wasm-bindgen-cli --version "=$want" --locked --force
+  cargo_install "wasm-bindgen-cli-$want" wasm-bindgen-cli --version "=$want" --force
+  if ! have; then
+    echo "ensure: wasm-bindgen-cli: installed, but 'wasm-bindgen --version' is not $want" \
+      "(got: $(wasm-bindgen --version 2>&1 | head -1))" >&2
+    exit 1
+  fi
 }
 
 ensure_chromium() {
