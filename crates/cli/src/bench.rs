@@ -78,10 +78,17 @@ fn thread_cpu_seconds() -> Option<f64> {
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
     if !(args.seconds.is_finite() && args.seconds > 0.0) {
-        return Err(format!("--seconds must be a positive number, not {}", args.seconds));
+        return Err(format!(
+            "--seconds must be a positive number, not {}",
+            args.seconds
+        ));
     }
     let m = Maze::load(&args.maze).map_err(|e| e.to_string())?;
-    let config = if args.noiseless { SimConfig::noiseless() } else { SimConfig::default() };
+    let config = if args.noiseless {
+        SimConfig::noiseless()
+    } else {
+        SimConfig::default()
+    };
     let mut sim = Sim::new(&m, config, args.seed);
     let starts = start_poses(&m);
     let mut rng = Pcg32::seed_from_u64(args.seed ^ 0x9E37_79B9_7F4A_7C15);
@@ -112,7 +119,10 @@ pub fn run(args: Args) -> CmdResult {
         }
     };
 
-    let cpu = cpu0.zip(thread_cpu_seconds()).map(|(a, b)| b - a).filter(|&c| c > 0.0);
+    let cpu = cpu0
+        .zip(thread_cpu_seconds())
+        .map(|(a, b)| b - a)
+        .filter(|&c| c > 0.0);
     let steps_per_s = steps as f64 / elapsed;
     let steps_per_cpu_s = cpu.map(|c| steps as f64 / c);
     let sim_seconds = sim.time_s();
@@ -148,5 +158,9 @@ pub fn run(args: Args) -> CmdResult {
         sim_seconds,
         sim.collisions(),
     );
-    Ok(Report { json, text, status: 0 })
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }

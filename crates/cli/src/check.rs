@@ -23,8 +23,18 @@ fn cell(c: Cell) -> Value {
 fn place_name(m: &Maze, p: Place) -> (String, &'static str) {
     let t = m.topology();
     match p {
-        Place::Door(d) => (t.doors().get(d).map_or_else(|| "?".into(), |d| d.label.to_string()), "door"),
-        Place::Goal(g, _) => (m.goals.get(g).map_or_else(|| "?".into(), |g| g.name.clone()), "goal"),
+        Place::Door(d) => (
+            t.doors()
+                .get(d)
+                .map_or_else(|| "?".into(), |d| d.label.to_string()),
+            "door",
+        ),
+        Place::Goal(g, _) => (
+            m.goals
+                .get(g)
+                .map_or_else(|| "?".into(), |g| g.name.clone()),
+            "goal",
+        ),
         Place::DeadEnd(_) => ("dead-end".into(), "dead_end"),
     }
 }
@@ -50,7 +60,12 @@ fn edge_json(m: &Maze, from: String, exit: &str, e: &maze::Edge) -> Value {
 /// The per-file report of a valid maze, and its human summary.
 fn describe(path: &str, m: &Maze) -> (Value, String) {
     let t = m.topology();
-    let of = |class: CellClass| -> Vec<Value> { m.cells().filter(|&c| m.class(c) == class).map(cell).collect() };
+    let of = |class: CellClass| -> Vec<Value> {
+        m.cells()
+            .filter(|&c| m.class(c) == class)
+            .map(cell)
+            .collect()
+    };
     let (corners, dead_ends) = (of(CellClass::Corner), of(CellClass::DeadEnd));
     let doors: Vec<Value> = t
         .doors()
@@ -76,7 +91,13 @@ fn describe(path: &str, m: &Maze) -> (Value, String) {
                 Place::DeadEnd(c) => to = format!("{to} {c}"),
                 Place::Door(_) => {}
             }
-            text_graph += &format!("    {:<6} {:<8} -> {:<28} {:>6.2} m\n", d.label.to_string(), exit.name(), to, e.length_m);
+            text_graph += &format!(
+                "    {:<6} {:<8} -> {:<28} {:>6.2} m\n",
+                d.label.to_string(),
+                exit.name(),
+                to,
+                e.length_m
+            );
             graph.push(edge_json(m, d.label.to_string(), exit.name(), e));
         }
     }
@@ -153,11 +174,19 @@ pub fn run(args: Args) -> CmdResult {
             return Err(message);
         }
         let json = objects.pop().unwrap_or(Value::Null);
-        return Ok(Report { json, text, status: 0 });
+        return Ok(Report {
+            json,
+            text,
+            status: 0,
+        });
     }
     for message in &errors {
         eprintln!("error: {message}");
     }
     let ok = errors.is_empty();
-    Ok(Report { json: json!({ "ok": ok, "files": objects }), text, status: if ok { 0 } else { 1 } })
+    Ok(Report {
+        json: json!({ "ok": ok, "files": objects }),
+        text,
+        status: if ok { 0 } else { 1 },
+    })
 }

@@ -47,11 +47,18 @@ pub struct Args {
 pub fn run(args: Args) -> CmdResult {
     let maze = load_maze(&args.maze)?;
     let goal = pick_goal(&maze, args.goal.as_deref())?;
-    maze.with_blocked(args.block.clone()).map_err(|e| e.to_string())?;
+    maze.with_blocked(args.block.clone())
+        .map_err(|e| e.to_string())?;
     let world = World::new(&maze);
     let mut ll = low_level(&args.common, &maze, args.common.seed)?;
-    let mut trainer = Trainer::new(world.clone(), goal, world.start_states().to_vec(), args.common.config(), args.common.seed)
-        .map_err(|e| e.to_string())?;
+    let mut trainer = Trainer::new(
+        world.clone(),
+        goal,
+        world.start_states().to_vec(),
+        args.common.config(),
+        args.common.seed,
+    )
+    .map_err(|e| e.to_string())?;
     let wall = train(&mut trainer, ll.as_mut(), args.episodes)?;
     let loaded_memory = match &args.memory {
         Some(p) => BlockedMemory::load(&world, p).map_err(|e| e.to_string())?,
@@ -60,17 +67,35 @@ pub fn run(args: Args) -> CmdResult {
     let memory_in = loaded_memory.labelled(&world);
     trainer.blocked = loaded_memory;
     let start = match args.start {
-        Some(i) => *world.start_states().get(i.wrapping_sub(1)).ok_or_else(|| format!("--start {i}: the maze has {} starts", world.start_states().len()))?,
+        Some(i) => *world.start_states().get(i.wrapping_sub(1)).ok_or_else(|| {
+            format!(
+                "--start {i}: the maze has {} starts",
+                world.start_states().len()
+            )
+        })?,
         None => {
             let starts = trainer.starts().to_vec();
             starts
                 .iter()
                 .copied()
-                .find(|&s| hierarchy::dynamic::route_crosses(&world, &trainer.greedy(ll.as_mut(), s).states, &args.block))
+                .find(|&s| {
+                    hierarchy::dynamic::route_crosses(
+                        &world,
+                        &trainer.greedy(ll.as_mut(), s).states,
+                        &args.block,
+                    )
+                })
                 .unwrap_or(starts[0])
         }
     };
-    let report = run_dynamic(&mut trainer, ll.as_mut(), start, &args.block, &DynamicConfig::default()).map_err(|e| e.to_string())?;
+    let report = run_dynamic(
+        &mut trainer,
+        ll.as_mut(),
+        start,
+        &args.block,
+        &DynamicConfig::default(),
+    )
+    .map_err(|e| e.to_string())?;
     if let Some(p) = &args.memory {
         trainer.blocked.save(&world, p).map_err(|e| e.to_string())?;
     }
@@ -87,7 +112,10 @@ pub fn run(args: Args) -> CmdResult {
         maze.name,
         ll.name(),
         world.label(start),
-        args.block.iter().map(|c| (c.col, c.row)).collect::<Vec<_>>(),
+        args.block
+            .iter()
+            .map(|c| (c.col, c.row))
+            .collect::<Vec<_>>(),
         report.before.time_s,
         report.before.path.join(" "),
         report.blocked.detected,
@@ -112,5 +140,9 @@ pub fn run(args: Args) -> CmdResult {
         "memory_written": args.memory.as_ref().map(|p| p.display().to_string()),
         "config": config_json(trainer.config()),
     });
-    Ok(Report { json, text, status: 0 })
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }

@@ -26,19 +26,39 @@ pub struct Args {
 }
 
 fn parse_nodes(s: &str) -> Result<(i32, i32), String> {
-    let bad = || format!("`{s}`: expected WxH, each in {}..={}", maze::random::NODES.start(), maze::random::NODES.end());
+    let bad = || {
+        format!(
+            "`{s}`: expected WxH, each in {}..={}",
+            maze::random::NODES.start(),
+            maze::random::NODES.end()
+        )
+    };
     let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    let (w, h): (i32, i32) = (w.trim().parse().map_err(|_| bad())?, h.trim().parse().map_err(|_| bad())?);
-    if maze::random::NODES.contains(&w) && maze::random::NODES.contains(&h) { Ok((w, h)) } else { Err(bad()) }
+    let (w, h): (i32, i32) = (
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    );
+    if maze::random::NODES.contains(&w) && maze::random::NODES.contains(&h) {
+        Ok((w, h))
+    } else {
+        Err(bad())
+    }
 }
 
 /// Runs `hrlnav generate`.
 pub fn run(args: Args) -> CmdResult {
     let (w, h) = args.nodes;
-    let (seed, m) = maze::random::generate_from(args.seed, w, h, args.pitch)
-        .ok_or_else(|| format!("no valid {w}x{h} maze of pitch {} for seeds {}..{}", args.pitch, args.seed, args.seed.saturating_add(1000)))?;
+    let (seed, m) = maze::random::generate_from(args.seed, w, h, args.pitch).ok_or_else(|| {
+        format!(
+            "no valid {w}x{h} maze of pitch {} for seeds {}..{}",
+            args.pitch,
+            args.seed,
+            args.seed.saturating_add(1000)
+        )
+    })?;
     let text = m.to_json();
-    let maze_json: Value = serde_json::from_str(&text).map_err(|e| format!("internal: generated maze is not JSON: {e}"))?;
+    let maze_json: Value = serde_json::from_str(&text)
+        .map_err(|e| format!("internal: generated maze is not JSON: {e}"))?;
     let summary = format!(
         "{}: {}×{} cells, {} junctions, seed {seed}",
         m.name,
@@ -48,12 +68,18 @@ pub fn run(args: Args) -> CmdResult {
     );
     if let Some(out) = &args.out {
         let tmp = out.with_extension("json.tmp");
-        std::fs::write(&tmp, &text).and_then(|()| std::fs::rename(&tmp, out)).map_err(|e| format!("{}: {e}", out.display()))?;
+        std::fs::write(&tmp, &text)
+            .and_then(|()| std::fs::rename(&tmp, out))
+            .map_err(|e| format!("{}: {e}", out.display()))?;
         return Ok(Report {
             json: json!({ "ok": true, "file": out.display().to_string(), "seed": seed }),
             text: format!("{summary}\nwrote {}\n", out.display()),
             status: 0,
         });
     }
-    Ok(Report { json: maze_json, text: format!("{text}\n"), status: 0 })
+    Ok(Report {
+        json: maze_json,
+        text: format!("{text}\n"),
+        status: 0,
+    })
 }

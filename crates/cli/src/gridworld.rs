@@ -3,7 +3,10 @@
 
 use crate::output::{CmdResult, Report};
 use crate::svg::{self, ArrowGrid, HeatMap, LineChart, Mark, Series, Svg};
-use gridworld::{Action, Cell, Config, ConfigError, Difficulty, Evaluation, Experiment, GoalUpdate, Grid, builtin, difficulty, evaluate};
+use gridworld::{
+    Action, Cell, Config, ConfigError, Difficulty, Evaluation, Experiment, GoalUpdate, Grid,
+    builtin, difficulty, evaluate,
+};
 use rayon::prelude::*;
 use serde_json::{Value, json};
 use std::fmt::Write;
@@ -79,7 +82,8 @@ fn load_grid(args: &Args) -> Result<Grid, String> {
         (Some(path), _) => Grid::load(path).map_err(|e| e.to_string()),
         (None, name) => {
             let name = name.as_deref().unwrap_or("A");
-            builtin(name).ok_or_else(|| format!("unknown maze {name:?}: use A, B, C or D, or --grid FILE"))
+            builtin(name)
+                .ok_or_else(|| format!("unknown maze {name:?}: use A, B, C or D, or --grid FILE"))
         }
     }
 }
@@ -101,7 +105,11 @@ fn config(args: &Args) -> Result<Config, String> {
     c.check().map_err(|e| match e {
         // The CLI names its flags: --alpha, --max-steps, --initial-q.
         ConfigError::OutOfRange { name, .. } | ConfigError::Zero { name } => {
-            let flag = if name == "max_steps_per_episode" { "max-steps".to_owned() } else { name.replace('_', "-") };
+            let flag = if name == "max_steps_per_episode" {
+                "max-steps".to_owned()
+            } else {
+                name.replace('_', "-")
+            };
             format!("--{flag}: {e}")
         }
     })?;
@@ -127,7 +135,10 @@ fn rows_of<T: Clone>(grid: &Grid, values: &[T]) -> Vec<Vec<T>> {
 }
 
 fn policy_rows(grid: &Grid, policy: &[char]) -> Vec<String> {
-    policy.chunks(grid.cols()).map(|r| r.iter().collect()).collect()
+    policy
+        .chunks(grid.cols())
+        .map(|r| r.iter().collect())
+        .collect()
 }
 
 fn mean_last(values: &[u32], n: usize) -> f64 {
@@ -192,15 +203,41 @@ fn label(c: &Config) -> String {
 fn curves(run: &Run, what: &str) -> LineChart {
     let e = &run.experiment;
     let (values, y): (Vec<f64>, &str) = if what == "steps" {
-        (e.steps_per_episode().iter().map(|&v| v as f64).collect(), "steps")
+        (
+            e.steps_per_episode().iter().map(|&v| v as f64).collect(),
+            "steps",
+        )
     } else {
-        (e.reward_per_episode().iter().map(|&v| v as f64).collect(), "reward sum")
+        (
+            e.reward_per_episode().iter().map(|&v| v as f64).collect(),
+            "reward sum",
+        )
     };
-    let title = format!("{} per episode — {}", if what == "steps" { "Steps" } else { "Reward sum" }, label(e.config()));
+    let title = format!(
+        "{} per episode — {}",
+        if what == "steps" {
+            "Steps"
+        } else {
+            "Reward sum"
+        },
+        label(e.config())
+    );
     let mut chart = LineChart::new(&title, "episode", y);
-    let raw: Vec<(f64, f64)> = values.iter().enumerate().map(|(i, &v)| (i as f64, v)).collect();
-    chart.add(Series::new("per episode", raw).color(svg::PALETTE[0]).style(1.0, 0.45));
-    chart.add(Series::new("mean of 20", svg::moving_average(&values, 20)).color(svg::PALETTE[2]).style(2.0, 1.0));
+    let raw: Vec<(f64, f64)> = values
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| (i as f64, v))
+        .collect();
+    chart.add(
+        Series::new("per episode", raw)
+            .color(svg::PALETTE[0])
+            .style(1.0, 0.45),
+    );
+    chart.add(
+        Series::new("mean of 20", svg::moving_average(&values, 20))
+            .color(svg::PALETTE[2])
+            .style(2.0, 1.0),
+    );
     chart
 }
 
@@ -209,7 +246,15 @@ fn heat_map(grid: &Grid, run: &Run, title: &str) -> HeatMap {
         .map(|s| grid.is_free(s).then(|| run.experiment.visits()[s] as f64))
         .collect();
     let mut map = HeatMap::new(title, grid.rows(), grid.cols(), values);
-    map.labels = (0..grid.states()).map(|s| if s == grid.goal() { "G".into() } else { String::new() }).collect();
+    map.labels = (0..grid.states())
+        .map(|s| {
+            if s == grid.goal() {
+                "G".into()
+            } else {
+                String::new()
+            }
+        })
+        .collect();
     map.show_values = true;
     map
 }
@@ -233,7 +278,9 @@ fn arrows(grid: &Grid, run: &Run, title: &str) -> ArrowGrid {
         })
         .collect();
     let highlight = (0..grid.states())
-        .map(|s| grid.cell(s) == Cell::Free && run.eval.greedy_lengths[s] != run.eval.shortest_lengths[s])
+        .map(|s| {
+            grid.cell(s) == Cell::Free && run.eval.greedy_lengths[s] != run.eval.shortest_lengths[s]
+        })
         .collect();
     ArrowGrid {
         title: title.to_owned(),
@@ -244,7 +291,12 @@ fn arrows(grid: &Grid, run: &Run, title: &str) -> ArrowGrid {
     }
 }
 
-fn write_svg(dir: &Path, name: &str, text: String, written: &mut Vec<String>) -> Result<(), String> {
+fn write_svg(
+    dir: &Path,
+    name: &str,
+    text: String,
+    written: &mut Vec<String>,
+) -> Result<(), String> {
     let path = dir.join(name);
     std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
     written.push(path.display().to_string());
@@ -263,24 +315,82 @@ fn single(grid: &Grid, config: Config, svg_dir: Option<&Path>) -> CmdResult {
         let tag = format!("gridworld_{}", grid.name());
         let steps = curves(&run, "steps");
         let reward = curves(&run, "reward");
-        write_svg(dir, &format!("{tag}_curves.svg"), Svg::grid(None, &[&steps, &reward], 1, 720.0, 320.0), &mut written)?;
-        write_svg(dir, &format!("{tag}_visits.svg"), Svg::single(&heat_map(grid, &run, &format!("Visits — {}", label(&config))), 520.0, 540.0), &mut written)?;
-        write_svg(dir, &format!("{tag}_policy.svg"), Svg::single(&arrows(grid, &run, &format!("Greedy policy — {} (tinted: not shortest)", label(&config))), 520.0, 540.0), &mut written)?;
+        write_svg(
+            dir,
+            &format!("{tag}_curves.svg"),
+            Svg::grid(None, &[&steps, &reward], 1, 720.0, 320.0),
+            &mut written,
+        )?;
+        write_svg(
+            dir,
+            &format!("{tag}_visits.svg"),
+            Svg::single(
+                &heat_map(grid, &run, &format!("Visits — {}", label(&config))),
+                520.0,
+                540.0,
+            ),
+            &mut written,
+        )?;
+        write_svg(
+            dir,
+            &format!("{tag}_policy.svg"),
+            Svg::single(
+                &arrows(
+                    grid,
+                    &run,
+                    &format!("Greedy policy — {} (tinted: not shortest)", label(&config)),
+                ),
+                520.0,
+                540.0,
+            ),
+            &mut written,
+        )?;
     }
     json["svg"] = json!(written);
     let e = &run.experiment;
     let mut text = String::new();
-    let _ = writeln!(text, "maze {} ({} free cells), {}, {} episodes, seed {}", grid.name(), run.eval.cells, label(e.config()), e.config().episodes, e.config().seed);
-    let _ = writeln!(text, "  difficulty: mean distance to the goal {:.2}, longest {}, {} dead ends, {} loops", dif.mean_distance, dif.longest_path, dif.dead_ends, dif.loops);
-    let _ = writeln!(text, "  {} steps in {:.2} ms; {} capped episodes; mean steps of the last 50 episodes {:.1}", e.total_steps(), run.elapsed_ms, e.capped_episodes(), mean_last(e.steps_per_episode(), 50));
-    let _ = writeln!(text, "  reached_all {} ({} of {}), optimal_ratio {:.3}, mean_excess_steps {:.3}", run.eval.reached_all, run.eval.reached, run.eval.cells, run.eval.optimal_ratio, run.eval.mean_excess_steps);
+    let _ = writeln!(
+        text,
+        "maze {} ({} free cells), {}, {} episodes, seed {}",
+        grid.name(),
+        run.eval.cells,
+        label(e.config()),
+        e.config().episodes,
+        e.config().seed
+    );
+    let _ = writeln!(
+        text,
+        "  difficulty: mean distance to the goal {:.2}, longest {}, {} dead ends, {} loops",
+        dif.mean_distance, dif.longest_path, dif.dead_ends, dif.loops
+    );
+    let _ = writeln!(
+        text,
+        "  {} steps in {:.2} ms; {} capped episodes; mean steps of the last 50 episodes {:.1}",
+        e.total_steps(),
+        run.elapsed_ms,
+        e.capped_episodes(),
+        mean_last(e.steps_per_episode(), 50)
+    );
+    let _ = writeln!(
+        text,
+        "  reached_all {} ({} of {}), optimal_ratio {:.3}, mean_excess_steps {:.3}",
+        run.eval.reached_all,
+        run.eval.reached,
+        run.eval.cells,
+        run.eval.optimal_ratio,
+        run.eval.mean_excess_steps
+    );
     for row in policy_rows(grid, &e.policy()) {
         let _ = writeln!(text, "    {row}");
     }
     for path in &written {
         let _ = writeln!(text, "  wrote {path}");
     }
-    Ok(Report { json, text, status: 0 })
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }
 
 /// The hyper-parameter values of §2.1.3.
@@ -291,7 +401,16 @@ const EPSILONS: [f32; 3] = [0.1, 0.2, 0.3];
 fn sweep(grid: &Grid, base: Config, svg_dir: Option<&Path>) -> CmdResult {
     let configs: Vec<Config> = ALPHAS
         .iter()
-        .flat_map(|&alpha| GAMMAS.iter().flat_map(move |&gamma| EPSILONS.iter().map(move |&epsilon| Config { alpha, gamma, epsilon, ..base })))
+        .flat_map(|&alpha| {
+            GAMMAS.iter().flat_map(move |&gamma| {
+                EPSILONS.iter().map(move |&epsilon| Config {
+                    alpha,
+                    gamma,
+                    epsilon,
+                    ..base
+                })
+            })
+        })
         .collect();
     let start = Instant::now();
     let runs: Vec<Run> = configs.par_iter().map(|&c| run_one(grid, c)).collect();
@@ -300,44 +419,121 @@ fn sweep(grid: &Grid, base: Config, svg_dir: Option<&Path>) -> CmdResult {
     let mut written = Vec::new();
     if let Some(dir) = svg_dir {
         let name = grid.name();
-        for (what, title) in [("steps", "Steps per episode (mean of 20)"), ("reward", "Reward sum per episode (mean of 20)")] {
+        for (what, title) in [
+            ("steps", "Steps per episode (mean of 20)"),
+            ("reward", "Reward sum per episode (mean of 20)"),
+        ] {
             // One panel per (α, γ), one line per ε.
             let mut panels = Vec::new();
             for &alpha in &ALPHAS {
                 for &gamma in &GAMMAS {
-                    let mut chart = LineChart::new(&format!("α {alpha} γ {gamma}"), "episode", if what == "steps" { "steps" } else { "reward sum" });
-                    for run in runs.iter().filter(|r| r.experiment.config().alpha == alpha && r.experiment.config().gamma == gamma) {
+                    let mut chart = LineChart::new(
+                        &format!("α {alpha} γ {gamma}"),
+                        "episode",
+                        if what == "steps" {
+                            "steps"
+                        } else {
+                            "reward sum"
+                        },
+                    );
+                    for run in runs.iter().filter(|r| {
+                        r.experiment.config().alpha == alpha && r.experiment.config().gamma == gamma
+                    }) {
                         let e = &run.experiment;
                         let values: Vec<f64> = if what == "steps" {
                             e.steps_per_episode().iter().map(|&v| v as f64).collect()
                         } else {
                             e.reward_per_episode().iter().map(|&v| v as f64).collect()
                         };
-                        chart.add(Series::new(format!("ε {}", e.config().epsilon), svg::moving_average(&values, 20)));
+                        chart.add(Series::new(
+                            format!("ε {}", e.config().epsilon),
+                            svg::moving_average(&values, 20),
+                        ));
                     }
                     panels.push(chart);
                 }
             }
             let refs: Vec<&dyn svg::Panel> = panels.iter().map(|p| p as &dyn svg::Panel).collect();
-            write_svg(dir, &format!("gridworld_{name}_sweep_{what}.svg"), Svg::grid(Some(&format!("Maze {name}: {title}")), &refs, 3, 420.0, 280.0), &mut written)?;
+            write_svg(
+                dir,
+                &format!("gridworld_{name}_sweep_{what}.svg"),
+                Svg::grid(
+                    Some(&format!("Maze {name}: {title}")),
+                    &refs,
+                    3,
+                    420.0,
+                    280.0,
+                ),
+                &mut written,
+            )?;
         }
-        let maps: Vec<HeatMap> = runs.iter().map(|r| heat_map(grid, r, &label(r.experiment.config()))).collect();
+        let maps: Vec<HeatMap> = runs
+            .iter()
+            .map(|r| heat_map(grid, r, &label(r.experiment.config())))
+            .collect();
         let refs: Vec<&dyn svg::Panel> = maps.iter().map(|p| p as &dyn svg::Panel).collect();
-        write_svg(dir, &format!("gridworld_{name}_sweep_visits.svg"), Svg::grid(Some(&format!("Maze {name}: visits per cell")), &refs, 9, 300.0, 320.0), &mut written)?;
-        let grids: Vec<ArrowGrid> = runs.iter().map(|r| arrows(grid, r, &label(r.experiment.config()))).collect();
+        write_svg(
+            dir,
+            &format!("gridworld_{name}_sweep_visits.svg"),
+            Svg::grid(
+                Some(&format!("Maze {name}: visits per cell")),
+                &refs,
+                9,
+                300.0,
+                320.0,
+            ),
+            &mut written,
+        )?;
+        let grids: Vec<ArrowGrid> = runs
+            .iter()
+            .map(|r| arrows(grid, r, &label(r.experiment.config())))
+            .collect();
         let refs: Vec<&dyn svg::Panel> = grids.iter().map(|p| p as &dyn svg::Panel).collect();
-        write_svg(dir, &format!("gridworld_{name}_sweep_policy.svg"), Svg::grid(Some(&format!("Maze {name}: greedy policies (tinted: not shortest)")), &refs, 9, 300.0, 320.0), &mut written)?;
+        write_svg(
+            dir,
+            &format!("gridworld_{name}_sweep_policy.svg"),
+            Svg::grid(
+                Some(&format!(
+                    "Maze {name}: greedy policies (tinted: not shortest)"
+                )),
+                &refs,
+                9,
+                300.0,
+                320.0,
+            ),
+            &mut written,
+        )?;
     }
     let mut text = String::new();
-    let _ = writeln!(text, "maze {}: 27 configurations × {} episodes, seed {}, wall clock {:.1} ms (sum of runs {:.1} ms, {} threads)", grid.name(), base.episodes, base.seed, wall_ms, cpu_ms, rayon::current_num_threads());
-    let _ = writeln!(text, "    α     γ     ε  total steps  last-50 mean  reached_all  optimal_ratio  excess  capped     ms");
+    let _ = writeln!(
+        text,
+        "maze {}: 27 configurations × {} episodes, seed {}, wall clock {:.1} ms (sum of runs {:.1} ms, {} threads)",
+        grid.name(),
+        base.episodes,
+        base.seed,
+        wall_ms,
+        cpu_ms,
+        rayon::current_num_threads()
+    );
+    let _ = writeln!(
+        text,
+        "    α     γ     ε  total steps  last-50 mean  reached_all  optimal_ratio  excess  capped     ms"
+    );
     for r in &runs {
         let c = r.experiment.config();
         let _ = writeln!(
             text,
             "  {:>4} {:>5} {:>5} {:>12} {:>13.1} {:>12} {:>14.3} {:>7.3} {:>7} {:>6.2}",
-            c.alpha, c.gamma, c.epsilon, r.experiment.total_steps(), mean_last(r.experiment.steps_per_episode(), 50),
-            r.eval.reached_all, r.eval.optimal_ratio, r.eval.mean_excess_steps, r.experiment.capped_episodes(), r.elapsed_ms
+            c.alpha,
+            c.gamma,
+            c.epsilon,
+            r.experiment.total_steps(),
+            mean_last(r.experiment.steps_per_episode(), 50),
+            r.eval.reached_all,
+            r.eval.optimal_ratio,
+            r.eval.mean_excess_steps,
+            r.experiment.capped_episodes(),
+            r.elapsed_ms
         );
     }
     for path in &written {
@@ -355,5 +551,9 @@ fn sweep(grid: &Grid, base: Config, svg_dir: Option<&Path>) -> CmdResult {
         "runs": runs.iter().map(|r| run_json(grid, r)).collect::<Vec<_>>(),
         "svg": written,
     });
-    Ok(Report { json, text, status: 0 })
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }

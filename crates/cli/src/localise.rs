@@ -9,7 +9,9 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use localise::{Arena, Dataset, Encoding, Errors, Evaluation, Knn, MeanPose, Model, TrainConfig, WanderConfig};
+use localise::{
+    Arena, Dataset, Encoding, Errors, Evaluation, Knn, MeanPose, Model, TrainConfig, WanderConfig,
+};
 use serde_json::{Value, json};
 
 use crate::output::{CmdResult, Report};
@@ -119,11 +121,19 @@ fn style(template: &str) -> ProgressStyle {
 
 fn collect(a: CollectArgs) -> CmdResult {
     let arena = Arena::load(&a.arena).map_err(|e| e.to_string())?;
-    let cfg = WanderConfig { rows: a.rows, log_every: a.log_every, ..WanderConfig::default() };
+    let cfg = WanderConfig {
+        rows: a.rows,
+        log_every: a.log_every,
+        ..WanderConfig::default()
+    };
     let bar = ProgressBar::new(a.rows as u64);
-    bar.set_style(style("wander {bar:40} {pos}/{len} rows {per_sec} eta {eta}"));
+    bar.set_style(style(
+        "wander {bar:40} {pos}/{len} rows {per_sec} eta {eta}",
+    ));
     let started = Instant::now();
-    let (data, stats) = localise::collect(&arena, &cfg, a.seed, &mut |n| bar.set_position(n as u64)).map_err(|e| e.to_string())?;
+    let (data, stats) =
+        localise::collect(&arena, &cfg, a.seed, &mut |n| bar.set_position(n as u64))
+            .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
@@ -154,12 +164,22 @@ fn collect(a: CollectArgs) -> CmdResult {
         stats.collisions,
         started.elapsed().as_secs_f64()
     );
-    Ok(Report { json, text, status: 0 })
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }
 
 fn parse_hidden(s: &str) -> Result<Vec<usize>, String> {
     s.split(',')
-        .map(|p| p.trim().parse::<usize>().ok().filter(|&n| n > 0).ok_or_else(|| format!("--hidden: `{p}` is not a positive layer size")))
+        .map(|p| {
+            p.trim()
+                .parse::<usize>()
+                .ok()
+                .filter(|&n| n > 0)
+                .ok_or_else(|| format!("--hidden: `{p}` is not a positive layer size"))
+        })
         .collect()
 }
 
@@ -180,17 +200,31 @@ fn train(a: TrainArgs) -> CmdResult {
     std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
     let bar = ProgressBar::new(a.epochs as u64);
     bar.set_style(style("train {bar:40} {pos}/{len} epochs eta {eta} {msg}"));
-    let (model, report) = localise::train(&data, &split, a.split_seed, Encoding::of(&arena), &cfg, &mut |e| {
-        bar.set_position(e.epoch as u64);
-        bar.set_message(format!("val loss {:.4}, {:.1} cm, {:.1}°, lr {:.0e}", e.val_loss, e.val_position_cm, e.val_heading_deg, e.lr));
-    })
+    let (model, report) = localise::train(
+        &data,
+        &split,
+        a.split_seed,
+        Encoding::of(&arena),
+        &cfg,
+        &mut |e| {
+            bar.set_position(e.epoch as u64);
+            bar.set_message(format!(
+                "val loss {:.4}, {:.1} cm, {:.1}°, lr {:.0e}",
+                e.val_loss, e.val_position_cm, e.val_heading_deg, e.lr
+            ));
+        },
+    )
     .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let model_path = a.out.join("model.json");
     model.save(&model_path).map_err(|e| e.to_string())?;
     let curves = a.out.join("curves.svg");
-    std::fs::write(&curves, curves_svg(&report)).map_err(|e| format!("{}: {e}", curves.display()))?;
-    let best = report.epochs.get(report.best_epoch.saturating_sub(1)).copied();
+    std::fs::write(&curves, curves_svg(&report))
+        .map_err(|e| format!("{}: {e}", curves.display()))?;
+    let best = report
+        .epochs
+        .get(report.best_epoch.saturating_sub(1))
+        .copied();
     let json = json!({
         "ok": true,
         "data": a.data.display().to_string(),
@@ -210,8 +244,11 @@ fn train(a: TrainArgs) -> CmdResult {
         "epochs": report.epochs,
     });
     let report_path = a.out.join("train.json");
-    std::fs::write(&report_path, serde_json::to_string_pretty(&json).unwrap_or_default())
-        .map_err(|e| format!("{}: {e}", report_path.display()))?;
+    std::fs::write(
+        &report_path,
+        serde_json::to_string_pretty(&json).unwrap_or_default(),
+    )
+    .map_err(|e| format!("{}: {e}", report_path.display()))?;
     let mut text = format!(
         "{} rows → train {} / validation {} / test {}; network {:?} ({} parameters)\n{} epochs in {:.0} s (stopped by {}), best epoch {}",
         data.len(),
@@ -226,26 +263,56 @@ fn train(a: TrainArgs) -> CmdResult {
         report.best_epoch
     );
     if let Some(b) = best {
-        text += &format!(": validation loss {:.4}, mean error {:.2} cm, {:.2}°", b.val_loss, b.val_position_cm, b.val_heading_deg);
+        text += &format!(
+            ": validation loss {:.4}, mean error {:.2} cm, {:.2}°",
+            b.val_loss, b.val_position_cm, b.val_heading_deg
+        );
     }
-    text += &format!("\nwrote {}, {}, {}\n", model_path.display(), report_path.display(), curves.display());
-    Ok(Report { json, text, status: 0 })
+    text += &format!(
+        "\nwrote {}, {}, {}\n",
+        model_path.display(),
+        report_path.display(),
+        curves.display()
+    );
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }
 
 /// Fig. B.3–B.4 as four panels: training and validation loss (log scale), validation
 /// position and heading error, and the learning rate (log scale) per epoch.
 fn curves_svg(report: &localise::TrainReport) -> String {
-    let pts = |f: &dyn Fn(&localise::Epoch) -> f64| report.epochs.iter().map(|e| (e.epoch as f64, f(e))).collect::<Vec<_>>();
+    let pts = |f: &dyn Fn(&localise::Epoch) -> f64| {
+        report
+            .epochs
+            .iter()
+            .map(|e| (e.epoch as f64, f(e)))
+            .collect::<Vec<_>>()
+    };
     let mut loss = LineChart::new("Model loss (MSE, scaled targets)", "epoch", "log10 loss");
-    loss.add(Series::new("train", pts(&|e| e.train_loss.max(1e-12).log10())));
-    loss.add(Series::new("validation", pts(&|e| e.val_loss.max(1e-12).log10())));
+    loss.add(Series::new(
+        "train",
+        pts(&|e| e.train_loss.max(1e-12).log10()),
+    ));
+    loss.add(Series::new(
+        "validation",
+        pts(&|e| e.val_loss.max(1e-12).log10()),
+    ));
     let mut pos = LineChart::new("Validation mean position error", "epoch", "cm");
     pos.add(Series::new("position", pts(&|e| e.val_position_cm)));
     let mut head = LineChart::new("Validation mean heading error", "epoch", "degrees");
     head.add(Series::new("heading", pts(&|e| e.val_heading_deg)));
     let mut lr = LineChart::new("Learning rate (reduce on plateau)", "epoch", "log10 lr");
     lr.add(Series::new("lr", pts(&|e| e.lr.log10())));
-    Svg::grid(Some("Appendix B: training of the localisation network"), &[&loss, &pos, &head, &lr], 2, 520.0, 340.0)
+    Svg::grid(
+        Some("Appendix B: training of the localisation network"),
+        &[&loss, &pos, &head, &lr],
+        2,
+        520.0,
+        340.0,
+    )
 }
 
 fn errors_json(e: &Errors) -> Value {
@@ -279,14 +346,20 @@ fn eval(a: EvalArgs) -> CmdResult {
     let train = data.select(&split.train);
     let mean = MeanPose::fit(&train, enc);
     let knn = Knn::fit(&train, &model.input_scaler, enc, a.knn);
-    let mut sets: Vec<(String, Dataset)> = vec![("test split".to_string(), data.select(&split.test))];
+    let mut sets: Vec<(String, Dataset)> =
+        vec![("test split".to_string(), data.select(&split.test))];
     for p in &a.extra {
-        sets.push((p.display().to_string(), Dataset::load(p).map_err(|e| e.to_string())?));
+        sets.push((
+            p.display().to_string(),
+            Dataset::load(p).map_err(|e| e.to_string())?,
+        ));
     }
     let mut evals: Vec<Evaluation> = Vec::new();
     for (name, set) in &sets {
         spinner.set_message(format!("evaluating {name} ({} rows)", set.len()));
-        evals.push(localise::evaluate_set(name, set, &model, &mean, &knn).map_err(|e| e.to_string())?);
+        evals.push(
+            localise::evaluate_set(name, set, &model, &mean, &knn).map_err(|e| e.to_string())?,
+        );
     }
     spinner.finish_and_clear();
     let mut text = format!(
@@ -297,8 +370,15 @@ fn eval(a: EvalArgs) -> CmdResult {
         a.knn
     );
     for e in &evals {
-        text += &format!("{} ({} rows)\n  {:<10} {:>10} {:>10} {:>10} {:>10}\n", e.name, e.rows, "", "pos mean", "pos p95", "head mean", "head p95");
-        for (label, x) in [("network", &e.network), ("mean pose", &e.mean_pose), ("k-NN", &e.knn)] {
+        text += &format!(
+            "{} ({} rows)\n  {:<10} {:>10} {:>10} {:>10} {:>10}\n",
+            e.name, e.rows, "", "pos mean", "pos p95", "head mean", "head p95"
+        );
+        for (label, x) in [
+            ("network", &e.network),
+            ("mean pose", &e.mean_pose),
+            ("k-NN", &e.knn),
+        ] {
             text += &format!(
                 "  {:<10} {:>7.2} cm {:>7.2} cm {:>8.2}° {:>8.2}°\n",
                 label, x.position_mean_cm, x.position_p95_cm, x.heading_mean_deg, x.heading_p95_deg
@@ -327,5 +407,9 @@ fn eval(a: EvalArgs) -> CmdResult {
         "knn_k": a.knn,
         "sets": sets_json,
     });
-    Ok(Report { json, text, status: 0 })
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }

@@ -12,10 +12,15 @@ use indicatif::{ProgressBar, ProgressStyle};
 use maze::{Exit, Maze};
 use rayon::prelude::*;
 use serde_json::{Value, json};
-use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource};
-use skills::eval::{ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, LegStats, LegsConfig, TurnStats, converge, dead_end_cells, dead_ends, doors, leg_specs, legs};
-use skills::pipeline::{ForwardTuning, PipelineConfig, PipelineMazes, Stage, Trained, train_pipeline};
 use skills::Skills;
+use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource};
+use skills::eval::{
+    ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, LegStats, LegsConfig, TurnStats,
+    converge, dead_end_cells, dead_ends, doors, leg_specs, legs,
+};
+use skills::pipeline::{
+    ForwardTuning, PipelineConfig, PipelineMazes, Stage, Trained, train_pipeline,
+};
 
 use crate::output::{CmdResult, Report};
 use crate::svg::{LineChart, Rect, Series, Svg};
@@ -92,7 +97,10 @@ struct TrainOpts {
     #[arg(long, default_value_t = 30)]
     deadend_validation_laps: usize,
     /// Mazes for the dead-end fine-tuning, comma-separated.
-    #[arg(long, default_value = "mazes/corridor.json,mazes/tmaze.json,mazes/deadends.json")]
+    #[arg(
+        long,
+        default_value = "mazes/corridor.json,mazes/tmaze.json,mazes/deadends.json"
+    )]
     deadend_mazes: String,
     /// Independent whole trainings (seeds S, S+1000003, …, in parallel); the one that
     /// does best on fresh trials in the fine-tuning and dead-end mazes is kept (see
@@ -211,8 +219,12 @@ impl TrainOpts {
             corridor_restarts: self.corridor_restarts,
             finetune_steps: self.finetune_steps,
             finetune_restarts: self.finetune_restarts,
-            finetune_forward: ForwardTuning::parse(&self.finetune_forward)
-                .ok_or_else(|| format!("--finetune-forward {}: expected off, door-rows or all", self.finetune_forward))?,
+            finetune_forward: ForwardTuning::parse(&self.finetune_forward).ok_or_else(|| {
+                format!(
+                    "--finetune-forward {}: expected off, door-rows or all",
+                    self.finetune_forward
+                )
+            })?,
             deadend_steps: self.deadend_steps,
             deadend_restarts: self.deadend_restarts,
             deadend_alpha: self.deadend_alpha,
@@ -234,17 +246,33 @@ fn learner(name: &str, gamma: f32) -> Result<Learner, String> {
 
 /// Loads a comma-separated list of maze files.
 fn load_list(paths: &str) -> Result<Vec<Maze>, String> {
-    paths.split(',').map(|p| load(Path::new(p.trim()))).collect()
+    paths
+        .split(',')
+        .map(|p| load(Path::new(p.trim())))
+        .collect()
 }
 
 /// Runs the training pipeline (`skills::pipeline`) with the options' mazes; the report
 /// gains the maze paths and the wall-clock timings.
-fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&ProgressBar>) -> Result<Trained, String> {
+fn train_all(
+    opts: &TrainOpts,
+    learner: Learner,
+    seed: u64,
+    bar: Option<&ProgressBar>,
+) -> Result<Trained, String> {
     let t0 = Instant::now();
     let cfg = opts.config(learner)?;
     let corridor = load(&opts.corridor)?;
-    let finetune = if cfg.finetune_steps > 0 { load_list(&opts.finetune_mazes)? } else { Vec::new() };
-    let dead_ends = if cfg.deadend_steps > 0 { load_list(&opts.deadend_mazes)? } else { Vec::new() };
+    let finetune = if cfg.finetune_steps > 0 {
+        load_list(&opts.finetune_mazes)?
+    } else {
+        Vec::new()
+    };
+    let dead_ends = if cfg.deadend_steps > 0 {
+        load_list(&opts.deadend_mazes)?
+    } else {
+        Vec::new()
+    };
     let corridor_s = OnceLock::new();
     let progress = |stage: Stage| match stage {
         Stage::Corridor(k) => {
@@ -264,7 +292,11 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
             }
         }
     };
-    let mazes = PipelineMazes { corridor: &corridor, finetune: &finetune, dead_ends: &dead_ends };
+    let mazes = PipelineMazes {
+        corridor: &corridor,
+        finetune: &finetune,
+        dead_ends: &dead_ends,
+    };
     let mut t = train_pipeline(mazes, &cfg, seed, &progress).map_err(|e| e.to_string())?;
     if cfg.finetune_steps > 0 {
         t.report["finetune"]["mazes"] = json!(opts.finetune_mazes);
@@ -279,10 +311,28 @@ fn train_all(opts: &TrainOpts, learner: Learner, seed: u64, bar: Option<&Progres
 
 fn curve_svg(run: &CorridorRun) -> String {
     let mut rho = LineChart::new("Average reward ρ (R-learning)", "steps (millions)", "ρ");
-    rho.add(Series::new("ρ", run.curve.iter().map(|p| (p.step as f64 / 1e6, p.rho as f64)).collect()));
-    rho.add(Series::new("mean Eq. 3.1 reward", run.curve.iter().map(|p| (p.step as f64 / 1e6, p.mean_reward as f64)).collect()));
+    rho.add(Series::new(
+        "ρ",
+        run.curve
+            .iter()
+            .map(|p| (p.step as f64 / 1e6, p.rho as f64))
+            .collect(),
+    ));
+    rho.add(Series::new(
+        "mean Eq. 3.1 reward",
+        run.curve
+            .iter()
+            .map(|p| (p.step as f64 / 1e6, p.mean_reward as f64))
+            .collect(),
+    ));
     let mut off = LineChart::new("Mean |lateral offset|", "steps (millions)", "cm");
-    off.add(Series::new("|offset|", run.curve.iter().map(|p| (p.step as f64 / 1e6, p.mean_abs_offset_m as f64 * 100.0)).collect()));
+    off.add(Series::new(
+        "|offset|",
+        run.curve
+            .iter()
+            .map(|p| (p.step as f64 / 1e6, p.mean_abs_offset_m as f64 * 100.0))
+            .collect(),
+    ));
     let mut svg = Svg::new(720.0, 640.0);
     svg.panel(&rho, Rect::new(0.0, 0.0, 720.0, 320.0));
     svg.panel(&off, Rect::new(0.0, 320.0, 720.0, 320.0));
@@ -292,8 +342,10 @@ fn curve_svg(run: &CorridorRun) -> String {
 fn train(a: TrainArgs) -> CmdResult {
     let bar = ProgressBar::new(a.opts.steps);
     bar.set_style(
-        ProgressStyle::with_template("corridor {bar:40} {pos}/{len} steps {per_sec} eta {eta}  {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+        ProgressStyle::with_template(
+            "corridor {bar:40} {pos}/{len} steps {per_sec} eta {eta}  {msg}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let learner = learner(&a.learner, a.gamma)?;
     let t = train_all(&a.opts, learner, a.seed, Some(&bar))?;
@@ -301,10 +353,14 @@ fn train(a: TrainArgs) -> CmdResult {
     t.skills.save(&a.out).map_err(|e| e.to_string())?;
     if a.save_corridor {
         let p = a.out.join("corridor.table");
-        t.run.table.write_file(&p, tabular::Format::Sparse).map_err(|e| e.to_string())?;
+        t.run
+            .table
+            .write_file(&p, tabular::Format::Sparse)
+            .map_err(|e| e.to_string())?;
     }
     let svg_path = a.out.join("curve.svg");
-    std::fs::write(&svg_path, curve_svg(&t.run)).map_err(|e| format!("{}: {e}", svg_path.display()))?;
+    std::fs::write(&svg_path, curve_svg(&t.run))
+        .map_err(|e| format!("{}: {e}", svg_path.display()))?;
     let mut report = t.report;
     report["out"] = json!(a.out.display().to_string());
     let report_path = a.out.join("report.json");
@@ -318,7 +374,11 @@ fn train(a: TrainArgs) -> CmdResult {
         t.run.rho,
         a.out.display()
     );
-    Ok(Report { json: report, text, status: 0 })
+    Ok(Report {
+        json: report,
+        text,
+        status: 0,
+    })
 }
 
 fn converge_json(r: &ConvergeReport) -> Value {
@@ -353,8 +413,17 @@ fn legs_json(s: &LegStats) -> Value {
 }
 
 /// Convergence, the three door actions and the whole legs, trials split over rayon's threads.
-fn evaluate(skills: &Skills, corridor: &Maze, mazes: &[Maze], laps: usize, seed: u64) -> Result<Value, String> {
-    let cfg = DoorsConfig { laps, ..DoorsConfig::default() };
+fn evaluate(
+    skills: &Skills,
+    corridor: &Maze,
+    mazes: &[Maze],
+    laps: usize,
+    seed: u64,
+) -> Result<Value, String> {
+    let cfg = DoorsConfig {
+        laps,
+        ..DoorsConfig::default()
+    };
     let chunk = laps.div_ceil(4).max(1);
     enum Job {
         Conv,
@@ -386,10 +455,18 @@ fn evaluate(skills: &Skills, corridor: &Maze, mazes: &[Maze], laps: usize, seed:
     let results: Vec<Result<Out, String>> = jobs
         .into_par_iter()
         .map(|job| match job {
-            Job::Conv => converge(&skills.forward, corridor, &ConvergeConfig::default(), seed).map(Out::Conv).map_err(|e| e.to_string()),
-            Job::Door(m, e, range) => doors(skills, &mazes[m], e, &cfg, range, seed).map(|s| Out::Door(e, s)).map_err(|e| e.to_string()),
-            Job::Legs(m, range) => legs(skills, &mazes[m], &lcfg, range, seed).map(Out::Legs).map_err(|e| e.to_string()),
-            Job::Turn(m, range) => dead_ends(skills, &mazes[m], &cfg, range, seed).map(Out::Turn).map_err(|e| e.to_string()),
+            Job::Conv => converge(&skills.forward, corridor, &ConvergeConfig::default(), seed)
+                .map(Out::Conv)
+                .map_err(|e| e.to_string()),
+            Job::Door(m, e, range) => doors(skills, &mazes[m], e, &cfg, range, seed)
+                .map(|s| Out::Door(e, s))
+                .map_err(|e| e.to_string()),
+            Job::Legs(m, range) => legs(skills, &mazes[m], &lcfg, range, seed)
+                .map(Out::Legs)
+                .map_err(|e| e.to_string()),
+            Job::Turn(m, range) => dead_ends(skills, &mazes[m], &cfg, range, seed)
+                .map(Out::Turn)
+                .map_err(|e| e.to_string()),
         })
         .collect();
     let mut conv = None;
@@ -405,7 +482,9 @@ fn evaluate(skills: &Skills, corridor: &Maze, mazes: &[Maze], laps: usize, seed:
         }
     }
     let conv = conv.ok_or("no convergence result")?;
-    let door_collisions: usize = stats.iter().map(|s| s.collisions).sum::<usize>() + leg_stats.collisions + turn_stats.collisions;
+    let door_collisions: usize = stats.iter().map(|s| s.collisions).sum::<usize>()
+        + leg_stats.collisions
+        + turn_stats.collisions;
     let names: Vec<&str> = mazes.iter().map(|m| m.source()).collect();
     Ok(json!({
         "maze": if names.len() == 1 { json!(names[0]) } else { json!(names) },
@@ -433,7 +512,9 @@ fn random_mazes(n: usize, seed: u64, size: &str) -> Result<Vec<Maze>, String> {
     (0..n as u64)
         .map(|k| {
             let s = seed.wrapping_mul(1_000_003).wrapping_add(7_919 * k);
-            maze::random::generate_from(s, w, h, 3).map(|(_, m)| m).ok_or_else(|| format!("no random {w}×{h} maze from seed {s}"))
+            maze::random::generate_from(s, w, h, 3)
+                .map(|(_, m)| m)
+                .ok_or_else(|| format!("no random {w}×{h} maze from seed {s}"))
         })
         .collect()
 }
@@ -452,29 +533,54 @@ fn eval(a: EvalArgs) -> CmdResult {
     let d = &v["doors"];
     let text = format!(
         "converge {}/{}  (max travel {:.3} m, mean |offset| {:.4} m)\nfail rates on {}: forward {:.1}%  left {:.1}%  right {:.1}%  collisions {}\nlegs: {} of {} failed ({} through a dead-end: {} failed); dead-end turnarounds {} of {} failed\n",
-        v["converge"]["converged"], v["converge"]["trials"],
+        v["converge"]["converged"],
+        v["converge"]["trials"],
         v["converge"]["max_travel_m"].as_f64().unwrap_or(0.0),
-        v["converge"]["mean_abs_offset_m"].as_f64().unwrap_or(f64::NAN),
-        if mazes.len() == 1 { mazes[0].source().to_string() } else { format!("{} random mazes", mazes.len()) },
+        v["converge"]["mean_abs_offset_m"]
+            .as_f64()
+            .unwrap_or(f64::NAN),
+        if mazes.len() == 1 {
+            mazes[0].source().to_string()
+        } else {
+            format!("{} random mazes", mazes.len())
+        },
         d["forward"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
         d["left"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
         d["right"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
         v["collisions"],
-        v["legs"]["fails"], v["legs"]["trials"], v["legs"]["dead_end"]["trials"], v["legs"]["dead_end"]["fails"],
-        v["dead_ends"]["fails"], v["dead_ends"]["trials"],
+        v["legs"]["fails"],
+        v["legs"]["trials"],
+        v["legs"]["dead_end"]["trials"],
+        v["legs"]["dead_end"]["fails"],
+        v["dead_ends"]["fails"],
+        v["dead_ends"]["trials"],
     );
-    Ok(Report { json: v, text, status: 0 })
+    Ok(Report {
+        json: v,
+        text,
+        status: 0,
+    })
 }
 
 fn compare(a: CompareArgs) -> CmdResult {
     let corridor = load(&a.opts.corridor)?;
     let maze = load(&a.maze)?;
-    let learners = [Learner::R, Learner::Q { gamma: a.gamma }, Learner::Sarsa { gamma: a.gamma }];
+    let learners = [
+        Learner::R,
+        Learner::Q { gamma: a.gamma },
+        Learner::Sarsa { gamma: a.gamma },
+    ];
     let rows: Vec<Result<Value, String>> = learners
         .par_iter()
         .map(|&l| {
             let t = train_all(&a.opts, l, a.seed, None)?;
-            let mut v = evaluate(&t.skills, &corridor, std::slice::from_ref(&maze), a.laps, a.seed)?;
+            let mut v = evaluate(
+                &t.skills,
+                &corridor,
+                std::slice::from_ref(&maze),
+                a.laps,
+                a.seed,
+            )?;
             v["learner"] = json!(l.name());
             v["train_seconds"] = t.report["train_seconds"].clone();
             Ok(v)
@@ -493,7 +599,11 @@ fn compare(a: CompareArgs) -> CmdResult {
             r["collisions"],
         );
     }
-    Ok(Report { json: json!({"steps": a.opts.steps, "seed": a.seed, "learners": rows}), text, status: 0 })
+    Ok(Report {
+        json: json!({"steps": a.opts.steps, "seed": a.seed, "learners": rows}),
+        text,
+        status: 0,
+    })
 }
 
 #[cfg(test)]
@@ -511,15 +621,31 @@ mod tests {
     #[test]
     fn train_defaults_are_the_pipeline_defaults() {
         let t = Train::try_parse_from(["train", "--out", "x"]).expect("parses");
-        let got = t.a.opts.config(learner(&t.a.learner, t.a.gamma).expect("learner")).expect("config");
+        let got =
+            t.a.opts
+                .config(learner(&t.a.learner, t.a.gamma).expect("learner"))
+                .expect("config");
         assert_eq!(got, PipelineConfig::default());
     }
 
     #[test]
     fn bad_options_are_named() {
-        let t = Train::try_parse_from(["train", "--out", "x", "--finetune-forward", "rows", "--reward", "pose"]).expect("parses");
+        let t = Train::try_parse_from([
+            "train",
+            "--out",
+            "x",
+            "--finetune-forward",
+            "rows",
+            "--reward",
+            "pose",
+        ])
+        .expect("parses");
         let e = t.a.opts.config(Learner::R).expect_err("refused");
         assert!(e.contains("--finetune-forward rows"), "{e}");
-        assert!(learner("td", 0.9).expect_err("refused").contains("--learner td"));
+        assert!(
+            learner("td", 0.9)
+                .expect_err("refused")
+                .contains("--learner td")
+        );
     }
 }

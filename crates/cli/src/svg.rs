@@ -183,13 +183,22 @@ pub fn viridis(t: f64) -> String {
         (170.0, 220.0, 50.0),
         (253.0, 231.0, 37.0),
     ];
-    let t = if t.is_finite() { t.clamp(0.0, 1.0) } else { 0.0 };
+    let t = if t.is_finite() {
+        t.clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     let x = t * (STOPS.len() - 1) as f64;
     let i = (x.floor() as usize).min(STOPS.len() - 2);
     let f = x - i as f64;
     let (a, b) = (STOPS[i], STOPS[i + 1]);
     let mix = |p: f64, q: f64| (p + (q - p) * f).round() as u8;
-    format!("#{:02x}{:02x}{:02x}", mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+    format!(
+        "#{:02x}{:02x}{:02x}",
+        mix(a.0, b.0),
+        mix(a.1, b.1),
+        mix(a.2, b.2)
+    )
 }
 
 /// The trailing moving average of `values` over `window` samples (shorter at the
@@ -371,10 +380,18 @@ impl Panel for LineChart {
                 .clone()
                 .unwrap_or_else(|| PALETTE[i % PALETTE.len()].to_owned());
             let mut d = String::new();
-            for &(x, y) in s.points.iter().filter(|p| p.0.is_finite() && p.1.is_finite()) {
+            for &(x, y) in s
+                .points
+                .iter()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+            {
                 let px = sx(x.clamp(x0, x1));
                 let py = sy(y.clamp(y0, y1));
-                let _ = write!(d, "{}{px:.1},{py:.1}", if d.is_empty() { "M" } else { " L" });
+                let _ = write!(
+                    d,
+                    "{}{px:.1},{py:.1}",
+                    if d.is_empty() { "M" } else { " L" }
+                );
             }
             let _ = write!(
                 out,
@@ -390,7 +407,13 @@ impl Panel for LineChart {
             .filter(|(_, s)| !s.name.is_empty())
             .collect();
         if !named.is_empty() {
-            let width = 26.0 + 6.2 * named.iter().map(|(_, s)| s.name.chars().count()).max().unwrap_or(0) as f64;
+            let width = 26.0
+                + 6.2
+                    * named
+                        .iter()
+                        .map(|(_, s)| s.name.chars().count())
+                        .max()
+                        .unwrap_or(0) as f64;
             let (bx, by) = (plot.x + plot.w - width - 6.0, plot.y + 6.0);
             let _ = write!(
                 out,
@@ -471,7 +494,12 @@ impl Panel for HeatMap {
             area.y + 18.0,
             escape(&self.title)
         );
-        let finite = self.values.iter().flatten().copied().filter(|v| v.is_finite());
+        let finite = self
+            .values
+            .iter()
+            .flatten()
+            .copied()
+            .filter(|v| v.is_finite());
         let (lo, hi) = finite.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), v| {
             (l.min(v), h.max(v))
         });
@@ -498,7 +526,11 @@ impl Panel for HeatMap {
                 if self.show_values
                     && let Some(v) = value
                 {
-                    let (dy, font) = if label.is_some() { (0.36, 0.22) } else { (0.12, 0.3) };
+                    let (dy, font) = if label.is_some() {
+                        (0.36, 0.22)
+                    } else {
+                        (0.12, 0.3)
+                    };
                     let _ = write!(
                         out,
                         r#"<text x="{cx:.1}" y="{:.1}" text-anchor="middle" font-size="{:.1}" fill="{ink}">{}</text>"#,
@@ -508,7 +540,11 @@ impl Panel for HeatMap {
                     );
                 }
                 if let Some(label) = label {
-                    let dy = if self.show_values && value.is_some() { 0.02 } else { 0.15 };
+                    let dy = if self.show_values && value.is_some() {
+                        0.02
+                    } else {
+                        0.15
+                    };
                     let _ = write!(
                         out,
                         r#"<text x="{cx:.1}" y="{:.1}" text-anchor="middle" font-size="{:.1}" font-weight="bold" fill="{ink}">{}</text>"#,
@@ -631,13 +667,20 @@ mod tests {
     #[test]
     fn documents_are_well_formed_and_escaped() {
         let mut chart = LineChart::new("a < b", "x", "y");
-        chart.add(Series::new("s&t", vec![(0.0, 1.0), (1.0, f64::NAN), (2.0, 3.0)]));
+        chart.add(Series::new(
+            "s&t",
+            vec![(0.0, 1.0), (1.0, f64::NAN), (2.0, 3.0)],
+        ));
         let heat = HeatMap::new("h", 2, 2, vec![Some(1.0), None, Some(3.0), Some(2.0)]);
         let arrows = ArrowGrid {
             title: "p".into(),
             rows: 1,
             cols: 3,
-            marks: vec![Mark::Arrow(1.0, 0.0), Mark::Blocked, Mark::Target("G".into())],
+            marks: vec![
+                Mark::Arrow(1.0, 0.0),
+                Mark::Blocked,
+                Mark::Target("G".into()),
+            ],
             highlight: vec![true, false, false],
         };
         let doc = Svg::grid(Some("fig"), &[&chart, &heat, &arrows], 2, 300.0, 200.0);

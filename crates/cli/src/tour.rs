@@ -60,8 +60,14 @@ pub struct Args {
 
 /// Parses `COL,ROW`.
 pub fn parse_cell(s: &str) -> Result<maze::Cell, String> {
-    let (c, r) = s.split_once(',').ok_or_else(|| format!("{s:?} is not COL,ROW"))?;
-    let p = |x: &str| x.trim().parse::<i32>().map_err(|_| format!("{s:?} is not COL,ROW"));
+    let (c, r) = s
+        .split_once(',')
+        .ok_or_else(|| format!("{s:?} is not COL,ROW"))?;
+    let p = |x: &str| {
+        x.trim()
+            .parse::<i32>()
+            .map_err(|_| format!("{s:?} is not COL,ROW"))
+    };
     Ok(maze::Cell::new(p(c)?, p(r)?))
 }
 
@@ -80,20 +86,34 @@ pub fn multi_goal_trainer(
         .filter_map(|g| world.goal_states(g))
         .flatten()
         .collect();
-    let mut trainer =
-        Trainer::new(world.clone(), train_goal, starts, common.config(), common.seed).map_err(|e| e.to_string())?;
+    let mut trainer = Trainer::new(
+        world.clone(),
+        train_goal,
+        starts,
+        common.config(),
+        common.seed,
+    )
+    .map_err(|e| e.to_string())?;
     if thesis_paths {
-        trainer.set_path_config(PathConfig { criterion: PathCriterion::Decisions, erase_loops: false });
+        trainer.set_path_config(PathConfig {
+            criterion: PathCriterion::Decisions,
+            erase_loops: false,
+        });
     }
     if let Some(path) = q.filter(|p| p.exists()) {
         let table = tabular::Table::read_file(path).map_err(|e| e.to_string())?;
-        trainer.load_knowledge(table).map_err(|e| format!("{}: {e}", path.display()))?;
+        trainer
+            .load_knowledge(table)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
         return Ok((trainer, None, true));
     }
     let mut ll = low_level(common, maze, common.seed)?;
     let wall = train(&mut trainer, ll.as_mut(), episodes)?;
     if let Some(path) = q {
-        trainer.knowledge_table().write_file(path, tabular::Format::Dense).map_err(|e| format!("{}: {e}", path.display()))?;
+        trainer
+            .knowledge_table()
+            .write_file(path, tabular::Format::Dense)
+            .map_err(|e| format!("{}: {e}", path.display()))?;
     }
     Ok((trainer, Some(wall), false))
 }
@@ -102,26 +122,48 @@ pub fn multi_goal_trainer(
 pub fn run(args: Args) -> CmdResult {
     let maze = load_maze(&args.maze)?;
     let world = World::new(&maze);
-    let route: Vec<usize> =
-        args.route.iter().map(|n| hierarchy::goal_index(&maze, n).map_err(|e| e.to_string())).collect::<Result<_, _>>()?;
+    let route: Vec<usize> = args
+        .route
+        .iter()
+        .map(|n| hierarchy::goal_index(&maze, n).map_err(|e| e.to_string()))
+        .collect::<Result<_, _>>()?;
     if route.len() < 2 {
         return Err("--route needs at least two goals".into());
     }
     let train_goal = match &args.train_goal {
         Some(n) => hierarchy::goal_index(&maze, n).map_err(|e| e.to_string())?,
-        None => maze.goal_index("gym").unwrap_or(maze.goals.len().saturating_sub(1)),
+        None => maze
+            .goal_index("gym")
+            .unwrap_or(maze.goals.len().saturating_sub(1)),
     };
-    let (trainer, wall, loaded) =
-        multi_goal_trainer(&args.common, &maze, &world, train_goal, args.episodes, args.q.as_deref(), args.thesis_paths)?;
-    let blocked_maze = maze.with_blocked(args.block.clone()).map_err(|e| e.to_string())?;
-    let mut ll = low_level(&args.common, &blocked_maze, args.common.seed.wrapping_add(1))?;
+    let (trainer, wall, loaded) = multi_goal_trainer(
+        &args.common,
+        &maze,
+        &world,
+        train_goal,
+        args.episodes,
+        args.q.as_deref(),
+        args.thesis_paths,
+    )?;
+    let blocked_maze = maze
+        .with_blocked(args.block.clone())
+        .map_err(|e| e.to_string())?;
+    let mut ll = low_level(
+        &args.common,
+        &blocked_maze,
+        args.common.seed.wrapping_add(1),
+    )?;
     ll.set_blocked(&args.block);
     let oracle = oracle(&args.common, &blocked_maze, &world)?;
     let planner = match args.planner {
         PlannerArg::Memorised => Planner::Memorised,
         PlannerArg::Graph => Planner::Graph,
     };
-    let cfg = TourConfig { planner, invert: !args.common.no_invert, ..TourConfig::default() };
+    let cfg = TourConfig {
+        planner,
+        invert: !args.common.no_invert,
+        ..TourConfig::default()
+    };
     let mut tour = Tour::new(&trainer, route, cfg, Some(oracle)).map_err(|e| e.to_string())?;
     let mut trails = Vec::new();
     ll.record_trail(args.svg.is_some());
@@ -138,7 +180,15 @@ pub fn run(args: Args) -> CmdResult {
         Planner::Graph => "graph",
     };
     if let Some(path) = &args.svg {
-        crate::hl_svg::tour_figure(path, &world, &report, &trails, ll.name(), planner_name, &args.block)?;
+        crate::hl_svg::tour_figure(
+            path,
+            &world,
+            &report,
+            &trails,
+            ll.name(),
+            planner_name,
+            &args.block,
+        )?;
     }
     let ratio = report.oracle_total_s.map(|o| report.total_time_s / o);
     let mut text = format!(
@@ -163,13 +213,19 @@ pub fn run(args: Args) -> CmdResult {
             l.oracle_time_s.map_or("-".into(), |o| format!("{o:.1}")),
             l.plan,
             l.path.join(" "),
-            if l.note.is_empty() { String::new() } else { format!("  ({})", l.note) }
+            if l.note.is_empty() {
+                String::new()
+            } else {
+                format!("  ({})", l.note)
+            }
         ));
     }
     text.push_str(&format!(
         "  total {:.1} s, oracle {}, ratio {}\n",
         report.total_time_s,
-        report.oracle_total_s.map_or("-".into(), |o| format!("{o:.1} s")),
+        report
+            .oracle_total_s
+            .map_or("-".into(), |o| format!("{o:.1} s")),
         ratio.map_or("-".into(), |r| format!("{r:.3}"))
     ));
     // One report builder for the CLI and the page (hierarchy::report).
@@ -182,5 +238,9 @@ pub fn run(args: Args) -> CmdResult {
         blocked: &args.block,
     };
     let json = hierarchy::report::tour_json(&trainer, &report, &ctx);
-    Ok(Report { json, text, status: 0 })
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }

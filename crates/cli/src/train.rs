@@ -6,7 +6,9 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use hierarchy::{HlConfig, LowLevel, Oracle, SimLowLevel, TopoConfig, TopologicalLowLevel, Trainer, World};
+use hierarchy::{
+    HlConfig, LowLevel, Oracle, SimLowLevel, TopoConfig, TopologicalLowLevel, Trainer, World,
+};
 use serde_json::Value;
 
 use crate::output::{CmdResult, Report};
@@ -89,12 +91,25 @@ pub fn load_maze(path: &Path) -> Result<maze::Maze, String> {
 }
 
 /// Builds the chosen low level for `maze` (`seed` seeds the simulator's noise and slip).
-pub fn low_level(common: &Common, maze: &maze::Maze, seed: u64) -> Result<Box<dyn LowLevel>, String> {
+pub fn low_level(
+    common: &Common,
+    maze: &maze::Maze,
+    seed: u64,
+) -> Result<Box<dyn LowLevel>, String> {
     match common.low_level {
-        LowLevelKind::Topo => Ok(Box::new(TopologicalLowLevel::new(maze, TopoConfig::default()))),
+        LowLevelKind::Topo => Ok(Box::new(TopologicalLowLevel::new(
+            maze,
+            TopoConfig::default(),
+        ))),
         LowLevelKind::Sim => {
             let skills = skills::Skills::load(&common.skills).map_err(|e| e.to_string())?;
-            Ok(Box::new(SimLowLevel::new(maze, skills, sim::SimConfig::default(), skills::DriverConfig::default(), seed)))
+            Ok(Box::new(SimLowLevel::new(
+                maze,
+                skills,
+                sim::SimConfig::default(),
+                skills::DriverConfig::default(),
+                seed,
+            )))
         }
     }
 }
@@ -108,7 +123,11 @@ pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<usize, String>
             "maze {:?} has {} goals; pick one with --goal ({})",
             maze.name,
             maze.goals.len(),
-            maze.goals.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", ")
+            maze.goals
+                .iter()
+                .map(|g| g.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", ")
         )),
     }
 }
@@ -162,8 +181,14 @@ pub fn run(args: Args) -> CmdResult {
     let world = World::new(&maze);
     let mut ll = low_level(&args.common, &maze, args.common.seed)?;
     let starts = world.start_states().to_vec();
-    let mut trainer =
-        Trainer::new(world.clone(), goal, starts, args.common.config(), args.common.seed).map_err(|e| e.to_string())?;
+    let mut trainer = Trainer::new(
+        world.clone(),
+        goal,
+        starts,
+        args.common.config(),
+        args.common.seed,
+    )
+    .map_err(|e| e.to_string())?;
     let wall_s = train(&mut trainer, ll.as_mut(), args.episodes)?;
     let oracle = oracle(&args.common, &maze, &world)?;
 
@@ -188,8 +213,16 @@ pub fn run(args: Args) -> CmdResult {
             row["start"].as_str().unwrap_or(""),
             row["reached"].as_bool().unwrap_or(false),
             row["time_s"].as_f64().unwrap_or(0.0),
-            row["oracle_time_s"].as_f64().map_or("-".into(), |o| format!("{o:.1}")),
-            row["path"].as_array().into_iter().flatten().filter_map(|p| p.as_str()).collect::<Vec<_>>().join(" ")
+            row["oracle_time_s"]
+                .as_f64()
+                .map_or("-".into(), |o| format!("{o:.1}")),
+            row["path"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(|p| p.as_str())
+                .collect::<Vec<_>>()
+                .join(" ")
         ));
     }
     let text = format!(
@@ -202,7 +235,11 @@ pub fn run(args: Args) -> CmdResult {
         wall_s,
         ll.name()
     );
-    Ok(Report { json, text, status: 0 })
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }
 
 /// `per_start` greedy runs from every start with their recorded trails (for the pictures).
@@ -231,5 +268,6 @@ pub fn config_json(c: &HlConfig) -> Value {
 
 /// Saves a Q table in the tabular file format.
 pub fn save_table(q: &tabular::Table, path: &Path) -> Result<(), String> {
-    q.write_file(path, tabular::Format::Dense).map_err(|e| format!("{}: {e}", path.display()))
+    q.write_file(path, tabular::Format::Dense)
+        .map_err(|e| format!("{}: {e}", path.display()))
 }

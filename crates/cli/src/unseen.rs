@@ -44,16 +44,24 @@ pub fn run(args: Args) -> CmdResult {
         .split_once(['x', 'X'])
         .and_then(|(w, h)| Some((w.trim().parse::<i32>().ok()?, h.trim().parse::<i32>().ok()?)))
         .filter(|(w, h)| maze::random::NODES.contains(w) && maze::random::NODES.contains(h))
-        .ok_or_else(|| format!("--nodes {}: expected WxH, each in {:?}", args.nodes, maze::random::NODES))?;
+        .ok_or_else(|| {
+            format!(
+                "--nodes {}: expected WxH, each in {:?}",
+                args.nodes,
+                maze::random::NODES
+            )
+        })?;
     let mut mazes = Vec::with_capacity(args.mazes);
     let mut seed = args.common.seed;
     while mazes.len() < args.mazes {
-        let (s, m) = maze::random::generate_from(seed, w, h, args.pitch).ok_or_else(|| format!("no valid {w}x{h} maze from seed {seed}"))?;
+        let (s, m) = maze::random::generate_from(seed, w, h, args.pitch)
+            .ok_or_else(|| format!("no valid {w}x{h} maze from seed {seed}"))?;
         mazes.push((s, m));
         seed = s + 1;
     }
     let bar = ProgressBar::new(mazes.len() as u64).with_style(
-        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} mazes {elapsed}").map_err(|e| e.to_string())?,
+        ProgressStyle::with_template("{prefix} [{bar:30}] {pos}/{len} mazes {elapsed}")
+            .map_err(|e| e.to_string())?,
     );
     bar.set_prefix("unseen");
     let t0 = Instant::now();
@@ -78,7 +86,9 @@ pub fn run(args: Args) -> CmdResult {
             r["episodes"],
             r["all_reached"],
             r["all_within_5pct"],
-            r["worst_ratio"].as_f64().map_or("-".into(), |x| format!("{x:.3}"))
+            r["worst_ratio"]
+                .as_f64()
+                .map_or("-".into(), |x| format!("{x:.3}"))
         ));
     }
     text.push_str(&format!(
@@ -91,18 +101,26 @@ pub fn run(args: Args) -> CmdResult {
         "nodes": [w, h], "pitch": args.pitch, "mazes": rows.len(), "all_reached": reached, "all_within_5pct": within,
         "wall_s": t0.elapsed().as_secs_f64(), "results": rows,
     });
-    Ok(Report { json, text, status: 0 })
+    Ok(Report {
+        json,
+        text,
+        status: 0,
+    })
 }
 
 /// Trains and judges one random maze; its row of the report.
 fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<Value, String> {
-    let common = Common { seed, ..args.common.clone() };
+    let common = Common {
+        seed,
+        ..args.common.clone()
+    };
     let world = World::new(m);
     let doors = m.topology().doors().len();
     let episodes = 300.max(args.episodes_per_door * doors);
     let mut ll = low_level(&common, m, seed)?;
     let starts = world.start_states().to_vec();
-    let mut trainer = Trainer::new(world.clone(), 0, starts, common.config(), seed).map_err(|e| e.to_string())?;
+    let mut trainer =
+        Trainer::new(world.clone(), 0, starts, common.config(), seed).map_err(|e| e.to_string())?;
     let wall_s = train(&mut trainer, ll.as_mut(), episodes)?;
     let oracle = oracle(&common, m, &world)?;
     let mut greedy = Vec::new();

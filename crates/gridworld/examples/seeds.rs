@@ -11,12 +11,22 @@ fn main() {
     let episodes = args.get(1).and_then(|a| a.parse().ok()).unwrap_or(500);
     let epsilon = args.get(2).and_then(|a| a.parse().ok()).unwrap_or(0.1);
     let initial_q = args.get(3).and_then(|a| a.parse().ok()).unwrap_or(0.0);
-    let goal_update = args.get(4).and_then(|a| GoalUpdate::parse(a)).unwrap_or_default();
+    let goal_update = args
+        .get(4)
+        .and_then(|a| GoalUpdate::parse(a))
+        .unwrap_or_default();
     for name in builtin_names() {
         let grid = builtin(name).expect("builtin maze");
         let (mut ratios, mut all, mut capped, mut ms) = (Vec::new(), 0, 0, 0.0);
         for seed in 1..=20 {
-            let config = Config { seed, episodes, epsilon, initial_q, goal_update, ..Config::default() };
+            let config = Config {
+                seed,
+                episodes,
+                epsilon,
+                initial_q,
+                goal_update,
+                ..Config::default()
+            };
             let t = std::time::Instant::now();
             let mut e = Experiment::new(grid.clone(), config);
             e.run();
@@ -31,7 +41,10 @@ fn main() {
         let good = ratios.iter().filter(|&&r| r >= 0.9).count();
         println!(
             "maze {name}: reached_all {all}/20, optimal_ratio min {:.3} median {:.3} mean {mean:.3} max {:.3}, ≥ 0.9 in {good}/20, capped {capped}, {:.2} ms/run",
-            ratios[0], ratios[10], ratios[19], ms / 20.0
+            ratios[0],
+            ratios[10],
+            ratios[19],
+            ms / 20.0
         );
     }
 }

@@ -35,14 +35,26 @@ pub struct Difficulty {
 pub fn difficulty(grid: &Grid) -> Difficulty {
     let dist = bfs_distances(grid);
     let starts = grid.start_cells();
-    let degree = |s: usize| Action::ALL.iter().filter(|&&a| grid.neighbour(s, a).is_some()).count();
+    let degree = |s: usize| {
+        Action::ALL
+            .iter()
+            .filter(|&&a| grid.neighbour(s, a).is_some())
+            .count()
+    };
     let total: u64 = starts.iter().map(|&s| dist[s].unwrap_or(0) as u64).sum();
     // Every free cell (the goal too) counts each of its moves once; each edge twice.
-    let ends: usize = (0..grid.states()).filter(|&s| grid.is_free(s)).map(degree).sum();
+    let ends: usize = (0..grid.states())
+        .filter(|&s| grid.is_free(s))
+        .map(degree)
+        .sum();
     let vertices = starts.len() + 1;
     Difficulty {
         free_cells: starts.len(),
-        mean_distance: if starts.is_empty() { 0.0 } else { total as f64 / starts.len() as f64 },
+        mean_distance: if starts.is_empty() {
+            0.0
+        } else {
+            total as f64 / starts.len() as f64
+        },
         longest_path: starts.iter().filter_map(|&s| dist[s]).max().unwrap_or(0),
         dead_ends: starts.iter().filter(|&&s| degree(s) == 1).count(),
         loops: (ends / 2 + 1).saturating_sub(vertices),

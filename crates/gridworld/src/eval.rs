@@ -91,8 +91,16 @@ pub fn evaluate(grid: &Grid, table: &Table) -> Evaluation {
         reached,
         reached_all: reached == cells,
         optimal,
-        optimal_ratio: if cells == 0 { 1.0 } else { optimal as f64 / cells as f64 },
-        mean_excess_steps: if reached == 0 { 0.0 } else { excess as f64 / reached as f64 },
+        optimal_ratio: if cells == 0 {
+            1.0
+        } else {
+            optimal as f64 / cells as f64
+        },
+        mean_excess_steps: if reached == 0 {
+            0.0
+        } else {
+            excess as f64 / reached as f64
+        },
         greedy_lengths: greedy,
         shortest_lengths: shortest,
     }

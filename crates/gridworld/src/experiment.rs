@@ -152,9 +152,15 @@ impl Config {
     /// named in the error.
     pub fn check(&self) -> Result<(), ConfigError> {
         let unit = |name, value: f32, open_low: bool| {
-            let ok = value.is_finite() && value <= 1.0 && if open_low { value > 0.0 } else { value >= 0.0 };
+            let ok = value.is_finite()
+                && value <= 1.0
+                && if open_low { value > 0.0 } else { value >= 0.0 };
             let range = if open_low { "(0, 1]" } else { "[0, 1]" };
-            if ok { Ok(()) } else { Err(ConfigError::OutOfRange { name, range, value }) }
+            if ok {
+                Ok(())
+            } else {
+                Err(ConfigError::OutOfRange { name, range, value })
+            }
         };
         unit("alpha", self.alpha, true)?;
         unit("gamma", self.gamma, false)?;
@@ -163,10 +169,16 @@ impl Config {
             return Err(ConfigError::Zero { name: "episodes" });
         }
         if self.max_steps_per_episode == 0 {
-            return Err(ConfigError::Zero { name: "max_steps_per_episode" });
+            return Err(ConfigError::Zero {
+                name: "max_steps_per_episode",
+            });
         }
         if !self.initial_q.is_finite() {
-            return Err(ConfigError::OutOfRange { name: "initial_q", range: "(−∞, ∞)", value: self.initial_q });
+            return Err(ConfigError::OutOfRange {
+                name: "initial_q",
+                range: "(−∞, ∞)",
+                value: self.initial_q,
+            });
         }
         Ok(())
     }
@@ -452,9 +464,7 @@ impl Experiment {
             .map(|s| match self.grid.cell(s) {
                 crate::Cell::Obstacle => '#',
                 crate::Cell::Goal => 'G',
-                crate::Cell::Free => {
-                    crate::Action::from_index(self.table.best_action(s)).letter()
-                }
+                crate::Cell::Free => crate::Action::from_index(self.table.best_action(s)).letter(),
             })
             .collect()
     }

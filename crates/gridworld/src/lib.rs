@@ -21,7 +21,9 @@ mod grid;
 
 pub use difficulty::{Difficulty, difficulty};
 pub use eval::{Evaluation, bfs_distances, evaluate, greedy_path};
-pub use experiment::{Config, ConfigError, EpisodeEnd, Experiment, GoalUpdate, Rewards, StartRotation, StepEvent};
+pub use experiment::{
+    Config, ConfigError, EpisodeEnd, Experiment, GoalUpdate, Rewards, StartRotation, StepEvent,
+};
 pub use grid::{ACTIONS, Action, Cell, Grid, GridError, Move, builtin, builtin_names};
 
 #[cfg(test)]

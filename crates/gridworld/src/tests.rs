@@ -11,17 +11,28 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 fn invalid_grids_are_refused_naming_the_cell() {
     #[track_caller]
     fn check(rows: &[&str], expect: &str) {
-        let err = Grid::from_rows("t.json", "t", rows).expect_err(expect).to_string();
+        let err = Grid::from_rows("t.json", "t", rows)
+            .expect_err(expect)
+            .to_string();
         assert!(err.contains(expect), "expected {expect:?} in {err:?}");
         assert!(err.starts_with("t.json: "), "{err}");
     }
     check(&[], "\"rows\" is empty");
     check(&["", ""], "row 0 is empty");
     check(&["..G", "...", ".."], "row 2 has 2 characters, row 0 has 3");
-    check(&["..G", ".x."], "unexpected character 'x' at (col 1, row 1)");
+    check(
+        &["..G", ".x."],
+        "unexpected character 'x' at (col 1, row 1)",
+    );
     check(&["...", "..."], "no goal");
-    check(&["G..", "..G"], "second goal at (col 2, row 1); the first is at (col 0, row 0)");
-    check(&["G.#.", "..#."], "free cell (col 3, row 0) cannot reach the goal at (col 0, row 0)");
+    check(
+        &["G..", "..G"],
+        "second goal at (col 2, row 1); the first is at (col 0, row 0)",
+    );
+    check(
+        &["G.#.", "..#."],
+        "free cell (col 3, row 0) cannot reach the goal at (col 0, row 0)",
+    );
     let wide = ".".repeat(33) + "G";
     check(&[wide.as_str()], "at most 32×32");
 }
@@ -30,21 +41,39 @@ fn invalid_grids_are_refused_naming_the_cell() {
 fn grid_json_is_checked() {
     #[track_caller]
     fn check(text: &str, expect: &str) {
-        let err = Grid::from_json("g.json", text).expect_err(expect).to_string();
+        let err = Grid::from_json("g.json", text)
+            .expect_err(expect)
+            .to_string();
         assert!(err.contains(expect), "expected {expect:?} in {err:?}");
     }
     check("{", "g.json: EOF while parsing");
-    check(r#"{"name": "x", "rows": ["G"], "goal": 1}"#, "unknown field `goal`");
+    check(
+        r#"{"name": "x", "rows": ["G"], "goal": 1}"#,
+        "unknown field `goal`",
+    );
     check(r#"{"rows": ["G"]}"#, "missing field `name`");
-    check(r##"{"name": "x", "rows": [".#", "#G"]}"##, "free cell (col 0, row 0)");
+    check(
+        r##"{"name": "x", "rows": [".#", "#G"]}"##,
+        "free cell (col 0, row 0)",
+    );
     let ok = Grid::from_json("g.json", r#"{"name": "x", "rows": ["..", ".G"]}"#);
-    assert_eq!(ok.map(|g| (g.name().to_owned(), g.goal())), Ok(("x".to_owned(), 3)));
+    assert_eq!(
+        ok.map(|g| (g.name().to_owned(), g.goal())),
+        Ok(("x".to_owned(), 3))
+    );
 }
 
 #[test]
 fn difficulty_counts_distances_dead_ends_and_loops() {
     #[track_caller]
-    fn check(rows: &[&str], free: usize, total_distance: u32, longest: u32, dead_ends: usize, loops: usize) {
+    fn check(
+        rows: &[&str],
+        free: usize,
+        total_distance: u32,
+        longest: u32,
+        dead_ends: usize,
+        loops: usize,
+    ) {
         let grid = Grid::from_rows("t", "t", rows).expect("valid");
         let d = difficulty(&grid);
         let mean = total_distance as f64 / free as f64;
@@ -53,7 +82,11 @@ fn difficulty_counts_distances_dead_ends_and_loops() {
             (free, longest, dead_ends, loops),
             "{rows:?}"
         );
-        assert!((d.mean_distance - mean).abs() < 1e-12, "{rows:?}: mean {} ≠ {mean}", d.mean_distance);
+        assert!(
+            (d.mean_distance - mean).abs() < 1e-12,
+            "{rows:?}: mean {} ≠ {mean}",
+            d.mean_distance
+        );
     }
     // A ring of eight cells round one obstacle: distances 1, 1, 2, 2, 3, 3, 4; one loop.
     check(&["...", ".#.", "..G"], 7, 16, 4, 0, 1);
@@ -83,12 +116,24 @@ fn builtin_mazes_are_ten_by_ten_and_rise_in_difficulty() {
         .collect();
     for w in figures.windows(2) {
         let ((a, x), (b, y)) = (w[0], w[1]);
-        assert!(x.mean_distance < y.mean_distance, "mean distance {a} {x:?} vs {b} {y:?}");
-        assert!(x.longest_path < y.longest_path, "longest path {a} {x:?} vs {b} {y:?}");
-        assert!(x.dead_ends <= y.dead_ends, "dead ends {a} {x:?} vs {b} {y:?}");
+        assert!(
+            x.mean_distance < y.mean_distance,
+            "mean distance {a} {x:?} vs {b} {y:?}"
+        );
+        assert!(
+            x.longest_path < y.longest_path,
+            "longest path {a} {x:?} vs {b} {y:?}"
+        );
+        assert!(
+            x.dead_ends <= y.dead_ends,
+            "dead ends {a} {x:?} vs {b} {y:?}"
+        );
     }
     let (a, b) = (figures[0].1, figures[1].1);
-    assert!(a.free_cells < b.free_cells && a.loops < b.loops, "A {a:?} vs B {b:?}");
+    assert!(
+        a.free_cells < b.free_cells && a.loops < b.loops,
+        "A {a:?} vs B {b:?}"
+    );
     assert!(builtin("a").is_some() && builtin("E").is_none());
 }
 
@@ -97,7 +142,11 @@ fn moves_bump_on_obstacles_and_borders() {
     let grid = Grid::from_rows("t", "t", &[".#", ".G"]).expect("valid");
     #[track_caller]
     fn check(grid: &Grid, s: usize, a: Action, to: usize, bumped: bool, goal: bool) {
-        assert_eq!(grid.step(s, a as usize), Move { to, bumped, goal }, "{s} {a:?}");
+        assert_eq!(
+            grid.step(s, a as usize),
+            Move { to, bumped, goal },
+            "{s} {a:?}"
+        );
     }
     check(&grid, 0, Action::N, 0, true, false);
     check(&grid, 0, Action::W, 0, true, false);
@@ -117,7 +166,9 @@ fn starts_rotate_through_every_free_cell_before_repeating() {
     let mut rng = Pcg32::seed_from_u64(4);
     let mut rounds = Vec::new();
     for _ in 0..5 {
-        let mut round: Vec<usize> = (0..cells.len()).map(|_| rotation.next(&mut rng, 0)).collect();
+        let mut round: Vec<usize> = (0..cells.len())
+            .map(|_| rotation.next(&mut rng, 0))
+            .collect();
         rounds.push(round.clone());
         round.sort_unstable();
         assert_eq!(round, cells);
@@ -130,7 +181,10 @@ fn starts_rotate_through_every_free_cell_before_repeating() {
 #[test]
 fn experiment_starts_follow_the_rotation_and_bookkeeping_adds_up() {
     let grid = builtin("B").expect("maze B");
-    let config = Config { episodes: 200, ..Config::default() };
+    let config = Config {
+        episodes: 200,
+        ..Config::default()
+    };
     let mut e = Experiment::new(grid.clone(), config);
     e.run();
     let n = grid.start_cells().len();
@@ -140,7 +194,11 @@ fn experiment_starts_follow_the_rotation_and_bookkeeping_adds_up() {
         let mut seen = round.to_vec();
         seen.sort_unstable();
         seen.dedup();
-        assert_eq!(seen.len(), round.len(), "round {k} repeats a start before all were used");
+        assert_eq!(
+            seen.len(),
+            round.len(),
+            "round {k} repeats a start before all were used"
+        );
     }
     let mut first: Vec<usize> = starts[..n].to_vec();
     first.sort_unstable();
@@ -162,7 +220,10 @@ fn experiment_starts_follow_the_rotation_and_bookkeeping_adds_up() {
 #[test]
 fn stepwise_and_batch_runs_agree() {
     let grid = builtin("A").expect("maze A");
-    let config = Config { episodes: 50, ..Config::default() };
+    let config = Config {
+        episodes: 50,
+        ..Config::default()
+    };
     let mut batch = Experiment::new(grid.clone(), config);
     batch.run();
     let mut stepwise = Experiment::new(grid, config);
@@ -177,7 +238,11 @@ fn stepwise_and_batch_runs_agree() {
 #[test]
 fn capped_episodes_are_counted() {
     let grid = builtin("D").expect("maze D");
-    let config = Config { episodes: 20, max_steps_per_episode: 5, ..Config::default() };
+    let config = Config {
+        episodes: 20,
+        max_steps_per_episode: 5,
+        ..Config::default()
+    };
     let mut e = Experiment::new(grid, config);
     e.run();
     assert!(e.capped_episodes() > 0);
@@ -186,18 +251,25 @@ fn capped_episodes_are_counted() {
 
 #[test]
 fn learned_policy_on_a_small_grid_matches_breadth_first_search() {
-    let grid = Grid::from_rows(
-        "small",
-        "small",
-        &["...#.", ".#...", ".#.#.", "...#G"],
-    )
-    .expect("valid");
-    let mut e = Experiment::new(grid.clone(), Config { episodes: 300, ..Config::default() });
+    let grid =
+        Grid::from_rows("small", "small", &["...#.", ".#...", ".#.#.", "...#G"]).expect("valid");
+    let mut e = Experiment::new(
+        grid.clone(),
+        Config {
+            episodes: 300,
+            ..Config::default()
+        },
+    );
     e.run();
     let eval = evaluate(&grid, e.table());
     let shortest = bfs_distances(&grid);
     for s in grid.start_cells() {
-        assert_eq!(eval.greedy_lengths[s], shortest[s], "cell {:?}", grid.cell_of(s));
+        assert_eq!(
+            eval.greedy_lengths[s],
+            shortest[s],
+            "cell {:?}",
+            grid.cell_of(s)
+        );
     }
     assert!(eval.reached_all);
     assert_eq!(eval.optimal_ratio, 1.0);
@@ -230,7 +302,9 @@ fn any_shortest_path_counts_as_optimal() {
     #[track_caller]
     fn check(grid: &Grid, first: Action, optimal: bool) {
         let mut t = tabular::Table::new(grid.states(), ACTIONS);
-        let best = |t: &mut tabular::Table, col, row, a: Action| t.set(grid.state(col, row), a as usize, 1.0);
+        let best = |t: &mut tabular::Table, col, row, a: Action| {
+            t.set(grid.state(col, row), a as usize, 1.0)
+        };
         best(&mut t, 0, 0, first);
         best(&mut t, 1, 0, Action::S);
         best(&mut t, 0, 1, Action::E);
@@ -239,7 +313,11 @@ fn any_shortest_path_counts_as_optimal() {
         let e = evaluate(grid, &t);
         let (len, shortest) = (e.greedy_lengths[s], e.shortest_lengths[s]);
         assert_eq!(len, greedy_path(grid, &t, s));
-        assert_eq!(len == shortest, optimal, "{first:?}: greedy {len:?}, shortest {shortest:?}");
+        assert_eq!(
+            len == shortest,
+            optimal,
+            "{first:?}: greedy {len:?}, shortest {shortest:?}"
+        );
     }
     check(&grid, Action::E, true);
     check(&grid, Action::S, true);
@@ -271,9 +349,18 @@ fn defaults_learn_every_builtin_maze_over_seeds() {
     fn check(grid: &Grid, config: Config, need_all: bool, min_ratio: f64, max_excess: f64) {
         let name = grid.name();
         let (all, ratio, excess) = over_seeds(grid, config);
-        assert!(all || !need_all, "maze {name}: some seed does not reach the goal from every cell");
-        assert!(ratio >= min_ratio, "maze {name}: mean optimal ratio {ratio:.3} < {min_ratio}");
-        assert!(excess <= max_excess, "maze {name}: mean excess {excess:.3} > {max_excess}");
+        assert!(
+            all || !need_all,
+            "maze {name}: some seed does not reach the goal from every cell"
+        );
+        assert!(
+            ratio >= min_ratio,
+            "maze {name}: mean optimal ratio {ratio:.3} < {min_ratio}"
+        );
+        assert!(
+            excess <= max_excess,
+            "maze {name}: mean excess {excess:.3} > {max_excess}"
+        );
     }
     let d = Config::default();
     for name in builtin_names() {
@@ -289,7 +376,11 @@ fn defaults_learn_every_builtin_maze_over_seeds() {
     // and stays. Slower learning shows the cause: with α = 0.1 the room's greedy paths
     // are shortest far more often, but after 500 episodes a few far cells of some seeds
     // still loop.
-    let room = Grid::from_json("room.json", include_str!("../../../mazes/gridworld/room.json")).expect("room");
+    let room = Grid::from_json(
+        "room.json",
+        include_str!("../../../mazes/gridworld/room.json"),
+    )
+    .expect("room");
     check(&room, Config { alpha: 0.1, ..d }, false, 0.9, 0.2);
 }
 
@@ -303,7 +394,10 @@ fn learning_shortens_episodes() {
         let s = e.steps_per_episode();
         let first: u32 = s[..100].iter().sum();
         let last: u32 = s[s.len() - 100..].iter().sum();
-        assert!(last * 2 < first, "maze {name}: first 100 episodes {first} steps, last 100 {last}");
+        assert!(
+            last * 2 < first,
+            "maze {name}: first 100 episodes {first} steps, last 100 {last}"
+        );
     }
 }
 
@@ -315,27 +409,52 @@ fn the_goal_is_backed_up_as_algorithm_3_line_9_says() {
     #[track_caller]
     fn check(goal_update: GoalUpdate, episodes: usize) {
         let grid = Grid::from_rows("t", "t", &["G."]).expect("valid");
-        let config = Config { episodes, goal_update, ..Config::default() };
+        let config = Config {
+            episodes,
+            goal_update,
+            ..Config::default()
+        };
         let mut e = Experiment::new(grid, config);
         e.run();
-        let (a, g, r) = (config.alpha as f64, config.gamma as f64, config.rewards.goal as f64);
+        let (a, g, r) = (
+            config.alpha as f64,
+            config.gamma as f64,
+            config.rewards.goal as f64,
+        );
         let mut q = 0.0;
         for k in 0..episodes {
-            let future = if goal_update == GoalUpdate::Row && k > 0 { g * r } else { 0.0 };
+            let future = if goal_update == GoalUpdate::Row && k > 0 {
+                g * r
+            } else {
+                0.0
+            };
             q += a * (r + future - q);
         }
         let got = e.table().get(1, Action::W as usize) as f64;
-        assert!((got - q).abs() < 1e-3, "{goal_update:?} after {episodes}: Q(1, W) {got}, expected {q}");
+        assert!(
+            (got - q).abs() < 1e-3,
+            "{goal_update:?} after {episodes}: Q(1, W) {got}, expected {q}"
+        );
         let row = e.table().row(0).to_vec();
-        let want = if goal_update == GoalUpdate::Row { r as f32 } else { 0.0 };
-        assert!(row.iter().all(|&v| v == want), "{goal_update:?}: goal row {row:?}");
+        let want = if goal_update == GoalUpdate::Row {
+            r as f32
+        } else {
+            0.0
+        };
+        assert!(
+            row.iter().all(|&v| v == want),
+            "{goal_update:?}: goal row {row:?}"
+        );
     }
     for n in [1, 2, 5, 40] {
         check(GoalUpdate::Row, n);
         check(GoalUpdate::Terminal, n);
     }
     assert_eq!(GoalUpdate::parse("row"), Some(GoalUpdate::Row));
-    assert_eq!(GoalUpdate::parse(GoalUpdate::Terminal.name()), Some(GoalUpdate::Terminal));
+    assert_eq!(
+        GoalUpdate::parse(GoalUpdate::Terminal.name()),
+        Some(GoalUpdate::Terminal)
+    );
     assert_eq!(GoalUpdate::parse("goal"), None);
 }
 
@@ -354,15 +473,69 @@ fn configs_out_of_range_are_refused_naming_the_field() {
     }
     let d = Config::default();
     check(d, None);
-    check(Config { alpha: 1.0, gamma: 0.0, epsilon: 1.0, ..d }, None);
-    check(Config { epsilon: 0.0, gamma: 1.0, ..d }, None);
-    check(Config { alpha: 0.0, ..d }, Some("alpha must be a number in (0, 1], got 0"));
-    check(Config { alpha: 1.5, ..d }, Some("alpha must be a number in (0, 1], got 1.5"));
-    check(Config { alpha: f32::NAN, ..d }, Some("alpha must be a number in (0, 1], got NaN"));
-    check(Config { gamma: -0.1, ..d }, Some("gamma must be a number in [0, 1], got -0.1"));
-    check(Config { gamma: f32::INFINITY, ..d }, Some("gamma must be a number in [0, 1], got inf"));
-    check(Config { epsilon: 1.01, ..d }, Some("epsilon must be a number in [0, 1]"));
-    check(Config { episodes: 0, ..d }, Some("episodes must be at least 1"));
-    check(Config { max_steps_per_episode: 0, ..d }, Some("max_steps_per_episode must be at least 1"));
-    check(Config { initial_q: f32::NAN, ..d }, Some("initial_q must be a number"));
+    check(
+        Config {
+            alpha: 1.0,
+            gamma: 0.0,
+            epsilon: 1.0,
+            ..d
+        },
+        None,
+    );
+    check(
+        Config {
+            epsilon: 0.0,
+            gamma: 1.0,
+            ..d
+        },
+        None,
+    );
+    check(
+        Config { alpha: 0.0, ..d },
+        Some("alpha must be a number in (0, 1], got 0"),
+    );
+    check(
+        Config { alpha: 1.5, ..d },
+        Some("alpha must be a number in (0, 1], got 1.5"),
+    );
+    check(
+        Config {
+            alpha: f32::NAN,
+            ..d
+        },
+        Some("alpha must be a number in (0, 1], got NaN"),
+    );
+    check(
+        Config { gamma: -0.1, ..d },
+        Some("gamma must be a number in [0, 1], got -0.1"),
+    );
+    check(
+        Config {
+            gamma: f32::INFINITY,
+            ..d
+        },
+        Some("gamma must be a number in [0, 1], got inf"),
+    );
+    check(
+        Config { epsilon: 1.01, ..d },
+        Some("epsilon must be a number in [0, 1]"),
+    );
+    check(
+        Config { episodes: 0, ..d },
+        Some("episodes must be at least 1"),
+    );
+    check(
+        Config {
+            max_steps_per_episode: 0,
+            ..d
+        },
+        Some("max_steps_per_episode must be at least 1"),
+    );
+    check(
+        Config {
+            initial_q: f32::NAN,
+            ..d
+        },
+        Some("initial_q must be a number"),
+    );
 }

@@ -8,7 +8,13 @@ fn main() {
     let maze = maze::Maze::load(std::path::Path::new(&args[1])).expect("maze");
     let skills = skills::Skills::load(std::path::Path::new(&args[2])).expect("skills");
     let world = World::new(&maze);
-    let mut ll = SimLowLevel::new(&maze, skills, sim::SimConfig::default(), skills::DriverConfig::default(), 1);
+    let mut ll = SimLowLevel::new(
+        &maze,
+        skills,
+        sim::SimConfig::default(),
+        skills::DriverConfig::default(),
+        1,
+    );
     let (mut ok, mut bad) = (0, 0);
     for s in 0..world.len() {
         for a in 0..2 {
@@ -28,7 +34,11 @@ fn main() {
                 }
             };
             let good = next == Some(t.next);
-            if good { ok += 1 } else { bad += 1 }
+            if good {
+                ok += 1
+            } else {
+                bad += 1
+            }
             println!(
                 "{:>10} {:<8} -> {:<10} {:6.1} s  (topology {:<10} {:4.1} m) {}",
                 world.label(s),

@@ -16,10 +16,10 @@ use maze::Cell;
 use serde::Serialize;
 use tabular::Table;
 
+use crate::HierError;
 use crate::lowlevel::LowLevel;
 use crate::train::{GreedyRun, Trainer};
 use crate::world::World;
-use crate::HierError;
 
 /// The blocked-door memory: state-actions found blocked and not yet seen open and
 /// preferred again, each with the states the robot came through on the way to it
@@ -86,13 +86,20 @@ impl BlockedMemory {
             if let Some(p) = v.iter().position(|&(y, _)| y == s) {
                 v.truncate(p);
             }
-            self.entries.push(BlockedDoor { state: s, action: a, via: v, open_seen: false });
+            self.entries.push(BlockedDoor {
+                state: s,
+                action: a,
+                via: v,
+                open_seen: false,
+            });
         }
     }
 
     /// Whether exploration is kept at state `s` (a blocked state or one on its way).
     pub fn contains_state(&self, s: usize) -> bool {
-        self.entries.iter().any(|e| e.state == s || e.via.iter().any(|&(x, _)| x == s))
+        self.entries
+            .iter()
+            .any(|e| e.state == s || e.via.iter().any(|&(x, _)| x == s))
     }
 
     /// Whether `(s, a)` is in memory.
@@ -118,12 +125,17 @@ impl BlockedMemory {
         let done: Vec<(usize, usize)> = self
             .entries
             .iter()
-            .filter(|e| e.open_seen && q.best_action(e.state) == e.action && e.via.iter().all(|&(x, b)| q.best_action(x) == b))
+            .filter(|e| {
+                e.open_seen
+                    && q.best_action(e.state) == e.action
+                    && e.via.iter().all(|&(x, b)| q.best_action(x) == b)
+            })
             .map(|e| (e.state, e.action))
             .collect();
         for (s, a) in done {
             let corridor = world.same_corridor(s, a);
-            self.entries.retain(|e| !corridor.contains(&(e.state, e.action)));
+            self.entries
+                .retain(|e| !corridor.contains(&(e.state, e.action)));
         }
     }
 
@@ -139,7 +151,16 @@ impl BlockedMemory {
             .map(|e| BlockedEntry {
                 state: world.label(e.state).to_string(),
                 action: world.actions(e.state)[e.action].name().to_string(),
-                via: e.via.iter().map(|&(x, b)| [world.label(x).to_string(), world.actions(x)[b].name().to_string()]).collect(),
+                via: e
+                    .via
+                    .iter()
+                    .map(|&(x, b)| {
+                        [
+                            world.label(x).to_string(),
+                            world.actions(x)[b].name().to_string(),
+                        ]
+                    })
+                    .collect(),
                 open_seen: e.open_seen,
             })
             .collect()
@@ -158,20 +179,35 @@ impl BlockedMemory {
 
     /// Reads a memory file's text (`source` names it in errors).
     pub fn from_json(world: &World, source: &str, text: &str) -> Result<BlockedMemory, HierError> {
-        let bad = |why: String| HierError::Memory { path: source.to_string(), why };
+        let bad = |why: String| HierError::Memory {
+            path: source.to_string(),
+            why,
+        };
         let file: MemoryFile = serde_json::from_str(text).map_err(|e| bad(e.to_string()))?;
         if file.format != FORMAT || file.version != 1 {
             return Err(bad(format!("not a {FORMAT} version 1 file")));
         }
         if file.maze != world.maze().name {
-            return Err(bad(format!("the memory is of maze {:?}, not {:?}", file.maze, world.maze().name)));
+            return Err(bad(format!(
+                "the memory is of maze {:?}, not {:?}",
+                file.maze,
+                world.maze().name
+            )));
         }
         let mut memory = BlockedMemory::default();
         let find = |label: &str| {
-            world.states().iter().position(|x| x.label == label).ok_or_else(|| bad(format!("no state {label:?} in this maze")))
+            world
+                .states()
+                .iter()
+                .position(|x| x.label == label)
+                .ok_or_else(|| bad(format!("no state {label:?} in this maze")))
         };
         let act = |s: usize, name: &str| {
-            world.actions(s).iter().position(|x| x.name() == name).ok_or_else(|| bad(format!("state {} has no action {name:?}", world.label(s))))
+            world
+                .actions(s)
+                .iter()
+                .position(|x| x.name() == name)
+                .ok_or_else(|| bad(format!("state {} has no action {name:?}", world.label(s))))
         };
         for e in &file.blocked {
             let s = find(&e.state)?;
@@ -180,7 +216,11 @@ impl BlockedMemory {
                 .iter()
                 .position(|x| x.name() == e.action)
                 .ok_or_else(|| bad(format!("state {} has no action {:?}", e.state, e.action)))?;
-            let via = e.via.iter().map(|[v, b]| find(v).and_then(|x| Ok((x, act(x, b)?)))).collect::<Result<Vec<_>, _>>()?;
+            let via = e
+                .via
+                .iter()
+                .map(|[v, b]| find(v).and_then(|x| Ok((x, act(x, b)?))))
+                .collect::<Result<Vec<_>, _>>()?;
             memory.insert(world, s, a, &via);
             if let Some(last) = memory.entries.last_mut() {
                 last.open_seen = e.open_seen;
@@ -194,7 +234,10 @@ impl BlockedMemory {
         match std::fs::read_to_string(path) {
             Ok(text) => BlockedMemory::from_json(world, &path.display().to_string(), &text),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(BlockedMemory::default()),
-            Err(e) => Err(HierError::Io { path: path.display().to_string(), source: e }),
+            Err(e) => Err(HierError::Io {
+                path: path.display().to_string(),
+                source: e,
+            }),
         }
     }
 
@@ -206,7 +249,10 @@ impl BlockedMemory {
 
 /// Writes `text` to `path` through a temporary file and a rename.
 pub fn write_atomic(path: &Path, text: &str) -> Result<(), HierError> {
-    let io = |e: std::io::Error| HierError::Io { path: path.display().to_string(), source: e };
+    let io = |e: std::io::Error| HierError::Io {
+        path: path.display().to_string(),
+        source: e,
+    };
     let mut tmp = path.as_os_str().to_owned();
     tmp.push(".tmp");
     let tmp = std::path::PathBuf::from(tmp);
@@ -225,7 +271,10 @@ pub struct DynamicConfig {
 
 impl Default for DynamicConfig {
     fn default() -> DynamicConfig {
-        DynamicConfig { max_blocked_episodes: 50, max_reopen_episodes: 500 }
+        DynamicConfig {
+            max_blocked_episodes: 50,
+            max_reopen_episodes: 500,
+        }
     }
 }
 
@@ -278,13 +327,19 @@ pub struct DynamicReport {
 
 /// Whether a route ran into a block somewhere (came back to a junction it had just left).
 pub fn hits_block(world: &World, states: &[usize]) -> bool {
-    states.windows(2).any(|w| (0..2).any(|a| world.is_blocked_return(w[0], a, w[1])))
+    states
+        .windows(2)
+        .any(|w| (0..2).any(|a| world.is_blocked_return(w[0], a, w[1])))
 }
 
 /// Whether any corridor driven on the route `states` passes through one of `block`.
 pub fn route_crosses(world: &World, states: &[usize], block: &[Cell]) -> bool {
     states.windows(2).any(|w| {
-        (0..2).any(|a| world.truth(w[0], a).is_some_and(|t| t.next == w[1] && t.cells.iter().any(|c| block.contains(c))))
+        (0..2).any(|a| {
+            world
+                .truth(w[0], a)
+                .is_some_and(|t| t.next == w[1] && t.cells.iter().any(|c| block.contains(c)))
+        })
     })
 }
 
@@ -371,5 +426,10 @@ pub fn run_dynamic(
         memory: trainer.blocked.labelled(trainer.world()),
     };
     trainer.config_mut().epsilon = epsilon;
-    Ok(DynamicReport { before, block_on_route, blocked, reopened })
+    Ok(DynamicReport {
+        before,
+        block_on_route,
+        blocked,
+        reopened,
+    })
 }

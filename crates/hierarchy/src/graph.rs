@@ -22,7 +22,12 @@ pub struct GraphEdge {
 
 /// Seconds to reach any of `targets` from every state, over `edges[s][a]`; `∞` where no
 /// route exists. Small graphs: O(n²) without a heap.
-pub fn time_to(n: usize, edges: &[[Option<GraphEdge>; 2]], targets: &[usize], blocked: &BTreeSet<(usize, usize)>) -> Vec<f32> {
+pub fn time_to(
+    n: usize,
+    edges: &[[Option<GraphEdge>; 2]],
+    targets: &[usize],
+    blocked: &BTreeSet<(usize, usize)>,
+) -> Vec<f32> {
     let mut dist = vec![f32::INFINITY; n];
     let mut done = vec![false; n];
     for &t in targets {
@@ -46,12 +51,14 @@ pub fn time_to(n: usize, edges: &[[Option<GraphEdge>; 2]], targets: &[usize], bl
             }
             for (a, e) in row.iter().enumerate() {
                 if let Some(e) = e
-                    && e.next == u && !blocked.contains(&(s, a)) {
-                        let d = dist[u] + e.time_s;
-                        if d < dist[s] {
-                            dist[s] = d;
-                        }
+                    && e.next == u
+                    && !blocked.contains(&(s, a))
+                {
+                    let d = dist[u] + e.time_s;
+                    if d < dist[s] {
+                        dist[s] = d;
                     }
+                }
             }
         }
     }
@@ -59,7 +66,12 @@ pub fn time_to(n: usize, edges: &[[Option<GraphEdge>; 2]], targets: &[usize], bl
 }
 
 /// The best action in `s` given the times-to-go `dist` (`None` if no route).
-pub fn best_action(edges: &[[Option<GraphEdge>; 2]], dist: &[f32], s: usize, blocked: &BTreeSet<(usize, usize)>) -> Option<usize> {
+pub fn best_action(
+    edges: &[[Option<GraphEdge>; 2]],
+    dist: &[f32],
+    s: usize,
+    blocked: &BTreeSet<(usize, usize)>,
+) -> Option<usize> {
     let mut best: Option<(usize, f32)> = None;
     for (a, e) in edges.get(s)?.iter().enumerate() {
         if let Some(e) = e {
@@ -89,7 +101,12 @@ impl ExperienceGraph {
     /// An empty graph over `world`'s states; `invert_s` estimates the 180° turn until one
     /// is measured.
     pub fn new(world: &World, invert_s: f32) -> ExperienceGraph {
-        ExperienceGraph { edges: vec![[None, None]; world.len()], invert_s, inverts: 0, blocked: BTreeSet::new() }
+        ExperienceGraph {
+            edges: vec![[None, None]; world.len()],
+            invert_s,
+            inverts: 0,
+            blocked: BTreeSet::new(),
+        }
     }
 
     /// The edges, per state and action.
@@ -119,7 +136,9 @@ impl ExperienceGraph {
     }
 
     fn record(&mut self, s: usize, a: usize, next: usize, time_s: f32, driven: bool) {
-        let Some(slot) = self.edges.get_mut(s).and_then(|r| r.get_mut(a)) else { return };
+        let Some(slot) = self.edges.get_mut(s).and_then(|r| r.get_mut(a)) else {
+            return;
+        };
         match slot {
             Some(e) if driven && e.count > 0 => {
                 if e.next == next {
@@ -128,7 +147,13 @@ impl ExperienceGraph {
                 }
             }
             Some(_) if !driven => {}
-            _ => *slot = Some(GraphEdge { next, time_s, count: u32::from(driven) }),
+            _ => {
+                *slot = Some(GraphEdge {
+                    next,
+                    time_s,
+                    count: u32::from(driven),
+                })
+            }
         }
     }
 
@@ -137,9 +162,14 @@ impl ExperienceGraph {
         let mut edges = self.edges.clone();
         for (s, row) in edges.iter_mut().enumerate() {
             if let (Some(a), Some(f)) = (world.action_index(s, HlAction::Invert), world.flip(s))
-                && row[a].is_none() {
-                    row[a] = Some(GraphEdge { next: f, time_s: self.invert_s, count: 0 });
-                }
+                && row[a].is_none()
+            {
+                row[a] = Some(GraphEdge {
+                    next: f,
+                    time_s: self.invert_s,
+                    count: 0,
+                });
+            }
         }
         edges
     }
@@ -150,7 +180,9 @@ impl ExperienceGraph {
         let edges = self.with_inverts(world);
         let targets = world.goal_states(g).map(|t| t.to_vec()).unwrap_or_default();
         let dist = time_to(world.len(), &edges, &targets, &self.blocked);
-        let policy = (0..world.len()).map(|s| best_action(&edges, &dist, s, &self.blocked)).collect();
+        let policy = (0..world.len())
+            .map(|s| best_action(&edges, &dist, s, &self.blocked))
+            .collect();
         (policy, dist)
     }
 }
@@ -187,14 +219,18 @@ pub fn reverse_edges(world: &World, s: usize, a: usize, next: usize) -> Vec<(usi
                 }
                 for (k, act) in world.actions(x).iter().enumerate() {
                     if let HlAction::Exit(e) = act
-                        && e.heading(xs.heading) == leave {
-                            out.push((x, k, arrive));
-                        }
+                        && e.heading(xs.heading) == leave
+                    {
+                        out.push((x, k, arrive));
+                    }
                 }
             }
         }
         StateKind::Goal(_) => {
-            if let (Some(f), Some(k)) = (world.flip(next), world.action_index(next, HlAction::Exit(maze::Exit::Forward))) {
+            if let (Some(f), Some(k)) = (
+                world.flip(next),
+                world.action_index(next, HlAction::Exit(maze::Exit::Forward)),
+            ) {
                 out.push((f, k, arrive));
             }
         }

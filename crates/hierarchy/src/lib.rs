@@ -23,8 +23,8 @@ pub mod graph;
 mod lowlevel;
 pub mod oracle;
 pub mod paths;
-mod sim_ll;
 pub mod report;
+mod sim_ll;
 mod topo;
 pub mod tour;
 pub mod train;
@@ -124,7 +124,12 @@ pub fn goal_index(maze: &maze::Maze, name: &str) -> Result<usize, HierError> {
     maze.goal_index(name).ok_or_else(|| HierError::UnknownGoal {
         maze: maze.name.clone(),
         name: name.to_string(),
-        known: maze.goals.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", "),
+        known: maze
+            .goals
+            .iter()
+            .map(|g| g.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", "),
     })
 }
 

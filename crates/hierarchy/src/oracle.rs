@@ -37,7 +37,12 @@ impl Oracle {
 
     /// Drives every state-action `repeats` times and keeps the mean time of the drives
     /// that ended at the most frequent landmark (a noisy low level needs a few).
-    pub fn measure_repeated(world: &World, ll: &mut dyn LowLevel, cap_s: f32, repeats: usize) -> Oracle {
+    pub fn measure_repeated(
+        world: &World,
+        ll: &mut dyn LowLevel,
+        cap_s: f32,
+        repeats: usize,
+    ) -> Oracle {
         let repeats = repeats.max(1);
         let mut runs: Vec<Oracle> = Vec::with_capacity(repeats);
         for _ in 0..repeats {
@@ -47,13 +52,24 @@ impl Oracle {
         for (s, row) in edges.iter_mut().enumerate() {
             for (a, slot) in row.iter_mut().enumerate() {
                 let drives: Vec<GraphEdge> = runs.iter().filter_map(|o| o.edges[s][a]).collect();
-                let Some(next) = drives.iter().map(|e| e.next).max_by_key(|&n| drives.iter().filter(|e| e.next == n).count())
+                let Some(next) = drives
+                    .iter()
+                    .map(|e| e.next)
+                    .max_by_key(|&n| drives.iter().filter(|e| e.next == n).count())
                 else {
                     continue;
                 };
-                let same: Vec<f32> = drives.iter().filter(|e| e.next == next).map(|e| e.time_s).collect();
+                let same: Vec<f32> = drives
+                    .iter()
+                    .filter(|e| e.next == next)
+                    .map(|e| e.time_s)
+                    .collect();
                 let time_s = same.iter().sum::<f32>() / same.len() as f32;
-                *slot = Some(GraphEdge { next, time_s, count: same.len() as u32 });
+                *slot = Some(GraphEdge {
+                    next,
+                    time_s,
+                    count: same.len() as u32,
+                });
             }
         }
         let mismatches = runs.iter().map(|o| o.mismatches).sum();
@@ -65,7 +81,9 @@ impl Oracle {
         let mut mismatches = 0;
         for (s, row) in edges.iter_mut().enumerate() {
             for (a, slot) in row.iter_mut().enumerate() {
-                let Some(truth) = world.truth(s, a) else { continue };
+                let Some(truth) = world.truth(s, a) else {
+                    continue;
+                };
                 if world.place(ll, s).is_err() {
                     mismatches += 1;
                     continue;
@@ -89,7 +107,11 @@ impl Oracle {
                 if next != truth.next {
                     mismatches += 1;
                 }
-                *slot = Some(GraphEdge { next, time_s, count: 1 });
+                *slot = Some(GraphEdge {
+                    next,
+                    time_s,
+                    count: 1,
+                });
             }
         }
         Oracle { edges, mismatches }
@@ -120,7 +142,10 @@ impl Oracle {
 
     /// Shortest time from state `from` to goal `g`.
     pub fn time(&self, world: &World, from: usize, g: usize) -> Option<f32> {
-        self.times_to(world, g).get(from).copied().filter(|t| t.is_finite())
+        self.times_to(world, g)
+            .get(from)
+            .copied()
+            .filter(|t| t.is_finite())
     }
 
     /// The shortest route from `from` to goal `g` as state labels.
@@ -133,7 +158,9 @@ impl Oracle {
             if world.goal_of(s) == Some(g) && s != from || dist.get(s) == Some(&0.0) {
                 break;
             }
-            let Some(a) = best_action(&self.edges, &dist, s, &none) else { break };
+            let Some(a) = best_action(&self.edges, &dist, s, &none) else {
+                break;
+            };
             let Some(e) = self.edges[s][a] else { break };
             s = e.next;
             out.push(world.label(s).to_string());

@@ -35,7 +35,10 @@ pub struct PathConfig {
 
 impl Default for PathConfig {
     fn default() -> PathConfig {
-        PathConfig { criterion: PathCriterion::Time, erase_loops: true }
+        PathConfig {
+            criterion: PathCriterion::Time,
+            erase_loops: true,
+        }
     }
 }
 
@@ -82,7 +85,10 @@ pub struct PathMemory {
 impl PathMemory {
     /// An empty memory.
     pub fn new(cfg: PathConfig) -> PathMemory {
-        PathMemory { cfg, ..PathMemory::default() }
+        PathMemory {
+            cfg,
+            ..PathMemory::default()
+        }
     }
 
     /// A new episode starts in `state` (Alg. 6 line 16: clear `statesList`).
@@ -93,7 +99,14 @@ impl PathMemory {
 
     /// One decision: `action` in `state` took `time_s` and led to `next` (`None`: the
     /// episode was cut, the list is dropped).
-    pub fn observe(&mut self, world: &World, state: usize, action: usize, time_s: f32, next: Option<usize>) {
+    pub fn observe(
+        &mut self,
+        world: &World,
+        state: usize,
+        action: usize,
+        time_s: f32,
+        next: Option<usize>,
+    ) {
         let Some(next) = next else {
             self.current.clear();
             self.from_goal = None;
@@ -101,14 +114,24 @@ impl PathMemory {
         };
         if self.from_goal.is_some() {
             if self.cfg.erase_loops
-                && let Some(p) = self.current.iter().position(|x| x.state == state) {
-                    self.current.truncate(p);
-                }
-            self.current.push(PathStep { state, action, time_s });
+                && let Some(p) = self.current.iter().position(|x| x.state == state)
+            {
+                self.current.truncate(p);
+            }
+            self.current.push(PathStep {
+                state,
+                action,
+                time_s,
+            });
         }
         let Some(g) = world.goal_of(next) else { return };
         if let Some(from) = self.from_goal.filter(|&f| f != g) {
-            let candidate = MemorisedPath { from, to: g, steps: std::mem::take(&mut self.current), arrival: next };
+            let candidate = MemorisedPath {
+                from,
+                to: g,
+                steps: std::mem::take(&mut self.current),
+                arrival: next,
+            };
             let better = match self.paths.get(&(from, g)) {
                 None => true,
                 Some(old) => match self.cfg.criterion {
@@ -154,7 +177,9 @@ pub struct PathPolicy {
 }
 
 fn forward_index(world: &World, s: usize) -> usize {
-    world.action_index(s, HlAction::Exit(maze::Exit::Forward)).unwrap_or(0)
+    world
+        .action_index(s, HlAction::Exit(maze::Exit::Forward))
+        .unwrap_or(0)
 }
 
 fn invert_index(world: &World, s: usize) -> usize {
@@ -168,12 +193,25 @@ pub fn forward_policy(world: &World, path: &MemorisedPath, invert: bool) -> Path
     for st in &path.steps {
         actions.insert(st.state, st.action);
     }
-    if let Some(first) = path.steps.iter().find(|st| world.goal_of(st.state) == Some(path.from))
-        && let Some(other) = world.flip(first.state) {
-            let a = if invert { invert_index(world, other) } else { forward_index(world, other) };
-            actions.entry(other).or_insert(a);
-        }
-    PathPolicy { target: path.to, actions, estimate_s: path.time_s(), reversed: false }
+    if let Some(first) = path
+        .steps
+        .iter()
+        .find(|st| world.goal_of(st.state) == Some(path.from))
+        && let Some(other) = world.flip(first.state)
+    {
+        let a = if invert {
+            invert_index(world, other)
+        } else {
+            forward_index(world, other)
+        };
+        actions.entry(other).or_insert(a);
+    }
+    PathPolicy {
+        target: path.to,
+        actions,
+        estimate_s: path.time_s(),
+        reversed: false,
+    }
 }
 
 /// Alg. 7 (`invert` false) and Alg. 8 (`invert` true): the path from `path.to` back to
@@ -185,7 +223,11 @@ pub fn reverse_path(world: &World, path: &MemorisedPath, invert: bool) -> PathPo
     let arrival = path.arrival;
     if let Some(away) = world.flip(arrival) {
         actions.insert(away, forward_index(world, away));
-        let a = if invert { invert_index(world, arrival) } else { forward_index(world, arrival) };
+        let a = if invert {
+            invert_index(world, arrival)
+        } else {
+            forward_index(world, arrival)
+        };
         actions.insert(arrival, a);
     }
     let mut estimate_s = 0.0;
@@ -200,13 +242,26 @@ pub fn reverse_path(world: &World, path: &MemorisedPath, invert: bool) -> PathPo
             actions.entry(s2).or_insert(a2);
         }
     }
-    PathPolicy { target: path.from, actions, estimate_s, reversed: true }
+    PathPolicy {
+        target: path.from,
+        actions,
+        estimate_s,
+        reversed: true,
+    }
 }
 
 /// The thesis's choice for a leg (§4.3): the shorter of the memorised path `from → to`
 /// and the reversed memorised path `to → from`; `None` when neither was memorised.
-pub fn best_policy(world: &World, memory: &PathMemory, from: usize, to: usize, invert: bool) -> Option<PathPolicy> {
-    let fwd = memory.get(from, to).map(|p| forward_policy(world, p, invert));
+pub fn best_policy(
+    world: &World,
+    memory: &PathMemory,
+    from: usize,
+    to: usize,
+    invert: bool,
+) -> Option<PathPolicy> {
+    let fwd = memory
+        .get(from, to)
+        .map(|p| forward_policy(world, p, invert));
     let rev = memory.get(to, from).map(|p| reverse_path(world, p, invert));
     match (fwd, rev) {
         (Some(f), Some(r)) => Some(if r.estimate_s < f.estimate_s { r } else { f }),

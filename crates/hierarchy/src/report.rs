@@ -26,7 +26,12 @@ pub fn config_json(c: &HlConfig) -> Value {
 }
 
 /// One greedy run judged against the oracle: the run and the row of the report.
-pub fn greedy_row(trainer: &Trainer, ll: &mut dyn LowLevel, oracle: &Oracle, start: usize) -> (GreedyRun, Value) {
+pub fn greedy_row(
+    trainer: &Trainer,
+    ll: &mut dyn LowLevel,
+    oracle: &Oracle,
+    start: usize,
+) -> (GreedyRun, Value) {
     let world = trainer.world();
     let goal = trainer.goal();
     let run = trainer.greedy(ll, start);
@@ -34,7 +39,8 @@ pub fn greedy_row(trainer: &Trainer, ll: &mut dyn LowLevel, oracle: &Oracle, sta
     let within = o.map(|o| run.reached && run.time_s <= o * 1.05);
     let oracle_path = oracle.route(world, start, goal);
     // Whether the high level chose the oracle's route (whatever the low level then did).
-    let same_route = run.path.len() <= oracle_path.len() && oracle_path.starts_with(&run.path) || run.path == oracle_path;
+    let same_route = run.path.len() <= oracle_path.len() && oracle_path.starts_with(&run.path)
+        || run.path == oracle_path;
     let row = json!({
         "start": run.start, "reached": run.reached, "time_s": run.time_s,
         "oracle_time_s": o, "within_5pct": within, "path": run.path,
@@ -58,15 +64,22 @@ pub fn train_json(trainer: &Trainer, ll: &mut dyn LowLevel, oracle: &Oracle, wal
         greedy.push(row);
     }
     let eps = trainer.episodes();
-    let visits: Map<String, Value> =
-        world.states().iter().zip(trainer.visits()).map(|(st, &v)| (st.label.clone(), json!(v))).collect();
+    let visits: Map<String, Value> = world
+        .states()
+        .iter()
+        .zip(trainer.visits())
+        .map(|(st, &v)| (st.label.clone(), json!(v)))
+        .collect();
     let q: Map<String, Value> = world
         .states()
         .iter()
         .enumerate()
         .map(|(i, st)| {
             let [a, b] = world.actions(i);
-            (st.label.clone(), json!({ a.name(): trainer.q().get(i, 0), b.name(): trainer.q().get(i, 1) }))
+            (
+                st.label.clone(),
+                json!({ a.name(): trainer.q().get(i, 0), b.name(): trainer.q().get(i, 1) }),
+            )
         })
         .collect();
     json!({

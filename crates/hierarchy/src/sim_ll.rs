@@ -13,8 +13,8 @@ use maze::{Cell, Exit, Heading, Maze};
 use sim::{Pose, Sim, SimConfig};
 use skills::{Driver, DriverConfig, Skills};
 
-use crate::lowlevel::{Arrival, Landmark, LowLevel};
 use crate::HierError;
+use crate::lowlevel::{Arrival, Landmark, LowLevel};
 
 /// The simulator + skills low level (see the module docs).
 pub struct SimLowLevel {
@@ -31,10 +31,27 @@ pub struct SimLowLevel {
 impl SimLowLevel {
     /// A simulator of `maze` (its own blocked cells in place) with `skills`, random draws
     /// seeded with `seed`.
-    pub fn new(maze: &Maze, skills: Skills, sim_cfg: SimConfig, driver_cfg: DriverConfig, seed: u64) -> SimLowLevel {
+    pub fn new(
+        maze: &Maze,
+        skills: Skills,
+        sim_cfg: SimConfig,
+        driver_cfg: DriverConfig,
+        seed: u64,
+    ) -> SimLowLevel {
         let sim = Sim::new(maze, sim_cfg, seed);
-        let topo_maze = maze.with_blocked(Vec::new()).unwrap_or_else(|_| maze.clone());
-        SimLowLevel { maze: topo_maze, skills, sim, cfg: driver_cfg, at_door: None, collisions: 0, trail: None, trail_every: 4 }
+        let topo_maze = maze
+            .with_blocked(Vec::new())
+            .unwrap_or_else(|_| maze.clone());
+        SimLowLevel {
+            maze: topo_maze,
+            skills,
+            sim,
+            cfg: driver_cfg,
+            at_door: None,
+            collisions: 0,
+            trail: None,
+            trail_every: 4,
+        }
     }
 
     /// The simulator (read-only).
@@ -55,11 +72,22 @@ impl SimLowLevel {
         // A dead-end cell has no entry edge behind the robot (a door seen on the way
         // out of a one-cell stub): its centre then.
         let entry_open = self.maze.is_open(cell.step(heading.opposite()));
-        let back = if at_entry && entry_open { self.maze.cell_size / 2.0 - 0.01 } else { 0.0 };
-        let (x, y) = (cx - back * libm::cosf(heading.angle()), cy - back * libm::sinf(heading.angle()));
+        let back = if at_entry && entry_open {
+            self.maze.cell_size / 2.0 - 0.01
+        } else {
+            0.0
+        };
+        let (x, y) = (
+            cx - back * libm::cosf(heading.angle()),
+            cy - back * libm::sinf(heading.angle()),
+        );
         self.sim
             .set_pose(Pose::new(x, y, heading.angle()))
-            .map_err(|e| HierError::Pose { cell, heading, why: e.to_string() })?;
+            .map_err(|e| HierError::Pose {
+                cell,
+                heading,
+                why: e.to_string(),
+            })?;
         if let Some(t) = self.trail.as_mut() {
             t.push((f32::NAN, f32::NAN));
             t.push((x, y));
@@ -78,7 +106,12 @@ impl LowLevel for SimLowLevel {
     }
 
     fn reset_at_door(&mut self, door: usize) -> Result<(), HierError> {
-        let d = *self.maze.topology().doors().get(door).ok_or_else(|| HierError::LowLevel(format!("no door {door}")))?;
+        let d = *self
+            .maze
+            .topology()
+            .doors()
+            .get(door)
+            .ok_or_else(|| HierError::LowLevel(format!("no door {door}")))?;
         self.place(d.approach, d.heading, true)?;
         self.at_door = Some(door);
         Ok(())
@@ -87,10 +120,14 @@ impl LowLevel for SimLowLevel {
     fn take(&mut self, exit: Exit, cap_s: f32) -> Arrival {
         let mut driver = Driver::with_config(&self.skills, &self.maze, self.cfg);
         if self.at_door.is_none()
-            && let Some(d) = driver.door_here(self.sim.pose()) {
-                self.at_door = Some(d);
-                return Arrival { landmark: Some(Landmark::Door(d)), time_s: 0.0 };
-            }
+            && let Some(d) = driver.door_here(self.sim.pose())
+        {
+            self.at_door = Some(d);
+            return Arrival {
+                landmark: Some(Landmark::Door(d)),
+                time_s: 0.0,
+            };
+        }
         driver.begin(&self.sim, exit);
         let (t0, c0) = (self.sim.time_s(), self.sim.collisions());
         let mut landmark = None;
@@ -99,10 +136,11 @@ impl LowLevel for SimLowLevel {
             let seen = driver.tick(&mut self.sim);
             k += 1;
             if let Some(t) = self.trail.as_mut()
-                && (k.is_multiple_of(self.trail_every) || seen.is_some()) {
-                    let p = self.sim.pose();
-                    t.push((p.x, p.y));
-                }
+                && (k.is_multiple_of(self.trail_every) || seen.is_some())
+            {
+                let p = self.sim.pose();
+                t.push((p.x, p.y));
+            }
             if let Some(l) = seen {
                 landmark = Some(match l {
                     skills::Landmark::Door(d) => Landmark::Door(d),
@@ -116,12 +154,17 @@ impl LowLevel for SimLowLevel {
             Some(Landmark::Door(d)) => Some(d),
             _ => None,
         };
-        Arrival { landmark, time_s: (self.sim.time_s() - t0) as f32 }
+        Arrival {
+            landmark,
+            time_s: (self.sim.time_s() - t0) as f32,
+        }
     }
 
     fn invert(&mut self) -> Result<f32, HierError> {
         let mut driver = Driver::with_config(&self.skills, &self.maze, self.cfg);
-        let t = driver.invert_direction(&mut self.sim).map_err(|e| HierError::LowLevel(e.to_string()))?;
+        let t = driver
+            .invert_direction(&mut self.sim)
+            .map_err(|e| HierError::LowLevel(e.to_string()))?;
         self.at_door = None;
         Ok(t)
     }

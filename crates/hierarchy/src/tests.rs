@@ -7,12 +7,14 @@ use maze::{Cell, Exit, Heading, Maze, Start};
 use crate::dynamic::{BlockedMemory, DynamicConfig, run_dynamic};
 use crate::paths::{PathConfig, PathMemory, reverse_path};
 use crate::{
-    HlAction, HlConfig, LowLevel, Oracle, Planner, TopoConfig, TopologicalLowLevel, Tour, TourConfig, Trainer, World,
-    greedy_run,
+    HlAction, HlConfig, LowLevel, Oracle, Planner, TopoConfig, TopologicalLowLevel, Tour,
+    TourConfig, Trainer, World, greedy_run,
 };
 
 fn maze_file(name: &str) -> Maze {
-    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../mazes").join(name);
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../mazes")
+        .join(name);
     match Maze::load(&path) {
         Ok(m) => m,
         Err(e) => panic!("{e}"),
@@ -40,7 +42,12 @@ fn check_counts(file: &str, doors: usize, states: usize) {
     assert_eq!(m.topology().doors().len(), doors, "{file} doors");
     assert_eq!(w.len(), states, "{file} states");
     for (s, st) in w.states().iter().enumerate() {
-        assert_eq!(w.states().iter().filter(|x| x.label == st.label).count(), 1, "{file}: label {} twice", st.label);
+        assert_eq!(
+            w.states().iter().filter(|x| x.label == st.label).count(),
+            1,
+            "{file}: label {} twice",
+            st.label
+        );
         if let Some(f) = w.flip(s) {
             assert_eq!(w.flip(f), Some(s));
             assert_eq!(w.state(f).heading, st.heading.opposite());
@@ -67,7 +74,11 @@ fn reverse_is_an_involution_and_mirrors_the_thesis_example() {
             let name = |s: usize, a: usize| format!("{}+{}", w.label(s), w.actions(s)[a].name());
             // §4.3: fl + left reverses to lr + right.
             if w.label(s).starts_with("fl") && w.actions(s)[a] == HlAction::Exit(maze::Exit::Left) {
-                assert!(name(s2, a2).starts_with("lr") && name(s2, a2).ends_with("+right"), "{}", name(s2, a2));
+                assert!(
+                    name(s2, a2).starts_with("lr") && name(s2, a2).ends_with("+right"),
+                    "{}",
+                    name(s2, a2)
+                );
             }
         }
     }
@@ -90,10 +101,25 @@ fn stand_in_drives_the_true_topology() {
                         (arr.landmark.and_then(|l| w.state_of(l)), arr.time_s)
                     }
                 };
-                assert_eq!(next, Some(t.next), "{file} {} {}", w.label(s), w.actions(s)[a].name());
+                assert_eq!(
+                    next,
+                    Some(t.next),
+                    "{file} {} {}",
+                    w.label(s),
+                    w.actions(s)[a].name()
+                );
                 let min = t.length_m / TopoConfig::default().speed_mps;
-                assert!(dt >= min - 1e-3 && dt > 0.0, "{file} {}: {dt} s for {} m", w.label(s), t.length_m);
-                assert!(!w.is_blocked_return(s, a, t.next), "{file} {}: open corridor seen as blocked", w.label(s));
+                assert!(
+                    dt >= min - 1e-3 && dt > 0.0,
+                    "{file} {}: {dt} s for {} m",
+                    w.label(s),
+                    t.length_m
+                );
+                assert!(
+                    !w.is_blocked_return(s, a, t.next),
+                    "{file} {}: open corridor seen as blocked",
+                    w.label(s)
+                );
             }
         }
     }
@@ -108,8 +134,9 @@ fn a_block_sends_the_robot_back_and_is_detected() {
         for a in 0..2 {
             let Some(t) = w.truth(s, a) else { continue };
             // Block the middle straight cell of the corridor, if it has one.
-            let Some(&c) = t.cells.iter().skip(1).find(|&&c| m.class(c) == maze::CellClass::Corridor && m.goals.iter().all(|g| g.cell != c))
-            else {
+            let Some(&c) = t.cells.iter().skip(1).find(|&&c| {
+                m.class(c) == maze::CellClass::Corridor && m.goals.iter().all(|g| g.cell != c)
+            }) else {
                 continue;
             };
             if t.dead_end {
@@ -118,11 +145,25 @@ fn a_block_sends_the_robot_back_and_is_detected() {
             let mut ll = topo(&m);
             ll.set_blocked(&[c]);
             w.place(&mut ll, s).expect("reset");
-            let HlAction::Exit(e) = w.actions(s)[a] else { continue };
+            let HlAction::Exit(e) = w.actions(s)[a] else {
+                continue;
+            };
             let arr = ll.take(e, 1e4);
-            let back = arr.landmark.and_then(|l| w.state_of(l)).expect("arrives somewhere");
-            assert_eq!(w.junction_of(back), w.junction_of(s), "{} blocked at {c}", w.label(s));
-            assert!(w.is_blocked_return(s, a, back), "{} blocked at {c}: not detected", w.label(s));
+            let back = arr
+                .landmark
+                .and_then(|l| w.state_of(l))
+                .expect("arrives somewhere");
+            assert_eq!(
+                w.junction_of(back),
+                w.junction_of(s),
+                "{} blocked at {c}",
+                w.label(s)
+            );
+            assert!(
+                w.is_blocked_return(s, a, back),
+                "{} blocked at {c}: not detected",
+                w.label(s)
+            );
             n_checked += 1;
         }
     }
@@ -133,8 +174,14 @@ fn a_block_sends_the_robot_back_and_is_detected() {
 fn reward_is_eq_4_1() {
     let c = HlConfig::default();
     let check = |t: f32, goal: bool, charge: bool, want: f32| {
-        let cfg = HlConfig { charge_final_leg: charge, ..c };
-        assert!((cfg.reward(t, goal) - want).abs() < 1e-4, "t {t} goal {goal} charge {charge}");
+        let cfg = HlConfig {
+            charge_final_leg: charge,
+            ..c
+        };
+        assert!(
+            (cfg.reward(t, goal) - want).abs() < 1e-4,
+            "t {t} goal {goal} charge {charge}"
+        );
     };
     check(36.0, false, true, -5.0);
     check(7.2, false, false, -1.0);
@@ -151,7 +198,8 @@ fn check_learns(m: &Maze, episodes: usize, seed: u64) {
 fn check_learns_with(m: &Maze, episodes: usize, seed: u64, cfg: HlConfig) {
     let world = World::new(m);
     let mut ll = topo(m);
-    let mut t = Trainer::new(world.clone(), 0, world.start_states().to_vec(), cfg, seed).expect("trainer");
+    let mut t =
+        Trainer::new(world.clone(), 0, world.start_states().to_vec(), cfg, seed).expect("trainer");
     for _ in 0..episodes {
         t.run_episode(&mut ll).expect("episode");
     }
@@ -161,13 +209,25 @@ fn check_learns_with(m: &Maze, episodes: usize, seed: u64, cfg: HlConfig) {
     let bad: Vec<String> = (0..w.len())
         .flat_map(|s| (0..2).map(move |a| (s, a)))
         .filter(|&(s, a)| w.truth(s, a).map(|x| x.next) != oracle.edges()[s][a].map(|e| e.next))
-        .map(|(s, a)| format!("{}+{} truth {:?} driven {:?}", w.label(s), w.actions(s)[a].name(), w.truth(s, a).map(|x| w.label(x.next)), oracle.edges()[s][a].map(|e| w.label(e.next))))
+        .map(|(s, a)| {
+            format!(
+                "{}+{} truth {:?} driven {:?}",
+                w.label(s),
+                w.actions(s)[a].name(),
+                w.truth(s, a).map(|x| w.label(x.next)),
+                oracle.edges()[s][a].map(|e| w.label(e.next))
+            )
+        })
         .collect();
     assert!(bad.is_empty(), "{}: {bad:?}", m.name);
     for &s in t.starts() {
         let run = t.greedy(&mut ll, s);
         let o = oracle.time(t.world(), s, 0).expect("oracle route");
-        assert!(run.reached, "{} seed {seed}: {} did not reach ({})", m.name, run.start, run.failure);
+        assert!(
+            run.reached,
+            "{} seed {seed}: {} did not reach ({})",
+            m.name, run.start, run.failure
+        );
         assert!(
             run.time_s <= o * 1.05,
             "{} seed {seed}: {} took {} s {:?}, oracle {o} s {:?}\n{}",
@@ -207,11 +267,25 @@ fn learns_on_a_maze_it_was_never_tuned_on() {
         "###########",
     ];
     let m = Maze::from_rows("ladder", &rows).expect("valid maze");
-    let m = m.with_goals(vec![maze::Goal { name: "g".into(), cell: Cell::new(7, 4) }]).expect("goal");
+    let m = m
+        .with_goals(vec![maze::Goal {
+            name: "g".into(),
+            cell: Cell::new(7, 4),
+        }])
+        .expect("goal");
     let starts = vec![
-        Start { cell: Cell::new(1, 2), heading: Heading::N },
-        Start { cell: Cell::new(3, 8), heading: Heading::N },
-        Start { cell: Cell::new(6, 7), heading: Heading::W },
+        Start {
+            cell: Cell::new(1, 2),
+            heading: Heading::N,
+        },
+        Start {
+            cell: Cell::new(3, 8),
+            heading: Heading::N,
+        },
+        Start {
+            cell: Cell::new(6, 7),
+            heading: Heading::W,
+        },
     ];
     let m = m.with_starts(starts).expect("starts");
     for seed in [2, 3] {
@@ -223,7 +297,10 @@ fn learns_on_a_maze_it_was_never_tuned_on() {
 fn episodes_hitting_the_cap_are_counted() {
     let m = maze_file("maze2.json");
     let w = World::new(&m);
-    let cfg = HlConfig { episode_cap_s: 20.0, ..HlConfig::default() };
+    let cfg = HlConfig {
+        episode_cap_s: 20.0,
+        ..HlConfig::default()
+    };
     let mut t = Trainer::new(w.clone(), 0, w.start_states().to_vec(), cfg, 1).expect("trainer");
     let mut ll = topo(&m);
     for _ in 0..20 {
@@ -231,7 +308,10 @@ fn episodes_hitting_the_cap_are_counted() {
         assert!(e.reached != e.capped);
         assert!(e.capped || e.time_s <= 20.0 + 1e-3);
     }
-    assert!(t.episodes().iter().any(|e| e.capped), "a 20 s cap never hit on maze 2");
+    assert!(
+        t.episodes().iter().any(|e| e.capped),
+        "a 20 s cap never hit on maze 2"
+    );
 }
 
 #[test]
@@ -247,7 +327,14 @@ fn a_looping_greedy_policy_is_reported() {
         let a = avoid.unwrap_or(0);
         q.set(s, a, 1.0);
     }
-    let run = greedy_run(&w, &q, 0, &mut ll, w.start_states()[0], &HlConfig::default());
+    let run = greedy_run(
+        &w,
+        &q,
+        0,
+        &mut ll,
+        w.start_states()[0],
+        &HlConfig::default(),
+    );
     assert!(!run.reached, "{:?}", run.path);
     assert_eq!(run.failure, "loop", "{:?}", run.path);
 }
@@ -267,39 +354,82 @@ fn an_invert_is_followed_by_forward() {
     }
     let start = w.start_states()[0];
     let run = greedy_run(&w, &q, 0, &mut ll, start, &HlConfig::default());
-    let flips = run.states.windows(2).filter(|p| w.flip(p[0]) == Some(p[1])).count();
-    assert!(run.states.len() > 2 && w.flip(run.states[0]) == Some(run.states[1]), "{:?}", run.path);
-    assert!(run.states.windows(3).all(|p| !(w.flip(p[0]) == Some(p[1]) && w.flip(p[1]) == Some(p[2]))), "{:?}", run.path);
+    let flips = run
+        .states
+        .windows(2)
+        .filter(|p| w.flip(p[0]) == Some(p[1]))
+        .count();
+    assert!(
+        run.states.len() > 2 && w.flip(run.states[0]) == Some(run.states[1]),
+        "{:?}",
+        run.path
+    );
+    assert!(
+        run.states
+            .windows(3)
+            .all(|p| !(w.flip(p[0]) == Some(p[1]) && w.flip(p[1]) == Some(p[2]))),
+        "{:?}",
+        run.path
+    );
     assert!(flips >= 1);
     // Random exploration (off-policy Q-learning still converges on the deterministic stand-in).
-    let cfg = HlConfig { gamma: 1.0, epsilon: 1.0, ..HlConfig::default() };
+    let cfg = HlConfig {
+        gamma: 1.0,
+        epsilon: 1.0,
+        ..HlConfig::default()
+    };
     let mut t = Trainer::new(w.clone(), 0, vec![start], cfg, 3).expect("trainer");
     for _ in 0..300 {
         t.run_episode(&mut ll).expect("episode");
     }
-    let inv = w.action_index(start, HlAction::Invert).expect("a start can invert");
-    let fwd = w.action_index(w.flip(start).expect("two facings"), HlAction::Exit(Exit::Forward)).expect("forward");
+    let inv = w
+        .action_index(start, HlAction::Invert)
+        .expect("a start can invert");
+    let fwd = w
+        .action_index(
+            w.flip(start).expect("two facings"),
+            HlAction::Exit(Exit::Forward),
+        )
+        .expect("forward");
     // Q(start, invert) backs up the other facing's forward value minus the turn's cost
     // (Eq. 4.1 for the 2 s or so of an in-place half turn: about −0.3).
     let gap = t.q().get(start, inv) - t.q().get(w.flip(start).expect("two facings"), fwd);
-    assert!(gap < 0.0 && gap > -1.0, "Q(invert) − Q(other facing, forward) = {gap}");
+    assert!(
+        gap < 0.0 && gap > -1.0,
+        "Q(invert) − Q(other facing, forward) = {gap}"
+    );
 }
 
 fn city_trainer(seed: u64) -> Trainer {
     let m = maze_file("city.json");
     let w = World::new(&m);
     let gym = m.goal_index("gym").expect("gym");
-    let starts: Vec<usize> = (0..m.goals.len()).filter(|&g| g != gym).filter_map(|g| w.goal_states(g)).flatten().collect();
+    let starts: Vec<usize> = (0..m.goals.len())
+        .filter(|&g| g != gym)
+        .filter_map(|g| w.goal_states(g))
+        .flatten()
+        .collect();
     trained(&m, gym, starts, 600, seed)
 }
 
 fn city_tour(t: &Trainer, planner: Planner, block: &[Cell]) -> crate::TourReport {
     let m = t.world().maze().clone();
-    let route = ["home", "library", "gym", "restaurant", "home"].map(|n| m.goal_index(n).expect("goal")).to_vec();
+    let route = ["home", "library", "gym", "restaurant", "home"]
+        .map(|n| m.goal_index(n).expect("goal"))
+        .to_vec();
     let mut ll = topo(&m);
     ll.set_blocked(block);
     let oracle = Oracle::measure(t.world(), &mut ll, 1e4);
-    let mut tour = Tour::new(t, route, TourConfig { planner, ..TourConfig::default() }, Some(oracle)).expect("tour");
+    let mut tour = Tour::new(
+        t,
+        route,
+        TourConfig {
+            planner,
+            ..TourConfig::default()
+        },
+        Some(oracle),
+    )
+    .expect("tour");
     tour.run(&mut ll).expect("tour runs")
 }
 
@@ -317,7 +447,9 @@ fn memorised_paths_reverse_into_working_paths() {
         let mut s = p.arrival;
         let mut reached = false;
         for _ in 0..50 {
-            let Some(&a) = policy.actions.get(&s) else { break };
+            let Some(&a) = policy.actions.get(&s) else {
+                break;
+            };
             s = match w.actions(s)[a] {
                 HlAction::Invert => {
                     ll.invert().expect("invert");
@@ -333,7 +465,12 @@ fn memorised_paths_reverse_into_working_paths() {
                 break;
             }
         }
-        assert!(reached, "reversed {} → {} does not lead back", w.maze().goals[p.to].name, w.maze().goals[p.from].name);
+        assert!(
+            reached,
+            "reversed {} → {} does not lead back",
+            w.maze().goals[p.to].name,
+            w.maze().goals[p.from].name
+        );
         n += 1;
     }
     assert!(n >= 6, "only {n} memorised paths");
@@ -347,7 +484,11 @@ fn city_tour_meets_the_oracle_bars() {
             let r = city_tour(&t, planner, &[]);
             assert!(r.all_reached, "{planner:?} seed {seed}: {:?}", r.legs);
             let o = r.oracle_total_s.expect("oracle");
-            assert!(r.total_time_s <= o * bar, "{planner:?} seed {seed}: {} s vs oracle {o} s", r.total_time_s);
+            assert!(
+                r.total_time_s <= o * bar,
+                "{planner:?} seed {seed}: {} s vs oracle {o} s",
+                r.total_time_s
+            );
         }
     }
 }
@@ -359,7 +500,10 @@ fn a_tour_adapts_to_a_block() {
         // (1, 4) lies on home → library's best route.
         let r = city_tour(&t, planner, &[Cell::new(1, 4)]);
         assert!(r.all_reached, "{planner:?}: {:?}", r.legs);
-        assert!(r.legs.iter().map(|l| l.blocked_detections).sum::<usize>() >= 1, "{planner:?}: block never detected");
+        assert!(
+            r.legs.iter().map(|l| l.blocked_detections).sum::<usize>() >= 1,
+            "{planner:?}: block never detected"
+        );
     }
 }
 
@@ -370,7 +514,8 @@ fn dynamic_detects_adapts_and_rediscovers() {
     let mut ll = topo(&m);
     let start = t.starts()[1];
     let block = [Cell::new(13, 1)];
-    let r = run_dynamic(&mut t, &mut ll, start, &block, &DynamicConfig::default()).expect("dynamic");
+    let r =
+        run_dynamic(&mut t, &mut ll, start, &block, &DynamicConfig::default()).expect("dynamic");
     assert!(r.block_on_route, "the block is not on {:?}", r.before.path);
     assert!(r.blocked.detected && r.blocked.reached);
     assert!(r.blocked.episodes_to_adapt.is_some(), "never adapted");
@@ -388,14 +533,23 @@ fn memory_file_round_trips_and_names_bad_labels() {
     let text = mem.to_json(&w);
     let back = BlockedMemory::from_json(&w, "mem.json", &text).expect("round trip");
     assert_eq!(back, mem);
-    assert_eq!(back.entries()[0].via.len(), 2, "loop through state 3 not erased");
+    assert_eq!(
+        back.entries()[0].via.len(),
+        2,
+        "loop through state 3 not erased"
+    );
     let bad = text.replace(&format!("\"{}\"", w.label(7)), "\"fr99\"");
-    let err = BlockedMemory::from_json(&w, "mem.json", &bad).expect_err("unknown label").to_string();
+    let err = BlockedMemory::from_json(&w, "mem.json", &bad)
+        .expect_err("unknown label")
+        .to_string();
     assert!(err.contains("mem.json") && err.contains("fr99"), "{err}");
     let dir = std::env::temp_dir().join(format!("hl-mem-{}", std::process::id()));
     std::fs::create_dir_all(&dir).expect("tmp dir");
     let path = dir.join("memory.json");
-    assert_eq!(BlockedMemory::load(&w, &path).expect("missing is empty"), BlockedMemory::default());
+    assert_eq!(
+        BlockedMemory::load(&w, &path).expect("missing is empty"),
+        BlockedMemory::default()
+    );
     mem.save(&w, &path).expect("save");
     assert_eq!(BlockedMemory::load(&w, &path).expect("load"), mem);
     let _ = std::fs::remove_dir_all(&dir);
@@ -407,7 +561,14 @@ fn knowledge_table_round_trips() {
     let table = t.knowledge_table();
     let bytes = table.to_bytes(tabular::Format::Dense);
     let loaded = tabular::Table::from_bytes(&bytes).expect("table");
-    let mut t2 = Trainer::new(t.world().clone(), t.goal(), t.starts().to_vec(), HlConfig::default(), 99).expect("trainer");
+    let mut t2 = Trainer::new(
+        t.world().clone(),
+        t.goal(),
+        t.starts().to_vec(),
+        HlConfig::default(),
+        99,
+    )
+    .expect("trainer");
     t2.load_knowledge(loaded).expect("knowledge");
     assert_eq!(t2.q().values(), t.q().values());
     assert_eq!(t2.paths().paths().count(), t.paths().paths().count());
@@ -415,7 +576,14 @@ fn knowledge_table_round_trips() {
     let b = city_tour(&t2, Planner::Graph, &[]);
     assert_eq!(a, b);
     let other = maze_file("maze2.json");
-    let mut t3 = Trainer::new(World::new(&other), 0, World::new(&other).start_states().to_vec(), HlConfig::default(), 1).expect("t3");
+    let mut t3 = Trainer::new(
+        World::new(&other),
+        0,
+        World::new(&other).start_states().to_vec(),
+        HlConfig::default(),
+        1,
+    )
+    .expect("t3");
     assert!(t3.load_knowledge(t.knowledge_table()).is_err());
 }
 
@@ -432,7 +600,11 @@ fn path_memory_keeps_the_faster_path() {
     assert_eq!(mem.get(0, 1).map(|p| p.time_s()), Some(20.0));
     mem.begin(&w, h0);
     mem.observe(&w, h0, 0, 30.0, Some(l0));
-    assert_eq!(mem.get(0, 1).map(|p| p.time_s()), Some(20.0), "a slower path replaced a faster one");
+    assert_eq!(
+        mem.get(0, 1).map(|p| p.time_s()),
+        Some(20.0),
+        "a slower path replaced a faster one"
+    );
     mem.begin(&w, h0);
     mem.observe(&w, h0, 0, 5.0, Some(6));
     mem.observe(&w, 6, 1, 5.0, Some(6));
@@ -451,10 +623,20 @@ const GAMMA: f32 = 1.0;
 fn learns_on_random_mazes() {
     let mut tried = 0;
     for seed in 0..40u64 {
-        let Some(m) = random_maze(seed, 5, 4) else { continue };
+        let Some(m) = random_maze(seed, 5, 4) else {
+            continue;
+        };
         // Episodes scale with the door count (thesis: 300 for 12 doors, 500 for 33).
         let episodes = 300.max(15 * m.topology().doors().len());
-        check_learns_with(&m, episodes, seed, HlConfig { gamma: GAMMA, ..HlConfig::default() });
+        check_learns_with(
+            &m,
+            episodes,
+            seed,
+            HlConfig {
+                gamma: GAMMA,
+                ..HlConfig::default()
+            },
+        );
         tried += 1;
         if tried == 12 {
             break;
@@ -470,18 +652,39 @@ fn gamma_bias_rate_on_random_mazes() {
     // (measured: 45 of 60 within 5 %); γ = 1 optimises time alone (59 of 60).
     let mut stats = [(0, 0); 2];
     for seed in 0..60u64 {
-        let Some(m) = random_maze(seed, 5, 4) else { continue };
+        let Some(m) = random_maze(seed, 5, 4) else {
+            continue;
+        };
         let episodes = 300.max(15 * m.topology().doors().len());
         for (k, gamma) in [0.99f32, 1.0].into_iter().enumerate() {
-            let ok = std::panic::catch_unwind(|| check_learns_with(&m, episodes, seed, HlConfig { gamma, ..HlConfig::default() })).is_ok();
+            let ok = std::panic::catch_unwind(|| {
+                check_learns_with(
+                    &m,
+                    episodes,
+                    seed,
+                    HlConfig {
+                        gamma,
+                        ..HlConfig::default()
+                    },
+                )
+            })
+            .is_ok();
 
             stats[k].0 += usize::from(ok);
             stats[k].1 += 1;
         }
     }
-    eprintln!("within 5 % of the oracle: γ 0.99 {}/{}, γ 1 {}/{}", stats[0].0, stats[0].1, stats[1].0, stats[1].1);
+    eprintln!(
+        "within 5 % of the oracle: γ 0.99 {}/{}, γ 1 {}/{}",
+        stats[0].0, stats[0].1, stats[1].0, stats[1].1
+    );
     assert!(stats[1].1 >= 50, "only {} random mazes", stats[1].1);
-    assert!(stats[1].0 + 2 >= stats[1].1, "γ 1: {}/{} within 5 %", stats[1].0, stats[1].1);
+    assert!(
+        stats[1].0 + 2 >= stats[1].1,
+        "γ 1: {}/{} within 5 %",
+        stats[1].0,
+        stats[1].1
+    );
     assert!(stats[1].0 >= stats[0].0, "γ 1 worse than γ 0.99");
 }
 
@@ -491,12 +694,35 @@ fn the_leg_cap_grows_with_the_longest_corridor() {
     let m1 = maze_file("maze1.json");
     let w = World::new(&m1);
     // maze1's longest action is its 7.5 m outer corridor: at 1 cm/s that is 750 s.
-    assert!((w.longest_action_m() - 7.5).abs() < 1e-3, "{}", w.longest_action_m());
-    assert!((w.leg_cap_s(&cfg) - 750.0).abs() < 0.5, "{}", w.leg_cap_s(&cfg));
+    assert!(
+        (w.longest_action_m() - 7.5).abs() < 1e-3,
+        "{}",
+        w.longest_action_m()
+    );
+    assert!(
+        (w.leg_cap_s(&cfg) - 750.0).abs() < 0.5,
+        "{}",
+        w.leg_cap_s(&cfg)
+    );
     // A T whose arms are 1.2 m dead ends (2.4 m round trips): the configured cap stays.
-    let t = Maze::from_rows("t", &["#########", "#.......#", "####.####", "####.####", "####.####", "####.####", "#########"])
-        .expect("valid");
+    let t = Maze::from_rows(
+        "t",
+        &[
+            "#########",
+            "#.......#",
+            "####.####",
+            "####.####",
+            "####.####",
+            "####.####",
+            "#########",
+        ],
+    )
+    .expect("valid");
     let wt = World::new(&t);
-    assert!(wt.longest_action_m() > 1.0 && wt.longest_action_m() * 100.0 < cfg.leg_cap_s, "{}", wt.longest_action_m());
+    assert!(
+        wt.longest_action_m() > 1.0 && wt.longest_action_m() * 100.0 < cfg.leg_cap_s,
+        "{}",
+        wt.longest_action_m()
+    );
     assert_eq!(wt.leg_cap_s(&cfg), cfg.leg_cap_s);
 }

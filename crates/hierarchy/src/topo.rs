@@ -11,9 +11,9 @@
 
 use maze::{Cell, Exit, Heading, Maze, Place};
 
+use crate::HierError;
 use crate::lowlevel::{Arrival, Landmark, LowLevel};
 use crate::world::heading_between;
-use crate::HierError;
 
 /// Timing of the stand-in model.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -30,7 +30,12 @@ pub struct TopoConfig {
 
 impl Default for TopoConfig {
     fn default() -> TopoConfig {
-        TopoConfig { speed_mps: 0.1, corner_s: 1.0, junction_turn_s: 1.0, uturn_s: 2.0 }
+        TopoConfig {
+            speed_mps: 0.1,
+            corner_s: 1.0,
+            junction_turn_s: 1.0,
+            uturn_s: 2.0,
+        }
     }
 }
 
@@ -52,8 +57,18 @@ pub struct TopologicalLowLevel {
 impl TopologicalLowLevel {
     /// A stand-in over `maze`, with the maze's own blocked cells in place.
     pub fn new(maze: &Maze, cfg: TopoConfig) -> TopologicalLowLevel {
-        let start = maze.starts.first().map_or(Pos::Corridor(Cell::new(0, 0), Heading::E), |s| Pos::Corridor(s.cell, s.heading));
-        TopologicalLowLevel { maze: maze.clone(), cfg, pos: start, blocked: maze.blocked.clone() }
+        let start = maze
+            .starts
+            .first()
+            .map_or(Pos::Corridor(Cell::new(0, 0), Heading::E), |s| {
+                Pos::Corridor(s.cell, s.heading)
+            });
+        TopologicalLowLevel {
+            maze: maze.clone(),
+            cfg,
+            pos: start,
+            blocked: maze.blocked.clone(),
+        }
     }
 
     fn cell_s(&self) -> f32 {
@@ -81,23 +96,38 @@ impl TopologicalLowLevel {
                 t += self.cell_s();
             }
             if t > cap_s {
-                return Arrival { landmark: None, time_s: cap_s };
+                return Arrival {
+                    landmark: None,
+                    time_s: cap_s,
+                };
             }
             let Some(i) = stop else {
                 match to {
                     Place::Door(d) => {
                         self.pos = Pos::Door(d);
-                        return Arrival { landmark: Some(Landmark::Door(d)), time_s: t };
+                        return Arrival {
+                            landmark: Some(Landmark::Door(d)),
+                            time_s: t,
+                        };
                     }
                     Place::Goal(g, h) => {
                         self.pos = Pos::Corridor(self.maze.goals[g].cell, h);
-                        return Arrival { landmark: Some(Landmark::Goal(g, h)), time_s: t };
+                        return Arrival {
+                            landmark: Some(Landmark::Goal(g, h)),
+                            time_s: t,
+                        };
                     }
                     Place::DeadEnd(c) => {
                         // Turn around in the dead-end and drive back.
                         let n = cells.len();
-                        let Some(back) = (n >= 2).then(|| heading_between(cells[n - 1], cells[n - 2])).flatten() else {
-                            return Arrival { landmark: None, time_s: t };
+                        let Some(back) = (n >= 2)
+                            .then(|| heading_between(cells[n - 1], cells[n - 2]))
+                            .flatten()
+                        else {
+                            return Arrival {
+                                landmark: None,
+                                time_s: t,
+                            };
                         };
                         t += self.cfg.uturn_s;
                         let e = topo.follow_from(c, back);
@@ -118,7 +148,10 @@ impl TopologicalLowLevel {
                     t += k as f32 * self.cell_s();
                     let h = heading_between(back[k - 1], back[k]).unwrap_or(Heading::E);
                     self.pos = Pos::Corridor(back[k], h);
-                    return Arrival { landmark: Some(Landmark::Goal(g, h)), time_s: t };
+                    return Arrival {
+                        landmark: Some(Landmark::Goal(g, h)),
+                        time_s: t,
+                    };
                 }
             }
             t += (back.len() - 1) as f32 * self.cell_s();
@@ -128,7 +161,10 @@ impl TopologicalLowLevel {
                 let h = heading_between(cells[1], cells[0]).unwrap_or(Heading::E);
                 if let Some(d) = topo.door_approached(cells[1], h) {
                     self.pos = Pos::Door(d);
-                    return Arrival { landmark: Some(Landmark::Door(d)), time_s: t };
+                    return Arrival {
+                        landmark: Some(Landmark::Door(d)),
+                        time_s: t,
+                    };
                 }
             }
             if back.len() < 2 {
@@ -136,7 +172,10 @@ impl TopologicalLowLevel {
                 let h = heading_between(cells[1], cells[0]).unwrap_or(Heading::E);
                 if let Some(g) = topo.goal_at(here) {
                     self.pos = Pos::Corridor(here, h);
-                    return Arrival { landmark: Some(Landmark::Goal(g, h)), time_s: t };
+                    return Arrival {
+                        landmark: Some(Landmark::Goal(g, h)),
+                        time_s: t,
+                    };
                 }
                 let e = topo.follow_from(here, h);
                 cells = e.cells;
@@ -146,15 +185,20 @@ impl TopologicalLowLevel {
             }
             let n = back.len();
             let arrive_h = heading_between(back[n - 2], back[n - 1]).unwrap_or(Heading::E);
-            if origin_is_junction
-                && let Some(d) = topo.door_approached(back[n - 2], arrive_h) {
-                    self.pos = Pos::Door(d);
-                    return Arrival { landmark: Some(Landmark::Door(d)), time_s: t };
-                }
+            if origin_is_junction && let Some(d) = topo.door_approached(back[n - 2], arrive_h) {
+                self.pos = Pos::Door(d);
+                return Arrival {
+                    landmark: Some(Landmark::Door(d)),
+                    time_s: t,
+                };
+            }
             let start = back[n - 1];
             if let Some(g) = topo.goal_at(start) {
                 self.pos = Pos::Corridor(start, arrive_h);
-                return Arrival { landmark: Some(Landmark::Goal(g, arrive_h)), time_s: t };
+                return Arrival {
+                    landmark: Some(Landmark::Goal(g, arrive_h)),
+                    time_s: t,
+                };
             }
             // Back past a start cell: keep driving the other way.
             let e = topo.follow_from(start, arrive_h);
@@ -162,14 +206,21 @@ impl TopologicalLowLevel {
             to = e.to;
             origin_is_junction = false;
         }
-        Arrival { landmark: None, time_s: t.min(cap_s) }
+        Arrival {
+            landmark: None,
+            time_s: t.min(cap_s),
+        }
     }
 }
 
 impl LowLevel for TopologicalLowLevel {
     fn reset(&mut self, cell: Cell, heading: Heading) -> Result<(), HierError> {
         if !self.maze.is_open(cell) {
-            return Err(HierError::Pose { cell, heading, why: "the cell is not open".into() });
+            return Err(HierError::Pose {
+                cell,
+                heading,
+                why: "the cell is not open".into(),
+            });
         }
         self.pos = Pos::Corridor(cell, heading);
         Ok(())
@@ -187,7 +238,11 @@ impl LowLevel for TopologicalLowLevel {
         let topo = self.maze.topology();
         let (edge, t0) = match self.pos {
             Pos::Door(d) => {
-                let turn = if exit == Exit::Forward { 0.0 } else { self.cfg.junction_turn_s };
+                let turn = if exit == Exit::Forward {
+                    0.0
+                } else {
+                    self.cfg.junction_turn_s
+                };
                 (topo.follow(d, exit).clone(), turn)
             }
             Pos::Corridor(c, h) => (topo.follow_from(c, h), 0.0),

@@ -11,13 +11,13 @@
 
 use serde::Serialize;
 
+use crate::HierError;
 use crate::graph::ExperienceGraph;
 use crate::lowlevel::LowLevel;
 use crate::oracle::Oracle;
 use crate::paths::{PathMemory, PathPolicy, best_policy, forward_policy, reverse_path};
 use crate::train::Trainer;
 use crate::world::{HlAction, World};
-use crate::HierError;
 
 /// How legs are planned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -43,7 +43,12 @@ pub struct TourConfig {
 
 impl Default for TourConfig {
     fn default() -> TourConfig {
-        TourConfig { planner: Planner::Memorised, invert: true, leg_cap_s: 1800.0, max_decisions: 200 }
+        TourConfig {
+            planner: Planner::Memorised,
+            invert: true,
+            leg_cap_s: 1800.0,
+            max_decisions: 200,
+        }
     }
 }
 
@@ -128,14 +133,25 @@ pub struct Tour {
 impl Tour {
     /// A tour over `route` (goal indices) with what `trainer` learned; `oracle` (if
     /// given) judges each leg.
-    pub fn new(trainer: &Trainer, route: Vec<usize>, cfg: TourConfig, oracle: Option<Oracle>) -> Result<Tour, HierError> {
+    pub fn new(
+        trainer: &Trainer,
+        route: Vec<usize>,
+        cfg: TourConfig,
+        oracle: Option<Oracle>,
+    ) -> Result<Tour, HierError> {
         let world = trainer.world().clone();
         for &g in &route {
             if world.goal_states(g).is_none() {
-                return Err(HierError::NoGoal { index: g, goals: world.maze().goals.len() });
+                return Err(HierError::NoGoal {
+                    index: g,
+                    goals: world.maze().goals.len(),
+                });
             }
         }
-        let state = route.first().and_then(|&g| world.goal_states(g)).map_or(0, |s| s[0]);
+        let state = route
+            .first()
+            .and_then(|&g| world.goal_states(g))
+            .map_or(0, |s| s[0]);
         Ok(Tour {
             memory: trainer.paths().clone(),
             graph: trainer.graph().clone(),
@@ -191,8 +207,17 @@ impl Tour {
     fn begin_leg(&mut self) -> Option<LegRun> {
         let from = *self.route.get(self.leg)?;
         let to = *self.route.get(self.leg + 1)?;
-        let name = |g: usize| self.world.maze().goals.get(g).map_or(String::new(), |x| x.name.clone());
-        let oracle_time_s = self.oracle.as_ref().and_then(|o| o.time(&self.world, self.state, to));
+        let name = |g: usize| {
+            self.world
+                .maze()
+                .goals
+                .get(g)
+                .map_or(String::new(), |x| x.name.clone())
+        };
+        let oracle_time_s = self
+            .oracle
+            .as_ref()
+            .and_then(|o| o.time(&self.world, self.state, to));
         let mut result = LegResult {
             from: name(from),
             to: name(to),
@@ -206,25 +231,44 @@ impl Tour {
             note: String::new(),
         };
         let policy = match self.cfg.planner {
-            Planner::Memorised => match best_policy(&self.world, &self.memory, from, to, self.cfg.invert) {
-                Some(p) => {
-                    result.plan = if p.reversed { "memorised-reversed" } else { "memorised" }.into();
-                    LegPolicy::Path(p)
+            Planner::Memorised => {
+                match best_policy(&self.world, &self.memory, from, to, self.cfg.invert) {
+                    Some(p) => {
+                        result.plan = if p.reversed {
+                            "memorised-reversed"
+                        } else {
+                            "memorised"
+                        }
+                        .into();
+                        LegPolicy::Path(p)
+                    }
+                    None => {
+                        result.note = "no memorised path between these goals".into();
+                        LegPolicy::Graph
+                    }
                 }
-                None => {
-                    result.note = "no memorised path between these goals".into();
-                    LegPolicy::Graph
-                }
-            },
+            }
             Planner::Graph => {
                 result.plan = "graph".into();
                 LegPolicy::Graph
             }
         };
-        Some(LegRun { to, policy, result, decisions: 0, seen: vec![0; self.world.len()] })
+        Some(LegRun {
+            to,
+            policy,
+            result,
+            decisions: 0,
+            seen: vec![0; self.world.len()],
+        })
     }
 
-    fn end_leg(&mut self, ll: &mut dyn LowLevel, mut run: LegRun, reached: bool, note: &str) -> Result<TourEvent, HierError> {
+    fn end_leg(
+        &mut self,
+        ll: &mut dyn LowLevel,
+        mut run: LegRun,
+        reached: bool,
+        note: &str,
+    ) -> Result<TourEvent, HierError> {
         run.result.reached = reached;
         if !note.is_empty() {
             if !run.result.note.is_empty() {
@@ -234,7 +278,9 @@ impl Tour {
         }
         if !reached {
             self.put_at_goal(ll, run.to)?;
-            run.result.note.push_str("; the supervisor put the robot at the leg's goal");
+            run.result
+                .note
+                .push_str("; the supervisor put the robot at the leg's goal");
         }
         self.leg += 1;
         self.legs.push(run.result.clone());
@@ -253,7 +299,9 @@ impl Tour {
             Some(run) => run,
             None => match self.begin_leg() {
                 Some(run) => {
-                    if matches!(run.policy, LegPolicy::Graph) && self.cfg.planner == Planner::Memorised {
+                    if matches!(run.policy, LegPolicy::Graph)
+                        && self.cfg.planner == Planner::Memorised
+                    {
                         // No memorised path: reported, not guessed.
                         return self.end_leg(ll, run, false, "");
                     }
@@ -269,17 +317,29 @@ impl Tour {
                 None => {
                     // Off the chosen path: any other memorised path to the same goal
                     // that knows this state (forward or reversed) carries on.
-                    let other = self.other_paths(run.to).into_iter().find_map(|q| q.actions.get(&s).copied());
+                    let other = self
+                        .other_paths(run.to)
+                        .into_iter()
+                        .find_map(|q| q.actions.get(&s).copied());
                     if other.is_some() && !run.result.note.contains("another memorised path") {
                         if !run.result.note.is_empty() {
                             run.result.note.push_str("; ");
                         }
-                        run.result.note.push_str(&format!("continued on another memorised path at {}", self.world.label(s)));
+                        run.result.note.push_str(&format!(
+                            "continued on another memorised path at {}",
+                            self.world.label(s)
+                        ));
                     }
                     other
                 }
             },
-            LegPolicy::Graph => self.graph.plan(&self.world, run.to).0.get(s).copied().flatten(),
+            LegPolicy::Graph => self
+                .graph
+                .plan(&self.world, run.to)
+                .0
+                .get(s)
+                .copied()
+                .flatten(),
         };
         let Some(mut a) = a else {
             let why = match run.policy {
@@ -307,7 +367,10 @@ impl Tour {
                 self.graph.blocked.insert(sa);
             }
             if !matches!(run.policy, LegPolicy::Graph) {
-                run.result.note = format!("blocked after {}: replanned on the experience graph", self.world.label(s));
+                run.result.note = format!(
+                    "blocked after {}: replanned on the experience graph",
+                    self.world.label(s)
+                );
             }
             run.policy = LegPolicy::Graph;
         } else {
@@ -336,7 +399,16 @@ impl Tour {
     /// The report of the legs done so far.
     pub fn report(&self) -> TourReport {
         let total_time_s = self.legs.iter().map(|l| l.time_s).sum();
-        let oracle_total_s = self.legs.iter().map(|l| l.oracle_time_s).sum::<Option<f32>>();
-        TourReport { legs: self.legs.clone(), total_time_s, oracle_total_s, all_reached: self.legs.iter().all(|l| l.reached) }
+        let oracle_total_s = self
+            .legs
+            .iter()
+            .map(|l| l.oracle_time_s)
+            .sum::<Option<f32>>();
+        TourReport {
+            legs: self.legs.clone(),
+            total_time_s,
+            oracle_total_s,
+            all_reached: self.legs.iter().all(|l| l.reached),
+        }
     }
 }

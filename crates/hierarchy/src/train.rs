@@ -10,12 +10,12 @@ use rand_pcg::Pcg32;
 use serde::Serialize;
 use tabular::{QLearning, Selection, Table, select};
 
+use crate::HierError;
 use crate::dynamic::BlockedMemory;
 use crate::graph::ExperienceGraph;
 use crate::lowlevel::LowLevel;
 use crate::paths::{PathConfig, PathMemory};
 use crate::world::{HlAction, World};
-use crate::HierError;
 
 /// The `hl.format` metadata value of a saved high level.
 pub const KNOWLEDGE_FORMAT: &str = "hrlnav-high-level 1";
@@ -180,13 +180,27 @@ pub struct Trainer {
 impl Trainer {
     /// A learner for goal `goal` with episodes from `starts` (states of `world`), a
     /// zero Q table and a generator seeded with `seed`.
-    pub fn new(world: World, goal: usize, starts: Vec<usize>, cfg: HlConfig, seed: u64) -> Result<Trainer, HierError> {
+    pub fn new(
+        world: World,
+        goal: usize,
+        starts: Vec<usize>,
+        cfg: HlConfig,
+        seed: u64,
+    ) -> Result<Trainer, HierError> {
         if world.goal_states(goal).is_none() {
-            return Err(HierError::NoGoal { index: goal, goals: world.maze().goals.len() });
+            return Err(HierError::NoGoal {
+                index: goal,
+                goals: world.maze().goals.len(),
+            });
         }
-        let starts: Vec<usize> = starts.into_iter().filter(|&s| s < world.len() && world.goal_of(s) != Some(goal)).collect();
+        let starts: Vec<usize> = starts
+            .into_iter()
+            .filter(|&s| s < world.len() && world.goal_of(s) != Some(goal))
+            .collect();
         if starts.is_empty() {
-            return Err(HierError::NoStarts { maze: world.maze().name.clone() });
+            return Err(HierError::NoStarts {
+                maze: world.maze().name.clone(),
+            });
         }
         let n = world.len();
         Ok(Trainer {
@@ -234,7 +248,11 @@ impl Trainer {
     /// Replaces the Q table (a loaded one); must be `world.len() × 2`.
     pub fn set_q(&mut self, q: Table) -> Result<(), HierError> {
         if q.states() != self.world.len() || q.actions() != 2 {
-            return Err(HierError::TableShape { states: q.states(), actions: q.actions(), want: self.world.len() });
+            return Err(HierError::TableShape {
+                states: q.states(),
+                actions: q.actions(),
+                want: self.world.len(),
+            });
         }
         self.q = q;
         Ok(())
@@ -282,39 +300,71 @@ impl Trainer {
         self.world.place(ll, start)?;
         self.visits[start] += 1;
         self.paths.begin(&self.world, start);
-        self.running = Some(Running { start, state: start, steps: 0, reward_sum: 0.0, time_s: 0.0, detections: 0, trace: Vec::new() });
+        self.running = Some(Running {
+            start,
+            state: start,
+            steps: 0,
+            reward_sum: 0.0,
+            time_s: 0.0,
+            detections: 0,
+            trace: Vec::new(),
+        });
         Ok(())
     }
 
     fn epsilon_at(&self, s: usize) -> f32 {
-        if self.blocked.contains_state(s) { self.cfg.epsilon.max(self.cfg.blocked_epsilon) } else { self.cfg.epsilon }
+        if self.blocked.contains_state(s) {
+            self.cfg.epsilon.max(self.cfg.blocked_epsilon)
+        } else {
+            self.cfg.epsilon
+        }
     }
 
     /// One decision of the running episode. Returns the decision and, when it ended the
     /// episode, the episode's statistics. Calling it outside an episode starts one.
-    pub fn step(&mut self, ll: &mut dyn LowLevel) -> Result<(StepInfo, Option<EpisodeStats>), HierError> {
+    pub fn step(
+        &mut self,
+        ll: &mut dyn LowLevel,
+    ) -> Result<(StepInfo, Option<EpisodeStats>), HierError> {
         if self.running.is_none() {
             self.begin_episode(ll)?;
         }
-        let Some(mut run) = self.running.take() else { return Err(HierError::NoStarts { maze: String::new() }) };
+        let Some(mut run) = self.running.take() else {
+            return Err(HierError::NoStarts {
+                maze: String::new(),
+            });
+        };
         let s = run.state;
         let eps = self.epsilon_at(s);
-        let mut choice = select(&self.q, s, Selection::EpsilonGreedy { epsilon: eps }, &mut self.rng);
+        let mut choice = select(
+            &self.q,
+            s,
+            Selection::EpsilonGreedy { epsilon: eps },
+            &mut self.rng,
+        );
         if !self.cfg.invert && self.world.actions(s)[choice.action] == HlAction::Invert {
             choice.action = 1 - choice.action;
         }
-        if let Some(f) = run.trace.last().and_then(|&(ps, pa)| self.world.after(ps, pa, s)) {
+        if let Some(f) = run
+            .trace
+            .last()
+            .and_then(|&(ps, pa)| self.world.after(ps, pa, s))
+        {
             choice.action = f;
         }
         let a = choice.action;
-        let remaining = (self.cfg.episode_cap_s - run.time_s).clamp(0.0, self.world.leg_cap_s(&self.cfg));
+        let remaining =
+            (self.cfg.episode_cap_s - run.time_s).clamp(0.0, self.world.leg_cap_s(&self.cfg));
         let (next, dt) = self.world.execute(ll, s, a, remaining);
         run.steps += 1;
         run.time_s += dt;
         let at_goal = next.is_some_and(|n| self.world.goal_of(n) == Some(self.goal));
         let reward = self.cfg.reward(dt, at_goal);
         run.reward_sum += reward;
-        let learner = QLearning { alpha: self.cfg.alpha, gamma: self.cfg.gamma };
+        let learner = QLearning {
+            alpha: self.cfg.alpha,
+            gamma: self.cfg.gamma,
+        };
         let mut blocked = false;
         if next.is_none() && self.cfg.penalize_lost {
             // No landmark within the leg cap: the robot is lost or stuck. The decision
@@ -337,7 +387,11 @@ impl Trainer {
                 // With `block_siblings`, the other doors of the junction whose exit
                 // enters the same corridor get the same sample (they would come back to
                 // the same door after the same round trip).
-                let siblings = if self.cfg.block_siblings { self.world.same_corridor(s, a) } else { vec![(s, a)] };
+                let siblings = if self.cfg.block_siblings {
+                    self.world.same_corridor(s, a)
+                } else {
+                    vec![(s, a)]
+                };
                 for (x, b) in siblings {
                     for _ in 0..self.cfg.block_replays {
                         if self.q.best_action(x) != b {
@@ -364,8 +418,18 @@ impl Trainer {
             }
         }
         self.paths.observe(&self.world, s, a, dt, next);
-        let info = StepInfo { state: s, action: a, exploratory: choice.exploratory, next, time_s: dt, reward, blocked };
-        let capped = next.is_none() || run.time_s >= self.cfg.episode_cap_s || run.steps >= self.cfg.max_decisions;
+        let info = StepInfo {
+            state: s,
+            action: a,
+            exploratory: choice.exploratory,
+            next,
+            time_s: dt,
+            reward,
+            blocked,
+        };
+        let capped = next.is_none()
+            || run.time_s >= self.cfg.episode_cap_s
+            || run.steps >= self.cfg.max_decisions;
         if at_goal || capped {
             self.blocked.prune(&self.world, &self.q);
             let stats = EpisodeStats {
@@ -410,12 +474,23 @@ impl Trainer {
         let mut t = self.q.clone();
         t.set_meta("hl.format", KNOWLEDGE_FORMAT);
         t.set_meta("hl.maze", self.world.maze().name.clone());
-        t.set_meta("hl.goal", self.world.maze().goals.get(self.goal).map_or(String::new(), |g| g.name.clone()));
+        t.set_meta(
+            "hl.goal",
+            self.world
+                .maze()
+                .goals
+                .get(self.goal)
+                .map_or(String::new(), |g| g.name.clone()),
+        );
         let paths: Vec<String> = self
             .paths
             .paths()
             .map(|p| {
-                let steps: Vec<String> = p.steps.iter().map(|x| format!("{},{},{}", x.state, x.action, x.time_s)).collect();
+                let steps: Vec<String> = p
+                    .steps
+                    .iter()
+                    .map(|x| format!("{},{},{}", x.state, x.action, x.time_s))
+                    .collect();
                 format!("{}>{}>{}:{}", p.from, p.to, p.arrival, steps.join(";"))
             })
             .collect();
@@ -452,10 +527,23 @@ impl Trainer {
             return Err(bad("the table was learned on another maze"));
         }
         let n = self.world.len();
-        let num = |x: &str| x.parse::<f32>().map_err(|_| bad("bad number in the metadata"));
-        let idx = |x: &str| x.parse::<usize>().ok().filter(|&i| i < n.max(2)).ok_or_else(|| bad("bad index in the metadata"));
+        let num = |x: &str| {
+            x.parse::<f32>()
+                .map_err(|_| bad("bad number in the metadata"))
+        };
+        let idx = |x: &str| {
+            x.parse::<usize>()
+                .ok()
+                .filter(|&i| i < n.max(2))
+                .ok_or_else(|| bad("bad index in the metadata"))
+        };
         let mut paths = PathMemory::new(PathConfig::default());
-        for p in table.meta_value("hl.paths").unwrap_or("").split('|').filter(|x| !x.is_empty()) {
+        for p in table
+            .meta_value("hl.paths")
+            .unwrap_or("")
+            .split('|')
+            .filter(|x| !x.is_empty())
+        {
             let (head, steps) = p.split_once(':').ok_or_else(|| bad("bad path"))?;
             let h: Vec<&str> = head.split('>').collect();
             if h.len() != 3 {
@@ -467,21 +555,48 @@ impl Trainer {
                 if f.len() != 3 {
                     return Err(bad("bad path step"));
                 }
-                list.push(crate::paths::PathStep { state: idx(f[0])?, action: idx(f[1])? & 1, time_s: num(f[2])? });
+                list.push(crate::paths::PathStep {
+                    state: idx(f[0])?,
+                    action: idx(f[1])? & 1,
+                    time_s: num(f[2])?,
+                });
             }
-            paths.insert(crate::paths::MemorisedPath { from: idx(h[0])?, to: idx(h[1])?, arrival: idx(h[2])?, steps: list });
+            paths.insert(crate::paths::MemorisedPath {
+                from: idx(h[0])?,
+                to: idx(h[1])?,
+                arrival: idx(h[2])?,
+                steps: list,
+            });
         }
         let mut graph = ExperienceGraph::new(&self.world, 1.3);
-        for e in table.meta_value("hl.graph").unwrap_or("").split(';').filter(|x| !x.is_empty()) {
+        for e in table
+            .meta_value("hl.graph")
+            .unwrap_or("")
+            .split(';')
+            .filter(|x| !x.is_empty())
+        {
             let f: Vec<&str> = e.split(',').collect();
             if f.len() != 5 {
                 return Err(bad("bad graph edge"));
             }
             let count = f[4].parse::<u32>().map_err(|_| bad("bad count"))?;
-            graph.set_edge(idx(f[0])?, idx(f[1])? & 1, crate::graph::GraphEdge { next: idx(f[2])?, time_s: num(f[3])?, count });
+            graph.set_edge(
+                idx(f[0])?,
+                idx(f[1])? & 1,
+                crate::graph::GraphEdge {
+                    next: idx(f[2])?,
+                    time_s: num(f[3])?,
+                    count,
+                },
+            );
         }
         let mut blocked = BlockedMemory::default();
-        for e in table.meta_value("hl.blocked").unwrap_or("").split(';').filter(|x| !x.is_empty()) {
+        for e in table
+            .meta_value("hl.blocked")
+            .unwrap_or("")
+            .split(';')
+            .filter(|x| !x.is_empty())
+        {
             let f: Vec<&str> = e.split(',').collect();
             if f.len() != 3 {
                 return Err(bad("bad blocked entry"));
@@ -529,7 +644,14 @@ pub struct GreedyRun {
 
 /// Drives the greedy policy of `q` from `start` towards `goal`, capped in time and
 /// decisions; a state reached a third time is a loop (reported, `reached` false).
-pub fn greedy_run(world: &World, q: &Table, goal: usize, ll: &mut dyn LowLevel, start: usize, cfg: &HlConfig) -> GreedyRun {
+pub fn greedy_run(
+    world: &World,
+    q: &Table,
+    goal: usize,
+    ll: &mut dyn LowLevel,
+    start: usize,
+    cfg: &HlConfig,
+) -> GreedyRun {
     let st = world.state(start);
     let mut run = GreedyRun {
         start: st.label.clone(),
@@ -560,7 +682,12 @@ pub fn greedy_run(world: &World, q: &Table, goal: usize, ll: &mut dyn LowLevel, 
         let (next, dt) = world.execute(ll, s, a, remaining);
         run.time_s += dt;
         let Some(n) = next else {
-            run.failure = if run.time_s >= cfg.episode_cap_s { "cap" } else { "lost" }.into();
+            run.failure = if run.time_s >= cfg.episode_cap_s {
+                "cap"
+            } else {
+                "lost"
+            }
+            .into();
             return run;
         };
         run.path.push(world.label(n).to_string());

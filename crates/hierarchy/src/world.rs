@@ -95,7 +95,12 @@ impl World {
         let mut states = Vec::new();
         let mut actions = Vec::new();
         for (i, d) in topo.doors().iter().enumerate() {
-            states.push(HlState { kind: StateKind::Door(i), cell: d.approach, heading: d.heading, label: d.label.to_string() });
+            states.push(HlState {
+                kind: StateKind::Door(i),
+                cell: d.approach,
+                heading: d.heading,
+                label: d.label.to_string(),
+            });
             let [a, b] = topo.exits(i);
             actions.push([HlAction::Exit(a), HlAction::Exit(b)]);
         }
@@ -112,7 +117,12 @@ impl World {
         for (g, goal) in maze.goals.iter().enumerate() {
             let base = states.len();
             for h in axis(goal.cell) {
-                states.push(HlState { kind: StateKind::Goal(g), cell: goal.cell, heading: h, label: format!("{}:{h}", goal.name) });
+                states.push(HlState {
+                    kind: StateKind::Goal(g),
+                    cell: goal.cell,
+                    heading: h,
+                    label: format!("{}:{h}", goal.name),
+                });
                 actions.push(corridor);
             }
             flip.extend([Some(base + 1), Some(base)]);
@@ -121,7 +131,9 @@ impl World {
         let mut start_states = Vec::new();
         for (i, s) in maze.starts.iter().enumerate() {
             let found = states.iter().position(|x| {
-                x.cell == s.cell && x.heading == s.heading && matches!(x.kind, StateKind::Goal(_) | StateKind::Start(_))
+                x.cell == s.cell
+                    && x.heading == s.heading
+                    && matches!(x.kind, StateKind::Goal(_) | StateKind::Start(_))
             });
             let index = match found {
                 Some(k) => k,
@@ -129,7 +141,12 @@ impl World {
                     let base = states.len();
                     for h in [s.heading, s.heading.opposite()] {
                         let label = format!("start{}:{h}", i + 1);
-                        states.push(HlState { kind: StateKind::Start(i), cell: s.cell, heading: h, label });
+                        states.push(HlState {
+                            kind: StateKind::Start(i),
+                            cell: s.cell,
+                            heading: h,
+                            label,
+                        });
                         actions.push(corridor);
                     }
                     flip.extend([Some(base + 1), Some(base)]);
@@ -138,9 +155,26 @@ impl World {
             };
             start_states.push(index);
         }
-        let mut world = World { maze: maze.clone(), states, actions, goal_states, start_states, flip, truth: Vec::new(), longest_m: 0.0 };
-        world.truth = (0..world.states.len()).map(|s| [0, 1].map(|a| world.compute_truth(s, a))).collect();
-        world.longest_m = world.truth.iter().flatten().flatten().map(|t| t.length_m).fold(0.0, f32::max);
+        let mut world = World {
+            maze: maze.clone(),
+            states,
+            actions,
+            goal_states,
+            start_states,
+            flip,
+            truth: Vec::new(),
+            longest_m: 0.0,
+        };
+        world.truth = (0..world.states.len())
+            .map(|s| [0, 1].map(|a| world.compute_truth(s, a)))
+            .collect();
+        world.longest_m = world
+            .truth
+            .iter()
+            .flatten()
+            .flatten()
+            .map(|t| t.length_m)
+            .fold(0.0, f32::max);
         world
     }
 
@@ -149,7 +183,12 @@ impl World {
         let st = &self.states[s];
         let edge = match (st.kind, self.actions[s][a]) {
             (_, HlAction::Invert) => {
-                return Some(Transition { next: self.flip[s]?, length_m: 0.0, cells: vec![st.cell], dead_end: false });
+                return Some(Transition {
+                    next: self.flip[s]?,
+                    length_m: 0.0,
+                    cells: vec![st.cell],
+                    dead_end: false,
+                });
             }
             (StateKind::Door(d), HlAction::Exit(e)) => topo.follow(d, e).clone(),
             (_, HlAction::Exit(_)) => topo.follow_from(st.cell, st.heading),
@@ -179,7 +218,12 @@ impl World {
             Place::Goal(g, h) => self.state_of(Landmark::Goal(g, h))?,
             Place::DeadEnd(_) => return None,
         };
-        Some(Transition { next, length_m, cells, dead_end })
+        Some(Transition {
+            next,
+            length_m,
+            cells,
+            dead_end,
+        })
     }
 
     /// The maze this world was built from.
@@ -221,7 +265,12 @@ impl World {
     pub fn state_of(&self, landmark: Landmark) -> Option<usize> {
         match landmark {
             Landmark::Door(d) => (d < self.maze.topology().doors().len()).then_some(d),
-            Landmark::Goal(g, h) => self.goal_states.get(g)?.iter().copied().find(|&s| self.states[s].heading == h),
+            Landmark::Goal(g, h) => self
+                .goal_states
+                .get(g)?
+                .iter()
+                .copied()
+                .find(|&s| self.states[s].heading == h),
         }
     }
 
@@ -252,7 +301,13 @@ impl World {
     /// landmark within `cap_s` simulated seconds, or the atomic invert (Eq. 4.4) — and
     /// returns the state it ends in (`None`: lost, out of time, or the invert refused)
     /// and the simulated seconds it took: one SMDP transition (§4.2).
-    pub fn execute(&self, ll: &mut dyn crate::LowLevel, s: usize, a: usize, cap_s: f32) -> (Option<usize>, f32) {
+    pub fn execute(
+        &self,
+        ll: &mut dyn crate::LowLevel,
+        s: usize,
+        a: usize,
+        cap_s: f32,
+    ) -> (Option<usize>, f32) {
         match self.actions(s)[a] {
             HlAction::Invert => match ll.invert() {
                 Ok(t) => (self.flip(s), t),
@@ -275,7 +330,8 @@ impl World {
     /// `cfg.leg_cap_s`, or more on a maze whose longest action would take the robot
     /// longer at [`LOST_SLOWEST_M_PER_S`].
     pub fn leg_cap_s(&self, cfg: &crate::HlConfig) -> f32 {
-        cfg.leg_cap_s.max(self.longest_action_m() / LOST_SLOWEST_M_PER_S)
+        cfg.leg_cap_s
+            .max(self.longest_action_m() / LOST_SLOWEST_M_PER_S)
     }
 
     /// The true outcome of action `a` in state `s` over the maze without blocks.
@@ -305,7 +361,9 @@ impl World {
     /// γ = 1 and optimistic values the two facings' inverts could chase each other).
     /// The learner bootstraps on that action and the policies follow it.
     pub fn after(&self, s: usize, a: usize, n: usize) -> Option<usize> {
-        (self.actions(s).get(a) == Some(&HlAction::Invert)).then(|| self.action_index(n, HlAction::Exit(Exit::Forward))).flatten()
+        (self.actions(s).get(a) == Some(&HlAction::Invert))
+            .then(|| self.action_index(n, HlAction::Exit(Exit::Forward)))
+            .flatten()
     }
 
     /// The action index of `action` in state `s`.
@@ -319,13 +377,17 @@ impl World {
     /// loop): something blocks it.
     pub fn is_blocked_return(&self, s: usize, a: usize, next: usize) -> bool {
         let (st, nx) = (&self.states[s], &self.states[next]);
-        let HlAction::Exit(exit) = self.actions[s][a] else { return false };
+        let HlAction::Exit(exit) = self.actions[s][a] else {
+            return false;
+        };
         let back_at_same_place = match (st.kind, nx.kind) {
             (StateKind::Door(_), StateKind::Door(_)) => {
                 let left_by = exit.heading(st.heading);
                 self.junction_of(s) == self.junction_of(next) && nx.heading == left_by.opposite()
             }
-            (StateKind::Goal(_) | StateKind::Start(_), _) => nx.cell == st.cell && nx.heading == st.heading.opposite(),
+            (StateKind::Goal(_) | StateKind::Start(_), _) => {
+                nx.cell == st.cell && nx.heading == st.heading.opposite()
+            }
             _ => false,
         };
         back_at_same_place && self.truth(s, a).is_none_or(|t| t.next != next)
@@ -335,7 +397,8 @@ impl World {
     /// exits of the junction's doors that leave through the same side; in a corridor,
     /// `(s, a)` itself. A corridor found blocked from one door is blocked from them all.
     pub fn same_corridor(&self, s: usize, a: usize) -> Vec<(usize, usize)> {
-        let (StateKind::Door(_), HlAction::Exit(e)) = (self.states[s].kind, self.actions[s][a]) else {
+        let (StateKind::Door(_), HlAction::Exit(e)) = (self.states[s].kind, self.actions[s][a])
+        else {
             return vec![(s, a)];
         };
         let side = e.heading(self.states[s].heading);
@@ -358,8 +421,12 @@ impl World {
     /// `invertedStateAction`): arriving through the side left by, leaving through the
     /// side arrived from.
     pub fn reverse(&self, s: usize, a: usize) -> Option<(usize, usize)> {
-        let StateKind::Door(d) = self.states.get(s)?.kind else { return None };
-        let HlAction::Exit(e) = self.actions[s][a] else { return None };
+        let StateKind::Door(d) = self.states.get(s)?.kind else {
+            return None;
+        };
+        let HlAction::Exit(e) = self.actions[s][a] else {
+            return None;
+        };
         let (d2, e2) = self.maze.topology().reverse(d, e)?;
         Some((d2, self.action_index(d2, HlAction::Exit(e2))?))
     }

@@ -44,28 +44,49 @@ impl Arena {
     /// A square arena of `side` metres.
     pub fn square(side: f32) -> crate::Result<Arena> {
         if !(side.is_finite() && (0.2..=20.0).contains(&side)) {
-            return Err(crate::Error::Arena(format!("side {side} m must be within 0.2–20 m (the robot is 0.14 m wide)")));
+            return Err(crate::Error::Arena(format!(
+                "side {side} m must be within 0.2–20 m (the robot is 0.14 m wide)"
+            )));
         }
-        Ok(Arena { name: "square".into(), side, centre: (side / 2.0, side / 2.0), symmetry: 4 })
+        Ok(Arena {
+            name: "square".into(),
+            side,
+            centre: (side / 2.0, side / 2.0),
+            symmetry: 4,
+        })
     }
 
     /// The thesis arena (Fig. B.1), 1 m × 1 m.
     pub fn thesis() -> Arena {
-        Arena { name: "square".into(), side: THESIS_SIDE_M, centre: (0.5, 0.5), symmetry: 4 }
+        Arena {
+            name: "square".into(),
+            side: THESIS_SIDE_M,
+            centre: (0.5, 0.5),
+            symmetry: 4,
+        }
     }
 
     /// Loads an arena file.
     pub fn load(path: &Path) -> crate::Result<Arena> {
         let name = path.display().to_string();
-        let text = std::fs::read(path).map_err(|source| crate::Error::Io { path: name.clone(), source })?;
+        let text = std::fs::read(path).map_err(|source| crate::Error::Io {
+            path: name.clone(),
+            source,
+        })?;
         Arena::from_json(&name, &text)
     }
 
     /// Parses arena JSON; `source` names it in errors (with serde's line and column).
     pub fn from_json(source: &str, text: &[u8]) -> crate::Result<Arena> {
-        let f: File = serde_json::from_slice(text)
-            .map_err(|e| crate::Error::Arena(format!("{source}: line {}, column {}: {e}", e.line(), e.column())))?;
-        let mut a = Arena::square(f.side_m as f32).map_err(|e| crate::Error::Arena(format!("{source}: {e}")))?;
+        let f: File = serde_json::from_slice(text).map_err(|e| {
+            crate::Error::Arena(format!(
+                "{source}: line {}, column {}: {e}",
+                e.line(),
+                e.column()
+            ))
+        })?;
+        let mut a = Arena::square(f.side_m as f32)
+            .map_err(|e| crate::Error::Arena(format!("{source}: {e}")))?;
         a.name = f.name;
         Ok(a)
     }
@@ -98,7 +119,10 @@ mod tests {
     fn bad_arena_files_are_refused_with_the_place() {
         check_bad("{", "a.json: line 1, column 1");
         check_bad(r#"{"name":"x","side_m":0.1}"#, "a.json: side 0.1 m");
-        check_bad(r#"{"name":"x","side_m":1,"walls":[]}"#, "unknown field `walls`");
+        check_bad(
+            r#"{"name":"x","side_m":1,"walls":[]}"#,
+            "unknown field `walls`",
+        );
         check_bad(r#"{"name":"x"}"#, "missing field `side_m`");
     }
 
@@ -108,6 +132,10 @@ mod tests {
         let s = a.sim(KheperaConfig::noiseless(), 0);
         assert_eq!(s.pose().x, 0.5);
         assert!(s.fits(0.5, 0.5) && !s.fits(0.05, 0.5));
-        assert!((s.readings()[8] - 0.43).abs() < 1e-5, "front sonar: {:?}", s.readings());
+        assert!(
+            (s.readings()[8] - 0.43).abs() < 1e-5,
+            "front sonar: {:?}",
+            s.readings()
+        );
     }
 }

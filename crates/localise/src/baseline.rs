@@ -27,7 +27,10 @@ impl MeanPose {
             }
         }
         let n = train.len().max(1) as f64;
-        MeanPose { mean: sum.map(|s| (s / n) as f32), enc }
+        MeanPose {
+            mean: sum.map(|s| (s / n) as f32),
+            enc,
+        }
     }
 
     /// The one pose it always predicts.
@@ -65,12 +68,21 @@ impl Knn {
             })
             .collect();
         let targets = train.poses().iter().map(|&p| enc.encode(p)).collect();
-        Knn { k: k.max(1), scaler: scaler.clone(), inputs, targets, enc }
+        Knn {
+            k: k.max(1),
+            scaler: scaler.clone(),
+            inputs,
+            targets,
+            enc,
+        }
     }
 
     /// Its prediction for every row of `data` (parallel over rows).
     pub fn predict(&self, data: &Dataset) -> Vec<Pose> {
-        data.readings().par_iter().map(|r| self.predict_one(r)).collect()
+        data.readings()
+            .par_iter()
+            .map(|r| self.predict_one(r))
+            .collect()
     }
 
     fn predict_one(&self, readings: &[f32; INPUTS]) -> Pose {
@@ -103,13 +115,19 @@ mod tests {
 
     #[test]
     fn knn_finds_the_row_it_was_given() {
-        let enc = Encoding { centre: (1.5, 1.5), symmetry: 1 };
+        let enc = Encoding {
+            centre: (1.5, 1.5),
+            symmetry: 1,
+        };
         let mut d = Dataset::default();
         for i in 0..50 {
             let mut r = [0.0f32; INPUTS];
             r[0] = i as f32;
             r[8] = (i * i) as f32 * 0.01;
-            d.push(r, Pose::new(1.0 + i as f32 * 0.01, 1.2, -1.0 + i as f32 * 0.04));
+            d.push(
+                r,
+                Pose::new(1.0 + i as f32 * 0.01, 1.2, -1.0 + i as f32 * 0.04),
+            );
         }
         let s = Scaler::fit(d.readings(), INPUTS);
         let knn = Knn::fit(&d, &s, enc, 1);

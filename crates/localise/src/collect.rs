@@ -79,8 +79,13 @@ pub fn collect(
     }
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sim = arena.sim(cfg.sim, seed ^ 0x6b68_6570_6572_6134);
-    let start = Pose::new(arena.centre.0, arena.centre.1, rng.random_range(-core::f32::consts::PI..core::f32::consts::PI));
-    sim.set_pose(start).map_err(|e| crate::Error::Arena(format!("{}: cannot place the robot: {e}", arena.name)))?;
+    let start = Pose::new(
+        arena.centre.0,
+        arena.centre.1,
+        rng.random_range(-core::f32::consts::PI..core::f32::consts::PI),
+    );
+    sim.set_pose(start)
+        .map_err(|e| crate::Error::Arena(format!("{}: cannot place the robot: {e}", arena.name)))?;
     let robot = cfg.sim.robot;
     let r = robot.wheel_radius;
     let mut data = Dataset::with_capacity(cfg.rows);
@@ -116,7 +121,10 @@ pub fn collect(
             // v ± ω·axle/2 at the body speed, ω = v·κ.
             let v = cfg.cruise_speed;
             let w = v * curvature;
-            ((v - w * robot.axle / 2.0) / r, (v + w * robot.axle / 2.0) / r)
+            (
+                (v - w * robot.axle / 2.0) / r,
+                (v + w * robot.axle / 2.0) / r,
+            )
         };
         if sim.step(left, right).collided {
             stats.collisions += 1;
@@ -138,7 +146,10 @@ pub fn collect(
 /// Is a wall near in front? Front, front-left and front-right infrared, or the front
 /// ultrasonic sensor.
 fn wall_near(read: &[f32; sim::KHEPERA_SENSOR_COUNT], cfg: &WanderConfig) -> bool {
-    read[0] >= cfg.ir_near || read[1] >= cfg.ir_near || read[7] >= cfg.ir_near || read[8] <= cfg.us_near
+    read[0] >= cfg.ir_near
+        || read[1] >= cfg.ir_near
+        || read[7] >= cfg.ir_near
+        || read[8] <= cfg.us_near
 }
 
 #[cfg(test)]
@@ -148,7 +159,10 @@ mod tests {
     #[test]
     fn the_wander_covers_the_arena_without_hitting_a_wall() {
         let arena = Arena::thesis();
-        let cfg = WanderConfig { rows: 3000, ..WanderConfig::default() };
+        let cfg = WanderConfig {
+            rows: 3000,
+            ..WanderConfig::default()
+        };
         let (data, stats) = collect(&arena, &cfg, 1, &mut |_| {}).expect("collect");
         assert_eq!(data.len(), 3000);
         assert_eq!(stats.collisions, 0, "{stats:?}");

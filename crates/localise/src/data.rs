@@ -21,7 +21,8 @@ pub type Readings = [f32; INPUTS];
 
 /// The column names of the CSV file, in order.
 pub const COLUMNS: [&str; INPUTS + 3] = [
-    "ir0", "ir1", "ir2", "ir3", "ir4", "ir5", "ir6", "ir7", "us0", "us1", "us2", "us3", "us4", "x", "y", "theta",
+    "ir0", "ir1", "ir2", "ir3", "ir4", "ir5", "ir6", "ir7", "us0", "us1", "us2", "us3", "us4", "x",
+    "y", "theta",
 ];
 
 /// Rows of readings with their true poses.
@@ -34,7 +35,10 @@ pub struct Dataset {
 impl Dataset {
     /// An empty data set with room for `n` rows.
     pub fn with_capacity(n: usize) -> Dataset {
-        Dataset { readings: Vec::with_capacity(n), poses: Vec::with_capacity(n) }
+        Dataset {
+            readings: Vec::with_capacity(n),
+            poses: Vec::with_capacity(n),
+        }
     }
 
     /// Appends a row.
@@ -101,13 +105,19 @@ impl Dataset {
 
     /// Writes the CSV file.
     pub fn save(&self, path: &Path) -> crate::Result<()> {
-        std::fs::write(path, self.to_csv()).map_err(|source| crate::Error::Io { path: path.display().to_string(), source })
+        std::fs::write(path, self.to_csv()).map_err(|source| crate::Error::Io {
+            path: path.display().to_string(),
+            source,
+        })
     }
 
     /// Reads a CSV file.
     pub fn load(path: &Path) -> crate::Result<Dataset> {
         let name = path.display().to_string();
-        let text = std::fs::read(path).map_err(|source| crate::Error::Io { path: name.clone(), source })?;
+        let text = std::fs::read(path).map_err(|source| crate::Error::Io {
+            path: name.clone(),
+            source,
+        })?;
         Dataset::from_csv(&name, &text)
     }
 
@@ -115,16 +125,26 @@ impl Dataset {
     /// header, a row with the wrong number of fields, a field that is not a finite
     /// number, and an empty file, naming the line (and the column).
     pub fn from_csv(source: &str, bytes: &[u8]) -> crate::Result<Dataset> {
-        let err = |line: usize, message: String| crate::Error::Csv { path: source.to_string(), line, message };
+        let err = |line: usize, message: String| crate::Error::Csv {
+            path: source.to_string(),
+            line,
+            message,
+        };
         let text = std::str::from_utf8(bytes).map_err(|e| {
-            let line = 1 + bytes[..e.valid_up_to()].iter().filter(|&&b| b == b'\n').count();
+            let line = 1 + bytes[..e.valid_up_to()]
+                .iter()
+                .filter(|&&b| b == b'\n')
+                .count();
             err(line, "not UTF-8 text".into())
         })?;
         let mut lines = text.lines().enumerate();
         let header = lines.next().map(|(_, l)| l.trim()).unwrap_or("");
         let want = COLUMNS.join(",");
         if header != want {
-            return Err(err(1, format!("the header must be `{want}`, found `{header}`")));
+            return Err(err(
+                1,
+                format!("the header must be `{want}`, found `{header}`"),
+            ));
         }
         let mut data = Dataset::default();
         for (i, line) in lines {
@@ -140,9 +160,25 @@ impl Dataset {
                     count = k + 1;
                     continue;
                 }
-                let v: f32 = field.trim().parse().map_err(|_| err(n, format!("column {} (`{}`): `{field}` is not a number", k + 1, COLUMNS[k])))?;
+                let v: f32 = field.trim().parse().map_err(|_| {
+                    err(
+                        n,
+                        format!(
+                            "column {} (`{}`): `{field}` is not a number",
+                            k + 1,
+                            COLUMNS[k]
+                        ),
+                    )
+                })?;
                 if !v.is_finite() {
-                    return Err(err(n, format!("column {} (`{}`): `{field}` is not finite", k + 1, COLUMNS[k])));
+                    return Err(err(
+                        n,
+                        format!(
+                            "column {} (`{}`): `{field}` is not finite",
+                            k + 1,
+                            COLUMNS[k]
+                        ),
+                    ));
                 }
                 values[k] = v;
                 count = k + 1;
@@ -152,7 +188,10 @@ impl Dataset {
             }
             let mut r = [0.0f32; INPUTS];
             r.copy_from_slice(&values[..INPUTS]);
-            data.push(r, Pose::new(values[INPUTS], values[INPUTS + 1], values[INPUTS + 2]));
+            data.push(
+                r,
+                Pose::new(values[INPUTS], values[INPUTS + 1], values[INPUTS + 2]),
+            );
         }
         if data.is_empty() {
             return Err(err(1, "no data rows".into()));
@@ -183,7 +222,11 @@ pub fn split(n: usize, seed: u64) -> Split {
     let test = idx[..n_test].to_vec();
     let validation = idx[n_test..n_test + n_val].to_vec();
     let train = idx[n_test + n_val..].to_vec();
-    Split { train, validation, test }
+    Split {
+        train,
+        validation,
+        test,
+    }
 }
 
 /// Per-column standardisation `(v − mean) / sd` (scikit-learn's `StandardScaler`), fitted
@@ -218,7 +261,10 @@ impl Scaler {
             let sd = (s / n).sqrt();
             if sd > 1e-12 { sd as f32 } else { 1.0 }
         });
-        Scaler { mean: mean.iter().map(|&m| m as f32).collect(), sd: sd.collect() }
+        Scaler {
+            mean: mean.iter().map(|&m| m as f32).collect(),
+            sd: sd.collect(),
+        }
     }
 
     /// Scales one row in place.
@@ -249,8 +295,13 @@ mod tests {
         let mut d = Dataset::default();
         for i in 0..10 {
             let mut r = [0.0f32; INPUTS];
-            r.iter_mut().enumerate().for_each(|(k, v)| *v = (i * 13 + k) as f32 * 0.1 + 1.0 / 3.0);
-            d.push(r, Pose::new(0.1 * i as f32, 1.0 / 7.0, -3.0 + i as f32 * 0.5));
+            r.iter_mut()
+                .enumerate()
+                .for_each(|(k, v)| *v = (i * 13 + k) as f32 * 0.1 + 1.0 / 3.0);
+            d.push(
+                r,
+                Pose::new(0.1 * i as f32, 1.0 / 7.0, -3.0 + i as f32 * 0.5),
+            );
         }
         d
     }
@@ -282,26 +333,52 @@ mod tests {
         check_bad("", "bad.csv, line 1: the header must be");
         check_bad("a,b\n1,2\n", "line 1: the header");
         check_bad(&format!("{header}\n"), "line 1: no data rows");
-        check_bad(&format!("{header}\n{row}\n1,2,3\n"), "line 3: 3 fields, expected 16");
+        check_bad(
+            &format!("{header}\n{row}\n1,2,3\n"),
+            "line 3: 3 fields, expected 16",
+        );
         check_bad(&format!("{header}\n{row},4\n"), "line 2: 17 fields");
         let with = |k: usize, v: &str| {
             let mut f: Vec<&str> = row.split(',').collect();
             f[k] = v;
             f.join(",")
         };
-        check_bad(&format!("{header}\n{}\n", with(1, "x")), "line 2: column 2 (`ir1`): `x` is not a number");
-        check_bad(&format!("{header}\n{row}\n{}\n", with(15, "NaN")), "line 3: column 16 (`theta`): `NaN` is not finite");
-        check_bad(&format!("{header}\n{row}\n\n{}\n", with(13, "inf")), "line 4: column 14 (`x`)");
+        check_bad(
+            &format!("{header}\n{}\n", with(1, "x")),
+            "line 2: column 2 (`ir1`): `x` is not a number",
+        );
+        check_bad(
+            &format!("{header}\n{row}\n{}\n", with(15, "NaN")),
+            "line 3: column 16 (`theta`): `NaN` is not finite",
+        );
+        check_bad(
+            &format!("{header}\n{row}\n\n{}\n", with(13, "inf")),
+            "line 4: column 14 (`x`)",
+        );
         let mut bytes = format!("{header}\n{row}\n").into_bytes();
         bytes.push(0xff);
-        assert!(Dataset::from_csv("b", &bytes).expect_err("binary").to_string().contains("line 3: not UTF-8"));
+        assert!(
+            Dataset::from_csv("b", &bytes)
+                .expect_err("binary")
+                .to_string()
+                .contains("line 3: not UTF-8")
+        );
     }
 
     #[test]
     fn split_is_64_16_20_disjoint_and_seeded() {
         let s = split(59_000, 3);
-        assert_eq!((s.train.len(), s.validation.len(), s.test.len()), (37_760, 9_440, 11_800));
-        let mut all: Vec<usize> = s.train.iter().chain(&s.validation).chain(&s.test).copied().collect();
+        assert_eq!(
+            (s.train.len(), s.validation.len(), s.test.len()),
+            (37_760, 9_440, 11_800)
+        );
+        let mut all: Vec<usize> = s
+            .train
+            .iter()
+            .chain(&s.validation)
+            .chain(&s.test)
+            .copied()
+            .collect();
         all.sort_unstable();
         assert_eq!(all, (0..59_000).collect::<Vec<_>>());
         assert_eq!(split(59_000, 3), s);

@@ -74,7 +74,13 @@ pub struct Evaluation {
 }
 
 /// Evaluates `model`, `mean` and `knn` on `test`.
-pub fn evaluate_set(name: &str, test: &Dataset, model: &Model, mean: &MeanPose, knn: &Knn) -> crate::Result<Evaluation> {
+pub fn evaluate_set(
+    name: &str,
+    test: &Dataset,
+    model: &Model,
+    mean: &MeanPose,
+    knn: &Knn,
+) -> crate::Result<Evaluation> {
     let enc = model.encoding();
     let truth = test.poses();
     Ok(Evaluation {
@@ -105,11 +111,17 @@ mod tests {
 
     #[test]
     fn errors_in_centimetres_and_degrees() {
-        let enc = Encoding { centre: (1.5, 1.5), symmetry: 1 };
+        let enc = Encoding {
+            centre: (1.5, 1.5),
+            symmetry: 1,
+        };
         let truth = [Pose::new(1.0, 1.0, 0.0), Pose::new(1.2, 1.2, 0.0)];
         let est = [Pose::new(1.1, 1.0, 0.1), Pose::new(1.2, 1.2, 0.0)];
         let e = Errors::of(&enc, &est, &truth);
         assert!((e.position_mean_cm - 5.0).abs() < 1e-4, "{e:?}");
-        assert!((e.heading_mean_deg - 0.05f64.to_degrees()).abs() < 1e-3, "{e:?}");
+        assert!(
+            (e.heading_mean_deg - 0.05f64.to_degrees()).abs() < 1e-3,
+            "{e:?}"
+        );
     }
 }

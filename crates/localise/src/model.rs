@@ -150,7 +150,9 @@ impl Net {
         for w in sizes.windows(2) {
             let (fan_in, fan_out) = (w[0], w[1]);
             let limit = (6.0 / fan_in as f64).sqrt() as f32;
-            let data: Vec<f32> = (0..fan_in * fan_out).map(|_| rng.random_range(-limit..limit)).collect();
+            let data: Vec<f32> = (0..fan_in * fan_out)
+                .map(|_| rng.random_range(-limit..limit))
+                .collect();
             let weight = Var::from_tensor(&Tensor::from_vec(data, (fan_out, fan_in), dev)?)?;
             let bias = Var::zeros(fan_out, DType::F32, dev)?;
             layers.push((weight, bias));
@@ -172,7 +174,9 @@ impl Net {
         let mut x = x.clone();
         let last = self.layers.len().saturating_sub(1);
         for (i, (w, b)) in self.layers.iter().enumerate() {
-            x = x.matmul(&w.as_tensor().t()?)?.broadcast_add(b.as_tensor())?;
+            x = x
+                .matmul(&w.as_tensor().t()?)?
+                .broadcast_add(b.as_tensor())?;
             if i < last {
                 x = x.relu()?;
             }
@@ -181,7 +185,10 @@ impl Net {
     }
 
     fn vars(&self) -> Vec<Var> {
-        self.layers.iter().flat_map(|(w, b)| [w.clone(), b.clone()]).collect()
+        self.layers
+            .iter()
+            .flat_map(|(w, b)| [w.clone(), b.clone()])
+            .collect()
     }
 
     fn snapshot(&self) -> crate::Result<Snapshot> {
@@ -241,14 +248,17 @@ pub fn train(
         )));
     }
     if cfg.batch_size == 0 {
-        return Err(crate::Error::Data("the batch size must be at least 1".into()));
+        return Err(crate::Error::Data(
+            "the batch size must be at least 1".into(),
+        ));
     }
     let started = Instant::now();
     let dev = Device::Cpu;
     let train_set = data.select(&split.train);
     let val_set = data.select(&split.validation);
     let sin = Scaler::fit(train_set.readings(), INPUTS);
-    let train_targets: Vec<[f32; OUTPUTS]> = train_set.poses().iter().map(|&p| enc.encode(p)).collect();
+    let train_targets: Vec<[f32; OUTPUTS]> =
+        train_set.poses().iter().map(|&p| enc.encode(p)).collect();
     let sout = Scaler::fit(&train_targets, OUTPUTS);
     let (xtr, ytr) = tensors_of(&train_set, &enc, &sin, &sout);
     let (xv, yv) = tensors_of(&val_set, &enc, &sin, &sout);
@@ -261,7 +271,13 @@ pub fn train(
     let mut rng = Pcg32::seed_from_u64(cfg.seed);
     let net = Net::init(&sizes, &mut rng, &dev)?;
     let parameters = sizes.windows(2).map(|w| w[0] * w[1] + w[1]).sum();
-    let params = ParamsAdamW { lr: cfg.lr, beta1: 0.9, beta2: 0.999, eps: 1e-7, weight_decay: 0.0 };
+    let params = ParamsAdamW {
+        lr: cfg.lr,
+        beta1: 0.9,
+        beta2: 0.999,
+        eps: 1e-7,
+        weight_decay: 0.0,
+    };
     let mut opt = AdamW::new(net.vars(), params)?;
 
     let n = train_set.len();
@@ -352,7 +368,10 @@ pub fn train(
 impl Model {
     /// The encoding the model was trained with.
     pub fn encoding(&self) -> Encoding {
-        Encoding { centre: self.centre, symmetry: self.symmetry }
+        Encoding {
+            centre: self.centre,
+            symmetry: self.symmetry,
+        }
     }
 
     /// Estimated poses for every row of `data` (one of the `k` symmetric images each).
@@ -385,39 +404,72 @@ impl Model {
 
     /// Writes the model file.
     pub fn save(&self, path: &Path) -> crate::Result<()> {
-        std::fs::write(path, self.to_json()).map_err(|source| crate::Error::Io { path: path.display().to_string(), source })
+        std::fs::write(path, self.to_json()).map_err(|source| crate::Error::Io {
+            path: path.display().to_string(),
+            source,
+        })
     }
 
     /// Reads and checks a model file.
     pub fn load(path: &Path) -> crate::Result<Model> {
         let name = path.display().to_string();
-        let text = std::fs::read(path).map_err(|source| crate::Error::Io { path: name.clone(), source })?;
+        let text = std::fs::read(path).map_err(|source| crate::Error::Io {
+            path: name.clone(),
+            source,
+        })?;
         Model::from_json(&name, &text)
     }
 
     /// Parses and checks model JSON; `source` names it in errors.
     pub fn from_json(source: &str, text: &[u8]) -> crate::Result<Model> {
-        let bad = |message: String| crate::Error::Model { path: source.to_string(), message };
-        let m: Model = serde_json::from_slice(text).map_err(|e| bad(format!("line {}, column {}: {e}", e.line(), e.column())))?;
+        let bad = |message: String| crate::Error::Model {
+            path: source.to_string(),
+            message,
+        };
+        let m: Model = serde_json::from_slice(text)
+            .map_err(|e| bad(format!("line {}, column {}: {e}", e.line(), e.column())))?;
         if m.format != MODEL_FORMAT {
-            return Err(bad(format!("format is `{}`, expected `{MODEL_FORMAT}`", m.format)));
+            return Err(bad(format!(
+                "format is `{}`, expected `{MODEL_FORMAT}`",
+                m.format
+            )));
         }
         if m.sizes.len() < 2 || m.sizes[0] != INPUTS || m.sizes[m.sizes.len() - 1] != OUTPUTS {
-            return Err(bad(format!("layer sizes {:?} must run from {INPUTS} to {OUTPUTS}", m.sizes)));
+            return Err(bad(format!(
+                "layer sizes {:?} must run from {INPUTS} to {OUTPUTS}",
+                m.sizes
+            )));
         }
         let layers = m.sizes.len() - 1;
         if m.weights.len() != layers || m.biases.len() != layers {
-            return Err(bad(format!("{layers} layers need {layers} weight and bias arrays")));
+            return Err(bad(format!(
+                "{layers} layers need {layers} weight and bias arrays"
+            )));
         }
         for (i, w) in m.sizes.windows(2).enumerate() {
             if m.weights[i].len() != w[0] * w[1] || m.biases[i].len() != w[1] {
-                return Err(bad(format!("layer {}: {} weights and {} biases, expected {} and {}", i + 1, m.weights[i].len(), m.biases[i].len(), w[0] * w[1], w[1])));
+                return Err(bad(format!(
+                    "layer {}: {} weights and {} biases, expected {} and {}",
+                    i + 1,
+                    m.weights[i].len(),
+                    m.biases[i].len(),
+                    w[0] * w[1],
+                    w[1]
+                )));
             }
-            if m.weights[i].iter().chain(&m.biases[i]).any(|v| !v.is_finite()) {
+            if m.weights[i]
+                .iter()
+                .chain(&m.biases[i])
+                .any(|v| !v.is_finite())
+            {
                 return Err(bad(format!("layer {}: a weight is not finite", i + 1)));
             }
         }
-        if m.input_scaler.width() != INPUTS || m.output_scaler.width() != OUTPUTS || m.input_scaler.sd.len() != INPUTS || m.output_scaler.sd.len() != OUTPUTS {
+        if m.input_scaler.width() != INPUTS
+            || m.output_scaler.width() != OUTPUTS
+            || m.input_scaler.sd.len() != INPUTS
+            || m.output_scaler.sd.len() != OUTPUTS
+        {
             return Err(bad("scaler widths do not match the layers".into()));
         }
         if m.symmetry == 0 {
@@ -436,10 +488,25 @@ mod tests {
     #[test]
     fn a_small_network_learns_the_pose_and_beats_the_mean() {
         let arena = Arena::thesis();
-        let (data, _) = collect(&arena, &WanderConfig { rows: 2500, ..WanderConfig::default() }, 5, &mut |_| {}).expect("collect");
+        let (data, _) = collect(
+            &arena,
+            &WanderConfig {
+                rows: 2500,
+                ..WanderConfig::default()
+            },
+            5,
+            &mut |_| {},
+        )
+        .expect("collect");
         let s = crate::data::split(data.len(), 1);
         let enc = Encoding::of(&arena);
-        let cfg = TrainConfig { hidden: vec![64, 64], epochs: 25, batch_size: 32, lr: 3e-3, ..TrainConfig::default() };
+        let cfg = TrainConfig {
+            hidden: vec![64, 64],
+            epochs: 25,
+            batch_size: 32,
+            lr: 3e-3,
+            ..TrainConfig::default()
+        };
         let mut seen = 0;
         let (model, report) = train(&data, &s, 1, enc, &cfg, &mut |_| seen += 1).expect("train");
         assert_eq!(seen, report.epochs.len());
@@ -450,8 +517,19 @@ mod tests {
         let test = data.select(&s.test);
         let net = model.predict(&test).expect("predict");
         let mean = crate::MeanPose::fit(&data.select(&s.train), enc).predict(&test);
-        let err = |ps: &[Pose]| ps.iter().zip(test.poses()).map(|(&e, &t)| pose_error(&enc, e, t).0).sum::<f32>() / test.len() as f32;
-        assert!(err(&net) < 0.8 * err(&mean), "net {} vs mean {}", err(&net), err(&mean));
+        let err = |ps: &[Pose]| {
+            ps.iter()
+                .zip(test.poses())
+                .map(|(&e, &t)| pose_error(&enc, e, t).0)
+                .sum::<f32>()
+                / test.len() as f32
+        };
+        assert!(
+            err(&net) < 0.8 * err(&mean),
+            "net {} vs mean {}",
+            err(&net),
+            err(&mean)
+        );
         // The file round-trips and predicts the same.
         let back = Model::from_json("m", model.to_json().as_bytes()).expect("reloads");
         assert_eq!(back, model);
@@ -471,8 +549,14 @@ mod tests {
     fn malformed_model_files_are_refused() {
         check_bad_model("{", "m.json: line 1");
         check_bad_model("[]", "m.json");
-        let s13 = Scaler { mean: vec![0.0; INPUTS], sd: vec![1.0; INPUTS] };
-        let s4 = Scaler { mean: vec![0.0; OUTPUTS], sd: vec![1.0; OUTPUTS] };
+        let s13 = Scaler {
+            mean: vec![0.0; INPUTS],
+            sd: vec![1.0; INPUTS],
+        };
+        let s4 = Scaler {
+            mean: vec![0.0; OUTPUTS],
+            sd: vec![1.0; OUTPUTS],
+        };
         let good = Model {
             format: MODEL_FORMAT.into(),
             sizes: vec![INPUTS, OUTPUTS],

@@ -34,7 +34,10 @@ pub struct Encoding {
 impl Encoding {
     /// The encoding for `arena`.
     pub fn of(arena: &crate::Arena) -> Encoding {
-        Encoding { centre: arena.centre, symmetry: arena.symmetry.max(1) }
+        Encoding {
+            centre: arena.centre,
+            symmetry: arena.symmetry.max(1),
+        }
     }
 
     /// The four targets of a pose.
@@ -51,7 +54,11 @@ impl Encoding {
         let (u, v, ck, sk) = (out[0], out[1], out[2], out[3]);
         let theta = libm::atan2f(sk, ck) / self.symmetry as f32;
         let (s, c) = libm::sincosf(theta);
-        Pose::new(self.centre.0 - (c * u - s * v), self.centre.1 - (s * u + c * v), wrap_angle(theta))
+        Pose::new(
+            self.centre.0 - (c * u - s * v),
+            self.centre.1 - (s * u + c * v),
+            wrap_angle(theta),
+        )
     }
 }
 
@@ -93,8 +100,17 @@ mod tests {
     #[test]
     fn decode_inverts_encode_up_to_the_symmetry() {
         for k in [1, 2, 4] {
-            let enc = Encoding { centre: (1.5, 1.5), symmetry: k };
-            for p in [(1.2, 1.3, 0.3), (1.9, 1.1, -2.9), (1.5, 1.5, PI), (1.1, 1.8, 1.6), (1.3, 1.7, -0.78)] {
+            let enc = Encoding {
+                centre: (1.5, 1.5),
+                symmetry: k,
+            };
+            for p in [
+                (1.2, 1.3, 0.3),
+                (1.9, 1.1, -2.9),
+                (1.5, 1.5, PI),
+                (1.1, 1.8, 1.6),
+                (1.3, 1.7, -0.78),
+            ] {
                 check_roundtrip(enc, Pose::new(p.0, p.1, p.2));
             }
         }
@@ -102,7 +118,10 @@ mod tests {
 
     #[test]
     fn symmetric_poses_have_the_same_targets() {
-        let enc = Encoding { centre: (1.5, 1.5), symmetry: 4 };
+        let enc = Encoding {
+            centre: (1.5, 1.5),
+            symmetry: 4,
+        };
         let p = Pose::new(1.2, 1.3, 0.3);
         // Turned by 90° about the centre: (dx, dy) = (−0.3, −0.2) → (0.2, −0.3).
         let q = Pose::new(1.7, 1.2, 0.3 + FRAC_PI_2);
@@ -116,21 +135,44 @@ mod tests {
 
     #[test]
     fn errors_are_against_the_image_of_the_nearest_heading() {
-        let enc1 = Encoding { centre: (1.5, 1.5), symmetry: 1 };
+        let enc1 = Encoding {
+            centre: (1.5, 1.5),
+            symmetry: 1,
+        };
         let (d, h) = pose_error(&enc1, Pose::new(1.0, 1.0, 0.1), Pose::new(1.3, 1.4, -0.1));
         assert!((d - 0.5).abs() < 1e-6 && (h - 0.2).abs() < 1e-6);
         let (_, h) = pose_error(&enc1, Pose::new(1.0, 1.0, 3.1), Pose::new(1.0, 1.0, -3.1));
-        assert!((h - (2.0 * PI - 6.2)).abs() < 1e-5, "the heading error wraps: {h}");
-        let enc4 = Encoding { centre: (1.5, 1.5), symmetry: 4 };
-        let (d, h) = pose_error(&enc4, Pose::new(1.7, 1.2, 0.3 + FRAC_PI_2), Pose::new(1.2, 1.3, 0.3));
+        assert!(
+            (h - (2.0 * PI - 6.2)).abs() < 1e-5,
+            "the heading error wraps: {h}"
+        );
+        let enc4 = Encoding {
+            centre: (1.5, 1.5),
+            symmetry: 4,
+        };
+        let (d, h) = pose_error(
+            &enc4,
+            Pose::new(1.7, 1.2, 0.3 + FRAC_PI_2),
+            Pose::new(1.2, 1.3, 0.3),
+        );
         assert!(d < 1e-5 && h < 1e-5, "{d} {h}");
         // Near the centre the heading, not the nearest position, picks the image: the
         // estimate is 1 cm off the true image and 10° off its heading.
-        let (d, h) = pose_error(&enc4, Pose::new(1.51, 1.5, 0.1745), Pose::new(1.5, 1.5, 0.0));
-        assert!((d - 0.01).abs() < 1e-5 && (h - 0.1745).abs() < 1e-5, "{d} {h}");
+        let (d, h) = pose_error(
+            &enc4,
+            Pose::new(1.51, 1.5, 0.1745),
+            Pose::new(1.5, 1.5, 0.0),
+        );
+        assert!(
+            (d - 0.01).abs() < 1e-5 && (h - 0.1745).abs() < 1e-5,
+            "{d} {h}"
+        );
         let (d, h) = pose_error(&enc4, Pose::new(1.5, 1.52, 1.0), Pose::new(1.5, 1.51, 0.0));
         // Heading 1.0 rad is nearest the truth turned by 90°: position (1.49, 1.5).
-        assert!((d - (0.01f32.powi(2) + 0.02f32.powi(2)).sqrt()).abs() < 1e-5, "{d}");
+        assert!(
+            (d - (0.01f32.powi(2) + 0.02f32.powi(2)).sqrt()).abs() < 1e-5,
+            "{d}"
+        );
         assert!((h - (FRAC_PI_2 - 1.0)).abs() < 1e-5, "{h}");
     }
 }

@@ -85,6 +85,11 @@ pub struct MazeError {
 
 impl MazeError {
     pub(crate) fn new(file: &str, rule: Rule, cell: Option<Cell>, message: String) -> MazeError {
-        MazeError { file: file.to_string(), rule, cell, message }
+        MazeError {
+            file: file.to_string(),
+            rule,
+            cell,
+            message,
+        }
     }
 }

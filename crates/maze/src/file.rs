@@ -92,12 +92,19 @@ pub(crate) fn parse(file: &str, text: &[u8]) -> Result<Parts, MazeError> {
     let cell_size = match raw.cell_size_m {
         None => DEFAULT_CELL_SIZE_M,
         Some(s) if s.is_finite() && s > 0.0 && s <= 10.0 => s as f32,
-        Some(s) => return Err(json(format!("cell_size_m is {s}; it must be in (0, 10] metres"))),
+        Some(s) => {
+            return Err(json(format!(
+                "cell_size_m is {s}; it must be in (0, 10] metres"
+            )));
+        }
     };
     let mut starts = Vec::with_capacity(raw.starts.len());
     for (i, s) in raw.starts.into_iter().enumerate() {
         let heading = Heading::from_letter(&s.heading).ok_or_else(|| {
-            json(format!("start {i}: heading {:?} is not one of \"E\", \"N\", \"W\", \"S\"", s.heading))
+            json(format!(
+                "start {i}: heading {:?} is not one of \"E\", \"N\", \"W\", \"S\"",
+                s.heading
+            ))
         })?;
         starts.push((s.cell, heading));
     }
@@ -128,10 +135,17 @@ pub(crate) fn write(p: &Parts) -> String {
     out += &format!("  \"description\": {},\n", string(&p.description));
     let size = serde_json::to_string(&p.cell_size).unwrap_or_else(|_| "0.3".to_string());
     out += &format!("  \"cell_size_m\": {size},\n");
-    let rows: Vec<String> = p.rows.iter().map(|r| format!("    {}", string(r))).collect();
+    let rows: Vec<String> = p
+        .rows
+        .iter()
+        .map(|r| format!("    {}", string(r)))
+        .collect();
     out += &format!("  \"rows\": [\n{}\n  ],\n", rows.join(",\n"));
-    let goals: Vec<String> =
-        p.goals.iter().map(|(n, c)| format!("    {}: {}", string(n), pair(*c))).collect();
+    let goals: Vec<String> = p
+        .goals
+        .iter()
+        .map(|(n, c)| format!("    {}: {}", string(n), pair(*c)))
+        .collect();
     if goals.is_empty() {
         out += "  \"goals\": {},\n";
     } else {

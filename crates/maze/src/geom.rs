@@ -23,7 +23,10 @@ impl Cell {
     /// The neighbouring cell one step along `heading`.
     pub fn step(self, heading: Heading) -> Cell {
         let (dc, dr) = heading.delta();
-        Cell { col: self.col + dc, row: self.row + dr }
+        Cell {
+            col: self.col + dc,
+            row: self.row + dr,
+        }
     }
 }
 
@@ -161,7 +164,10 @@ mod tests {
             // World y grows north, i.e. against the row index.
             let (x, y) = (dc as f32, -dr as f32);
             let a = h.angle();
-            assert!((a.cos() - x).abs() < 1e-6 && (a.sin() - y).abs() < 1e-6, "{h}");
+            assert!(
+                (a.cos() - x).abs() < 1e-6 && (a.sin() - y).abs() < 1e-6,
+                "{h}"
+            );
         }
     }
 }

@@ -125,7 +125,9 @@ impl Maze {
         let read = |e: std::io::Error| MazeError::new(&source, Rule::Read, None, e.to_string());
         let f = std::fs::File::open(path).map_err(read)?;
         let mut bytes = Vec::new();
-        f.take(file::MAX_INPUT_BYTES as u64 + 1).read_to_end(&mut bytes).map_err(read)?;
+        f.take(file::MAX_INPUT_BYTES as u64 + 1)
+            .read_to_end(&mut bytes)
+            .map_err(read)?;
         Maze::from_json(&source, &bytes)
     }
 
@@ -193,7 +195,10 @@ impl Maze {
     /// The world position `(x, y)` in metres of a cell's centre (DESIGN §3).
     pub fn cell_center(&self, c: Cell) -> (f32, f32) {
         let s = self.cell_size;
-        ((c.col as f32 + 0.5) * s, (self.grid.rows as f32 - c.row as f32 - 0.5) * s)
+        (
+            (c.col as f32 + 0.5) * s,
+            (self.grid.rows as f32 - c.row as f32 - 0.5) * s,
+        )
     }
 
     /// The grid cell containing the world point `(x, y)`, or `None` outside the grid.
@@ -209,7 +214,10 @@ impl Maze {
         if col < 0.0 || col >= cols || row_from_bottom < 0.0 || row_from_bottom >= rows {
             return None;
         }
-        Some(Cell { col: col as i32, row: self.grid.rows - 1 - row_from_bottom as i32 })
+        Some(Cell {
+            col: col as i32,
+            row: self.grid.rows - 1 - row_from_bottom as i32,
+        })
     }
 
     /// The physical walls: every edge between a cell the robot can be in (open, not
@@ -226,12 +234,14 @@ impl Maze {
         for k in 0..=rows {
             let mut run: Option<i32> = None;
             for col in 0..=cols {
-                let wall = col < cols
-                    && free(Cell::new(col, k - 1)) != free(Cell::new(col, k));
+                let wall = col < cols && free(Cell::new(col, k - 1)) != free(Cell::new(col, k));
                 match (wall, run) {
                     (true, None) => run = Some(col),
                     (false, Some(start)) => {
-                        out.push(Segment { a: (start as f32 * s, y_of(k)), b: (col as f32 * s, y_of(k)) });
+                        out.push(Segment {
+                            a: (start as f32 * s, y_of(k)),
+                            b: (col as f32 * s, y_of(k)),
+                        });
                         run = None;
                     }
                     _ => {}
@@ -242,12 +252,14 @@ impl Maze {
         for k in 0..=cols {
             let mut run: Option<i32> = None;
             for row in 0..=rows {
-                let wall = row < rows
-                    && free(Cell::new(k - 1, row)) != free(Cell::new(k, row));
+                let wall = row < rows && free(Cell::new(k - 1, row)) != free(Cell::new(k, row));
                 match (wall, run) {
                     (true, None) => run = Some(row),
                     (false, Some(start)) => {
-                        out.push(Segment { a: (k as f32 * s, y_of(start)), b: (k as f32 * s, y_of(row)) });
+                        out.push(Segment {
+                            a: (k as f32 * s, y_of(start)),
+                            b: (k as f32 * s, y_of(row)),
+                        });
                         run = None;
                     }
                     _ => {}
@@ -260,21 +272,30 @@ impl Maze {
     /// The same maze with these obstacles instead (rule 7 checked for them).
     pub fn with_blocked(&self, blocked: Vec<Cell>) -> Result<Maze, MazeError> {
         let mut p = self.parts();
-        p.blocked = blocked.iter().map(|c| [c.col as i64, c.row as i64]).collect();
+        p.blocked = blocked
+            .iter()
+            .map(|c| [c.col as i64, c.row as i64])
+            .collect();
         validate(&self.source, p)
     }
 
     /// The same maze with these goals instead, revalidated.
     pub fn with_goals(&self, goals: Vec<Goal>) -> Result<Maze, MazeError> {
         let mut p = self.parts();
-        p.goals = goals.into_iter().map(|g| (g.name, [g.cell.col as i64, g.cell.row as i64])).collect();
+        p.goals = goals
+            .into_iter()
+            .map(|g| (g.name, [g.cell.col as i64, g.cell.row as i64]))
+            .collect();
         validate(&self.source, p)
     }
 
     /// The same maze with these starts instead, revalidated.
     pub fn with_starts(&self, starts: Vec<Start>) -> Result<Maze, MazeError> {
         let mut p = self.parts();
-        p.starts = starts.iter().map(|s| ([s.cell.col as i64, s.cell.row as i64], s.heading)).collect();
+        p.starts = starts
+            .iter()
+            .map(|s| ([s.cell.col as i64, s.cell.row as i64], s.heading))
+            .collect();
         validate(&self.source, p)
     }
 
@@ -286,7 +307,10 @@ impl Maze {
                 &self.source,
                 Rule::Grid,
                 Some(c),
-                format!("{c} is outside the {}×{} grid", self.grid.cols, self.grid.rows),
+                format!(
+                    "{c} is outside the {}×{} grid",
+                    self.grid.cols, self.grid.rows
+                ),
             ));
         }
         let mut p = self.parts();
@@ -314,7 +338,13 @@ impl Maze {
         (0..self.grid.rows)
             .map(|row| {
                 (0..self.grid.cols)
-                    .map(|col| if self.is_open(Cell::new(col, row)) { '.' } else { '#' })
+                    .map(|col| {
+                        if self.is_open(Cell::new(col, row)) {
+                            '.'
+                        } else {
+                            '#'
+                        }
+                    })
                     .collect()
             })
             .collect()
@@ -327,8 +357,16 @@ impl Maze {
             description: self.description.clone(),
             cell_size: self.cell_size,
             rows: self.row_strings(),
-            goals: self.goals.iter().map(|g| (g.name.clone(), pair(g.cell))).collect(),
-            starts: self.starts.iter().map(|s| (pair(s.cell), s.heading)).collect(),
+            goals: self
+                .goals
+                .iter()
+                .map(|g| (g.name.clone(), pair(g.cell)))
+                .collect(),
+            starts: self
+                .starts
+                .iter()
+                .map(|s| (pair(s.cell), s.heading))
+                .collect(),
             blocked: self.blocked.iter().map(|&c| pair(c)).collect(),
         }
     }
@@ -350,7 +388,9 @@ fn class_name(class: CellClass) -> &'static str {
 
 fn valid_goal_name(name: &str) -> bool {
     (1..=32).contains(&name.len())
-        && name.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
+        && name
+            .bytes()
+            .all(|b| b.is_ascii_alphanumeric() || b == b'_' || b == b'-')
 }
 
 /// Runs rules 2–7 on parsed parts and builds the maze and its topology.
@@ -364,7 +404,11 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
         return err(Rule::Grid, None, "`rows` is empty".into());
     }
     if p.rows.len() > MAX_SIDE {
-        return err(Rule::Grid, None, format!("{} rows; at most {MAX_SIDE} are allowed", p.rows.len()));
+        return err(
+            Rule::Grid,
+            None,
+            format!("{} rows; at most {MAX_SIDE} are allowed", p.rows.len()),
+        );
     }
     let mut width = 0usize;
     let mut open = Vec::new();
@@ -373,7 +417,11 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
         for (c, ch) in line.chars().enumerate() {
             let cell = Cell::new(c as i32, r as i32);
             if c >= MAX_SIDE {
-                return err(Rule::Grid, Some(cell), format!("row {r} is longer than {MAX_SIDE} cells"));
+                return err(
+                    Rule::Grid,
+                    Some(cell),
+                    format!("row {r} is longer than {MAX_SIDE} cells"),
+                );
             }
             match ch {
                 '#' => open.push(false),
@@ -398,11 +446,17 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
             return err(
                 Rule::Grid,
                 Some(cell),
-                format!("row {r} has {len} cells but row 0 has {width}; the grid must be rectangular (at {cell})"),
+                format!(
+                    "row {r} has {len} cells but row 0 has {width}; the grid must be rectangular (at {cell})"
+                ),
             );
         }
     }
-    let grid = Grid { cols: width as i32, rows: p.rows.len() as i32, open };
+    let grid = Grid {
+        cols: width as i32,
+        rows: p.rows.len() as i32,
+        open,
+    };
 
     // Rule 3: one connected open region of at least two cells.
     let open_cells: Vec<Cell> = grid.cells().filter(|&c| grid.is_open(c)).collect();
@@ -410,7 +464,11 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
         return err(Rule::Connected, None, "the maze has no open cell".into());
     };
     if open_cells.len() == 1 {
-        return err(Rule::Connected, Some(first), format!("{first} is the only open cell"));
+        return err(
+            Rule::Connected,
+            Some(first),
+            format!("{first} is the only open cell"),
+        );
     }
     let mut seen = vec![false; grid.open.len()];
     let mut queue = VecDeque::from([first]);
@@ -426,18 +484,32 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
             }
         }
     }
-    if let Some(&cut) = open_cells.iter().find(|&&c| grid.index(c).is_some_and(|i| !seen[i])) {
-        return err(Rule::Connected, Some(cut), format!("{cut} is not connected to {first}"));
+    if let Some(&cut) = open_cells
+        .iter()
+        .find(|&&c| grid.index(c).is_some_and(|i| !seen[i]))
+    {
+        return err(
+            Rule::Connected,
+            Some(cut),
+            format!("{cut} is not connected to {first}"),
+        );
     }
 
     // Rule 4: no 2×2 block of open cells.
     for c in grid.cells() {
-        let quad = [c, Cell::new(c.col + 1, c.row), Cell::new(c.col, c.row + 1), Cell::new(c.col + 1, c.row + 1)];
+        let quad = [
+            c,
+            Cell::new(c.col + 1, c.row),
+            Cell::new(c.col, c.row + 1),
+            Cell::new(c.col + 1, c.row + 1),
+        ];
         if quad.iter().all(|&q| grid.is_open(q)) {
             return err(
                 Rule::OneCellWide,
                 Some(c),
-                format!("2×2 block of open cells with its top-left at {c}; corridors are one cell wide"),
+                format!(
+                    "2×2 block of open cells with its top-left at {c}; corridors are one cell wide"
+                ),
             );
         }
     }
@@ -445,7 +517,11 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
     // Rule 5: no 4-way crossing.
     for &c in &open_cells {
         if Heading::ALL.iter().all(|&h| grid.is_open(c.step(h))) {
-            return err(Rule::NoCrossing, Some(c), format!("4-way crossing at {c}; only T-junctions are allowed"));
+            return err(
+                Rule::NoCrossing,
+                Some(c),
+                format!("4-way crossing at {c}; only T-junctions are allowed"),
+            );
         }
     }
 
@@ -484,7 +560,10 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
                 source,
                 Rule::Placement,
                 cell,
-                format!("{what} at {named} is outside the {}×{} grid", grid.cols, grid.rows),
+                format!(
+                    "{what} at {named} is outside the {}×{} grid",
+                    grid.cols, grid.rows
+                ),
             ));
         };
         let class = grid.class(cell);
@@ -493,7 +572,10 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
                 source,
                 Rule::Placement,
                 Some(cell),
-                format!("{what} at {cell} is on {} cell; it must be on a straight corridor cell", class_name(class)),
+                format!(
+                    "{what} at {cell} is on {} cell; it must be on a straight corridor cell",
+                    class_name(class)
+                ),
             ));
         }
         Ok(cell)
@@ -509,9 +591,16 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
         }
         let cell = place(&format!("goal `{name}`"), *xy)?;
         if let Some(g) = goals.iter().find(|g| g.cell == cell) {
-            return err(Rule::Placement, Some(cell), format!("goals `{}` and `{name}` are both at {cell}", g.name));
+            return err(
+                Rule::Placement,
+                Some(cell),
+                format!("goals `{}` and `{name}` are both at {cell}", g.name),
+            );
         }
-        goals.push(Goal { name: name.clone(), cell });
+        goals.push(Goal {
+            name: name.clone(),
+            cell,
+        });
     }
     let mut starts = Vec::with_capacity(p.starts.len());
     for (i, (xy, heading)) in p.starts.iter().enumerate() {
@@ -520,23 +609,40 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
             return err(
                 Rule::Placement,
                 Some(cell),
-                format!("start {i} at {cell} heads {heading}, into a wall; it must head along the corridor"),
+                format!(
+                    "start {i} at {cell} heads {heading}, into a wall; it must head along the corridor"
+                ),
             );
         }
-        starts.push(Start { cell, heading: *heading });
+        starts.push(Start {
+            cell,
+            heading: *heading,
+        });
     }
     let mut blocked: Vec<Cell> = Vec::with_capacity(p.blocked.len());
     let mut blocked_mask = vec![false; grid.open.len()];
     for xy in &p.blocked {
         let cell = place("blocked cell", *xy)?;
         if let Some(g) = goals.iter().find(|g| g.cell == cell) {
-            return err(Rule::Placement, Some(cell), format!("blocked cell {cell} is on goal `{}`", g.name));
+            return err(
+                Rule::Placement,
+                Some(cell),
+                format!("blocked cell {cell} is on goal `{}`", g.name),
+            );
         }
         if let Some(i) = starts.iter().position(|s| s.cell == cell) {
-            return err(Rule::Placement, Some(cell), format!("blocked cell {cell} is on start {i}"));
+            return err(
+                Rule::Placement,
+                Some(cell),
+                format!("blocked cell {cell} is on start {i}"),
+            );
         }
         if blocked.contains(&cell) {
-            return err(Rule::Placement, Some(cell), format!("blocked cell {cell} is listed twice"));
+            return err(
+                Rule::Placement,
+                Some(cell),
+                format!("blocked cell {cell} is listed twice"),
+            );
         }
         if let Some(i) = grid.index(cell) {
             blocked_mask[i] = true;

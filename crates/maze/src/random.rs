@@ -33,7 +33,12 @@ pub fn generate(seed: u64, w: i32, h: i32) -> Option<Maze> {
 /// neighbouring nodes), `pitch` in [`PITCHES`] and `pitch · w`, `pitch · h` at most
 /// [`crate::MAX_SIDE`]. The same seed draws the same links at every pitch.
 pub fn generate_with(seed: u64, w: i32, h: i32, pitch: i32) -> Option<Maze> {
-    if w < 2 || h < 2 || !PITCHES.contains(&pitch) || pitch * w > crate::MAX_SIDE as i32 || pitch * h > crate::MAX_SIDE as i32 {
+    if w < 2
+        || h < 2
+        || !PITCHES.contains(&pitch)
+        || pitch * w > crate::MAX_SIDE as i32
+        || pitch * h > crate::MAX_SIDE as i32
+    {
         return None;
     }
     let mut rng = Pcg32::seed_from_u64(seed);
@@ -75,7 +80,10 @@ pub fn generate_with(seed: u64, w: i32, h: i32, pitch: i32) -> Option<Maze> {
         if a >= w || b >= h || deg[id(i, j)] >= 3 || deg[id(a, b)] >= 3 {
             continue;
         }
-        if links.iter().any(|&l| l == ((i, j), (a, b)) || l == ((a, b), (i, j))) {
+        if links
+            .iter()
+            .any(|&l| l == ((i, j), (a, b)) || l == ((a, b), (i, j)))
+        {
             continue;
         }
         deg[id(i, j)] += 1;
@@ -94,30 +102,50 @@ pub fn generate_with(seed: u64, w: i32, h: i32, pitch: i32) -> Option<Maze> {
             let (x, y) = (x0 + (x1 - x0) * t / pitch, y0 + (y1 - y0) * t / pitch);
             grid[y as usize][x as usize] = '.';
             if t > 0 && t < pitch {
-                between.push((Cell::new(x, y), if y0 == y1 { Heading::E } else { Heading::N }));
+                between.push((
+                    Cell::new(x, y),
+                    if y0 == y1 { Heading::E } else { Heading::N },
+                ));
             }
         }
     }
     let rows_s: Vec<String> = grid.iter().map(|r| r.iter().collect()).collect();
     let refs: Vec<&str> = rows_s.iter().map(String::as_str).collect();
-    let name = if pitch == 3 { format!("random-{w}x{h}-{seed}") } else { format!("random-{w}x{h}p{pitch}-{seed}") };
+    let name = if pitch == 3 {
+        format!("random-{w}x{h}-{seed}")
+    } else {
+        format!("random-{w}x{h}p{pitch}-{seed}")
+    };
     let m = Maze::from_rows(&name, &refs).ok()?;
-    let straight: Vec<(Cell, Heading)> = between.into_iter().filter(|&(c, _)| m.class(c) == CellClass::Corridor).collect();
+    let straight: Vec<(Cell, Heading)> = between
+        .into_iter()
+        .filter(|&(c, _)| m.class(c) == CellClass::Corridor)
+        .collect();
     if straight.len() < 6 || m.topology().junctions().len() < 2 {
         return None;
     }
     let (goal, _) = straight[rng.random_range(0..straight.len())];
-    let m = m.with_goals(vec![Goal { name: "goal".into(), cell: goal }]).ok()?;
+    let m = m
+        .with_goals(vec![Goal {
+            name: "goal".into(),
+            cell: goal,
+        }])
+        .ok()?;
     let mut starts: Vec<Start> = Vec::with_capacity(4);
     while starts.len() < 4 {
         let (c, h) = straight[rng.random_range(0..straight.len())];
         if c != goal && starts.iter().all(|s| s.cell != c) {
-            let heading = if rng.random_bool(0.5) { h } else { h.opposite() };
+            let heading = if rng.random_bool(0.5) {
+                h
+            } else {
+                h.opposite()
+            };
             starts.push(Start { cell: c, heading });
         }
     }
     let mut m = m.with_starts(starts).ok()?;
-    m.description = format!("random maze of {w}×{h} lattice nodes, pitch {pitch}, seed {seed} (maze::random)");
+    m.description =
+        format!("random maze of {w}×{h} lattice nodes, pitch {pitch}, seed {seed} (maze::random)");
     Some(m)
 }
 

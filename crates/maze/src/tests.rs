@@ -6,7 +6,10 @@ use crate::*;
 /// Wraps rows (and extra JSON fields) into a maze file.
 fn file(rows: &[&str], extra: &str) -> String {
     let rows: Vec<String> = rows.iter().map(|r| format!("{r:?}")).collect();
-    format!("{{\"name\": \"t\", \"rows\": [{}]{extra}}}", rows.join(", "))
+    format!(
+        "{{\"name\": \"t\", \"rows\": [{}]{extra}}}",
+        rows.join(", ")
+    )
 }
 
 #[track_caller]
@@ -22,13 +25,26 @@ fn check_json(text: &str, expect: &str) {
         Err(e) if expect.is_empty() => panic!("refused: {e}"),
         Err(e) => {
             let msg = e.to_string();
-            assert!(msg.starts_with("t.json: "), "error does not name the file: {msg}");
-            assert!(msg.contains(expect), "error {msg:?} does not contain {expect:?}");
+            assert!(
+                msg.starts_with("t.json: "),
+                "error does not name the file: {msg}"
+            );
+            assert!(
+                msg.contains(expect),
+                "error {msg:?} does not contain {expect:?}"
+            );
         }
     }
 }
 
-const RING: [&str; 6] = ["##########", "#........#", "#.##.###.#", "#.##.###.#", "#........#", "##########"];
+const RING: [&str; 6] = [
+    "##########",
+    "#........#",
+    "#.##.###.#",
+    "#.##.###.#",
+    "#........#",
+    "##########",
+];
 
 #[test]
 fn rule_1_json() {
@@ -36,23 +52,58 @@ fn rule_1_json() {
     check_json("{", "rule 1");
     check_json("[1, 2]", "rule 1");
     check_json("{\"rows\": [\"#..#\"]}", "missing field `name`");
-    check_json(&file(&["#..#"], ", \"colour\": 3"), "unknown field `colour`");
-    check_json(&file(&["#..#"], ", \"cell_size_m\": -1"), "cell_size_m is -1");
+    check_json(
+        &file(&["#..#"], ", \"colour\": 3"),
+        "unknown field `colour`",
+    );
+    check_json(
+        &file(&["#..#"], ", \"cell_size_m\": -1"),
+        "cell_size_m is -1",
+    );
     check_json(&file(&["#..#"], ", \"cell_size_m\": 0"), "rule 1");
-    check_json(&file(&["#...#"], ", \"starts\": [{\"cell\": [2, 0], \"heading\": \"X\"}]"), "heading \"X\"");
-    check_json(&file(&["#...#"], ", \"starts\": [{\"cell\": [2, 0], \"heading\": \"E\", \"speed\": 1}]"), "unknown field `speed`");
-    check_json(&file(&["#...#"], ", \"goals\": {\"a\": [2, 0], \"a\": [3, 0]}"), "goal `a` is listed twice");
-    check_json(&file(&["#...#"], ", \"goals\": {\"a\": [2.5, 0]}"), "rule 1");
+    check_json(
+        &file(
+            &["#...#"],
+            ", \"starts\": [{\"cell\": [2, 0], \"heading\": \"X\"}]",
+        ),
+        "heading \"X\"",
+    );
+    check_json(
+        &file(
+            &["#...#"],
+            ", \"starts\": [{\"cell\": [2, 0], \"heading\": \"E\", \"speed\": 1}]",
+        ),
+        "unknown field `speed`",
+    );
+    check_json(
+        &file(&["#...#"], ", \"goals\": {\"a\": [2, 0], \"a\": [3, 0]}"),
+        "goal `a` is listed twice",
+    );
+    check_json(
+        &file(&["#...#"], ", \"goals\": {\"a\": [2.5, 0]}"),
+        "rule 1",
+    );
     check_json(&file(&["#...#"], ", \"goals\": {\"a\": [2]}"), "rule 1");
-    assert_eq!(Maze::from_json("t.json", b"{\"name\": \"\xff\", \"rows\": [\"..\"]}").err().map(|e| e.rule), Some(Rule::Json));
+    assert_eq!(
+        Maze::from_json("t.json", b"{\"name\": \"\xff\", \"rows\": [\"..\"]}")
+            .err()
+            .map(|e| e.rule),
+        Some(Rule::Json)
+    );
     check(&["#..#"], "");
 }
 
 #[test]
 fn rule_2_grid() {
-    check(&[], "rule 2 (rectangular grid of '#' and '.'): `rows` is empty");
+    check(
+        &[],
+        "rule 2 (rectangular grid of '#' and '.'): `rows` is empty",
+    );
     check(&[""], "row 0 is empty");
-    check(&["#...#", "#.#"], "row 1 has 3 cells but row 0 has 5; the grid must be rectangular (at (col 3, row 1))");
+    check(
+        &["#...#", "#.#"],
+        "row 1 has 3 cells but row 0 has 5; the grid must be rectangular (at (col 3, row 1))",
+    );
     check(&["#...#", "#.#.#.#"], "row 1 has 7 cells but row 0 has 5");
     check(&["#...#", "#.x.#"], "(col 2, row 1) is 'x'");
     check(&["#. .#"], "(col 2, row 0) is ' '");
@@ -67,30 +118,57 @@ fn rule_2_grid() {
 
 #[test]
 fn rule_3_connected() {
-    check(&["####", "####"], "rule 3 (one connected region): the maze has no open cell");
-    check(&["###", "#.#", "###"], "(col 1, row 1) is the only open cell");
-    check(&["#..#", "####", "#..#"], "(col 1, row 2) is not connected to (col 1, row 0)");
+    check(
+        &["####", "####"],
+        "rule 3 (one connected region): the maze has no open cell",
+    );
+    check(
+        &["###", "#.#", "###"],
+        "(col 1, row 1) is the only open cell",
+    );
+    check(
+        &["#..#", "####", "#..#"],
+        "(col 1, row 2) is not connected to (col 1, row 0)",
+    );
 }
 
 #[test]
 fn rule_4_one_cell_wide() {
-    check(&["#####", "#...#", "#.#.#", "#...#", "##..#", "#####"], "2×2 block of open cells with its top-left at (col 2, row 3)");
-    check(&["#####", "#...#", "#..##", "#####"], "rule 4 (corridors one cell wide): 2×2 block of open cells with its top-left at (col 1, row 1)");
+    check(
+        &["#####", "#...#", "#.#.#", "#...#", "##..#", "#####"],
+        "2×2 block of open cells with its top-left at (col 2, row 3)",
+    );
+    check(
+        &["#####", "#...#", "#..##", "#####"],
+        "rule 4 (corridors one cell wide): 2×2 block of open cells with its top-left at (col 1, row 1)",
+    );
 }
 
 #[test]
 fn rule_5_no_crossing() {
-    check(&["#.#", "...", "#.#"], "rule 5 (no 4-way crossing): 4-way crossing at (col 1, row 1)");
+    check(
+        &["#.#", "...", "#.#"],
+        "rule 5 (no 4-way crossing): 4-way crossing at (col 1, row 1)",
+    );
 }
 
 #[test]
 fn rule_6_turn_spacing() {
     // Two corners in a row (an S-bend without a straight cell between).
-    check(&["######", "#..###", "##...#", "######"], "rule 6 (a corridor cell between turns): (col 2, row 1) (a corner) is next to (col 2, row 2) (a corner)");
+    check(
+        &["######", "#..###", "##...#", "######"],
+        "rule 6 (a corridor cell between turns): (col 2, row 1) (a corner) is next to (col 2, row 2) (a corner)",
+    );
     // A junction next to a corner.
-    check(&["######", "##.###", "#...##", "###.##", "######"], "(col 2, row 2) (a junction) is next to (col 3, row 2) (a corner)");
+    check(
+        &["######", "##.###", "#...##", "###.##", "######"],
+        "(col 2, row 2) (a junction) is next to (col 3, row 2) (a corner)",
+    );
     // Two junctions in a row.
-    check(&["#######", "##.####", "#....##", "###.###", "#######"], "(col 2, row 2) (a junction) is next to (col 3, row 2) (a junction)");
+    check(
+        &["#######", "##.####", "#....##", "###.###", "#######"],
+        "(col 2, row 2) (a junction) is next to (col 3, row 2) (a junction)",
+    );
     // One straight cell between is enough.
     check(&["#######", "##...##", "##.#.##", "#..#..#", "#######"], "");
 }
@@ -99,31 +177,90 @@ fn rule_6_turn_spacing() {
 fn rule_7_placement() {
     let with = |extra: &str| file(&RING, extra);
     check_json(&with(", \"goals\": {\"home\": [2, 1]}"), "");
-    check_json(&with(", \"goals\": {\"home\": [1, 1]}"), "rule 7 (goals, starts and blocks on straight corridor cells): goal `home` at (col 1, row 1) is on a corner cell");
-    check_json(&with(", \"goals\": {\"home\": [4, 1]}"), "goal `home` at (col 4, row 1) is on a junction cell");
-    check_json(&with(", \"goals\": {\"home\": [0, 0]}"), "goal `home` at (col 0, row 0) is on solid cell");
-    check_json(&with(", \"goals\": {\"home\": [10, 1]}"), "goal `home` at (col 10, row 1) is outside the 10×6 grid");
-    check_json(&with(", \"goals\": {\"home\": [-1, 1]}"), "(col -1, row 1) is outside");
-    check_json(&with(", \"goals\": {\"home\": [99999999999, 1]}"), "(col 99999999999, row 1) is outside");
-    check_json(&with(", \"goals\": {\"\": [2, 1]}"), "goal name \"\" must be 1–32 characters");
-    check_json(&with(", \"goals\": {\"my home\": [2, 1]}"), "goal name \"my home\"");
-    check_json(&with(&format!(", \"goals\": {{\"{}\": [2, 1]}}", "a".repeat(33))), "must be 1–32");
-    check_json(&with(&format!(", \"goals\": {{\"{}\": [2, 1]}}", "a".repeat(32))), "");
-    check_json(&with(", \"goals\": {\"a\": [2, 1], \"b\": [2, 1]}"), "goals `a` and `b` are both at (col 2, row 1)");
-    check_json(&with(", \"starts\": [{\"cell\": [2, 1], \"heading\": \"E\"}]"), "");
-    check_json(&with(", \"starts\": [{\"cell\": [2, 1], \"heading\": \"N\"}]"), "start 0 at (col 2, row 1) heads N, into a wall");
-    check_json(&with(", \"starts\": [{\"cell\": [1, 2], \"heading\": \"S\"}, {\"cell\": [8, 4], \"heading\": \"W\"}]"), "start 1 at (col 8, row 4) is on a corner cell");
+    check_json(
+        &with(", \"goals\": {\"home\": [1, 1]}"),
+        "rule 7 (goals, starts and blocks on straight corridor cells): goal `home` at (col 1, row 1) is on a corner cell",
+    );
+    check_json(
+        &with(", \"goals\": {\"home\": [4, 1]}"),
+        "goal `home` at (col 4, row 1) is on a junction cell",
+    );
+    check_json(
+        &with(", \"goals\": {\"home\": [0, 0]}"),
+        "goal `home` at (col 0, row 0) is on solid cell",
+    );
+    check_json(
+        &with(", \"goals\": {\"home\": [10, 1]}"),
+        "goal `home` at (col 10, row 1) is outside the 10×6 grid",
+    );
+    check_json(
+        &with(", \"goals\": {\"home\": [-1, 1]}"),
+        "(col -1, row 1) is outside",
+    );
+    check_json(
+        &with(", \"goals\": {\"home\": [99999999999, 1]}"),
+        "(col 99999999999, row 1) is outside",
+    );
+    check_json(
+        &with(", \"goals\": {\"\": [2, 1]}"),
+        "goal name \"\" must be 1–32 characters",
+    );
+    check_json(
+        &with(", \"goals\": {\"my home\": [2, 1]}"),
+        "goal name \"my home\"",
+    );
+    check_json(
+        &with(&format!(", \"goals\": {{\"{}\": [2, 1]}}", "a".repeat(33))),
+        "must be 1–32",
+    );
+    check_json(
+        &with(&format!(", \"goals\": {{\"{}\": [2, 1]}}", "a".repeat(32))),
+        "",
+    );
+    check_json(
+        &with(", \"goals\": {\"a\": [2, 1], \"b\": [2, 1]}"),
+        "goals `a` and `b` are both at (col 2, row 1)",
+    );
+    check_json(
+        &with(", \"starts\": [{\"cell\": [2, 1], \"heading\": \"E\"}]"),
+        "",
+    );
+    check_json(
+        &with(", \"starts\": [{\"cell\": [2, 1], \"heading\": \"N\"}]"),
+        "start 0 at (col 2, row 1) heads N, into a wall",
+    );
+    check_json(
+        &with(
+            ", \"starts\": [{\"cell\": [1, 2], \"heading\": \"S\"}, {\"cell\": [8, 4], \"heading\": \"W\"}]",
+        ),
+        "start 1 at (col 8, row 4) is on a corner cell",
+    );
     check_json(&with(", \"blocked\": [[6, 1]]"), "");
-    check_json(&with(", \"blocked\": [[4, 4]]"), "blocked cell at (col 4, row 4) is on a junction cell");
-    check_json(&with(", \"goals\": {\"g\": [6, 1]}, \"blocked\": [[6, 1]]"), "blocked cell (col 6, row 1) is on goal `g`");
-    check_json(&with(", \"starts\": [{\"cell\": [6, 1], \"heading\": \"W\"}], \"blocked\": [[6, 1]]"), "blocked cell (col 6, row 1) is on start 0");
-    check_json(&with(", \"blocked\": [[6, 1], [6, 1]]"), "blocked cell (col 6, row 1) is listed twice");
+    check_json(
+        &with(", \"blocked\": [[4, 4]]"),
+        "blocked cell at (col 4, row 4) is on a junction cell",
+    );
+    check_json(
+        &with(", \"goals\": {\"g\": [6, 1]}, \"blocked\": [[6, 1]]"),
+        "blocked cell (col 6, row 1) is on goal `g`",
+    );
+    check_json(
+        &with(", \"starts\": [{\"cell\": [6, 1], \"heading\": \"W\"}], \"blocked\": [[6, 1]]"),
+        "blocked cell (col 6, row 1) is on start 0",
+    );
+    check_json(
+        &with(", \"blocked\": [[6, 1], [6, 1]]"),
+        "blocked cell (col 6, row 1) is listed twice",
+    );
 }
 
 #[test]
 fn error_carries_rule_and_cell() {
     let e = Maze::from_rows("x.json", &["#.#", "...", "#.#"]).err();
-    assert_eq!(e.as_ref().map(|e| (e.rule, e.cell)), Some((Rule::NoCrossing, Some(Cell::new(1, 1)))));
+    assert_eq!(
+        e.as_ref().map(|e| (e.rule, e.cell)),
+        Some((Rule::NoCrossing, Some(Cell::new(1, 1))))
+    );
     assert_eq!(e.map(|e| e.file), Some("x.json".to_string()));
 }
 
@@ -141,7 +278,11 @@ fn classes() {
         ((8, 4), CellClass::Corner),
     ];
     for ((col, row), class) in cases {
-        assert_eq!(m.class(Cell::new(col, row)), class, "(col {col}, row {row})");
+        assert_eq!(
+            m.class(Cell::new(col, row)),
+            class,
+            "(col {col}, row {row})"
+        );
     }
     let stub = Maze::from_rows("stub", &["#####", "#...#", "#####"]).expect("valid");
     assert_eq!(stub.class(Cell::new(1, 1)), CellClass::DeadEnd);
@@ -151,11 +292,18 @@ fn classes() {
 /// hand from the drawing (junction 1 at (4, 1), junction 2 at (4, 4)).
 #[test]
 fn door_labels_and_graph() {
-    let m = Maze::from_json("ring.json", file(&RING, ", \"goals\": {\"g\": [2, 4]}").as_bytes()).expect("valid");
+    let m = Maze::from_json(
+        "ring.json",
+        file(&RING, ", \"goals\": {\"g\": [2, 4]}").as_bytes(),
+    )
+    .expect("valid");
     let t = m.topology();
     assert_eq!(t.junctions(), &[Cell::new(4, 1), Cell::new(4, 4)]);
-    let doors: Vec<(String, Cell, Heading)> =
-        t.doors().iter().map(|d| (d.label.to_string(), d.approach, d.heading)).collect();
+    let doors: Vec<(String, Cell, Heading)> = t
+        .doors()
+        .iter()
+        .map(|d| (d.label.to_string(), d.approach, d.heading))
+        .collect();
     let expect = [
         ("fr1", Cell::new(3, 1), Heading::E),
         ("fl1", Cell::new(5, 1), Heading::W),
@@ -164,7 +312,10 @@ fn door_labels_and_graph() {
         ("fl2", Cell::new(3, 4), Heading::E),
         ("lr2", Cell::new(4, 3), Heading::S),
     ];
-    let expect: Vec<(String, Cell, Heading)> = expect.iter().map(|&(l, c, h)| (l.to_string(), c, h)).collect();
+    let expect: Vec<(String, Cell, Heading)> = expect
+        .iter()
+        .map(|&(l, c, h)| (l.to_string(), c, h))
+        .collect();
     assert_eq!(doors, expect);
 
     let door = |s: &str| t.door(s.parse().expect("label")).expect("door exists");
@@ -192,21 +343,40 @@ fn door_labels_and_graph() {
             Place::DeadEnd(c) => format!("dead-end {c}"),
         };
         assert_eq!(got, to, "{from} {exit:?}");
-        assert!((e.length_m - moves as f32 * 0.3).abs() < 1e-5, "{from} {exit:?}: {}", e.length_m);
+        assert!(
+            (e.length_m - moves as f32 * 0.3).abs() < 1e-5,
+            "{from} {exit:?}: {}",
+            e.length_m
+        );
         assert_eq!(e.cells.len() as u32, moves + 1, "{from} {exit:?}");
         assert_eq!(e.cells[0], t.doors()[door(from)].junction);
     }
     assert_eq!(t.exits(door("fr1")), [Exit::Forward, Exit::Right]);
     assert_eq!(t.exits(door("lr2")), [Exit::Left, Exit::Right]);
     // An exit the door does not offer stays put.
-    assert_eq!(t.follow(door("fr1"), Exit::Left).to, Place::Door(door("fr1")));
+    assert_eq!(
+        t.follow(door("fr1"), Exit::Left).to,
+        Place::Door(door("fr1"))
+    );
     assert_eq!(t.follow(999, Exit::Left).cells, Vec::<Cell>::new());
-    assert_eq!(t.door_approached(Cell::new(4, 2), Heading::N), Some(door("lr1")));
-    assert_eq!(t.door_approached(Cell::new(3, 1), Heading::E), Some(door("fr1")));
+    assert_eq!(
+        t.door_approached(Cell::new(4, 2), Heading::N),
+        Some(door("lr1"))
+    );
+    assert_eq!(
+        t.door_approached(Cell::new(3, 1), Heading::E),
+        Some(door("fr1"))
+    );
     assert_eq!(t.door_approached(Cell::new(2, 1), Heading::E), None);
     // Alg. 7's example: fl + left reverses to lr + right.
-    assert_eq!(t.reverse(door("fl1"), Exit::Left), Some((door("lr1"), Exit::Right)));
-    assert_eq!(t.reverse(door("fr1"), Exit::Forward), Some((door("fl1"), Exit::Forward)));
+    assert_eq!(
+        t.reverse(door("fl1"), Exit::Left),
+        Some((door("lr1"), Exit::Right))
+    );
+    assert_eq!(
+        t.reverse(door("fr1"), Exit::Forward),
+        Some((door("fl1"), Exit::Forward))
+    );
     assert_eq!(t.reverse(door("fr1"), Exit::Left), None);
     assert_eq!(t.goal_at(Cell::new(2, 4)), Some(0));
     assert_eq!(t.goal_at(Cell::new(3, 4)), None);
@@ -235,7 +405,19 @@ fn dead_ends_and_loops() {
 
 #[test]
 fn door_label_text() {
-    for (text, ok) in [("fr4", true), ("fl12", true), ("LR1", true), ("fr0", false), ("fr", false), ("rf1", false), ("fr-1", false), ("fr1x", false), ("", false), ("é", false), ("fr99999999999", false)] {
+    for (text, ok) in [
+        ("fr4", true),
+        ("fl12", true),
+        ("LR1", true),
+        ("fr0", false),
+        ("fr", false),
+        ("rf1", false),
+        ("fr-1", false),
+        ("fr1x", false),
+        ("", false),
+        ("é", false),
+        ("fr99999999999", false),
+    ] {
         let parsed = text.parse::<DoorLabel>();
         assert_eq!(parsed.is_ok(), ok, "{text}");
         if let Ok(l) = parsed {
@@ -249,7 +431,10 @@ fn frame_and_cells() {
     let m = Maze::from_rows("ring", &RING).expect("valid");
     assert_eq!((m.cols(), m.rows()), (10, 6));
     let (x, y) = m.cell_center(Cell::new(0, 0));
-    assert!((x - 0.15).abs() < 1e-6 && (y - 1.65).abs() < 1e-6, "top-left cell is at the north-west");
+    assert!(
+        (x - 0.15).abs() < 1e-6 && (y - 1.65).abs() < 1e-6,
+        "top-left cell is at the north-west"
+    );
     for c in m.cells() {
         let (x, y) = m.cell_center(c);
         assert_eq!(m.cell_at(x, y), Some(c));
@@ -274,15 +459,29 @@ fn walls() {
         })
         .collect();
     segs.sort();
-    assert_eq!(segs, vec![((1, 1), (1, 2)), ((1, 1), (4, 1)), ((1, 2), (4, 2)), ((4, 1), (4, 2))]);
+    assert_eq!(
+        segs,
+        vec![
+            ((1, 1), (1, 2)),
+            ((1, 1), (4, 1)),
+            ((1, 2), (4, 2)),
+            ((4, 1), (4, 2))
+        ]
+    );
     // A block in the middle leaves two one-cell boxes of four walls each.
-    let b = m.with_blocked(vec![Cell::new(2, 1)]).expect("block on a straight cell");
+    let b = m
+        .with_blocked(vec![Cell::new(2, 1)])
+        .expect("block on a straight cell");
     assert!(b.is_solid(Cell::new(2, 1)) && b.is_open(Cell::new(2, 1)));
     assert_eq!(b.class(Cell::new(2, 1)), CellClass::Corridor);
     assert_eq!(b.wall_segments().len(), 8);
     // Open edges inside a grid whose open cells touch the border: the outside is solid.
     let edge = Maze::from_rows("e", &["...", "#.#"]).expect("valid");
-    let total: f32 = edge.wall_segments().iter().map(|s| (s.a.0 - s.b.0).abs() + (s.a.1 - s.b.1).abs()).sum();
+    let total: f32 = edge
+        .wall_segments()
+        .iter()
+        .map(|s| (s.a.0 - s.b.0).abs() + (s.a.1 - s.b.1).abs())
+        .sum();
     // Perimeter of the T of four cells: 10 cell edges.
     assert!((total - 10.0 * 0.3).abs() < 1e-5, "{total}");
 }
@@ -290,37 +489,74 @@ fn walls() {
 #[test]
 fn editing_revalidates() {
     let m = Maze::from_rows("ring", &RING).expect("valid");
-    assert_eq!(m.set_open(Cell::new(2, 2), true).map_err(|e| e.rule).err(), Some(Rule::OneCellWide));
-    assert_eq!(m.set_open(Cell::new(20, 2), true).map_err(|e| e.rule).err(), Some(Rule::Grid));
+    assert_eq!(
+        m.set_open(Cell::new(2, 2), true).map_err(|e| e.rule).err(),
+        Some(Rule::OneCellWide)
+    );
+    assert_eq!(
+        m.set_open(Cell::new(20, 2), true).map_err(|e| e.rule).err(),
+        Some(Rule::Grid)
+    );
     // Walling up the top of the middle bar turns junction 1 into a corridor cell.
     let cut = m.set_open(Cell::new(4, 2), false).expect("still valid");
     assert_eq!(cut.topology().junctions(), &[Cell::new(4, 4)]);
-    assert_eq!(m.with_blocked(vec![Cell::new(1, 1)]).map_err(|e| e.cell).err(), Some(Some(Cell::new(1, 1))));
-    let g = m.with_goals(vec![Goal { name: "a".into(), cell: Cell::new(6, 1) }]).expect("valid goal");
+    assert_eq!(
+        m.with_blocked(vec![Cell::new(1, 1)])
+            .map_err(|e| e.cell)
+            .err(),
+        Some(Some(Cell::new(1, 1)))
+    );
+    let g = m
+        .with_goals(vec![Goal {
+            name: "a".into(),
+            cell: Cell::new(6, 1),
+        }])
+        .expect("valid goal");
     assert_eq!(g.topology().goal_at(Cell::new(6, 1)), Some(0));
-    assert!(m.with_starts(vec![Start { cell: Cell::new(6, 1), heading: Heading::N }]).is_err());
+    assert!(
+        m.with_starts(vec![Start {
+            cell: Cell::new(6, 1),
+            heading: Heading::N
+        }])
+        .is_err()
+    );
 }
 
 #[test]
 fn json_round_trip() {
-    let text = file(&RING, ", \"description\": \"d \\\"q\\\"\", \"cell_size_m\": 0.25, \"goals\": {\"zeta\": [2, 4], \"alpha\": [6, 1]}, \"starts\": [{\"cell\": [8, 2], \"heading\": \"S\"}], \"blocked\": [[1, 3]]");
+    let text = file(
+        &RING,
+        ", \"description\": \"d \\\"q\\\"\", \"cell_size_m\": 0.25, \"goals\": {\"zeta\": [2, 4], \"alpha\": [6, 1]}, \"starts\": [{\"cell\": [8, 2], \"heading\": \"S\"}], \"blocked\": [[1, 3]]",
+    );
     let m = Maze::from_json("a.json", text.as_bytes()).expect("valid");
     let again = Maze::from_json("b.json", m.to_json().as_bytes()).expect("round trip");
     assert_eq!(again.to_json(), m.to_json());
     assert_eq!(again.goals, m.goals);
     assert_eq!(again.goals[0].name, "zeta", "goal order is file order");
-    assert_eq!((again.starts.clone(), again.blocked.clone(), again.cell_size), (m.starts.clone(), m.blocked.clone(), 0.25));
+    assert_eq!(
+        (again.starts.clone(), again.blocked.clone(), again.cell_size),
+        (m.starts.clone(), m.blocked.clone(), 0.25)
+    );
     assert_eq!(again.description, "d \"q\"");
 }
 
 #[test]
 fn huge_inputs_are_refused_cleanly() {
-    let big = format!("{{\"name\": \"x\", \"rows\": [\"{}\"]}}", ".".repeat(10 * 1024 * 1024));
+    let big = format!(
+        "{{\"name\": \"x\", \"rows\": [\"{}\"]}}",
+        ".".repeat(10 * 1024 * 1024)
+    );
     let e = Maze::from_json("big.json", big.as_bytes()).err();
     assert_eq!(e.map(|e| e.rule), Some(Rule::InputSize));
-    let long = format!("{{\"name\": \"x\", \"rows\": [\"{}\"]}}", ".".repeat(3 * 1024 * 1024));
+    let long = format!(
+        "{{\"name\": \"x\", \"rows\": [\"{}\"]}}",
+        ".".repeat(3 * 1024 * 1024)
+    );
     check_json(&long, "row 0 is longer than 100 cells");
-    let many = format!("{{\"name\": \"x\", \"rows\": [{}\"..\"]}}", "\"..\", ".repeat(200_000));
+    let many = format!(
+        "{{\"name\": \"x\", \"rows\": [{}\"..\"]}}",
+        "\"..\", ".repeat(200_000)
+    );
     check_json(&many, "200001 rows; at most 100");
     let deep = format!("{}{}", "[".repeat(100_000), "]".repeat(100_000));
     check_json(&deep, "rule 1");
@@ -330,9 +566,15 @@ fn huge_inputs_are_refused_cleanly() {
 
 /// The shipped mazes, compiled in so the wasm test run sees them too.
 pub(crate) const SHIPPED: [(&str, &str); 6] = [
-    ("corridor.json", include_str!("../../../mazes/corridor.json")),
+    (
+        "corridor.json",
+        include_str!("../../../mazes/corridor.json"),
+    ),
     ("tmaze.json", include_str!("../../../mazes/tmaze.json")),
-    ("lowlevel.json", include_str!("../../../mazes/lowlevel.json")),
+    (
+        "lowlevel.json",
+        include_str!("../../../mazes/lowlevel.json"),
+    ),
     ("maze1.json", include_str!("../../../mazes/maze1.json")),
     ("maze2.json", include_str!("../../../mazes/maze2.json")),
     ("city.json", include_str!("../../../mazes/city.json")),
@@ -347,7 +589,11 @@ fn every_prefix_of_every_shipped_maze_is_handled() {
             let cut = &bytes[..n];
             // A prefix may still be a valid maze only if just trailing whitespace was cut.
             if let Ok(m) = Maze::from_json(name, cut) {
-                assert!(text[n..].trim().is_empty(), "{name}: prefix of {n} bytes accepted as {}", m.name);
+                assert!(
+                    text[n..].trim().is_empty(),
+                    "{name}: prefix of {n} bytes accepted as {}",
+                    m.name
+                );
             }
         }
         // Flip each byte to a non-UTF-8 one.
@@ -362,11 +608,22 @@ fn every_prefix_of_every_shipped_maze_is_handled() {
 #[test]
 fn shipped_mazes() {
     let junctions = |name: &str| {
-        let text = SHIPPED.iter().find(|(n, _)| *n == name).map(|(_, t)| *t).unwrap_or("");
+        let text = SHIPPED
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, t)| *t)
+            .unwrap_or("");
         let m = Maze::from_json(name, text.as_bytes()).expect("valid");
         assert!(!m.description.is_empty(), "{name} has a description");
-        assert!(m.description.contains("Fig") || m.description.contains('§'), "{name} names its figure");
-        (m.topology().junctions().len(), m.topology().doors().len(), m)
+        assert!(
+            m.description.contains("Fig") || m.description.contains('§'),
+            "{name} names its figure"
+        );
+        (
+            m.topology().junctions().len(),
+            m.topology().doors().len(),
+            m,
+        )
     };
     let (j, d, m) = junctions("maze1.json");
     assert_eq!((j, d, m.goals.len(), m.starts.len()), (4, 12, 1, 4));
@@ -386,9 +643,13 @@ fn shipped_mazes() {
     assert_eq!(j, 1);
     let _ = m;
     let (_, _, m) = junctions("lowlevel.json");
-    let kinds: std::collections::HashSet<DoorKind> = m.topology().doors().iter().map(|d| d.label.kind).collect();
+    let kinds: std::collections::HashSet<DoorKind> =
+        m.topology().doors().iter().map(|d| d.label.kind).collect();
     assert_eq!(kinds.len(), 3);
-    let corners: Vec<Cell> = m.cells().filter(|&c| m.class(c) == CellClass::Corner).collect();
+    let corners: Vec<Cell> = m
+        .cells()
+        .filter(|&c| m.class(c) == CellClass::Corner)
+        .collect();
     assert!(!corners.is_empty());
 }
 
@@ -458,17 +719,31 @@ fn shipped_mazes_hold_invariants() {
 fn random_mazes_are_valid_and_reproducible() {
     let mut made = 0;
     for seed in 0..30u64 {
-        let Some(m) = crate::random::generate(seed, 5, 4) else { continue };
+        let Some(m) = crate::random::generate(seed, 5, 4) else {
+            continue;
+        };
         made += 1;
         // Valid by construction, and the file round-trips through the validator.
-        let again = Maze::from_json("again", m.to_json().as_bytes()).expect("a generated maze reloads");
+        let again =
+            Maze::from_json("again", m.to_json().as_bytes()).expect("a generated maze reloads");
         assert_eq!(again.row_strings(), m.row_strings(), "seed {seed}");
-        assert_eq!(crate::random::generate(seed, 5, 4).map(|x| x.to_json()), Some(m.to_json()), "seed {seed}");
+        assert_eq!(
+            crate::random::generate(seed, 5, 4).map(|x| x.to_json()),
+            Some(m.to_json()),
+            "seed {seed}"
+        );
         assert!(m.topology().junctions().len() >= 2, "seed {seed}");
         assert_eq!(m.starts.len(), 4, "seed {seed}");
         let goal = m.goals[0].cell;
-        assert!(m.starts.iter().all(|s| s.cell != goal && m.class(s.cell) == CellClass::Corridor), "seed {seed}");
+        assert!(
+            m.starts
+                .iter()
+                .all(|s| s.cell != goal && m.class(s.cell) == CellClass::Corridor),
+            "seed {seed}"
+        );
     }
     assert!(made >= 20, "only {made} of 30 seeds gave a maze");
-    assert!(crate::random::generate(0, 1, 4).is_none() && crate::random::generate(0, 40, 4).is_none());
+    assert!(
+        crate::random::generate(0, 1, 4).is_none() && crate::random::generate(0, 40, 4).is_none()
+    );
 }

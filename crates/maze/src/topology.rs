@@ -163,7 +163,11 @@ pub struct Edge {
 }
 
 /// The edge returned for a door index that does not exist.
-static NOWHERE: Edge = Edge { to: Place::DeadEnd(Cell::new(-1, -1)), length_m: 0.0, cells: Vec::new() };
+static NOWHERE: Edge = Edge {
+    to: Place::DeadEnd(Cell::new(-1, -1)),
+    length_m: 0.0,
+    cells: Vec::new(),
+};
 
 /// Junctions, doors and the door graph of a maze (blocks ignored).
 #[derive(Clone, Debug)]
@@ -183,7 +187,10 @@ pub struct Topology {
 
 impl Topology {
     pub(crate) fn build(grid: &Grid, cell_size: f32, goals: &[Goal]) -> Topology {
-        let junctions: Vec<Cell> = grid.cells().filter(|&c| grid.class(c) == CellClass::Junction).collect();
+        let junctions: Vec<Cell> = grid
+            .cells()
+            .filter(|&c| grid.class(c) == CellClass::Junction)
+            .collect();
         let mut junction_of = vec![None; (grid.cols * grid.rows) as usize];
         let mut doors = Vec::with_capacity(3 * junctions.len());
         for (j, &cell) in junctions.iter().enumerate() {
@@ -205,8 +212,16 @@ impl Topology {
                 } else {
                     DoorKind::Lr
                 };
-                let label = DoorLabel { kind, junction: j as u32 + 1 };
-                three[kind.index()] = Some(Door { label, junction: cell, approach, heading });
+                let label = DoorLabel {
+                    kind,
+                    junction: j as u32 + 1,
+                };
+                three[kind.index()] = Some(Door {
+                    label,
+                    junction: cell,
+                    approach,
+                    heading,
+                });
             }
             doors.extend(three.into_iter().flatten());
         }
@@ -224,8 +239,15 @@ impl Topology {
         let mut stay = Vec::with_capacity(topo.doors.len());
         for (i, d) in topo.doors.iter().enumerate() {
             let [a, b] = d.label.kind.exits();
-            edges.push([topo.walk(d.junction, a.heading(d.heading)), topo.walk(d.junction, b.heading(d.heading))]);
-            stay.push(Edge { to: Place::Door(i), length_m: 0.0, cells: vec![d.junction] });
+            edges.push([
+                topo.walk(d.junction, a.heading(d.heading)),
+                topo.walk(d.junction, b.heading(d.heading)),
+            ]);
+            stay.push(Edge {
+                to: Place::Door(i),
+                length_m: 0.0,
+                cells: vec![d.junction],
+            });
         }
         topo.edges = edges;
         topo.stay = stay;
@@ -251,22 +273,30 @@ impl Topology {
     /// The door reached when moving from `from` one step along `heading` into a junction.
     pub fn door_approached(&self, from: Cell, heading: Heading) -> Option<usize> {
         let junction = from.step(heading);
-        let j = self.grid.index(junction).and_then(|i| self.junction_of[i])? as usize;
+        let j = self
+            .grid
+            .index(junction)
+            .and_then(|i| self.junction_of[i])? as usize;
         (3 * j..3 * j + 3).find(|&d| self.doors.get(d).is_some_and(|d| d.approach == from))
     }
 
     /// The two exits a door offers. A door index that does not exist offers
     /// `[Forward, Forward]`.
     pub fn exits(&self, door: usize) -> [Exit; 2] {
-        self.doors.get(door).map_or([Exit::Forward, Exit::Forward], |d| d.label.kind.exits())
+        self.doors
+            .get(door)
+            .map_or([Exit::Forward, Exit::Forward], |d| d.label.kind.exits())
     }
 
     /// Where taking `exit` at `door` leads: the first door, goal or dead-end on the way.
     /// An exit the door does not offer (a wall) gives a zero-length edge back to the
     /// same door; a door index that does not exist gives an empty edge.
     pub fn follow(&self, door: usize, exit: Exit) -> &Edge {
-        let (Some(d), Some(pair), Some(stay)) = (self.doors.get(door), self.edges.get(door), self.stay.get(door))
-        else {
+        let (Some(d), Some(pair), Some(stay)) = (
+            self.doors.get(door),
+            self.edges.get(door),
+            self.stay.get(door),
+        ) else {
             return &NOWHERE;
         };
         let [a, b] = d.label.kind.exits();
@@ -305,7 +335,9 @@ impl Topology {
         let back_door = self.door_approached(d.junction.step(out), out.opposite())?;
         let arrival = out.opposite();
         let leave = d.heading.opposite();
-        let back_exit = [Exit::Forward, Exit::Left, Exit::Right].into_iter().find(|e| e.heading(arrival) == leave)?;
+        let back_exit = [Exit::Forward, Exit::Left, Exit::Right]
+            .into_iter()
+            .find(|e| e.heading(arrival) == leave)?;
         Some((back_door, back_exit))
     }
 
@@ -315,7 +347,11 @@ impl Topology {
         let mut cur = start;
         let mut h = heading;
         let limit = 4 * (self.grid.cols * self.grid.rows) as usize + 4;
-        let edge = |to: Place, cells: Vec<Cell>| Edge { to, length_m: (cells.len() - 1) as f32 * s, cells };
+        let edge = |to: Place, cells: Vec<Cell>| Edge {
+            to,
+            length_m: (cells.len() - 1) as f32 * s,
+            cells,
+        };
         loop {
             let next = cur.step(h);
             if !self.grid.is_open(next) || cells.len() > limit {
@@ -336,7 +372,11 @@ impl Topology {
                 }
                 CellClass::DeadEnd | CellClass::Solid => return edge(Place::DeadEnd(cur), cells),
                 CellClass::Corner => {
-                    h = if self.grid.is_open(cur.step(h.left())) { h.left() } else { h.right() };
+                    h = if self.grid.is_open(cur.step(h.left())) {
+                        h.left()
+                    } else {
+                        h.right()
+                    };
                 }
                 CellClass::Corridor => {}
             }

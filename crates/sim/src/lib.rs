@@ -55,7 +55,10 @@ fn initial_pose(maze: &maze::Maze) -> Pose {
         let (x, y) = maze.cell_center(s.cell);
         return Pose::new(x, y, s.heading.angle());
     }
-    let cell = maze.cells().find(|&c| !maze.is_solid(c)).unwrap_or(maze::Cell::new(0, 0));
+    let cell = maze
+        .cells()
+        .find(|&c| !maze.is_solid(c))
+        .unwrap_or(maze::Cell::new(0, 0));
     let (x, y) = maze.cell_center(cell);
     Pose::new(x, y, 0.0)
 }
@@ -71,7 +74,11 @@ impl<C: Platform> Sim<C> {
     /// file can hold it, corridors being one cell wide): walls on the four sides of
     /// `[0, side]²`, the robot at the centre heading east.
     pub fn room(side: f32, config: C, seed: u64) -> Sim<C> {
-        let side = if side.is_finite() && side > 0.0 { side } else { 1.0 };
+        let side = if side.is_finite() && side > 0.0 {
+            side
+        } else {
+            1.0
+        };
         let v = Vector::new;
         let (o, a, b, c) = (v(0.0, 0.0), v(side, 0.0), v(side, side), v(0.0, side));
         let segments = [(o, a), (a, b), (b, c), (c, o)];

@@ -39,11 +39,11 @@ impl Gaussian {
 
 #[cfg(test)]
 mod tests {
-    #[cfg(target_arch = "wasm32")]
-    use wasm_bindgen_test::wasm_bindgen_test as test;
     use super::*;
     use rand::SeedableRng;
     use rand_pcg::Pcg32;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn moments_are_those_of_a_standard_normal() {

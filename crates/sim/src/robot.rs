@@ -71,14 +71,22 @@ impl Default for DiffDrive {
 impl DiffDrive {
     /// The GCTronic E-puck, thesis §3.1.2: diameter 71 mm, wheel separation 52 mm,
     /// 6.14 rad/s.
-    pub const EPUCK: DiffDrive =
-        DiffDrive { body_radius: 0.0355, wheel_radius: 0.0205, axle: 0.052, max_wheel_speed: 6.14 };
+    pub const EPUCK: DiffDrive = DiffDrive {
+        body_radius: 0.0355,
+        wheel_radius: 0.0205,
+        axle: 0.052,
+        max_wheel_speed: 6.14,
+    };
 
     /// The K-Team Khepera IV: diameter 140.8 mm and wheel separation 105.4 mm (thesis
     /// §3.1.2); wheel radius 21 mm and wheel speed limit 47.61 rad/s (≈ 1.0 m/s) as in
     /// Webots' `Khepera4.proto`, the model the thesis' Appendix B ran.
-    pub const KHEPERA_IV: DiffDrive =
-        DiffDrive { body_radius: 0.0704, wheel_radius: 0.021, axle: 0.1054, max_wheel_speed: 47.61 };
+    pub const KHEPERA_IV: DiffDrive = DiffDrive {
+        body_radius: 0.0704,
+        wheel_radius: 0.021,
+        axle: 0.1054,
+        max_wheel_speed: 47.61,
+    };
 
     /// Forward speed (m/s) and turn rate (rad/s) of the wheel speeds `(left, right)` in
     /// rad/s: `v = r(ωR + ωL)/2`, `ω = r(ωR − ωL)/axle`.
@@ -128,9 +136,12 @@ impl Default for SimConfig {
 impl SimConfig {
     /// The default configuration with sensor noise and wheel slip switched off.
     pub fn noiseless() -> Self {
-        SimConfig { voltage_noise: 0.0, slip_sigma: 0.0, ..SimConfig::default() }
+        SimConfig {
+            voltage_noise: 0.0,
+            slip_sigma: 0.0,
+            ..SimConfig::default()
+        }
     }
-
 }
 
 /// One range sensor as mounted on a robot: its direction relative to the heading, as
@@ -149,7 +160,10 @@ impl Mount {
     /// out from the centre.
     pub fn at(angle: f32, offset: f32) -> Mount {
         let (s, c) = libm::sincosf(angle);
-        Mount { dir: (c, s), offset }
+        Mount {
+            dir: (c, s),
+            offset,
+        }
     }
 }
 
@@ -197,7 +211,9 @@ pub trait Platform: Clone + core::fmt::Debug {
     /// The reach a ray needs from the body centre: the largest `offset + max_range`.
     fn ray_reach(&self) -> f32 {
         let n = Self::values(0.0).as_ref().len();
-        (0..n).map(|i| self.mount(i).offset + self.max_range(i)).fold(0.0, f32::max)
+        (0..n)
+            .map(|i| self.mount(i).offset + self.max_range(i))
+            .fold(0.0, f32::max)
     }
     /// Sensor `i`'s measurement of a wall `distance` metres beyond its mount (the ray's
     /// `incidence` cosine with the wall normal, 1 = head-on): `(true distance clipped to
@@ -235,7 +251,10 @@ impl Platform for SimConfig {
         self.slip_sigma
     }
     fn mount(&self, i: usize) -> Mount {
-        Mount { dir: SENSOR_DIRS[i], offset: 0.0 }
+        Mount {
+            dir: SENSOR_DIRS[i],
+            offset: 0.0,
+        }
     }
     fn max_range(&self, _: usize) -> f32 {
         self.sensor.max_range
@@ -248,7 +267,14 @@ impl Platform for SimConfig {
         gauss: &mut crate::Gaussian,
         rng: &mut rand_pcg::Pcg32,
     ) -> (f32, f32, f32) {
-        crate::sensor::measure(&self.sensor, self.voltage_noise, distance, incidence, gauss, rng)
+        crate::sensor::measure(
+            &self.sensor,
+            self.voltage_noise,
+            distance,
+            incidence,
+            gauss,
+            rng,
+        )
     }
 }
 
@@ -327,8 +353,14 @@ impl Default for KheperaConfig {
     fn default() -> Self {
         KheperaConfig {
             robot: DiffDrive::KHEPERA_IV,
-            ir: LookupSensor { table: KHEPERA_IR_TABLE, max_incidence: None },
-            us: LookupSensor { table: KHEPERA_US_TABLE, max_incidence: Some(libm::cosf(PI / 8.0)) },
+            ir: LookupSensor {
+                table: KHEPERA_IR_TABLE,
+                max_incidence: None,
+            },
+            us: LookupSensor {
+                table: KHEPERA_US_TABLE,
+                max_incidence: Some(libm::cosf(PI / 8.0)),
+            },
             sensor_offset: 0.07,
             physics_dt: 0.016,
             substeps: 4,
@@ -341,7 +373,11 @@ impl Default for KheperaConfig {
 impl KheperaConfig {
     /// The default with sensor noise and wheel slip off.
     pub fn noiseless() -> Self {
-        KheperaConfig { noise_scale: 0.0, slip_sigma: 0.0, ..KheperaConfig::default() }
+        KheperaConfig {
+            noise_scale: 0.0,
+            slip_sigma: 0.0,
+            ..KheperaConfig::default()
+        }
     }
 
     /// Is sensor `i` an infrared one (else ultrasonic)?
@@ -350,7 +386,11 @@ impl KheperaConfig {
     }
 
     fn sensor(&self, i: usize) -> &LookupSensor {
-        if Self::is_infrared(i) { &self.ir } else { &self.us }
+        if Self::is_infrared(i) {
+            &self.ir
+        } else {
+            &self.us
+        }
     }
 }
 
@@ -377,7 +417,10 @@ impl Platform for KheperaConfig {
         self.slip_sigma
     }
     fn mount(&self, i: usize) -> Mount {
-        Mount { dir: KHEPERA_DIRS[i % KHEPERA_SENSOR_COUNT], offset: self.sensor_offset }
+        Mount {
+            dir: KHEPERA_DIRS[i % KHEPERA_SENSOR_COUNT],
+            offset: self.sensor_offset,
+        }
     }
     fn max_range(&self, i: usize) -> f32 {
         self.sensor(i).max_range()
@@ -393,16 +436,23 @@ impl Platform for KheperaConfig {
         gauss: &mut crate::Gaussian,
         rng: &mut rand_pcg::Pcg32,
     ) -> (f32, f32, f32) {
-        crate::sensor::measure(self.sensor(i), self.noise_scale, distance, incidence, gauss, rng)
+        crate::sensor::measure(
+            self.sensor(i),
+            self.noise_scale,
+            distance,
+            incidence,
+            gauss,
+            rng,
+        )
     }
 }
 
 #[cfg(test)]
 mod tests {
-    #[cfg(target_arch = "wasm32")]
-    use wasm_bindgen_test::wasm_bindgen_test as test;
     use super::*;
     use core::f32::consts::PI;
+    #[cfg(target_arch = "wasm32")]
+    use wasm_bindgen_test::wasm_bindgen_test as test;
 
     #[test]
     fn wrap_angle_lands_in_half_open_interval() {

@@ -94,7 +94,10 @@ pub struct SharpSensor {
 impl Default for SharpSensor {
     /// GP2Y0A41SK0F, 4–30 cm (§3.1.2, \[46\]).
     fn default() -> Self {
-        SharpSensor { min_range: 0.04, max_range: 0.30 }
+        SharpSensor {
+            min_range: 0.04,
+            max_range: 0.30,
+        }
     }
 }
 
@@ -178,7 +181,11 @@ pub fn measure<S: RangeSensor + ?Sized>(
     rng: &mut rand_pcg::Pcg32,
 ) -> (f32, f32, f32) {
     let d = sensor.clip(distance);
-    let at = if sensor.lost(incidence) { sensor.max_range() } else { d };
+    let at = if sensor.lost(incidence) {
+        sensor.max_range()
+    } else {
+        d
+    };
     let mut v = sensor.signal(at);
     let frac = scale * sensor.noise_fraction(at);
     if frac != 0.0 {
@@ -255,7 +262,11 @@ impl RangeSensor for LookupSensor {
     fn clip(&self, distance: f32) -> f32 {
         let lo = self.table.first().map_or(0.0, |r| r.0);
         let hi = self.max_range();
-        if distance.is_nan() { hi } else { distance.clamp(lo, hi) }
+        if distance.is_nan() {
+            hi
+        } else {
+            distance.clamp(lo, hi)
+        }
     }
     fn signal(&self, distance: f32) -> f32 {
         let (a, b, u) = self.locate(distance);
@@ -278,15 +289,18 @@ impl RangeSensor for LookupSensor {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
-    use super::*;
 
     #[track_caller]
     fn check_roundtrip(d_cm: f32) {
         let v = inverse_eq_a6_cm(d_cm);
         let back = eq_a6_cm(v);
-        assert!((back - d_cm).abs() < 0.05, "d = {d_cm} cm → {v} V → {back} cm");
+        assert!(
+            (back - d_cm).abs() < 0.05,
+            "d = {d_cm} cm → {v} V → {back} cm"
+        );
     }
 
     #[test]

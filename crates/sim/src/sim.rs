@@ -47,7 +47,9 @@ pub enum SimError {
         y: f32,
     },
     /// The body disk would overlap a wall.
-    #[error("the body at ({x:.4} m, {y:.4} m) would overlap a wall: clearance {clearance:.4} m < radius {radius:.4} m")]
+    #[error(
+        "the body at ({x:.4} m, {y:.4} m) would overlap a wall: clearance {clearance:.4} m < radius {radius:.4} m"
+    )]
     Overlap {
         /// Requested x, metres.
         x: f32,
@@ -87,7 +89,11 @@ pub struct Sim<C: Platform = SimConfig> {
 /// `sin(x) / x`, accurate near 0.
 #[inline]
 fn sinc(x: f32) -> f32 {
-    if x.abs() < 1e-3 { 1.0 - x * x / 6.0 } else { libm::sinf(x) / x }
+    if x.abs() < 1e-3 {
+        1.0 - x * x / 6.0
+    } else {
+        libm::sinf(x) / x
+    }
 }
 
 /// Sanitises a wheel command: NaN means stop; clamped to `±max`.
@@ -146,10 +152,18 @@ impl<C: Platform> Sim<C> {
         if !(x.is_finite() && y.is_finite() && theta.is_finite()) {
             return Err(SimError::NotFinite { x, y, theta });
         }
-        let clearance = self.walls.clearance(x, y).ok_or(SimError::NotInOpenCell { x, y })?;
+        let clearance = self
+            .walls
+            .clearance(x, y)
+            .ok_or(SimError::NotInOpenCell { x, y })?;
         let radius = self.config.body().body_radius;
         if clearance < radius {
-            return Err(SimError::Overlap { x, y, clearance, radius });
+            return Err(SimError::Overlap {
+                x,
+                y,
+                clearance,
+                radius,
+            });
         }
         self.pose = Pose::new(x, y, wrap_angle(theta));
         self.sense();
@@ -160,7 +174,10 @@ impl<C: Platform> Sim<C> {
     pub fn fits(&self, x: f32, y: f32) -> bool {
         x.is_finite()
             && y.is_finite()
-            && self.walls.clearance(x, y).is_some_and(|c| c >= self.config.body().body_radius)
+            && self
+                .walls
+                .clearance(x, y)
+                .is_some_and(|c| c >= self.config.body().body_radius)
     }
 
     /// One control step: wheel speeds `left`, `right` in rad/s (clamped to the motor
@@ -193,7 +210,11 @@ impl<C: Platform> Sim<C> {
     /// The whole physics sub-steps [`Sim::run_for`] takes for `seconds`.
     pub fn substeps_for(&self, seconds: f32) -> u32 {
         let n = libm::roundf(seconds / self.config.physics_dt());
-        if n.is_finite() && n > 0.0 { n.min(u32::MAX as f32) as u32 } else { 0 }
+        if n.is_finite() && n > 0.0 {
+            n.min(u32::MAX as f32) as u32
+        } else {
+            0
+        }
     }
 
     /// What the robot sees, per sensor in the platform's index order. The E-puck
@@ -226,7 +247,12 @@ impl<C: Platform> Sim<C> {
         for (i, end) in out.as_mut().iter_mut().enumerate() {
             let m = self.config.mount(i);
             let (dc, ds) = m.dir;
-            let d = m.offset + if C::READINGS_ARE_DISTANCES { readings[i] } else { self.true_distances.as_ref()[i] };
+            let d = m.offset
+                + if C::READINGS_ARE_DISTANCES {
+                    readings[i]
+                } else {
+                    self.true_distances.as_ref()[i]
+                };
             *end = (x + d * (c * dc - s * ds), y + d * (s * dc + c * ds));
         }
         out
@@ -259,7 +285,10 @@ impl<C: Platform> Sim<C> {
 
     /// Every wall segment of the current world, `((ax, ay), (bx, by))` in metres.
     pub fn wall_segments(&self) -> impl Iterator<Item = ((f32, f32), (f32, f32))> + '_ {
-        self.walls.segments().iter().map(|s| ((s.a.x, s.a.y), (s.b.x, s.b.y)))
+        self.walls
+            .segments()
+            .iter()
+            .map(|s| ((s.a.x, s.a.y), (s.b.x, s.b.y)))
     }
 
     /// Clamps the command and applies this step's slip.
@@ -285,7 +314,11 @@ impl<C: Platform> Sim<C> {
         let chord = v * dt * sinc(half);
         let dtheta = w * dt;
         let mut collided = false;
-        let Pose { mut x, mut y, mut theta } = self.pose;
+        let Pose {
+            mut x,
+            mut y,
+            mut theta,
+        } = self.pose;
         for _ in 0..n {
             // A centre outside every open cell (only after `set_maze` put a block on the
             // robot) has no wall list: it may turn but not move.
@@ -335,7 +368,9 @@ impl<C: Platform> Sim<C> {
             } else {
                 (Walls::cast(segs, origin, dir, reach), 1.0)
             };
-            let (d, v, r) = self.config.measure(i, hit - m.offset, incidence, &mut self.gauss, &mut self.rng);
+            let (d, v, r) =
+                self.config
+                    .measure(i, hit - m.offset, incidence, &mut self.gauss, &mut self.rng);
             self.true_distances.as_mut()[i] = d;
             self.voltages.as_mut()[i] = v;
             self.readings.as_mut()[i] = r;

@@ -37,7 +37,10 @@ fn centre(m: &maze::Maze, col: i32, row: i32) -> (f32, f32) {
 #[track_caller]
 fn check_readings(got: &[f32; 6], want: [f32; 6], tol: f32) {
     for i in 0..6 {
-        assert!((got[i] - want[i]).abs() <= tol, "sensor {i}: got {got:?}, want {want:?}");
+        assert!(
+            (got[i] - want[i]).abs() <= tol,
+            "sensor {i}: got {got:?}, want {want:?}"
+        );
     }
 }
 
@@ -52,8 +55,14 @@ fn centred_robot_in_a_corridor_reads_half_width_sideways() {
     check_readings(s.readings(), want, 1e-4);
     check_readings(&s.true_distances(), want, 1e-5);
     let ends = s.ray_ends();
-    assert!((ends[2].1 - (y + 0.15)).abs() < 1e-4 && (ends[2].0 - x).abs() < 1e-4, "{ends:?}");
-    assert!((ends[5].0 - (x + 0.15)).abs() < 1e-4 && (ends[5].1 - (y - 0.15)).abs() < 1e-4, "{ends:?}");
+    assert!(
+        (ends[2].1 - (y + 0.15)).abs() < 1e-4 && (ends[2].0 - x).abs() < 1e-4,
+        "{ends:?}"
+    );
+    assert!(
+        (ends[5].0 - (x + 0.15)).abs() < 1e-4 && (ends[5].1 - (y - 0.15)).abs() < 1e-4,
+        "{ends:?}"
+    );
     // Facing north, across the corridor: front and back see the walls, the diagonals
     // the same walls at 45°, left and right the far ends.
     s.set_pose(Pose::new(x, y, FRAC_PI_2)).expect("free");
@@ -65,21 +74,35 @@ fn readings_clip_to_4_and_30_cm() {
     let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
     let (x, y) = centre(&m, 5, 1);
     // 3.6 cm from the north wall: the left ray would see 3.6 cm, reads 4 cm.
-    s.set_pose(Pose::new(x, y + 0.15 - 0.036, 0.0)).expect("free");
+    s.set_pose(Pose::new(x, y + 0.15 - 0.036, 0.0))
+        .expect("free");
     let r = s.readings();
     assert!((r[2] - 0.04).abs() < 1e-6, "left {r:?}");
     assert!((r[4] - 0.264).abs() < 1e-3, "right {r:?}");
-    assert!((r[0] - 0.30).abs() < 1e-6 && (r[3] - 0.30).abs() < 1e-6, "{r:?}");
+    assert!(
+        (r[0] - 0.30).abs() < 1e-6 && (r[3] - 0.30).abs() < 1e-6,
+        "{r:?}"
+    );
     // At the west dead-end, facing it from 10 cm: front 10 cm, back 30 cm.
     let (x0, y0) = centre(&m, 1, 1);
-    s.set_pose(Pose::new(x0 - 0.15 + 0.10, y0, PI)).expect("free");
+    s.set_pose(Pose::new(x0 - 0.15 + 0.10, y0, PI))
+        .expect("free");
     let r = s.readings();
-    assert!((r[0] - 0.10).abs() < 1e-3 && (r[3] - 0.30).abs() < 1e-6, "{r:?}");
+    assert!(
+        (r[0] - 0.10).abs() < 1e-3 && (r[3] - 0.30).abs() < 1e-6,
+        "{r:?}"
+    );
 }
 
 #[test]
 fn noisy_readings_scatter_around_the_truth() {
-    let (mut s, m) = sim(CORRIDOR, SimConfig { slip_sigma: 0.0, ..SimConfig::default() });
+    let (mut s, m) = sim(
+        CORRIDOR,
+        SimConfig {
+            slip_sigma: 0.0,
+            ..SimConfig::default()
+        },
+    );
     let (x, y) = centre(&m, 5, 1);
     let (mut sum, mut sum2, n) = (0.0f64, 0.0f64, 2000);
     let mut differs = false;
@@ -111,7 +134,10 @@ fn equal_wheel_speeds_go_straight_the_exact_distance() {
         let want = x + theta.cos() * 0.0205 * w * 0.064 * steps as f32;
         let p = s.pose();
         assert!((p.x - want).abs() < 1e-5, "w {w}: x {} want {want}", p.x);
-        assert!((p.y - y).abs() < 1e-5 && (p.theta - theta).abs() < 1e-6, "{p:?}");
+        assert!(
+            (p.y - y).abs() < 1e-5 && (p.theta - theta).abs() < 1e-6,
+            "{p:?}"
+        );
     }
 }
 
@@ -125,14 +151,21 @@ fn opposite_wheel_speeds_turn_in_place() {
         s.step(-2.0, 2.0);
         let p = s.pose();
         let want = wrap_angle(w * 0.064 * k as f32);
-        assert!((p.theta - want).abs() < 1e-5, "step {k}: θ {} want {want}", p.theta);
+        assert!(
+            (p.theta - want).abs() < 1e-5,
+            "step {k}: θ {} want {want}",
+            p.theta
+        );
         assert!((p.x - x).abs() < 1e-6 && (p.y - y).abs() < 1e-6, "{p:?}");
     }
 }
 
 #[test]
 fn unequal_speeds_follow_the_circle_exactly() {
-    let (mut s, m) = sim(&["#####", "#...#", "#.#.#", "#...#", "#####"], SimConfig::noiseless());
+    let (mut s, m) = sim(
+        &["#####", "#...#", "#.#.#", "#...#", "#####"],
+        SimConfig::noiseless(),
+    );
     let (x, y) = centre(&m, 1, 2);
     s.set_pose(Pose::new(x, y, FRAC_PI_2)).expect("free");
     let cfg = *s.config();
@@ -142,9 +175,15 @@ fn unequal_speeds_follow_the_circle_exactly() {
     for _ in 0..3 {
         s.step(1.0, 1.2);
     }
-    let want = (x - radius + radius * (w * t).cos(), y + radius * (w * t).sin());
+    let want = (
+        x - radius + radius * (w * t).cos(),
+        y + radius * (w * t).sin(),
+    );
     let p = s.pose();
-    assert!((p.x - want.0).abs() < 1e-5 && (p.y - want.1).abs() < 1e-5, "{p:?} vs {want:?}");
+    assert!(
+        (p.x - want.0).abs() < 1e-5 && (p.y - want.1).abs() < 1e-5,
+        "{p:?} vs {want:?}"
+    );
     assert!((p.theta - (FRAC_PI_2 + w * t)).abs() < 1e-5);
 }
 
@@ -156,7 +195,10 @@ fn speeds_clamp_to_the_motor_limit() {
     s.step(100.0, f32::INFINITY);
     assert!((s.pose().x - (x + 0.0205 * 6.14 * 0.064)).abs() < 1e-6);
     s.step(f32::NAN, f32::NAN);
-    assert!((s.pose().x - (x + 0.0205 * 6.14 * 0.064)).abs() < 1e-6, "NaN means stop");
+    assert!(
+        (s.pose().x - (x + 0.0205 * 6.14 * 0.064)).abs() < 1e-6,
+        "NaN means stop"
+    );
 }
 
 #[test]
@@ -172,7 +214,11 @@ fn driving_into_a_wall_stops_at_contact_and_counts() {
         }
     }
     let p = s.pose();
-    assert!(p.x <= wall_x - 0.0355 && p.x > wall_x - 0.0355 - 1e-4, "stopped at {}", p.x);
+    assert!(
+        p.x <= wall_x - 0.0355 && p.x > wall_x - 0.0355 - 1e-4,
+        "stopped at {}",
+        p.x
+    );
     assert_eq!(s.collisions(), hits);
     // Every step after the last free one collides (pressing into the wall).
     let free_steps = ((wall_x - 0.0355 - x) / (0.0205 * 6.0 * 0.064)).floor() as u64;
@@ -180,7 +226,8 @@ fn driving_into_a_wall_stops_at_contact_and_counts() {
     assert_eq!(s.steps(), 200);
     // It may still turn at the wall, and drive away without a collision.
     assert!(!s.step(-2.0, 2.0).collided);
-    s.set_pose(Pose::new(p.x, p.y, PI)).expect("touching is free");
+    s.set_pose(Pose::new(p.x, p.y, PI))
+        .expect("touching is free");
     assert!(!s.step(2.0, 2.0).collided);
     assert!(s.pose().x < p.x);
 }
@@ -200,9 +247,15 @@ fn supervisor_refuses_bad_poses() {
     refused(&mut s, Pose::new(-1.0, y, 0.0)); // outside the grid
     refused(&mut s, Pose::new(f32::NAN, y, 0.0));
     refused(&mut s, Pose::new(x, y, f32::INFINITY));
-    assert!(matches!(s.set_pose(Pose::new(x, y + 0.13, 0.0)), Err(SimError::Overlap { .. })));
+    assert!(matches!(
+        s.set_pose(Pose::new(x, y + 0.13, 0.0)),
+        Err(SimError::Overlap { .. })
+    ));
     s.set_pose(Pose::new(x, y, 7.0)).expect("free");
-    assert!((s.pose().theta - (7.0 - 2.0 * PI)).abs() < 1e-6, "heading wrapped");
+    assert!(
+        (s.pose().theta - (7.0 - 2.0 * PI)).abs() < 1e-6,
+        "heading wrapped"
+    );
     assert!(s.fits(x, y) && !s.fits(x, y + 0.13) && !s.fits(f32::NAN, 0.0));
 }
 
@@ -232,7 +285,9 @@ fn set_maze_sees_a_new_block() {
     let (x, y) = centre(&m, 4, 1);
     s.set_pose(Pose::new(x, y, 0.0)).expect("free");
     assert!((s.readings()[0] - 0.30).abs() < 1e-6);
-    let blocked = m.with_blocked(vec![maze::Cell::new(5, 1)]).expect("valid block");
+    let blocked = m
+        .with_blocked(vec![maze::Cell::new(5, 1)])
+        .expect("valid block");
     s.set_maze(&blocked);
     assert_eq!(s.pose(), Pose::new(x, y, 0.0));
     assert!((s.readings()[0] - 0.15).abs() < 1e-3, "{:?}", s.readings());
@@ -273,7 +328,10 @@ fn readings_depend_on_the_seed_only_through_noise() {
     };
     assert_eq!(read(1, SimConfig::default()), read(1, SimConfig::default()));
     assert_ne!(read(1, SimConfig::default()), read(2, SimConfig::default()));
-    assert_eq!(read(1, SimConfig::noiseless()), read(2, SimConfig::noiseless()));
+    assert_eq!(
+        read(1, SimConfig::noiseless()),
+        read(2, SimConfig::noiseless())
+    );
 }
 
 /// FNV-1a over the bits of every pose and reading of 3000 random steps in the loops
@@ -288,12 +346,18 @@ fn fingerprint(seed: u64) -> u64 {
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     };
     for _ in 0..3000 {
-        if s.step(rng.random_range(-3.0..6.0), rng.random_range(-3.0..6.0)).collided {
+        if s.step(rng.random_range(-3.0..6.0), rng.random_range(-3.0..6.0))
+            .collided
+        {
             let (x, y) = centre(&m, 3, 1);
-            s.set_pose(Pose::new(x, y, rng.random_range(-PI..PI))).expect("free");
+            s.set_pose(Pose::new(x, y, rng.random_range(-PI..PI)))
+                .expect("free");
         }
         let p = s.pose();
-        for v in [p.x, p.y, p.theta].into_iter().chain(s.readings().iter().copied()) {
+        for v in [p.x, p.y, p.theta]
+            .into_iter()
+            .chain(s.readings().iter().copied())
+        {
             eat(v);
         }
     }
@@ -307,7 +371,12 @@ fn fingerprint(seed: u64) -> u64 {
 #[test]
 fn trajectories_are_bit_identical_across_platforms() {
     assert_eq!(fingerprint(11), fingerprint(11));
-    assert_eq!(fingerprint(11), GOLDEN_FINGERPRINT, "got {:#x}", fingerprint(11));
+    assert_eq!(
+        fingerprint(11),
+        GOLDEN_FINGERPRINT,
+        "got {:#x}",
+        fingerprint(11)
+    );
 }
 
 /// See [`trajectories_are_bit_identical_across_platforms`].
@@ -330,7 +399,7 @@ fn clearance(m: &maze::Maze, x: f32, y: f32) -> f32 {
 
 #[cfg(not(target_arch = "wasm32"))]
 mod property {
-    use super::{PI, Pcg32, Pose, Sim, SimConfig, clearance, maze, LOOPS};
+    use super::{LOOPS, PI, Pcg32, Pose, Sim, SimConfig, clearance, maze};
     use proptest::prelude::*;
     use rand::{Rng as _, SeedableRng as _};
 
@@ -384,7 +453,10 @@ fn khepera_reads_counts_and_metres_from_its_shell() {
     s.set_pose(Pose::new(0.5, 0.5, 0.0)).expect("free");
     let r = *s.readings();
     for (i, &v) in r[..KHEPERA_IR_COUNT].iter().enumerate() {
-        assert_eq!(v, 120.0, "IR {i} beyond 20 cm reads the table's last value: {r:?}");
+        assert_eq!(
+            v, 120.0,
+            "IR {i} beyond 20 cm reads the table's last value: {r:?}"
+        );
     }
     for i in [8, 10, 11] {
         assert!((r[i] - 0.43).abs() < 1e-5, "US {i} head-on: {r:?}");
@@ -392,19 +464,27 @@ fn khepera_reads_counts_and_metres_from_its_shell() {
     // The ±45° sonars meet the walls 45° off the normal: echo lost, 2 m.
     assert_eq!((r[9], r[12]), (2.0, 2.0), "{r:?}");
     // 5 cm in front of the east wall: front IR 500 counts (table row 0.05 m).
-    s.set_pose(Pose::new(1.0 - 0.07 - 0.05, 0.5, 0.0)).expect("free");
+    s.set_pose(Pose::new(1.0 - 0.07 - 0.05, 0.5, 0.0))
+        .expect("free");
     let r = *s.readings();
     assert!((r[0] - 500.0).abs() < 1e-2, "{r:?}");
     // 0.05 m is below the sonar's 0.25 m: it reads 0.25.
     assert_eq!(r[8], 0.25);
     assert!((s.true_distances()[0] - 0.05).abs() < 1e-5);
     // Rays are drawn from the centre through the shell to the true hit.
-    assert!((s.ray_ends()[0].0 - 1.0).abs() < 1e-5, "{:?}", s.ray_ends()[0]);
+    assert!(
+        (s.ray_ends()[0].0 - 1.0).abs() < 1e-5,
+        "{:?}",
+        s.ray_ends()[0]
+    );
 }
 
 #[test]
 fn khepera_noise_scales_with_the_table_and_the_seed() {
-    let (mut s, _) = khepera(KheperaConfig { slip_sigma: 0.0, ..KheperaConfig::default() });
+    let (mut s, _) = khepera(KheperaConfig {
+        slip_sigma: 0.0,
+        ..KheperaConfig::default()
+    });
     let (mut sum, mut sum2, n) = (0.0f64, 0.0f64, 4000);
     for _ in 0..n {
         s.set_pose(Pose::new(0.5, 0.5, 0.0)).expect("free");
@@ -433,7 +513,11 @@ fn khepera_drives_with_its_own_geometry_and_stops_at_walls() {
     for _ in 0..200 {
         s.step(w, w);
     }
-    assert!((s.pose().x - (1.0 - 0.0704)).abs() < 1e-4, "stopped at the body radius: {:?}", s.pose());
+    assert!(
+        (s.pose().x - (1.0 - 0.0704)).abs() < 1e-4,
+        "stopped at the body radius: {:?}",
+        s.pose()
+    );
     assert!(s.collisions() > 0);
     // Turning in place: ω = r(ωR − ωL)/axle with the 105.4 mm axle.
     s.set_pose(Pose::new(0.5, 0.5, 0.0)).expect("free");

@@ -44,7 +44,11 @@ pub(crate) fn dist2_point_segment(p: Vector, a: Vector, b: Vector) -> f32 {
     let ab = b - a;
     let ap = p - a;
     let len2 = ab.length_squared();
-    let t = if len2 > 0.0 { (ap.dot(ab) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    let t = if len2 > 0.0 {
+        (ap.dot(ab) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
     (ap - ab * t).length_squared()
 }
 
@@ -56,7 +60,9 @@ fn dist_segment_rect(a: Vector, b: Vector, lo: Vector, hi: Vector) -> f32 {
     }
     let clamp = |p: Vector| p.clamp(lo, hi);
     let corners = [lo, Vector::new(hi.x, lo.y), hi, Vector::new(lo.x, hi.y)];
-    let mut d2 = (a - clamp(a)).length_squared().min((b - clamp(b)).length_squared());
+    let mut d2 = (a - clamp(a))
+        .length_squared()
+        .min((b - clamp(b)).length_squared());
     for c in corners {
         d2 = d2.min(dist2_point_segment(c, a, b));
     }
@@ -67,7 +73,12 @@ fn dist_segment_rect(a: Vector, b: Vector, lo: Vector, hi: Vector) -> f32 {
 fn segment_hits_rect(a: Vector, b: Vector, lo: Vector, hi: Vector) -> bool {
     let d = b - a;
     let (mut t0, mut t1) = (0.0f32, 1.0f32);
-    for (p, q) in [(-d.x, a.x - lo.x), (d.x, hi.x - a.x), (-d.y, a.y - lo.y), (d.y, hi.y - a.y)] {
+    for (p, q) in [
+        (-d.x, a.x - lo.x),
+        (d.x, hi.x - a.x),
+        (-d.y, a.y - lo.y),
+        (d.y, hi.y - a.y),
+    ] {
         if p == 0.0 {
             if q < 0.0 {
                 return false;
@@ -130,10 +141,22 @@ impl Walls {
                 let start = segs.len() as u32;
                 let n_near = near.iter().filter(|(d, _)| *d <= body_reach).count() as u32;
                 segs.extend(near.iter().map(|&(_, i)| all[i]));
-                cells[idx] = CellRange { start, near: n_near, len: near.len() as u32 };
+                cells[idx] = CellRange {
+                    start,
+                    near: n_near,
+                    len: near.len() as u32,
+                };
             }
         }
-        Walls { cols, rows, cell_size, solid, segs, cells, all }
+        Walls {
+            cols,
+            rows,
+            cell_size,
+            solid,
+            segs,
+            cells,
+            all,
+        }
     }
 
     /// Every wall segment once.
@@ -190,14 +213,22 @@ impl Walls {
     pub fn clearance(&self, x: f32, y: f32) -> Option<f32> {
         let (near, _) = self.lists(x, y)?;
         let p = Vector::new(x, y);
-        let d2 = near.iter().map(|s| dist2_point_segment(p, s.a, s.b)).fold(f32::INFINITY, f32::min);
+        let d2 = near
+            .iter()
+            .map(|s| dist2_point_segment(p, s.a, s.b))
+            .fold(f32::INFINITY, f32::min);
         Some(d2.sqrt())
     }
 
     /// Like [`Walls::cast`], also giving the incidence: `|cos|` of the angle between the
     /// ray and the normal of the wall it hits (1 when nothing is hit).
     #[inline]
-    pub(crate) fn cast_with_incidence(segs: &[Segment], origin: Vector, dir: Vector, max: f32) -> (f32, f32) {
+    pub(crate) fn cast_with_incidence(
+        segs: &[Segment],
+        origin: Vector,
+        dir: Vector,
+        max: f32,
+    ) -> (f32, f32) {
         let ray = Ray::new(origin, dir);
         let (mut best, mut incidence) = (max, 1.0f32);
         for s in segs {
@@ -235,14 +266,22 @@ pub(crate) mod fixture {
     use super::*;
 
     /// `rows[r][c]`: `#` solid, anything else open; cell side `s`.
-    pub fn walls(rows: &[&str], s: f32, ray_reach: f32, body_reach: f32) -> (Walls, Vec<(Vector, Vector)>) {
+    pub fn walls(
+        rows: &[&str],
+        s: f32,
+        ray_reach: f32,
+        body_reach: f32,
+    ) -> (Walls, Vec<(Vector, Vector)>) {
         let nr = rows.len() as i32;
         let nc = rows.iter().map(|r| r.len()).max().unwrap_or(0) as i32;
         let solid_at = |c: i32, r: i32| {
             if c < 0 || r < 0 || r >= nr || c >= nc {
                 return true;
             }
-            rows[r as usize].as_bytes().get(c as usize).is_none_or(|&b| b == b'#')
+            rows[r as usize]
+                .as_bytes()
+                .get(c as usize)
+                .is_none_or(|&b| b == b'#')
         };
         let mut solid = Vec::new();
         let mut segs = Vec::new();
@@ -270,15 +309,18 @@ pub(crate) mod fixture {
                 }
             }
         }
-        (Walls::new(nc, nr, s, solid, &segs, ray_reach, body_reach), segs)
+        (
+            Walls::new(nc, nr, s, solid, &segs, ray_reach, body_reach),
+            segs,
+        )
     }
 }
 
 #[cfg(test)]
 mod tests {
+    use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
-    use super::*;
 
     #[test]
     fn segment_rect_distance() {
@@ -308,7 +350,12 @@ mod tests {
         assert_eq!(w.near_segments(0.75, 0.45).map(<[_]>::len), Some(6));
         assert!(w.ray_segments(0.15, 0.15).is_empty(), "solid cell");
         assert!(w.ray_segments(-1.0, 0.45).is_empty(), "outside");
-        let d = Walls::cast(w.ray_segments(0.75, 0.45), Vector::new(0.75, 0.45), Vector::new(0.0, 1.0), 0.3);
+        let d = Walls::cast(
+            w.ray_segments(0.75, 0.45),
+            Vector::new(0.75, 0.45),
+            Vector::new(0.0, 1.0),
+            0.3,
+        );
         assert!((d - 0.15).abs() < 1e-6, "{d}");
     }
 }

@@ -41,7 +41,14 @@ fn allocations() -> u64 {
 
 #[test]
 fn stepping_allocates_nothing() {
-    let rows = ["###########", "#.........#", "#.###.###.#", "#.###.###.#", "#.........#", "###########"];
+    let rows = [
+        "###########",
+        "#.........#",
+        "#.###.###.#",
+        "#.###.###.#",
+        "#.........#",
+        "###########",
+    ];
     let m = maze::Maze::from_rows("loops", &rows).expect("valid maze");
     let mut s = Sim::new(&m, SimConfig::default(), 3);
     let (x, y) = m.cell_center(maze::Cell::new(3, 1));

@@ -37,7 +37,10 @@ fn same_seed_same_trajectory() {
     let b = trajectory(7, 400);
     assert_eq!(a, b, "two runs with seed 7 differ");
     let c = trajectory(8, 400);
-    assert_ne!(a, c, "seeds 7 and 8 gave the same run: noise or slip is not seeded");
+    assert_ne!(
+        a, c,
+        "seeds 7 and 8 gave the same run: noise or slip is not seeded"
+    );
     let start = ring().cell_center(maze::Cell::new(3, 1));
     let last = a[a.len() - 1].0;
     assert!(
@@ -58,7 +61,10 @@ fn readings_clip_to_the_sensor_range() {
             saw_far |= d == hi;
         }
     }
-    assert!(saw_far, "along a 5-cell corridor some ray must read the 30 cm maximum");
+    assert!(
+        saw_far,
+        "along a 5-cell corridor some ray must read the 30 cm maximum"
+    );
 }
 
 #[wasm_bindgen_test]
@@ -71,7 +77,10 @@ fn the_body_stays_out_of_the_walls() {
         let p = sim.pose();
         assert!(sim.fits(p.x, p.y), "body overlaps a wall at {p:?}");
     }
-    assert!(collided, "driving straight for 19 s in a ring must hit a wall");
+    assert!(
+        collided,
+        "driving straight for 19 s in a ring must hit a wall"
+    );
     assert!(sim.collisions() > 0);
     // A teleport into the solid centre is refused and leaves the robot where it was.
     let before = sim.pose();

@@ -8,7 +8,12 @@ use skills::eval::{DeadEndApproach, DoorsConfig, dead_end_approaches, dead_end_t
 use skills::{Driver, Skills};
 
 /// Trial `i` from its start, as `dead_ends` runs it with seed 1.
-fn replay<'a>(skills: &'a Skills, maze: &'a Maze, a: &DeadEndApproach, i: usize) -> (sim::Sim, skills::frame::Frame, Driver<'a>) {
+fn replay<'a>(
+    skills: &'a Skills,
+    maze: &'a Maze,
+    a: &DeadEndApproach,
+    i: usize,
+) -> (sim::Sim, skills::frame::Frame, Driver<'a>) {
     let cfg = DoorsConfig::default();
     let (sim, f) = dead_end_trial(maze, a, &cfg, 1u64.wrapping_add(i as u64)).expect("start pose");
     let mut d = Driver::with_config(skills, maze, cfg.driver);
@@ -26,12 +31,23 @@ fn main() {
     let skills = Skills::load(std::path::Path::new(&args[2])).unwrap_or_else(|e| panic!("{e}"));
     let n: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(50);
     let cfg = DoorsConfig::default();
-    println!("{:?}", dead_ends(&skills, &maze, &cfg, 0..n, 1).expect("trials"));
+    println!(
+        "{:?}",
+        dead_ends(&skills, &maze, &cfg, 0..n, 1).expect("trials")
+    );
     let aps = dead_end_approaches(&maze);
-    let failed = |i: usize| dead_ends(&skills, &maze, &cfg, i..i + 1, 1).map_or(true, |t| t.fails > 0);
+    let failed =
+        |i: usize| dead_ends(&skills, &maze, &cfg, i..i + 1, 1).map_or(true, |t| t.fails > 0);
     for (k, a) in aps.iter().enumerate() {
-        let fails: Vec<usize> = (0..n).filter(|i| i % aps.len() == k && failed(*i)).collect();
-        println!("dead end {k} {} out {:?}: {} fails {fails:?}", a.dead_end, a.out, fails.len());
+        let fails: Vec<usize> = (0..n)
+            .filter(|i| i % aps.len() == k && failed(*i))
+            .collect();
+        println!(
+            "dead end {k} {} out {:?}: {} fails {fails:?}",
+            a.dead_end,
+            a.out,
+            fails.len()
+        );
     }
     if std::env::var("MODES").is_ok() {
         for i in (0..n).filter(|&i| failed(i)) {
@@ -51,10 +67,20 @@ fn main() {
             }
             let l = f.local(sim.pose());
             let lv = skills::discretize::levels(sim.readings());
-            println!("fail {i} at {}: along={:.3} x={:.3} th={:.0}° lv={lv:?} modes {}", a.dead_end, l.along, l.x, l.theta.to_degrees(), modes.join(">"));
+            println!(
+                "fail {i} at {}: along={:.3} x={:.3} th={:.0}° lv={lv:?} modes {}",
+                a.dead_end,
+                l.along,
+                l.x,
+                l.theta.to_degrees(),
+                modes.join(">")
+            );
         }
     }
-    if let Some(i) = std::env::var("TRACE").ok().and_then(|v| v.parse::<usize>().ok()) {
+    if let Some(i) = std::env::var("TRACE")
+        .ok()
+        .and_then(|v| v.parse::<usize>().ok())
+    {
         let a = &aps[i % aps.len()];
         let (mut sim, f, mut d) = replay(&skills, &maze, a, i);
         println!("trial {i}: {a:?}");
@@ -62,7 +88,14 @@ fn main() {
             let lv = skills::discretize::levels(sim.readings());
             let l = f.local(sim.pose());
             if k % 4 == 0 {
-                println!("{k:4} along={:.3} x={:.3} th={:4.0}° lv={lv:?} {:?} coll={}", l.along, l.x, l.theta.to_degrees(), d.mode(), sim.collisions());
+                println!(
+                    "{k:4} along={:.3} x={:.3} th={:4.0}° lv={lv:?} {:?} coll={}",
+                    l.along,
+                    l.x,
+                    l.theta.to_degrees(),
+                    d.mode(),
+                    sim.collisions()
+                );
             }
             d.tick(&mut sim);
         }

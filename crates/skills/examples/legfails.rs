@@ -27,19 +27,31 @@ fn main() {
         let x = rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m);
         let theta = rng.random_range(-cfg.max_heading..=cfg.max_heading);
         let along = -rng.random_range(0.0..=cfg.max_back_m);
-        sim.set_pose(f.world(Local { x, along, theta })).expect("pose");
+        sim.set_pose(f.world(Local { x, along, theta }))
+            .expect("pose");
         let mut drv = Driver::new(&skills, &maze);
         drv.begin(&sim, spec.exit);
         let cap = cfg.cap_base_s + cfg.cap_per_m_s * spec.length_m;
         let c0 = sim.collisions();
         let mut got = None;
         let mut trace = Vec::new();
-        let verbose = std::env::var("LEG").ok().and_then(|v| v.parse::<usize>().ok()) == Some(i);
+        let verbose = std::env::var("LEG")
+            .ok()
+            .and_then(|v| v.parse::<usize>().ok())
+            == Some(i);
         while (sim.time_s() as f32) < cap {
             if verbose && sim.time_s() < 60.0 {
                 let lv = skills::discretize::levels(sim.readings());
                 let p = sim.pose();
-                println!("t={:.2} ({:.3},{:.3},{:.0}°) lv={:?} mode={:?}", sim.time_s(), p.x, p.y, p.theta.to_degrees(), lv, drv.mode());
+                println!(
+                    "t={:.2} ({:.3},{:.3},{:.0}°) lv={:?} mode={:?}",
+                    sim.time_s(),
+                    p.x,
+                    p.y,
+                    p.theta.to_degrees(),
+                    lv,
+                    drv.mode()
+                );
             }
             let l = drv.tick(&mut sim);
             let p = sim.pose();
@@ -66,10 +78,28 @@ fn main() {
                     last = Some((c, m));
                 }
             }
-            let tail: String = path.split(' ').rev().take(8).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join(" ");
+            let tail: String = path
+                .split(' ')
+                .rev()
+                .take(8)
+                .collect::<Vec<_>>()
+                .into_iter()
+                .rev()
+                .collect::<Vec<_>>()
+                .join(" ");
             println!(
                 "#{i} leg {} {} {:?} dead_end={} -> {:?} coll={} at ({:.3},{:.3},{:.0}°) t={:.0}s | ...{}",
-                d.label, spec.exit.name(), spec.expect, spec.dead_end, got, sim.collisions() - c0, p.x, p.y, p.theta.to_degrees(), sim.time_s(), tail
+                d.label,
+                spec.exit.name(),
+                spec.expect,
+                spec.dead_end,
+                got,
+                sim.collisions() - c0,
+                p.x,
+                p.y,
+                p.theta.to_degrees(),
+                sim.time_s(),
+                tail
             );
         }
     }

@@ -29,8 +29,17 @@ pub enum Action {
 
 impl Action {
     /// All actions in table-column order.
-    pub const ALL: [Action; ACTIONS] =
-        [Action::F, Action::LL, Action::LR, Action::ML, Action::MR, Action::L, Action::R, Action::HL, Action::HR];
+    pub const ALL: [Action; ACTIONS] = [
+        Action::F,
+        Action::LL,
+        Action::LR,
+        Action::ML,
+        Action::MR,
+        Action::L,
+        Action::R,
+        Action::HL,
+        Action::HR,
+    ];
 
     /// The action of a table column (columns past 8 wrap).
     pub fn from_index(a: usize) -> Action {

@@ -12,12 +12,12 @@ use rand_pcg::Pcg32;
 use sim::{Pose, Sim, SimConfig};
 use tabular::{QLearning, RLearning, Sarsa, Selection, Table, select};
 
+use crate::SkillsError;
 use crate::action::{ACTIONS, Action, mirror_action};
 use crate::discretize::{self, STATES, mirror_state};
 use crate::frame::Local;
 use crate::reward::RewardTable;
 use crate::run::StraightRun;
-use crate::SkillsError;
 
 /// Where the reward of a step comes from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -167,7 +167,12 @@ pub struct CorridorRun {
 }
 
 /// A uniformly random pose in the run that the body fits in.
-pub(crate) fn random_pose(sim: &mut Sim, run: &StraightRun, max_offset: f32, rng: &mut Pcg32) -> Option<Pose> {
+pub(crate) fn random_pose(
+    sim: &mut Sim,
+    run: &StraightRun,
+    max_offset: f32,
+    rng: &mut Pcg32,
+) -> Option<Pose> {
     for _ in 0..1000 {
         let along = rng.random_range(run.start_wall()..run.end_wall());
         let x = rng.random_range(-max_offset..=max_offset);
@@ -191,9 +196,12 @@ pub fn train_corridor(
     progress: &mut dyn FnMut(u64),
     validate: &dyn Fn(&Table) -> f32,
 ) -> Result<CorridorRun, SkillsError> {
-    let run = StraightRun::longest(maze).ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
+    let run = StraightRun::longest(maze)
+        .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
     let mut table = Table::new(STATES, ACTIONS);
-    let mut out = train_corridor_into(&mut table, 0.0, &run, maze, rewards, cfg, seed, progress, validate)?;
+    let mut out = train_corridor_into(
+        &mut table, 0.0, &run, maze, rewards, cfg, seed, progress, validate,
+    )?;
     if out.best_checkpoint.is_none() {
         out.table = table;
     }
@@ -212,12 +220,22 @@ fn train_corridor_into(
     progress: &mut dyn FnMut(u64),
     validate: &dyn Fn(&Table) -> f32,
 ) -> Result<CorridorRun, SkillsError> {
-    let check_every = if cfg.checkpoints > 0 { (cfg.steps / cfg.checkpoints as u64).max(1) } else { u64::MAX };
+    let check_every = if cfg.checkpoints > 0 {
+        (cfg.steps / cfg.checkpoints as u64).max(1)
+    } else {
+        u64::MAX
+    };
     let mut best: Option<(u64, f32, Table)> = None;
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x9e37_79b9_7f4a_7c15);
-    let mut r_learn = RLearning { alpha: cfg.alpha, beta: cfg.beta, rho: rho0 };
-    let eps = Selection::EpsilonGreedy { epsilon: cfg.epsilon };
+    let mut r_learn = RLearning {
+        alpha: cfg.alpha,
+        beta: cfg.beta,
+        rho: rho0,
+    };
+    let eps = Selection::EpsilonGreedy {
+        epsilon: cfg.epsilon,
+    };
     let window = (cfg.steps / cfg.curve_points.max(1) as u64).max(1);
     let mut curve = Vec::with_capacity(cfg.curve_points + 1);
     let (mut w_reward, mut w_offset, mut w_coll, mut w_n) = (0f64, 0f64, 0u64, 0u64);
@@ -273,11 +291,19 @@ fn train_corridor_into(
                 r_learn.update(table, x, a, reward, y, choice.exploratory);
             }
             Learner::Q { gamma } => {
-                QLearning { alpha: cfg.alpha, gamma }.update(table, x, a, reward, Some(y));
+                QLearning {
+                    alpha: cfg.alpha,
+                    gamma,
+                }
+                .update(table, x, a, reward, Some(y));
             }
             Learner::Sarsa { gamma } => {
                 let c = select(table, y, eps, &mut rng);
-                Sarsa { alpha: cfg.alpha, gamma }.update(table, x, a, reward, Some((y, c.action)));
+                Sarsa {
+                    alpha: cfg.alpha,
+                    gamma,
+                }
+                .update(table, x, a, reward, Some((y, c.action)));
                 next = Some(c);
             }
         }
@@ -325,7 +351,12 @@ fn train_corridor_into(
         Some((s, v, t)) => (Some((s, v)), t),
         None => (None, Table::new(0, 0)),
     };
-    let mut late: Vec<f32> = curve.iter().skip(curve.len() / 2).map(|p| p.rho).filter(|r| r.is_finite()).collect();
+    let mut late: Vec<f32> = curve
+        .iter()
+        .skip(curve.len() / 2)
+        .map(|p| p.rho)
+        .filter(|r| r.is_finite())
+        .collect();
     late.sort_by(f32::total_cmp);
     let rho_median = late.get(late.len() / 2).copied().unwrap_or(r_learn.rho);
     Ok(CorridorRun {

@@ -41,7 +41,9 @@ pub fn levels(readings: &[f32; SENSOR_COUNT]) -> [u8; SENSOR_COUNT] {
 /// significant digit.
 #[inline]
 pub fn state_of_levels(levels: &[u8; SENSOR_COUNT]) -> usize {
-    levels.iter().fold(0, |s, &l| s * LEVELS + (l.clamp(1, 6) - 1) as usize)
+    levels
+        .iter()
+        .fold(0, |s, &l| s * LEVELS + (l.clamp(1, 6) - 1) as usize)
 }
 
 /// The state of a set of readings in metres (Table 3.2).

@@ -94,7 +94,12 @@ impl Skills {
     pub fn from_forward_right(forward: Table, right: Table) -> Skills {
         let left = mirror_table(&right);
         let turnaround = forward.clone();
-        Skills { forward, left, right, turnaround }
+        Skills {
+            forward,
+            left,
+            right,
+            turnaround,
+        }
     }
 
     /// The table of a skill.
@@ -122,22 +127,46 @@ impl Skills {
     pub fn load(dir: &Path) -> Result<Skills, SkillsError> {
         let read = |name: &str| -> Result<Table, SkillsError> {
             let path = dir.join(format!("{name}.table"));
-            let t = Table::read_file(&path).map_err(|source| SkillsError::Table { path: path.display().to_string(), source })?;
+            let t = Table::read_file(&path).map_err(|source| SkillsError::Table {
+                path: path.display().to_string(),
+                source,
+            })?;
             if t.states() != STATES || t.actions() != ACTIONS {
-                return Err(SkillsError::Dimensions { path: path.display().to_string(), states: t.states(), actions: t.actions() });
+                return Err(SkillsError::Dimensions {
+                    path: path.display().to_string(),
+                    states: t.states(),
+                    actions: t.actions(),
+                });
             }
             Ok(t)
         };
-        Ok(Skills { forward: read("forward")?, left: read("left")?, right: read("right")?, turnaround: read("turnaround")? })
+        Ok(Skills {
+            forward: read("forward")?,
+            left: read("left")?,
+            right: read("right")?,
+            turnaround: read("turnaround")?,
+        })
     }
 
     /// Loads the four tables from their file bytes (e.g. fetched by the page), in the
     /// order of [`Skill::ALL`].
-    pub fn from_bytes(forward: &[u8], left: &[u8], right: &[u8], turnaround: &[u8]) -> Result<Skills, SkillsError> {
+    pub fn from_bytes(
+        forward: &[u8],
+        left: &[u8],
+        right: &[u8],
+        turnaround: &[u8],
+    ) -> Result<Skills, SkillsError> {
         let read = |name: &str, b: &[u8]| -> Result<Table, SkillsError> {
-            let t = Table::from_bytes(b).map_err(|source| SkillsError::Table { path: name.to_string(), source })?;
+            let t = Table::from_bytes(b).map_err(|source| SkillsError::Table {
+                path: name.to_string(),
+                source,
+            })?;
             if t.states() != STATES || t.actions() != ACTIONS {
-                return Err(SkillsError::Dimensions { path: name.to_string(), states: t.states(), actions: t.actions() });
+                return Err(SkillsError::Dimensions {
+                    path: name.to_string(),
+                    states: t.states(),
+                    actions: t.actions(),
+                });
             }
             Ok(t)
         };
@@ -151,13 +180,24 @@ impl Skills {
 
     /// Writes the four tables to `dir` (sparse format), creating it.
     pub fn save(&self, dir: &Path) -> Result<(), SkillsError> {
-        let err = |path: &Path, source| SkillsError::Table { path: path.display().to_string(), source };
+        let err = |path: &Path, source| SkillsError::Table {
+            path: path.display().to_string(),
+            source,
+        };
         std::fs::create_dir_all(dir).map_err(|e| {
-            err(dir, tabular::TableError::Io { path: dir.display().to_string(), message: e.to_string() })
+            err(
+                dir,
+                tabular::TableError::Io {
+                    path: dir.display().to_string(),
+                    message: e.to_string(),
+                },
+            )
         })?;
         for s in Skill::ALL {
             let path = dir.join(format!("{}.table", s.name()));
-            self.table(s).write_file(&path, Format::Sparse).map_err(|e| err(&path, e))?;
+            self.table(s)
+                .write_file(&path, Format::Sparse)
+                .map_err(|e| err(&path, e))?;
         }
         Ok(())
     }
@@ -198,7 +238,13 @@ pub struct DriverConfig {
 
 impl Default for DriverConfig {
     fn default() -> Self {
-        DriverConfig { corridor_hold: 5, junction_hold: 5, corner_front_level: 5, invert_wheel_speed: 2.0, dead_end_hold: 2 }
+        DriverConfig {
+            corridor_hold: 5,
+            junction_hold: 5,
+            corner_front_level: 5,
+            invert_wheel_speed: 2.0,
+            dead_end_hold: 2,
+        }
     }
 }
 
@@ -277,7 +323,15 @@ pub struct Switch {
 impl Switch {
     /// Corridor mode.
     pub fn new() -> Switch {
-        Switch { mode: Mode::Corridor, corner_side: Exit::Right, left_corridor: false, corridor_run: 0, open_run: 0, dead_end_run: 0, faced_out: false }
+        Switch {
+            mode: Mode::Corridor,
+            corner_side: Exit::Right,
+            left_corridor: false,
+            corridor_run: 0,
+            open_run: 0,
+            dead_end_run: 0,
+            faced_out: false,
+        }
     }
 
     /// Starts the door skill of `exit`.
@@ -300,11 +354,19 @@ impl Switch {
     pub fn update(&mut self, lv: &[u8; 6], cfg: &DriverConfig) {
         let corridor = is_corridor(lv);
         self.corridor_run = if corridor { self.corridor_run + 1 } else { 0 };
-        self.open_run = if is_side_open(lv) { self.open_run + 1 } else { 0 };
+        self.open_run = if is_side_open(lv) {
+            self.open_run + 1
+        } else {
+            0
+        };
         match self.mode {
             Mode::Corridor | Mode::Invert => {
                 self.mode = Mode::Corridor;
-                self.dead_end_run = if is_dead_end(lv) { self.dead_end_run + 1 } else { 0 };
+                self.dead_end_run = if is_dead_end(lv) {
+                    self.dead_end_run + 1
+                } else {
+                    0
+                };
                 if self.dead_end_run >= cfg.dead_end_hold {
                     self.dead_end();
                     return;
@@ -323,7 +385,11 @@ impl Switch {
                 }
             }
             Mode::DeadEnd => {
-                self.dead_end_run = if is_way_out(lv) { self.dead_end_run + 1 } else { 0 };
+                self.dead_end_run = if is_way_out(lv) {
+                    self.dead_end_run + 1
+                } else {
+                    0
+                };
                 if self.dead_end_run >= cfg.corridor_hold {
                     self.mode = Mode::Corridor;
                     self.dead_end_run = 0;
@@ -424,7 +490,13 @@ impl<'a> Driver<'a> {
 
     /// A driver with explicit settings.
     pub fn with_config(skills: &'a Skills, maze: &'a Maze, cfg: DriverConfig) -> Driver<'a> {
-        Driver { skills, maze, cfg, switch: Switch::new(), quiet_cell: None }
+        Driver {
+            skills,
+            maze,
+            cfg,
+            switch: Switch::new(),
+            quiet_cell: None,
+        }
     }
 
     /// The active skill.
@@ -446,7 +518,9 @@ impl<'a> Driver<'a> {
     /// (nearest compass heading) into the junction.
     pub fn door_here(&self, pose: Pose) -> Option<usize> {
         let cell = self.maze.cell_at(pose.x, pose.y)?;
-        self.maze.topology().door_approached(cell, compass(pose.theta))
+        self.maze
+            .topology()
+            .door_approached(cell, compass(pose.theta))
     }
 
     /// Begins a leg: if the robot is at a door, the door skill of `exit` starts there
@@ -457,7 +531,10 @@ impl<'a> Driver<'a> {
         let pose = sim.pose();
         self.quiet_cell = self.maze.cell_at(pose.x, pose.y);
         self.switch = Switch::new();
-        if self.door_here(pose).is_some_and(|d| self.maze.topology().exits(d).contains(&exit)) {
+        if self
+            .door_here(pose)
+            .is_some_and(|d| self.maze.topology().exits(d).contains(&exit))
+        {
             self.switch.door(exit);
         }
     }
@@ -503,7 +580,11 @@ impl<'a> Driver<'a> {
                 break;
             }
         }
-        Leg { arrived, time_s: (sim.time_s() - t0) as f32, collisions: sim.collisions() - c0 }
+        Leg {
+            arrived,
+            time_s: (sim.time_s() - t0) as f32,
+            collisions: sim.collisions() - c0,
+        }
     }
 
     /// The invert-direction action (Eq. 4.4): an atomic in-place 180° turn, the wheels at
@@ -575,7 +656,11 @@ mod tests {
 
     #[track_caller]
     fn check_dead_end(lv: [u8; 6], dead_end: bool, way_out: bool) {
-        assert_eq!((is_dead_end(&lv), is_way_out(&lv)), (dead_end, way_out), "{lv:?}");
+        assert_eq!(
+            (is_dead_end(&lv), is_way_out(&lv)),
+            (dead_end, way_out),
+            "{lv:?}"
+        );
     }
 
     #[test]
@@ -631,7 +716,10 @@ mod tests {
         sw.update(&corner, &cfg);
         assert_eq!((sw.mode, sw.skill()), (Mode::Corner, Skill::Left));
         // Without the turnaround skill the forward table drives on in a dead end.
-        let off = DriverConfig { dead_end_hold: u32::MAX, ..cfg };
+        let off = DriverConfig {
+            dead_end_hold: u32::MAX,
+            ..cfg
+        };
         let mut sw = Switch::new();
         for _ in 0..20 {
             sw.update(&dead_end, &off);

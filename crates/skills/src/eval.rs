@@ -44,7 +44,9 @@ impl Default for ConvergeConfig {
     fn default() -> Self {
         ConvergeConfig {
             offsets_m: vec![-0.09, -0.054, -0.018, 0.018, 0.054, 0.09],
-            headings: (0..8).map(|i| (-60.0 + i as f32 * 120.0 / 7.0).to_radians()).collect(),
+            headings: (0..8)
+                .map(|i| (-60.0 + i as f32 * 120.0 / 7.0).to_radians())
+                .collect(),
             tolerance_m: 0.015,
             tolerance_heading: 10f32.to_radians(),
             within_m: 0.30,
@@ -84,23 +86,41 @@ pub struct ConvergeReport {
 impl ConvergeReport {
     /// Trials that converged without collision.
     pub fn converged(&self) -> usize {
-        self.trials.iter().filter(|t| t.travel_m.is_some() && t.collisions == 0).count()
+        self.trials
+            .iter()
+            .filter(|t| t.travel_m.is_some() && t.collisions == 0)
+            .count()
     }
 
     /// Largest travel to convergence over the converged trials, metres.
     pub fn max_travel_m(&self) -> f32 {
-        self.trials.iter().filter_map(|t| t.travel_m).fold(0.0, f32::max)
+        self.trials
+            .iter()
+            .filter_map(|t| t.travel_m)
+            .fold(0.0, f32::max)
     }
 
     /// Largest path length to convergence over the converged trials, metres.
     pub fn max_path_m(&self) -> f32 {
-        self.trials.iter().filter_map(|t| t.path_m).fold(0.0, f32::max)
+        self.trials
+            .iter()
+            .filter_map(|t| t.path_m)
+            .fold(0.0, f32::max)
     }
 
     /// Mean over converged trials of their mean |offset| after convergence, metres.
     pub fn mean_abs_offset_m(&self) -> f32 {
-        let c: Vec<f32> = self.trials.iter().filter(|t| t.travel_m.is_some()).map(|t| t.mean_abs_offset_m).collect();
-        if c.is_empty() { f32::NAN } else { c.iter().sum::<f32>() / c.len() as f32 }
+        let c: Vec<f32> = self
+            .trials
+            .iter()
+            .filter(|t| t.travel_m.is_some())
+            .map(|t| t.mean_abs_offset_m)
+            .collect();
+        if c.is_empty() {
+            f32::NAN
+        } else {
+            c.iter().sum::<f32>() / c.len() as f32
+        }
     }
 
     /// Collisions over all trials.
@@ -112,11 +132,21 @@ impl ConvergeReport {
 /// Runs the convergence trials with the corridor (`forward`) table alone in `maze`'s
 /// longest straight run, heading from one end toward the other; trial `i` uses seed
 /// `seed + i`.
-pub fn converge(forward: &Table, maze: &Maze, cfg: &ConvergeConfig, seed: u64) -> Result<ConvergeReport, SkillsError> {
-    let run = StraightRun::longest(maze).ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
+pub fn converge(
+    forward: &Table,
+    maze: &Maze,
+    cfg: &ConvergeConfig,
+    seed: u64,
+) -> Result<ConvergeReport, SkillsError> {
+    let run = StraightRun::longest(maze)
+        .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
     let needed = cfg.start_from_wall_m + cfg.within_m + cfg.hold_m + 0.35;
     if run.length_m() < needed {
-        return Err(SkillsError::CorridorTooShort { maze: maze.source().to_string(), length_m: run.length_m(), needed_m: needed });
+        return Err(SkillsError::CorridorTooShort {
+            maze: maze.source().to_string(),
+            length_m: run.length_m(),
+            needed_m: needed,
+        });
     }
     let mut trials = Vec::new();
     let mut i = 0;
@@ -124,15 +154,28 @@ pub fn converge(forward: &Table, maze: &Maze, cfg: &ConvergeConfig, seed: u64) -
         for &heading in &cfg.headings {
             let mut sim = Sim::new(maze, SimConfig::default(), seed.wrapping_add(i));
             i += 1;
-            let start = run.frame.world(Local { x: offset_m, along: run.start_wall() + cfg.start_from_wall_m, theta: heading });
+            let start = run.frame.world(Local {
+                x: offset_m,
+                along: run.start_wall() + cfg.start_from_wall_m,
+                theta: heading,
+            });
             sim.set_pose(start)?;
-            trials.push(converge_trial(forward, &run, &mut sim, cfg, offset_m, heading));
+            trials.push(converge_trial(
+                forward, &run, &mut sim, cfg, offset_m, heading,
+            ));
         }
     }
     Ok(ConvergeReport { trials })
 }
 
-fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &ConvergeConfig, offset_m: f32, heading: f32) -> ConvergeTrial {
+fn converge_trial(
+    forward: &Table,
+    run: &StraightRun,
+    sim: &mut Sim,
+    cfg: &ConvergeConfig,
+    offset_m: f32,
+    heading: f32,
+) -> ConvergeTrial {
     let c0 = sim.collisions();
     let mut path = 0f32;
     let mut last: Pose = sim.pose();
@@ -179,11 +222,14 @@ fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &Conve
         heading,
         travel_m: result.map(|r| r.0),
         path_m: result.map(|r| r.1),
-        mean_abs_offset_m: if off_n > 0 { (off_sum / off_n as f64) as f32 } else { f32::NAN },
+        mean_abs_offset_m: if off_n > 0 {
+            (off_sum / off_n as f64) as f32
+        } else {
+            f32::NAN
+        },
         collisions,
     }
 }
-
 
 /// A validation score for checkpoint selection: converged trials, minus the mean
 /// offset after convergence in centimetres / 10 as a tie-break, summed over four seeds
@@ -193,7 +239,12 @@ fn converge_trial(forward: &Table, run: &StraightRun, sim: &mut Sim, cfg: &Conve
 pub fn converge_score(forward: &Table, maze: &Maze, seed: u64) -> f32 {
     let mut total = 0.0;
     for k in 0..4u64 {
-        match converge(forward, maze, &ConvergeConfig::default(), seed.wrapping_add(1000 * k)) {
+        match converge(
+            forward,
+            maze,
+            &ConvergeConfig::default(),
+            seed.wrapping_add(1000 * k),
+        ) {
             Ok(r) => {
                 let off = r.mean_abs_offset_m();
                 total += r.converged() as f32 - if off.is_finite() { off * 10.0 } else { 1.0 };
@@ -221,7 +272,13 @@ pub struct DoorsConfig {
 
 impl Default for DoorsConfig {
     fn default() -> Self {
-        DoorsConfig { laps: 500, max_offset_m: 0.03, max_heading: 10f32.to_radians(), cap_s: 60.0, driver: DriverConfig::default() }
+        DoorsConfig {
+            laps: 500,
+            max_offset_m: 0.03,
+            max_heading: 10f32.to_radians(),
+            cap_s: 60.0,
+            driver: DriverConfig::default(),
+        }
     }
 }
 
@@ -264,7 +321,12 @@ impl DoorStats {
 
     /// Adds another batch.
     pub fn merge(&mut self, o: &DoorStats) {
-        self.mean_time_s = pooled_mean(self.mean_time_s, self.trials - self.fails, o.mean_time_s, o.trials - o.fails);
+        self.mean_time_s = pooled_mean(
+            self.mean_time_s,
+            self.trials - self.fails,
+            o.mean_time_s,
+            o.trials - o.fails,
+        );
         self.trials += o.trials;
         self.fails += o.fails;
         self.collisions += o.collisions;
@@ -276,7 +338,9 @@ impl DoorStats {
 /// The doors of `maze` that offer `exit`.
 pub fn doors_offering(maze: &Maze, exit: Exit) -> Vec<usize> {
     let topo = maze.topology();
-    (0..topo.doors().len()).filter(|&d| topo.exits(d).contains(&exit)).collect()
+    (0..topo.doors().len())
+        .filter(|&d| topo.exits(d).contains(&exit))
+        .collect()
 }
 
 /// The route of a door action: the approach cell, the junction, then the exit
@@ -284,7 +348,9 @@ pub fn doors_offering(maze: &Maze, exit: Exit) -> Vec<usize> {
 /// with the heading of travel.
 pub fn door_route(maze: &Maze, door: usize, exit: Exit) -> Vec<(Cell, Heading)> {
     let topo = maze.topology();
-    let Some(d) = topo.doors().get(door) else { return Vec::new() };
+    let Some(d) = topo.doors().get(door) else {
+        return Vec::new();
+    };
     let out = exit.heading(d.heading);
     let mut route = vec![(d.approach, d.heading), (d.junction, out)];
     let mut c = d.junction.step(out);
@@ -310,7 +376,10 @@ pub fn doors(
 ) -> Result<DoorStats, SkillsError> {
     let offering = doors_offering(maze, exit);
     if offering.is_empty() {
-        return Err(SkillsError::NoDoor { maze: maze.source().to_string(), action: exit.name() });
+        return Err(SkillsError::NoDoor {
+            maze: maze.source().to_string(),
+            action: exit.name(),
+        });
     }
     let mut stats = DoorStats::default();
     let mut time_sum = 0f64;
@@ -330,18 +399,40 @@ pub fn doors(
         }
     }
     let ok = stats.trials - stats.fails;
-    stats.mean_time_s = if ok > 0 { (time_sum / ok as f64) as f32 } else { 0.0 };
+    stats.mean_time_s = if ok > 0 {
+        (time_sum / ok as f64) as f32
+    } else {
+        0.0
+    };
     Ok(stats)
 }
 
 /// A random start in the approach cell of `door`: lateral offset and heading error
 /// uniform within the limits.
-pub fn door_start(maze: &Maze, door: usize, max_offset: f32, max_heading: f32, rng: &mut Pcg32) -> Option<Pose> {
+pub fn door_start(
+    maze: &Maze,
+    door: usize,
+    max_offset: f32,
+    max_heading: f32,
+    rng: &mut Pcg32,
+) -> Option<Pose> {
     let d = maze.topology().doors().get(door)?;
     let f = Frame::through(maze, d.approach, d.heading);
-    let x = if max_offset > 0.0 { rng.random_range(-max_offset..=max_offset) } else { 0.0 };
-    let t = if max_heading > 0.0 { rng.random_range(-max_heading..=max_heading) } else { 0.0 };
-    Some(f.world(Local { x, along: 0.0, theta: t }))
+    let x = if max_offset > 0.0 {
+        rng.random_range(-max_offset..=max_offset)
+    } else {
+        0.0
+    };
+    let t = if max_heading > 0.0 {
+        rng.random_range(-max_heading..=max_heading)
+    } else {
+        0.0
+    };
+    Some(f.world(Local {
+        x,
+        along: 0.0,
+        theta: t,
+    }))
 }
 
 /// One door trial (see [`DoorsConfig`]); returns the outcome and the seconds taken.
@@ -355,8 +446,13 @@ pub fn door_trial(
 ) -> Result<(DoorOutcome, f32), SkillsError> {
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d);
-    let start = door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng)
-        .ok_or_else(|| SkillsError::NoDoor { maze: maze.source().to_string(), action: exit.name() })?;
+    let start =
+        door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng).ok_or_else(|| {
+            SkillsError::NoDoor {
+                maze: maze.source().to_string(),
+                action: exit.name(),
+            }
+        })?;
     sim.set_pose(start)?;
     let route = door_route(maze, door, exit);
     let mut driver = Driver::with_config(skills, maze, cfg.driver);
@@ -369,7 +465,9 @@ pub fn door_trial(
             return Ok((DoorOutcome::Collision, sim.time_s() as f32));
         }
         let p = sim.pose();
-        let Some(cell) = maze.cell_at(p.x, p.y) else { return Ok((DoorOutcome::WrongWay, sim.time_s() as f32)) };
+        let Some(cell) = maze.cell_at(p.x, p.y) else {
+            return Ok((DoorOutcome::WrongWay, sim.time_s() as f32));
+        };
         let Some(k) = route.iter().position(|&(c, _)| c == cell) else {
             return Ok((DoorOutcome::WrongWay, sim.time_s() as f32));
         };
@@ -385,8 +483,18 @@ pub fn door_trial(
 
 /// A validation score for fine-tuning checkpoints: successful door trials (all three
 /// actions, `laps` each) in the given training mazes, seeds of its own.
-pub fn doors_score(skills: &Skills, mazes: &[Maze], laps: usize, seed: u64, driver: DriverConfig) -> f32 {
-    let cfg = DoorsConfig { laps, driver, ..DoorsConfig::default() };
+pub fn doors_score(
+    skills: &Skills,
+    mazes: &[Maze],
+    laps: usize,
+    seed: u64,
+    driver: DriverConfig,
+) -> f32 {
+    let cfg = DoorsConfig {
+        laps,
+        driver,
+        ..DoorsConfig::default()
+    };
     let mut ok = 0usize;
     for m in mazes {
         for e in [Exit::Forward, Exit::Left, Exit::Right] {
@@ -465,7 +573,9 @@ pub fn leg_specs(maze: &Maze) -> Vec<LegSpec> {
                     continue;
                 }
                 let (a, b) = (edge.cells[n - 1], edge.cells[n - 2]);
-                let Some(back) = Heading::ALL.into_iter().find(|&h| a.step(h) == b) else { continue };
+                let Some(back) = Heading::ALL.into_iter().find(|&h| a.step(h) == b) else {
+                    continue;
+                };
                 let ret = topo.follow_from(c, back);
                 length_m += ret.length_m;
                 dead_end = true;
@@ -476,7 +586,13 @@ pub fn leg_specs(maze: &Maze) -> Vec<LegSpec> {
                 Place::Goal(g, h) => Landmark::Goal(g, h),
                 Place::DeadEnd(_) => continue,
             };
-            out.push(LegSpec { door, exit, expect, dead_end, length_m });
+            out.push(LegSpec {
+                door,
+                exit,
+                expect,
+                dead_end,
+                length_m,
+            });
         }
     }
     out
@@ -524,7 +640,12 @@ impl LegStats {
 
     /// Adds another batch.
     pub fn merge(&mut self, o: &LegStats) {
-        self.mean_time_s = pooled_mean(self.mean_time_s, self.trials - self.fails, o.mean_time_s, o.trials - o.fails);
+        self.mean_time_s = pooled_mean(
+            self.mean_time_s,
+            self.trials - self.fails,
+            o.mean_time_s,
+            o.trials - o.fails,
+        );
         self.trials += o.trials;
         self.fails += o.fails;
         self.collisions += o.collisions;
@@ -537,7 +658,13 @@ impl LegStats {
 
 /// Runs leg trials `range` in `maze`: trial `i` drives leg `i mod n` of
 /// [`leg_specs`] with seed `seed + i`. An empty statistic if the maze has no leg.
-pub fn legs(skills: &Skills, maze: &Maze, cfg: &LegsConfig, range: std::ops::Range<usize>, seed: u64) -> Result<LegStats, SkillsError> {
+pub fn legs(
+    skills: &Skills,
+    maze: &Maze,
+    cfg: &LegsConfig,
+    range: std::ops::Range<usize>,
+    seed: u64,
+) -> Result<LegStats, SkillsError> {
     let specs = leg_specs(maze);
     let mut stats = LegStats::default();
     if specs.is_empty() {
@@ -561,25 +688,54 @@ pub fn legs(skills: &Skills, maze: &Maze, cfg: &LegsConfig, range: std::ops::Ran
         }
     }
     let ok = stats.trials - stats.fails;
-    stats.mean_time_s = if ok > 0 { (time_sum / ok as f64) as f32 } else { 0.0 };
+    stats.mean_time_s = if ok > 0 {
+        (time_sum / ok as f64) as f32
+    } else {
+        0.0
+    };
     Ok(stats)
 }
 
 /// One leg trial: a random start in the door's approach cell (offset, heading, and
 /// how far behind the cell's centre, within the limits), [`Driver::take`] with the
 /// leg's exit, judged by the landmark it ends on. Returns the outcome and the seconds.
-pub fn leg_trial(skills: &Skills, maze: &Maze, spec: &LegSpec, cfg: &LegsConfig, seed: u64) -> Result<(LegOutcome, f32), SkillsError> {
+pub fn leg_trial(
+    skills: &Skills,
+    maze: &Maze,
+    spec: &LegSpec,
+    cfg: &LegsConfig,
+    seed: u64,
+) -> Result<(LegOutcome, f32), SkillsError> {
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x2545_f491_4f6c_dd1d);
-    let no_door = || SkillsError::NoDoor { maze: maze.source().to_string(), action: spec.exit.name() };
+    let no_door = || SkillsError::NoDoor {
+        maze: maze.source().to_string(),
+        action: spec.exit.name(),
+    };
     let d = *maze.topology().doors().get(spec.door).ok_or_else(no_door)?;
     let f = Frame::through(maze, d.approach, d.heading);
-    let x = if cfg.max_offset_m > 0.0 { rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m) } else { 0.0 };
-    let theta = if cfg.max_heading > 0.0 { rng.random_range(-cfg.max_heading..=cfg.max_heading) } else { 0.0 };
-    let along = if cfg.max_back_m > 0.0 { -rng.random_range(0.0..=cfg.max_back_m) } else { 0.0 };
+    let x = if cfg.max_offset_m > 0.0 {
+        rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m)
+    } else {
+        0.0
+    };
+    let theta = if cfg.max_heading > 0.0 {
+        rng.random_range(-cfg.max_heading..=cfg.max_heading)
+    } else {
+        0.0
+    };
+    let along = if cfg.max_back_m > 0.0 {
+        -rng.random_range(0.0..=cfg.max_back_m)
+    } else {
+        0.0
+    };
     // Approached from a one-cell dead-end (a stub next to the junction), nothing lies
     // behind the cell: the robot starts no further back than its centre.
-    let along = if maze.is_open(d.approach.step(d.heading.opposite())) { along } else { 0.0 };
+    let along = if maze.is_open(d.approach.step(d.heading.opposite())) {
+        along
+    } else {
+        0.0
+    };
     sim.set_pose(f.world(Local { x, along, theta }))?;
     let mut driver = Driver::with_config(skills, maze, cfg.driver);
     let cap = cfg.cap_base_s + cfg.cap_per_m_s * spec.length_m;
@@ -599,8 +755,17 @@ pub fn leg_trial(skills: &Skills, maze: &Maze, spec: &LegSpec, cfg: &LegsConfig,
 
 /// A validation score from the leg trials: successful legs over `mazes`, `laps`
 /// trials each (at least every leg once), seeds of its own.
-pub fn legs_score(skills: &Skills, mazes: &[Maze], laps: usize, seed: u64, driver: DriverConfig) -> f32 {
-    let cfg = LegsConfig { driver, ..LegsConfig::default() };
+pub fn legs_score(
+    skills: &Skills,
+    mazes: &[Maze],
+    laps: usize,
+    seed: u64,
+    driver: DriverConfig,
+) -> f32 {
+    let cfg = LegsConfig {
+        driver,
+        ..LegsConfig::default()
+    };
     let mut ok = 0usize;
     for m in mazes {
         let n = laps.max(leg_specs(m).len());
@@ -632,7 +797,12 @@ impl TurnStats {
 
     /// Adds another batch.
     pub fn merge(&mut self, o: &TurnStats) {
-        self.mean_time_s = pooled_mean(self.mean_time_s, self.trials - self.fails, o.mean_time_s, o.trials - o.fails);
+        self.mean_time_s = pooled_mean(
+            self.mean_time_s,
+            self.trials - self.fails,
+            o.mean_time_s,
+            o.trials - o.fails,
+        );
         self.trials += o.trials;
         self.fails += o.fails;
         self.collisions += o.collisions;
@@ -641,20 +811,33 @@ impl TurnStats {
 
 /// `fails / trials`, 0 without trials (shared by the trial statistics).
 fn fail_rate(fails: usize, trials: usize) -> f32 {
-    if trials == 0 { 0.0 } else { fails as f32 / trials as f32 }
+    if trials == 0 {
+        0.0
+    } else {
+        fails as f32 / trials as f32
+    }
 }
 
 /// The mean of two batches' means weighted by their successful trials, 0 without any.
 fn pooled_mean(mean_a: f32, ok_a: usize, mean_b: f32, ok_b: usize) -> f32 {
     let (a, b) = (ok_a as f32, ok_b as f32);
-    if a + b > 0.0 { (mean_a * a + mean_b * b) / (a + b) } else { 0.0 }
+    if a + b > 0.0 {
+        (mean_a * a + mean_b * b) / (a + b)
+    } else {
+        0.0
+    }
 }
 
 /// The dead-end cells of `maze` and the heading out of each.
 pub fn dead_end_cells(maze: &Maze) -> Vec<(Cell, Heading)> {
     maze.cells()
         .filter(|&c| maze.class(c) == maze::CellClass::DeadEnd)
-        .filter_map(|c| Heading::ALL.into_iter().find(|&h| maze.is_open(c.step(h))).map(|h| (c, h)))
+        .filter_map(|c| {
+            Heading::ALL
+                .into_iter()
+                .find(|&h| maze.is_open(c.step(h)))
+                .map(|h| (c, h))
+        })
         .collect()
 }
 
@@ -698,22 +881,44 @@ pub fn dead_end_approach(maze: &Maze, dead_end: Cell, out: Heading) -> Option<De
             CellClass::Corridor => {
                 path.push((c, inward));
                 path.reverse();
-                return Some(DeadEndApproach { dead_end, out, path, door_exit: None });
+                return Some(DeadEndApproach {
+                    dead_end,
+                    out,
+                    path,
+                    door_exit: None,
+                });
             }
             CellClass::Corner => {
                 path.push((c, inward));
-                let next = Heading::ALL.into_iter().map(|h| c.step(h)).find(|&n| n != prev && maze.is_open(n))?;
+                let next = Heading::ALL
+                    .into_iter()
+                    .map(|h| c.step(h))
+                    .find(|&n| n != prev && maze.is_open(n))?;
                 (prev, c) = (c, next);
             }
             CellClass::Junction => {
                 let topo = maze.topology();
-                let (d, e) = topo.doors().iter().filter(|d| d.junction == c && d.approach != prev).find_map(|d| {
-                    d.label.kind.exits().into_iter().find(|e| e.heading(d.heading) == inward).map(|e| (d, e))
-                })?;
+                let (d, e) = topo
+                    .doors()
+                    .iter()
+                    .filter(|d| d.junction == c && d.approach != prev)
+                    .find_map(|d| {
+                        d.label
+                            .kind
+                            .exits()
+                            .into_iter()
+                            .find(|e| e.heading(d.heading) == inward)
+                            .map(|e| (d, e))
+                    })?;
                 path.push((c, inward));
                 path.push((d.approach, d.heading));
                 path.reverse();
-                return Some(DeadEndApproach { dead_end, out, path, door_exit: Some(e) });
+                return Some(DeadEndApproach {
+                    dead_end,
+                    out,
+                    path,
+                    door_exit: Some(e),
+                });
             }
             _ => return None,
         }
@@ -723,19 +928,39 @@ pub fn dead_end_approach(maze: &Maze, dead_end: Cell, out: Heading) -> Option<De
 
 /// The approaches of every dead end of `maze` (see [`dead_end_approach`]).
 pub fn dead_end_approaches(maze: &Maze) -> Vec<DeadEndApproach> {
-    dead_end_cells(maze).into_iter().filter_map(|(c, out)| dead_end_approach(maze, c, out)).collect()
+    dead_end_cells(maze)
+        .into_iter()
+        .filter_map(|(c, out)| dead_end_approach(maze, c, out))
+        .collect()
 }
 
 /// The start of the dead-end trial with seed `s` at approach `a`: the simulator with the
 /// robot placed (±`max_offset_m`, ±`max_heading` from the start cell's centre line) and
 /// the frame of the way in, origin at the centre of the cell before the dead end.
-pub fn dead_end_trial(maze: &Maze, a: &DeadEndApproach, cfg: &DoorsConfig, s: u64) -> Result<(Sim, Frame), SkillsError> {
+pub fn dead_end_trial(
+    maze: &Maze,
+    a: &DeadEndApproach,
+    cfg: &DoorsConfig,
+    s: u64,
+) -> Result<(Sim, Frame), SkillsError> {
     let mut rng = Pcg32::seed_from_u64(s);
     let mut sim = Sim::new(maze, SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3);
     let (c0, h0) = a.start();
-    let x = if cfg.max_offset_m > 0.0 { rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m) } else { 0.0 };
-    let t = if cfg.max_heading > 0.0 { rng.random_range(-cfg.max_heading..=cfg.max_heading) } else { 0.0 };
-    sim.set_pose(Frame::through(maze, c0, h0).world(Local { x, along: 0.0, theta: t }))?;
+    let x = if cfg.max_offset_m > 0.0 {
+        rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m)
+    } else {
+        0.0
+    };
+    let t = if cfg.max_heading > 0.0 {
+        rng.random_range(-cfg.max_heading..=cfg.max_heading)
+    } else {
+        0.0
+    };
+    sim.set_pose(Frame::through(maze, c0, h0).world(Local {
+        x,
+        along: 0.0,
+        theta: t,
+    }))?;
     Ok((sim, Frame::through(maze, a.before(), a.out.opposite())))
 }
 
@@ -747,7 +972,13 @@ pub fn dead_end_trial(maze: &Maze, a: &DeadEndApproach, cfg: &DoorsConfig, s: u6
 /// turnaround over to another skill, and is either back at the centre of the cell
 /// before the dead end heading out (within 30°) or in a cell farther out. An empty
 /// statistic if the maze has no dead-end.
-pub fn dead_ends(skills: &Skills, maze: &Maze, cfg: &DoorsConfig, range: std::ops::Range<usize>, seed: u64) -> Result<TurnStats, SkillsError> {
+pub fn dead_ends(
+    skills: &Skills,
+    maze: &Maze,
+    cfg: &DoorsConfig,
+    range: std::ops::Range<usize>,
+    seed: u64,
+) -> Result<TurnStats, SkillsError> {
     let approaches = dead_end_approaches(maze);
     let mut stats = TurnStats::default();
     if approaches.is_empty() {
@@ -774,7 +1005,9 @@ pub fn dead_ends(skills: &Skills, maze: &Maze, cfg: &DoorsConfig, range: std::op
             if !left_start || driver.mode() == Mode::DeadEnd {
                 continue;
             }
-            let farther = maze.cell_at(p.x, p.y).is_some_and(|c| c != a.dead_end && c != a.before());
+            let farther = maze
+                .cell_at(p.x, p.y)
+                .is_some_and(|c| c != a.dead_end && c != a.before());
             if farther || (l.along <= 0.0 && wrap_angle(l.theta - PI).abs() < 30f32.to_radians()) {
                 ok = true;
                 break;
@@ -789,7 +1022,11 @@ pub fn dead_ends(skills: &Skills, maze: &Maze, cfg: &DoorsConfig, range: std::op
         }
     }
     let ok = stats.trials - stats.fails;
-    stats.mean_time_s = if ok > 0 { (time_sum / ok as f64) as f32 } else { 0.0 };
+    stats.mean_time_s = if ok > 0 {
+        (time_sum / ok as f64) as f32
+    } else {
+        0.0
+    };
     Ok(stats)
 }
 
@@ -800,7 +1037,10 @@ mod tests {
     #[track_caller]
     fn check_legs(rows: &[&str], expect: &[(usize, Exit, Landmark, bool)]) {
         let maze = Maze::from_rows("legs-test", rows).expect("valid maze");
-        let got: Vec<(usize, Exit, Landmark, bool)> = leg_specs(&maze).iter().map(|l| (l.door, l.exit, l.expect, l.dead_end)).collect();
+        let got: Vec<(usize, Exit, Landmark, bool)> = leg_specs(&maze)
+            .iter()
+            .map(|l| (l.door, l.exit, l.expect, l.dead_end))
+            .collect();
         assert_eq!(got, expect);
     }
 
@@ -808,11 +1048,26 @@ mod tests {
     fn leg_specs_follow_the_topology_through_dead_ends() {
         // One T-junction whose three arms end in dead-ends: every leg turns round in a
         // dead-end and comes back to the door of the arm it drove into.
-        let tee = ["#############", "#...........#", "######.######", "######.######", "######.######", "#############"];
+        let tee = [
+            "#############",
+            "#...........#",
+            "######.######",
+            "######.######",
+            "######.######",
+            "#############",
+        ];
         let maze = Maze::from_rows("legs-test", &tee).expect("valid maze");
         let topo = maze.topology();
-        let door_from = |h: Heading| (0..topo.doors().len()).find(|&d| topo.doors()[d].heading == h).expect("door");
-        let (from_w, from_e, from_s) = (door_from(Heading::E), door_from(Heading::W), door_from(Heading::N));
+        let door_from = |h: Heading| {
+            (0..topo.doors().len())
+                .find(|&d| topo.doors()[d].heading == h)
+                .expect("door")
+        };
+        let (from_w, from_e, from_s) = (
+            door_from(Heading::E),
+            door_from(Heading::W),
+            door_from(Heading::N),
+        );
         check_legs(
             &tee,
             &[
@@ -845,17 +1100,34 @@ mod tests {
         ];
         let maze = Maze::from_rows("approaches", &rows).expect("valid maze");
         let approach = |col, row| {
-            let (c, out) = dead_end_cells(&maze).into_iter().find(|&(c, _)| c == Cell::new(col, row)).expect("a dead end");
+            let (c, out) = dead_end_cells(&maze)
+                .into_iter()
+                .find(|&(c, _)| c == Cell::new(col, row))
+                .expect("a dead end");
             dead_end_approach(&maze, c, out).expect("an approach")
         };
         // Two cells deep: from the straight cell before it, in corridor mode.
         let two = approach(4, 3);
-        assert_eq!((two.path.clone(), two.door_exit, two.before()), (vec![(Cell::new(4, 2), Heading::S), (Cell::new(4, 3), Heading::S)], None, Cell::new(4, 2)));
+        assert_eq!(
+            (two.path.clone(), two.door_exit, two.before()),
+            (
+                vec![(Cell::new(4, 2), Heading::S), (Cell::new(4, 3), Heading::S)],
+                None,
+                Cell::new(4, 2)
+            )
+        );
         // One cell past a corner: from the straight cell before the corner.
         let corner = approach(11, 3);
         assert_eq!(
             (corner.path.clone(), corner.door_exit),
-            (vec![(Cell::new(12, 2), Heading::S), (Cell::new(12, 3), Heading::W), (Cell::new(11, 3), Heading::W)], None)
+            (
+                vec![
+                    (Cell::new(12, 2), Heading::S),
+                    (Cell::new(12, 3), Heading::W),
+                    (Cell::new(11, 3), Heading::W)
+                ],
+                None
+            )
         );
         // One cell off the junction at (9, 1): from a door of the junction, turning into
         // the stub (right when arriving eastwards, left westwards).
@@ -866,16 +1138,33 @@ mod tests {
             other => panic!("the stub is approached from {other:?}"),
         };
         assert_eq!(stub.door_exit, Some(expected_exit));
-        assert_eq!(&stub.path[1..], &[(Cell::new(9, 1), Heading::S), (Cell::new(9, 2), Heading::S)]);
+        assert_eq!(
+            &stub.path[1..],
+            &[(Cell::new(9, 1), Heading::S), (Cell::new(9, 2), Heading::S)]
+        );
         assert_eq!(dead_end_approaches(&maze).len(), 7);
     }
 
     #[test]
     fn dead_end_cells_face_out() {
-        let tee = ["#############", "#...........#", "######.######", "######.######", "######.######", "#############"];
+        let tee = [
+            "#############",
+            "#...........#",
+            "######.######",
+            "######.######",
+            "######.######",
+            "#############",
+        ];
         let maze = Maze::from_rows("dead-ends", &tee).expect("valid maze");
         let mut got = dead_end_cells(&maze);
         got.sort_by_key(|(c, _)| (c.col, c.row));
-        assert_eq!(got, vec![(Cell::new(1, 1), Heading::E), (Cell::new(6, 4), Heading::N), (Cell::new(11, 1), Heading::W)]);
+        assert_eq!(
+            got,
+            vec![
+                (Cell::new(1, 1), Heading::E),
+                (Cell::new(6, 4), Heading::N),
+                (Cell::new(11, 1), Heading::W)
+            ]
+        );
     }
 }

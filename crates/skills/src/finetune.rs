@@ -25,8 +25,8 @@ use tabular::{Selection, Table, select};
 
 use crate::action::{Action, mirror_action};
 use crate::discretize::{self, mirror_state};
-use crate::eval::dead_end_approaches;
 use crate::driver::{DriverConfig, Mode, Skill, Skills, Switch};
+use crate::eval::dead_end_approaches;
 use crate::frame::{Frame, Local};
 use crate::reward::eq_3_1;
 
@@ -132,7 +132,13 @@ impl Situation {
 }
 
 /// The route from `approach` (heading `arrival`) through `junction` out along `out`.
-pub fn route(maze: &Maze, approach: Cell, arrival: Heading, junction: Cell, out: Heading) -> Vec<(Cell, Heading)> {
+pub fn route(
+    maze: &Maze,
+    approach: Cell,
+    arrival: Heading,
+    junction: Cell,
+    out: Heading,
+) -> Vec<(Cell, Heading)> {
     let mut r = vec![(approach, arrival), (junction, out)];
     let mut c = junction.step(out);
     while maze.class(c) == CellClass::Corridor {
@@ -156,20 +162,34 @@ pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
                 continue;
             }
             for e in d.label.kind.exits() {
-                let r = route(maze, d.approach, d.heading, d.junction, e.heading(d.heading));
+                let r = route(
+                    maze,
+                    d.approach,
+                    d.heading,
+                    d.junction,
+                    e.heading(d.heading),
+                );
                 // An exit straight into a one-cell stub has no corridor to end the door
                 // skill in: the turnaround's situation, not a door's.
                 if r.len() == 3 && maze.class(r[2].0) == CellClass::DeadEnd {
                     continue;
                 }
-                out.push(Situation { maze: m, door_exit: Some(e), turn: None, route: r });
+                out.push(Situation {
+                    maze: m,
+                    door_exit: Some(e),
+                    turn: None,
+                    route: r,
+                });
             }
         }
         for c in maze.cells() {
             if maze.class(c) != CellClass::Corner {
                 continue;
             }
-            let open: Vec<Heading> = Heading::ALL.into_iter().filter(|&h| maze.is_open(c.step(h))).collect();
+            let open: Vec<Heading> = Heading::ALL
+                .into_iter()
+                .filter(|&h| maze.is_open(c.step(h)))
+                .collect();
             if open.len() != 2 {
                 continue;
             }
@@ -179,11 +199,21 @@ pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
                     continue;
                 }
                 let r = route(maze, approach, side.opposite(), c, open[1 - i]);
-                out.push(Situation { maze: m, door_exit: None, turn: None, route: r });
+                out.push(Situation {
+                    maze: m,
+                    door_exit: None,
+                    turn: None,
+                    route: r,
+                });
             }
         }
         for a in dead_end_approaches(maze) {
-            out.push(Situation { maze: m, door_exit: a.door_exit, turn: Some((a.before(), a.out)), route: a.path });
+            out.push(Situation {
+                maze: m,
+                door_exit: a.door_exit,
+                turn: Some((a.before(), a.out)),
+                route: a.path,
+            });
         }
     }
     out
@@ -243,22 +273,51 @@ pub fn finetune(
     progress: &mut dyn FnMut(u64),
     validate: &dyn Fn(&Skills) -> f32,
 ) -> FinetuneReport {
-    let check_every = if cfg.checkpoints > 0 { (cfg.steps / cfg.checkpoints as u64).max(1) } else { u64::MAX };
+    let check_every = if cfg.checkpoints > 0 {
+        (cfg.steps / cfg.checkpoints as u64).max(1)
+    } else {
+        u64::MAX
+    };
     let mut next_check = check_every;
-    let mut best: Option<(f32, Skills)> = if cfg.checkpoints > 0 { Some((validate(skills), skills.clone())) } else { None };
-    let sits: Vec<Situation> =
-        situations(mazes).into_iter().filter(|s| if s.is_dead_end() { cfg.dead_ends } else { cfg.junctions }).collect();
-    let mut rep = FinetuneReport { rho: rho0, ..FinetuneReport::default() };
+    let mut best: Option<(f32, Skills)> = if cfg.checkpoints > 0 {
+        Some((validate(skills), skills.clone()))
+    } else {
+        None
+    };
+    let sits: Vec<Situation> = situations(mazes)
+        .into_iter()
+        .filter(|s| {
+            if s.is_dead_end() {
+                cfg.dead_ends
+            } else {
+                cfg.junctions
+            }
+        })
+        .collect();
+    let mut rep = FinetuneReport {
+        rho: rho0,
+        ..FinetuneReport::default()
+    };
     if sits.is_empty() {
         return rep;
     }
     let dead: Vec<usize> = (0..sits.len()).filter(|&i| sits[i].is_dead_end()).collect();
-    let other: Vec<usize> = (0..sits.len()).filter(|&i| !sits[i].is_dead_end()).collect();
+    let other: Vec<usize> = (0..sits.len())
+        .filter(|&i| !sits[i].is_dead_end())
+        .collect();
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sims: Vec<Sim> = mazes.iter().enumerate().map(|(i, m)| Sim::new(m, SimConfig::default(), seed ^ ((i as u64 + 1) * 0x9e37))).collect();
+    let mut sims: Vec<Sim> = mazes
+        .iter()
+        .enumerate()
+        .map(|(i, m)| Sim::new(m, SimConfig::default(), seed ^ ((i as u64 + 1) * 0x9e37)))
+        .collect();
     // A failure is worth less than any state of the forward table, minus the most an
     // episode can cost before its time cap.
-    let floor = skills.forward.touched_states().map(|s| skills.forward.max(s)).fold(f32::INFINITY, f32::min);
+    let floor = skills
+        .forward
+        .touched_states()
+        .map(|s| skills.forward.max(s))
+        .fold(f32::INFINITY, f32::min);
     let cap_steps = cfg.cap_s / SimConfig::default().control_dt();
     let worst_step = 200.0 + rho0.abs();
     let fail_value = if floor.is_finite() { floor } else { 0.0 } - worst_step * cap_steps;
@@ -268,7 +327,11 @@ pub fn finetune(
     let mut next_report = 1u64 << 16;
     while steps < cfg.steps {
         let sit = if !dead.is_empty() && !other.is_empty() {
-            let pool = if rng.random_bool(cfg.dead_end_share as f64) { &dead } else { &other };
+            let pool = if rng.random_bool(cfg.dead_end_share as f64) {
+                &dead
+            } else {
+                &other
+            };
             &sits[pool[rng.random_range(0..pool.len())]]
         } else {
             &sits[rng.random_range(0..sits.len())]
@@ -288,16 +351,30 @@ pub fn finetune(
             // turned round reaches the wall-facing states sooner.
             let x = rng.random_range(-0.08..=0.08);
             let u = rng.random_range(0.0..=0.40);
-            f.world(Local { x, along: u, theta: rng.random_range(-core::f32::consts::PI..core::f32::consts::PI) })
+            f.world(Local {
+                x,
+                along: u,
+                theta: rng.random_range(-core::f32::consts::PI..core::f32::consts::PI),
+            })
         } else {
-            f.world(Local { x: x0, along: u0, theta: t0 })
+            f.world(Local {
+                x: x0,
+                along: u0,
+                theta: t0,
+            })
         };
         if sim.set_pose(start).is_err() {
             continue;
         }
         let progress_frac = steps as f32 / cfg.steps.max(1) as f32;
-        let eps0 = if sit.is_dead_end() { cfg.dead_end_epsilon } else { cfg.epsilon };
-        let eps = Selection::EpsilonGreedy { epsilon: eps0 + (cfg.epsilon_end - eps0) * progress_frac };
+        let eps0 = if sit.is_dead_end() {
+            cfg.dead_end_epsilon
+        } else {
+            cfg.epsilon
+        };
+        let eps = Selection::EpsilonGreedy {
+            epsilon: eps0 + (cfg.epsilon_end - eps0) * progress_frac,
+        };
         let mut switch = Switch::new();
         if random_start {
             switch.dead_end();
@@ -317,12 +394,20 @@ pub fn finetune(
                 skill == Skill::Turnaround
             } else {
                 match skill {
-                    Skill::Forward => cfg.forward && matches!(switch.mode, Mode::Door(_)) && (cfg.forward_all || !corridor_state(s)),
+                    Skill::Forward => {
+                        cfg.forward
+                            && matches!(switch.mode, Mode::Door(_))
+                            && (cfg.forward_all || !corridor_state(s))
+                    }
                     Skill::Turnaround => false,
                     _ => true,
                 }
             };
-            let choice = if learn { select(skills.table(skill), s, eps, &mut rng) } else { select(skills.table(skill), s, Selection::Greedy, &mut rng) };
+            let choice = if learn {
+                select(skills.table(skill), s, eps, &mut rng)
+            } else {
+                select(skills.table(skill), s, Selection::Greedy, &mut rng)
+            };
             let (l, r) = Action::from_index(choice.action).wheel_speeds();
             let out = sim.step(l, r);
             steps += 1;
@@ -331,7 +416,9 @@ pub fn finetune(
             let mut next = switch;
             next.update(&lv, &cfg.driver);
             let y = discretize::state_of_levels(&lv);
-            let k = maze.cell_at(p.x, p.y).and_then(|c| sit.route.iter().position(|&(rc, _)| rc == c));
+            let k = maze
+                .cell_at(p.x, p.y)
+                .and_then(|c| sit.route.iter().position(|&(rc, _)| rc == c));
             // Reward and terminal value.
             let (reward, terminal): (f32, Option<f32>) = match k {
                 _ if out.collided => {
@@ -352,7 +439,11 @@ pub fn finetune(
                         Skill::Left => skills.right.max(mirror_state(y)),
                         ns => skills.table(ns).max(y),
                     };
-                    if done { (r, Some(max_next())) } else { (r, None) }
+                    if done {
+                        (r, Some(max_next()))
+                    } else {
+                        (r, None)
+                    }
                 }
                 Some(k) => {
                     let (cell, h) = sit.route[k];
@@ -361,7 +452,11 @@ pub fn finetune(
                     let done = k >= 2
                         && next.mode == Mode::Corridor
                         && wrap_angle(p.theta - h.angle()).abs() < 60f32.to_radians();
-                    if done { (r, Some(skills.forward.max(y))) } else { (r, None) }
+                    if done {
+                        (r, Some(skills.forward.max(y)))
+                    } else {
+                        (r, None)
+                    }
                 }
             };
             if learn {
@@ -390,13 +485,21 @@ pub fn finetune(
                 match tbl {
                     Skill::Right => skills.left.set(mirror_state(xs), mirror_action(xa), v),
                     Skill::Forward => skills.forward.set(mirror_state(xs), mirror_action(xa), v),
-                    Skill::Turnaround => skills.turnaround.set(mirror_state(xs), mirror_action(xa), v),
+                    Skill::Turnaround => {
+                        skills
+                            .turnaround
+                            .set(mirror_state(xs), mirror_action(xa), v)
+                    }
                     Skill::Left => {}
                 }
             }
             switch = next;
             if terminal.is_some() {
-                if k.is_some() && !out.collided && sim.collisions() == c0 && (next.mode == Mode::Corridor || sit.is_dead_end()) {
+                if k.is_some()
+                    && !out.collided
+                    && sim.collisions() == c0
+                    && (next.mode == Mode::Corridor || sit.is_dead_end())
+                {
                     rep.successes += 1;
                     done_ok = true;
                 }
@@ -410,7 +513,11 @@ pub fn finetune(
                 Mode::Door(_) => 2,
             };
             rep.fail_modes[m] += 1;
-            rep.fail_kinds[if sit.is_dead_end() { 2 } else { usize::from(sit.door_exit.is_some()) }] += 1;
+            rep.fail_kinds[if sit.is_dead_end() {
+                2
+            } else {
+                usize::from(sit.door_exit.is_some())
+            }] += 1;
         }
         if steps >= next_report {
             progress(steps);

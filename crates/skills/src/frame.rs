@@ -31,7 +31,10 @@ impl Frame {
     /// The frame whose centre line passes through the centre of `cell`, directed along
     /// `heading`.
     pub fn through(maze: &Maze, cell: Cell, heading: Heading) -> Frame {
-        Frame { origin: maze.cell_center(cell), axis: heading.angle() }
+        Frame {
+            origin: maze.cell_center(cell),
+            axis: heading.angle(),
+        }
     }
 
     /// `pose` in this frame.
@@ -39,7 +42,11 @@ impl Frame {
     pub fn local(&self, pose: Pose) -> Local {
         let (c, s) = (libm::cosf(self.axis), libm::sinf(self.axis));
         let (dx, dy) = (pose.x - self.origin.0, pose.y - self.origin.1);
-        Local { x: dx * s - dy * c, along: dx * c + dy * s, theta: wrap_angle(pose.theta - self.axis) }
+        Local {
+            x: dx * s - dy * c,
+            along: dx * c + dy * s,
+            theta: wrap_angle(pose.theta - self.axis),
+        }
     }
 
     /// The world pose of a local pose.
@@ -56,7 +63,10 @@ impl Frame {
 
     /// The same centre line directed the other way.
     pub fn reversed(&self) -> Frame {
-        Frame { origin: self.origin, axis: wrap_angle(self.axis + PI) }
+        Frame {
+            origin: self.origin,
+            axis: wrap_angle(self.axis + PI),
+        }
     }
 }
 
@@ -81,9 +91,15 @@ mod tests {
 
     #[track_caller]
     fn check_local(axis: f32, pose: (f32, f32, f32), expect: (f32, f32, f32)) {
-        let f = Frame { origin: (1.0, 2.0), axis };
+        let f = Frame {
+            origin: (1.0, 2.0),
+            axis,
+        };
         let l = f.local(Pose::new(pose.0, pose.1, pose.2));
-        assert!((l.x - expect.0).abs() < 1e-5 && (l.along - expect.1).abs() < 1e-5, "{l:?}");
+        assert!(
+            (l.x - expect.0).abs() < 1e-5 && (l.along - expect.1).abs() < 1e-5,
+            "{l:?}"
+        );
         assert!((l.theta - expect.2).abs() < 1e-5, "{l:?}");
         let back = f.world(l);
         assert!((back.x - pose.0).abs() < 1e-5 && (back.y - pose.1).abs() < 1e-5);
@@ -106,7 +122,10 @@ mod tests {
         // figure's caption prints the heading as +20°; rotating the pose by 180° gives
         // −20°, and both poses move away from the centre).
         let (x, t) = fold(-0.07, 160f32.to_radians());
-        assert!((x - 0.07).abs() < 1e-6 && (t + 20f32.to_radians()).abs() < 1e-5, "{x} {t}");
+        assert!(
+            (x - 0.07).abs() < 1e-6 && (t + 20f32.to_radians()).abs() < 1e-5,
+            "{x} {t}"
+        );
         let (x, t) = fold(0.03, -170f32.to_radians());
         assert!((x + 0.03).abs() < 1e-6 && (t - 10f32.to_radians()).abs() < 1e-5);
         assert_eq!(fold(0.02, 0.5), (0.02, 0.5));

@@ -30,7 +30,9 @@ pub mod run;
 pub mod transform;
 
 pub use action::{ACTIONS, Action};
-pub use corridor::{CorridorConfig, CorridorRun, CurvePoint, Learner, RewardSource, train_corridor};
+pub use corridor::{
+    CorridorConfig, CorridorRun, CurvePoint, Learner, RewardSource, train_corridor,
+};
 pub use discretize::STATES;
 pub use driver::{Driver, DriverConfig, Landmark, Leg, Mode, Skills};
 pub use reward::{RewardTable, RewardTableConfig, eq_3_1};
@@ -43,7 +45,9 @@ pub enum SkillsError {
     #[error("maze {0} has no straight corridor cell to train or evaluate in")]
     NoCorridor(String),
     /// The corridor of the maze is too short for the evaluation.
-    #[error("maze {maze}: the longest straight corridor is {length_m:.2} m, the evaluation needs {needed_m:.2} m")]
+    #[error(
+        "maze {maze}: the longest straight corridor is {length_m:.2} m, the evaluation needs {needed_m:.2} m"
+    )]
     CorridorTooShort {
         /// The maze.
         maze: String,
@@ -80,7 +84,9 @@ pub enum SkillsError {
     },
     /// The invert-direction action was asked for outside a straight corridor (Eq. 4.4
     /// is only safe there, §4.2.3).
-    #[error("invert direction refused: the robot is in cell {cell}, which is not a straight corridor cell")]
+    #[error(
+        "invert direction refused: the robot is in cell {cell}, which is not a straight corridor cell"
+    )]
     NotInCorridor {
         /// The robot's cell.
         cell: String,

@@ -21,7 +21,9 @@ use serde_json::{Value, json};
 
 use crate::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource, train_corridor};
 use crate::driver::{DriverConfig, Skill, Skills};
-use crate::eval::{ConvergeConfig, DoorsConfig, converge, converge_score, dead_ends, doors_score, legs_score};
+use crate::eval::{
+    ConvergeConfig, DoorsConfig, converge, converge_score, dead_ends, doors_score, legs_score,
+};
 use crate::finetune::{FinetuneConfig, FinetuneReport, finetune};
 use crate::reward::{RewardTable, RewardTableConfig};
 use crate::transform::{TransformConfig, transform};
@@ -50,7 +52,13 @@ impl ForwardTuning {
 
     /// The inverse of [`ForwardTuning::name`].
     pub fn parse(name: &str) -> Option<Self> {
-        [ForwardTuning::Off, ForwardTuning::DoorRows, ForwardTuning::All].into_iter().find(|t| t.name() == name)
+        [
+            ForwardTuning::Off,
+            ForwardTuning::DoorRows,
+            ForwardTuning::All,
+        ]
+        .into_iter()
+        .find(|t| t.name() == name)
     }
 }
 
@@ -153,9 +161,16 @@ pub struct Trained {
 ///
 /// # Errors
 /// A corridor maze without a straight corridor ([`SkillsError::NoCorridor`]).
-pub fn train_pipeline(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progress: &(dyn Fn(Stage) + Sync)) -> Result<Trained, SkillsError> {
+pub fn train_pipeline(
+    mazes: PipelineMazes<'_>,
+    cfg: &PipelineConfig,
+    seed: u64,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<Trained, SkillsError> {
     let n = cfg.restarts.max(1);
-    let seeds: Vec<u64> = (0..n as u64).map(|k| seed.wrapping_add(k.wrapping_mul(1_000_003))).collect();
+    let seeds: Vec<u64> = (0..n as u64)
+        .map(|k| seed.wrapping_add(k.wrapping_mul(1_000_003)))
+        .collect();
     let quiet = |_: Stage| {};
     let mut runs: Vec<Trained> = seeds
         .par_iter()
@@ -164,7 +179,13 @@ pub fn train_pipeline(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64,
         .collect::<Result<_, _>>()?;
     let score_seed = seed.wrapping_mul(2_654_435_761).wrapping_add(13);
     // A single run is kept unscored (its report lists no scores).
-    let scores: Vec<f32> = if n > 1 { runs.par_iter().map(|t| training_score(&t.skills, mazes, score_seed)).collect() } else { Vec::new() };
+    let scores: Vec<f32> = if n > 1 {
+        runs.par_iter()
+            .map(|t| training_score(&t.skills, mazes, score_seed))
+            .collect()
+    } else {
+        Vec::new()
+    };
     let chosen = best_index(&scores);
     let mut best = runs.swap_remove(chosen);
     best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "trials_per_action": TRAINING_SCORE_LAPS});
@@ -188,11 +209,23 @@ pub fn training_score(s: &Skills, mazes: PipelineMazes<'_>, seed: u64) -> f32 {
         }
     }
     let ms: Vec<Maze> = ms.into_iter().cloned().collect();
-    validation_score(s, &ms, mazes.corridor, TRAINING_SCORE_LAPS, seed, DriverConfig::default())
+    validation_score(
+        s,
+        &ms,
+        mazes.corridor,
+        TRAINING_SCORE_LAPS,
+        seed,
+        DriverConfig::default(),
+    )
 }
 
 /// One whole training from `seed`.
-fn train_once(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progress: &(dyn Fn(Stage) + Sync)) -> Result<Trained, SkillsError> {
+fn train_once(
+    mazes: PipelineMazes<'_>,
+    cfg: &PipelineConfig,
+    seed: u64,
+    progress: &(dyn Fn(Stage) + Sync),
+) -> Result<Trained, SkillsError> {
     let corridor = mazes.corridor;
     let rewards = RewardTable::fill(&RewardTableConfig::default());
     let ccfg = &cfg.corridor;
@@ -208,12 +241,18 @@ fn train_once(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progres
                     progress(Stage::Corridor(k));
                 }
             };
-            train_corridor(corridor, &rewards, ccfg, s, &mut report, &|t| converge_score(t, corridor, validation_seed))
+            train_corridor(corridor, &rewards, ccfg, s, &mut report, &|t| {
+                converge_score(t, corridor, validation_seed)
+            })
         })
         .collect();
     let corridor_scores: Vec<f32> = runs
         .iter()
-        .map(|r| r.as_ref().ok().map_or(f32::NEG_INFINITY, |run| converge_score(&run.table, corridor, validation_seed ^ 0x5eed)))
+        .map(|r| {
+            r.as_ref().ok().map_or(f32::NEG_INFINITY, |run| {
+                converge_score(&run.table, corridor, validation_seed ^ 0x5eed)
+            })
+        })
         .collect();
     let chosen = best_index(&corridor_scores);
     let run = runs.swap_remove(chosen)?;
@@ -229,7 +268,10 @@ fn train_once(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progres
         // turns round in dead ends, as in the thesis. (With an untuned turnaround in
         // place, this phase's choice of tables followed that table's quirks: measured,
         // a restart with 2.8 % forward door failures won.)
-        let driver = DriverConfig { dead_end_hold: u32::MAX, ..DriverConfig::default() };
+        let driver = DriverConfig {
+            dead_end_hold: u32::MAX,
+            ..DriverConfig::default()
+        };
         let fcfg = FinetuneConfig {
             steps: cfg.finetune_steps,
             forward: cfg.finetune_forward != ForwardTuning::Off,
@@ -244,9 +286,16 @@ fn train_once(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progres
             &skills,
             cfg.finetune_restarts,
             &|s, r| {
-                finetune(s, ms, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(4 + r), &mut |_| {}, &|t| {
-                    validation_score(t, ms, corridor, 30, vseed, driver)
-                })
+                finetune(
+                    s,
+                    ms,
+                    &is_corridor,
+                    &fcfg,
+                    run.rho_median,
+                    seed.wrapping_add(4 + r),
+                    &mut |_| {},
+                    &|t| validation_score(t, ms, corridor, 30, vseed, driver),
+                )
             },
             // Re-scored on more, fresh trials.
             &|s| validation_score(s, ms, corridor, 100, final_seed, driver),
@@ -278,16 +327,24 @@ fn train_once(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progres
                 .filter_map(|m| dead_ends(t, m, &DoorsConfig::default(), 0..laps, vs).ok())
                 .map(|t| t.trials - t.fails)
                 .sum();
-            let conv = converge(&t.forward, corridor, &ConvergeConfig::default(), vs).map_or(0, |r| r.converged());
+            let conv = converge(&t.forward, corridor, &ConvergeConfig::default(), vs)
+                .map_or(0, |r| r.converged());
             turns as f32 + conv as f32 * laps as f32 / 48.0
         };
         let (best, mut report) = best_restart(
             &skills,
             cfg.deadend_restarts,
             &|s, r| {
-                finetune(s, ms, &is_corridor, &fcfg, run.rho_median, seed.wrapping_add(40 + r), &mut |_| {}, &|t| {
-                    score(t, cfg.deadend_validation_laps, vseed)
-                })
+                finetune(
+                    s,
+                    ms,
+                    &is_corridor,
+                    &fcfg,
+                    run.rho_median,
+                    seed.wrapping_add(40 + r),
+                    &mut |_| {},
+                    &|t| score(t, cfg.deadend_validation_laps, vseed),
+                )
             },
             &|s| score(s, 100, vseed.wrapping_add(1)),
         );
@@ -328,22 +385,47 @@ fn train_once(mazes: PipelineMazes<'_>, cfg: &PipelineConfig, seed: u64, progres
         "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count(),
                     "turnaround": skills.turnaround.touched_count()},
     });
-    Ok(Trained { skills, rewards, run, report })
+    Ok(Trained {
+        skills,
+        rewards,
+        run,
+        report,
+    })
 }
 
 /// Phase 1 validation: successful door trials, whole legs (through every corner and
 /// dead end to the next landmark) and dead-end turnarounds in the fine-tuning mazes plus,
 /// so that door rows are not bought with corridor quality, the convergence trials
 /// (weighted as one door trial per door action and maze each).
-pub fn validation_score(s: &Skills, mazes: &[Maze], corridor: &Maze, laps: usize, seed: u64, driver: DriverConfig) -> f32 {
+pub fn validation_score(
+    s: &Skills,
+    mazes: &[Maze],
+    corridor: &Maze,
+    laps: usize,
+    seed: u64,
+    driver: DriverConfig,
+) -> f32 {
     let doors = doors_score(s, mazes, laps, seed, driver);
     let legs = legs_score(s, mazes, laps, seed, driver);
     let turns: usize = mazes
         .iter()
-        .filter_map(|m| dead_ends(s, m, &DoorsConfig { driver, ..DoorsConfig::default() }, 0..laps, seed).ok())
+        .filter_map(|m| {
+            dead_ends(
+                s,
+                m,
+                &DoorsConfig {
+                    driver,
+                    ..DoorsConfig::default()
+                },
+                0..laps,
+                seed,
+            )
+            .ok()
+        })
         .map(|t| t.trials - t.fails)
         .sum();
-    let conv = converge(&s.forward, corridor, &ConvergeConfig::default(), seed).map_or(0, |r| r.converged());
+    let conv = converge(&s.forward, corridor, &ConvergeConfig::default(), seed)
+        .map_or(0, |r| r.converged());
     doors + legs + turns as f32 + (conv * 3 * mazes.len()) as f32 * laps as f32 / 48.0
 }
 
@@ -398,7 +480,8 @@ mod tests {
 
     #[test]
     fn best_index_takes_the_first_of_equal_scores() {
-        let check = |scores: &[f32], want: usize| assert_eq!(best_index(scores), want, "{scores:?}");
+        let check =
+            |scores: &[f32], want: usize| assert_eq!(best_index(scores), want, "{scores:?}");
         check(&[], 0);
         check(&[1.0], 0);
         check(&[1.0, 3.0, 3.0], 1);
@@ -408,7 +491,11 @@ mod tests {
 
     #[test]
     fn forward_tuning_names_round_trip() {
-        for t in [ForwardTuning::Off, ForwardTuning::DoorRows, ForwardTuning::All] {
+        for t in [
+            ForwardTuning::Off,
+            ForwardTuning::DoorRows,
+            ForwardTuning::All,
+        ] {
             assert_eq!(ForwardTuning::parse(t.name()), Some(t));
         }
         assert_eq!(ForwardTuning::parse("door_rows"), None);

@@ -89,7 +89,8 @@ impl RewardTable {
     /// Fills the table with the noiseless simulator (§3.4.1).
     pub fn fill(cfg: &RewardTableConfig) -> RewardTable {
         // The rows are a valid maze by construction; an error here is a bug in this file.
-        let maze = Maze::from_rows("reward-sweep", &SWEEP_ROWS).expect("the reward sweep corridor is a valid maze");
+        let maze = Maze::from_rows("reward-sweep", &SWEEP_ROWS)
+            .expect("the reward sweep corridor is a valid maze");
         let mut sim = Sim::new(&maze, SimConfig::noiseless(), 0);
         let s = maze.cell_size;
         let (cx, cy) = maze.cell_center(maze::Cell::new(6, 1));
@@ -98,10 +99,17 @@ impl RewardTable {
         let offsets = steps(-cfg.max_offset_m, cfg.max_offset_m, cfg.offset_step_m);
         let headings = steps(-180.0, 180.0, cfg.heading_step_deg);
         // Corridor poses, in the middle of the corridor, far from both dead-ends.
-        let mid = Frame { origin: (cx, cy), axis: 0.0 };
+        let mid = Frame {
+            origin: (cx, cy),
+            axis: 0.0,
+        };
         for &x in &offsets {
             for &deg in &headings {
-                let l = Local { x, along: 0.0, theta: deg.to_radians() };
+                let l = Local {
+                    x,
+                    along: 0.0,
+                    theta: deg.to_radians(),
+                };
                 if let Some(st) = state_at(&mut sim, mid.world(l)) {
                     sum[st] += corridor_reward(l) as f64;
                     count[st] += 1;
@@ -113,12 +121,19 @@ impl RewardTable {
         // Dead-end poses: the west dead-end wall behind, the frame pointing east (out of
         // the dead-end); no symmetry, the full circle counts (Fig. 3.6a).
         let wall_x = s; // west wall of cell (1, 1)
-        let de = Frame { origin: (wall_x, cy), axis: 0.0 };
+        let de = Frame {
+            origin: (wall_x, cy),
+            axis: 0.0,
+        };
         let mut skipped = 0;
         for &d in &steps(cfg.dead_end_min_m, cfg.dead_end_max_m, cfg.dead_end_step_m) {
             for &x in &offsets {
                 for &deg in &headings {
-                    let l = Local { x, along: d, theta: deg.to_radians() };
+                    let l = Local {
+                        x,
+                        along: d,
+                        theta: deg.to_radians(),
+                    };
                     if let Some(st) = state_at(&mut sim, de.world(l)) {
                         if in_corridor[st] {
                             skipped += 1;
@@ -134,7 +149,13 @@ impl RewardTable {
         let rewards = sum
             .iter()
             .zip(&count)
-            .map(|(&s, &c)| if c > 0 { (s / c as f64) as f32 } else { cfg.unseen })
+            .map(|(&s, &c)| {
+                if c > 0 {
+                    (s / c as f64) as f32
+                } else {
+                    cfg.unseen
+                }
+            })
             .collect();
         let total = filled.iter().filter(|&&f| f).count();
         RewardTable {

@@ -40,7 +40,8 @@ impl StraightRun {
                 let straight = |c: Cell| {
                     matches!(maze.class(c), CellClass::Corridor | CellClass::DeadEnd)
                         && maze.is_open(c)
-                        && (maze.is_open(c.step(heading)) || maze.is_open(c.step(heading.opposite())))
+                        && (maze.is_open(c.step(heading))
+                            || maze.is_open(c.step(heading.opposite())))
                         && !maze.is_open(c.step(heading.left()))
                         && !maze.is_open(c.step(heading.right()))
                 };
@@ -98,7 +99,11 @@ impl StraightRun {
             return self.frame.reversed().local(pose);
         }
         let (x, theta) = fold(l.x, l.theta);
-        Local { x, along: l.along, theta }
+        Local {
+            x,
+            along: l.along,
+            theta,
+        }
     }
 
     /// Eq. 3.1 at the true pose, in the frame of [`StraightRun::reward_local`]: the

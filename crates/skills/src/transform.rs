@@ -45,7 +45,11 @@ pub struct TransformConfig {
 
 impl Default for TransformConfig {
     fn default() -> Self {
-        TransformConfig { lateral_step_m: 0.01, along_step_m: 0.01, heading_step_deg: 2.0 }
+        TransformConfig {
+            lateral_step_m: 0.01,
+            along_step_m: 0.01,
+            heading_step_deg: 2.0,
+        }
     }
 }
 
@@ -60,9 +64,18 @@ struct Situation {
 }
 
 /// Right corner: arrive heading east at (4,1), leave south.
-const CORNER_ROWS: &[&str] = &["#######", "#....##", "####.##", "####.##", "####.##", "#######"];
+const CORNER_ROWS: &[&str] = &[
+    "#######", "#....##", "####.##", "####.##", "####.##", "#######",
+];
 /// A T-junction at (4,1) with arms west, east and south.
-const TEE_ROWS: &[&str] = &["#########", "#.......#", "####.####", "####.####", "####.####", "#########"];
+const TEE_ROWS: &[&str] = &[
+    "#########",
+    "#.......#",
+    "####.####",
+    "####.####",
+    "####.####",
+    "#########",
+];
 /// A straight corridor between two dead-ends, for the equivalent corridor poses.
 const STRAIGHT_ROWS: &[&str] = &["#############", "#...........#", "#############"];
 
@@ -70,15 +83,39 @@ const STRAIGHT_ROWS: &[&str] = &["#############", "#...........#", "############
 /// at a Left-Right door.
 fn right_situations() -> Vec<Situation> {
     vec![
-        Situation { rows: CORNER_ROWS, approach: Cell::new(3, 1), junction: Cell::new(4, 1), arrival: Heading::E, exit: Exit::Right },
-        Situation { rows: TEE_ROWS, approach: Cell::new(3, 1), junction: Cell::new(4, 1), arrival: Heading::E, exit: Exit::Right },
-        Situation { rows: TEE_ROWS, approach: Cell::new(4, 2), junction: Cell::new(4, 1), arrival: Heading::N, exit: Exit::Right },
+        Situation {
+            rows: CORNER_ROWS,
+            approach: Cell::new(3, 1),
+            junction: Cell::new(4, 1),
+            arrival: Heading::E,
+            exit: Exit::Right,
+        },
+        Situation {
+            rows: TEE_ROWS,
+            approach: Cell::new(3, 1),
+            junction: Cell::new(4, 1),
+            arrival: Heading::E,
+            exit: Exit::Right,
+        },
+        Situation {
+            rows: TEE_ROWS,
+            approach: Cell::new(4, 2),
+            junction: Cell::new(4, 1),
+            arrival: Heading::N,
+            exit: Exit::Right,
+        },
     ]
 }
 
 /// The situation of forward at a Front-Right door (Front-Left is its mirror image).
 fn forward_situations() -> Vec<Situation> {
-    vec![Situation { rows: TEE_ROWS, approach: Cell::new(3, 1), junction: Cell::new(4, 1), arrival: Heading::E, exit: Exit::Forward }]
+    vec![Situation {
+        rows: TEE_ROWS,
+        approach: Cell::new(3, 1),
+        junction: Cell::new(4, 1),
+        arrival: Heading::E,
+        exit: Exit::Forward,
+    }]
 }
 
 /// Per (state, action): the sum and count of the corridor values written there.
@@ -89,7 +126,10 @@ struct Votes {
 
 impl Votes {
     fn new() -> Votes {
-        Votes { sum: vec![0.0; STATES * ACTIONS], count: vec![0; STATES * ACTIONS] }
+        Votes {
+            sum: vec![0.0; STATES * ACTIONS],
+            count: vec![0; STATES * ACTIONS],
+        }
     }
 
     fn add(&mut self, s: usize, a: usize, v: f32) {
@@ -98,7 +138,9 @@ impl Votes {
     }
 
     fn voted(&self, s: usize) -> bool {
-        self.count[s * ACTIONS..(s + 1) * ACTIONS].iter().any(|&c| c > 0)
+        self.count[s * ACTIONS..(s + 1) * ACTIONS]
+            .iter()
+            .any(|&c| c > 0)
     }
 
     /// Writes the voted rows into `t`: the action with the best mean corridor value
@@ -117,7 +159,11 @@ impl Votes {
                     (c > 0).then(|| (self.sum[s * ACTIONS + a] / c as f64) as f32)
                 })
                 .collect();
-            let best = means.iter().flatten().copied().fold(f32::NEG_INFINITY, f32::max);
+            let best = means
+                .iter()
+                .flatten()
+                .copied()
+                .fold(f32::NEG_INFINITY, f32::max);
             let base = t.max(s).max(best) + 1.0;
             let lowest_other = t.row(s).iter().copied().fold(f32::INFINITY, f32::min);
             for (a, m) in means.iter().enumerate() {
@@ -136,8 +182,12 @@ impl Votes {
 
 /// Alg. 5 over one situation: adds a vote per swept pose.
 fn sweep(sit: &Situation, corridor: &Table, cfg: &TransformConfig, votes: &mut Votes) -> usize {
-    let Ok(maze) = Maze::from_rows("alg5-sweep", sit.rows) else { return 0 };
-    let Ok(straight) = Maze::from_rows("alg5-corridor", STRAIGHT_ROWS) else { return 0 };
+    let Ok(maze) = Maze::from_rows("alg5-sweep", sit.rows) else {
+        return 0;
+    };
+    let Ok(straight) = Maze::from_rows("alg5-corridor", STRAIGHT_ROWS) else {
+        return 0;
+    };
     let mut real = Sim::new(&maze, SimConfig::noiseless(), 0);
     let mut equiv = Sim::new(&straight, SimConfig::noiseless(), 0);
     let s = maze.cell_size;
@@ -149,8 +199,14 @@ fn sweep(sit: &Situation, corridor: &Table, cfg: &TransformConfig, votes: &mut V
     // Equivalent corridor frames in the straight maze: mid-corridor, and a dead-end
     // frame whose origin is on the west dead-end wall, pointing east.
     let (mx, my) = straight.cell_center(Cell::new(6, 1));
-    let mid = Frame { origin: (mx, my), axis: 0.0 };
-    let dead_end = Frame { origin: (s, my), axis: 0.0 };
+    let mid = Frame {
+        origin: (mx, my),
+        axis: 0.0,
+    };
+    let dead_end = Frame {
+        origin: (s, my),
+        axis: 0.0,
+    };
     let lat = steps(-0.5 * s + 0.036, 0.5 * s - 0.036, cfg.lateral_step_m);
     let along = steps(-1.5 * s, 0.5 * s, cfg.along_step_m);
     let heads = steps(-180.0, 180.0 - cfg.heading_step_deg, cfg.heading_step_deg);
@@ -159,28 +215,50 @@ fn sweep(sit: &Situation, corridor: &Table, cfg: &TransformConfig, votes: &mut V
         for &x in &lat {
             for &deg in &heads {
                 // The pose in the arrival frame (origin at the junction centre).
-                let pose: Pose = arrival_frame.world(Local { x, along: u, theta: deg.to_radians() });
-                let Some(cell) = maze.cell_at(pose.x, pose.y) else { continue };
+                let pose: Pose = arrival_frame.world(Local {
+                    x,
+                    along: u,
+                    theta: deg.to_radians(),
+                });
+                let Some(cell) = maze.cell_at(pose.x, pose.y) else {
+                    continue;
+                };
                 if cell != sit.approach && cell != sit.junction {
                     continue;
                 }
-                let Some(real_state) = state_at(&mut real, pose) else { continue };
+                let Some(real_state) = state_at(&mut real, pose) else {
+                    continue;
+                };
                 let eq_pose = if cell == sit.junction {
                     // Inside: the pose in the exit frame (Alg. 5 lines 4–5).
                     let l = exit_frame.local(pose);
                     if wall_behind {
                         // Distance from the wall behind: the junction's far side.
-                        dead_end.world(Local { x: l.x, along: l.along + 0.5 * s, theta: l.theta })
+                        dead_end.world(Local {
+                            x: l.x,
+                            along: l.along + 0.5 * s,
+                            theta: l.theta,
+                        })
                     } else {
-                        mid.world(Local { x: l.x, along: 0.0, theta: l.theta })
+                        mid.world(Local {
+                            x: l.x,
+                            along: 0.0,
+                            theta: l.theta,
+                        })
                     }
                 } else {
                     // Entrance: fold by symmetry (Alg. 5 line 7), lateral sign with it.
                     let l = arrival_frame.local(pose);
                     let (fx, ft) = fold(l.x, l.theta);
-                    mid.world(Local { x: fx, along: 0.0, theta: ft })
+                    mid.world(Local {
+                        x: fx,
+                        along: 0.0,
+                        theta: ft,
+                    })
                 };
-                let Some(cs) = state_at(&mut equiv, eq_pose) else { continue };
+                let Some(cs) = state_at(&mut equiv, eq_pose) else {
+                    continue;
+                };
                 let a = corridor.best_action(cs);
                 votes.add(real_state, a, corridor.get(cs, a));
                 n += 1;
@@ -210,7 +288,11 @@ pub struct Transformed {
 /// Alg. 5 for the right table and the door rows of the forward table. `corridor_state`
 /// tells which states corridor poses produce (the reward table's corridor sweep); the
 /// forward table keeps the corridor's own rows there.
-pub fn transform(corridor: &Table, corridor_state: &dyn Fn(usize) -> bool, cfg: &TransformConfig) -> Transformed {
+pub fn transform(
+    corridor: &Table,
+    corridor_state: &dyn Fn(usize) -> bool,
+    cfg: &TransformConfig,
+) -> Transformed {
     let mut poses = 0;
     let mut rv = Votes::new();
     for sit in right_situations() {
@@ -240,7 +322,13 @@ pub fn transform(corridor: &Table, corridor_state: &dyn Fn(usize) -> bool, cfg: 
     }
     let mut forward = corridor.clone();
     let forward_rows = fv.write(&mut forward, &|s| !corridor_state(s));
-    Transformed { right, forward, right_rows, forward_rows, poses }
+    Transformed {
+        right,
+        forward,
+        right_rows,
+        forward_rows,
+        poses,
+    }
 }
 
 #[cfg(test)]

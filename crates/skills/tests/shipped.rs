@@ -8,7 +8,9 @@ use std::path::PathBuf;
 
 use maze::{Exit, Maze};
 use skills::Skills;
-use skills::eval::{ConvergeConfig, DoorsConfig, LegsConfig, converge, dead_ends, doors, leg_specs, legs};
+use skills::eval::{
+    ConvergeConfig, DoorsConfig, LegsConfig, converge, dead_ends, doors, leg_specs, legs,
+};
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -16,14 +18,27 @@ fn root() -> PathBuf {
 
 #[test]
 fn shipped_tables_converge_and_take_doors() {
-    let skills = Skills::load(&root().join("web/tables")).expect("web/tables holds the forward, left, right and turnaround tables");
+    let skills = Skills::load(&root().join("web/tables"))
+        .expect("web/tables holds the forward, left, right and turnaround tables");
     let corridor = Maze::load(&root().join("mazes/corridor.json")).expect("corridor maze");
-    let conv = converge(&skills.forward, &corridor, &ConvergeConfig::default(), 3).expect("convergence trials");
+    let conv = converge(&skills.forward, &corridor, &ConvergeConfig::default(), 3)
+        .expect("convergence trials");
     assert_eq!(conv.trials.len(), 48);
-    assert!(conv.converged() >= 46, "converged {} of 48", conv.converged());
-    assert!(conv.mean_abs_offset_m() <= 0.015, "mean offset {}", conv.mean_abs_offset_m());
+    assert!(
+        conv.converged() >= 46,
+        "converged {} of 48",
+        conv.converged()
+    );
+    assert!(
+        conv.mean_abs_offset_m() <= 0.015,
+        "mean offset {}",
+        conv.mean_abs_offset_m()
+    );
     let maze = Maze::load(&root().join("mazes/lowlevel.json")).expect("low-level maze");
-    let cfg = DoorsConfig { laps: 20, ..DoorsConfig::default() };
+    let cfg = DoorsConfig {
+        laps: 20,
+        ..DoorsConfig::default()
+    };
     for exit in [Exit::Forward, Exit::Left, Exit::Right] {
         let s = doors(&skills, &maze, exit, &cfg, 0..20, 5).expect("door trials");
         assert_eq!(s.trials, 20);
@@ -40,18 +55,34 @@ fn shipped_tables_drive_whole_legs_and_turn_round_in_dead_ends() {
         let n = leg_specs(&maze).len();
         let s = legs(&skills, &maze, &LegsConfig::default(), 0..n, 9).expect("leg trials");
         assert_eq!(s.trials, n);
-        assert!(s.dead_end_trials >= min_dead_end_legs, "{name}: {} legs through a dead-end", s.dead_end_trials);
-        assert!(s.fails <= 1, "{name}: {} of {n} legs failed ({s:?})", s.fails);
+        assert!(
+            s.dead_end_trials >= min_dead_end_legs,
+            "{name}: {} legs through a dead-end",
+            s.dead_end_trials
+        );
+        assert!(
+            s.fails <= 1,
+            "{name}: {} of {n} legs failed ({s:?})",
+            s.fails
+        );
         assert_eq!(s.collisions, 0, "{name}");
     }
     let maze2 = Maze::load(&root().join("mazes/maze2.json")).expect("maze 2");
     let t = dead_ends(&skills, &maze2, &DoorsConfig::default(), 0..12, 4).expect("turnarounds");
     assert_eq!(t.trials, 12);
-    assert!(t.fails <= 1, "{} of 12 dead-end turnarounds failed", t.fails);
+    assert!(
+        t.fails <= 1,
+        "{} of 12 dead-end turnarounds failed",
+        t.fails
+    );
     let stubs = Maze::load(&root().join("mazes/stubs.json")).expect("stubs");
     let t = dead_ends(&skills, &stubs, &DoorsConfig::default(), 0..14, 4).expect("turnarounds");
     assert_eq!(t.trials, 14);
-    assert!(t.fails <= 1, "{} of 14 turnarounds in stubs failed", t.fails);
+    assert!(
+        t.fails <= 1,
+        "{} of 14 turnarounds in stubs failed",
+        t.fails
+    );
     assert_eq!(t.collisions, 0);
 }
 
@@ -67,7 +98,11 @@ fn turnaround_learning_kept_its_mirror_images_in_step() {
         for a in 0..skills::ACTIONS {
             if t.get(s, a) != f.get(s, a) {
                 tuned += 1;
-                assert_eq!(t.get(s, a), t.get(ms, skills::action::mirror_action(a)), "state {s}, action {a}");
+                assert_eq!(
+                    t.get(s, a),
+                    t.get(ms, skills::action::mirror_action(a)),
+                    "state {s}, action {a}"
+                );
             }
         }
     }
@@ -80,7 +115,10 @@ fn left_table_is_the_mirror_of_the_right_one() {
     for s in skills.right.touched_states().step_by(13) {
         let ms = skills::discretize::mirror_state(s);
         for a in 0..skills::ACTIONS {
-            assert_eq!(skills.right.get(s, a), skills.left.get(ms, skills::action::mirror_action(a)));
+            assert_eq!(
+                skills.right.get(s, a),
+                skills.left.get(ms, skills::action::mirror_action(a))
+            );
         }
     }
 }

@@ -8,7 +8,11 @@ use tabular::{RLearning, Selection, Table, select};
 
 fn main() {
     let mut t = Table::new(46_656, 9);
-    let mut learner = RLearning { alpha: 0.5, beta: 0.01, rho: 0.0 };
+    let mut learner = RLearning {
+        alpha: 0.5,
+        beta: 0.01,
+        rho: 0.0,
+    };
     let mut rng = Pcg32::seed_from_u64(1);
     let steps = 20_000_000u32;
     let mut x = 0usize;

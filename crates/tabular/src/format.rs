@@ -84,13 +84,17 @@ pub enum TableError {
         expected: u64,
     },
     /// The first eight bytes are not [`MAGIC`].
-    #[error("not a table file: bad magic number at byte offset 0 (found {found:?}, expected \"HRLNVTAB\")")]
+    #[error(
+        "not a table file: bad magic number at byte offset 0 (found {found:?}, expected \"HRLNVTAB\")"
+    )]
     BadMagic {
         /// The bytes found.
         found: [u8; 8],
     },
     /// A version this build cannot read.
-    #[error("unsupported table file version {found} at byte offset 8 (this build reads version {VERSION})")]
+    #[error(
+        "unsupported table file version {found} at byte offset 8 (this build reads version {VERSION})"
+    )]
     Version {
         /// The version found.
         found: u16,
@@ -154,7 +158,11 @@ const CRC_TABLE: [u32; 256] = {
         let mut c = i as u32;
         let mut k = 0;
         while k < 8 {
-            c = if c & 1 != 0 { 0xEDB8_8320 ^ (c >> 1) } else { c >> 1 };
+            c = if c & 1 != 0 {
+                0xEDB8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
             k += 1;
         }
         table[i] = c;
@@ -310,7 +318,11 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Table, TableError> {
         }
     };
     if bytes[11] != 0 {
-        return Err(field(11, "reserved byte", format!("{} is not 0", bytes[11])));
+        return Err(field(
+            11,
+            "reserved byte",
+            format!("{} is not 0", bytes[11]),
+        ));
     }
     let states = u32_at(bytes, 12) as u64;
     let actions = u32_at(bytes, 16) as u64;
@@ -321,9 +333,7 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Table, TableError> {
         return Err(field(
             12,
             "states field",
-            format!(
-                "{states} states × {actions} actions exceeds the limit of {MAX_VALUES} values"
-            ),
+            format!("{states} states × {actions} actions exceeds the limit of {MAX_VALUES} values"),
         ));
     }
     if touched > states {
@@ -435,7 +445,9 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Table, TableError> {
                     return Err(field(
                         start + 4 * (s * actions + a),
                         "values",
-                        format!("state {s} is untouched but action {a} differs from the fill value"),
+                        format!(
+                            "state {s} is untouched but action {a} differs from the fill value"
+                        ),
                     ));
                 }
             }
@@ -481,13 +493,21 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Table, TableError> {
     ))
 }
 
-fn decode_meta(bytes: &[u8], start: usize, end: usize) -> Result<Vec<(String, String)>, TableError> {
+fn decode_meta(
+    bytes: &[u8],
+    start: usize,
+    end: usize,
+) -> Result<Vec<(String, String)>, TableError> {
     let count = u32_at(bytes, start) as usize;
     let mut at = start + 4;
     let mut meta: Vec<(String, String)> = Vec::new();
     let read_str = |at: &mut usize, what: &'static str| -> Result<String, TableError> {
         if *at + 4 > end {
-            return Err(field(*at, what, "length runs past the end of the metadata section"));
+            return Err(field(
+                *at,
+                what,
+                "length runs past the end of the metadata section",
+            ));
         }
         let n = u32_at(bytes, *at) as usize;
         let from = *at + 4;
@@ -508,7 +528,11 @@ fn decode_meta(bytes: &[u8], start: usize, end: usize) -> Result<Vec<(String, St
         let key = read_str(&mut at, "metadata key")?;
         let value = read_str(&mut at, "metadata value")?;
         if meta.iter().any(|(k, _)| *k == key) {
-            return Err(field(key_at, "metadata key", format!("duplicate key {key:?}")));
+            return Err(field(
+                key_at,
+                "metadata key",
+                format!("duplicate key {key:?}"),
+            ));
         }
         meta.push((key, value));
     }

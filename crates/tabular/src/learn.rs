@@ -27,7 +27,14 @@ impl QLearning {
     /// learner whose next decision is constrained (`v` = the value of the one action
     /// allowed there instead of the max). `None` ends the episode.
     #[inline]
-    pub fn update_to(&self, t: &mut Table, s: usize, a: usize, r: f32, next_value: Option<f32>) -> f32 {
+    pub fn update_to(
+        &self,
+        t: &mut Table,
+        s: usize,
+        a: usize,
+        r: f32,
+        next_value: Option<f32>,
+    ) -> f32 {
         let future = next_value.map_or(0.0, |v| self.gamma as f64 * v as f64);
         let q = t.get(s, a) as f64;
         let td = r as f64 + future - q;

@@ -57,10 +57,7 @@ pub fn select(table: &Table, s: usize, how: Selection, rng: &mut impl Rng) -> Ch
             } else {
                 let max = row[greedy] as f64;
                 let t = temperature as f64;
-                let total: f64 = row
-                    .iter()
-                    .map(|&q| libm::exp((q as f64 - max) / t))
-                    .sum();
+                let total: f64 = row.iter().map(|&q| libm::exp((q as f64 - max) / t)).sum();
                 let mut u = rng.random::<f64>() * total;
                 let mut chosen = n - 1;
                 for (a, &q) in row.iter().enumerate() {

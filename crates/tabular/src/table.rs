@@ -88,14 +88,22 @@ impl Table {
     /// The value of action `a` in state `s`.
     #[inline]
     pub fn get(&self, s: usize, a: usize) -> f32 {
-        assert!(a < self.actions, "action {a} out of range 0..{}", self.actions);
+        assert!(
+            a < self.actions,
+            "action {a} out of range 0..{}",
+            self.actions
+        );
         self.values[s * self.actions + a]
     }
 
     /// Sets the value of action `a` in state `s` and marks `s` touched.
     #[inline]
     pub fn set(&mut self, s: usize, a: usize, v: f32) {
-        assert!(a < self.actions, "action {a} out of range 0..{}", self.actions);
+        assert!(
+            a < self.actions,
+            "action {a} out of range 0..{}",
+            self.actions
+        );
         self.mark_touched(s);
         self.values[s * self.actions + a] = v;
     }
@@ -142,7 +150,10 @@ impl Table {
     /// with zero actions. NaN entries are ignored.
     #[inline]
     pub fn max(&self, s: usize) -> f32 {
-        self.row(s).iter().copied().fold(f32::NEG_INFINITY, f32::max)
+        self.row(s)
+            .iter()
+            .copied()
+            .fold(f32::NEG_INFINITY, f32::max)
     }
 
     /// Whether state `s` has been written.
@@ -186,7 +197,10 @@ impl Table {
 
     /// The value stored under `key`, if any.
     pub fn meta_value(&self, key: &str) -> Option<&str> {
-        self.meta.iter().find(|(k, _)| k == key).map(|(_, v)| v.as_str())
+        self.meta
+            .iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, v)| v.as_str())
     }
 
     /// Stores `value` under `key`, replacing an earlier value of the same key.

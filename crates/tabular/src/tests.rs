@@ -25,7 +25,11 @@ fn best_action_breaks_ties_toward_lowest_index() {
     check(&[1.0, 3.0, 3.0], 1, 3.0);
     check(&[-5.0, -4.0, -4.5], 1, -4.0);
     check(&[f32::NAN, 2.0, 1.0], 1, 2.0);
-    check(&[f32::NEG_INFINITY, f32::NEG_INFINITY], 0, f32::NEG_INFINITY);
+    check(
+        &[f32::NEG_INFINITY, f32::NEG_INFINITY],
+        0,
+        f32::NEG_INFINITY,
+    );
 }
 
 #[test]
@@ -53,7 +57,13 @@ fn greedy_selection_is_the_best_action_and_not_exploratory() {
     let mut rng = Pcg32::seed_from_u64(1);
     for s in 0..2 {
         let c = select(&t, s, Selection::Greedy, &mut rng);
-        assert_eq!(c, Choice { action: t.best_action(s), exploratory: false });
+        assert_eq!(
+            c,
+            Choice {
+                action: t.best_action(s),
+                exploratory: false
+            }
+        );
     }
 }
 
@@ -74,7 +84,11 @@ fn epsilon_greedy_frequencies_and_exploratory_flag() {
     let expect = [eps / 4.0, 1.0 - eps + eps / 4.0, eps / 4.0, eps / 4.0];
     for a in 0..4 {
         let f = counts[a] as f32 / n as f32;
-        assert!((f - expect[a]).abs() < 0.005, "action {a}: {f} vs {}", expect[a]);
+        assert!(
+            (f - expect[a]).abs() < 0.005,
+            "action {a}: {f} vs {}",
+            expect[a]
+        );
     }
 }
 
@@ -92,7 +106,10 @@ fn softmax_matches_eq_2_6() {
         let mut p = vec![0.0; row.len()];
         softmax_probabilities(&t, 0, temperature, &mut p);
         for a in 0..row.len() {
-            assert!((p[a] as f64 - exact[a]).abs() < 1e-6, "{row:?} τ={temperature}");
+            assert!(
+                (p[a] as f64 - exact[a]).abs() < 1e-6,
+                "{row:?} τ={temperature}"
+            );
         }
         let n = 100_000;
         let mut rng = Pcg32::seed_from_u64(11);
@@ -102,7 +119,11 @@ fn softmax_matches_eq_2_6() {
         }
         for a in 0..row.len() {
             let f = counts[a] as f64 / n as f64;
-            assert!((f - exact[a]).abs() < 0.01, "{row:?} τ={temperature} a={a}: {f} vs {}", exact[a]);
+            assert!(
+                (f - exact[a]).abs() < 0.01,
+                "{row:?} τ={temperature} a={a}: {f} vs {}",
+                exact[a]
+            );
         }
     }
     check(&[0.0, 0.0, 0.0], 1.0);
@@ -142,9 +163,15 @@ fn single_backups_follow_the_equations() {
         rl.update(&mut rt, 0, 1, r, 1, exploratory);
         let expect_r = 2.0 * (1.0 - alpha) + alpha * (r - rho + 5.0);
         assert!((rt.get(0, 1) - expect_r).abs() < 1e-6);
-        let expect_rho =
-            if exploratory { rho } else { rho * (1.0 - beta) + beta * (r + 5.0 - 2.0) };
-        assert!((rl.rho - expect_rho).abs() < 1e-6, "exploratory={exploratory}");
+        let expect_rho = if exploratory {
+            rho
+        } else {
+            rho * (1.0 - beta) + beta * (r + 5.0 - 2.0)
+        };
+        assert!(
+            (rl.rho - expect_rho).abs() < 1e-6,
+            "exploratory={exploratory}"
+        );
     }
 }
 
@@ -214,7 +241,11 @@ const JUMP_TO: [usize; RING] = [2, 1, 0, 0, 2];
 const JUMP_REWARD: [f32; RING] = [0.5, 0.8, 3.0, 0.0, 1.0];
 
 fn ring_step(x: usize, a: usize) -> (f32, usize) {
-    if a == 0 { (ADVANCE_REWARD[x], (x + 1) % RING) } else { (JUMP_REWARD[x], JUMP_TO[x]) }
+    if a == 0 {
+        (ADVANCE_REWARD[x], (x + 1) % RING)
+    } else {
+        (JUMP_REWARD[x], JUMP_TO[x])
+    }
 }
 
 /// ρ* of a deterministic MDP: the best mean reward of a cycle reachable under any
@@ -244,7 +275,11 @@ fn ring_rho_star() -> f64 {
 fn r_learning_estimates_rho_star_within_two_percent() {
     let rho_star = ring_rho_star();
     let mut t = Table::new(RING, 2);
-    let mut learner = RLearning { alpha: 0.1, beta: 0.01, rho: 0.0 };
+    let mut learner = RLearning {
+        alpha: 0.1,
+        beta: 0.01,
+        rho: 0.0,
+    };
     let mut rng = Pcg32::seed_from_u64(5);
     let mut x = 0;
     for _ in 0..300_000 {
@@ -287,7 +322,10 @@ fn assert_identical(a: &Table, b: &Table) {
     assert_eq!(a.fill().to_bits(), b.fill().to_bits());
     let bits = |t: &Table| t.values().iter().map(|v| v.to_bits()).collect::<Vec<_>>();
     assert_eq!(bits(a), bits(b));
-    assert_eq!(a.touched_states().collect::<Vec<_>>(), b.touched_states().collect::<Vec<_>>());
+    assert_eq!(
+        a.touched_states().collect::<Vec<_>>(),
+        b.touched_states().collect::<Vec<_>>()
+    );
     assert_eq!(a.touched_count(), b.touched_count());
     assert_eq!(a.meta(), b.meta());
 }
@@ -362,7 +400,10 @@ fn every_single_bit_flip_is_refused() {
             for bit in 0..8 {
                 copy[i] ^= 1 << bit;
                 let result = Table::from_bytes(&copy);
-                assert!(result.is_err(), "{format:?}: flipping bit {bit} of byte {i} was accepted");
+                assert!(
+                    result.is_err(),
+                    "{format:?}: flipping bit {bit} of byte {i} was accepted"
+                );
                 copy[i] ^= 1 << bit;
             }
         }
@@ -401,17 +442,49 @@ fn refusals_name_the_field_or_offset() {
     check(Dense, |b| b[8] = 2, "version 2 at byte offset 8");
     check(Dense, |b| b[10] = 7, "format byte at byte offset 10");
     check(Dense, |b| b[11] = 1, "reserved byte at byte offset 11");
-    check(Dense, |b| b[24] = 11, "touched-states field at byte offset 24");
-    check(Dense, |b| b[28] = 2, "metadata length field at byte offset 28");
-    check(Dense, |b| b[16] = 3, "ends at byte 132, inside the values starting at byte offset 48"); // actions 3: file too short
-    check(Dense, |b| b.push(0), "trailing bytes starting at byte offset 132");
+    check(
+        Dense,
+        |b| b[24] = 11,
+        "touched-states field at byte offset 24",
+    );
+    check(
+        Dense,
+        |b| b[28] = 2,
+        "metadata length field at byte offset 28",
+    );
+    check(
+        Dense,
+        |b| b[16] = 3,
+        "ends at byte 132, inside the values starting at byte offset 48",
+    ); // actions 3: file too short
+    check(
+        Dense,
+        |b| b.push(0),
+        "trailing bytes starting at byte offset 132",
+    );
     check(Dense, |b| b[60] ^= 1, "checksum mismatch");
     check(Dense, |b| b[60] ^= 1, "at byte offset 128");
-    check(Dense, |b| b.truncate(20), "inside the fill value starting at byte offset 20");
+    check(
+        Dense,
+        |b| b.truncate(20),
+        "inside the fill value starting at byte offset 20",
+    );
     check(Dense, |b| b.truncate(0), "inside the magic number");
-    check(Dense, |b| b.truncate(40), "inside the metadata section starting at byte offset 32");
-    check(Dense, |b| b.truncate(129), "inside the checksum starting at byte offset 128");
-    check(Dense, |b| b.truncate(47), "inside the touched bitset starting at byte offset 46");
+    check(
+        Dense,
+        |b| b.truncate(40),
+        "inside the metadata section starting at byte offset 32",
+    );
+    check(
+        Dense,
+        |b| b.truncate(129),
+        "inside the checksum starting at byte offset 128",
+    );
+    check(
+        Dense,
+        |b| b.truncate(47),
+        "inside the touched bitset starting at byte offset 46",
+    );
     check(
         Dense,
         |b| {
@@ -421,15 +494,71 @@ fn refusals_name_the_field_or_offset() {
         "states field at byte offset 12",
     );
     // Content checks behind a valid checksum.
-    check(Dense, |b| { b[46] |= 1; reseal(b) }, "touched-states field at byte offset 24");
-    check(Dense, |b| { b[47] |= 0x80; reseal(b) }, "touched bitset at byte offset 47");
-    check(Dense, |b| { b[48] = 0x3f; reseal(b) }, "values at byte offset 48");
-    check(Dense, |b| { b[45] = 0xff; reseal(b) }, "metadata value at byte offset 45: not valid UTF-8");
-    check(Dense, |b| { b[44] = 0xff; reseal(b) }, "metadata value at byte offset 41");
-    check(Dense, |b| { b[36] = 9; reseal(b) }, "metadata key at byte offset 36");
+    check(
+        Dense,
+        |b| {
+            b[46] |= 1;
+            reseal(b)
+        },
+        "touched-states field at byte offset 24",
+    );
+    check(
+        Dense,
+        |b| {
+            b[47] |= 0x80;
+            reseal(b)
+        },
+        "touched bitset at byte offset 47",
+    );
+    check(
+        Dense,
+        |b| {
+            b[48] = 0x3f;
+            reseal(b)
+        },
+        "values at byte offset 48",
+    );
+    check(
+        Dense,
+        |b| {
+            b[45] = 0xff;
+            reseal(b)
+        },
+        "metadata value at byte offset 45: not valid UTF-8",
+    );
+    check(
+        Dense,
+        |b| {
+            b[44] = 0xff;
+            reseal(b)
+        },
+        "metadata value at byte offset 41",
+    );
+    check(
+        Dense,
+        |b| {
+            b[36] = 9;
+            reseal(b)
+        },
+        "metadata key at byte offset 36",
+    );
     // Sparse rows start at 46: (state u32, 2 × f32) per touched state.
-    check(Sparse, |b| { b[46] = 10; reseal(b) }, "sparse state index at byte offset 46");
-    check(Sparse, |b| { b[58] = 2; reseal(b) }, "does not follow state 2");
+    check(
+        Sparse,
+        |b| {
+            b[46] = 10;
+            reseal(b)
+        },
+        "sparse state index at byte offset 46",
+    );
+    check(
+        Sparse,
+        |b| {
+            b[58] = 2;
+            reseal(b)
+        },
+        "does not follow state 2",
+    );
 }
 
 #[test]

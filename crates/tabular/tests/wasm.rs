@@ -31,7 +31,10 @@ fn a_table_round_trips_through_bytes() {
     }
     let dense = t.to_bytes(Format::Dense).len();
     let sparse = t.to_bytes(Format::Sparse).len();
-    assert!(sparse * 10 < dense, "sparse ({sparse} B) should be far smaller than dense ({dense} B)");
+    assert!(
+        sparse * 10 < dense,
+        "sparse ({sparse} B) should be far smaller than dense ({dense} B)"
+    );
 }
 
 #[wasm_bindgen_test]
@@ -40,12 +43,18 @@ fn truncated_or_corrupted_bytes_are_refused() {
     for cut in [0, 4, 8, 20, bytes.len() / 2, bytes.len() - 1] {
         match Table::from_bytes(&bytes[..cut]) {
             Err(TableError::Truncated { len, .. }) => assert_eq!(len, cut as u64),
-            Err(e) => assert!(e.to_string().contains("byte"), "cut at {cut}: {e} names no byte offset"),
+            Err(e) => assert!(
+                e.to_string().contains("byte"),
+                "cut at {cut}: {e} names no byte offset"
+            ),
             Ok(_) => panic!("a file cut at byte {cut} of {} was accepted", bytes.len()),
         }
     }
     let mut flipped = bytes.clone();
     let mid = flipped.len() / 2;
     flipped[mid] ^= 0x40;
-    assert!(Table::from_bytes(&flipped).is_err(), "a flipped bit in the body was accepted");
+    assert!(
+        Table::from_bytes(&flipped).is_err(),
+        "a flipped bit in the body was accepted"
+    );
 }

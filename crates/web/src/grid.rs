@@ -34,13 +34,23 @@ impl GridView {
         seed: u64,
     ) -> Result<GridView, JsError> {
         let grid = if rows_json.is_empty() {
-            gridworld::builtin(name).ok_or_else(|| JsError::new(&format!("no built-in grid {name:?} (A, B, C or D)")))?
+            gridworld::builtin(name)
+                .ok_or_else(|| JsError::new(&format!("no built-in grid {name:?} (A, B, C or D)")))?
         } else {
             Grid::from_json(name, rows_json).map_err(err)?
         };
-        let config = Config { episodes, alpha, gamma, epsilon, seed, ..Config::default() };
+        let config = Config {
+            episodes,
+            alpha,
+            gamma,
+            epsilon,
+            seed,
+            ..Config::default()
+        };
         config.check().map_err(err)?;
-        Ok(GridView { exp: Experiment::new(grid, config) })
+        Ok(GridView {
+            exp: Experiment::new(grid, config),
+        })
     }
 
     /// The thesis's α, γ and ε (§2.1.3), `[0.3, 0.99, 0.1]`, for the page's defaults.
@@ -112,12 +122,20 @@ impl GridView {
 
     /// Steps of each finished episode from `from` on (Fig. 2.3).
     pub fn steps_since(&self, from: usize) -> Vec<u32> {
-        self.exp.steps_per_episode().get(from..).unwrap_or(&[]).to_vec()
+        self.exp
+            .steps_per_episode()
+            .get(from..)
+            .unwrap_or(&[])
+            .to_vec()
     }
 
     /// Reward sum of each finished episode from `from` on (Fig. 2.3).
     pub fn rewards_since(&self, from: usize) -> Vec<f32> {
-        self.exp.reward_per_episode().get(from..).unwrap_or(&[]).to_vec()
+        self.exp
+            .reward_per_episode()
+            .get(from..)
+            .unwrap_or(&[])
+            .to_vec()
     }
 
     /// Per cell, how many moves longer than the shortest path the greedy path is: 0 for

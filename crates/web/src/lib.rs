@@ -119,7 +119,8 @@ impl World {
     /// rule, cell) when the maze is refused.
     #[wasm_bindgen(constructor)]
     pub fn new(source: &str, maze_json: &str, seed: u64) -> Result<World, JsError> {
-        let maze = Maze::from_json(source, maze_json.as_bytes()).map_err(|e| JsError::new(&e.to_string()))?;
+        let maze = Maze::from_json(source, maze_json.as_bytes())
+            .map_err(|e| JsError::new(&e.to_string()))?;
         let sim = Sim::new(&maze, SimConfig::default(), seed);
         let start = sim.pose();
         let walls = maze
@@ -127,7 +128,12 @@ impl World {
             .iter()
             .flat_map(|s| [s.a.0, s.a.1, s.b.0, s.b.1])
             .collect();
-        Ok(World { maze, sim, start, walls })
+        Ok(World {
+            maze,
+            sim,
+            start,
+            walls,
+        })
     }
 
     /// Grid width in cells.
@@ -175,7 +181,9 @@ impl World {
 
     /// Puts the robot back where the world started it.
     pub fn reset(&mut self) -> Result<(), JsError> {
-        self.sim.set_pose(self.start).map_err(|e| JsError::new(&e.to_string()))
+        self.sim
+            .set_pose(self.start)
+            .map_err(|e| JsError::new(&e.to_string()))
     }
 
     /// The supervisor's true pose `[x, y, θ]` (metres, radians).

@@ -11,10 +11,10 @@
 //! `hrlnav train` on the maze file with those `blocked` cells), while a tour's training
 //! is `hrlnav tour --block`'s: on the maze file, the blocks left for the tour to find.
 
-use hierarchy::report::{TourContext, train_json, tour_json};
+use hierarchy::report::{TourContext, tour_json, train_json};
 use hierarchy::{
-    BlockedMemory, LowLevel, Oracle, Planner, SimLowLevel, TopoConfig, TopologicalLowLevel, Tour, TourConfig, TourEvent, Trainer,
-    World,
+    BlockedMemory, LowLevel, Oracle, Planner, SimLowLevel, TopoConfig, TopologicalLowLevel, Tour,
+    TourConfig, TourEvent, Trainer, World,
 };
 use maze::{Cell, Maze};
 use serde_json::{Value, json};
@@ -71,12 +71,30 @@ pub struct Nav {
     memory: BlockedMemory,
 }
 
-fn low_level(kind: Kind, maze: &Maze, skills: Option<&Skills>, seed: u64) -> Result<Box<dyn LowLevel>, JsError> {
+fn low_level(
+    kind: Kind,
+    maze: &Maze,
+    skills: Option<&Skills>,
+    seed: u64,
+) -> Result<Box<dyn LowLevel>, JsError> {
     match kind {
-        Kind::Topo => Ok(Box::new(TopologicalLowLevel::new(maze, TopoConfig::default()))),
+        Kind::Topo => Ok(Box::new(TopologicalLowLevel::new(
+            maze,
+            TopoConfig::default(),
+        ))),
         Kind::Sim => {
-            let skills = skills.ok_or_else(|| JsError::new("the low-level tables are not loaded: the simulated robot cannot drive"))?;
-            Ok(Box::new(SimLowLevel::new(maze, skills.clone(), SimConfig::default(), skills::DriverConfig::default(), seed)))
+            let skills = skills.ok_or_else(|| {
+                JsError::new(
+                    "the low-level tables are not loaded: the simulated robot cannot drive",
+                )
+            })?;
+            Ok(Box::new(SimLowLevel::new(
+                maze,
+                skills.clone(),
+                SimConfig::default(),
+                skills::DriverConfig::default(),
+                seed,
+            )))
         }
     }
 }
@@ -88,7 +106,11 @@ impl Nav {
     pub fn new(source: &str, maze_json: &str) -> Result<Nav, JsError> {
         let maze = Maze::from_json(source, maze_json.as_bytes()).map_err(err)?;
         let world = World::new(&maze);
-        let cfg = SimConfig { voltage_noise: 0.0, slip_sigma: 0.0, ..SimConfig::default() };
+        let cfg = SimConfig {
+            voltage_noise: 0.0,
+            slip_sigma: 0.0,
+            ..SimConfig::default()
+        };
         let display = Sim::new(&maze, cfg, 1);
         let blocked = maze.blocked.clone();
         Ok(Nav {
@@ -117,7 +139,14 @@ impl Nav {
 
     /// The high-level state labels, in state order (JSON array).
     pub fn state_labels(&self) -> String {
-        json!(self.world.states().iter().map(|s| s.label.clone()).collect::<Vec<_>>()).to_string()
+        json!(
+            self.world
+                .states()
+                .iter()
+                .map(|s| s.label.clone())
+                .collect::<Vec<_>>()
+        )
+        .to_string()
     }
 
     /// The high-level states as JSON `[{label, cell:[c,r], heading, door}]`.
@@ -137,7 +166,13 @@ impl Nav {
     /// Hands over the four pretrained low-level tables (the bytes of
     /// `web/tables/{forward,left,right,turnaround}.table`); throws the skills crate's
     /// message when one is corrupt or of the wrong size.
-    pub fn set_tables(&mut self, forward: &[u8], left: &[u8], right: &[u8], turnaround: &[u8]) -> Result<(), JsError> {
+    pub fn set_tables(
+        &mut self,
+        forward: &[u8],
+        left: &[u8],
+        right: &[u8],
+        turnaround: &[u8],
+    ) -> Result<(), JsError> {
         self.skills = Some(Skills::from_bytes(forward, left, right, turnaround).map_err(err)?);
         Ok(())
     }
@@ -153,16 +188,29 @@ impl Nav {
     /// left for the tour to find), otherwise like `hrlnav train` (the maze's starts,
     /// with the cells of [`Nav::set_blocked`] as obstacles). `low_level` is `"topo"`
     /// (the corridor-time model) or `"sim"` (the simulated E-puck).
-    pub fn train_begin(&mut self, goal: &str, episodes: usize, seed: u64, multi: bool, low_level_name: &str) -> Result<(), JsError> {
+    pub fn train_begin(
+        &mut self,
+        goal: &str,
+        episodes: usize,
+        seed: u64,
+        multi: bool,
+        low_level_name: &str,
+    ) -> Result<(), JsError> {
         let kind = match low_level_name {
             "topo" | "" => Kind::Topo,
             "sim" => Kind::Sim,
-            other => return Err(JsError::new(&format!("unknown low level {other:?} (topo or sim)"))),
+            other => {
+                return Err(JsError::new(&format!(
+                    "unknown low level {other:?} (topo or sim)"
+                )));
+            }
         };
         let g = if !goal.is_empty() {
             hierarchy::goal_index(&self.maze, goal).map_err(err)?
         } else if multi {
-            self.maze.goal_index("gym").unwrap_or(self.maze.goals.len().saturating_sub(1))
+            self.maze
+                .goal_index("gym")
+                .unwrap_or(self.maze.goals.len().saturating_sub(1))
         } else if self.maze.goals.len() == 1 {
             0
         } else {
@@ -170,17 +218,37 @@ impl Nav {
                 "maze {:?} has {} goals; pick one ({})",
                 self.maze.name,
                 self.maze.goals.len(),
-                self.maze.goals.iter().map(|g| g.name.as_str()).collect::<Vec<_>>().join(", ")
+                self.maze
+                    .goals
+                    .iter()
+                    .map(|g| g.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
             )));
         };
         let starts: Vec<usize> = if multi {
-            (0..self.maze.goals.len()).filter(|&x| x != g).filter_map(|x| self.world.goal_states(x)).flatten().collect()
+            (0..self.maze.goals.len())
+                .filter(|&x| x != g)
+                .filter_map(|x| self.world.goal_states(x))
+                .flatten()
+                .collect()
         } else {
             self.world.start_states().to_vec()
         };
-        let mut trainer = Trainer::new(self.world.clone(), g, starts, hierarchy::HlConfig::default(), seed).map_err(err)?;
+        let mut trainer = Trainer::new(
+            self.world.clone(),
+            g,
+            starts,
+            hierarchy::HlConfig::default(),
+            seed,
+        )
+        .map_err(err)?;
         trainer.blocked = self.memory.clone();
-        let train_maze = if multi { self.maze.clone() } else { self.maze.with_blocked(self.blocked.clone()).map_err(err)? };
+        let train_maze = if multi {
+            self.maze.clone()
+        } else {
+            self.maze.with_blocked(self.blocked.clone()).map_err(err)?
+        };
         self.train_ll = Some(low_level(kind, &train_maze, self.skills.as_ref(), seed)?);
         self.train_maze = train_maze;
         self.trainer = Some(trainer);
@@ -213,12 +281,18 @@ impl Nav {
     /// The cells the current (or last) training treats as obstacles, flat `[col, row, …]`:
     /// the page's blocks for a training towards one goal, the maze file's for a tour's.
     pub fn train_blocked(&self) -> Vec<i32> {
-        self.train_maze.blocked.iter().flat_map(|c| [c.col, c.row]).collect()
+        self.train_maze
+            .blocked
+            .iter()
+            .flat_map(|c| [c.col, c.row])
+            .collect()
     }
 
     /// Whether the episode target is reached.
     pub fn train_done(&self) -> bool {
-        self.trainer.as_ref().is_some_and(|t| t.episodes().len() >= self.target_episodes)
+        self.trainer
+            .as_ref()
+            .is_some_and(|t| t.episodes().len() >= self.target_episodes)
     }
 
     /// Episodes finished so far.
@@ -228,19 +302,35 @@ impl Nav {
 
     /// Decisions (steps) of each finished episode from `from` on (Fig. 4.4).
     pub fn steps_since(&self, from: usize) -> Vec<u32> {
-        let Some(t) = self.trainer.as_ref() else { return Vec::new() };
-        t.episodes().get(from..).unwrap_or(&[]).iter().map(|e| u32::try_from(e.steps).unwrap_or(u32::MAX)).collect()
+        let Some(t) = self.trainer.as_ref() else {
+            return Vec::new();
+        };
+        t.episodes()
+            .get(from..)
+            .unwrap_or(&[])
+            .iter()
+            .map(|e| u32::try_from(e.steps).unwrap_or(u32::MAX))
+            .collect()
     }
 
     /// Reward sum of each finished episode from `from` on (Fig. 4.5).
     pub fn rewards_since(&self, from: usize) -> Vec<f32> {
-        let Some(t) = self.trainer.as_ref() else { return Vec::new() };
-        t.episodes().get(from..).unwrap_or(&[]).iter().map(|e| e.reward_sum).collect()
+        let Some(t) = self.trainer.as_ref() else {
+            return Vec::new();
+        };
+        t.episodes()
+            .get(from..)
+            .unwrap_or(&[])
+            .iter()
+            .map(|e| e.reward_sum)
+            .collect()
     }
 
     /// Visits per high-level state, in state order (Fig. 4.3).
     pub fn visits(&self) -> Vec<f64> {
-        self.trainer.as_ref().map_or_else(Vec::new, |t| t.visits().iter().map(|&v| v as f64).collect())
+        self.trainer
+            .as_ref()
+            .map_or_else(Vec::new, |t| t.visits().iter().map(|&v| v as f64).collect())
     }
 
     /// The training report, exactly `hrlnav train --json`'s object (the greedy run from
@@ -249,7 +339,12 @@ impl Nav {
         let (Some(t), Some(ll)) = (self.trainer.as_ref(), self.train_ll.as_mut()) else {
             return Err(JsError::new("no training to report"));
         };
-        let mut oll = low_level(self.kind, &self.train_maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
+        let mut oll = low_level(
+            self.kind,
+            &self.train_maze,
+            self.skills.as_ref(),
+            self.seed ^ ORACLE_SEED_XOR,
+        )?;
         let oracle = Oracle::judge(&self.world, oll.as_mut());
         Ok(train_json(t, ll.as_mut(), &oracle, wall_s).to_string())
     }
@@ -266,13 +361,25 @@ impl Nav {
             ll.record_trail(true);
             let run = t.greedy(ll.as_mut(), s);
             let points: Vec<Value> = match ll.take_trail() {
-                Some(p) => p.iter().flat_map(|&(x, y)| [x, y]).map(|v| if v.is_nan() { Value::Null } else { json!(v) }).collect(),
+                Some(p) => p
+                    .iter()
+                    .flat_map(|&(x, y)| [x, y])
+                    .map(|v| if v.is_nan() { Value::Null } else { json!(v) })
+                    .collect(),
                 None => run
                     .states
                     .windows(2)
                     .flat_map(|w| {
-                        let tr = topo_trail(&self.world, &self.train_maze.blocked, &self.train_maze.blocked, w[0], w[1]);
-                        tr.chunks(3).flat_map(|c| [c[0].clone(), c[1].clone()]).collect::<Vec<_>>()
+                        let tr = topo_trail(
+                            &self.world,
+                            &self.train_maze.blocked,
+                            &self.train_maze.blocked,
+                            w[0],
+                            w[1],
+                        );
+                        tr.chunks(3)
+                            .flat_map(|c| [c[0].clone(), c[1].clone()])
+                            .collect::<Vec<_>>()
                     })
                     .collect(),
             };
@@ -286,7 +393,10 @@ impl Nav {
     /// crate's message if a cell is not a straight corridor cell. A running tour sees
     /// them from its next decision on.
     pub fn set_blocked(&mut self, cells: &[i32]) -> Result<(), JsError> {
-        let cells: Vec<Cell> = cells.chunks_exact(2).map(|c| Cell::new(c[0], c[1])).collect();
+        let cells: Vec<Cell> = cells
+            .chunks_exact(2)
+            .map(|c| Cell::new(c[0], c[1]))
+            .collect();
         let physical = self.maze.with_blocked(cells.clone()).map_err(err)?;
         self.display.set_maze(&physical);
         if let Some(run) = self.tour.as_mut() {
@@ -306,17 +416,41 @@ impl Nav {
         let planner = match planner {
             "memorised" | "" => Planner::Memorised,
             "graph" => Planner::Graph,
-            other => return Err(JsError::new(&format!("unknown planner {other:?} (memorised or graph)"))),
+            other => {
+                return Err(JsError::new(&format!(
+                    "unknown planner {other:?} (memorised or graph)"
+                )));
+            }
         };
         let blocked_maze = self.maze.with_blocked(self.blocked.clone()).map_err(err)?;
-        let mut ll = low_level(self.kind, &blocked_maze, self.skills.as_ref(), self.seed.wrapping_add(1))?;
+        let mut ll = low_level(
+            self.kind,
+            &blocked_maze,
+            self.skills.as_ref(),
+            self.seed.wrapping_add(1),
+        )?;
         ll.set_blocked(&self.blocked);
-        let mut oll = low_level(self.kind, &blocked_maze, self.skills.as_ref(), self.seed ^ ORACLE_SEED_XOR)?;
+        let mut oll = low_level(
+            self.kind,
+            &blocked_maze,
+            self.skills.as_ref(),
+            self.seed ^ ORACLE_SEED_XOR,
+        )?;
         let oracle = Oracle::judge(&self.world, oll.as_mut());
         ll.record_trail(true);
-        let cfg = TourConfig { planner, invert: true, ..TourConfig::default() };
+        let cfg = TourConfig {
+            planner,
+            invert: true,
+            ..TourConfig::default()
+        };
         let tour = Tour::new(trainer, route, cfg, Some(oracle)).map_err(err)?;
-        self.tour = Some(TourRun { tour, ll, planner, started_blocked: self.blocked.clone(), trace: Vec::new() });
+        self.tour = Some(TourRun {
+            tour,
+            ll,
+            planner,
+            started_blocked: self.blocked.clone(),
+            trace: Vec::new(),
+        });
         Ok(())
     }
 
@@ -330,7 +464,9 @@ impl Nav {
     /// from, to (state labels), action, trail: [x, y, t, …] (metres, seconds since the
     /// decision began; NaN x: a supervisor jump), leg (a finished leg's result)}`.
     pub fn tour_step(&mut self) -> Result<String, JsError> {
-        let Some(run) = self.tour.as_mut() else { return Err(JsError::new("no tour under way")) };
+        let Some(run) = self.tour.as_mut() else {
+            return Err(JsError::new("no tour under way"));
+        };
         let s = run.tour.state();
         let event = run.tour.step(run.ll.as_mut()).map_err(err)?;
         let n = run.tour.state();
@@ -382,7 +518,8 @@ impl Nav {
         self.memory = if text.trim().is_empty() {
             BlockedMemory::default()
         } else {
-            BlockedMemory::from_json(&self.world, "the saved blocked-door memory", text).map_err(err)?
+            BlockedMemory::from_json(&self.world, "the saved blocked-door memory", text)
+                .map_err(err)?
         };
         Ok(())
     }
@@ -414,15 +551,20 @@ impl Nav {
         }
         let r = *self.display.readings();
         let lv = skills::discretize::levels(&r);
-        r.iter().copied().chain(lv.iter().map(|&l| f32::from(l))).collect()
+        r.iter()
+            .copied()
+            .chain(lv.iter().map(|&l| f32::from(l)))
+            .collect()
     }
 }
 
 impl Nav {
     /// The goal indices of a comma-separated route of goal names.
     fn route(&self, route: &str) -> Result<Vec<usize>, JsError> {
-        let route: Vec<usize> =
-            route.split(',').map(|n| hierarchy::goal_index(&self.maze, n.trim()).map_err(err)).collect::<Result<_, _>>()?;
+        let route: Vec<usize> = route
+            .split(',')
+            .map(|n| hierarchy::goal_index(&self.maze, n.trim()).map_err(err))
+            .collect::<Result<_, _>>()?;
         if route.len() < 2 {
             return Err(JsError::new("a route needs at least two goals"));
         }
@@ -448,7 +590,13 @@ fn sim_trail(points: &[(f32, f32)]) -> Vec<Value> {
 /// The corridor-time model's drive from state `s` to `n` as cell centres at its nominal speed: the
 /// corridor the topology walks; up to the block and back when a blocked cell stops it;
 /// a jump when the supervisor moved the robot.
-fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s: usize, n: usize) -> Vec<Value> {
+fn topo_trail(
+    world: &World,
+    blocked_at_start: &[Cell],
+    blocked_now: &[Cell],
+    s: usize,
+    n: usize,
+) -> Vec<Value> {
     let maze = world.maze();
     let speed = TopoConfig::default().speed_mps;
     let centre = |c: Cell| maze.cell_center(c);
@@ -458,7 +606,9 @@ fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s:
     for a in 0..2 {
         let Some(t) = world.truth(s, a) else { continue };
         if t.next == n && !t.cells.iter().any(is_blocked) {
-            let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell).chain(t.cells.iter().copied()).collect();
+            let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell)
+                .chain(t.cells.iter().copied())
+                .collect();
             // A door is recognised in its approach cell, before the junction the walk ends in.
             let target = world.state(n).cell;
             match walk.iter().rposition(|c| *c == target) {
@@ -477,7 +627,9 @@ fn topo_trail(world: &World, blocked_at_start: &[Cell], blocked_now: &[Cell], s:
         let Some(t) = world.truth(s, a) else { continue };
         if let Some(k) = t.cells.iter().position(is_blocked) {
             // Up to the block, then back the same way until the arrival door's cell.
-            let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell).chain(t.cells[..k].iter().copied()).collect();
+            let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell)
+                .chain(t.cells[..k].iter().copied())
+                .collect();
             let target = world.state(n).cell;
             if walk.last() != Some(&target) {
                 let back: Vec<Cell> = walk.iter().rev().skip(1).copied().collect();

@@ -19,15 +19,24 @@ fn world(seed: u64) -> World {
 
 /// The `message` of a thrown JS `Error`.
 fn message(v: JsValue) -> String {
-    v.dyn_into::<js_sys::Error>().map(|e| String::from(e.message())).unwrap_or_else(|v| format!("{v:?}"))
+    v.dyn_into::<js_sys::Error>()
+        .map(|e| String::from(e.message()))
+        .unwrap_or_else(|v| format!("{v:?}"))
 }
 
 #[wasm_bindgen_test]
 fn world_mirrors_the_core_maze() {
     let w = world(1);
     let m = maze::Maze::from_json("m", MAZE1.as_bytes()).expect("maze1 is valid");
-    assert_eq!((w.cols(), w.rows(), w.cell_size()), (m.cols(), m.rows(), m.cell_size));
-    let flat: Vec<f32> = m.wall_segments().iter().flat_map(|s| [s.a.0, s.a.1, s.b.0, s.b.1]).collect();
+    assert_eq!(
+        (w.cols(), w.rows(), w.cell_size()),
+        (m.cols(), m.rows(), m.cell_size)
+    );
+    let flat: Vec<f32> = m
+        .wall_segments()
+        .iter()
+        .flat_map(|s| [s.a.0, s.a.1, s.b.0, s.b.1])
+        .collect();
     assert_eq!(w.walls(), flat);
     for cell in m.cells() {
         assert_eq!(w.is_solid(cell.col, cell.row), m.is_solid(cell), "{cell}");
@@ -52,13 +61,17 @@ fn stepping_matches_the_core_simulator() {
     }
     assert_ne!(w.pose(), p0, "the robot did not move");
     assert_eq!(w.time_s(), core.time_s());
-    w.reset().map_err(|e| message(e.into())).expect("reset to the start");
+    w.reset()
+        .map_err(|e| message(e.into()))
+        .expect("reset to the start");
     assert_eq!(w.pose(), p0);
 }
 
 #[track_caller]
 fn check_refused(text: &str, wanted: &[&str]) {
-    let Err(e) = World::new("bad.json", text, 1) else { panic!("accepted {text:?}") };
+    let Err(e) = World::new("bad.json", text, 1) else {
+        panic!("accepted {text:?}")
+    };
     let msg = message(e.into());
     for w in wanted {
         assert!(msg.contains(w), "message {msg:?} lacks {w:?}");
@@ -68,7 +81,10 @@ fn check_refused(text: &str, wanted: &[&str]) {
 #[wasm_bindgen_test]
 fn refused_mazes_throw_the_core_message() {
     check_refused("", &["bad.json"]);
-    check_refused("{\"name\": \"x\", \"rows\": [\"#x#\"]}", &["bad.json", "rule 2"]);
+    check_refused(
+        "{\"name\": \"x\", \"rows\": [\"#x#\"]}",
+        &["bad.json", "rule 2"],
+    );
     let rows = ["######", "#....#", "#..#.#", "#....#", "######"].map(|r| format!("\"{r}\""));
     let two_by_two = format!("{{\"name\":\"b\",\"rows\":[{}]}}", rows.join(","));
     check_refused(&two_by_two, &["bad.json", "rule 4", "(col "]);
@@ -89,7 +105,11 @@ fn check_maze_result(text: &str, ok: bool, wanted: &[&str], cells: &[[i32; 2]]) 
         assert!(msg.contains(w), "message {msg:?} lacks {w:?}");
     }
     if !ok && !cells.is_empty() {
-        assert!(cells.iter().any(|c| v["cell"] == serde_json::json!(c)), "cell {} not one of {cells:?}", v["cell"]);
+        assert!(
+            cells.iter().any(|c| v["cell"] == serde_json::json!(c)),
+            "cell {} not one of {cells:?}",
+            v["cell"]
+        );
     }
 }
 
@@ -98,35 +118,65 @@ fn check_maze_returns_the_summary_or_the_error_with_its_cell() {
     check_maze_result(MAZE1, true, &[], &[]);
     check_maze_result("{", false, &["m.json", "rule 1"], &[]);
     let rows = ["######", "#....#", "#..#.#", "#....#", "######"].map(|r| format!("\"{r}\""));
-    check_maze_result(&format!("{{\"name\":\"b\",\"rows\":[{}]}}", rows.join(",")), false, &["rule 4"], &[[1, 1], [2, 1], [1, 2], [2, 2]]);
+    check_maze_result(
+        &format!("{{\"name\":\"b\",\"rows\":[{}]}}", rows.join(",")),
+        false,
+        &["rule 4"],
+        &[[1, 1], [2, 1], [1, 2], [2, 2]],
+    );
     let v = json(&web::check_maze("mazes/city.json", CITY));
     let m = maze::Maze::from_json("c", CITY.as_bytes()).expect("city is valid");
     let s = &v["maze"];
-    assert_eq!(s["doors"].as_array().map(Vec::len), Some(m.topology().doors().len()));
-    assert_eq!(s["junctions"].as_array().map(Vec::len), Some(m.topology().junctions().len()));
+    assert_eq!(
+        s["doors"].as_array().map(Vec::len),
+        Some(m.topology().doors().len())
+    );
+    assert_eq!(
+        s["junctions"].as_array().map(Vec::len),
+        Some(m.topology().junctions().len())
+    );
     assert_eq!(s["goals"].as_array().map(Vec::len), Some(m.goals.len()));
-    assert_eq!(s["classes"].as_array().map(Vec::len), Some((m.cols() * m.rows()) as usize));
+    assert_eq!(
+        s["classes"].as_array().map(Vec::len),
+        Some((m.cols() * m.rows()) as usize)
+    );
     assert_eq!(s["file"].as_str(), Some(m.to_json().as_str()));
 }
 
 /// The page's training report is hierarchy::report's for the same trainer and seed.
 #[wasm_bindgen_test]
 fn nav_training_matches_the_core_trainer() {
-    let mut nav = web::Nav::new("mazes/maze1.json", MAZE1).map_err(|e| message(e.into())).expect("maze1");
-    nav.train_begin("", 300, 3, false, "topo").map_err(|e| message(e.into())).expect("train_begin");
+    let mut nav = web::Nav::new("mazes/maze1.json", MAZE1)
+        .map_err(|e| message(e.into()))
+        .expect("maze1");
+    nav.train_begin("", 300, 3, false, "topo")
+        .map_err(|e| message(e.into()))
+        .expect("train_begin");
     let mut guard = 0;
     while !nav.train_done() {
-        nav.train_run(17).map_err(|e| message(e.into())).expect("train_run");
+        nav.train_run(17)
+            .map_err(|e| message(e.into()))
+            .expect("train_run");
         guard += 1;
         assert!(guard < 100_000, "training never ends");
     }
-    let page = json(&nav.train_report(0.0).map_err(|e| message(e.into())).expect("report"));
+    let page = json(
+        &nav.train_report(0.0)
+            .map_err(|e| message(e.into()))
+            .expect("report"),
+    );
 
     let m = maze::Maze::from_json("mazes/maze1.json", MAZE1.as_bytes()).expect("maze1");
     let world = hierarchy::World::new(&m);
     let mut ll = hierarchy::TopologicalLowLevel::new(&m, hierarchy::TopoConfig::default());
-    let mut t = hierarchy::Trainer::new(world.clone(), 0, world.start_states().to_vec(), hierarchy::HlConfig::default(), 3)
-        .expect("trainer");
+    let mut t = hierarchy::Trainer::new(
+        world.clone(),
+        0,
+        world.start_states().to_vec(),
+        hierarchy::HlConfig::default(),
+        3,
+    )
+    .expect("trainer");
     for _ in 0..300 {
         t.run_episode(&mut ll).expect("episode");
     }
@@ -135,32 +185,65 @@ fn nav_training_matches_the_core_trainer() {
     // Both through the same JSON text (serde_json's parser is not exactly round-trip for floats).
     let core = json(&hierarchy::report::train_json(&t, &mut ll, &oracle, 0.0).to_string());
     for (k, v) in core.as_object().into_iter().flatten() {
-        assert_eq!(&page[k], v, "field {k} differs: page {} core {}", page[k], v);
+        assert_eq!(
+            &page[k], v,
+            "field {k} differs: page {} core {}",
+            page[k], v
+        );
     }
     assert_eq!(page, core);
-    assert!(page["greedy"].as_array().is_some_and(|g| g.iter().all(|r| r["reached"] == true)), "{}", page["greedy"]);
+    assert!(
+        page["greedy"]
+            .as_array()
+            .is_some_and(|g| g.iter().all(|r| r["reached"] == true)),
+        "{}",
+        page["greedy"]
+    );
 }
 
 #[wasm_bindgen_test]
 fn nav_tours_city_and_refuses_bad_blocks() {
-    let mut nav = web::Nav::new("mazes/city.json", CITY).map_err(|e| message(e.into())).expect("city");
-    nav.train_begin("", 600, 1, true, "topo").map_err(|e| message(e.into())).expect("train_begin");
+    let mut nav = web::Nav::new("mazes/city.json", CITY)
+        .map_err(|e| message(e.into()))
+        .expect("city");
+    nav.train_begin("", 600, 1, true, "topo")
+        .map_err(|e| message(e.into()))
+        .expect("train_begin");
     while !nav.train_done() {
-        nav.train_run(1000).map_err(|e| message(e.into())).expect("train_run");
+        nav.train_run(1000)
+            .map_err(|e| message(e.into()))
+            .expect("train_run");
     }
-    nav.tour_begin("home,library,gym,restaurant,home", "memorised").map_err(|e| message(e.into())).expect("tour");
+    nav.tour_begin("home,library,gym,restaurant,home", "memorised")
+        .map_err(|e| message(e.into()))
+        .expect("tour");
     let states = json(&nav.states());
     let mut legs = 0;
     for _ in 0..1000 {
-        let step = json(&nav.tour_step().map_err(|e| message(e.into())).expect("step"));
+        let step = json(
+            &nav.tour_step()
+                .map_err(|e| message(e.into()))
+                .expect("step"),
+        );
         let trail = step["trail"].as_array().map_or(0, Vec::len);
         assert_eq!(trail % 3, 0, "trail is x, y, t triples");
         if step["event"] != "finished" {
             // Every drive ends in the cell of the state it arrives at.
-            let t: Vec<f64> = step["trail"].as_array().into_iter().flatten().filter_map(|v| v.as_f64()).collect();
+            let t: Vec<f64> = step["trail"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(|v| v.as_f64())
+                .collect();
             let last = t.chunks(3).last().expect("a trail point");
-            let end = [(last[0] / 0.3).floor() as i64, (16.0 - 1.0 - (last[1] / 0.3).floor()) as i64];
-            let to = states.as_array().and_then(|a| a.iter().find(|x| x["label"] == step["to"])).expect("arrival state");
+            let end = [
+                (last[0] / 0.3).floor() as i64,
+                (16.0 - 1.0 - (last[1] / 0.3).floor()) as i64,
+            ];
+            let to = states
+                .as_array()
+                .and_then(|a| a.iter().find(|x| x["label"] == step["to"]))
+                .expect("arrival state");
             assert_eq!(to["cell"], serde_json::json!(end), "{step}");
         }
         if step["event"] == "leg" {
@@ -172,20 +255,34 @@ fn nav_tours_city_and_refuses_bad_blocks() {
         }
     }
     assert_eq!(legs, 4);
-    let report = json(&nav.tour_report(0.0).map_err(|e| message(e.into())).expect("report"));
+    let report = json(
+        &nav.tour_report(0.0)
+            .map_err(|e| message(e.into()))
+            .expect("report"),
+    );
     assert_eq!(report["all_reached"], true);
     // A junction is not a straight corridor cell: refused with the maze crate's message.
-    let Err(e) = nav.set_blocked(&[1, 7]) else { panic!("blocked a junction") };
+    let Err(e) = nav.set_blocked(&[1, 7]) else {
+        panic!("blocked a junction")
+    };
     assert!(message(e.into()).contains("rule 7"));
     assert!(nav.set_blocked(&[1, 5]).is_ok());
-    assert_eq!(nav.sense_at(-1.0, -1.0, 0.0).len(), 0, "a pose outside the maze senses nothing");
+    assert_eq!(
+        nav.sense_at(-1.0, -1.0, 0.0).len(),
+        0,
+        "a pose outside the maze senses nothing"
+    );
     assert_eq!(nav.sense_at(0.45, 1.65, 1.57).len(), 12);
 }
 
 #[wasm_bindgen_test]
 fn gridview_learns_grid_a() {
-    let [alpha, gamma, epsilon] = web::GridView::defaults()[..] else { panic!("three defaults") };
-    let mut g = web::GridView::new("A", "", 500, alpha, gamma, epsilon, 1).map_err(|e| message(e.into())).expect("grid A");
+    let [alpha, gamma, epsilon] = web::GridView::defaults()[..] else {
+        panic!("three defaults")
+    };
+    let mut g = web::GridView::new("A", "", 500, alpha, gamma, epsilon, 1)
+        .map_err(|e| message(e.into()))
+        .expect("grid A");
     assert_eq!((g.cols(), g.rows()), (10, 10));
     while !g.is_done() {
         g.run_steps(10_000);
@@ -195,41 +292,100 @@ fn gridview_learns_grid_a() {
     let e = json(&g.evaluation());
     assert_eq!(e["reached_all"], true, "{e}");
     assert!(web::GridView::new("Z", "", 1, alpha, gamma, epsilon, 1).is_err());
-    assert!(web::GridView::new("hand", "{\"name\":\"x\",\"rows\":[\"..\",\"..\"]}", 1, alpha, gamma, epsilon, 1).is_err(), "a grid without a goal");
+    assert!(
+        web::GridView::new(
+            "hand",
+            "{\"name\":\"x\",\"rows\":[\"..\",\"..\"]}",
+            1,
+            alpha,
+            gamma,
+            epsilon,
+            1
+        )
+        .is_err(),
+        "a grid without a goal"
+    );
     // Parameters out of range are refused with the gridworld crate's message.
-    let Err(e) = web::GridView::new("A", "", 1, 1.5, gamma, epsilon, 1) else { panic!("alpha 1.5 accepted") };
+    let Err(e) = web::GridView::new("A", "", 1, 1.5, gamma, epsilon, 1) else {
+        panic!("alpha 1.5 accepted")
+    };
     assert!(message(e.into()).contains("alpha must be a number in (0, 1], got 1.5"));
-    assert!(web::GridView::new("A", "", 1, alpha, f32::NAN, epsilon, 1).is_err(), "gamma NaN accepted");
+    assert!(
+        web::GridView::new("A", "", 1, alpha, f32::NAN, epsilon, 1).is_err(),
+        "gamma NaN accepted"
+    );
 }
 
 /// The corridor-time model's trail of a decision that meets a block goes up to it and back.
 #[wasm_bindgen_test]
 fn a_blocked_decision_drives_up_to_the_block_and_back() {
-    let mut nav = web::Nav::new("mazes/city.json", CITY).map_err(|e| message(e.into())).expect("city");
-    nav.train_begin("", 600, 1, true, "topo").map_err(|e| message(e.into())).expect("train_begin");
+    let mut nav = web::Nav::new("mazes/city.json", CITY)
+        .map_err(|e| message(e.into()))
+        .expect("city");
+    nav.train_begin("", 600, 1, true, "topo")
+        .map_err(|e| message(e.into()))
+        .expect("train_begin");
     while !nav.train_done() {
-        nav.train_run(1000).map_err(|e| message(e.into())).expect("train_run");
+        nav.train_run(1000)
+            .map_err(|e| message(e.into()))
+            .expect("train_run");
     }
-    nav.set_blocked(&[1, 5]).map_err(|e| message(e.into())).expect("(1, 5) is a corridor cell");
-    nav.tour_begin("home,library", "memorised").map_err(|e| message(e.into())).expect("tour");
+    nav.set_blocked(&[1, 5])
+        .map_err(|e| message(e.into()))
+        .expect("(1, 5) is a corridor cell");
+    nav.tour_begin("home,library", "memorised")
+        .map_err(|e| message(e.into()))
+        .expect("tour");
     let rows = 16.0;
     for _ in 0..20 {
-        let step = json(&nav.tour_step().map_err(|e| message(e.into())).expect("step"));
+        let step = json(
+            &nav.tour_step()
+                .map_err(|e| message(e.into()))
+                .expect("step"),
+        );
         if step["from"] != "fr4" {
             continue;
         }
         assert!(step["action"].is_string(), "no action named for {step}");
-        let t: Vec<f64> = step["trail"].as_array().expect("trail").iter().filter_map(|v| v.as_f64()).collect();
-        let cell_rows: Vec<i32> = t.chunks(3).map(|p| (rows - 1.0 - (p[1] / 0.3).floor()) as i32).collect();
-        assert!(cell_rows.iter().all(|&r| r > 5), "the trail enters the blocked row: {cell_rows:?}");
-        assert!(cell_rows.contains(&6), "the trail does not reach the block: {cell_rows:?}");
+        let t: Vec<f64> = step["trail"]
+            .as_array()
+            .expect("trail")
+            .iter()
+            .filter_map(|v| v.as_f64())
+            .collect();
+        let cell_rows: Vec<i32> = t
+            .chunks(3)
+            .map(|p| (rows - 1.0 - (p[1] / 0.3).floor()) as i32)
+            .collect();
+        assert!(
+            cell_rows.iter().all(|&r| r > 5),
+            "the trail enters the blocked row: {cell_rows:?}"
+        );
+        assert!(
+            cell_rows.contains(&6),
+            "the trail does not reach the block: {cell_rows:?}"
+        );
         // It ends where the arrival door is (here the door of the same junction facing back).
         let states = json(&nav.states());
-        let to = states.as_array().and_then(|a| a.iter().find(|x| x["label"] == step["to"])).expect("arrival state");
+        let to = states
+            .as_array()
+            .and_then(|a| a.iter().find(|x| x["label"] == step["to"]))
+            .expect("arrival state");
         let last = t.chunks(3).last().expect("points");
-        let end = [(last[0] / 0.3).floor() as i64, (rows - 1.0 - (last[1] / 0.3).floor()) as i64];
-        assert_eq!(to["cell"], serde_json::json!(end), "the trail ends elsewhere than {}", step["to"]);
-        assert!(cell_rows.windows(2).all(|w| (w[0] - w[1]).abs() <= 1), "the trail jumps: {cell_rows:?}");
+        let end = [
+            (last[0] / 0.3).floor() as i64,
+            (rows - 1.0 - (last[1] / 0.3).floor()) as i64,
+        ];
+        assert_eq!(
+            to["cell"],
+            serde_json::json!(end),
+            "the trail ends elsewhere than {}",
+            step["to"]
+        );
+        assert!(
+            cell_rows.windows(2).all(|w| (w[0] - w[1]).abs() <= 1),
+            "the trail jumps: {cell_rows:?}"
+        );
         return;
     }
     panic!("the tour never left fr4");
@@ -241,35 +397,78 @@ fn a_blocked_decision_drives_up_to_the_block_and_back() {
 #[wasm_bindgen_test]
 fn training_towards_a_goal_sees_the_blocked_cells() {
     let train = |nav: &mut web::Nav, multi: bool| {
-        nav.train_begin("library", 500, 1, multi, "topo").map_err(|e| message(e.into())).expect("train_begin");
+        nav.train_begin("library", 500, 1, multi, "topo")
+            .map_err(|e| message(e.into()))
+            .expect("train_begin");
         while !nav.train_done() {
-            nav.train_run(1000).map_err(|e| message(e.into())).expect("train_run");
+            nav.train_run(1000)
+                .map_err(|e| message(e.into()))
+                .expect("train_run");
         }
-        json(&nav.train_report(0.0).map_err(|e| message(e.into())).expect("report"))
+        json(
+            &nav.train_report(0.0)
+                .map_err(|e| message(e.into()))
+                .expect("report"),
+        )
     };
-    let mut nav = web::Nav::new("mazes/city.json", CITY).map_err(|e| message(e.into())).expect("city");
+    let mut nav = web::Nav::new("mazes/city.json", CITY)
+        .map_err(|e| message(e.into()))
+        .expect("city");
     let open = train(&mut nav, false);
-    nav.set_blocked(&[1, 5]).map_err(|e| message(e.into())).expect("(1, 5) is a corridor cell");
+    nav.set_blocked(&[1, 5])
+        .map_err(|e| message(e.into()))
+        .expect("(1, 5) is a corridor cell");
     let blocked = train(&mut nav, false);
     assert_eq!(nav.train_blocked(), vec![1, 5]);
 
     let m = maze::Maze::from_json("mazes/city.json", CITY.as_bytes()).expect("city");
-    let mb = m.with_blocked(vec![maze::Cell::new(1, 5)]).expect("a valid block");
+    let mb = m
+        .with_blocked(vec![maze::Cell::new(1, 5)])
+        .expect("a valid block");
     let world = hierarchy::World::new(&m);
     let g = hierarchy::goal_index(&m, "library").expect("library");
     let mut ll = hierarchy::TopologicalLowLevel::new(&mb, hierarchy::TopoConfig::default());
-    let mut t = hierarchy::Trainer::new(world.clone(), g, world.start_states().to_vec(), hierarchy::HlConfig::default(), 1)
-        .expect("trainer");
+    let mut t = hierarchy::Trainer::new(
+        world.clone(),
+        g,
+        world.start_states().to_vec(),
+        hierarchy::HlConfig::default(),
+        1,
+    )
+    .expect("trainer");
     for _ in 0..500 {
         t.run_episode(&mut ll).expect("episode");
     }
-    let core: Vec<Vec<String>> = t.starts().iter().map(|&s| t.greedy(&mut ll, s).path).collect();
-    let page: Vec<Vec<String>> = blocked["greedy"].as_array().expect("greedy").iter()
-        .map(|g| g["path"].as_array().expect("path").iter().map(|x| x.as_str().unwrap_or("").to_string()).collect())
+    let core: Vec<Vec<String>> = t
+        .starts()
+        .iter()
+        .map(|&s| t.greedy(&mut ll, s).path)
         .collect();
-    assert_eq!(page, core, "the page's greedy paths are not those of the core trained with the block");
-    assert_ne!(blocked["greedy"], open["greedy"], "the block changed nothing");
-    assert_ne!(blocked["steps_per_episode"], open["steps_per_episode"], "the block changed no episode");
+    let page: Vec<Vec<String>> = blocked["greedy"]
+        .as_array()
+        .expect("greedy")
+        .iter()
+        .map(|g| {
+            g["path"]
+                .as_array()
+                .expect("path")
+                .iter()
+                .map(|x| x.as_str().unwrap_or("").to_string())
+                .collect()
+        })
+        .collect();
+    assert_eq!(
+        page, core,
+        "the page's greedy paths are not those of the core trained with the block"
+    );
+    assert_ne!(
+        blocked["greedy"], open["greedy"],
+        "the block changed nothing"
+    );
+    assert_ne!(
+        blocked["steps_per_episode"], open["steps_per_episode"],
+        "the block changed no episode"
+    );
 
     // A tour's training leaves the page's blocks to the tour.
     train(&mut nav, true);
@@ -280,10 +479,18 @@ fn training_towards_a_goal_sees_the_blocked_cells() {
 /// with the message `tour_begin` gives.
 #[wasm_bindgen_test]
 fn routes_are_checked_before_training() {
-    let nav = web::Nav::new("mazes/city.json", CITY).map_err(|e| message(e.into())).expect("city");
+    let nav = web::Nav::new("mazes/city.json", CITY)
+        .map_err(|e| message(e.into()))
+        .expect("city");
     assert!(nav.check_route("home, library,gym").is_ok());
-    for (route, wanted) in [("home,nowhere", "nowhere"), ("home", "at least two goals"), ("", "")] {
-        let Err(e) = nav.check_route(route) else { panic!("route {route:?} accepted") };
+    for (route, wanted) in [
+        ("home,nowhere", "nowhere"),
+        ("home", "at least two goals"),
+        ("", ""),
+    ] {
+        let Err(e) = nav.check_route(route) else {
+            panic!("route {route:?} accepted")
+        };
         let m = message(e.into());
         assert!(m.contains(wanted), "route {route:?}: {m}");
     }
