@@ -37,8 +37,8 @@ pub struct Args {
     /// Maze file to drive in.
     #[arg(long, default_value = "mazes/city.json")]
     maze: PathBuf,
-    /// Wall-clock seconds to run for.
-    #[arg(long, default_value_t = 3.0)]
+    /// Wall-clock seconds to run for. At most 3600.
+    #[arg(long, default_value_t = 3.0, value_parser = crate::limits::seconds(crate::limits::BENCH_SECONDS))]
     seconds: f64,
     /// Seed of the simulator and of the action choice.
     #[arg(long, default_value_t = 1)]

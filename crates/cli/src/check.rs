@@ -181,7 +181,7 @@ pub fn run(args: Args) -> CmdResult {
         });
     }
     for message in &errors {
-        eprintln!("error: {message}");
+        crate::output::print_error(message);
     }
     let ok = errors.is_empty();
     Ok(Report {

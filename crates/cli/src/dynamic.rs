@@ -28,8 +28,8 @@ pub struct Args {
     /// The cell to block, COL,ROW; repeatable.
     #[arg(long, value_parser = parse_cell, required = true)]
     block: Vec<maze::Cell>,
-    /// Training episodes before the block (thesis: 500 for maze 2).
-    #[arg(long, default_value_t = 500)]
+    /// Training episodes before the block (thesis: 500 for maze 2). At most 100 000.
+    #[arg(long, default_value_t = 500, value_parser = crate::limits::count(1, crate::limits::EPISODES))]
     episodes: usize,
     /// The start (1-based, in file order); default the first whose greedy route crosses the block.
     #[arg(long)]
@@ -45,6 +45,7 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
+    crate::output::check_outputs(&[args.memory.as_deref(), args.svg.as_deref()], &[])?;
     let maze = load_maze(&args.maze)?;
     let goal = pick_goal(&maze, args.goal.as_deref())?;
     maze.with_blocked(args.block.clone())
@@ -96,9 +97,7 @@ pub fn run(args: Args) -> CmdResult {
         &DynamicConfig::default(),
     )
     .map_err(|e| e.to_string())?;
-    if let Some(p) = &args.memory {
-        trainer.blocked.save(&world, p).map_err(|e| e.to_string())?;
-    }
+    // The picture first, the memory last: a failing write leaves the memory as it was.
     if let Some(p) = &args.svg {
         let runs = [
             ("before", &report.before, None),
@@ -106,6 +105,9 @@ pub fn run(args: Args) -> CmdResult {
             ("reopened", &report.reopened.greedy, None),
         ];
         crate::hl_svg::dynamic_figure(p, &world, &runs, ll.name(), &args.block)?;
+    }
+    if let Some(p) = &args.memory {
+        trainer.blocked.save(&world, p).map_err(|e| e.to_string())?;
     }
     let text = format!(
         "{} dynamic (low level {}), start {}, block {:?}\n  before:   {:.1} s  {}\n  blocked:  detected {} reached {} {:.1} s, {} decisions to adapt, greedy after {:?} episodes: {:.1} s {}\n  reopened: rediscovered {} after {:?} episodes: {:.1} s {}\n",

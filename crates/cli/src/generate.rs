@@ -13,8 +13,9 @@ pub struct Args {
     /// Seed of the maze; when a seed's draw is unusable the next seeds are tried.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Lattice nodes, `WxH` (each node is 3 cells; 5x4 gives a 15×12 maze).
-    #[arg(long, default_value = "5x4", value_parser = parse_nodes)]
+    /// Lattice nodes, `WxH` (each node is `--pitch` cells; 5x4 gives a 15×12 maze); each
+    /// side 2 to 33 with side × pitch at most 100, not 2x2 (no T-junction fits).
+    #[arg(long, default_value = "5x4", value_parser = maze::random::parse_nodes)]
     nodes: (i32, i32),
     /// Cells from one lattice node to the next (`pitch − 1` corridor cells between
     /// neighbouring junctions or corners; DESIGN §3 rule 6 needs at least one).
@@ -25,28 +26,9 @@ pub struct Args {
     out: Option<PathBuf>,
 }
 
-fn parse_nodes(s: &str) -> Result<(i32, i32), String> {
-    let bad = || {
-        format!(
-            "`{s}`: expected WxH, each in {}..={}",
-            maze::random::NODES.start(),
-            maze::random::NODES.end()
-        )
-    };
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    let (w, h): (i32, i32) = (
-        w.trim().parse().map_err(|_| bad())?,
-        h.trim().parse().map_err(|_| bad())?,
-    );
-    if maze::random::NODES.contains(&w) && maze::random::NODES.contains(&h) {
-        Ok((w, h))
-    } else {
-        Err(bad())
-    }
-}
-
 /// Runs `hrlnav generate`.
 pub fn run(args: Args) -> CmdResult {
+    crate::output::check_outputs(&[args.out.as_deref()], &[])?;
     let (w, h) = args.nodes;
     let (seed, m) = maze::random::generate_from(args.seed, w, h, args.pitch).ok_or_else(|| {
         format!(
@@ -67,10 +49,7 @@ pub fn run(args: Args) -> CmdResult {
         m.topology().junctions().len()
     );
     if let Some(out) = &args.out {
-        let tmp = out.with_extension("json.tmp");
-        std::fs::write(&tmp, &text)
-            .and_then(|()| std::fs::rename(&tmp, out))
-            .map_err(|e| format!("{}: {e}", out.display()))?;
+        crate::output::write_file(out, text.as_bytes())?;
         return Ok(Report {
             json: json!({ "ok": true, "file": out.display().to_string(), "seed": seed }),
             text: format!("{summary}\nwrote {}\n", out.display()),

@@ -22,7 +22,7 @@ pub struct Args {
     /// A grid file: JSON {"name", "rows"} with `#` obstacle, `.` free, one `G` goal.
     #[arg(long)]
     grid: Option<PathBuf>,
-    /// Number of episodes (Algorithm 3: 500).
+    /// Number of episodes (Algorithm 3: 500); at most 1 000 000.
     #[arg(long)]
     episodes: Option<usize>,
     /// Learning rate α (§2.1.3: 0.3).
@@ -34,7 +34,8 @@ pub struct Args {
     /// Exploration probability ε (§2.1.3: 0.1).
     #[arg(long)]
     epsilon: Option<f32>,
-    /// Steps after which an episode that has not reached the goal ends (10 000).
+    /// Steps after which an episode that has not reached the goal ends (10 000); at most
+    /// 1 000 000.
     #[arg(long)]
     max_steps: Option<usize>,
     /// Initial Q value of every entry (Algorithm 3: 0).
@@ -104,7 +105,9 @@ fn config(args: &Args) -> Result<Config, String> {
     };
     c.check().map_err(|e| match e {
         // The CLI names its flags: --alpha, --max-steps, --initial-q.
-        ConfigError::OutOfRange { name, .. } | ConfigError::Zero { name } => {
+        ConfigError::OutOfRange { name, .. }
+        | ConfigError::Zero { name }
+        | ConfigError::TooMany { name, .. } => {
             let flag = if name == "max_steps_per_episode" {
                 "max-steps".to_owned()
             } else {
@@ -120,9 +123,7 @@ fn config(args: &Args) -> Result<Config, String> {
 pub fn run(args: Args) -> CmdResult {
     let grid = load_grid(&args)?;
     let config = config(&args)?;
-    if let Some(dir) = &args.svg {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
+    crate::output::check_outputs(&[], &[args.svg.as_deref()])?;
     if args.sweep {
         sweep(&grid, config, args.svg.as_deref())
     } else {
@@ -298,7 +299,7 @@ fn write_svg(
     written: &mut Vec<String>,
 ) -> Result<(), String> {
     let path = dir.join(name);
-    std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+    crate::output::write_file(&path, text.as_bytes())?;
     written.push(path.display().to_string());
     Ok(())
 }

@@ -12,7 +12,7 @@ use hierarchy::{GreedyRun, Trainer, World};
 use crate::svg::{LineChart, PALETTE, Panel, Rect, Series, Svg, escape, moving_average};
 
 fn write(path: &Path, text: &str) -> Result<(), String> {
-    std::fs::write(path, text).map_err(|e| format!("{}: {e}", path.display()))
+    crate::output::write_file(path, text.as_bytes())
 }
 
 /// A bar per state, labelled.

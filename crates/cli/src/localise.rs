@@ -219,8 +219,7 @@ fn train(a: TrainArgs) -> CmdResult {
     let model_path = a.out.join("model.json");
     model.save(&model_path).map_err(|e| e.to_string())?;
     let curves = a.out.join("curves.svg");
-    std::fs::write(&curves, curves_svg(&report))
-        .map_err(|e| format!("{}: {e}", curves.display()))?;
+    crate::output::write_file(&curves, curves_svg(&report).as_bytes())?;
     let best = report
         .epochs
         .get(report.best_epoch.saturating_sub(1))
@@ -244,11 +243,12 @@ fn train(a: TrainArgs) -> CmdResult {
         "epochs": report.epochs,
     });
     let report_path = a.out.join("train.json");
-    std::fs::write(
+    crate::output::write_file(
         &report_path,
-        serde_json::to_string_pretty(&json).unwrap_or_default(),
-    )
-    .map_err(|e| format!("{}: {e}", report_path.display()))?;
+        serde_json::to_string_pretty(&json)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
     let mut text = format!(
         "{} rows → train {} / validation {} / test {}; network {:?} ({} parameters)\n{} epochs in {:.0} s (stopped by {}), best epoch {}",
         data.len(),

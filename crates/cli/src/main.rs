@@ -10,6 +10,7 @@ mod dynamic;
 mod generate;
 mod gridworld;
 mod hl_svg;
+mod limits;
 #[cfg(feature = "localise")]
 mod localise;
 mod output;

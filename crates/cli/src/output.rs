@@ -1,6 +1,17 @@
 //! Printing a command's outcome: one JSON object with `--json`, a summary otherwise.
+//!
+//! Nothing here panics on a failing stream. A closed pipe (`hrlnav … | head -c1`) ends
+//! the command quietly with its own status, as `ripgrep` does: the reader chose to stop.
+//! Any other write error on stdout (a full disk, `> /dev/full`) is one line on stderr
+//! and exit status 1. Text from input files (maze and goal names) can hold control
+//! characters; the summary and error lines escape them so that a file cannot drive the
+//! terminal. JSON strings are escaped by the serializer.
+//!
+//! Exit status: 0 success, 1 an error (or a problem the report names), 2 a usage error
+//! found by the argument parser (clap's convention).
 
 use serde_json::{Value, json};
+use std::io::Write;
 
 /// What a command produced: its JSON report and a human summary, or an error.
 pub struct Report {
@@ -15,23 +26,111 @@ pub struct Report {
 /// An error that ends a command: printed as `error: …` on stderr.
 pub type CmdResult = Result<Report, String>;
 
+/// Exit status of a command that failed.
+pub const EXIT_ERROR: i32 = 1;
+
+/// `text` with every control character but newline and tab written as an escape
+/// (`\u{1b}`), so that names read from files print as inert text.
+pub fn escape_controls(text: &str, keep_newlines: bool) -> String {
+    let mut out = String::with_capacity(text.len());
+    for c in text.chars() {
+        let kept = c == '\t' || (keep_newlines && c == '\n');
+        if c.is_control() && !kept {
+            out.extend(c.escape_default());
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// Writes an output file atomically (`files::write`: a temporary file beside it, synced,
+/// renamed over it); the error names the file once.
+pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
+    files::write(path, bytes).map_err(|e| e.to_string())
+}
+
+/// Checks a command's outputs before its work starts, so that a missing directory is
+/// found in a second, not after a training: each file in `files` must be writable
+/// (`files::check_output`); each folder in `dirs` is created if missing and must take a
+/// file.
+pub fn check_outputs(
+    files: &[Option<&std::path::Path>],
+    dirs: &[Option<&std::path::Path>],
+) -> Result<(), String> {
+    for path in files.iter().flatten() {
+        files::check_output(path).map_err(|e| e.to_string())?;
+    }
+    for dir in dirs.iter().flatten() {
+        if !dir.is_dir() {
+            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        }
+        files::check_output(&dir.join("probe.svg")).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// Prints `error: {message}` on stderr as one line; a failing stderr is ignored (there
+/// is nowhere left to report it).
+pub fn print_error(message: &str) {
+    let line = format!("error: {}\n", escape_controls(message, false));
+    let _ = std::io::stderr().lock().write_all(line.as_bytes());
+}
+
+/// Writes `text` to stdout and flushes it.
+fn print_out(text: &str) -> std::io::Result<()> {
+    let mut out = std::io::stdout().lock();
+    out.write_all(text.as_bytes())?;
+    out.flush()
+}
+
+/// The status for a failed stdout write: quiet `status` for a closed pipe, else one
+/// line and [`EXIT_ERROR`].
+fn stdout_failed(e: &std::io::Error, status: i32) -> i32 {
+    if e.kind() == std::io::ErrorKind::BrokenPipe {
+        return status;
+    }
+    print_error(&format!("cannot write to standard output: {e}"));
+    EXIT_ERROR
+}
+
 /// Prints the outcome and returns the process exit status.
 pub fn finish(as_json: bool, result: CmdResult) -> i32 {
     match result {
         Ok(report) => {
-            if as_json {
-                println!("{}", report.json);
+            let text = if as_json {
+                format!("{}\n", report.json)
             } else {
-                print!("{}", report.text);
+                escape_controls(&report.text, true)
+            };
+            match print_out(&text) {
+                Ok(()) => report.status,
+                Err(e) => stdout_failed(&e, report.status),
             }
-            report.status
         }
         Err(message) => {
-            eprintln!("error: {message}");
+            print_error(&message);
             if as_json {
-                println!("{}", json!({ "ok": false, "error": message }));
+                let text = format!("{}\n", json!({ "ok": false, "error": message }));
+                if let Err(e) = print_out(&text) {
+                    stdout_failed(&e, EXIT_ERROR);
+                }
             }
-            1
+            EXIT_ERROR
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::escape_controls;
+
+    #[test]
+    fn control_characters_are_escaped_and_text_is_kept() {
+        assert_eq!(
+            escape_controls("maze \u{1b}[31mred\u{7}\r\nnext\tcol ü", true),
+            "maze \\u{1b}[31mred\\u{7}\\r\nnext\tcol ü"
+        );
+        assert_eq!(escape_controls("a\nb", false), "a\\nb");
     }
 }

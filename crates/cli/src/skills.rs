@@ -47,8 +47,8 @@ struct TrainOpts {
     /// Corridor maze (Fig. 3.5).
     #[arg(long, default_value = "mazes/corridor.json")]
     corridor: PathBuf,
-    /// Corridor training steps (64 ms each).
-    #[arg(long, default_value_t = 10_000_000)]
+    /// Corridor training steps (64 ms each). At most 10⁹.
+    #[arg(long, default_value_t = 10_000_000, value_parser = crate::limits::count_u64(1, crate::limits::STEPS))]
     steps: u64,
     /// α of Alg. 4 (learning rate of the table).
     #[arg(long, default_value_t = 0.2)]
@@ -65,27 +65,27 @@ struct TrainOpts {
     /// Independent corridor trainings (seeds S, S+1000, …, in parallel); the best on the
     /// validation convergence trials is kept. (Measured with 3 runs of 20 M steps: 48/48
     /// convergence, but the fine-tuned tables built on that corridor table failed 6.2 % of
-    /// the forward door trials; the default keeps the run that gives the best whole.)
-    #[arg(long, default_value_t = 1)]
+    /// the forward door trials; the default keeps the run that gives the best whole.) 1 to 64.
+    #[arg(long, default_value_t = 1, value_parser = crate::limits::count(1, crate::limits::RESTARTS))]
     corridor_restarts: usize,
     /// Validation checkpoints during corridor training (0: keep the final table).
     #[arg(long, default_value_t = 20)]
     checkpoints: u32,
-    /// Fine-tuning steps after Alg. 5 (0: the pure transform).
-    #[arg(long, default_value_t = 2_000_000)]
+    /// Fine-tuning steps after Alg. 5 (0: the pure transform). At most 10⁹.
+    #[arg(long, default_value_t = 2_000_000, value_parser = crate::limits::count_u64(0, crate::limits::STEPS))]
     finetune_steps: u64,
-    /// Independent fine-tuning restarts (run in parallel); the best on validation wins.
-    #[arg(long, default_value_t = 4)]
+    /// Independent fine-tuning restarts (run in parallel); the best on validation wins. 1 to 64.
+    #[arg(long, default_value_t = 4, value_parser = crate::limits::count(1, crate::limits::RESTARTS))]
     finetune_restarts: usize,
     /// Fine-tune the forward table at Front-Right/Front-Left doors: `off`, `door-rows`
     /// (states no corridor pose produces) or `all` (every state met there).
     #[arg(long, default_value = "door-rows")]
     finetune_forward: String,
-    /// Dead-end fine-tuning steps (phase 2, after the corner and door fine-tuning; 0: none).
-    #[arg(long, default_value_t = 8_000_000)]
+    /// Dead-end fine-tuning steps (phase 2, after the corner and door fine-tuning; 0: none). At most 10⁹.
+    #[arg(long, default_value_t = 8_000_000, value_parser = crate::limits::count_u64(0, crate::limits::STEPS))]
     deadend_steps: u64,
-    /// Independent dead-end fine-tuning restarts (in parallel); the best on validation wins.
-    #[arg(long, default_value_t = 4)]
+    /// Independent dead-end fine-tuning restarts (in parallel); the best on validation wins. 1 to 64.
+    #[arg(long, default_value_t = 4, value_parser = crate::limits::count(1, crate::limits::RESTARTS))]
     deadend_restarts: usize,
     /// α of the dead-end fine-tuning.
     #[arg(long, default_value_t = 0.2)]
@@ -93,8 +93,8 @@ struct TrainOpts {
     /// ε at the start of the dead-end fine-tuning (decaying to 0).
     #[arg(long, default_value_t = 0.3)]
     deadend_epsilon: f32,
-    /// Dead-end turnaround trials per maze at each validation checkpoint of phase 2.
-    #[arg(long, default_value_t = 30)]
+    /// Dead-end turnaround trials per maze at each validation checkpoint of phase 2. 1 to 10 000.
+    #[arg(long, default_value_t = 30, value_parser = crate::limits::count(1, crate::limits::LAPS))]
     deadend_validation_laps: usize,
     /// Mazes for the dead-end fine-tuning, comma-separated.
     #[arg(
@@ -105,8 +105,8 @@ struct TrainOpts {
     /// Independent whole trainings (seeds S, S+1000003, …, in parallel); the one that
     /// does best on fresh trials in the fine-tuning and dead-end mazes is kept (see
     /// README: 3 rescues seeds whose single run fails doors, but its score does not see
-    /// turning back at a blocked corridor).
-    #[arg(long, default_value_t = 1)]
+    /// turning back at a blocked corridor). 1 to 64.
+    #[arg(long, default_value_t = 1, value_parser = crate::limits::count(1, crate::limits::RESTARTS))]
     restarts: usize,
     /// Mazes for fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
@@ -147,15 +147,15 @@ struct EvalArgs {
     /// Corridor maze for the convergence trials.
     #[arg(long, default_value = "mazes/corridor.json")]
     corridor: PathBuf,
-    /// Trials per door action (and at least this many legs and dead-end turnarounds), per maze.
-    #[arg(long, default_value_t = 100)]
+    /// Trials per door action (and at least this many legs and dead-end turnarounds), per maze. 1 to 10 000.
+    #[arg(long, default_value_t = 100, value_parser = crate::limits::count(1, crate::limits::LAPS))]
     laps: usize,
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
     /// Instead of `--maze`, this many random valid mazes never tuned on (`maze::random`,
-    /// lattice pitch 3, 30 cm corridors); the figures are summed over them.
-    #[arg(long, default_value_t = 0)]
+    /// lattice pitch 3, 30 cm corridors); the figures are summed over them. At most 1000.
+    #[arg(long, default_value_t = 0, value_parser = crate::limits::count(0, crate::limits::MAZES))]
     random: usize,
     /// Size of the random mazes in lattice nodes, `W×H`.
     #[arg(long, default_value = "5x4")]
@@ -170,8 +170,8 @@ struct CompareArgs {
     /// Maze for the door trials.
     #[arg(long, default_value = "mazes/lowlevel.json")]
     maze: PathBuf,
-    /// Trials per door action.
-    #[arg(long, default_value_t = 100)]
+    /// Trials per door action. 1 to 10 000.
+    #[arg(long, default_value_t = 100, value_parser = crate::limits::count(1, crate::limits::LAPS))]
     laps: usize,
     /// Discount of Q-learning and SARSA.
     #[arg(long, default_value_t = 0.99)]
@@ -340,6 +340,7 @@ fn curve_svg(run: &CorridorRun) -> String {
 }
 
 fn train(a: TrainArgs) -> CmdResult {
+    crate::output::check_outputs(&[], &[Some(&a.out)])?;
     let bar = ProgressBar::new(a.opts.steps);
     bar.set_style(
         ProgressStyle::with_template(
@@ -359,13 +360,12 @@ fn train(a: TrainArgs) -> CmdResult {
             .map_err(|e| e.to_string())?;
     }
     let svg_path = a.out.join("curve.svg");
-    std::fs::write(&svg_path, curve_svg(&t.run))
-        .map_err(|e| format!("{}: {e}", svg_path.display()))?;
+    crate::output::write_file(&svg_path, curve_svg(&t.run).as_bytes())?;
     let mut report = t.report;
     report["out"] = json!(a.out.display().to_string());
     let report_path = a.out.join("report.json");
     let pretty = serde_json::to_string_pretty(&report).unwrap_or_default();
-    std::fs::write(&report_path, &pretty).map_err(|e| format!("{}: {e}", report_path.display()))?;
+    crate::output::write_file(&report_path, pretty.as_bytes())?;
     let text = format!(
         "trained in {:.1} s: reward table {} of {} states filled; ρ {:.2}; tables in {}\n",
         report["train_seconds"].as_f64().unwrap_or(0.0),
@@ -505,10 +505,7 @@ fn evaluate(
 /// `n` random valid mazes (`maze::random`, lattice pitch 3) of `size` = `W×H` lattice
 /// nodes, drawn from seeds that no training uses (`1 000 003 · seed + 7 919 · k`).
 fn random_mazes(n: usize, seed: u64, size: &str) -> Result<Vec<Maze>, String> {
-    let (w, h) = size
-        .split_once(['x', '×'])
-        .and_then(|(w, h)| Some((w.trim().parse::<i32>().ok()?, h.trim().parse::<i32>().ok()?)))
-        .ok_or_else(|| format!("--random-size {size}: expected W×H lattice nodes, e.g. 5x4"))?;
+    let (w, h) = maze::random::parse_nodes(size).map_err(|e| format!("--random-size {e}"))?;
     (0..n as u64)
         .map(|k| {
             let s = seed.wrapping_mul(1_000_003).wrapping_add(7_919 * k);

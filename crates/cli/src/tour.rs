@@ -36,8 +36,8 @@ pub struct Args {
     /// last goal of the maze.
     #[arg(long)]
     train_goal: Option<String>,
-    /// Training episodes (Alg. 6 line 1: 600).
-    #[arg(long, default_value_t = 600)]
+    /// Training episodes (Alg. 6 line 1: 600). At most 100 000.
+    #[arg(long, default_value_t = 600, value_parser = crate::limits::count(1, crate::limits::EPISODES))]
     episodes: usize,
     /// How each leg is planned.
     #[arg(long, value_enum, default_value_t = PlannerArg::Memorised)]
@@ -113,13 +113,14 @@ pub fn multi_goal_trainer(
         trainer
             .knowledge_table()
             .write_file(path, tabular::Format::Dense)
-            .map_err(|e| format!("{}: {e}", path.display()))?;
+            .map_err(|e| e.to_string())?;
     }
     Ok((trainer, Some(wall), false))
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
+    crate::output::check_outputs(&[args.q.as_deref(), args.svg.as_deref()], &[])?;
     let maze = load_maze(&args.maze)?;
     let world = World::new(&maze);
     let route: Vec<usize> = args

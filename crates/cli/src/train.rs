@@ -153,8 +153,8 @@ pub struct Args {
     /// The goal to learn (may be left out when the maze has one goal).
     #[arg(long)]
     goal: Option<String>,
-    /// Training episodes (thesis: 300 for maze 1, 500 for maze 2).
-    #[arg(long, default_value_t = 300)]
+    /// Training episodes (thesis: 300 for maze 1, 500 for maze 2). At most 100 000.
+    #[arg(long, default_value_t = 300, value_parser = crate::limits::count(1, crate::limits::EPISODES))]
     episodes: usize,
     /// Save the learned Q table here (tabular file format; the memorised paths, the
     /// experience graph and the blocked memory ride in its metadata).
@@ -176,6 +176,7 @@ pub fn train(trainer: &mut Trainer, ll: &mut dyn LowLevel, episodes: usize) -> R
 
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
+    crate::output::check_outputs(&[args.out.as_deref()], &[args.svg.as_deref()])?;
     let maze = load_maze(&args.maze)?;
     let goal = pick_goal(&maze, args.goal.as_deref())?;
     let world = World::new(&maze);
@@ -269,5 +270,5 @@ pub fn config_json(c: &HlConfig) -> Value {
 /// Saves a Q table in the tabular file format.
 pub fn save_table(q: &tabular::Table, path: &Path) -> Result<(), String> {
     q.write_file(path, tabular::Format::Dense)
-        .map_err(|e| format!("{}: {e}", path.display()))
+        .map_err(|e| e.to_string())
 }

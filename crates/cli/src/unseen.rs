@@ -19,8 +19,8 @@ use crate::train::{Common, low_level, oracle, train};
 #[derive(clap::Args)]
 pub struct Args {
     /// How many random mazes (their seeds are `--seed`, `--seed + 1`, …; a seed whose
-    /// draw is unusable is skipped for the next).
-    #[arg(long, default_value_t = 20)]
+    /// draw is unusable is skipped for the next). At most 1000.
+    #[arg(long, default_value_t = 20, value_parser = crate::limits::count(1, crate::limits::MAZES))]
     mazes: usize,
     /// Lattice nodes per maze, `WxH` (see `hrlnav generate`).
     #[arg(long, default_value = "5x4")]
@@ -28,8 +28,8 @@ pub struct Args {
     /// Cells from one lattice node to the next (see `hrlnav generate`).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(i32).range(3..=10))]
     pitch: i32,
-    /// Training episodes per door (at least 300 in all, the thesis's maze-1 count).
-    #[arg(long, default_value_t = 15)]
+    /// Training episodes per door (at least 300 in all, the thesis's maze-1 count). At most 10 000.
+    #[arg(long, default_value_t = 15, value_parser = crate::limits::count(1, 10_000))]
     episodes_per_door: usize,
     /// The learner's and the low level's flags, as for `hrlnav train` (each maze's
     /// seed replaces `--seed`).
@@ -39,18 +39,7 @@ pub struct Args {
 
 /// Runs `hrlnav unseen`.
 pub fn run(args: Args) -> CmdResult {
-    let (w, h) = args
-        .nodes
-        .split_once(['x', 'X'])
-        .and_then(|(w, h)| Some((w.trim().parse::<i32>().ok()?, h.trim().parse::<i32>().ok()?)))
-        .filter(|(w, h)| maze::random::NODES.contains(w) && maze::random::NODES.contains(h))
-        .ok_or_else(|| {
-            format!(
-                "--nodes {}: expected WxH, each in {:?}",
-                args.nodes,
-                maze::random::NODES
-            )
-        })?;
+    let (w, h) = maze::random::parse_nodes(&args.nodes).map_err(|e| format!("--nodes {e}"))?;
     let mut mazes = Vec::with_capacity(args.mazes);
     let mut seed = args.common.seed;
     while mazes.len() < args.mazes {

@@ -144,11 +144,27 @@ pub enum ConfigError {
         /// The field.
         name: &'static str,
     },
+    /// A count above its bound.
+    #[error("{name} must be at most {max}, got {value}")]
+    TooMany {
+        /// The field.
+        name: &'static str,
+        /// The bound.
+        max: usize,
+        /// The value given.
+        value: usize,
+    },
 }
 
+/// The most episodes of one experiment: 10⁶ (each keeps its statistics; §2.1.3 runs 500).
+pub const MAX_EPISODES: usize = 1_000_000;
+/// The most steps of one episode: 10⁶ (a 32×32 grid is crossed in about a thousand).
+pub const MAX_STEPS_PER_EPISODE: usize = 1_000_000;
+
 impl Config {
-    /// Checks the ranges: α ∈ (0, 1], γ ∈ [0, 1], ε ∈ [0, 1], at least one episode and
-    /// one step per episode, a finite initial Q value. The first field out of range is
+    /// Checks the ranges: α ∈ (0, 1], γ ∈ [0, 1], ε ∈ [0, 1], 1 ..= [`MAX_EPISODES`]
+    /// episodes and 1 ..= [`MAX_STEPS_PER_EPISODE`] steps per episode, a finite initial
+    /// Q value. The first field out of range is
     /// named in the error.
     pub fn check(&self) -> Result<(), ConfigError> {
         let unit = |name, value: f32, open_low: bool| {
@@ -172,6 +188,18 @@ impl Config {
             return Err(ConfigError::Zero {
                 name: "max_steps_per_episode",
             });
+        }
+        for (name, value, max) in [
+            ("episodes", self.episodes, MAX_EPISODES),
+            (
+                "max_steps_per_episode",
+                self.max_steps_per_episode,
+                MAX_STEPS_PER_EPISODE,
+            ),
+        ] {
+            if value > max {
+                return Err(ConfigError::TooMany { name, max, value });
+            }
         }
         if !self.initial_q.is_finite() {
             return Err(ConfigError::OutOfRange {

@@ -93,6 +93,9 @@ pub enum GridError {
     },
 }
 
+/// The largest grid file read: 1 MiB (a 32×32 grid is under 2 kB).
+pub const MAX_FILE_BYTES: u64 = files::MIB;
+
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct GridFile {
@@ -131,10 +134,11 @@ impl Grid {
     /// Reads and parses a grid file.
     pub fn load(path: impl AsRef<std::path::Path>) -> Result<Grid, GridError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path).map_err(|e| GridError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let text =
+            files::read_string(path, MAX_FILE_BYTES, "a grid file").map_err(|e| GridError::Io {
+                path: path.display().to_string(),
+                message: e.reason(),
+            })?;
         Grid::from_json(&path.display().to_string(), &text)
     }
 
@@ -190,6 +194,11 @@ impl Grid {
         let Some((gc, gr)) = goal else {
             return Err(invalid("no goal: exactly one cell must be 'G'".into()));
         };
+        if !cells.contains(&Cell::Free) {
+            return Err(invalid(
+                "no free cell besides the goal: an episode needs a start".into(),
+            ));
+        }
         let grid = Grid {
             name: name.to_owned(),
             rows: rows.len(),

@@ -56,10 +56,24 @@ fn grid_json_is_checked() {
         r##"{"name": "x", "rows": [".#", "#G"]}"##,
         "free cell (col 0, row 0)",
     );
+    check(
+        r###"{"name": "x", "rows": ["##", "#G"]}"###,
+        "g.json: no free cell besides the goal",
+    );
     let ok = Grid::from_json("g.json", r#"{"name": "x", "rows": ["..", ".G"]}"#);
     assert_eq!(
         ok.map(|g| (g.name().to_owned(), g.goal())),
         Ok(("x".to_owned(), 3))
+    );
+}
+
+#[cfg(unix)]
+#[test]
+fn grid_files_that_are_not_regular_files_are_refused() {
+    let err = Grid::load("/dev/zero").expect_err("a device").to_string();
+    assert!(
+        err.contains("/dev/zero") && err.contains("character device"),
+        "{err}"
     );
 }
 
@@ -473,6 +487,20 @@ fn configs_out_of_range_are_refused_naming_the_field() {
     }
     let d = Config::default();
     check(d, None);
+    check(
+        Config {
+            episodes: usize::MAX,
+            ..d
+        },
+        Some("episodes must be at most 1000000, got 18446744073709551615"),
+    );
+    check(
+        Config {
+            max_steps_per_episode: 1_000_001,
+            ..d
+        },
+        Some("max_steps_per_episode must be at most 1000000"),
+    );
     check(
         Config {
             alpha: 1.0,

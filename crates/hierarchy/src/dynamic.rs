@@ -229,36 +229,27 @@ impl BlockedMemory {
         Ok(memory)
     }
 
-    /// Loads a memory file; a missing file is an empty memory.
+    /// Loads a memory file (a regular file of at most [`MAX_MEMORY_BYTES`]); a missing
+    /// file is an empty memory.
     pub fn load(world: &World, path: &Path) -> Result<BlockedMemory, HierError> {
-        match std::fs::read_to_string(path) {
-            Ok(text) => BlockedMemory::from_json(world, &path.display().to_string(), &text),
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(BlockedMemory::default()),
-            Err(e) => Err(HierError::Io {
-                path: path.display().to_string(),
-                source: e,
-            }),
+        if std::fs::symlink_metadata(path).is_err_and(|e| e.kind() == std::io::ErrorKind::NotFound)
+        {
+            return Ok(BlockedMemory::default());
         }
+        let text = files::read_string(path, MAX_MEMORY_BYTES, "a blocked-door memory file")?;
+        BlockedMemory::from_json(world, &path.display().to_string(), &text)
     }
 
-    /// Writes the memory file atomically (a temporary file beside it, then a rename).
+    /// Writes the memory file atomically ([`files::write`]).
     pub fn save(&self, world: &World, path: &Path) -> Result<(), HierError> {
-        write_atomic(path, &self.to_json(world))
+        files::write(path, self.to_json(world).as_bytes())?;
+        Ok(())
     }
 }
 
-/// Writes `text` to `path` through a temporary file and a rename.
-pub fn write_atomic(path: &Path, text: &str) -> Result<(), HierError> {
-    let io = |e: std::io::Error| HierError::Io {
-        path: path.display().to_string(),
-        source: e,
-    };
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = std::path::PathBuf::from(tmp);
-    std::fs::write(&tmp, text).map_err(io)?;
-    std::fs::rename(&tmp, path).map_err(io)
-}
+/// The largest blocked-door memory file read: 4 MiB (an entry is about 100 bytes, and a
+/// maze has at most a few thousand doors).
+pub const MAX_MEMORY_BYTES: u64 = 4 * files::MIB;
 
 /// Settings of [`run_dynamic`].
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -37,7 +37,7 @@ pub use oracle::{ORACLE_CAP_S, Oracle};
 pub use sim_ll::SimLowLevel;
 pub use topo::{TopoConfig, TopologicalLowLevel};
 pub use tour::{LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};
-pub use train::{EpisodeStats, GreedyRun, HlConfig, StepInfo, Trainer, greedy_run};
+pub use train::{EpisodeStats, GreedyRun, HlConfig, MAX_EPISODES, StepInfo, Trainer, greedy_run};
 pub use world::{HlAction, HlState, LOST_SLOWEST_M_PER_S, StateKind, Transition, World};
 
 use maze::{Cell, Heading};
@@ -111,6 +111,12 @@ pub enum HierError {
         /// The cause.
         source: std::io::Error,
     },
+    /// A configuration field out of range ([`HlConfig::check`]).
+    #[error(transparent)]
+    Config(#[from] bounds::RangeError),
+    /// A file that could not be read or written (the error names it).
+    #[error(transparent)]
+    File(#[from] files::FileError),
     /// A saved high level that does not fit.
     #[error("high-level table: {0}")]
     Knowledge(String),

@@ -588,6 +588,88 @@ fn knowledge_table_round_trips() {
 }
 
 #[test]
+fn a_knowledge_table_for_another_goal_is_refused_naming_both() {
+    let t = city_trainer(2);
+    let trained_for = t.world().maze().goals[t.goal()].name.clone();
+    let other = (0..t.world().maze().goals.len())
+        .find(|&g| g != t.goal())
+        .expect("city has several goals");
+    let starts = t.world().start_states().to_vec();
+    let mut t2 =
+        Trainer::new(t.world().clone(), other, starts, HlConfig::default(), 1).expect("trainer");
+    let err = t2
+        .load_knowledge(t.knowledge_table())
+        .expect_err("another goal")
+        .to_string();
+    let asked = &t.world().maze().goals[other].name;
+    assert!(
+        err.contains(&format!("trained for goal {trained_for:?}, not {asked:?}")),
+        "{err}"
+    );
+}
+
+#[test]
+fn hyper_parameters_out_of_range_are_refused_naming_the_field() {
+    #[track_caller]
+    fn check(cfg: HlConfig, expect: &str) {
+        let m = maze_file("city.json");
+        let w = World::new(&m);
+        let starts = w.start_states().to_vec();
+        match Trainer::new(w, 0, starts, cfg, 1) {
+            Err(e) => assert_eq!(e.to_string(), expect),
+            Ok(_) => panic!("accepted; expected {expect:?}"),
+        }
+    }
+    let d = HlConfig::default();
+    check(
+        HlConfig {
+            alpha: f32::NAN,
+            ..d
+        },
+        "alpha must be in (0, 1], got NaN",
+    );
+    check(
+        HlConfig { alpha: 0.0, ..d },
+        "alpha must be in (0, 1], got 0",
+    );
+    check(
+        HlConfig { gamma: 2.0, ..d },
+        "gamma must be in [0, 1], got 2",
+    );
+    check(
+        HlConfig { epsilon: -1.0, ..d },
+        "epsilon must be in [0, 1], got -1",
+    );
+    check(
+        HlConfig {
+            q_init: f32::INFINITY,
+            ..d
+        },
+        "q_init must be in [-1000000, 1000000], got inf",
+    );
+    check(
+        HlConfig {
+            max_decisions: usize::MAX,
+            ..d
+        },
+        &format!("max_decisions must be in 1 ..= 100000, got {}", usize::MAX),
+    );
+}
+
+#[test]
+fn a_memory_file_that_is_not_a_regular_file_is_refused() {
+    let m = maze_file("city.json");
+    let w = World::new(&m);
+    let err = BlockedMemory::load(&w, std::path::Path::new("/dev/zero"))
+        .expect_err("a device")
+        .to_string();
+    assert!(
+        err.contains("/dev/zero") && err.contains("character device"),
+        "{err}"
+    );
+}
+
+#[test]
 fn path_memory_keeps_the_faster_path() {
     let m = maze_file("city.json");
     let w = World::new(&m);

@@ -94,7 +94,35 @@ impl Default for HlConfig {
     }
 }
 
+/// The most training episodes a command runs: 100 000 (each keeps its statistics, some
+/// hundred bytes, and the thesis trains 300–600).
+pub const MAX_EPISODES: usize = 100_000;
+
+/// The largest magnitude of a reward or initial Q value: far above Eq. 4.1's +100 and
+/// −500 per hour, small enough that sums over 10⁵ episodes stay exact to a unit in `f32`.
+pub const MAX_VALUE: f32 = 1e6;
+
 impl HlConfig {
+    /// Checks every field's range before training: α ∈ (0, 1], γ, ε and the blocked ε
+    /// ∈ [0, 1], rewards and the initial Q value finite and within ±[`MAX_VALUE`], caps
+    /// positive (at most a simulated day), 1 ..= 100 000 decisions per episode and at
+    /// most 10 000 block replays. The error names the field, its range and the value.
+    pub fn check(&self) -> Result<(), bounds::RangeError> {
+        const DAY_S: f32 = 86_400.0;
+        bounds::rate("alpha", self.alpha)?;
+        bounds::unit("gamma", self.gamma)?;
+        bounds::unit("epsilon", self.epsilon)?;
+        bounds::unit("blocked_epsilon", self.blocked_epsilon)?;
+        bounds::finite("goal_reward", self.goal_reward, MAX_VALUE)?;
+        bounds::within("time_penalty", self.time_penalty, 0.0, MAX_VALUE)?;
+        bounds::finite("q_init", self.q_init, MAX_VALUE)?;
+        bounds::above("episode_cap_s", self.episode_cap_s, 0.0, DAY_S)?;
+        bounds::above("leg_cap_s", self.leg_cap_s, 0.0, DAY_S)?;
+        bounds::count("max_decisions", self.max_decisions as u64, 1, 100_000)?;
+        bounds::count("block_replays", self.block_replays as u64, 0, 10_000)?;
+        Ok(())
+    }
+
     /// Eq. 4.1: the reward of a decision that took `t` simulated seconds.
     pub fn reward(&self, t: f32, at_goal: bool) -> f32 {
         let penalty = -self.time_penalty * t / 3600.0;
@@ -187,6 +215,7 @@ impl Trainer {
         cfg: HlConfig,
         seed: u64,
     ) -> Result<Trainer, HierError> {
+        cfg.check()?;
         if world.goal_states(goal).is_none() {
             return Err(HierError::NoGoal {
                 index: goal,
@@ -525,6 +554,21 @@ impl Trainer {
         }
         if table.meta_value("hl.maze") != Some(self.world.maze().name.as_str()) {
             return Err(bad("the table was learned on another maze"));
+        }
+        let goal = self
+            .world
+            .maze()
+            .goals
+            .get(self.goal)
+            .map_or("", |g| g.name.as_str());
+        match table.meta_value("hl.goal") {
+            Some(found) if found == goal => {}
+            found => {
+                return Err(HierError::Knowledge(format!(
+                    "the table was trained for goal {:?}, not {goal:?}",
+                    found.unwrap_or("")
+                )));
+            }
         }
         let n = self.world.len();
         let num = |x: &str| {

@@ -69,10 +69,7 @@ impl Arena {
     /// Loads an arena file.
     pub fn load(path: &Path) -> crate::Result<Arena> {
         let name = path.display().to_string();
-        let text = std::fs::read(path).map_err(|source| crate::Error::Io {
-            path: name.clone(),
-            source,
-        })?;
+        let text = files::read(path, 4 * files::MIB, "an arena file")?;
         Arena::from_json(&name, &text)
     }
 

@@ -19,6 +19,10 @@ use crate::INPUTS;
 /// Readings of one row, in [`sim::KHEPERA_SENSOR_ANGLES`] order.
 pub type Readings = [f32; INPUTS];
 
+/// The largest data set file read: 256 MiB (a row is about 200 bytes, so over a million
+/// rows; the default collection is far smaller).
+pub const MAX_FILE_BYTES: u64 = 256 * files::MIB;
+
 /// The column names of the CSV file, in order.
 pub const COLUMNS: [&str; INPUTS + 3] = [
     "ir0", "ir1", "ir2", "ir3", "ir4", "ir5", "ir6", "ir7", "us0", "us1", "us2", "us3", "us4", "x",
@@ -105,19 +109,13 @@ impl Dataset {
 
     /// Writes the CSV file.
     pub fn save(&self, path: &Path) -> crate::Result<()> {
-        std::fs::write(path, self.to_csv()).map_err(|source| crate::Error::Io {
-            path: path.display().to_string(),
-            source,
-        })
+        Ok(files::write(path, self.to_csv().as_bytes())?)
     }
 
-    /// Reads a CSV file.
+    /// Reads a CSV file (a regular file of at most [`MAX_FILE_BYTES`]).
     pub fn load(path: &Path) -> crate::Result<Dataset> {
         let name = path.display().to_string();
-        let text = std::fs::read(path).map_err(|source| crate::Error::Io {
-            path: name.clone(),
-            source,
-        })?;
+        let text = files::read(path, MAX_FILE_BYTES, "a data set")?;
         Dataset::from_csv(&name, &text)
     }
 

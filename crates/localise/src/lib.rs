@@ -50,6 +50,10 @@ pub enum Error {
         /// The system's reason.
         source: std::io::Error,
     },
+    /// A file that is not a regular file, over its size limit, or could not be read
+    /// or written (the error names it).
+    #[error(transparent)]
+    File(#[from] files::FileError),
     /// A CSV data file is malformed.
     #[error("{path}, line {line}: {message}")]
     Csv {

@@ -22,6 +22,10 @@ use crate::data::{Dataset, Scaler, Split};
 use crate::target::{Encoding, pose_error};
 use crate::{INPUTS, OUTPUTS};
 
+/// The largest model file read: 64 MiB (the §B.2 network's weights as JSON are well
+/// under a megabyte).
+pub const MAX_FILE_BYTES: u64 = 64 * files::MIB;
+
 /// The hidden layer sizes of §B.2.
 pub const HIDDEN: [usize; 8] = [250, 220, 200, 180, 160, 140, 120, 100];
 
@@ -404,19 +408,13 @@ impl Model {
 
     /// Writes the model file.
     pub fn save(&self, path: &Path) -> crate::Result<()> {
-        std::fs::write(path, self.to_json()).map_err(|source| crate::Error::Io {
-            path: path.display().to_string(),
-            source,
-        })
+        Ok(files::write(path, self.to_json().as_bytes())?)
     }
 
-    /// Reads and checks a model file.
+    /// Reads and checks a model file (a regular file of at most [`MAX_FILE_BYTES`]).
     pub fn load(path: &Path) -> crate::Result<Model> {
         let name = path.display().to_string();
-        let text = std::fs::read(path).map_err(|source| crate::Error::Io {
-            path: name.clone(),
-            source,
-        })?;
+        let text = files::read(path, MAX_FILE_BYTES, "a model file")?;
         Model::from_json(&name, &text)
     }
 

@@ -84,6 +84,15 @@ pub struct MazeError {
 }
 
 impl MazeError {
+    /// A file that could not be read (missing, not a regular file, over the size limit).
+    pub(crate) fn read(file: &str, e: files::FileError) -> MazeError {
+        let rule = match e {
+            files::FileError::TooLarge { .. } => Rule::InputSize,
+            _ => Rule::Read,
+        };
+        MazeError::new(file, rule, None, e.reason())
+    }
+
     pub(crate) fn new(file: &str, rule: Rule, cell: Option<Cell>, message: String) -> MazeError {
         MazeError {
             file: file.to_string(),

@@ -10,6 +10,12 @@ use crate::{Heading, MazeError, Rule};
 /// The default `cell_size_m`: the thesis' 30 cm corridor width (§3.1.2).
 pub const DEFAULT_CELL_SIZE_M: f32 = 0.30;
 
+/// The smallest `cell_size_m`: 1 mm. Any smaller and a cell is finer than anything the
+/// simulator resolves (and 1e-40 would even round to 0 in `f32`).
+pub const MIN_CELL_SIZE_M: f64 = 0.001;
+/// The largest `cell_size_m`: 10 m.
+pub const MAX_CELL_SIZE_M: f64 = 10.0;
+
 /// Inputs longer than this many bytes are refused before parsing.
 pub const MAX_INPUT_BYTES: usize = 4 * 1024 * 1024;
 
@@ -52,8 +58,9 @@ impl<'de> Deserialize<'de> for GoalMap {
             }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<GoalMap, A::Error> {
                 let mut goals: Vec<(String, [i64; 2])> = Vec::new();
+                let mut seen = std::collections::HashSet::new();
                 while let Some((name, cell)) = map.next_entry::<String, [i64; 2]>()? {
-                    if goals.iter().any(|(n, _)| *n == name) {
+                    if !seen.insert(name.clone()) {
                         return Err(de::Error::custom(format!("goal `{name}` is listed twice")));
                     }
                     goals.push((name, cell));
@@ -91,10 +98,10 @@ pub(crate) fn parse(file: &str, text: &[u8]) -> Result<Parts, MazeError> {
     let raw: MazeFile = serde_json::from_slice(text).map_err(|e| json(e.to_string()))?;
     let cell_size = match raw.cell_size_m {
         None => DEFAULT_CELL_SIZE_M,
-        Some(s) if s.is_finite() && s > 0.0 && s <= 10.0 => s as f32,
+        Some(s) if (MIN_CELL_SIZE_M..=MAX_CELL_SIZE_M).contains(&s) => s as f32,
         Some(s) => {
             return Err(json(format!(
-                "cell_size_m is {s}; it must be in (0, 10] metres"
+                "cell_size_m is {s}; it must be in [{MIN_CELL_SIZE_M}, {MAX_CELL_SIZE_M}] metres"
             )));
         }
     };

@@ -120,14 +120,9 @@ impl Maze {
     /// Reads, parses and validates a maze file. Files over
     /// [`crate::MAX_INPUT_BYTES`] are refused without being read whole.
     pub fn load(path: &Path) -> Result<Maze, MazeError> {
-        use std::io::Read;
         let source = path.display().to_string();
-        let read = |e: std::io::Error| MazeError::new(&source, Rule::Read, None, e.to_string());
-        let f = std::fs::File::open(path).map_err(read)?;
-        let mut bytes = Vec::new();
-        f.take(file::MAX_INPUT_BYTES as u64 + 1)
-            .read_to_end(&mut bytes)
-            .map_err(read)?;
+        let bytes = files::read(path, file::MAX_INPUT_BYTES as u64, "a maze file")
+            .map_err(|e| MazeError::read(&source, e))?;
         Maze::from_json(&source, &bytes)
     }
 
@@ -580,6 +575,10 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
         }
         Ok(cell)
     };
+    // Per-cell indices keep the placement checks linear in the file (a hostile file can
+    // list hundreds of thousands of entries).
+    let mut goal_at: Vec<Option<usize>> = vec![None; grid.open.len()];
+    let mut start_at: Vec<Option<usize>> = vec![None; grid.open.len()];
     let mut goals: Vec<Goal> = Vec::with_capacity(p.goals.len());
     for (name, xy) in &p.goals {
         if !valid_goal_name(name) {
@@ -590,13 +589,15 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
             );
         }
         let cell = place(&format!("goal `{name}`"), *xy)?;
-        if let Some(g) = goals.iter().find(|g| g.cell == cell) {
+        let at = grid.index(cell).expect("placed cells are in the grid");
+        if let Some(g) = goal_at[at] {
             return err(
                 Rule::Placement,
                 Some(cell),
-                format!("goals `{}` and `{name}` are both at {cell}", g.name),
+                format!("goals `{}` and `{name}` are both at {cell}", goals[g].name),
             );
         }
+        goal_at[at] = Some(goals.len());
         goals.push(Goal {
             name: name.clone(),
             cell,
@@ -614,6 +615,8 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
                 ),
             );
         }
+        let at = grid.index(cell).expect("placed cells are in the grid");
+        start_at[at].get_or_insert(i);
         starts.push(Start {
             cell,
             heading: *heading,
@@ -623,30 +626,29 @@ pub(crate) fn validate(source: &str, p: Parts) -> Result<Maze, MazeError> {
     let mut blocked_mask = vec![false; grid.open.len()];
     for xy in &p.blocked {
         let cell = place("blocked cell", *xy)?;
-        if let Some(g) = goals.iter().find(|g| g.cell == cell) {
+        let at = grid.index(cell).expect("placed cells are in the grid");
+        if let Some(g) = goal_at[at] {
             return err(
                 Rule::Placement,
                 Some(cell),
-                format!("blocked cell {cell} is on goal `{}`", g.name),
+                format!("blocked cell {cell} is on goal `{}`", goals[g].name),
             );
         }
-        if let Some(i) = starts.iter().position(|s| s.cell == cell) {
+        if let Some(i) = start_at[at] {
             return err(
                 Rule::Placement,
                 Some(cell),
                 format!("blocked cell {cell} is on start {i}"),
             );
         }
-        if blocked.contains(&cell) {
+        if blocked_mask[at] {
             return err(
                 Rule::Placement,
                 Some(cell),
                 format!("blocked cell {cell} is listed twice"),
             );
         }
-        if let Some(i) = grid.index(cell) {
-            blocked_mask[i] = true;
-        }
+        blocked_mask[at] = true;
         blocked.push(cell);
     }
 

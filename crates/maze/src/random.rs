@@ -19,6 +19,25 @@ use crate::{Cell, CellClass, Goal, Heading, Maze, Start};
 /// fit in [`crate::MAX_SIDE`] cells (3 cells per node).
 pub const NODES: std::ops::RangeInclusive<i32> = 2..=crate::MAX_SIDE as i32 / 3;
 
+/// Parses a lattice size `WxH` (also `W×H`, `WXH`) with each side in [`NODES`] and not
+/// 2×2 — a 2×2 lattice has no node with three neighbours, hence no T-junction, and no
+/// seed gives a maze. The one parser of every command's size flag.
+pub fn parse_nodes(s: &str) -> Result<(i32, i32), String> {
+    let bad = || {
+        format!(
+            "{s:?}: expected WxH lattice nodes, each in {}..={}, not 2x2",
+            NODES.start(),
+            NODES.end()
+        )
+    };
+    let (w, h) = s.split_once(['x', 'X', '×']).ok_or_else(bad)?;
+    let side = |t: &str| t.trim().parse::<i32>().ok().filter(|n| NODES.contains(n));
+    match (side(w), side(h)) {
+        (Some(w), Some(h)) if (w, h) != (2, 2) => Ok((w, h)),
+        _ => Err(bad()),
+    }
+}
+
 /// Lattice pitches [`generate_with`] accepts (cells from one node to the next).
 pub const PITCHES: std::ops::RangeInclusive<i32> = 3..=10;
 

@@ -61,6 +61,13 @@ fn rule_1_json() {
         "cell_size_m is -1",
     );
     check_json(&file(&["#..#"], ", \"cell_size_m\": 0"), "rule 1");
+    // 1e-40 is positive in f64 but 0 in f32: refused, like anything under 1 mm.
+    check_json(
+        &file(&["#..#"], ", \"cell_size_m\": 1e-40"),
+        "cell_size_m is 0.0000000000000000000000000000000000000001; it must be in [0.001, 10] metres",
+    );
+    check_json(&file(&["#..#"], ", \"cell_size_m\": 0.0009"), "rule 1");
+    check_json(&file(&["#..#"], ", \"cell_size_m\": 10.5"), "rule 1");
     check_json(
         &file(
             &["#...#"],
@@ -676,6 +683,66 @@ fn invariants(m: &Maze) {
     }
 }
 
+#[test]
+fn duplicate_goal_names_are_found_in_linear_time() {
+    // 200 000 distinct names, then the first again: a pairwise check makes 2·10¹⁰
+    // comparisons (minutes); a hash set takes milliseconds.
+    let mut goals: Vec<String> = (0..200_000).map(|i| format!("\"g{i}\": [1, 0]")).collect();
+    goals.push("\"g0\": [1, 0]".into());
+    let text = file(
+        &["#...#"],
+        &format!(", \"goals\": {{{}}}", goals.join(", ")),
+    );
+    let t0 = std::time::Instant::now();
+    check_json(&text, "goal `g0` is listed twice");
+    let took = t0.elapsed();
+    assert!(took.as_secs_f32() < 5.0, "took {took:?}");
+}
+
+#[test]
+fn lattice_sizes_parse_one_way() {
+    #[track_caller]
+    fn check(s: &str, expect: Result<(i32, i32), ()>) {
+        assert_eq!(random::parse_nodes(s).map_err(|_| ()), expect, "{s}");
+    }
+    check("5x4", Ok((5, 4)));
+    check("5X4", Ok((5, 4)));
+    check("5×4", Ok((5, 4)));
+    check(" 2 x 3 ", Ok((2, 3)));
+    check("10x33", Ok((10, 33)));
+    check("2x2", Err(()));
+    check("1x5", Err(()));
+    check(&format!("{}x5", random::NODES.end() + 1), Err(()));
+    check("5", Err(()));
+    check("5x", Err(()));
+    check("axb", Err(()));
+    // Every accepted size gives a maze within the seeds `generate_from` tries.
+    for (w, h) in [(2, 3), (3, 2), (2, 10), (10, 2), (3, 3)] {
+        assert!(random::generate_from(1, w, h, 3).is_some(), "{w}x{h}");
+    }
+    assert!(random::generate_from(1, 2, 2, 3).is_none());
+}
+
+#[cfg(unix)]
+#[test]
+fn maze_files_must_be_regular_files() {
+    let err = Maze::load(std::path::Path::new("/dev/zero")).expect_err("a device");
+    assert_eq!(err.rule, Rule::Read);
+    assert!(
+        err.to_string()
+            .starts_with("/dev/zero: cannot read file: not a regular file (a character device)"),
+        "{err}"
+    );
+    let dir = std::env::temp_dir().join(format!("maze-big-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("dir");
+    let big = dir.join("big.json");
+    std::fs::write(&big, vec![b' '; MAX_INPUT_BYTES + 1]).expect("write");
+    let err = Maze::load(&big).expect_err("too large");
+    assert_eq!(err.rule, Rule::InputSize);
+    assert!(err.to_string().contains("limit for a maze file"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[cfg(not(target_arch = "wasm32"))]
 mod props {
     use super::*;
@@ -690,6 +757,34 @@ mod props {
         #[test]
         fn random_text_never_panics(s in "[{}\\[\\]\",:. #a-z0-9\\-]{0,200}") {
             let _ = Maze::from_json("r.json", s.as_bytes());
+        }
+
+        /// A shipped maze with a few bytes changed, inserted or removed: either a clean
+        /// error naming the file, or a maze whose file form loads back to the same maze.
+        #[test]
+        fn mutated_maze_files_refuse_or_round_trip(
+            which in 0..SHIPPED.len(),
+            edits in proptest::collection::vec((any::<u16>(), any::<u8>(), 0u8..3), 1..6),
+        ) {
+            let mut bytes = SHIPPED[which].1.as_bytes().to_vec();
+            for (at, byte, kind) in edits {
+                let i = at as usize % (bytes.len() + 1);
+                match kind {
+                    0 if i < bytes.len() => bytes[i] = byte,
+                    1 => bytes.insert(i, byte),
+                    _ if i < bytes.len() => { bytes.remove(i); }
+                    _ => {}
+                }
+            }
+            match Maze::from_json("m.json", &bytes) {
+                Err(e) => prop_assert!(e.to_string().starts_with("m.json: "), "{e}"),
+                Ok(m) => {
+                    let again = Maze::from_json("again.json", m.to_json().as_bytes());
+                    prop_assert!(again.is_ok(), "{:?}", again.err());
+                    let again = again.expect("checked");
+                    prop_assert_eq!(again.to_json(), m.to_json());
+                }
+            }
         }
 
         #[test]

@@ -129,6 +129,45 @@ impl Default for CorridorConfig {
     }
 }
 
+/// The most control steps one learning run takes: 10⁹ (about a day of CPU; `make
+/// tables` uses 10⁷).
+pub const MAX_STEPS: u64 = 1_000_000_000;
+
+impl CorridorConfig {
+    /// Checks every field's range before learning: α, β ∈ (0, 1], ε and γ ∈ [0, 1],
+    /// 1 ..= [`MAX_STEPS`] steps, positive centre tolerances and start offset, a finite
+    /// collision reward within ±10⁶, at most 10⁶ hold and episode steps and curve points,
+    /// at most 1000 checkpoints. The error names the field, its range and the value.
+    pub fn check(&self) -> Result<(), bounds::RangeError> {
+        bounds::count("steps", self.steps, 1, MAX_STEPS)?;
+        bounds::rate("alpha", self.alpha)?;
+        bounds::rate("beta", self.beta)?;
+        bounds::unit("epsilon", self.epsilon)?;
+        if let Learner::Q { gamma } | Learner::Sarsa { gamma } = self.learner {
+            bounds::unit("gamma", gamma)?;
+        }
+        bounds::above("centre_offset_m", self.centre_offset_m, 0.0, 1.0)?;
+        bounds::above(
+            "centre_heading",
+            self.centre_heading,
+            0.0,
+            std::f32::consts::PI,
+        )?;
+        bounds::count("hold_steps", self.hold_steps.into(), 0, 1_000_000)?;
+        bounds::count(
+            "max_episode_steps",
+            self.max_episode_steps.into(),
+            1,
+            1_000_000,
+        )?;
+        bounds::within("start_max_offset_m", self.start_max_offset_m, 0.0, 1.0)?;
+        bounds::count("curve_points", self.curve_points as u64, 0, 1_000_000)?;
+        bounds::finite("collision_reward", self.collision_reward, 1e6)?;
+        bounds::count("checkpoints", self.checkpoints.into(), 0, 1000)?;
+        Ok(())
+    }
+}
+
 /// One point of the learning curve: averages over the steps since the previous point.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CurvePoint {

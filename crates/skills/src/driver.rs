@@ -123,21 +123,16 @@ impl Skills {
     }
 
     /// Loads `forward.table`, `left.table`, `right.table` and `turnaround.table` from
-    /// `dir`.
+    /// `dir`. Each must be 46 656 × 9 and, if its `name` metadata names a skill, hold
+    /// that skill (so swapped files are refused).
     pub fn load(dir: &Path) -> Result<Skills, SkillsError> {
-        let read = |name: &str| -> Result<Table, SkillsError> {
+        let read = |name: &'static str| -> Result<Table, SkillsError> {
             let path = dir.join(format!("{name}.table"));
             let t = Table::read_file(&path).map_err(|source| SkillsError::Table {
                 path: path.display().to_string(),
                 source,
             })?;
-            if t.states() != STATES || t.actions() != ACTIONS {
-                return Err(SkillsError::Dimensions {
-                    path: path.display().to_string(),
-                    states: t.states(),
-                    actions: t.actions(),
-                });
-            }
+            check_skill_table(&t, &path.display().to_string(), name)?;
             Ok(t)
         };
         Ok(Skills {
@@ -156,18 +151,12 @@ impl Skills {
         right: &[u8],
         turnaround: &[u8],
     ) -> Result<Skills, SkillsError> {
-        let read = |name: &str, b: &[u8]| -> Result<Table, SkillsError> {
+        let read = |name: &'static str, b: &[u8]| -> Result<Table, SkillsError> {
             let t = Table::from_bytes(b).map_err(|source| SkillsError::Table {
                 path: name.to_string(),
-                source,
+                source: source.in_file(Path::new(name)),
             })?;
-            if t.states() != STATES || t.actions() != ACTIONS {
-                return Err(SkillsError::Dimensions {
-                    path: name.to_string(),
-                    states: t.states(),
-                    actions: t.actions(),
-                });
-            }
+            check_skill_table(&t, name, name)?;
             Ok(t)
         };
         Ok(Skills {
@@ -193,6 +182,20 @@ impl Skills {
                 },
             )
         })?;
+        // All four are checked before any is written, so that a refused table does not
+        // leave a directory of mixed old and new tables.
+        for s in Skill::ALL {
+            let path = dir.join(format!("{}.table", s.name()));
+            if let Some((state, action, value)) = self.table(s).first_non_finite() {
+                let e = tabular::TableError::NotFinite {
+                    state,
+                    action,
+                    value,
+                };
+                return Err(err(&path, e.in_file(&path)));
+            }
+            files::check_output(&path).map_err(|e| err(&path, e.into()))?;
+        }
         for s in Skill::ALL {
             let path = dir.join(format!("{}.table", s.name()));
             self.table(s)
@@ -200,6 +203,26 @@ impl Skills {
                 .map_err(|e| err(&path, e))?;
         }
         Ok(())
+    }
+}
+
+/// A loaded low-level table is 46 656 × 9 and holds the skill `name` (when its `name`
+/// metadata says which).
+fn check_skill_table(t: &Table, path: &str, name: &'static str) -> Result<(), SkillsError> {
+    if t.states() != STATES || t.actions() != ACTIONS {
+        return Err(SkillsError::Dimensions {
+            path: path.to_string(),
+            states: t.states(),
+            actions: t.actions(),
+        });
+    }
+    match t.meta_value("name") {
+        Some(found) if found != name => Err(SkillsError::WrongSkill {
+            path: path.to_string(),
+            expected: name,
+            found: found.to_string(),
+        }),
+        _ => Ok(()),
     }
 }
 

@@ -64,14 +64,28 @@ pub enum SkillsError {
         /// The action.
         action: &'static str,
     },
-    /// A table file could not be read or written.
-    #[error("table {path}: {source}")]
+    /// A table file could not be read or written (the table error names the file).
+    #[error("{source}")]
     Table {
         /// The file.
         path: String,
         /// What went wrong.
         source: tabular::TableError,
     },
+    /// A table file holds another skill than the one it is loaded as (its `name`
+    /// metadata), e.g. two files swapped.
+    #[error("table {path} holds the {found:?} skill, not {expected:?}")]
+    WrongSkill {
+        /// The file.
+        path: String,
+        /// The skill it is loaded as.
+        expected: &'static str,
+        /// The skill its metadata names.
+        found: String,
+    },
+    /// A configuration field out of range (`PipelineConfig::check` and the others).
+    #[error(transparent)]
+    Config(#[from] bounds::RangeError),
     /// A table has the wrong dimensions.
     #[error("table {path} is {states} × {actions}, a low-level table is 46656 × 9")]
     Dimensions {

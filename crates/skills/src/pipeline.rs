@@ -120,6 +120,40 @@ impl Default for PipelineConfig {
     }
 }
 
+/// The most restarts of any kind: 64 (each holds its own four tables, about 7 MB, and
+/// runs a whole training).
+pub const MAX_RESTARTS: usize = 64;
+
+/// The most turnaround trials per validation checkpoint: 10 000.
+pub const MAX_LAPS: usize = 10_000;
+
+impl PipelineConfig {
+    /// Checks every field's range before training: the corridor run's
+    /// ([`CorridorConfig::check`]), phase steps at most [`crate::corridor::MAX_STEPS`],
+    /// restarts 1 ..= [`MAX_RESTARTS`], phase 2's α ∈ (0, 1] and ε ∈ [0, 1], at most
+    /// [`MAX_LAPS`] validation laps. The error names the field, its range and the value.
+    pub fn check(&self) -> Result<(), bounds::RangeError> {
+        use crate::corridor::MAX_STEPS;
+        let restarts = |name, n: usize| bounds::count(name, n as u64, 1, MAX_RESTARTS as u64);
+        self.corridor.check()?;
+        restarts("corridor_restarts", self.corridor_restarts)?;
+        bounds::count("finetune_steps", self.finetune_steps, 0, MAX_STEPS)?;
+        restarts("finetune_restarts", self.finetune_restarts)?;
+        bounds::count("deadend_steps", self.deadend_steps, 0, MAX_STEPS)?;
+        restarts("deadend_restarts", self.deadend_restarts)?;
+        bounds::rate("deadend_alpha", self.deadend_alpha)?;
+        bounds::unit("deadend_epsilon", self.deadend_epsilon)?;
+        bounds::count(
+            "deadend_validation_laps",
+            self.deadend_validation_laps as u64,
+            1,
+            MAX_LAPS as u64,
+        )?;
+        restarts("restarts", self.restarts)?;
+        Ok(())
+    }
+}
+
 /// The mazes the pipeline learns in; none of them should be an evaluation maze.
 #[derive(Clone, Copy)]
 pub struct PipelineMazes<'a> {
@@ -167,6 +201,7 @@ pub fn train_pipeline(
     seed: u64,
     progress: &(dyn Fn(Stage) + Sync),
 ) -> Result<Trained, SkillsError> {
+    cfg.check()?;
     let n = cfg.restarts.max(1);
     let seeds: Vec<u64> = (0..n as u64)
         .map(|k| seed.wrapping_add(k.wrapping_mul(1_000_003)))

@@ -23,8 +23,9 @@
 //! reserved byte, dimensions (at most [`MAX_VALUES`] values), the exact file length the
 //! header implies (a shorter file is *truncated*, a longer one has *trailing bytes*), the
 //! checksum, and then the contents (metadata UTF-8 and uniqueness, bitset padding,
-//! sparse states increasing and in range, untouched rows equal to the fill value). Every
-//! refusal is a [`TableError`] naming the byte offset or the field; nothing panics.
+//! sparse states increasing and in range, untouched rows equal to the fill value, the
+//! fill value and every value finite). Every refusal is a [`TableError`] naming the byte
+//! offset or the field; nothing panics.
 //! A saved table loads back bit for bit, in either format.
 
 use crate::table::Table;
@@ -39,6 +40,10 @@ pub const HEADER_LEN: usize = 32;
 /// The largest table (states × actions) the loader accepts: 2²⁶ values (256 MiB), so
 /// that a corrupted header cannot make it allocate without bound.
 pub const MAX_VALUES: u64 = 1 << 26;
+/// The largest table file [`Table::read_file`] reads: [`MAX_VALUES`] dense values and
+/// their bitset, plus 64 MiB of metadata (a high-level table's memorised paths and graph
+/// are a few kilobytes).
+pub const MAX_FILE_BYTES: u64 = 4 * MAX_VALUES + MAX_VALUES / 8 + (64 << 20);
 
 /// How a table is laid out in a file.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -128,6 +133,22 @@ pub enum TableError {
         stored: u32,
         /// The value computed from the contents.
         computed: u32,
+    },
+    /// A file could not be read or written (not a regular file, over its size limit, or
+    /// refused by the operating system).
+    #[error(transparent)]
+    Files(#[from] files::FileError),
+    /// A table holding NaN or an infinity, refused before it is written.
+    #[error(
+        "state {state} action {action} is {value}, not a finite number; the table is not written"
+    )]
+    NotFinite {
+        /// The state.
+        state: usize,
+        /// The action.
+        action: usize,
+        /// The value.
+        value: f32,
     },
     /// A valid table of the wrong shape.
     #[error("table dimensions mismatch: expected {expected} {field}, the file has {found}")]
@@ -278,6 +299,16 @@ fn field(offset: usize, field: &'static str, reason: impl Into<String>) -> Table
 }
 
 /// Parses and validates a table file (see the module documentation).
+/// A value that is NaN or infinite: no learner in this project writes one, so a file
+/// that holds one is corrupted or was written by a diverged run.
+fn not_finite(offset: usize, state: usize, action: usize, v: f32) -> TableError {
+    field(
+        offset,
+        "values",
+        format!("state {state} action {action} is {v}, not a finite number"),
+    )
+}
+
 pub(crate) fn decode(bytes: &[u8]) -> Result<Table, TableError> {
     let len = bytes.len() as u64;
     if bytes.len() < HEADER_LEN {
@@ -398,6 +429,13 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Table, TableError> {
     }
     let states = states as usize;
     let actions = actions as usize;
+    if !fill.is_finite() {
+        return Err(field(
+            20,
+            "fill value",
+            format!("{fill} is not a finite number"),
+        ));
+    }
     let meta = decode_meta(bytes, meta_start as usize, body_start as usize)?;
     let body = body_start as usize;
     let mut touched_states = Vec::with_capacity(touched as usize);
@@ -432,7 +470,11 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Table, TableError> {
             let start = body + bits.len();
             let mut values = Vec::with_capacity(states * actions);
             for i in 0..states * actions {
-                values.push(f32_at(bytes, start + 4 * i));
+                let v = f32_at(bytes, start + 4 * i);
+                if !v.is_finite() {
+                    return Err(not_finite(start + 4 * i, i / actions, i % actions, v));
+                }
+                values.push(v);
             }
             let mut next = 0;
             for s in 0..states {
@@ -477,7 +519,11 @@ pub(crate) fn decode(bytes: &[u8]) -> Result<Table, TableError> {
                 }
                 touched_states.push(s);
                 for a in 0..actions {
-                    values[s * actions + a] = f32_at(bytes, at + 4 + 4 * a);
+                    let v = f32_at(bytes, at + 4 + 4 * a);
+                    if !v.is_finite() {
+                        return Err(not_finite(at + 4 + 4 * a, s, a, v));
+                    }
+                    values[s * actions + a] = v;
                 }
             }
             values

@@ -268,14 +268,18 @@ impl Table {
         Ok(())
     }
 
-    /// Reads a table file; errors name the file.
+    /// Reads a table file (a regular file of at most [`format::MAX_FILE_BYTES`]); errors
+    /// name the file.
     pub fn read_file(path: impl AsRef<Path>) -> Result<Table, TableError> {
         let path = path.as_ref();
-        let bytes = std::fs::read(path).map_err(|e| TableError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        })?;
+        let bytes = files::read(path, format::MAX_FILE_BYTES, "a table file")?;
         format::decode(&bytes).map_err(|e| e.in_file(path))
+    }
+
+    /// The first value (state, action, value) that is NaN or infinite, in row-major order.
+    pub fn first_non_finite(&self) -> Option<(usize, usize, f32)> {
+        let i = self.values.iter().position(|v| !v.is_finite())?;
+        Some((i / self.actions, i % self.actions, self.values[i]))
     }
 
     /// Reads a table file and checks its dimensions; errors name the file.
@@ -292,18 +296,31 @@ impl Table {
         Ok(table)
     }
 
-    /// Writes a table file atomically: into `<path>.tmp` first, then renamed over
-    /// `path`, so that a reader never sees half a file.
+    /// Writes a table file atomically through [`files::write`]: a reader never sees half
+    /// a file, and a failed write leaves the previous file. A table holding NaN or an
+    /// infinity is refused (the loader would refuse it) and nothing is written.
     pub fn write_file(&self, path: impl AsRef<Path>, format: Format) -> Result<(), TableError> {
         let path = path.as_ref();
-        let io = |e: std::io::Error| TableError::Io {
-            path: path.display().to_string(),
-            message: e.to_string(),
-        };
-        let mut tmp = path.as_os_str().to_owned();
-        tmp.push(".tmp");
-        let tmp = std::path::PathBuf::from(tmp);
-        std::fs::write(&tmp, self.to_bytes(format)).map_err(io)?;
-        std::fs::rename(&tmp, path).map_err(io)
+        if let Some((state, action, value)) = self.first_non_finite() {
+            return Err(TableError::NotFinite {
+                state,
+                action,
+                value,
+            }
+            .in_file(path));
+        }
+        if !self.fill.is_finite() {
+            return Err(TableError::Field {
+                offset: 20,
+                field: "fill value",
+                reason: format!(
+                    "{} is not a finite number; the table is not written",
+                    self.fill
+                ),
+            }
+            .in_file(path));
+        }
+        files::write(path, &self.to_bytes(format))?;
+        Ok(())
     }
 }

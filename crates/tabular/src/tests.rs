@@ -305,9 +305,9 @@ fn sample_table() -> Table {
         let a = rng.random_range(0..5);
         t.set(s, a, rng.random::<f32>() * 2000.0 - 1000.0);
     }
-    t.set(3, 0, f32::NAN);
+    t.set(3, 0, f32::MAX);
     t.set(3, 1, -0.0);
-    t.set(3, 2, f32::INFINITY);
+    t.set(3, 2, f32::MIN);
     t.set(3, 3, f32::MIN_POSITIVE / 2.0); // subnormal
     t.set_meta("name", "forward");
     t.set_meta("rho", format!("{}", 12.345f32));
@@ -366,7 +366,10 @@ fn table_files_round_trip_through_the_file_system() {
     let t = sample_table();
     t.write_file(&path, Format::Sparse).expect("write");
     assert_identical(&t, &Table::read_file(&path).expect("read"));
-    assert!(!dir.join("t.tab.tmp").exists());
+    assert_eq!(
+        files::temporaries_in(&dir),
+        Vec::<std::path::PathBuf>::new()
+    );
     let err = Table::read_file_expecting(&path, 37, 4).expect_err("wrong actions");
     let msg = err.to_string();
     assert!(msg.contains("t.tab") && msg.contains("actions"), "{msg}");
@@ -542,6 +545,30 @@ fn refusals_name_the_field_or_offset() {
         },
         "metadata key at byte offset 36",
     );
+    let nan = |at: usize| {
+        move |b: &mut Vec<u8>| {
+            b[at..at + 4].copy_from_slice(&f32::NAN.to_le_bytes());
+            reseal(b)
+        }
+    };
+    check(
+        Dense,
+        nan(48 + 4 * 5),
+        "values at byte offset 68: state 2 action 1 is NaN, not a finite number",
+    );
+    check(
+        Dense,
+        |b| {
+            b[20..24].copy_from_slice(&f32::NEG_INFINITY.to_le_bytes());
+            reseal(b)
+        },
+        "fill value at byte offset 20: -inf is not a finite number",
+    );
+    check(
+        Sparse,
+        nan(50),
+        "values at byte offset 50: state 2 action 0 is NaN",
+    );
     // Sparse rows start at 46: (state u32, 2 × f32) per touched state.
     check(
         Sparse,
@@ -559,6 +586,36 @@ fn refusals_name_the_field_or_offset() {
         },
         "does not follow state 2",
     );
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+#[test]
+fn a_table_holding_nan_or_infinity_is_not_written() {
+    let dir = std::env::temp_dir().join(format!("tabular-nan-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let path = dir.join("forward.table");
+    let good = sample_table();
+    good.write_file(&path, Format::Sparse).expect("write");
+    for bad in [f32::NAN, f32::INFINITY] {
+        let mut t = sample_table();
+        t.set(5, 4, bad);
+        let err = t.write_file(&path, Format::Sparse).expect_err("refused");
+        let msg = err.to_string();
+        assert!(
+            msg.contains("state 5 action 4") && msg.contains("forward.table"),
+            "{msg}"
+        );
+        let mut t = Table::filled(3, 2, bad);
+        t.set(0, 0, 1.0);
+        assert!(t.write_file(&path, Format::Sparse).is_err());
+    }
+    // The previous file is intact and no temporary is left.
+    assert_identical(&good, &Table::read_file(&path).expect("read"));
+    assert_eq!(
+        files::temporaries_in(&dir),
+        Vec::<std::path::PathBuf>::new()
+    );
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 #[test]
