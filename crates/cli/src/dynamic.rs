@@ -7,7 +7,7 @@
 
 use std::path::PathBuf;
 
-use hierarchy::{BlockedMemory, DynamicConfig, Trainer, World, run_dynamic};
+use hierarchy::{BlockedMemory, DynamicConfig, Task, Trainer, World, run_dynamic};
 use serde_json::json;
 
 use crate::output::{CmdResult, Report};
@@ -55,10 +55,11 @@ pub fn run(args: Args) -> CmdResult {
         world.clone(),
         goal,
         world.start_states().to_vec(),
-        args.common.config(),
+        args.common.config(Task::SingleGoal),
         args.common.seed,
     )
     .map_err(|e| e.to_string())?;
+    trainer.set_path_config(args.common.preset().path_config());
     let wall = train(&mut trainer, ll.as_mut(), args.episodes)?;
     let loaded_memory = match &args.memory {
         Some(p) => BlockedMemory::load(&world, p).map_err(|e| e.to_string())?,
@@ -108,9 +109,10 @@ pub fn run(args: Args) -> CmdResult {
         crate::hl_svg::dynamic_figure(p, &world, &runs, ll.name(), &args.block)?;
     }
     let text = format!(
-        "{} dynamic (low level {}), start {}, block {:?}\n  before:   {:.1} s  {}\n  blocked:  detected {} reached {} {:.1} s, {} decisions to adapt, greedy after {:?} episodes: {:.1} s {}\n  reopened: rediscovered {} after {:?} episodes: {:.1} s {}\n",
+        "{} dynamic (low level {}, preset {}), start {}, block {:?}\n  before:   {:.1} s  {}\n  blocked:  detected {} reached {} {:.1} s, {} decisions to adapt, greedy after {:?} episodes: {:.1} s {}\n  reopened: rediscovered {} after {:?} episodes: {:.1} s {}\n",
         maze.name,
         ll.name(),
+        args.common.preset().name(),
         world.label(start),
         args.block
             .iter()
@@ -138,6 +140,7 @@ pub fn run(args: Args) -> CmdResult {
         "block_on_route": report.block_on_route,
         "before": report.before, "blocked": report.blocked, "reopened": report.reopened,
         "memory_written": args.memory.as_ref().map(|p| p.display().to_string()),
+        "preset": args.common.preset().name(),
         "config": config_json(trainer.config()),
     });
     Ok(Report {

@@ -6,8 +6,7 @@
 
 use std::path::PathBuf;
 
-use hierarchy::paths::{PathConfig, PathCriterion};
-use hierarchy::{Planner, Tour, TourConfig, TourEvent, Trainer, World};
+use hierarchy::{Planner, Preset, Task, Tour, TourConfig, TourEvent, Trainer, World};
 
 use crate::output::{CmdResult, Report};
 use crate::train::{Common, load_maze, low_level, oracle, train};
@@ -49,8 +48,8 @@ pub struct Args {
     /// it exists, else train and save it there.
     #[arg(long)]
     q: Option<PathBuf>,
-    /// Alg. 6 as written: keep the path with fewer decisions, loops included (default:
-    /// less time, loops erased).
+    /// Alg. 6 as written: keep the path with fewer decisions, loops included (the
+    /// thesis preset's choice; default of `--preset ours`: less time, loops erased).
     #[arg(long)]
     thesis_paths: bool,
     /// Write the superposed leg trajectories here (Fig. 4.7).
@@ -90,16 +89,15 @@ pub fn multi_goal_trainer(
         world.clone(),
         train_goal,
         starts,
-        common.config(),
+        common.config(Task::MultiGoal),
         common.seed,
     )
     .map_err(|e| e.to_string())?;
-    if thesis_paths {
-        trainer.set_path_config(PathConfig {
-            criterion: PathCriterion::Decisions,
-            erase_loops: false,
-        });
-    }
+    trainer.set_path_config(if thesis_paths {
+        Preset::Thesis.path_config()
+    } else {
+        common.preset().path_config()
+    });
     if let Some(path) = q.filter(|p| p.exists()) {
         let table = tabular::Table::read_file(path).map_err(|e| e.to_string())?;
         trainer
@@ -154,14 +152,14 @@ pub fn run(args: Args) -> CmdResult {
         args.common.seed.wrapping_add(1),
     )?;
     ll.set_blocked(&args.block);
-    let oracle = oracle(&args.common, &blocked_maze, &world)?;
+    let oracle = oracle(&args.common, trainer.config(), &blocked_maze, &world)?;
     let planner = match args.planner {
         PlannerArg::Memorised => Planner::Memorised,
         PlannerArg::Graph => Planner::Graph,
     };
     let cfg = TourConfig {
         planner,
-        invert: !args.common.no_invert,
+        invert: trainer.config().invert,
         ..TourConfig::default()
     };
     let mut tour = Tour::new(&trainer, route, cfg, Some(oracle)).map_err(|e| e.to_string())?;
@@ -192,13 +190,14 @@ pub fn run(args: Args) -> CmdResult {
     }
     let ratio = report.oracle_total_s.map(|o| report.total_time_s / o);
     let mut text = format!(
-        "{} tour ({} planner, low level {}, {} training episodes towards {}{})\n",
+        "{} tour ({} planner, low level {}, preset {}, {} training episodes towards {}{})\n",
         maze.name,
         match planner {
             Planner::Memorised => "memorised",
             Planner::Graph => "graph",
         },
         ll.name(),
+        args.common.preset().name(),
         args.episodes,
         maze.goals[train_goal].name,
         if loaded { ", loaded" } else { "" }
@@ -237,7 +236,8 @@ pub fn run(args: Args) -> CmdResult {
         train_wall_s: wall,
         blocked: &args.block,
     };
-    let json = hierarchy::report::tour_json(&trainer, &report, &ctx);
+    let mut json = hierarchy::report::tour_json(&trainer, &report, &ctx);
+    json["preset"] = args.common.preset().name().into();
     Ok(Report {
         json,
         text,

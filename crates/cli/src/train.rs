@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use hierarchy::{
-    HlConfig, LowLevel, Oracle, SimLowLevel, TopoConfig, TopologicalLowLevel, Trainer, World,
+    HlConfig, LowLevel, Oracle, Preset, SimLowLevel, Task, TopoConfig, TopologicalLowLevel,
+    Trainer, World,
 };
 use serde_json::Value;
 
@@ -45,12 +46,19 @@ pub struct Common {
     /// Exploration ε (§4.2.1).
     #[arg(long, default_value_t = HlConfig::default().epsilon)]
     pub epsilon: f32,
+    /// `thesis`: everything as chapter 4 writes it — Q starts at 0, Eq. 4.1 pays +100 at
+    /// the goal, no invert action while learning one goal, Alg. 6 keeps the shorter state
+    /// list; `ours`: the goal reward as the initial Q, the last decision's time charged,
+    /// invert always available, the faster path kept with loops erased. The flags below
+    /// override either.
+    #[arg(long, value_enum, default_value_t = PresetArg::Ours)]
+    pub preset: PresetArg,
     /// Eq. 4.1 read literally: +100 at the goal whatever the last action's time.
     #[arg(long)]
     pub literal_reward: bool,
-    /// Initial Q value (Alg. 6: 0; default: the goal reward, optimistic).
-    #[arg(long, default_value_t = HlConfig::default().q_init)]
-    pub q_init: f32,
+    /// Initial Q value (the preset's when left out: thesis 0, ours the goal reward 100).
+    #[arg(long)]
+    pub q_init: Option<f32>,
     /// §4.4: repeat the backup at a detected block until another action is preferred
     /// (at most this many times; 0 = plain Q-learning).
     #[arg(long, default_value_t = HlConfig::default().block_replays)]
@@ -67,20 +75,39 @@ pub struct Common {
     pub no_invert: bool,
 }
 
+/// `--preset`: [`Preset`]'s two values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum PresetArg {
+    /// This project's defaults.
+    Ours,
+    /// Chapter 4 as written.
+    Thesis,
+}
+
 impl Common {
-    /// The hyper-parameters these flags give.
-    pub fn config(&self) -> HlConfig {
+    /// The preset chosen.
+    pub fn preset(&self) -> Preset {
+        match self.preset {
+            PresetArg::Ours => Preset::Ours,
+            PresetArg::Thesis => Preset::Thesis,
+        }
+    }
+
+    /// The hyper-parameters these flags give for `task`: the preset's, then each flag
+    /// given on top of it.
+    pub fn config(&self, task: Task) -> HlConfig {
+        let base = self.preset().config(task);
         HlConfig {
             alpha: self.alpha,
             gamma: self.gamma,
             epsilon: self.epsilon,
-            charge_final_leg: !self.literal_reward,
-            invert: !self.no_invert,
-            q_init: self.q_init,
+            charge_final_leg: base.charge_final_leg && !self.literal_reward,
+            invert: base.invert && !self.no_invert,
+            q_init: self.q_init.unwrap_or(base.q_init),
             block_replays: self.block_replays,
             block_siblings: self.block_siblings,
             penalize_lost: self.penalize_lost,
-            ..HlConfig::default()
+            ..base
         }
     }
 }
@@ -132,11 +159,17 @@ pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<usize, String>
     }
 }
 
-/// Measures the oracle with a fresh low level of the same kind.
-pub fn oracle(common: &Common, maze: &maze::Maze, world: &World) -> Result<Oracle, String> {
+/// Measures the oracle with a fresh low level of the same kind; without the invert
+/// action in `cfg`, the oracle's robot has none either.
+pub fn oracle(
+    common: &Common,
+    cfg: &HlConfig,
+    maze: &maze::Maze,
+    world: &World,
+) -> Result<Oracle, String> {
     let mut ll = low_level(common, maze, common.seed ^ 0x6f72_6163)?;
     let mut o = Oracle::judge(world, ll.as_mut());
-    if common.no_invert {
+    if !cfg.invert {
         o.drop_inverts(world);
     }
     Ok(o)
@@ -185,17 +218,19 @@ pub fn run(args: Args) -> CmdResult {
         world.clone(),
         goal,
         starts,
-        args.common.config(),
+        args.common.config(Task::SingleGoal),
         args.common.seed,
     )
     .map_err(|e| e.to_string())?;
+    trainer.set_path_config(args.common.preset().path_config());
     let wall_s = train(&mut trainer, ll.as_mut(), args.episodes)?;
-    let oracle = oracle(&args.common, &maze, &world)?;
+    let oracle = oracle(&args.common, trainer.config(), &maze, &world)?;
 
     let eps = trainer.episodes();
     let capped = eps.iter().filter(|e| e.capped).count();
     // One report builder for the CLI and the page (hierarchy::report).
-    let json = hierarchy::report::train_json(&trainer, ll.as_mut(), &oracle, wall_s);
+    let mut json = hierarchy::report::train_json(&trainer, ll.as_mut(), &oracle, wall_s);
+    json["preset"] = args.common.preset().name().into();
     if let Some(path) = &args.out {
         // The Q table with the paths, graph and memory in its metadata (`tour --q` reads it).
         save_table(&trainer.knowledge_table(), path)?;
@@ -226,14 +261,15 @@ pub fn run(args: Args) -> CmdResult {
         ));
     }
     let text = format!(
-        "{} → {} ({} states, {} episodes, {} capped, {:.3} s wall, low level {})\n{text}",
+        "{} → {} ({} states, {} episodes, {} capped, {:.3} s wall, low level {}, preset {})\n{text}",
         maze.name,
         maze.goals[goal].name,
         world.len(),
         eps.len(),
         capped,
         wall_s,
-        ll.name()
+        ll.name(),
+        args.common.preset().name()
     );
     Ok(Report {
         json,

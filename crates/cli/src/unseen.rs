@@ -7,7 +7,7 @@
 
 use std::time::Instant;
 
-use hierarchy::{Trainer, World};
+use hierarchy::{Task, Trainer, World};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::{Value, json};
@@ -119,10 +119,16 @@ fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<Value, String> {
     let episodes = 300.max(args.episodes_per_door * doors);
     let mut ll = low_level(&common, m, seed)?;
     let starts = world.start_states().to_vec();
-    let mut trainer =
-        Trainer::new(world.clone(), 0, starts, common.config(), seed).map_err(|e| e.to_string())?;
+    let mut trainer = Trainer::new(
+        world.clone(),
+        0,
+        starts,
+        common.config(Task::SingleGoal),
+        seed,
+    )
+    .map_err(|e| e.to_string())?;
     let wall_s = train(&mut trainer, ll.as_mut(), episodes)?;
-    let oracle = oracle(&common, m, &world)?;
+    let oracle = oracle(&common, trainer.config(), m, &world)?;
     let mut greedy = Vec::new();
     let (mut all_reached, mut all_within, mut worst) = (true, true, None::<f64>);
     for &s in trainer.starts() {
