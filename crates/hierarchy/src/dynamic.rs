@@ -1,6 +1,9 @@
 //! Dynamic behaviour (§4.4). A path is *blocked* when the robot comes back to the
-//! junction it last left (through the side it left by) where the map says the corridor
-//! goes on ([`crate::World::is_blocked_return`]). The Q update then happens at the state
+//! junction it last left, through the side it left by ([`crate::World::returned_same_side`]),
+//! from a corridor its experience graph says leads on
+//! ([`crate::ExperienceGraph::knows_through`]): the robot uses what it recognised and
+//! learned, never the true map (which only the oracle and the evaluation's
+//! [`hits_block`] read). The Q update then happens at the state
 //! that led there — the ordinary Q-learning backup of that decision, whose reward now
 //! carries the time of the wasted round trip — and the state-action enters the
 //! [`BlockedMemory`], which keeps a per-state exploration rate at that state so that the
@@ -325,7 +328,8 @@ pub struct DynamicReport {
     pub reopened: ReopenedPhase,
 }
 
-/// Whether a route ran into a block somewhere (came back to a junction it had just left).
+/// Whether a route ran into a block somewhere (came back to a junction it had just left
+/// where the true corridor goes on): the evaluation's test, with the map.
 pub fn hits_block(world: &World, states: &[usize]) -> bool {
     states
         .windows(2)

@@ -157,6 +157,21 @@ impl ExperienceGraph {
         }
     }
 
+    /// Whether experience says the corridor that action `a` of state `s` leaves into
+    /// leads on: some state-action into it ([`World::same_corridor`]) has an edge here
+    /// that did not turn round ([`World::returned_same_side`]). A drive into such a
+    /// corridor that comes back the same side has met a block (§4.4); one into a
+    /// corridor never driven through, or one known to return, is taken for a dead end.
+    pub fn knows_through(&self, world: &World, s: usize, a: usize) -> bool {
+        world.same_corridor(s, a).into_iter().any(|(x, b)| {
+            self.edges
+                .get(x)
+                .and_then(|r| r.get(b))
+                .and_then(|e| e.as_ref())
+                .is_some_and(|e| !world.returned_same_side(x, b, e.next))
+        })
+    }
+
     /// Adds the invert edges of every corridor state not yet driven, at the estimate.
     fn with_inverts(&self, world: &World) -> Vec<[Option<GraphEdge>; 2]> {
         let mut edges = self.edges.clone();

@@ -361,7 +361,7 @@ impl Tour {
         run.result.path.push(self.world.label(n).to_string());
         run.result.states.push(n);
         self.state = n;
-        if self.world.is_blocked_return(s, a, n) {
+        if self.world.returned_same_side(s, a, n) && self.graph.knows_through(&self.world, s, a) {
             run.result.blocked_detections += 1;
             for sa in self.world.same_corridor(s, a) {
                 self.graph.blocked.insert(sa);

@@ -379,7 +379,11 @@ impl Trainer {
                 None => self.q.max(n),
             });
             learner.update_to(&mut self.q, s, a, reward, next_value);
-            blocked = self.detect_blocks && self.world.is_blocked_return(s, a, n);
+            // §4.4 from what the robot recognised: back at the junction (or goal) it left,
+            // through the side it left by, from a corridor its own experience says leads on.
+            blocked = self.detect_blocks
+                && self.world.returned_same_side(s, a, n)
+                && self.graph.knows_through(&self.world, s, a);
             if blocked {
                 run.detections += 1;
                 self.blocked.insert(&self.world, s, a, &run.trace);
@@ -405,7 +409,7 @@ impl Trainer {
                 }
             } else {
                 self.graph.observe(&self.world, s, a, n, dt);
-                if self.world.truth(s, a).is_some_and(|t| t.next == n) {
+                if !self.world.returned_same_side(s, a, n) {
                     // Driven through: the corridor is open again (§4.4's re-check).
                     // (Nothing to reopen when nothing is blocked: skips an O(states) scan.)
                     if !self.graph.blocked.is_empty() {

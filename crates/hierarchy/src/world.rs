@@ -7,8 +7,9 @@
 //!
 //! The world also holds the *true* transition of every state-action over the maze
 //! without blocks (the oracle's graph and the stand-in low level's model); the learner
-//! never reads it. Its only other use is telling a blocked corridor from a dead-end or
-//! a loop that returns to the same junction by design (§4.4).
+//! never reads it. Its only other use is the evaluation's blocked-path test
+//! ([`World::is_blocked_return`]); the learner's own (§4.4) uses what it recognised and
+//! learned ([`World::returned_same_side`], [`crate::ExperienceGraph::knows_through`]).
 
 use maze::{Cell, Exit, Heading, Maze, Place};
 
@@ -371,16 +372,20 @@ impl World {
         self.actions.get(s)?.iter().position(|&x| x == action)
     }
 
-    /// §4.4's blocked-path test: having taken action `a` in state `s`, the robot arrived
-    /// in `next`, back at the junction (or goal) it just left through the side it left
-    /// by, and the map says that corridor does not come back by itself (no dead-end, no
-    /// loop): something blocks it.
-    pub fn is_blocked_return(&self, s: usize, a: usize, next: usize) -> bool {
-        let (st, nx) = (&self.states[s], &self.states[next]);
-        let HlAction::Exit(exit) = self.actions[s][a] else {
+    /// What the robot recognises of a turned-round drive: having taken action `a` in
+    /// state `s`, it arrived in `next`, back at the junction it just left (the number of
+    /// the door label, §4.4) entering through the side it left by, or back at the goal or
+    /// start it left facing the other way. A corridor cannot lead back to the side it
+    /// left by, so the robot turned round in it: at a dead end, or at a block. Uses no
+    /// map, only the two landmarks and the action.
+    pub fn returned_same_side(&self, s: usize, a: usize, next: usize) -> bool {
+        let (Some(st), Some(nx)) = (self.states.get(s), self.states.get(next)) else {
             return false;
         };
-        let back_at_same_place = match (st.kind, nx.kind) {
+        let Some(HlAction::Exit(exit)) = self.actions[s].get(a).copied() else {
+            return false;
+        };
+        match (st.kind, nx.kind) {
             (StateKind::Door(_), StateKind::Door(_)) => {
                 let left_by = exit.heading(st.heading);
                 self.junction_of(s) == self.junction_of(next) && nx.heading == left_by.opposite()
@@ -389,8 +394,15 @@ impl World {
                 nx.cell == st.cell && nx.heading == st.heading.opposite()
             }
             _ => false,
-        };
-        back_at_same_place && self.truth(s, a).is_none_or(|t| t.next != next)
+        }
+    }
+
+    /// The evaluation's blocked-path test, with the true map: a
+    /// [`World::returned_same_side`] drive where the true corridor is no dead end. The
+    /// learner never calls it (its test is [`crate::ExperienceGraph::knows_through`]);
+    /// reports and pictures judge routes with it.
+    pub fn is_blocked_return(&self, s: usize, a: usize, next: usize) -> bool {
+        self.returned_same_side(s, a, next) && self.truth(s, a).is_none_or(|t| t.next != next)
     }
 
     /// Every state-action that leaves into the same corridor as `(s, a)`: at a door, the
