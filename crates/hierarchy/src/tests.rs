@@ -726,3 +726,71 @@ fn the_leg_cap_grows_with_the_longest_corridor() {
     );
     assert_eq!(wt.leg_cap_s(&cfg), cfg.leg_cap_s);
 }
+
+/// Decisions on the oracle's route from each start of `m` to goal 0 by a robot without
+/// the invert action (§4.2's), over the corridor-time model.
+fn oracle_decisions(m: &Maze) -> Vec<usize> {
+    let w = World::new(m);
+    let mut ll = topo(m);
+    let mut oracle = Oracle::judge(&w, &mut ll);
+    oracle.drop_inverts(&w);
+    w.start_states()
+        .iter()
+        .map(|&s| oracle.route(&w, s, 0).len() - 1)
+        .collect()
+}
+
+#[test]
+fn maze1_start_3_needs_the_fewest_decisions_and_start_4_the_most() {
+    // §4.2.2 on Fig. 4.4a: "the starting position three … requires the least high-level
+    // decisions and the starting position four … requires the most".
+    let d = oracle_decisions(&maze_file("maze1.json"));
+    assert_eq!(d.len(), 4, "{d:?}");
+    for i in [0, 1, 3] {
+        assert!(d[2] < d[i], "start 3 not the fewest: {d:?}");
+    }
+    for i in [0, 1, 2] {
+        assert!(d[3] > d[i], "start 4 not the most: {d:?}");
+    }
+}
+
+#[test]
+fn a_block_is_told_from_a_dead_end_by_experience_not_by_the_map() {
+    // §4.4 without the true map: a drive that comes back through the side it left is a
+    // block only where the robot's own graph has driven that corridor through before.
+    let m = maze_file("maze2.json");
+    let w = World::new(&m);
+    let mut g = crate::ExperienceGraph::new(&w, 1.3);
+    let (mut through, mut dead) = (None, None);
+    for s in 0..w.len() {
+        for a in 0..2 {
+            match w.truth(s, a) {
+                Some(t) if t.dead_end && w.returned_same_side(s, a, t.next) => {
+                    dead.get_or_insert((s, a, t.next));
+                }
+                Some(t) if !t.dead_end && w.junction_of(s).is_some() => {
+                    through.get_or_insert((s, a, t.next));
+                }
+                _ => {}
+            }
+        }
+    }
+    let (s, a, n) = through.expect("a corridor between junctions");
+    let back = w
+        .reverse(s, a)
+        .map(|(d, _)| d)
+        .expect("the door it would come back to");
+    assert!(w.returned_same_side(s, a, back));
+    assert!(
+        !g.knows_through(&w, s, a),
+        "nothing driven yet: taken for a dead end"
+    );
+    g.observe(&w, s, a, n, 10.0);
+    assert!(
+        g.knows_through(&w, s, a),
+        "driven through once: a return is a block"
+    );
+    let (ds, da, dn) = dead.expect("a dead-end stub");
+    g.observe(&w, ds, da, dn, 10.0);
+    assert!(!g.knows_through(&w, ds, da), "a known dead end stays one");
+}
