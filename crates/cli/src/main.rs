@@ -6,6 +6,7 @@
 
 mod bench;
 mod check;
+mod compare_flat;
 mod dynamic;
 mod generate;
 mod gridworld;
@@ -50,6 +51,11 @@ enum Command {
     Dynamic(dynamic::Args),
     /// The high level on random mazes nobody tuned it on, judged against the oracle.
     Unseen(unseen::Args),
+    /// The hierarchical learner against a flat (cell, heading) Q-learner: the cost of
+    /// reaching a greedy policy within 5 % of the optimum from every start (§5.2).
+    CompareFlat(compare_flat::Args),
+    /// `compare-flat` over mazes of growing size: the table and a log-log plot.
+    Growth(compare_flat::GrowthArgs),
     /// Low-level skills (ch. 3): train, evaluate, compare learners.
     Skills(skills::Args),
     /// Appendix B: localise a Khepera IV from its range readings (collect, train, eval).
@@ -76,6 +82,8 @@ fn main() {
         Command::Tour(args) => tour::run(args),
         Command::Dynamic(args) => dynamic::run(args),
         Command::Unseen(args) => unseen::run(args),
+        Command::CompareFlat(args) => compare_flat::run(args),
+        Command::Growth(args) => compare_flat::growth(args),
         Command::Skills(args) => skills::run(args),
         #[cfg(feature = "localise")]
         Command::Localise(args) => localise::run(args),

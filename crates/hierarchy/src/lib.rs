@@ -11,6 +11,9 @@
 //! * [`Trainer`] — Q-learning episodes (§4.2, Eq. 4.1), one decision at a time, with
 //!   visits, steps, reward sums, Alg. 6's path memory and the experience graph.
 //! * [`Oracle`] — shortest-time routes over the true topology with driven edge times.
+//! * [`flat`] — a flat Q-learner over (cell, heading) for the §5.2 comparison.
+//! * [`Preset`] — chapter 4 as written or this project's defaults (the four settings
+//!   that differ, each switchable on its own).
 //! * [`paths`] — Alg. 6–8; [`Tour`] — multi-goal tours; [`dynamic`] — §4.4.
 //!
 //! Result structs ([`EpisodeStats`], [`GreedyRun`], [`LegResult`], [`TourReport`],
@@ -19,10 +22,12 @@
 //! serialisable. The only file format here is the blocked-door memory (JSON).
 
 pub mod dynamic;
+pub mod flat;
 pub mod graph;
 mod lowlevel;
 pub mod oracle;
 pub mod paths;
+pub mod preset;
 pub mod report;
 mod sim_ll;
 mod topo;
@@ -34,6 +39,7 @@ pub use dynamic::{BlockedMemory, DynamicConfig, DynamicReport, run_dynamic};
 pub use graph::ExperienceGraph;
 pub use lowlevel::{Arrival, Landmark, LowLevel};
 pub use oracle::{ORACLE_CAP_S, Oracle};
+pub use preset::{Preset, Task};
 pub use sim_ll::SimLowLevel;
 pub use topo::{TopoConfig, TopologicalLowLevel};
 pub use tour::{LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};
