@@ -62,14 +62,19 @@ function text(ctx, str, x, y, size, colour, align = 'center', weight = '') {
 }
 
 /**
- * Draws the maze. `opts`: `grid` (row strings to draw instead of the maze's, for an
- * invalid draft), `blocked` (cells), `highlight` (a cell to ring in red), `selected`
- * (a cell to ring in blue), `visits` (per-door counts shown as a tint), `greedy`
- * (polylines of cells).
+ * Draws the maze. `opts`: `draft` (an invalid edited document to draw instead of the
+ * maze: its cells, goals and starts; it has no topology, so no walls or labels),
+ * `blocked` (cells), `highlight` (a cell to ring in red), `selected` (a cell to ring in
+ * blue), `greedy` (polylines of cells), `policy` (what was learned at each door, see
+ * `drawDoorPolicy`), `hoverDoor` (the label of the door under the pointer) and `cursor`
+ * (the keyboard cursor's cell, ringed in green).
  */
 export function drawMaze(ctx, v, maze, opts = {}) {
   const { dpr, cs } = v;
-  const grid = opts.grid ?? maze.grid;
+  const draft = opts.draft ?? null;
+  const grid = draft ? draft.rows : maze.grid;
+  const goals = draft ? Object.entries(draft.goals).map(([name, cell]) => ({ name, cell })) : maze.goals;
+  const starts = draft ? draft.starts : maze.starts;
   ctx.fillStyle = '#fff';
   ctx.fillRect(0, 0, ctx.canvas.width, ctx.canvas.height);
   ctx.fillStyle = '#d9dde3';
@@ -78,7 +83,7 @@ export function drawMaze(ctx, v, maze, opts = {}) {
       if (grid[r][c] === '#') ctx.fillRect(v.cx(c), v.cy(r), cs + 0.5, cs + 0.5);
     }
   }
-  if (opts.grid) {
+  if (draft) {
     // An invalid draft: no walls or topology to show, only the grid.
     ctx.strokeStyle = '#c9ced6';
     ctx.lineWidth = 1;
@@ -94,6 +99,7 @@ export function drawMaze(ctx, v, maze, opts = {}) {
       ctx.lineTo(v.x(w[i + 2]), v.y(w[i + 3]));
     }
     ctx.stroke();
+    if (opts.policy) drawDoorPolicy(ctx, v, opts.policy, opts.hoverDoor ?? null);
     const font = Math.max(8 * dpr, Math.min(12 * dpr, cs * 0.26));
     for (const j of maze.junctions) {
       const [c, r] = j.cell;
@@ -105,7 +111,8 @@ export function drawMaze(ctx, v, maze, opts = {}) {
       const [jc, jr] = d.junction;
       const x = v.cx(c) + cs / 2 + (jc - c) * cs * 0.22;
       const y = v.cy(r) + cs / 2 + (jr - r) * cs * 0.22;
-      text(ctx, d.label, x, y, font * 0.85, '#4b5563');
+      // At least 10 CSS pixels: readable on a laptop screen.
+      text(ctx, d.label, x, y, Math.max(10 * dpr, font * 0.85), '#374151');
     }
   }
   for (const b of opts.blocked ?? []) {
@@ -136,7 +143,7 @@ export function drawMaze(ctx, v, maze, opts = {}) {
     ctx.stroke();
   }
   const font = Math.max(9 * dpr, Math.min(13 * dpr, cs * 0.3));
-  for (const s of maze.starts) {
+  for (const s of starts) {
     const [c, r] = s.cell;
     const a = { E: 0, N: Math.PI / 2, W: Math.PI, S: -Math.PI / 2 }[s.heading] ?? 0;
     const x = v.cx(c) + cs / 2;
@@ -149,7 +156,7 @@ export function drawMaze(ctx, v, maze, opts = {}) {
     ctx.closePath();
     ctx.fill();
   }
-  for (const g of maze.goals) {
+  for (const g of goals) {
     const [c, r] = g.cell;
     const x = v.cx(c) + cs / 2;
     const y = v.cy(r) + cs / 2;
@@ -162,7 +169,7 @@ export function drawMaze(ctx, v, maze, opts = {}) {
     ctx.stroke();
     text(ctx, g.name, x, y - cs * 0.38, font, '#92400e', 'center', '600');
   }
-  for (const [cell, colour] of [[opts.highlight, '#dc2626'], [opts.selected, '#2563eb']]) {
+  for (const [cell, colour] of [[opts.highlight, '#dc2626'], [opts.selected, '#2563eb'], [opts.cursor, '#059669']]) {
     if (!cell) continue;
     ctx.strokeStyle = colour;
     ctx.lineWidth = 3 * dpr;
@@ -228,91 +235,207 @@ export function drawRobot(ctx, v, pose, radius, angles, sense) {
   ctx.stroke();
 }
 
-/** A bar chart of `values` with `labels` (Fig. 4.3's visits per door); `empty` is
- *  written across it while every value is 0. */
-export function drawBars(canvas, labels, values, title, empty = '') {
-  const dpr = fitCanvas(canvas);
-  const ctx = canvas.getContext('2d');
-  const W = canvas.width;
-  const H = canvas.height;
-  ctx.fillStyle = '#fff';
-  ctx.fillRect(0, 0, W, H);
-  const top = 18 * dpr;
-  const bottom = 30 * dpr;
-  const left = 34 * dpr;
-  text(ctx, title, left, 9 * dpr, 11 * dpr, '#333', 'left', '600');
-  const max = Math.max(1, ...values);
-  const n = Math.max(1, values.length);
-  const bw = (W - left - 4 * dpr) / n;
-  ctx.fillStyle = '#1f77b4';
-  values.forEach((val, i) => {
-    const h = (H - top - bottom) * val / max;
-    ctx.fillRect(left + i * bw + bw * 0.1, H - bottom - h, bw * 0.8, h);
-  });
-  text(ctx, String(max), left - 3 * dpr, top, 9 * dpr, '#555', 'right');
-  text(ctx, '0', left - 3 * dpr, H - bottom, 9 * dpr, '#555', 'right');
-  if (empty && values.every((x) => !x)) text(ctx, empty, W / 2, (top + H - bottom) / 2, 11 * dpr, '#888');
-  ctx.save();
-  const fs = Math.min(9 * dpr, bw * 0.9);
-  labels.forEach((l, i) => {
-    ctx.save();
-    ctx.translate(left + i * bw + bw / 2, H - bottom + 3 * dpr);
-    ctx.rotate(-Math.PI / 3);
-    ctx.font = `${fs}px system-ui, sans-serif`;
-    ctx.textAlign = 'right';
-    ctx.textBaseline = 'middle';
-    ctx.fillStyle = '#444';
-    ctx.fillText(l, 0, 0);
-    ctx.restore();
-  });
-  ctx.restore();
+/** About `n` round tick values covering [lo, hi]. */
+export function ticks(lo, hi, n = 4) {
+  const span = hi - lo;
+  if (!(span > 0)) return [lo];
+  const raw = span / n;
+  const p = 10 ** Math.floor(Math.log10(raw));
+  const step = [1, 2, 5, 10].map((m) => m * p).find((x) => x >= raw) ?? 10 * p;
+  const out = [];
+  for (let t = Math.ceil(lo / step) * step; t <= hi + step * 1e-9; t += step) out.push(Math.abs(t) < step * 1e-9 ? 0 : t);
+  return out;
 }
 
-/** A line chart of `values` (per episode), with a running mean over `smooth` points;
- *  `empty` is written across it while there are no values. */
-export function drawCurve(canvas, values, title, colour = '#1f77b4', smooth = 10, empty = '') {
+const fmtTick = (x) => (Math.abs(x) >= 1000 ? `${(x / 1000).toFixed(x % 1000 ? 1 : 0)}k` : Number.isInteger(x) ? String(x) : x.toFixed(1));
+
+/** Chart frame: white background, title, axis titles; returns the plot box and context. */
+function chartFrame(canvas, title, xTitle, yTitle) {
   const dpr = fitCanvas(canvas);
   const ctx = canvas.getContext('2d');
   const W = canvas.width;
   const H = canvas.height;
   ctx.fillStyle = '#fff';
   ctx.fillRect(0, 0, W, H);
-  const top = 18 * dpr;
-  const bottom = 14 * dpr;
-  const left = 40 * dpr;
-  const right = 6 * dpr;
-  text(ctx, title, left, 9 * dpr, 11 * dpr, '#333', 'left', '600');
+  const box = { left: 46 * dpr, right: W - 8 * dpr, top: 20 * dpr, bottom: H - 30 * dpr, dpr, W, H };
+  text(ctx, title, 4 * dpr, 9 * dpr, 11 * dpr, '#222', 'left', '600');
+  text(ctx, xTitle, (box.left + box.right) / 2, H - 6 * dpr, 10 * dpr, '#444');
+  ctx.save();
+  ctx.translate(9 * dpr, (box.top + box.bottom) / 2);
+  ctx.rotate(-Math.PI / 2);
+  text(ctx, yTitle, 0, 0, 10 * dpr, '#444');
+  ctx.restore();
+  return { ctx, box };
+}
+
+/** Horizontal grid lines and labels at the y ticks of [lo, hi]. */
+function yAxis(ctx, box, lo, hi, Y) {
+  const { dpr } = box;
+  ctx.strokeStyle = '#e5e7eb';
+  ctx.lineWidth = 1;
+  for (const t of ticks(lo, hi, 3)) {
+    const y = Y(t);
+    ctx.beginPath();
+    ctx.moveTo(box.left, y);
+    ctx.lineTo(box.right, y);
+    ctx.stroke();
+    text(ctx, fmtTick(t), box.left - 4 * dpr, y, 10 * dpr, '#444', 'right');
+  }
+}
+
+/**
+ * A bar chart of `values` with `labels` (Fig. 4.3's visits per door). Bars of one group
+ * (`groupOf(label)`, a junction's doors) stand together under the group's name; `empty` is
+ * written across it while every value is 0; bar `hover` is ringed. Returns the bars'
+ * x ranges in CSS pixels (`[{x0, x1}]`), for hit tests.
+ */
+export function drawBars(canvas, labels, values, title, empty = '', { groupOf = null, xTitle = '', yTitle = '', hover = -1 } = {}) {
+  const { ctx, box } = chartFrame(canvas, title, xTitle, yTitle);
+  const { dpr } = box;
+  const max = Math.max(1, ...values);
+  const Y = (y) => box.bottom - (box.bottom - box.top) * y / max;
+  yAxis(ctx, box, 0, max, Y);
+  const groups = [];
+  labels.forEach((l, i) => {
+    const g = groupOf ? groupOf(l) : l;
+    if (!groups.length || groups[groups.length - 1].name !== g) groups.push({ name: g, first: i, last: i });
+    else groups[groups.length - 1].last = i;
+  });
+  const gap = groupOf ? 0.6 : 0;
+  const slots = labels.length + gap * Math.max(0, groups.length - 1);
+  const bw = (box.right - box.left) / Math.max(1, slots);
+  const xs = [];
+  let x = box.left;
+  groups.forEach((g, k) => {
+    if (k) x += gap * bw;
+    const gx0 = x;
+    for (let i = g.first; i <= g.last; i++) {
+      const h = box.bottom - Y(values[i]);
+      ctx.fillStyle = i === hover ? '#ff7f0e' : '#1f77b4';
+      ctx.fillRect(x + bw * 0.1, box.bottom - h, bw * 0.8, h);
+      xs.push({ x0: x / dpr, x1: (x + bw) / dpr });
+      x += bw;
+    }
+    text(ctx, String(g.name), (gx0 + x) / 2, box.bottom + 8 * dpr, 10 * dpr, '#333');
+  });
+  ctx.strokeStyle = '#9ca3af';
+  ctx.beginPath();
+  ctx.moveTo(box.left, box.bottom);
+  ctx.lineTo(box.right, box.bottom);
+  ctx.stroke();
+  if (empty && values.every((v) => !v)) text(ctx, empty, (box.left + box.right) / 2, (box.top + box.bottom) / 2, 11 * dpr, '#666');
+  return xs;
+}
+
+/** The running mean of `values` over `window` points (the first ones over what there is). */
+export function runningMean(values, window) {
+  const out = new Array(values.length);
+  let sum = 0;
+  for (let i = 0; i < values.length; i++) {
+    sum += values[i];
+    if (i >= window) sum -= values[i - window];
+    out[i] = sum / Math.min(i + 1, window);
+  }
+  return out;
+}
+
+/** A line chart of `values` (per episode): the raw line, faint, and over it a running mean
+ *  over about a thirtieth of the run (at least 10 episodes), named in the legend; x and y
+ *  ticks. `empty` is written across it while there are no values. */
+export function drawCurve(canvas, values, title, colour = '#1f77b4', empty = '', { xTitle = 'episode', yTitle = '' } = {}) {
+  const { ctx, box } = chartFrame(canvas, title, xTitle, yTitle);
+  const { dpr } = box;
   if (values.length === 0) {
-    if (empty) text(ctx, empty, W / 2, (top + H - bottom) / 2, 11 * dpr, '#888');
+    if (empty) text(ctx, empty, (box.left + box.right) / 2, (box.top + box.bottom) / 2, 11 * dpr, '#666');
     return;
   }
   let lo = Infinity;
   let hi = -Infinity;
   for (const x of values) { if (x < lo) lo = x; if (x > hi) hi = x; }
   if (hi - lo < 1e-9) { hi += 1; lo -= 1; }
-  const X = (i) => left + (W - left - right) * (values.length === 1 ? 0 : i / (values.length - 1));
-  const Y = (y) => top + (H - top - bottom) * (1 - (y - lo) / (hi - lo));
-  ctx.strokeStyle = '#e5e7eb';
-  ctx.lineWidth = 1;
-  ctx.strokeRect(left, top, W - left - right, H - top - bottom);
-  ctx.strokeStyle = colour + '55';
+  const n = values.length;
+  const X = (i) => box.left + (box.right - box.left) * (n === 1 ? 0 : i / (n - 1));
+  const Y = (y) => box.top + (box.bottom - box.top) * (1 - (y - lo) / (hi - lo));
+  yAxis(ctx, box, lo, hi, Y);
+  for (const t of ticks(1, n, 4)) {
+    if (t < 1 || t > n || !Number.isInteger(t)) continue;
+    text(ctx, fmtTick(t), X(t - 1), box.bottom + 8 * dpr, 10 * dpr, '#444');
+  }
+  ctx.strokeStyle = colour + '40';
   ctx.lineWidth = 1 * dpr;
   ctx.beginPath();
   values.forEach((y, i) => (i ? ctx.lineTo(X(i), Y(y)) : ctx.moveTo(X(i), Y(y))));
   ctx.stroke();
+  const window = Math.max(10, Math.round(n / 30));
+  const mean = runningMean(values, window);
   ctx.strokeStyle = colour;
   ctx.lineWidth = 2 * dpr;
   ctx.beginPath();
-  let sum = 0;
-  values.forEach((y, i) => {
-    sum += y;
-    if (i >= smooth) sum -= values[i - smooth];
-    const m = sum / Math.min(i + 1, smooth);
-    if (i) ctx.lineTo(X(i), Y(m)); else ctx.moveTo(X(i), Y(m));
-  });
+  mean.forEach((y, i) => (i ? ctx.lineTo(X(i), Y(y)) : ctx.moveTo(X(i), Y(y))));
   ctx.stroke();
-  const fmt = (x) => (Math.abs(x) >= 100 ? x.toFixed(0) : x.toFixed(1));
-  text(ctx, fmt(hi), left - 3 * dpr, top, 9 * dpr, '#555', 'right');
-  text(ctx, fmt(lo), left - 3 * dpr, H - bottom, 9 * dpr, '#555', 'right');
-  text(ctx, `${values.length} episodes`, W - right, H - 6 * dpr, 9 * dpr, '#555', 'right');
+  text(ctx, `thick: mean of ${window} episodes · ${n} episode${n === 1 ? '' : 's'}`, box.right, 9 * dpr, 10 * dpr, '#444', 'right');
+}
+
+/** Turn of each exit relative to the arrival heading (rad, counter-clockwise). */
+const EXIT_TURN = { forward: 0, left: Math.PI / 2, right: -Math.PI / 2 };
+const HEADINGS = { E: 0, N: Math.PI / 2, W: Math.PI, S: -Math.PI / 2 };
+
+/**
+ * What the high level has learned at each door, drawn where the door's label is: a disc
+ * tinted by the door's share of the visits, and an arrow towards the greedy exit whose
+ * width grows with the Q-value margin over the other exit (a thin arrow: nearly a tie).
+ * `doors`: `[{door (the summary's), heading, actions: [a0, a1], q: [q0, q1], visits}]`;
+ * `hover`: the label of a door to ring.
+ */
+export function drawDoorPolicy(ctx, v, doors, hover = null) {
+  const { cs, dpr } = v;
+  let maxVisits = 1;
+  let maxMargin = 1e-6;
+  for (const d of doors) {
+    maxVisits = Math.max(maxVisits, d.visits);
+    if (d.q) maxMargin = Math.max(maxMargin, Math.abs(d.q[0] - d.q[1]));
+  }
+  for (const d of doors) {
+    const [c, r] = d.door.approach;
+    const [jc, jr] = d.door.junction;
+    const x = v.cx(c) + cs / 2 + (jc - c) * cs * 0.22;
+    const y = v.cy(r) + cs / 2 + (jr - r) * cs * 0.22;
+    if (d.visits > 0) {
+      ctx.fillStyle = `rgba(255, 127, 14, ${(0.15 + 0.55 * Math.sqrt(d.visits / maxVisits)).toFixed(3)})`;
+      ctx.beginPath();
+      ctx.arc(x, y, cs * 0.3, 0, 2 * Math.PI);
+      ctx.fill();
+    }
+    if (hover === d.door.label) {
+      ctx.strokeStyle = '#2563eb';
+      ctx.lineWidth = 2 * dpr;
+      ctx.beginPath();
+      ctx.arc(x, y, cs * 0.34, 0, 2 * Math.PI);
+      ctx.stroke();
+    }
+    if (!d.q || (d.q[0] === 0 && d.q[1] === 0)) continue;
+    const best = d.q[1] > d.q[0] ? 1 : 0;
+    const turn = EXIT_TURN[d.actions[best]];
+    if (turn === undefined) continue;
+    const a = (HEADINGS[d.heading] ?? 0) + turn;
+    const margin = Math.abs(d.q[0] - d.q[1]) / maxMargin;
+    const len = cs * 0.42;
+    const ex = x + Math.cos(a) * len;
+    const ey = y - Math.sin(a) * len;
+    ctx.strokeStyle = '#7c2d12';
+    ctx.fillStyle = '#7c2d12';
+    ctx.lineWidth = (1 + 4 * margin) * dpr;
+    ctx.lineCap = 'round';
+    ctx.beginPath();
+    ctx.moveTo(x, y);
+    ctx.lineTo(ex, ey);
+    ctx.stroke();
+    const h = cs * 0.14 + ctx.lineWidth;
+    ctx.beginPath();
+    ctx.moveTo(ex + Math.cos(a) * h * 0.6, ey - Math.sin(a) * h * 0.6);
+    ctx.lineTo(ex + Math.cos(a + 2.3) * h, ey - Math.sin(a + 2.3) * h);
+    ctx.lineTo(ex + Math.cos(a - 2.3) * h, ey - Math.sin(a - 2.3) * h);
+    ctx.closePath();
+    ctx.fill();
+  }
 }

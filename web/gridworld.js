@@ -1,11 +1,13 @@
 // gridworld.js — the §2.1.3 GridWorld view: a wasm `GridView` experiment advanced a few
-// steps per animation frame; draws the visits heat map (Fig. 2.4), the greedy arrows
-// (Fig. 2.5), the agent, and the steps and reward curves (Fig. 2.3). The Q values are
+// moves per animation frame (or one by Step); draws the cells shaded by their learned value
+// (best Q) or by visits (Fig. 2.4), the greedy arrows (Fig. 2.5), the agent, and the moves
+// and reward curves (Fig. 2.3). The Q values are
 // read straight out of wasm memory. α, γ and ε come from inputs that start at the thesis's
 // values and are checked by the Rust side (a bad one shows its message). Cells can be toggled by hand (click: obstacle/free,
 // shift-click: the goal) before a run; the Rust grid validator judges the result.
 
 import { fitCanvas, drawCurve } from './draw.js';
+import { gridEvaluation } from './wasm.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -80,7 +82,7 @@ export function setupGridWorld(pkg, memory) {
       st.steps.push(...v.steps_since(st.steps.length));
       st.rewards.push(...v.rewards_since(st.rewards.length));
       drawCurves();
-      const e = JSON.parse(v.evaluation());
+      const e = gridEvaluation(v);
       st.excess = e.episodes ? Array.from(v.excess()) : null;
       $('gw-eval').textContent = `episode ${e.episodes} of ${$('gw-episodes').value}, ${e.total_steps} steps` +
         (e.episodes ? ` — greedy policy reaches the goal from ${e.reached} of ${e.cells} cells, ` +
@@ -99,6 +101,20 @@ export function setupGridWorld(pkg, memory) {
     if (visits) for (const x of visits) if (x > maxV) maxV = x;
     const policy = v && v.episodes_done() > 0 ? v.policy() : null;
     const q = v ? new Float32Array(memory.buffer, v.q_ptr(), v.q_len()) : null;
+    // Value shading: each cell's best Q, scaled between the lowest and highest learned.
+    const byValue = $('gw-shade').value === 'value';
+    const best = (i) => Math.max(q[i * 4], q[i * 4 + 1], q[i * 4 + 2], q[i * 4 + 3]);
+    const learned = (i) => q[i * 4] !== 0 || q[i * 4 + 1] !== 0 || q[i * 4 + 2] !== 0 || q[i * 4 + 3] !== 0;
+    let qLo = Infinity;
+    let qHi = -Infinity;
+    if (q && byValue) {
+      for (let i = 0; i < R * C; i++) {
+        if (cells[i] === '#' || !learned(i)) continue;
+        const b = best(i);
+        if (b < qLo) qLo = b;
+        if (b > qHi) qHi = b;
+      }
+    }
     for (let r = 0; r < R; r++) {
       for (let c = 0; c < C; c++) {
         const i = r * C + c;
@@ -106,7 +122,11 @@ export function setupGridWorld(pkg, memory) {
         const y = oy + r * cs;
         const ch = cells[i];
         if (ch === '#') ctx.fillStyle = '#4b5563';
-        else if (visits) {
+        else if (byValue && q && qHi > qLo && learned(i)) {
+          // Value: white (lowest) → teal (highest).
+          const t = (best(i) - qLo) / (qHi - qLo);
+          ctx.fillStyle = `rgb(${Math.round(255 - 200 * t)}, ${Math.round(255 - 90 * t)}, ${Math.round(255 - 110 * t)})`;
+        } else if (!byValue && visits) {
           // Heat map: visits on a square-root scale, white → deep orange.
           const t = Math.sqrt(visits[i] / maxV);
           ctx.fillStyle = `rgb(255, ${Math.round(255 - 150 * t)}, ${Math.round(255 - 230 * t)})`;
@@ -123,8 +143,7 @@ export function setupGridWorld(pkg, memory) {
           ctx.fillText('G', x + cs / 2, y + cs / 2);
         } else if (policy && ch === '.' && q) {
           const a = policy[i];
-          const touched = q[i * 4] !== 0 || q[i * 4 + 1] !== 0 || q[i * 4 + 2] !== 0 || q[i * 4 + 3] !== 0;
-          if (touched) arrow(ctx, x + cs / 2, y + cs / 2, cs * 0.32, a, dpr);
+          if (learned(i)) arrow(ctx, x + cs / 2, y + cs / 2, cs * 0.32, a, dpr);
           const ex = st.excess?.[i] ?? 0;
           if (ex !== 0 && ex !== -1) {
             // Not a shortest path from here: +n moves, or × for a bump or a loop.
@@ -152,8 +171,8 @@ export function setupGridWorld(pkg, memory) {
 
   function drawCurves() {
     const empty = 'filled while the agent learns (Run)';
-    drawCurve($('gw-steps'), st.steps, 'steps per episode (Fig. 2.3, top)', '#1f77b4', 10, empty);
-    drawCurve($('gw-reward'), st.rewards, 'reward sum per episode (Fig. 2.3, bottom)', '#d62728', 10, empty);
+    drawCurve($('gw-steps'), st.steps, 'moves per episode (Fig. 2.3, top)', '#1f77b4', empty, { yTitle: 'moves' });
+    drawCurve($('gw-reward'), st.rewards, 'reward sum per episode (Fig. 2.3, bottom)', '#d62728', empty, { yTitle: 'reward' });
   }
 
   function arrow(ctx, x, y, len, dir, dpr) {
@@ -196,6 +215,16 @@ export function setupGridWorld(pkg, memory) {
     st.running = !st.running;
     $('gw-run').textContent = st.running ? 'Pause' : 'Run';
   });
+  $('gw-step').addEventListener('click', () => {
+    if (!st.view || st.view.is_done()) build();
+    if (!st.view) return;
+    st.running = false;
+    $('gw-run').textContent = 'Run';
+    st.view.run_steps(1);
+    st.lastCurves = 0;
+    draw();
+  });
+  $('gw-shade').addEventListener('change', () => draw());
   $('gw-reset').addEventListener('click', () => {
     st.running = false;
     $('gw-run').textContent = 'Run';
@@ -243,7 +272,8 @@ export function setupGridWorld(pkg, memory) {
       running: st.running,
       episodes: st.view ? st.view.episodes_done() : 0,
       done: st.view ? st.view.is_done() : false,
-      evaluation: st.view ? JSON.parse(st.view.evaluation()) : null,
+      evaluation: st.view ? gridEvaluation(st.view) : null,
+      moves: st.view ? gridEvaluation(st.view).total_steps : 0,
       error: $('gw-error').textContent || null,
     }),
   };

@@ -8,7 +8,7 @@ use gridworld::{Config, Experiment, Grid, evaluate};
 use serde_json::json;
 use wasm_bindgen::prelude::*;
 
-use crate::err;
+use crate::{err, to_js};
 
 /// A GridWorld experiment (see the module docs).
 #[wasm_bindgen]
@@ -156,15 +156,15 @@ impl GridView {
             .collect()
     }
 
-    /// The greedy policy against breadth-first shortest paths (JSON: cells, reached,
-    /// optimal, optimal_ratio, mean_excess_steps).
-    pub fn evaluation(&self) -> String {
+    /// The greedy policy against breadth-first shortest paths: `{cells, reached,
+    /// reached_all, optimal, optimal_ratio, mean_excess_steps, episodes, capped,
+    /// total_steps}`.
+    pub fn evaluation(&self) -> Result<JsValue, JsError> {
         let e = evaluate(self.exp.grid(), self.exp.table());
-        json!({
+        to_js(&json!({
             "cells": e.cells, "reached": e.reached, "reached_all": e.reached_all, "optimal": e.optimal,
             "optimal_ratio": e.optimal_ratio, "mean_excess_steps": e.mean_excess_steps,
             "episodes": self.exp.episodes_done(), "capped": self.exp.capped_episodes(), "total_steps": self.exp.total_steps(),
-        })
-        .to_string()
+        }))
     }
 }

@@ -39,6 +39,13 @@ pub(crate) fn err(e: impl std::fmt::Display) -> JsError {
     JsError::new(&e.to_string())
 }
 
+/// A serializable value handed to JS as the plain value `JSON.parse` of its JSON text
+/// would give (objects, arrays, numbers, strings, null): typed, with no text to parse.
+pub(crate) fn to_js<T: serde::Serialize + ?Sized>(v: &T) -> Result<JsValue, JsError> {
+    v.serialize(&serde_wasm_bindgen::Serializer::json_compatible())
+        .map_err(err)
+}
+
 /// The maze as the page draws and edits it: size, rows, the class of every cell
 /// (0 solid, 1 dead-end, 2 corridor, 3 corner, 4 junction, row-major), walls as flat
 /// segments in metres, junctions (numbered from 1), doors with their labels, goals,
@@ -75,19 +82,19 @@ pub(crate) fn maze_summary(m: &Maze) -> Value {
     })
 }
 
-/// Runs the maze crate's validator on a maze file text. Never throws: returns JSON
-/// `{"ok": true, "maze": <summary>}` or `{"ok": false, "error": <message>, "rule": N,
-/// "cell": [col, row] | null}`, the message naming `source`, the rule and the cell.
+/// Runs the maze crate's validator on a maze file text. A refused maze is not an
+/// exception: returns `{ok: true, maze: <summary>}` or `{ok: false, error: <message>,
+/// rule: N, cell: [col, row] | null}`, the message naming `source`, the rule and the cell.
 #[wasm_bindgen]
-pub fn check_maze(source: &str, maze_json: &str) -> String {
-    match Maze::from_json(source, maze_json.as_bytes()) {
-        Ok(m) => json!({"ok": true, "maze": maze_summary(&m)}).to_string(),
+pub fn check_maze(source: &str, maze_json: &str) -> Result<JsValue, JsError> {
+    let v = match Maze::from_json(source, maze_json.as_bytes()) {
+        Ok(m) => json!({"ok": true, "maze": maze_summary(&m)}),
         Err(e) => json!({
             "ok": false, "error": e.to_string(), "rule": e.rule.number(),
             "cell": e.cell.map(|c| [c.col, c.row]),
-        })
-        .to_string(),
-    }
+        }),
+    };
+    to_js(&v)
 }
 
 /// The six sensor directions relative to the heading (radians, sensor index order) and

@@ -22,7 +22,7 @@ use sim::{Pose, Sim, SimConfig};
 use skills::Skills;
 use wasm_bindgen::prelude::*;
 
-use crate::{err, maze_summary};
+use crate::{err, maze_summary, to_js};
 
 /// Which low level drives the high-level actions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -131,36 +131,46 @@ impl Nav {
         })
     }
 
-    /// The maze as the page draws it (JSON: grid, classes, walls, junctions, doors,
+    /// The maze as the page draws it (grid, classes, walls, junctions, doors,
     /// goals, starts, blocks, the file text).
-    pub fn summary(&self) -> String {
-        maze_summary(&self.maze).to_string()
+    pub fn summary(&self) -> Result<JsValue, JsError> {
+        to_js(&maze_summary(&self.maze))
     }
 
-    /// The high-level state labels, in state order (JSON array).
-    pub fn state_labels(&self) -> String {
-        json!(
-            self.world
-                .states()
-                .iter()
-                .map(|s| s.label.clone())
-                .collect::<Vec<_>>()
-        )
-        .to_string()
+    /// The high-level state labels, in state order.
+    pub fn state_labels(&self) -> Result<JsValue, JsError> {
+        let labels: Vec<&str> = self
+            .world
+            .states()
+            .iter()
+            .map(|s| s.label.as_str())
+            .collect();
+        to_js(&labels)
     }
 
-    /// The high-level states as JSON `[{label, cell:[c,r], heading, door}]`.
-    pub fn states(&self) -> String {
+    /// The high-level states, `[{label, cell: [c, r], heading, door, actions}]`;
+    /// `actions` names the state's two actions in the order of [`Nav::q_values`].
+    pub fn states(&self) -> Result<JsValue, JsError> {
         let v: Vec<Value> = self
             .world
             .states()
             .iter()
-            .map(|s| {
+            .enumerate()
+            .map(|(i, s)| {
                 let door = matches!(s.kind, hierarchy::StateKind::Door(_));
-                json!({"label": s.label, "cell": [s.cell.col, s.cell.row], "heading": s.heading.to_string(), "door": door})
+                let actions = self.world.actions(i).map(|a| a.name());
+                json!({"label": s.label, "cell": [s.cell.col, s.cell.row], "heading": s.heading.to_string(), "door": door, "actions": actions})
             })
             .collect();
-        Value::Array(v).to_string()
+        to_js(&v)
+    }
+
+    /// The learned Q values of the last training, two per high-level state in state order
+    /// (the actions [`Nav::states`] names); empty before any training.
+    pub fn q_values(&self) -> Vec<f32> {
+        self.trainer
+            .as_ref()
+            .map_or_else(Vec::new, |t| t.q().values().to_vec())
     }
 
     /// Hands over the four pretrained low-level tables (the bytes of
@@ -335,7 +345,7 @@ impl Nav {
 
     /// The training report, exactly `hrlnav train --json`'s object (the greedy run from
     /// every start next to the oracle included); `wall_s` is the page's measured time.
-    pub fn train_report(&mut self, wall_s: f64) -> Result<String, JsError> {
+    pub fn train_report(&mut self, wall_s: f64) -> Result<JsValue, JsError> {
         let (Some(t), Some(ll)) = (self.trainer.as_ref(), self.train_ll.as_mut()) else {
             return Err(JsError::new("no training to report"));
         };
@@ -346,13 +356,13 @@ impl Nav {
             self.seed ^ ORACLE_SEED_XOR,
         )?;
         let oracle = Oracle::judge(&self.world, oll.as_mut());
-        Ok(train_json(t, ll.as_mut(), &oracle, wall_s).to_string())
+        to_js(&train_json(t, ll.as_mut(), &oracle, wall_s))
     }
 
-    /// The greedy trajectory from every start (Fig. 4.6), JSON `[{start, reached,
+    /// The greedy trajectory from every start (Fig. 4.6), `[{start, reached,
     /// points: [x, y, …]}]` in metres (null pairs: a gap): the simulator's recorded
     /// path, or the corridor-time model's corridors.
-    pub fn greedy_trails(&mut self) -> Result<String, JsError> {
+    pub fn greedy_trails(&mut self) -> Result<JsValue, JsError> {
         let (Some(t), Some(ll)) = (self.trainer.as_ref(), self.train_ll.as_mut()) else {
             return Err(JsError::new("nothing trained yet"));
         };
@@ -386,7 +396,7 @@ impl Nav {
             ll.record_trail(false);
             out.push(json!({"start": run.start, "reached": run.reached, "points": points}));
         }
-        Ok(Value::Array(out).to_string())
+        to_js(&out)
     }
 
     /// Places the dynamic obstacles (flat `[col, row, …]`); refused with the maze
@@ -460,10 +470,10 @@ impl Nav {
         self.route(route).map(|_| ())
     }
 
-    /// One decision of the tour. Returns JSON `{event: "moved" | "leg" | "finished",
+    /// One decision of the tour: `{event: "moved" | "leg" | "finished",
     /// from, to (state labels), action, trail: [x, y, t, …] (metres, seconds since the
-    /// decision began; NaN x: a supervisor jump), leg (a finished leg's result)}`.
-    pub fn tour_step(&mut self) -> Result<String, JsError> {
+    /// decision began; a null x: a supervisor jump), leg (a finished leg's result)}`.
+    pub fn tour_step(&mut self) -> Result<JsValue, JsError> {
         let Some(run) = self.tour.as_mut() else {
             return Err(JsError::new("no tour under way"));
         };
@@ -497,11 +507,10 @@ impl Nav {
         } else {
             run.trace.clear();
         }
-        Ok(json!({
+        to_js(&json!({
             "event": name, "from": self.world.label(s), "to": self.world.label(n), "state": n,
             "action": action, "trail": trail, "leg": leg, "blocked": blocked,
-        })
-        .to_string())
+        }))
     }
 
     /// The blocked-door memory as the file `hrlnav dynamic --memory FILE` reads and
@@ -526,7 +535,7 @@ impl Nav {
 
     /// The tour report, exactly `hrlnav tour --json`'s object; `train_wall_s` is the
     /// page's measured training time.
-    pub fn tour_report(&self, train_wall_s: f64) -> Result<String, JsError> {
+    pub fn tour_report(&self, train_wall_s: f64) -> Result<JsValue, JsError> {
         let (Some(run), Some(trainer)) = (self.tour.as_ref(), self.trainer.as_ref()) else {
             return Err(JsError::new("no tour to report"));
         };
@@ -539,7 +548,7 @@ impl Nav {
             train_wall_s: Some(train_wall_s),
             blocked: &run.started_blocked,
         };
-        Ok(tour_json(trainer, &report, &ctx).to_string())
+        to_js(&tour_json(trainer, &report, &ctx))
     }
 
     /// The six IR readings (m) and their Table 3.2 levels (1–6) the robot would have at
@@ -567,6 +576,13 @@ impl Nav {
             .collect::<Result<_, _>>()?;
         if route.len() < 2 {
             return Err(JsError::new("a route needs at least two goals"));
+        }
+        // A leg from a goal to itself has nothing to drive: refused, not reported as failed.
+        if let Some(w) = route.windows(2).find(|w| w[0] == w[1]) {
+            let name = self.maze.goals.get(w[0]).map_or("?", |g| g.name.as_str());
+            return Err(JsError::new(&format!(
+                "a route cannot go from {name} to {name}: name another goal in between"
+            )));
         }
         Ok(route)
     }

@@ -92,13 +92,31 @@ fn refused_mazes_throw_the_core_message() {
 
 const CITY: &str = include_str!("../../../mazes/city.json");
 
-fn json(s: &str) -> serde_json::Value {
-    serde_json::from_str(s).expect("the web crate returns JSON")
+/// A value the binding returned, as JSON: through `JSON.stringify`, the text a page
+/// script would print.
+fn json(v: &JsValue) -> serde_json::Value {
+    let text = js_sys::JSON::stringify(v)
+        .ok()
+        .and_then(|t| t.as_string())
+        .expect("the binding returns plain JS values");
+    serde_json::from_str(&text).expect("JSON.stringify gives JSON")
+}
+
+/// The value of a binding call that must not throw.
+#[track_caller]
+fn returned(r: Result<JsValue, wasm_bindgen::JsError>) -> JsValue {
+    r.map_err(|e| message(e.into())).expect("the binding threw")
+}
+
+/// A core value as the binding hands it to JS (serde-wasm-bindgen, JSON-compatible).
+fn as_js(v: &serde_json::Value) -> JsValue {
+    serde::Serialize::serialize(v, &serde_wasm_bindgen::Serializer::json_compatible())
+        .expect("serializable")
 }
 
 #[track_caller]
 fn check_maze_result(text: &str, ok: bool, wanted: &[&str], cells: &[[i32; 2]]) {
-    let v = json(&web::check_maze("m.json", text));
+    let v = json(&returned(web::check_maze("m.json", text)));
     assert_eq!(v["ok"], ok, "{v}");
     let msg = v["error"].as_str().unwrap_or("");
     for w in wanted {
@@ -124,7 +142,7 @@ fn check_maze_returns_the_summary_or_the_error_with_its_cell() {
         &["rule 4"],
         &[[1, 1], [2, 1], [1, 2], [2, 2]],
     );
-    let v = json(&web::check_maze("mazes/city.json", CITY));
+    let v = json(&returned(web::check_maze("mazes/city.json", CITY)));
     let m = maze::Maze::from_json("c", CITY.as_bytes()).expect("city is valid");
     let s = &v["maze"];
     assert_eq!(
@@ -182,8 +200,10 @@ fn nav_training_matches_the_core_trainer() {
     }
     let mut oll = hierarchy::TopologicalLowLevel::new(&m, hierarchy::TopoConfig::default());
     let oracle = hierarchy::Oracle::measure(&world, &mut oll, 600.0);
-    // Both through the same JSON text (serde_json's parser is not exactly round-trip for floats).
-    let core = json(&hierarchy::report::train_json(&t, &mut ll, &oracle, 0.0).to_string());
+    // Both through the same path to JS and back (serde_json's parser is not exactly round-trip for floats).
+    let core = json(&as_js(&hierarchy::report::train_json(
+        &t, &mut ll, &oracle, 0.0,
+    )));
     for (k, v) in core.as_object().into_iter().flatten() {
         assert_eq!(
             &page[k], v,
@@ -192,6 +212,13 @@ fn nav_training_matches_the_core_trainer() {
         );
     }
     assert_eq!(page, core);
+    // The Q values the page draws are the trainer's table, in the states' action order.
+    assert_eq!(nav.q_values(), t.q().values().to_vec());
+    let states = json(&returned(nav.states()));
+    for (i, st) in states.as_array().into_iter().flatten().enumerate() {
+        let names: Vec<&str> = world.actions(i).iter().map(|a| a.name()).collect();
+        assert_eq!(st["actions"], serde_json::json!(names), "state {i}");
+    }
     assert!(
         page["greedy"]
             .as_array()
@@ -217,7 +244,7 @@ fn nav_tours_city_and_refuses_bad_blocks() {
     nav.tour_begin("home,library,gym,restaurant,home", "memorised")
         .map_err(|e| message(e.into()))
         .expect("tour");
-    let states = json(&nav.states());
+    let states = json(&returned(nav.states()));
     let mut legs = 0;
     for _ in 0..1000 {
         let step = json(
@@ -289,7 +316,7 @@ fn gridview_learns_grid_a() {
     }
     assert_eq!(g.episodes_done(), 500);
     assert_eq!(g.q_len(), 400);
-    let e = json(&g.evaluation());
+    let e = json(&returned(g.evaluation()));
     assert_eq!(e["reached_all"], true, "{e}");
     assert!(web::GridView::new("Z", "", 1, alpha, gamma, epsilon, 1).is_err());
     assert!(
@@ -366,7 +393,7 @@ fn a_blocked_decision_drives_up_to_the_block_and_back() {
             "the trail does not reach the block: {cell_rows:?}"
         );
         // It ends where the arrival door is (here the door of the same junction facing back).
-        let states = json(&nav.states());
+        let states = json(&returned(nav.states()));
         let to = states
             .as_array()
             .and_then(|a| a.iter().find(|x| x["label"] == step["to"]))
@@ -475,8 +502,8 @@ fn training_towards_a_goal_sees_the_blocked_cells() {
     assert_eq!(nav.train_blocked(), Vec::<i32>::new());
 }
 
-/// A route is checked before any training: an unknown goal or a single goal is refused
-/// with the message `tour_begin` gives.
+/// A route is checked before any training: an unknown goal, a single goal or a leg from a
+/// goal to itself is refused with the message `tour_begin` gives.
 #[wasm_bindgen_test]
 fn routes_are_checked_before_training() {
     let nav = web::Nav::new("mazes/city.json", CITY)
@@ -486,6 +513,8 @@ fn routes_are_checked_before_training() {
     for (route, wanted) in [
         ("home,nowhere", "nowhere"),
         ("home", "at least two goals"),
+        ("home,home", "from home to home"),
+        ("home,library,library,gym", "from library to library"),
         ("", ""),
     ] {
         let Err(e) = nav.check_route(route) else {
