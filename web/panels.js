@@ -220,10 +220,11 @@ export function clearTourPanels() {
   $('decision-log').innerHTML = '';
 }
 
-/** Appends leg `l` (a tour report's leg) as row `index` of the leg table. */
-export function addLegRow(l, index) {
+/** Appends leg `l` (a tour report's leg) as row `index` of the leg table, with `extra`
+ *  added to its note. */
+export function addLegRow(l, index, extra = '') {
   const tr = document.createElement('tr');
-  const note = [l.plan, l.blocked_detections ? `${l.blocked_detections} block(s) detected` : '', l.note].filter(Boolean).join('; ');
+  const note = [l.plan, l.blocked_detections ? `${l.blocked_detections} block(s) detected` : '', l.note, extra].filter(Boolean).join('; ');
   const cells = [`${l.from} → ${l.to}`, l.reached ? 'yes' : 'no', l.time_s.toFixed(1), l.oracle_time_s?.toFixed(1) ?? '-', note];
   cells.forEach((c, i) => {
     const td = document.createElement('td');

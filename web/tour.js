@@ -26,10 +26,14 @@ async function ensureTourTraining(seed, lowLevel, episodes = TOUR_EPISODES) {
   await runTraining({ goal: '', episodes, seed, lowLevel, multi: true });
 }
 
+/** The cells blocked when the tour began (`col,row`): the oracle's map has them. */
+let tourBlocked = [];
+
 /** Starts tour `route` in wasm and in the page (throws the binding's refusal). */
 export function beginTour(route, planner) {
   app.nav.tour_begin(route, planner);
   app.tour = newTour(route, planner, app.trained?.lowLevel ?? 'topo', LEG_COLOURS);
+  tourBlocked = app.blocked.map((c) => c.join(','));
   clearTourPanels();
   syncControls();
 }
@@ -63,7 +67,9 @@ function show(events) {
         'enters the blocked-door memory, and the leg is replanned around it');
       announce(`blocked at door ${e.r.from}, exit ${e.r.action}: the robot turns back`);
     } else if (e.kind === 'leg') {
-      addLegRow(e.leg, e.index);
+      // The oracle timed the map as it was when the tour began.
+      const late = e.leg.blocked_detections > 0 && app.blocked.some((c) => !tourBlocked.includes(c.join(',')));
+      addLegRow(e.leg, e.index, late ? 'oracle: without the blocks clicked during the tour' : '');
       updateSummary();
     } else if (e.kind === 'finished') {
       T.report = navRead.tourReport(app.nav, app.trainWallS);

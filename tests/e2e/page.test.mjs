@@ -445,6 +445,8 @@ test('blocking a corridor of the route during a tour makes the robot reroute', a
   assert.ok(leg.reached, `the robot did not reach the library around the block: ${leg.note}`);
   assert.notDeepEqual(leg.path, free.legs[0].path, 'the route did not change');
   assert.equal(rep.all_reached, true);
+  // The oracle timed the map without the block clicked during the tour, and the row says so.
+  assert.match(await page.locator('#tour-table tbody tr').first().textContent(), /oracle: without the blocks clicked during the tour/);
   // §4.4's blocked-door memory: kept per maze in localStorage (the `--memory FILE`
   // format), shown after a reload, and forgotten on request.
   const memory = (await state(page)).blocked_memory;
