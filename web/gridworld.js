@@ -171,8 +171,8 @@ export function setupGridWorld(pkg, memory) {
 
   function drawCurves() {
     const empty = 'filled while the agent learns (Run)';
-    drawCurve($('gw-steps'), st.steps, 'moves per episode (Fig. 2.3, top)', '#1f77b4', empty, { yTitle: 'moves' });
-    drawCurve($('gw-reward'), st.rewards, 'reward sum per episode (Fig. 2.3, bottom)', '#d62728', empty, { yTitle: 'reward' });
+    drawCurve($('gw-steps'), st.steps, 'moves per episode', '#1f77b4', empty, { yTitle: 'moves' });
+    drawCurve($('gw-reward'), st.rewards, 'reward sum per episode', '#d62728', empty, { yTitle: 'reward' });
   }
 
   function arrow(ctx, x, y, len, dir, dpr) {

@@ -173,12 +173,12 @@ export function drawCharts() {
     }
   });
   const empty = 'filled while the high level learns (Play tour or Train)';
-  visitBars = drawBars($('chart-visits'), doors, counts, 'visits per door (Fig. 4.3)', empty, {
+  visitBars = drawBars($('chart-visits'), doors, counts, 'visits per door', empty, {
     groupOf: (l) => l.replace(/^[a-z]+/, ''), xTitle: 'junction (its doors: fr, fl, lr)', yTitle: 'visits',
     hover: doors.indexOf(app.hoverDoor),
   });
-  drawCurve($('chart-steps'), app.steps, 'decisions per episode (Fig. 4.4)', '#1f77b4', empty, { yTitle: 'decisions' });
-  drawCurve($('chart-reward'), app.rewards, 'reward sum per episode (Fig. 4.5)', '#d62728', empty, { yTitle: 'reward' });
+  drawCurve($('chart-steps'), app.steps, 'decisions per episode', '#1f77b4', empty, { yTitle: 'decisions' });
+  drawCurve($('chart-reward'), app.rewards, 'reward sum per episode', '#d62728', empty, { yTitle: 'reward' });
 }
 
 /** What is known of door `label`: its exits' Q values and its visits, in words. */
