@@ -567,3 +567,42 @@ fn configs_out_of_range_are_refused_naming_the_field() {
         Some("initial_q must be a number"),
     );
 }
+
+#[cfg(not(target_arch = "wasm32"))]
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    const C: &str = include_str!("../../../mazes/gridworld/C.json");
+
+    proptest! {
+        /// A grid file with a few bytes changed, inserted or removed: a clean error
+        /// naming the file, or a grid whose rows build the same grid again.
+        #[test]
+        fn mutated_grid_files_refuse_or_round_trip(
+            edits in proptest::collection::vec((any::<u16>(), any::<u8>(), 0u8..3), 1..6),
+        ) {
+            let mut bytes = C.as_bytes().to_vec();
+            for (at, byte, kind) in edits {
+                let i = at as usize % (bytes.len() + 1);
+                match kind {
+                    0 if i < bytes.len() => bytes[i] = byte,
+                    1 => bytes.insert(i, byte),
+                    _ if i < bytes.len() => { bytes.remove(i); }
+                    _ => {}
+                }
+            }
+            let text = String::from_utf8_lossy(&bytes);
+            match Grid::from_json("c.json", &text) {
+                Err(e) => prop_assert!(e.to_string().starts_with("c.json: "), "{e}"),
+                Ok(g) => {
+                    let rows = g.to_rows();
+                    let refs: Vec<&str> = rows.iter().map(String::as_str).collect();
+                    let again = Grid::from_rows("again", g.name(), &refs);
+                    prop_assert!(again.is_ok(), "{:?}", again.err());
+                    prop_assert_eq!(again.expect("checked").to_rows(), rows);
+                }
+            }
+        }
+    }
+}

@@ -808,3 +808,78 @@ fn the_leg_cap_grows_with_the_longest_corridor() {
     );
     assert_eq!(wt.leg_cap_s(&cfg), cfg.leg_cap_s);
 }
+
+/// Applies byte edits (change, insert, remove) to `bytes`.
+fn mutate(bytes: &mut Vec<u8>, edits: &[(u16, u8, u8)]) {
+    for &(at, byte, kind) in edits {
+        let i = at as usize % (bytes.len() + 1);
+        match kind {
+            0 if i < bytes.len() => bytes[i] = byte,
+            1 => bytes.insert(i, byte),
+            _ if i < bytes.len() => {
+                bytes.remove(i);
+            }
+            _ => {}
+        }
+    }
+}
+
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(64))]
+
+        /// A memory file with a few bytes changed: a clean error naming the file, or a
+        /// memory whose file form loads back equal.
+        #[test]
+        fn mutated_memory_files_refuse_or_round_trip(
+            edits in proptest::collection::vec((any::<u16>(), any::<u8>(), 0u8..3), 1..5),
+        ) {
+            let m = maze_file("maze2.json");
+            let w = World::new(&m);
+            let mut mem = BlockedMemory::default();
+            mem.insert(&w, 7, 1, &[(w.start_states()[0], 0), (3, 1)]);
+            let mut bytes = mem.to_json(&w).into_bytes();
+            mutate(&mut bytes, &edits);
+            let text = String::from_utf8_lossy(&bytes);
+            match BlockedMemory::from_json(&w, "mem.json", &text) {
+                Err(e) => prop_assert!(e.to_string().contains("mem.json"), "{e}"),
+                Ok(back) => {
+                    let again = BlockedMemory::from_json(&w, "again.json", &back.to_json(&w));
+                    prop_assert_eq!(again.ok(), Some(back));
+                }
+            }
+        }
+
+        /// A saved high level (Q table with paths, graph and memory in its metadata)
+        /// with a few bytes changed, re-sealed or not: refused, or loaded into a trainer
+        /// whose table saves and loads again.
+        #[test]
+        fn mutated_q_tables_refuse_or_round_trip(
+            edits in proptest::collection::vec((any::<u16>(), any::<u8>(), 0u8..3), 1..5),
+        ) {
+            let t = trained(&maze_file("maze1.json"), 0, World::new(&maze_file("maze1.json")).start_states().to_vec(), 20, 1);
+            let mut bytes = t.knowledge_table().to_bytes(tabular::Format::Dense);
+            mutate(&mut bytes, &edits);
+            // Re-seal so that the metadata parser, behind the checksum, is reached.
+            if bytes.len() >= 4 {
+                let n = bytes.len() - 4;
+                let crc = tabular::format::crc32(&bytes[..n]);
+                bytes[n..].copy_from_slice(&crc.to_le_bytes());
+            }
+            let Ok(table) = tabular::Table::from_bytes(&bytes) else { return Ok(()) };
+            let mut t2 = Trainer::new(t.world().clone(), t.goal(), t.starts().to_vec(), HlConfig::default(), 2)
+                .expect("trainer");
+            if t2.load_knowledge(table).is_ok() {
+                let saved = t2.knowledge_table();
+                prop_assert!(saved.first_non_finite().is_none());
+                let mut t3 = Trainer::new(t.world().clone(), t.goal(), t.starts().to_vec(), HlConfig::default(), 3)
+                    .expect("trainer");
+                let again = tabular::Table::from_bytes(&saved.to_bytes(tabular::Format::Dense)).expect("valid");
+                prop_assert!(t3.load_knowledge(again).is_ok());
+            }
+        }
+    }
+}

@@ -36,6 +36,22 @@ pub struct WanderConfig {
     pub sim: KheperaConfig,
 }
 
+impl WanderConfig {
+    /// Checks every field's range: 1 ..= 10⁷ rows, 1 ..= 1000 steps between rows,
+    /// speeds and curvature positive and finite, thresholds finite and positive. The
+    /// error names the field, its range and the value.
+    pub fn check(&self) -> Result<(), bounds::RangeError> {
+        bounds::count("rows", self.rows as u64, 1, 10_000_000)?;
+        bounds::count("log_every", self.log_every.into(), 1, 1000)?;
+        bounds::above("cruise_speed", self.cruise_speed, 0.0, 10.0)?;
+        bounds::within("max_curvature", self.max_curvature, 0.0, 1000.0)?;
+        bounds::above("turn_speed", self.turn_speed, 0.0, 100.0)?;
+        bounds::above("ir_near", self.ir_near, 0.0, 1e6)?;
+        bounds::above("us_near", self.us_near, 0.0, 100.0)?;
+        Ok(())
+    }
+}
+
 impl Default for WanderConfig {
     /// 60 000 rows (≥ the thesis' 59 000), one every 5 control steps (0.32 s), cruising at
     /// 0.15 m/s.
@@ -74,9 +90,7 @@ pub fn collect(
     seed: u64,
     progress: &mut dyn FnMut(usize),
 ) -> crate::Result<(Dataset, WanderStats)> {
-    if cfg.log_every == 0 {
-        return Err(crate::Error::Data("log_every must be at least 1".into()));
-    }
+    cfg.check()?;
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sim = arena.sim(cfg.sim, seed ^ 0x6b68_6570_6572_6134);
     let start = Pose::new(

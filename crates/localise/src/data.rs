@@ -304,6 +304,35 @@ mod tests {
         d
     }
 
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(128))]
+
+        /// A data file with a few bytes changed, inserted or removed: a clean error naming
+        /// the file, or a data set whose CSV loads back equal.
+        #[test]
+        fn mutated_csv_files_refuse_or_round_trip(
+            edits in proptest::collection::vec((0u16..u16::MAX, 0u8..=255, 0u8..3), 1..6),
+        ) {
+            let mut bytes = tiny().to_csv().into_bytes();
+            for (at, byte, kind) in edits {
+                let i = at as usize % (bytes.len() + 1);
+                match kind {
+                    0 if i < bytes.len() => bytes[i] = byte,
+                    1 => bytes.insert(i, byte),
+                    _ if i < bytes.len() => { bytes.remove(i); }
+                    _ => {}
+                }
+            }
+            match Dataset::from_csv("m.csv", &bytes) {
+                Err(e) => proptest::prop_assert!(e.to_string().contains("m.csv"), "{e}"),
+                Ok(d) => {
+                    let again = Dataset::from_csv("again.csv", d.to_csv().as_bytes());
+                    proptest::prop_assert_eq!(again.ok(), Some(d));
+                }
+            }
+        }
+    }
+
     #[test]
     fn csv_round_trips_exactly() {
         let d = tiny();

@@ -54,6 +54,9 @@ pub enum Error {
     /// or written (the error names it).
     #[error(transparent)]
     File(#[from] files::FileError),
+    /// A configuration field out of range (`TrainConfig::check`, `WanderConfig::check`).
+    #[error(transparent)]
+    Config(#[from] bounds::RangeError),
     /// A CSV data file is malformed.
     #[error("{path}, line {line}: {message}")]
     Csv {

@@ -75,6 +75,30 @@ impl Default for TrainConfig {
     }
 }
 
+impl TrainConfig {
+    /// Checks every field's range: 1 to 16 hidden layers of 1 ..= 4096 units, 1 ..=
+    /// 100 000 epochs, a batch of 1 ..= 65 536 rows, learning rates in (0, 1] with the
+    /// floor at most the start, a factor in (0, 1), patiences and a time limit within a
+    /// day. The error names the field, its range and the value.
+    pub fn check(&self) -> Result<(), bounds::RangeError> {
+        bounds::count("hidden layers", self.hidden.len() as u64, 1, 16)?;
+        for &h in &self.hidden {
+            bounds::count("hidden units", h as u64, 1, 4096)?;
+        }
+        bounds::count("epochs", self.epochs as u64, 1, 100_000)?;
+        bounds::count("batch_size", self.batch_size as u64, 1, 65_536)?;
+        let f = |x: f64| x as f32;
+        bounds::rate("lr", f(self.lr))?;
+        bounds::above("min_lr", f(self.min_lr), 0.0, f(self.lr))?;
+        bounds::above("lr_factor", f(self.lr_factor), 0.0, 0.999_999)?;
+        bounds::count("lr_patience", self.lr_patience as u64, 0, 100_000)?;
+        bounds::within("min_delta", f(self.min_delta), 0.0, 1.0)?;
+        bounds::count("stop_patience", self.stop_patience as u64, 0, 100_000)?;
+        bounds::above("time_limit_s", f(self.time_limit_s), 0.0, 86_400.0)?;
+        Ok(())
+    }
+}
+
 /// One epoch's record (Fig. B.3–B.4 curves).
 #[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
 pub struct Epoch {
@@ -245,6 +269,7 @@ pub fn train(
     cfg: &TrainConfig,
     progress: &mut dyn FnMut(&Epoch),
 ) -> crate::Result<(Model, TrainReport)> {
+    cfg.check()?;
     if split.train.is_empty() || split.validation.is_empty() {
         return Err(crate::Error::Data(format!(
             "{} rows are too few to train: the training and validation parts must not be empty",
@@ -541,6 +566,49 @@ mod tests {
     fn check_bad_model(text: &str, want: &str) {
         let e = Model::from_json("m.json", text.as_bytes()).expect_err("refused");
         assert!(e.to_string().contains(want), "`{e}` lacks `{want}`");
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(128))]
+
+        /// A model file with a few bytes changed, inserted or removed: a clean error naming
+        /// the file, or a model whose file form loads back equal.
+        #[test]
+        fn mutated_model_files_refuse_or_round_trip(
+            edits in proptest::collection::vec((0u16..u16::MAX, 0u8..=255, 0u8..3), 1..6),
+        ) {
+            let good = Model {
+                format: MODEL_FORMAT.into(),
+                sizes: vec![INPUTS, 3, OUTPUTS],
+                weights: vec![vec![0.25; INPUTS * 3], vec![-0.5; 3 * OUTPUTS]],
+                biases: vec![vec![0.125; 3], vec![0.0; OUTPUTS]],
+                input_scaler: Scaler { mean: vec![0.0; INPUTS], sd: vec![1.0; INPUTS] },
+                output_scaler: Scaler { mean: vec![0.0; OUTPUTS], sd: vec![1.0; OUTPUTS] },
+                centre: (1.5, 1.5),
+                symmetry: 4,
+                split_seed: 1,
+                data_rows: 1,
+                data_fingerprint: 1,
+            };
+            let mut bytes = good.to_json().into_bytes();
+            for (at, byte, kind) in edits {
+                let i = at as usize % (bytes.len() + 1);
+                match kind {
+                    0 if i < bytes.len() => bytes[i] = byte,
+                    1 => bytes.insert(i, byte),
+                    _ if i < bytes.len() => { bytes.remove(i); }
+                    _ => {}
+                }
+            }
+            match Model::from_json("m.json", &bytes) {
+                Err(e) => proptest::prop_assert!(e.to_string().contains("m.json"), "{e}"),
+                Ok(m) => {
+                    let again = Model::from_json("again.json", m.to_json().as_bytes());
+                    proptest::prop_assert!(again.is_ok(), "{:?}", again.err());
+                    proptest::prop_assert_eq!(again.expect("checked").to_json(), m.to_json());
+                }
+            }
+        }
     }
 
     #[test]

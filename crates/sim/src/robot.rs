@@ -134,6 +134,39 @@ impl Default for SimConfig {
 }
 
 impl SimConfig {
+    /// Checks every field's range: a body, wheels and axle between 1 mm and 1 m, a wheel
+    /// speed limit in (0, 100] rad/s, a physics step in (0, 0.1] s with 1 ..= 100
+    /// sub-steps per control step and a travel per sub-step under the body radius (the
+    /// collision check's assumption), sensor ranges with 0 < min < max ≤ 10 m, noise and
+    /// slip σ in [0, 1]. The error names the field, its range and the value.
+    pub fn check(&self) -> Result<(), bounds::RangeError> {
+        let r = &self.robot;
+        bounds::within("body_radius", r.body_radius, 0.001, 1.0)?;
+        bounds::within("wheel_radius", r.wheel_radius, 0.001, 1.0)?;
+        bounds::within("axle", r.axle, 0.001, 1.0)?;
+        bounds::above("max_wheel_speed", r.max_wheel_speed, 0.0, 100.0)?;
+        bounds::above("physics_dt", self.physics_dt, 0.0, 0.1)?;
+        bounds::count("substeps", self.substeps.into(), 1, 100)?;
+        let travel = self.max_substep_travel();
+        if travel >= r.body_radius {
+            return Err(bounds::RangeError {
+                name: "max_wheel_speed × wheel_radius × physics_dt",
+                range: format!("[0, {}) m (the body radius)", r.body_radius),
+                value: travel.to_string(),
+            });
+        }
+        bounds::above("sensor.min_range", self.sensor.min_range, 0.0, 10.0)?;
+        bounds::above(
+            "sensor.max_range",
+            self.sensor.max_range,
+            self.sensor.min_range,
+            10.0,
+        )?;
+        bounds::unit("voltage_noise", self.voltage_noise)?;
+        bounds::unit("slip_sigma", self.slip_sigma)?;
+        Ok(())
+    }
+
     /// The default configuration with sensor noise and wheel slip switched off.
     pub fn noiseless() -> Self {
         SimConfig {

@@ -524,3 +524,47 @@ fn khepera_drives_with_its_own_geometry_and_stops_at_walls() {
     s.step(-2.0, 2.0);
     assert!((s.pose().theta - 0.021 * 4.0 / 0.1054 * 0.064).abs() < 1e-5);
 }
+
+#[test]
+fn sim_configs_out_of_range_are_refused_naming_the_field() {
+    #[track_caller]
+    fn check(c: SimConfig, expect: &str) {
+        match c.check() {
+            Ok(()) => assert_eq!(expect, "", "accepted"),
+            Err(e) => assert!(e.to_string().starts_with(expect), "{e} vs {expect:?}"),
+        }
+    }
+    let d = SimConfig::default();
+    check(d, "");
+    check(SimConfig::noiseless(), "");
+    check(
+        SimConfig {
+            physics_dt: f32::NAN,
+            ..d
+        },
+        "physics_dt must be in (0, 0.1], got NaN",
+    );
+    check(
+        SimConfig { substeps: 0, ..d },
+        "substeps must be in 1 ..= 100, got 0",
+    );
+    check(
+        SimConfig {
+            voltage_noise: -0.1,
+            ..d
+        },
+        "voltage_noise must be in [0, 1]",
+    );
+    // 50 rad/s × 20.5 mm × 50 ms = 51 mm per sub-step, more than the 35.5 mm radius.
+    check(
+        SimConfig {
+            physics_dt: 0.05,
+            robot: DiffDrive {
+                max_wheel_speed: 50.0,
+                ..DiffDrive::EPUCK
+            },
+            ..d
+        },
+        "max_wheel_speed × wheel_radius × physics_dt must be in [0, 0.0355)",
+    );
+}

@@ -654,3 +654,44 @@ fn random_garbage_never_panics() {
         let _ = Table::from_bytes(&junk);
     }
 }
+
+#[cfg(not(target_arch = "wasm32"))]
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        /// A valid table file with a few bytes changed, inserted or removed (and the
+        /// checksum sometimes re-sealed, to reach the content checks): either a refusal,
+        /// or a table whose file form loads back identical.
+        #[test]
+        fn mutated_table_files_refuse_or_round_trip(
+            dense in any::<bool>(),
+            edits in proptest::collection::vec((any::<u16>(), any::<u8>(), 0u8..3), 1..6),
+            seal in any::<bool>(),
+        ) {
+            let format = if dense { Format::Dense } else { Format::Sparse };
+            let mut bytes = sample_table().to_bytes(format);
+            for (at, byte, kind) in edits {
+                let i = at as usize % (bytes.len() + 1);
+                match kind {
+                    0 if i < bytes.len() => bytes[i] = byte,
+                    1 => bytes.insert(i, byte),
+                    _ if i < bytes.len() => { bytes.remove(i); }
+                    _ => {}
+                }
+            }
+            if seal && bytes.len() >= 4 {
+                reseal(&mut bytes);
+            }
+            if let Ok(t) = Table::from_bytes(&bytes) {
+                prop_assert!(t.first_non_finite().is_none());
+                for f in [Format::Dense, Format::Sparse] {
+                    let again = Table::from_bytes(&t.to_bytes(f));
+                    prop_assert!(again.is_ok(), "{:?}", again.err());
+                    assert_identical(&t, &again.expect("checked"));
+                }
+            }
+        }
+    }
+}
