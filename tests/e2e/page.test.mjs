@@ -676,7 +676,7 @@ test('B1, B2, B14: during a training Play and Step are off, a maze click says wh
   await page.waitForFunction(() => window.hrlnav.state().busy === null, null, { timeout: 5_000 });
   assert.match(await page.locator('#status').textContent(), /training stopped: Stop pressed after \d+ of 2000 episodes/);
   assert.equal(await page.locator('#status.error').count(), 0, 'a stopped training is shown as an error');
-  assert.equal(await page.locator('#tour-play').isDisabled(), false, 'Play tour stays off after Stop');
+  assert.equal(await page.locator('#train-run').isDisabled(), false, 'Train stays off after Stop');
   noProblems(problems);
   await page.close();
 });
@@ -685,10 +685,13 @@ test('B3: "found blocked" is said when the robot turns back at the block, not be
   const { page, problems } = await open();
   assert.ok((await ready(page)).ok);
   await page.selectOption('#low-level', 'topo');
-  await page.selectOption('#tour-speed', '20');
+  // Blocked at 5× while the robot is still south of junction 4 (before it decides to drive
+  // north through the cell), then watched at 20×.
+  await page.selectOption('#tour-speed', '5');
   await page.click('#tour-play');
   await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 30_000 });
   await clickCell(page, 1, 5);
+  await page.selectOption('#tour-speed', '20');
   // The pose at the first frame that shows the message.
   const pose = await page.evaluate(() => new Promise((resolve) => {
     const t0 = performance.now();
@@ -877,13 +880,21 @@ test('learning shows on the map: doors tint and arrows appear while it trains; a
   const d = doors.find((x) => x.label.startsWith('fr')) ?? doors[0];
   const p = await page.evaluate(([c, r]) => window.hrlnav.cellClient(c, r), d.approach);
   await page.mouse.move(p.x, p.y);
-  await page.waitForFunction((l) => window.hrlnav.state().hover_door === l, d.label, { timeout: 2_000 });
+  await page.waitForTimeout(300);
+  const hovered = await page.evaluate(() => window.hrlnav.state().hover_door);
+  assert.equal(hovered, d.label, `pointing at ${d.label}'s cell ${d.approach} (${p.x}, ${p.y}) names ${hovered}: ${await page.locator('#door-info').textContent()}`);
   assert.match(await page.locator('#door-info').textContent(), new RegExp(`door ${d.label} .*Q \\w+ -?\\d.*visits`));
   // And back: a bar of the visits chart names its door.
+  await page.locator('#chart-visits').scrollIntoViewIfNeeded();
   const chart = await page.locator('#chart-visits').boundingBox();
-  await page.mouse.move(chart.x + chart.width * 0.5, chart.y + chart.height * 0.6);
-  await page.waitForFunction(() => window.hrlnav.state().hover_door !== null, null, { timeout: 2_000 });
-  assert.match(await page.locator('#door-info').textContent(), /^door \w+\d+ /);
+  // Across the plot until a bar (not the gap between two junctions' groups) is under the pointer.
+  let named = null;
+  for (let f = 0.3; f < 0.9 && !named; f += 0.013) {
+    await page.mouse.move(chart.x + chart.width * f, chart.y + chart.height * 0.6);
+    named = await page.evaluate(() => window.hrlnav.state().hover_door);
+  }
+  assert.ok(named, 'no bar of the visits chart names its door');
+  assert.match(await page.locator('#door-info').textContent(), new RegExp(`^door ${named} `));
   await page.screenshot({ path: path.join(SHOTS, 'maze2-learning.png') });
   noProblems(problems);
   await page.close();
