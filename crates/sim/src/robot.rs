@@ -103,6 +103,13 @@ pub struct SimConfig {
     pub robot: DiffDrive,
     /// The six Sharp sensors (all alike).
     pub sensor: SharpSensor,
+    /// Distance from the body centre to each Sharp sensor, metres: the sensors sit on a
+    /// belt at the body's edge (§3.1.2, Fig. 3.1b), so the default is the body radius,
+    /// 0.0355. Each ray starts at its mount and the sensor reads the distance beyond it.
+    /// This is what makes a robot centred in a 30 cm corridor read 11.45 cm to each side,
+    /// inside one Table 3.2 level with 1 cm to spare (§3.5: "up to 1 cm away result in
+    /// exactly the same state").
+    pub sensor_mount: f32,
     /// Physics sub-step, seconds (Webots `basicTimeStep` = 16 ms, §3.1.1). Collisions are
     /// checked at the end of each sub-step, so the travel per sub-step
     /// ([`Platform::max_substep_travel`], 2.0 mm by default) must stay well below the
@@ -125,6 +132,7 @@ impl Default for SimConfig {
         SimConfig {
             robot: DiffDrive::EPUCK,
             sensor: SharpSensor::default(),
+            sensor_mount: DiffDrive::EPUCK.body_radius,
             physics_dt: 0.016,
             substeps: 4,
             voltage_noise: 0.005,
@@ -146,12 +154,12 @@ impl SimConfig {
 
 /// One range sensor as mounted on a robot: its direction relative to the heading, as
 /// `(cos, sin)`, and how far from the body centre it sits along that direction, metres.
-/// The ray starts at the centre; the sensor reads the distance beyond its mount.
+/// The ray is cast from the centre; the sensor reads the distance beyond its mount.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Mount {
     /// `(cos, sin)` of the sensor's angle, counter-clockwise from the heading.
     pub dir: (f32, f32),
-    /// Distance from the body centre to the sensor, metres (0 for the E-puck's rays).
+    /// Distance from the body centre to the sensor, metres.
     pub offset: f32,
 }
 
@@ -253,7 +261,7 @@ impl Platform for SimConfig {
     fn mount(&self, i: usize) -> Mount {
         Mount {
             dir: SENSOR_DIRS[i],
-            offset: 0.0,
+            offset: self.sensor_mount,
         }
     }
     fn max_range(&self, _: usize) -> f32 {

@@ -44,16 +44,22 @@ fn check_readings(got: &[f32; 6], want: [f32; 6], tol: f32) {
     }
 }
 
+/// The E-puck's sensor mount: the body's edge.
+const MOUNT: f32 = 0.0355;
+
 #[test]
 fn centred_robot_in_a_corridor_reads_half_width_sideways() {
     let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
     let (x, y) = centre(&m, 5, 1);
-    let side45 = 0.15 / FRAC_PI_4.sin();
+    // The rays start at the belt, 3.55 cm out from the centre.
+    let side = 0.15 - MOUNT;
+    let side45 = 0.15 / FRAC_PI_4.sin() - MOUNT;
     s.set_pose(Pose::new(x, y, 0.0)).expect("free");
     // Front and back: the end walls are 1.35 m away → 30 cm.
-    let want = [0.30, side45, 0.15, 0.30, 0.15, side45];
+    let want = [0.30, side45, side, 0.30, side, side45];
     check_readings(s.readings(), want, 1e-4);
     check_readings(&s.true_distances(), want, 1e-5);
+    // Drawn from the centre, a ray ends on the wall it reads.
     let ends = s.ray_ends();
     assert!(
         (ends[2].1 - (y + 0.15)).abs() < 1e-4 && (ends[2].0 - x).abs() < 1e-4,
@@ -66,26 +72,40 @@ fn centred_robot_in_a_corridor_reads_half_width_sideways() {
     // Facing north, across the corridor: front and back see the walls, the diagonals
     // the same walls at 45°, left and right the far ends.
     s.set_pose(Pose::new(x, y, FRAC_PI_2)).expect("free");
-    check_readings(s.readings(), [0.15, side45, 0.30, 0.15, 0.30, side45], 1e-4);
+    check_readings(s.readings(), [side, side45, 0.30, side, 0.30, side45], 1e-4);
+}
+
+#[test]
+fn a_mount_at_the_centre_reads_from_the_centre() {
+    let cfg = SimConfig {
+        sensor_mount: 0.0,
+        ..SimConfig::noiseless()
+    };
+    let (mut s, m) = sim(CORRIDOR, cfg);
+    let (x, y) = centre(&m, 5, 1);
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    let side45 = 0.15 / FRAC_PI_4.sin();
+    check_readings(s.readings(), [0.30, side45, 0.15, 0.30, 0.15, side45], 1e-4);
 }
 
 #[test]
 fn readings_clip_to_4_and_30_cm() {
     let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
     let (x, y) = centre(&m, 5, 1);
-    // 3.6 cm from the north wall: the left ray would see 3.6 cm, reads 4 cm.
+    // The body touching the north wall: the left sensor sits on it and reads 4 cm.
     s.set_pose(Pose::new(x, y + 0.15 - 0.036, 0.0))
         .expect("free");
     let r = s.readings();
     assert!((r[2] - 0.04).abs() < 1e-6, "left {r:?}");
-    assert!((r[4] - 0.264).abs() < 1e-3, "right {r:?}");
+    assert!((r[4] - (0.264 - MOUNT)).abs() < 1e-3, "right {r:?}");
     assert!(
         (r[0] - 0.30).abs() < 1e-6 && (r[3] - 0.30).abs() < 1e-6,
         "{r:?}"
     );
-    // At the west dead-end, facing it from 10 cm: front 10 cm, back 30 cm.
+    // At the west dead-end, its centre 13.55 cm from the end wall: the front sensor
+    // 10 cm from it, back 30 cm.
     let (x0, y0) = centre(&m, 1, 1);
-    s.set_pose(Pose::new(x0 - 0.15 + 0.10, y0, PI))
+    s.set_pose(Pose::new(x0 - 0.15 + 0.10 + MOUNT, y0, PI))
         .expect("free");
     let r = s.readings();
     assert!(
@@ -109,15 +129,15 @@ fn noisy_readings_scatter_around_the_truth() {
     for _ in 0..n {
         s.set_pose(Pose::new(x, y, 0.0)).expect("free");
         let d = s.readings()[2] as f64;
-        differs |= d != 0.15;
+        differs |= d != 0.15 - MOUNT as f64;
         sum += d;
         sum2 += d * d;
     }
     let mean = sum / n as f64;
     let sd = (sum2 / n as f64 - mean * mean).sqrt();
     assert!(differs);
-    assert!((mean - 0.15).abs() < 5e-4, "mean {mean}");
-    // 0.5 % voltage noise is a few millimetres at 15 cm.
+    assert!((mean - (0.15 - MOUNT as f64)).abs() < 5e-4, "mean {mean}");
+    // 0.5 % voltage noise is a few millimetres at 11.45 cm.
     assert!(sd > 3e-4 && sd < 5e-3, "sd {sd}");
 }
 
@@ -275,7 +295,7 @@ fn run_for_turns_half_a_circle_by_eq_4_4() {
     assert_eq!(s.physics_steps(), n as u64);
     assert!((s.time_s() - n as f64 * 0.016).abs() < 1e-5);
     // Facing west now: the back sensor sees the east end wall… beyond range.
-    assert!((s.readings()[2] - 0.15).abs() < 1e-3);
+    assert!((s.readings()[2] - (0.15 - MOUNT)).abs() < 1e-3);
 }
 
 #[test]
@@ -290,7 +310,11 @@ fn set_maze_sees_a_new_block() {
         .expect("valid block");
     s.set_maze(&blocked);
     assert_eq!(s.pose(), Pose::new(x, y, 0.0));
-    assert!((s.readings()[0] - 0.15).abs() < 1e-3, "{:?}", s.readings());
+    assert!(
+        (s.readings()[0] - (0.15 - MOUNT)).abs() < 1e-3,
+        "{:?}",
+        s.readings()
+    );
 }
 
 /// Drives `n` steps of random actions from the maze's start; returns the poses.
@@ -380,7 +404,7 @@ fn trajectories_are_bit_identical_across_platforms() {
 }
 
 /// See [`trajectories_are_bit_identical_across_platforms`].
-const GOLDEN_FINGERPRINT: u64 = 0x4287_e31a_fb59_290b;
+const GOLDEN_FINGERPRINT: u64 = 0xa500_5e70_74cd_a0c6;
 
 /// Smallest distance from `(x, y)` to any wall segment, computed straight from the
 /// maze's segment list (independently of the simulator's per-cell buckets).

@@ -118,4 +118,31 @@ mod tests {
         let s = state_of_levels(&[6, 5, 3, 6, 4, 2]);
         assert_eq!(levels_of_state(mirror_state(s)), [6, 2, 4, 6, 3, 5]);
     }
+
+    /// The IR state of a noiseless robot in the straight corridor of `corridor.json`'s
+    /// shape, `offset_m` to the left of the centre line, heading along it.
+    fn corridor_state(offset_m: f32) -> usize {
+        let m = maze::Maze::from_rows("corridor", &["###########", "#.........#", "###########"])
+            .expect("valid maze");
+        let mut sim = sim::Sim::new(&m, sim::SimConfig::noiseless(), 1);
+        let (x, y) = m.cell_center(maze::Cell::new(5, 1));
+        sim.set_pose(sim::Pose::new(x, y + offset_m, 0.0))
+            .expect("free");
+        state(sim.readings())
+    }
+
+    /// §3.5: "the robot in the centre of the corridor and up to 1 cm away result in
+    /// exactly the same state" — true with the sensors on the belt at the body's edge
+    /// (11.45 ± 1 cm to each side wall, one level), not with rays from the centre (15 cm,
+    /// a level edge).
+    #[test]
+    fn centre_and_1_cm_off_give_one_state_2_cm_another() {
+        let centre = corridor_state(0.0);
+        for off in [-0.01, 0.01] {
+            assert_eq!(corridor_state(off), centre, "{off} m off the centre line");
+        }
+        for off in [-0.02, 0.02] {
+            assert_ne!(corridor_state(off), centre, "{off} m off the centre line");
+        }
+    }
 }
