@@ -92,10 +92,11 @@ summary:
 	@echo "== summary: browser tests (node --test)"
 	@grep -E '^ℹ (tests|pass|fail|skipped|duration_ms)' $(LOGS)/e2e.log || echo "(no browser test results)"
 
-## tables: the pretrained low-level tables in web/tables (forward, left, right, report.json,
-## curve.svg), trained from scratch by `hrlnav skills train` with a fixed seed.
+## tables: the pretrained low-level tables in web/tables (forward, left, right, turnaround,
+## report.json, curve.svg), trained from scratch by `hrlnav skills train` with the default
+## recipe and a fixed seed (docs/low-level.md).
 tables:
-	cargo run --release -p cli -- skills train --out web/tables --seed 1 --json > /dev/null
+	cargo run --release -p cli -- skills train --recipe default --out web/tables --seed 1 --json > /dev/null
 	@echo "web/tables: $$(du -ch web/tables/*.table | tail -1)"
 
 ## fresh-check: the fresh-machine path for real, for whoever changes scripts/ensure.sh. A clone

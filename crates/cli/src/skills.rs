@@ -1,26 +1,25 @@
-//! `hrlnav skills …`: train the low-level tables (reward table, corridor R-learning,
-//! Alg. 5, fine-tuning), evaluate them (§3.5: convergence, door fail rates), and compare
-//! R-learning with Q-learning and SARSA (§5.2). All computing happens in the `skills`
-//! crate (training: `skills::pipeline`); this module parses, runs evaluation batches in
-//! parallel with rayon, prints and draws the learning curve.
+//! `hrlnav skills …`: train the low-level tables by a recipe (`skills::pipeline`),
+//! evaluate them (`skills::eval`: convergence, door actions by the teleported-trials and
+//! the laps protocol, legs, dead ends), study a recipe over seeds (`skills::study`) and
+//! compare R-learning with Q-learning and SARSA (§5.2). All computing happens in the
+//! `skills` crate; this module parses, shows progress, prints and draws the learning
+//! curve.
 
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
-use maze::{Exit, Maze};
+use maze::Maze;
 use rayon::prelude::*;
-use serde_json::{Value, json};
+use serde_json::json;
 use skills::Skills;
-use skills::corridor::{CorridorConfig, CorridorRun, Learner, RewardSource};
-use skills::eval::{
-    ConvergeConfig, ConvergeReport, DoorStats, DoorsConfig, LegStats, LegsConfig, TurnStats,
-    converge, dead_end_cells, dead_ends, doors, leg_specs, legs,
-};
+use skills::corridor::{CorridorRun, Learner, RewardSource};
+use skills::eval::{EvalConfig, EvalReport, Protocol, TrialStats, evaluate};
 use skills::pipeline::{
-    ForwardTuning, PipelineConfig, PipelineMazes, Stage, Trained, train_pipeline,
+    ForwardTuning, PipelineConfig, PipelineMazes, Recipe, Stage, Trained, train_pipeline,
 };
+use skills::study::{MazeGroup, StudyReport, random_mazes, study};
 
 use crate::output::{CmdResult, Report};
 use crate::svg::{LineChart, Rect, Series, Svg};
@@ -36,66 +35,91 @@ pub struct Args {
 enum Cmd {
     /// Train the forward, left, right and turnaround tables and write them with a JSON report.
     Train(TrainArgs),
-    /// Evaluate tables: convergence (Fig. 3.11) and door fail rates (Table 3.4).
+    /// Evaluate tables: convergence (Fig. 3.11), door fail rates (Table 3.4) by the
+    /// teleported-trials and the laps protocol, whole legs and dead-end turnarounds.
     Eval(EvalArgs),
+    /// Train a recipe from each of several seeds and evaluate every training.
+    Study(StudyArgs),
     /// Train the corridor with R-learning, Q-learning and SARSA and evaluate each.
     Compare(CompareArgs),
 }
 
+/// The training options. Each one left out takes the recipe's value (`--recipe`, see
+/// `skills::pipeline::Recipe`); the values shown are those of the `default` recipe.
 #[derive(clap::Args, Clone)]
 struct TrainOpts {
+    /// The recipe: `default` (beyond the thesis: SARSA, Eq. 3.1 at the true pose, corner,
+    /// door and dead-end fine-tuning with restarts), `thesis` (§3.3–3.5 as written:
+    /// R-learning on the state reward table for 17 500 simulated hours, Alg. 5, mirror
+    /// symmetry, nothing trained beyond the corridor), or the default with one
+    /// beyond-thesis step off: `no-sarsa`, `no-pose-reward`, `no-finetune`,
+    /// `no-turnaround`, `no-restarts`.
+    #[arg(long, default_value = "default")]
+    recipe: String,
     /// Corridor maze (Fig. 3.5).
     #[arg(long, default_value = "mazes/corridor.json")]
     corridor: PathBuf,
-    /// Corridor training steps (64 ms each).
-    #[arg(long, default_value_t = 10_000_000)]
-    steps: u64,
-    /// α of Alg. 4 (learning rate of the table).
-    #[arg(long, default_value_t = 0.2)]
-    alpha: f32,
-    /// β of Alg. 4 (learning rate of ρ; §3.3: 0.05).
-    #[arg(long, default_value_t = 0.05)]
-    beta: f32,
-    /// ε of the ε-greedy selection.
-    #[arg(long, default_value_t = 0.1)]
-    epsilon: f32,
-    /// Reward source: `state-table` (the thesis) or `pose` (Eq. 3.1 at the supervisor pose).
-    #[arg(long, default_value = "pose")]
-    reward: String,
-    /// Independent corridor trainings (seeds S, S+1000, …, in parallel); the best on the
-    /// validation convergence trials is kept. (Measured with 3 runs of 20 M steps: 48/48
-    /// convergence, but the fine-tuned tables built on that corridor table failed 6.2 % of
-    /// the forward door trials; the default keeps the run that gives the best whole.)
-    #[arg(long, default_value_t = 1)]
-    corridor_restarts: usize,
-    /// Validation checkpoints during corridor training (0: keep the final table).
-    #[arg(long, default_value_t = 20)]
-    checkpoints: u32,
-    /// Fine-tuning steps after Alg. 5 (0: the pure transform).
-    #[arg(long, default_value_t = 2_000_000)]
-    finetune_steps: u64,
-    /// Independent fine-tuning restarts (run in parallel); the best on validation wins.
-    #[arg(long, default_value_t = 4)]
-    finetune_restarts: usize,
+    /// Corridor learner: `sarsa`, `r` (R-learning, Alg. 4) or `q` (Q-learning)
+    /// [default: sarsa; thesis: r].
+    #[arg(long)]
+    learner: Option<String>,
+    /// Discount of Q-learning and SARSA [default: 0.99].
+    #[arg(long)]
+    gamma: Option<f32>,
+    /// Corridor training steps of 64 ms [default: 10 000 000; thesis: 984 375 000].
+    #[arg(long)]
+    steps: Option<u64>,
+    /// α of the corridor learner [default: 0.2].
+    #[arg(long)]
+    alpha: Option<f32>,
+    /// β of Alg. 4, the learning rate of ρ [default: 0.05, §3.3].
+    #[arg(long)]
+    beta: Option<f32>,
+    /// ε of the ε-greedy selection [default: 0.1].
+    #[arg(long)]
+    epsilon: Option<f32>,
+    /// Reward source: `state-table` (the thesis) or `pose` (Eq. 3.1 at the supervisor
+    /// pose) [default: pose; thesis: state-table].
+    #[arg(long)]
+    reward: Option<String>,
+    /// Independent corridor trainings (seeds S, S+1000, …, in parallel); the best on
+    /// the validation convergence trials is kept [default: 1].
+    #[arg(long)]
+    corridor_restarts: Option<usize>,
+    /// Validation checkpoints during corridor training (0: keep the final table)
+    /// [default: 20; thesis: 0].
+    #[arg(long)]
+    checkpoints: Option<u32>,
+    /// Fine-tuning steps at corners and doors after Alg. 5 (0: the pure transform)
+    /// [default: 2 000 000; thesis: 0].
+    #[arg(long)]
+    finetune_steps: Option<u64>,
+    /// Independent fine-tuning restarts (in parallel); the best on validation wins
+    /// [default: 4].
+    #[arg(long)]
+    finetune_restarts: Option<usize>,
     /// Fine-tune the forward table at Front-Right/Front-Left doors: `off`, `door-rows`
-    /// (states no corridor pose produces) or `all` (every state met there).
-    #[arg(long, default_value = "door-rows")]
-    finetune_forward: String,
-    /// Dead-end fine-tuning steps (phase 2, after the corner and door fine-tuning; 0: none).
-    #[arg(long, default_value_t = 8_000_000)]
-    deadend_steps: u64,
-    /// Independent dead-end fine-tuning restarts (in parallel); the best on validation wins.
-    #[arg(long, default_value_t = 4)]
-    deadend_restarts: usize,
-    /// α of the dead-end fine-tuning.
-    #[arg(long, default_value_t = 0.2)]
-    deadend_alpha: f32,
-    /// ε at the start of the dead-end fine-tuning (decaying to 0).
-    #[arg(long, default_value_t = 0.3)]
-    deadend_epsilon: f32,
-    /// Dead-end turnaround trials per maze at each validation checkpoint of phase 2.
-    #[arg(long, default_value_t = 30)]
-    deadend_validation_laps: usize,
+    /// (states no corridor pose produces) or `all` (every state met there)
+    /// [default: door-rows].
+    #[arg(long)]
+    finetune_forward: Option<String>,
+    /// Dead-end fine-tuning steps (phase 2; 0: the forward table turns round)
+    /// [default: 8 000 000; thesis: 0].
+    #[arg(long)]
+    deadend_steps: Option<u64>,
+    /// Independent dead-end fine-tuning restarts (in parallel) [default: 4].
+    #[arg(long)]
+    deadend_restarts: Option<usize>,
+    /// α of the dead-end fine-tuning [default: 0.2].
+    #[arg(long)]
+    deadend_alpha: Option<f32>,
+    /// ε at the start of the dead-end fine-tuning, decaying to 0 [default: 0.3].
+    #[arg(long)]
+    deadend_epsilon: Option<f32>,
+    /// Dead-end turnaround trials per maze at each validation checkpoint of phase 2
+    /// [default: 30].
+    #[arg(long)]
+    deadend_validation_laps: Option<usize>,
     /// Mazes for the dead-end fine-tuning, comma-separated.
     #[arg(
         long,
@@ -103,11 +127,10 @@ struct TrainOpts {
     )]
     deadend_mazes: String,
     /// Independent whole trainings (seeds S, S+1000003, …, in parallel); the one that
-    /// does best on fresh trials in the fine-tuning and dead-end mazes is kept (see
-    /// README: 3 rescues seeds whose single run fails doors, but its score does not see
-    /// turning back at a blocked corridor).
-    #[arg(long, default_value_t = 1)]
-    restarts: usize,
+    /// does best on fresh trials in the fine-tuning and dead-end mazes is kept
+    /// [default: 1].
+    #[arg(long)]
+    restarts: Option<usize>,
     /// Mazes for fine-tuning, comma-separated.
     #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
     finetune_mazes: String,
@@ -115,20 +138,13 @@ struct TrainOpts {
 
 #[derive(clap::Args)]
 struct TrainArgs {
-    /// Output directory for forward.table, left.table, right.table, report.json, curve.svg.
+    /// Output directory for forward.table, left.table, right.table, turnaround.table,
+    /// report.json, curve.svg.
     #[arg(long)]
     out: PathBuf,
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Corridor learner: `sarsa` (default: the one `skills compare` measured reaching the
-    /// issue's numbers — 48/48 convergence, no door failure on the low-level maze), `r`
-    /// (R-learning, Alg. 4, the thesis) or `q` (Q-learning).
-    #[arg(long, default_value = "sarsa")]
-    learner: String,
-    /// Discount of Q-learning and SARSA.
-    #[arg(long, default_value_t = 0.99)]
-    gamma: f32,
     /// Also write the raw corridor table (before Alg. 5 and fine-tuning) as corridor.table.
     #[arg(long)]
     save_corridor: bool,
@@ -150,6 +166,11 @@ struct EvalArgs {
     /// Trials per door action (and at least this many legs and dead-end turnarounds), per maze.
     #[arg(long, default_value_t = 100)]
     laps: usize,
+    /// Door-action protocol: `trials` (teleported near the centre of the approach cell),
+    /// `laps` (§3.5: placed once, driving on from door to door, put back only after a
+    /// failure) or `both`.
+    #[arg(long, default_value = "both")]
+    protocol: String,
     /// Seed.
     #[arg(long, default_value_t = 1)]
     seed: u64,
@@ -173,9 +194,32 @@ struct CompareArgs {
     /// Trials per door action.
     #[arg(long, default_value_t = 100)]
     laps: usize,
-    /// Discount of Q-learning and SARSA.
-    #[arg(long, default_value_t = 0.99)]
-    gamma: f32,
+    #[command(flatten)]
+    opts: TrainOpts,
+}
+
+#[derive(clap::Args)]
+struct StudyArgs {
+    /// Seeds: a range `A-B`, a list `1,3,7`, or both (`1-5,9`).
+    #[arg(long, default_value = "1-10")]
+    seeds: String,
+    /// Also run every ablation (`no-sarsa`, `no-pose-reward`, `no-finetune`,
+    /// `no-turnaround`, `no-restarts`) over the same seeds.
+    #[arg(long)]
+    ablations: bool,
+    /// Door actions per action and maze (both protocols); legs and turnarounds at least
+    /// as many.
+    #[arg(long, default_value_t = 500)]
+    laps: usize,
+    /// Random evaluation mazes (`maze::random`, 5×4 lattice nodes, seeds no training uses).
+    #[arg(long, default_value_t = 20)]
+    random: usize,
+    /// Evaluation mazes besides the random ones: `name=path[+path…]` groups, comma-separated.
+    #[arg(
+        long,
+        default_value = "lowlevel=mazes/lowlevel.json,maze2=mazes/maze2.json,dead-ends=mazes/stubs.json+mazes/deadends.json"
+    )]
+    groups: String,
     #[command(flatten)]
     opts: TrainOpts,
 }
@@ -185,6 +229,7 @@ pub fn run(args: Args) -> CmdResult {
     match args.cmd {
         Cmd::Train(a) => train(a),
         Cmd::Eval(a) => eval(a),
+        Cmd::Study(a) => study_cmd(a),
         Cmd::Compare(a) => compare(a),
     }
 }
@@ -202,36 +247,80 @@ fn reward_source(name: &str) -> Result<RewardSource, String> {
 }
 
 impl TrainOpts {
-    /// The pipeline configuration these options ask for.
-    fn config(&self, learner: Learner) -> Result<PipelineConfig, String> {
-        let d = PipelineConfig::default();
-        Ok(PipelineConfig {
-            corridor: CorridorConfig {
-                steps: self.steps,
-                alpha: self.alpha,
-                beta: self.beta,
-                epsilon: self.epsilon,
-                learner,
-                reward: reward_source(&self.reward)?,
-                checkpoints: self.checkpoints,
-                ..d.corridor
-            },
-            corridor_restarts: self.corridor_restarts,
-            finetune_steps: self.finetune_steps,
-            finetune_restarts: self.finetune_restarts,
-            finetune_forward: ForwardTuning::parse(&self.finetune_forward).ok_or_else(|| {
-                format!(
-                    "--finetune-forward {}: expected off, door-rows or all",
-                    self.finetune_forward
-                )
-            })?,
-            deadend_steps: self.deadend_steps,
-            deadend_restarts: self.deadend_restarts,
-            deadend_alpha: self.deadend_alpha,
-            deadend_epsilon: self.deadend_epsilon,
-            deadend_validation_laps: self.deadend_validation_laps,
-            restarts: self.restarts,
-        })
+    /// The pipeline configuration these options ask for: the recipe's, with every option
+    /// given replacing its value.
+    fn config(&self) -> Result<PipelineConfig, String> {
+        let recipe = Recipe::parse(&self.recipe).ok_or_else(|| {
+            let names: Vec<&str> = Recipe::ALL.iter().map(|r| r.name()).collect();
+            format!(
+                "--recipe {}: expected one of {}",
+                self.recipe,
+                names.join(", ")
+            )
+        })?;
+        let mut c = recipe.config();
+        let gamma = self.gamma.unwrap_or(match c.corridor.learner {
+            Learner::Q { gamma } | Learner::Sarsa { gamma } => gamma,
+            Learner::R => 0.99,
+        });
+        if let Some(l) = &self.learner {
+            c.corridor.learner = learner(l, gamma)?;
+        } else if let Learner::Q { gamma: g } | Learner::Sarsa { gamma: g } =
+            &mut c.corridor.learner
+        {
+            *g = gamma;
+        }
+        if let Some(v) = self.steps {
+            c.corridor.steps = v;
+        }
+        let cc = &mut c.corridor;
+        for (dst, v) in [
+            (&mut cc.alpha, self.alpha),
+            (&mut cc.beta, self.beta),
+            (&mut cc.epsilon, self.epsilon),
+        ] {
+            if let Some(v) = v {
+                *dst = v;
+            }
+        }
+        if let Some(r) = &self.reward {
+            c.corridor.reward = reward_source(r)?;
+        }
+        if let Some(v) = self.checkpoints {
+            c.corridor.checkpoints = v;
+        }
+        if let Some(f) = &self.finetune_forward {
+            c.finetune_forward = ForwardTuning::parse(f)
+                .ok_or_else(|| format!("--finetune-forward {f}: expected off, door-rows or all"))?;
+        }
+        for (dst, v) in [
+            (&mut c.corridor_restarts, self.corridor_restarts),
+            (&mut c.finetune_restarts, self.finetune_restarts),
+            (&mut c.deadend_restarts, self.deadend_restarts),
+            (&mut c.deadend_validation_laps, self.deadend_validation_laps),
+            (&mut c.restarts, self.restarts),
+        ] {
+            if let Some(v) = v {
+                *dst = v;
+            }
+        }
+        for (dst, v) in [
+            (&mut c.finetune_steps, self.finetune_steps),
+            (&mut c.deadend_steps, self.deadend_steps),
+        ] {
+            if let Some(v) = v {
+                *dst = v;
+            }
+        }
+        for (dst, v) in [
+            (&mut c.deadend_alpha, self.deadend_alpha),
+            (&mut c.deadend_epsilon, self.deadend_epsilon),
+        ] {
+            if let Some(v) = v {
+                *dst = v;
+            }
+        }
+        Ok(c)
     }
 }
 
@@ -252,27 +341,50 @@ fn load_list(paths: &str) -> Result<Vec<Maze>, String> {
         .collect()
 }
 
+/// The mazes a training needs: the corridor, and the fine-tuning and dead-end mazes the
+/// configuration uses.
+struct TrainMazes {
+    corridor: Maze,
+    finetune: Vec<Maze>,
+    dead_ends: Vec<Maze>,
+}
+
+impl TrainMazes {
+    fn load(opts: &TrainOpts, cfg: &PipelineConfig) -> Result<TrainMazes, String> {
+        Ok(TrainMazes {
+            corridor: load(&opts.corridor)?,
+            finetune: if cfg.finetune_steps > 0 {
+                load_list(&opts.finetune_mazes)?
+            } else {
+                Vec::new()
+            },
+            dead_ends: if cfg.deadend_steps > 0 {
+                load_list(&opts.deadend_mazes)?
+            } else {
+                Vec::new()
+            },
+        })
+    }
+
+    fn pipeline(&self) -> PipelineMazes<'_> {
+        PipelineMazes {
+            corridor: &self.corridor,
+            finetune: &self.finetune,
+            dead_ends: &self.dead_ends,
+        }
+    }
+}
+
 /// Runs the training pipeline (`skills::pipeline`) with the options' mazes; the report
-/// gains the maze paths and the wall-clock timings.
+/// gains the recipe, the maze paths and the wall-clock timings.
 fn train_all(
     opts: &TrainOpts,
-    learner: Learner,
+    cfg: &PipelineConfig,
     seed: u64,
     bar: Option<&ProgressBar>,
 ) -> Result<Trained, String> {
     let t0 = Instant::now();
-    let cfg = opts.config(learner)?;
-    let corridor = load(&opts.corridor)?;
-    let finetune = if cfg.finetune_steps > 0 {
-        load_list(&opts.finetune_mazes)?
-    } else {
-        Vec::new()
-    };
-    let dead_ends = if cfg.deadend_steps > 0 {
-        load_list(&opts.deadend_mazes)?
-    } else {
-        Vec::new()
-    };
+    let mazes = TrainMazes::load(opts, cfg)?;
     let corridor_s = OnceLock::new();
     let progress = |stage: Stage| match stage {
         Stage::Corridor(k) => {
@@ -292,12 +404,9 @@ fn train_all(
             }
         }
     };
-    let mazes = PipelineMazes {
-        corridor: &corridor,
-        finetune: &finetune,
-        dead_ends: &dead_ends,
-    };
-    let mut t = train_pipeline(mazes, &cfg, seed, &progress).map_err(|e| e.to_string())?;
+    let mut t =
+        train_pipeline(mazes.pipeline(), cfg, seed, &progress).map_err(|e| e.to_string())?;
+    t.report["recipe"] = json!(opts.recipe);
     if cfg.finetune_steps > 0 {
         t.report["finetune"]["mazes"] = json!(opts.finetune_mazes);
     }
@@ -309,15 +418,24 @@ fn train_all(
     Ok(t)
 }
 
-fn curve_svg(run: &CorridorRun) -> String {
-    let mut rho = LineChart::new("Average reward ρ (R-learning)", "steps (millions)", "ρ");
-    rho.add(Series::new(
-        "ρ",
-        run.curve
-            .iter()
-            .map(|p| (p.step as f64 / 1e6, p.rho as f64))
-            .collect(),
-    ));
+/// The corridor learning curve: the mean Eq. 3.1 reward at the true pose per window
+/// (whatever the reward source), R-learning's ρ when that is the learner, and the mean
+/// |lateral offset|.
+fn curve_svg(run: &CorridorRun, learner: Learner) -> String {
+    let title = match learner {
+        Learner::R => "Corridor training (R-learning): ρ and the mean Eq. 3.1 reward".to_string(),
+        l => format!("Corridor training ({}): mean Eq. 3.1 reward", l.name()),
+    };
+    let mut rho = LineChart::new(&title, "steps (millions)", "reward per step");
+    if learner == Learner::R {
+        rho.add(Series::new(
+            "ρ",
+            run.curve
+                .iter()
+                .map(|p| (p.step as f64 / 1e6, p.rho as f64))
+                .collect(),
+        ));
+    }
     rho.add(Series::new(
         "mean Eq. 3.1 reward",
         run.curve
@@ -340,15 +458,15 @@ fn curve_svg(run: &CorridorRun) -> String {
 }
 
 fn train(a: TrainArgs) -> CmdResult {
-    let bar = ProgressBar::new(a.opts.steps);
+    let cfg = a.opts.config()?;
+    let bar = ProgressBar::new(cfg.corridor.steps);
     bar.set_style(
         ProgressStyle::with_template(
             "corridor {bar:40} {pos}/{len} steps {per_sec} eta {eta}  {msg}",
         )
         .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let learner = learner(&a.learner, a.gamma)?;
-    let t = train_all(&a.opts, learner, a.seed, Some(&bar))?;
+    let t = train_all(&a.opts, &cfg, a.seed, Some(&bar))?;
     bar.finish_and_clear();
     t.skills.save(&a.out).map_err(|e| e.to_string())?;
     if a.save_corridor {
@@ -359,7 +477,7 @@ fn train(a: TrainArgs) -> CmdResult {
             .map_err(|e| e.to_string())?;
     }
     let svg_path = a.out.join("curve.svg");
-    std::fs::write(&svg_path, curve_svg(&t.run))
+    std::fs::write(&svg_path, curve_svg(&t.run, cfg.corridor.learner))
         .map_err(|e| format!("{}: {e}", svg_path.display()))?;
     let mut report = t.report;
     report["out"] = json!(a.out.display().to_string());
@@ -367,7 +485,8 @@ fn train(a: TrainArgs) -> CmdResult {
     let pretty = serde_json::to_string_pretty(&report).unwrap_or_default();
     std::fs::write(&report_path, &pretty).map_err(|e| format!("{}: {e}", report_path.display()))?;
     let text = format!(
-        "trained in {:.1} s: reward table {} of {} states filled; ρ {:.2}; tables in {}\n",
+        "recipe {}: trained in {:.1} s: reward table {} of {} states filled; ρ {:.2}; tables in {}\n",
+        a.opts.recipe,
         report["train_seconds"].as_f64().unwrap_or(0.0),
         t.rewards.filled_count(),
         skills::STATES,
@@ -381,183 +500,91 @@ fn train(a: TrainArgs) -> CmdResult {
     })
 }
 
-fn converge_json(r: &ConvergeReport) -> Value {
-    json!({
-        "trials": r.trials.len(),
-        "converged": r.converged(),
-        "max_travel_m": r.max_travel_m(),
-        "max_path_m": r.max_path_m(),
-        "mean_abs_offset_m": r.mean_abs_offset_m(),
-        "collisions": r.collisions(),
-        "failed": r.trials.iter().filter(|t| t.travel_m.is_none() || t.collisions > 0)
-            .map(|t| json!({"offset_m": t.offset_m, "heading_deg": t.heading.to_degrees(), "collisions": t.collisions}))
-            .collect::<Vec<_>>(),
-    })
+fn pct(s: &TrialStats) -> String {
+    format!("{:.1}%", s.fail_rate * 100.0)
 }
 
-fn door_json(s: &DoorStats) -> Value {
-    json!({
-        "trials": s.trials, "fails": s.fails, "fail_rate": s.fail_rate(),
-        "collisions": s.collisions, "wrong_way": s.wrong_way, "timeouts": s.timeouts,
-        "mean_time_s": s.mean_time_s,
-    })
-}
-
-fn legs_json(s: &LegStats) -> Value {
-    json!({
-        "trials": s.trials, "fails": s.fails, "fail_rate": s.fail_rate(),
-        "collisions": s.collisions, "wrong_landmark": s.wrong_landmark, "timeouts": s.timeouts,
-        "dead_end": {"trials": s.dead_end_trials, "fails": s.dead_end_fails},
-        "mean_time_s": s.mean_time_s,
-    })
-}
-
-/// Convergence, the three door actions and the whole legs, trials split over rayon's threads.
-fn evaluate(
-    skills: &Skills,
-    corridor: &Maze,
-    mazes: &[Maze],
-    laps: usize,
-    seed: u64,
-) -> Result<Value, String> {
-    let cfg = DoorsConfig {
-        laps,
-        ..DoorsConfig::default()
+/// The human summary of an evaluation.
+fn eval_text(r: &EvalReport, what: &str) -> String {
+    let c = &r.converge;
+    let mut t = format!(
+        "converge {}/{}  (max travel {:.3} m, mean |offset| {:.4} m)\n",
+        c.converged, c.trials, c.max_travel_m, c.mean_abs_offset_m
+    );
+    let doors = |name: &str, d: &skills::eval::DoorFigures| {
+        format!(
+            "door fail rates on {what}, {name}: forward {} ({} of {})  left {} ({} of {})  right {} ({} of {})\n",
+            pct(&d.forward),
+            d.forward.fails,
+            d.forward.trials,
+            pct(&d.left),
+            d.left.fails,
+            d.left.trials,
+            pct(&d.right),
+            d.right.fails,
+            d.right.trials,
+        )
     };
-    let chunk = laps.div_ceil(4).max(1);
-    enum Job {
-        Conv,
-        Door(usize, Exit, std::ops::Range<usize>),
-        Legs(usize, std::ops::Range<usize>),
-        Turn(usize, std::ops::Range<usize>),
+    if let Some(d) = &r.trials {
+        t += &doors("teleported trials", d);
     }
-    let split = |n: usize, c: usize| (0..n.div_ceil(c)).map(move |k| k * c..((k + 1) * c).min(n));
-    let mut jobs = vec![Job::Conv];
-    for (m, maze) in mazes.iter().enumerate() {
-        for e in [Exit::Forward, Exit::Left, Exit::Right] {
-            if !skills::eval::doors_offering(maze, e).is_empty() {
-                jobs.extend(split(laps, chunk).map(|r| Job::Door(m, e, r)));
-            }
-        }
-        let leg_trials = laps.max(leg_specs(maze).len());
-        jobs.extend(split(leg_trials, leg_trials.div_ceil(8).max(1)).map(|r| Job::Legs(m, r)));
-        if !dead_end_cells(maze).is_empty() {
-            jobs.extend(split(laps, chunk).map(|r| Job::Turn(m, r)));
-        }
+    if let Some(l) = &r.laps_protocol {
+        t += &doors("laps", &l.doors);
+        t += &format!(
+            "  laps: {} transfer legs ({} failed), {} resets\n",
+            l.transfers.trials, l.transfers.fails, l.resets
+        );
     }
-    enum Out {
-        Conv(ConvergeReport),
-        Door(Exit, DoorStats),
-        Legs(LegStats),
-        Turn(TurnStats),
-    }
-    let lcfg = LegsConfig::default();
-    let results: Vec<Result<Out, String>> = jobs
-        .into_par_iter()
-        .map(|job| match job {
-            Job::Conv => converge(&skills.forward, corridor, &ConvergeConfig::default(), seed)
-                .map(Out::Conv)
-                .map_err(|e| e.to_string()),
-            Job::Door(m, e, range) => doors(skills, &mazes[m], e, &cfg, range, seed)
-                .map(|s| Out::Door(e, s))
-                .map_err(|e| e.to_string()),
-            Job::Legs(m, range) => legs(skills, &mazes[m], &lcfg, range, seed)
-                .map(Out::Legs)
-                .map_err(|e| e.to_string()),
-            Job::Turn(m, range) => dead_ends(skills, &mazes[m], &cfg, range, seed)
-                .map(Out::Turn)
-                .map_err(|e| e.to_string()),
-        })
-        .collect();
-    let mut conv = None;
-    let mut stats = [DoorStats::default(); 3];
-    let mut leg_stats = LegStats::default();
-    let mut turn_stats = TurnStats::default();
-    for r in results {
-        match r? {
-            Out::Conv(c) => conv = Some(c),
-            Out::Door(e, s) => stats[e as usize].merge(&s),
-            Out::Legs(s) => leg_stats.merge(&s),
-            Out::Turn(s) => turn_stats.merge(&s),
-        }
-    }
-    let conv = conv.ok_or("no convergence result")?;
-    let door_collisions: usize = stats.iter().map(|s| s.collisions).sum::<usize>()
-        + leg_stats.collisions
-        + turn_stats.collisions;
-    let names: Vec<&str> = mazes.iter().map(|m| m.source()).collect();
-    Ok(json!({
-        "maze": if names.len() == 1 { json!(names[0]) } else { json!(names) },
-        "laps": laps,
-        "converge": converge_json(&conv),
-        "doors": {
-            "forward": door_json(&stats[Exit::Forward as usize]),
-            "left": door_json(&stats[Exit::Left as usize]),
-            "right": door_json(&stats[Exit::Right as usize]),
-        },
-        "legs": legs_json(&leg_stats),
-        "dead_ends": {"trials": turn_stats.trials, "fails": turn_stats.fails, "fail_rate": turn_stats.fail_rate(),
-                      "collisions": turn_stats.collisions, "mean_time_s": turn_stats.mean_time_s},
-        "collisions": conv.collisions() + door_collisions as u64,
-    }))
+    t += &format!(
+        "legs: {} of {} failed ({} through a dead-end: {} failed); dead-end turnarounds {} of {} failed; collisions {}\n",
+        r.legs.fails,
+        r.legs.trials,
+        r.legs.dead_end_trials,
+        r.legs.dead_end_fails,
+        r.dead_ends.fails,
+        r.dead_ends.trials,
+        r.collisions,
+    );
+    t
 }
 
-/// `n` random valid mazes (`maze::random`, lattice pitch 3) of `size` = `W×H` lattice
-/// nodes, drawn from seeds that no training uses (`1 000 003 · seed + 7 919 · k`).
-fn random_mazes(n: usize, seed: u64, size: &str) -> Result<Vec<Maze>, String> {
-    let (w, h) = size
-        .split_once(['x', '×'])
+fn protocol(name: &str) -> Result<Protocol, String> {
+    Protocol::parse(name).ok_or_else(|| format!("--protocol {name}: expected trials, laps or both"))
+}
+
+fn parse_size(size: &str) -> Result<(i32, i32), String> {
+    size.split_once(['x', '×'])
         .and_then(|(w, h)| Some((w.trim().parse::<i32>().ok()?, h.trim().parse::<i32>().ok()?)))
-        .ok_or_else(|| format!("--random-size {size}: expected W×H lattice nodes, e.g. 5x4"))?;
-    (0..n as u64)
-        .map(|k| {
-            let s = seed.wrapping_mul(1_000_003).wrapping_add(7_919 * k);
-            maze::random::generate_from(s, w, h, 3)
-                .map(|(_, m)| m)
-                .ok_or_else(|| format!("no random {w}×{h} maze from seed {s}"))
-        })
-        .collect()
+        .ok_or_else(|| format!("--random-size {size}: expected W×H lattice nodes, e.g. 5x4"))
 }
 
 fn eval(a: EvalArgs) -> CmdResult {
     let skills = Skills::load(&a.tables).map_err(|e| e.to_string())?;
     let corridor = load(&a.corridor)?;
     let mazes = if a.random > 0 {
-        random_mazes(a.random, a.seed, &a.random_size)?
+        let (w, h) = parse_size(&a.random_size)?;
+        random_mazes(a.random, a.seed, w, h)
+            .ok_or_else(|| format!("no random {w}×{h} maze for seed {}", a.seed))?
     } else {
         vec![load(&a.maze)?]
     };
+    let cfg = EvalConfig {
+        laps: a.laps,
+        protocol: protocol(&a.protocol)?,
+        seed: a.seed,
+    };
     let t = Instant::now();
-    let mut v = evaluate(&skills, &corridor, &mazes, a.laps, a.seed)?;
+    let r = evaluate(&skills, &corridor, &mazes, &cfg).map_err(|e| e.to_string())?;
+    let mut v = serde_json::to_value(&r).map_err(|e| e.to_string())?;
     v["seconds"] = json!(t.elapsed().as_secs_f32());
-    let d = &v["doors"];
-    let text = format!(
-        "converge {}/{}  (max travel {:.3} m, mean |offset| {:.4} m)\nfail rates on {}: forward {:.1}%  left {:.1}%  right {:.1}%  collisions {}\nlegs: {} of {} failed ({} through a dead-end: {} failed); dead-end turnarounds {} of {} failed\n",
-        v["converge"]["converged"],
-        v["converge"]["trials"],
-        v["converge"]["max_travel_m"].as_f64().unwrap_or(0.0),
-        v["converge"]["mean_abs_offset_m"]
-            .as_f64()
-            .unwrap_or(f64::NAN),
-        if mazes.len() == 1 {
-            mazes[0].source().to_string()
-        } else {
-            format!("{} random mazes", mazes.len())
-        },
-        d["forward"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
-        d["left"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
-        d["right"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
-        v["collisions"],
-        v["legs"]["fails"],
-        v["legs"]["trials"],
-        v["legs"]["dead_end"]["trials"],
-        v["legs"]["dead_end"]["fails"],
-        v["dead_ends"]["fails"],
-        v["dead_ends"]["trials"],
-    );
+    let what = if mazes.len() == 1 {
+        mazes[0].source().to_string()
+    } else {
+        format!("{} random mazes", mazes.len())
+    };
     Ok(Report {
         json: v,
-        text,
+        text: eval_text(&r, &what),
         status: 0,
     })
 }
@@ -565,42 +592,194 @@ fn eval(a: EvalArgs) -> CmdResult {
 fn compare(a: CompareArgs) -> CmdResult {
     let corridor = load(&a.opts.corridor)?;
     let maze = load(&a.maze)?;
-    let learners = [
-        Learner::R,
-        Learner::Q { gamma: a.gamma },
-        Learner::Sarsa { gamma: a.gamma },
-    ];
-    let rows: Vec<Result<Value, String>> = learners
+    let base = a.opts.config()?;
+    let gamma = match base.corridor.learner {
+        Learner::Q { gamma } | Learner::Sarsa { gamma } => gamma,
+        Learner::R => 0.99,
+    };
+    let learners = [Learner::R, Learner::Q { gamma }, Learner::Sarsa { gamma }];
+    let cfg = EvalConfig {
+        laps: a.laps,
+        protocol: Protocol::Both,
+        seed: a.seed,
+    };
+    let rows: Vec<Result<(Learner, EvalReport, f32), String>> = learners
         .par_iter()
         .map(|&l| {
-            let t = train_all(&a.opts, l, a.seed, None)?;
-            let mut v = evaluate(
-                &t.skills,
-                &corridor,
-                std::slice::from_ref(&maze),
-                a.laps,
-                a.seed,
-            )?;
-            v["learner"] = json!(l.name());
-            v["train_seconds"] = t.report["train_seconds"].clone();
-            Ok(v)
+            let mut c = base.clone();
+            c.corridor.learner = l;
+            let t = train_all(&a.opts, &c, a.seed, None)?;
+            let r = evaluate(&t.skills, &corridor, std::slice::from_ref(&maze), &cfg)
+                .map_err(|e| e.to_string())?;
+            let secs = t.report["train_seconds"].as_f64().unwrap_or(0.0) as f32;
+            Ok((l, r, secs))
         })
         .collect();
     let rows = rows.into_iter().collect::<Result<Vec<_>, _>>()?;
-    let mut text = String::from("learner      converged  fwd%   left%  right%  collisions\n");
-    for r in &rows {
+    let mut text = String::from(
+        "learner      converged  trials fwd/left/right %   laps fwd/left/right %   collisions\n",
+    );
+    let mut json_rows = Vec::new();
+    for (l, r, secs) in &rows {
+        let f = |d: Option<&skills::eval::DoorFigures>| {
+            d.map_or("-".to_string(), |d| {
+                format!(
+                    "{:.1}/{:.1}/{:.1}",
+                    d.forward.fail_rate * 100.0,
+                    d.left.fail_rate * 100.0,
+                    d.right.fail_rate * 100.0
+                )
+            })
+        };
         text += &format!(
-            "{:<12} {:>5}/48  {:>5.1}  {:>5.1}  {:>5.1}   {}\n",
-            r["learner"].as_str().unwrap_or(""),
-            r["converge"]["converged"],
-            r["doors"]["forward"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
-            r["doors"]["left"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
-            r["doors"]["right"]["fail_rate"].as_f64().unwrap_or(0.0) * 100.0,
-            r["collisions"],
+            "{:<12} {:>5}/48  {:>22}   {:>20}   {}\n",
+            l.name(),
+            r.converge.converged,
+            f(r.trials.as_ref()),
+            f(r.laps_protocol.as_ref().map(|l| &l.doors)),
+            r.collisions,
         );
+        let mut v = serde_json::to_value(r).map_err(|e| e.to_string())?;
+        v["learner"] = json!(l.name());
+        v["train_seconds"] = json!(secs);
+        json_rows.push(v);
     }
     Ok(Report {
-        json: json!({"steps": a.opts.steps, "seed": a.seed, "learners": rows}),
+        json: json!({"steps": base.corridor.steps, "seed": a.seed, "learners": json_rows}),
+        text,
+        status: 0,
+    })
+}
+
+/// Parses `1-10`, `1,3,7` or `1-5,9` into seeds.
+fn parse_seeds(s: &str) -> Result<Vec<u64>, String> {
+    let bad =
+        || format!("--seeds {s}: expected a range A-B or a list of seeds, e.g. 1-10 or 1,3,7");
+    let mut out = Vec::new();
+    for part in s.split(',') {
+        let part = part.trim();
+        if let Some((a, b)) = part.split_once('-') {
+            let (a, b): (u64, u64) = (
+                a.trim().parse().map_err(|_| bad())?,
+                b.trim().parse().map_err(|_| bad())?,
+            );
+            if b < a || b - a > 10_000 {
+                return Err(bad());
+            }
+            out.extend(a..=b);
+        } else {
+            out.push(part.parse().map_err(|_| bad())?);
+        }
+    }
+    if out.is_empty() {
+        return Err(bad());
+    }
+    Ok(out)
+}
+
+/// Parses `name=path+path,name=path` into maze groups.
+fn parse_groups(s: &str) -> Result<Vec<MazeGroup>, String> {
+    s.split(',')
+        .filter(|g| !g.trim().is_empty())
+        .map(|g| {
+            let (name, paths) = g
+                .split_once('=')
+                .ok_or_else(|| format!("--groups {g}: expected name=path[+path…]"))?;
+            let mazes = paths
+                .split('+')
+                .map(|p| load(Path::new(p.trim())))
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(MazeGroup {
+                name: name.trim().to_string(),
+                mazes,
+            })
+        })
+        .collect()
+}
+
+fn study_text(r: &StudyReport) -> String {
+    let mut t = format!(
+        "recipe {} ({} door actions per action and maze, both protocols)\nseed  train s  converged  worst door %  legs failed %  dead ends failed %  collisions\n",
+        r.recipe, r.laps
+    );
+    for s in &r.seeds {
+        t += &format!(
+            "{:>4}  {:>7.0}  {:>6}/48  {:>12.2}  {:>13.2}  {:>18.2}  {:>10}\n",
+            s.seed,
+            s.train_seconds,
+            s.converged,
+            s.worst_door_rate * 100.0,
+            s.legs_fail_rate * 100.0,
+            s.dead_end_fail_rate * 100.0,
+            s.collisions
+        );
+    }
+    let m = &r.summary;
+    for (name, pick) in [("mean", 0), ("worst", 1)] {
+        let v = |s: skills::study::Spread| if pick == 0 { s.mean } else { s.worst };
+        t += &format!(
+            "{:>5} {:>7.0}  {:>6.1}/48  {:>12.2}  {:>13.2}  {:>18.2}  {:>10.1}\n",
+            name,
+            v(m.train_seconds),
+            v(m.converged),
+            v(m.worst_door_rate) * 100.0,
+            v(m.legs_fail_rate) * 100.0,
+            v(m.dead_end_fail_rate) * 100.0,
+            v(m.collisions)
+        );
+    }
+    t
+}
+
+fn study_cmd(a: StudyArgs) -> CmdResult {
+    let seeds = parse_seeds(&a.seeds)?;
+    let mut groups = parse_groups(&a.groups)?;
+    if a.random > 0 {
+        // One set of random mazes for every seed, drawn from the study's first seed.
+        let mazes = random_mazes(a.random, seeds[0], 5, 4)
+            .ok_or_else(|| format!("no random 5×4 maze for seed {}", seeds[0]))?;
+        groups.push(MazeGroup {
+            name: "random".to_string(),
+            mazes,
+        });
+    }
+    let mut recipes = vec![a.opts.recipe.clone()];
+    if a.ablations {
+        recipes.extend(Recipe::ABLATIONS.iter().map(|r| r.name().to_string()));
+    }
+    let bar = ProgressBar::new((seeds.len() * recipes.len()) as u64);
+    let mut reports = Vec::new();
+    let mut text = String::new();
+    for name in recipes {
+        let opts = TrainOpts {
+            recipe: name.clone(),
+            ..a.opts.clone()
+        };
+        let cfg = opts.config()?;
+        let mazes = TrainMazes::load(&opts, &cfg)?;
+        bar.set_message(name.clone());
+        let r = study(
+            &name,
+            &cfg,
+            mazes.pipeline(),
+            &groups,
+            &seeds,
+            a.laps,
+            &|_| bar.inc(1),
+        )
+        .map_err(|e| e.to_string())?;
+        text += &study_text(&r);
+        reports.push(r);
+    }
+    bar.finish_and_clear();
+    let json = if reports.len() == 1 {
+        serde_json::to_value(&reports[0])
+    } else {
+        serde_json::to_value(&reports)
+    }
+    .map_err(|e| e.to_string())?;
+    Ok(Report {
+        json,
         text,
         status: 0,
     })
@@ -617,15 +796,38 @@ mod tests {
         a: TrainArgs,
     }
 
-    /// `hrlnav skills train` without options is `make tables`: the pipeline's defaults.
+    /// `hrlnav skills train` without options is `make tables`: the pipeline's defaults;
+    /// `--recipe thesis` is the thesis's; an option given replaces the recipe's value.
     #[test]
-    fn train_defaults_are_the_pipeline_defaults() {
-        let t = Train::try_parse_from(["train", "--out", "x"]).expect("parses");
-        let got =
-            t.a.opts
-                .config(learner(&t.a.learner, t.a.gamma).expect("learner"))
-                .expect("config");
-        assert_eq!(got, PipelineConfig::default());
+    fn train_options_are_the_recipe_and_what_is_given() {
+        let parse = |args: &[&str]| {
+            let mut v = vec!["train", "--out", "x"];
+            v.extend_from_slice(args);
+            Train::try_parse_from(v)
+                .expect("parses")
+                .a
+                .opts
+                .config()
+                .expect("config")
+        };
+        assert_eq!(parse(&[]), PipelineConfig::default());
+        assert_eq!(parse(&["--recipe", "thesis"]), PipelineConfig::thesis());
+        let t = parse(&[
+            "--recipe",
+            "thesis",
+            "--steps",
+            "5000",
+            "--learner",
+            "sarsa",
+        ]);
+        assert_eq!(
+            (t.corridor.steps, t.corridor.learner, t.finetune_steps),
+            (5000, Learner::Sarsa { gamma: 0.99 }, 0)
+        );
+        assert_eq!(
+            parse(&["--gamma", "0.9"]).corridor.learner,
+            Learner::Sarsa { gamma: 0.9 }
+        );
     }
 
     #[test]
@@ -640,12 +842,33 @@ mod tests {
             "pose",
         ])
         .expect("parses");
-        let e = t.a.opts.config(Learner::R).expect_err("refused");
+        let e = t.a.opts.config().expect_err("refused");
         assert!(e.contains("--finetune-forward rows"), "{e}");
+        let t = Train::try_parse_from(["train", "--out", "x", "--recipe", "fast"]).expect("parses");
+        assert!(
+            t.a.opts
+                .config()
+                .expect_err("refused")
+                .contains("--recipe fast")
+        );
         assert!(
             learner("td", 0.9)
                 .expect_err("refused")
                 .contains("--learner td")
         );
+        assert!(
+            protocol("lap")
+                .expect_err("refused")
+                .contains("--protocol lap")
+        );
+    }
+
+    #[test]
+    fn seeds_parse_as_ranges_and_lists() {
+        assert_eq!(parse_seeds("1-3").expect("ok"), vec![1, 2, 3]);
+        assert_eq!(parse_seeds("1-2, 7").expect("ok"), vec![1, 2, 7]);
+        for bad in ["", "3-1", "a", "1-"] {
+            assert!(parse_seeds(bad).is_err(), "{bad}");
+        }
     }
 }

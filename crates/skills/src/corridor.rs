@@ -97,10 +97,12 @@ pub struct CorridorConfig {
     pub start_max_offset_m: f32,
     /// Points on the learning curve.
     pub curve_points: usize,
-    /// Reward of a step that ends in a collision (not from the thesis): the supervisor
+    /// Reward of a step that ends in a collision, `Some` beyond the thesis: the supervisor
     /// then teleports the robot, and without a cost above that of recovering, the
-    /// teleport would make a collision a cheap escape from a bad pose.
-    pub collision_reward: f32,
+    /// teleport makes a collision a cheap escape from a bad pose. `None` is Alg. 4 as
+    /// written: the step is learned like any other, its reward that of the state at
+    /// contact, and the next step starts from the teleported pose.
+    pub collision_reward: Option<f32>,
     /// Validation checkpoints: this many times during training the table is scored by
     /// the `validate` callback of [`train_corridor`] and the best-scoring table is the
     /// one returned (0: the final table).
@@ -124,7 +126,7 @@ impl Default for CorridorConfig {
             start_max_offset_m: 0.11,
             curve_points: 200,
             checkpoints: 0,
-            collision_reward: -1000.0,
+            collision_reward: Some(-1000.0),
         }
     }
 }
@@ -277,13 +279,20 @@ fn train_corridor_into(
         } else {
             false
         };
+        // After a collision the supervisor teleports the robot; with a collision reward
+        // the step is learned towards the teleported state at that cost, without one
+        // towards the state at contact (and the teleport follows the update).
+        let mut teleport_after = false;
         if out.collided {
-            // The collision costs `collision_reward`; the episode goes on from the pose
-            // the supervisor puts the robot in.
-            random_pose(&mut sim, run, cfg.start_max_offset_m, &mut rng)
-                .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
-            y = discretize::state(sim.readings());
-            reward = cfg.collision_reward;
+            match cfg.collision_reward {
+                Some(c) => {
+                    random_pose(&mut sim, run, cfg.start_max_offset_m, &mut rng)
+                        .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
+                    y = discretize::state(sim.readings());
+                    reward = c;
+                }
+                None => teleport_after = true,
+            }
         }
         let mut next = None;
         match cfg.learner {
@@ -311,7 +320,7 @@ fn train_corridor_into(
             let v = table.get(x, a);
             table.set(mirror_state(x), mirror_action(a), v);
         }
-        if reset && !out.collided {
+        if reset && (!out.collided || teleport_after) {
             random_pose(&mut sim, run, cfg.start_max_offset_m, &mut rng)
                 .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
             y = discretize::state(sim.readings());

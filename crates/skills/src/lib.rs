@@ -24,9 +24,13 @@ pub mod driver;
 pub mod eval;
 pub mod finetune;
 pub mod frame;
+pub mod ir;
 pub mod pipeline;
 pub mod reward;
 pub mod run;
+pub mod study;
+pub mod switch;
+pub mod tables;
 pub mod transform;
 
 pub use action::{ACTIONS, Action};

@@ -120,6 +120,146 @@ impl Default for PipelineConfig {
     }
 }
 
+/// Simulated hours of corridor training the thesis reports (§3.5: "after approximately
+/// 17500 hours of training, in *Fast Mode*").
+pub const THESIS_TRAINING_HOURS: u64 = 17_500;
+
+/// [`THESIS_TRAINING_HOURS`] in 64 ms control steps: 17 500 · 3 600 / 0.064.
+pub const THESIS_STEPS: u64 = THESIS_TRAINING_HOURS * 3_600 * 1_000 / 64;
+
+/// A named training recipe: the thesis's own, the default, or the default with one of
+/// its beyond-thesis steps switched off (the ablations of `hrlnav skills study`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Recipe {
+    /// [`PipelineConfig::default`].
+    Default,
+    /// [`PipelineConfig::thesis`]: §3.3–3.5 as written.
+    Thesis,
+    /// The default with R-learning (Alg. 4) instead of SARSA.
+    NoSarsa,
+    /// The default with the state reward table instead of Eq. 3.1 at the true pose.
+    NoPoseReward,
+    /// The default without fine-tuning at corners and doors (phase 1).
+    NoFinetune,
+    /// The default without the turnaround table (phase 2): the forward table turns round.
+    NoTurnaround,
+    /// The default with one run wherever it chooses the best of several (fine-tuning
+    /// restarts) and no checkpoint selection in the corridor.
+    NoRestarts,
+}
+
+impl Recipe {
+    /// Every recipe, the default first.
+    pub const ALL: [Recipe; 7] = [
+        Recipe::Default,
+        Recipe::Thesis,
+        Recipe::NoSarsa,
+        Recipe::NoPoseReward,
+        Recipe::NoFinetune,
+        Recipe::NoTurnaround,
+        Recipe::NoRestarts,
+    ];
+
+    /// The ablations: the default with one beyond-thesis step off each.
+    pub const ABLATIONS: [Recipe; 5] = [
+        Recipe::NoSarsa,
+        Recipe::NoPoseReward,
+        Recipe::NoFinetune,
+        Recipe::NoTurnaround,
+        Recipe::NoRestarts,
+    ];
+
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Recipe::Default => "default",
+            Recipe::Thesis => "thesis",
+            Recipe::NoSarsa => "no-sarsa",
+            Recipe::NoPoseReward => "no-pose-reward",
+            Recipe::NoFinetune => "no-finetune",
+            Recipe::NoTurnaround => "no-turnaround",
+            Recipe::NoRestarts => "no-restarts",
+        }
+    }
+
+    /// The inverse of [`Recipe::name`].
+    pub fn parse(name: &str) -> Option<Recipe> {
+        Recipe::ALL.into_iter().find(|r| r.name() == name)
+    }
+
+    /// The recipe's configuration.
+    pub fn config(self) -> PipelineConfig {
+        let d = PipelineConfig::default();
+        match self {
+            Recipe::Default => d,
+            Recipe::Thesis => PipelineConfig::thesis(),
+            Recipe::NoSarsa => PipelineConfig {
+                corridor: CorridorConfig {
+                    learner: Learner::R,
+                    ..d.corridor
+                },
+                ..d
+            },
+            Recipe::NoPoseReward => PipelineConfig {
+                corridor: CorridorConfig {
+                    reward: RewardSource::StateTable,
+                    ..d.corridor
+                },
+                ..d
+            },
+            Recipe::NoFinetune => PipelineConfig {
+                finetune_steps: 0,
+                ..d
+            },
+            Recipe::NoTurnaround => PipelineConfig {
+                deadend_steps: 0,
+                ..d
+            },
+            Recipe::NoRestarts => PipelineConfig {
+                corridor: CorridorConfig {
+                    checkpoints: 0,
+                    ..d.corridor
+                },
+                corridor_restarts: 1,
+                finetune_restarts: 1,
+                deadend_restarts: 1,
+                restarts: 1,
+                ..d
+            },
+        }
+    }
+}
+
+impl PipelineConfig {
+    /// The thesis's recipe as written (§3.3–3.5): R-learning (Alg. 4, α 0.2, β 0.05,
+    /// ε-greedy 0.1) for [`THESIS_STEPS`] in the corridor, the reward from the state reward
+    /// table (§3.4.1), a collision learned like any other step (the supervisor's teleport
+    /// follows), the final table kept (no checkpoint selection); Alg. 5 and mirror symmetry
+    /// give the forward, right and left tables, and nothing is trained beyond the corridor.
+    /// The forward table turns round in dead ends: the turnaround table is a copy of it.
+    pub fn thesis() -> PipelineConfig {
+        PipelineConfig {
+            corridor: CorridorConfig {
+                steps: THESIS_STEPS,
+                learner: Learner::R,
+                reward: RewardSource::StateTable,
+                collision_reward: None,
+                checkpoints: 0,
+                ..CorridorConfig::default()
+            },
+            corridor_restarts: 1,
+            finetune_steps: 0,
+            finetune_restarts: 1,
+            finetune_forward: ForwardTuning::Off,
+            deadend_steps: 0,
+            deadend_restarts: 1,
+            restarts: 1,
+            ..PipelineConfig::default()
+        }
+    }
+}
+
 /// The mazes the pipeline learns in; none of them should be an evaluation maze.
 #[derive(Clone, Copy)]
 pub struct PipelineMazes<'a> {
@@ -487,6 +627,29 @@ mod tests {
         check(&[1.0, 3.0, 3.0], 1);
         check(&[f32::NEG_INFINITY, 2.0, 1.0], 1);
         check(&[5.0, 2.0, 5.0], 0);
+    }
+
+    #[test]
+    fn recipes_round_trip_and_the_thesis_trains_nothing_beyond_the_corridor() {
+        for r in Recipe::ALL {
+            assert_eq!(Recipe::parse(r.name()), Some(r));
+        }
+        // 17 500 h of 64 ms steps.
+        assert_eq!(THESIS_STEPS as f64 * 0.064, 17_500.0 * 3_600.0);
+        let t = Recipe::Thesis.config();
+        assert_eq!(
+            (
+                t.corridor.learner,
+                t.corridor.reward,
+                t.corridor.collision_reward
+            ),
+            (Learner::R, RewardSource::StateTable, None)
+        );
+        assert_eq!((t.finetune_steps, t.deadend_steps), (0, 0));
+        // Each ablation differs from the default.
+        for r in Recipe::ABLATIONS {
+            assert_ne!(r.config(), PipelineConfig::default(), "{}", r.name());
+        }
     }
 
     #[test]

@@ -1,0 +1,189 @@
+//! The door trials of Table 3.4 as teleported trials (`--protocol trials`): the robot is
+//! put at a random pose near the centre of a door's approach cell and takes one door
+//! action; [`crate::eval::laps`] is the thesis's continuous protocol.
+
+use maze::{Cell, Exit, Heading, Maze};
+use rand::SeedableRng;
+use rand_pcg::Pcg32;
+use sim::{Platform, Pose, Sim, SimConfig, wrap_angle};
+
+use super::start::{StartLimits, random_start};
+use super::stats::{Outcome, TrialStats};
+use crate::SkillsError;
+use crate::driver::{Driver, DriverConfig, Mode, Skills};
+use crate::frame::Frame;
+
+/// Door-trial settings (§3.5, Table 3.4).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DoorsConfig {
+    /// Trials per action.
+    pub laps: usize,
+    /// Largest |lateral offset| of the start, metres (±3 cm).
+    pub max_offset_m: f32,
+    /// Largest |heading error| of the start, radians (±10°).
+    pub max_heading: f32,
+    /// Simulated-time cap per trial, seconds (60).
+    pub cap_s: f32,
+    /// The driver's switching settings.
+    pub driver: DriverConfig,
+}
+
+impl Default for DoorsConfig {
+    fn default() -> Self {
+        DoorsConfig {
+            laps: 500,
+            max_offset_m: 0.03,
+            max_heading: 10f32.to_radians(),
+            cap_s: 60.0,
+            driver: DriverConfig::default(),
+        }
+    }
+}
+
+/// The doors of `maze` that offer `exit`.
+pub fn doors_offering(maze: &Maze, exit: Exit) -> Vec<usize> {
+    let topo = maze.topology();
+    (0..topo.doors().len())
+        .filter(|&d| topo.exits(d).contains(&exit))
+        .collect()
+}
+
+/// The route of a door action: the approach cell, the junction, then the exit
+/// corridor's cells up to (not including) the next corner, junction or dead-end, each
+/// with the heading of travel.
+pub fn door_route(maze: &Maze, door: usize, exit: Exit) -> Vec<(Cell, Heading)> {
+    let topo = maze.topology();
+    let Some(d) = topo.doors().get(door) else {
+        return Vec::new();
+    };
+    let out = exit.heading(d.heading);
+    let mut route = vec![(d.approach, d.heading), (d.junction, out)];
+    let mut c = d.junction.step(out);
+    while maze.class(c) == maze::CellClass::Corridor {
+        route.push((c, out));
+        c = c.step(out);
+    }
+    if matches!(maze.class(c), maze::CellClass::DeadEnd) {
+        route.push((c, out));
+    }
+    route
+}
+
+/// Runs trials `range` of the door action `exit` in `maze`; trial `i` uses the `i`-th
+/// door offering it (cyclically) and seed `seed + i`.
+pub fn doors(
+    skills: &Skills,
+    maze: &Maze,
+    exit: Exit,
+    cfg: &DoorsConfig,
+    range: std::ops::Range<usize>,
+    seed: u64,
+) -> Result<TrialStats, SkillsError> {
+    let offering = doors_offering(maze, exit);
+    if offering.is_empty() {
+        return Err(SkillsError::NoDoor {
+            maze: maze.source().to_string(),
+            action: exit.name(),
+        });
+    }
+    let mut stats = TrialStats::default();
+    for i in range {
+        let door = offering[i % offering.len()];
+        let s = seed.wrapping_add(i as u64);
+        let (outcome, t) = door_trial(skills, maze, door, exit, cfg, s)?;
+        stats.record(outcome, t, false);
+    }
+    Ok(stats)
+}
+
+/// A random start in the approach cell of `door`: lateral offset and heading error
+/// uniform within the limits, at the cell's centre.
+pub fn door_start(
+    maze: &Maze,
+    door: usize,
+    max_offset: f32,
+    max_heading: f32,
+    rng: &mut Pcg32,
+) -> Option<Pose> {
+    let d = maze.topology().doors().get(door)?;
+    let f = Frame::through(maze, d.approach, d.heading);
+    let limits = StartLimits {
+        max_offset_m: max_offset,
+        max_heading,
+        max_back_m: 0.0,
+    };
+    Some(random_start(&f, limits, rng))
+}
+
+/// One door trial (see [`DoorsConfig`]): success once the robot is back in corridor
+/// mode in the exit's corridor heading away from the junction (within 60°); wrong way
+/// when it leaves the route. Returns the outcome and the seconds taken.
+pub fn door_trial(
+    skills: &Skills,
+    maze: &Maze,
+    door: usize,
+    exit: Exit,
+    cfg: &DoorsConfig,
+    seed: u64,
+) -> Result<(Outcome, f32), SkillsError> {
+    let mut rng = Pcg32::seed_from_u64(seed);
+    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d);
+    let start =
+        door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng).ok_or_else(|| {
+            SkillsError::NoDoor {
+                maze: maze.source().to_string(),
+                action: exit.name(),
+            }
+        })?;
+    sim.set_pose(start)?;
+    let route = door_route(maze, door, exit);
+    let mut driver = Driver::with_config(skills, maze, cfg.driver);
+    driver.begin(&sim, exit);
+    let c0 = sim.collisions();
+    let steps = (cfg.cap_s / sim.config().control_dt()) as u32;
+    for _ in 0..steps {
+        driver.tick(&mut sim);
+        if sim.collisions() > c0 {
+            return Ok((Outcome::Collision, sim.time_s() as f32));
+        }
+        let p = sim.pose();
+        let Some(cell) = maze.cell_at(p.x, p.y) else {
+            return Ok((Outcome::WrongWay, sim.time_s() as f32));
+        };
+        let Some(k) = route.iter().position(|&(c, _)| c == cell) else {
+            return Ok((Outcome::WrongWay, sim.time_s() as f32));
+        };
+        if k >= 2 && driver.mode() == Mode::Corridor {
+            let h = route[k].1;
+            if wrap_angle(p.theta - h.angle()).abs() < 60f32.to_radians() {
+                return Ok((Outcome::Success, sim.time_s() as f32));
+            }
+        }
+    }
+    Ok((Outcome::Timeout, sim.time_s() as f32))
+}
+
+/// A validation score for fine-tuning checkpoints: successful door trials (all three
+/// actions, `laps` each) in the given training mazes, seeds of its own.
+pub fn doors_score(
+    skills: &Skills,
+    mazes: &[Maze],
+    laps: usize,
+    seed: u64,
+    driver: DriverConfig,
+) -> f32 {
+    let cfg = DoorsConfig {
+        laps,
+        driver,
+        ..DoorsConfig::default()
+    };
+    let mut ok = 0usize;
+    for m in mazes {
+        for e in [Exit::Forward, Exit::Left, Exit::Right] {
+            if let Ok(s) = doors(skills, m, e, &cfg, 0..laps, seed) {
+                ok += s.successes();
+            }
+        }
+    }
+    ok as f32
+}

@@ -1,0 +1,191 @@
+//! A seed study: one recipe trained from every seed of a list and each training evaluated
+//! on the same mazes, with the figures per seed, their mean and their worst
+//! (`hrlnav skills study`). Seeds run in parallel over rayon's threads; each seed's
+//! training and evaluation are those of `hrlnav skills train` and `hrlnav skills eval`.
+
+use std::time::Instant;
+
+use maze::Maze;
+use rayon::prelude::*;
+use serde::Serialize;
+
+use crate::SkillsError;
+use crate::eval::{EvalConfig, EvalReport, Protocol, evaluate};
+use crate::pipeline::{PipelineConfig, PipelineMazes, train_pipeline};
+
+/// `n` random valid mazes (`maze::random`, lattice pitch 3) of `w × h` lattice nodes,
+/// drawn from seeds no training uses (`1 000 003 · seed + 7 919 · k`).
+pub fn random_mazes(n: usize, seed: u64, w: i32, h: i32) -> Option<Vec<Maze>> {
+    (0..n as u64)
+        .map(|k| {
+            let s = seed.wrapping_mul(1_000_003).wrapping_add(7_919 * k);
+            maze::random::generate_from(s, w, h, 3).map(|(_, m)| m)
+        })
+        .collect()
+}
+
+/// One group of evaluation mazes, evaluated together (figures summed over its mazes).
+#[derive(Clone, Debug)]
+pub struct MazeGroup {
+    /// The group's name in the report (`lowlevel`, `maze2`, `random`, `dead-ends`).
+    pub name: String,
+    /// Its mazes.
+    pub mazes: Vec<Maze>,
+}
+
+/// The figures of one seed.
+#[derive(Clone, Debug, Serialize)]
+pub struct SeedFigures {
+    /// The seed.
+    pub seed: u64,
+    /// Wall-clock seconds of the training (on a machine shared by the other seeds).
+    pub train_seconds: f32,
+    /// Convergence trials converged (of 48), the first group's corridor evaluation.
+    pub converged: usize,
+    /// The worst door fail rate per group and protocol, with the group's name.
+    pub worst_door_rate: f32,
+    /// Whole legs failed over every group, as a rate.
+    pub legs_fail_rate: f32,
+    /// Dead-end turnarounds failed over every group, as a rate.
+    pub dead_end_fail_rate: f32,
+    /// Collisions over every group's trials.
+    pub collisions: u64,
+    /// The full evaluation of each group.
+    pub groups: Vec<(String, EvalReport)>,
+}
+
+/// Mean and worst of one figure over the seeds.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct Spread {
+    /// The mean over the seeds.
+    pub mean: f64,
+    /// The worst seed's value (the largest failure, the fewest converged).
+    pub worst: f64,
+}
+
+impl Spread {
+    fn of(values: &[f64], higher_is_worse: bool) -> Spread {
+        let n = values.len().max(1) as f64;
+        let mean = values.iter().sum::<f64>() / n;
+        let worst = if higher_is_worse {
+            values.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+        } else {
+            values.iter().copied().fold(f64::INFINITY, f64::min)
+        };
+        Spread {
+            mean,
+            worst: if values.is_empty() { 0.0 } else { worst },
+        }
+    }
+}
+
+/// Mean and worst over the seeds.
+#[derive(Clone, Copy, Debug, Serialize)]
+pub struct StudySummary {
+    /// Converged trials of 48.
+    pub converged: Spread,
+    /// The worst door fail rate.
+    pub worst_door_rate: Spread,
+    /// Legs failed.
+    pub legs_fail_rate: Spread,
+    /// Turnarounds failed.
+    pub dead_end_fail_rate: Spread,
+    /// Collisions.
+    pub collisions: Spread,
+    /// Training seconds.
+    pub train_seconds: Spread,
+}
+
+/// A whole study.
+#[derive(Clone, Debug, Serialize)]
+pub struct StudyReport {
+    /// The recipe's name.
+    pub recipe: String,
+    /// Door actions per action and maze, legs and turnarounds at least as many.
+    pub laps: usize,
+    /// Every seed.
+    pub seeds: Vec<SeedFigures>,
+    /// Mean and worst.
+    pub summary: StudySummary,
+}
+
+/// Trains `cfg` from each of `seeds` in the training mazes and evaluates every training on
+/// `groups` (convergence in `mazes.corridor`) with both protocols, `laps` door actions
+/// each. `progress` is called with a seed when it is done.
+///
+/// # Errors
+/// A training or evaluation error of any seed.
+pub fn study(
+    recipe: &str,
+    cfg: &PipelineConfig,
+    mazes: PipelineMazes<'_>,
+    groups: &[MazeGroup],
+    seeds: &[u64],
+    laps: usize,
+    progress: &(dyn Fn(u64) + Sync),
+) -> Result<StudyReport, SkillsError> {
+    let rows: Vec<SeedFigures> = seeds
+        .par_iter()
+        .map(|&seed| -> Result<SeedFigures, SkillsError> {
+            let t0 = Instant::now();
+            let trained = train_pipeline(mazes, cfg, seed, &|_| {})?;
+            let train_seconds = t0.elapsed().as_secs_f32();
+            let ecfg = EvalConfig {
+                laps,
+                protocol: Protocol::Both,
+                seed,
+            };
+            let reports: Vec<(String, EvalReport)> = groups
+                .par_iter()
+                .map(|g| {
+                    evaluate(&trained.skills, mazes.corridor, &g.mazes, &ecfg)
+                        .map(|r| (g.name.clone(), r))
+                })
+                .collect::<Result<_, _>>()?;
+            progress(seed);
+            Ok(figures(seed, train_seconds, reports))
+        })
+        .collect::<Result<_, _>>()?;
+    let col = |f: &dyn Fn(&SeedFigures) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
+    let summary = StudySummary {
+        converged: Spread::of(&col(&|r| r.converged as f64), false),
+        worst_door_rate: Spread::of(&col(&|r| r.worst_door_rate as f64), true),
+        legs_fail_rate: Spread::of(&col(&|r| r.legs_fail_rate as f64), true),
+        dead_end_fail_rate: Spread::of(&col(&|r| r.dead_end_fail_rate as f64), true),
+        collisions: Spread::of(&col(&|r| r.collisions as f64), true),
+        train_seconds: Spread::of(&col(&|r| r.train_seconds as f64), true),
+    };
+    Ok(StudyReport {
+        recipe: recipe.to_string(),
+        laps,
+        seeds: rows,
+        summary,
+    })
+}
+
+fn figures(seed: u64, train_seconds: f32, groups: Vec<(String, EvalReport)>) -> SeedFigures {
+    let mut legs = crate::eval::TrialStats::default();
+    let mut turns = crate::eval::TrialStats::default();
+    for (_, r) in &groups {
+        legs.merge(&r.legs);
+        turns.merge(&r.dead_ends);
+    }
+    SeedFigures {
+        seed,
+        train_seconds,
+        converged: groups.first().map_or(0, |(_, r)| r.converge.converged),
+        worst_door_rate: groups
+            .iter()
+            .map(|(_, r)| r.worst_door_rate())
+            .fold(0.0, f32::max),
+        legs_fail_rate: legs.rate(),
+        dead_end_fail_rate: turns.rate(),
+        // Convergence runs once per group on the same seed: counted once.
+        collisions: groups
+            .iter()
+            .enumerate()
+            .map(|(k, (_, r))| r.collisions - if k > 0 { r.converge.collisions } else { 0 })
+            .sum(),
+        groups,
+    }
+}

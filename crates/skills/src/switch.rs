@@ -1,0 +1,282 @@
+//! The skill-switching state machine of §4.1: which table drives, from the IR state
+//! (corridor, corner, dead end) and the high level's door commands. Shared by the driver
+//! and fine-tuning.
+
+use maze::Exit;
+
+use crate::ir::{is_corner, is_corridor, is_dead_end, is_facing_out, is_side_open, is_way_out};
+use crate::tables::Skill;
+
+/// The active skill, for display.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Mode {
+    /// Corridor following with the forward table.
+    Corridor,
+    /// An automatic corner turn ([`Driver::corner_side`] says which way).
+    Corner,
+    /// A door action commanded by the high level.
+    Door(Exit),
+    /// Turning round in a dead end (automatic, [`is_dead_end`]).
+    DeadEnd,
+    /// The invert-direction action (atomic).
+    Invert,
+}
+
+/// Skill-switching and driver settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriverConfig {
+    /// Consecutive corridor-looking IR states that end a corner or door skill.
+    pub corridor_hold: u32,
+    /// Consecutive side-open IR states that count as having entered the junction (a
+    /// side ray grazing the junction's edge flickers for a step or two).
+    pub junction_hold: u32,
+    /// A corner needs the front reading at or below this level (5: < 25 cm).
+    pub corner_front_level: u8,
+    /// Wheel speed of the invert-direction turn, rad/s (Table 3.3's hard turn, 2).
+    pub invert_wheel_speed: f32,
+    /// Consecutive dead-end IR states that start the turnaround; `u32::MAX`: no
+    /// turnaround skill, the forward table turns round as in the thesis (§3.4.1) — the
+    /// corner and door fine-tuning runs so, before the turnaround table exists.
+    pub dead_end_hold: u32,
+}
+
+impl Default for DriverConfig {
+    fn default() -> Self {
+        DriverConfig {
+            corridor_hold: 5,
+            junction_hold: 5,
+            corner_front_level: 5,
+            invert_wheel_speed: 2.0,
+            dead_end_hold: 2,
+        }
+    }
+}
+
+/// The skill-switching state machine of §4.1, shared by the driver and fine-tuning.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Switch {
+    /// The active mode.
+    pub mode: Mode,
+    /// The side of the current (or last) corner.
+    pub corner_side: Exit,
+    /// In a door skill: the IR state has left the corridor since the door.
+    pub left_corridor: bool,
+    /// Consecutive corridor IR states.
+    pub corridor_run: u32,
+    /// Consecutive IR states with a side open ([`is_side_open`]).
+    pub open_run: u32,
+    /// Consecutive dead-end IR states in corridor mode, or consecutive way-out IR states
+    /// in a turnaround.
+    pub dead_end_run: u32,
+    /// In a turnaround: the IR state has shown nothing ahead between two side walls.
+    pub faced_out: bool,
+}
+
+impl Switch {
+    /// Corridor mode.
+    pub fn new() -> Switch {
+        Switch {
+            mode: Mode::Corridor,
+            corner_side: Exit::Right,
+            left_corridor: false,
+            corridor_run: 0,
+            open_run: 0,
+            dead_end_run: 0,
+            faced_out: false,
+        }
+    }
+
+    /// Starts the door skill of `exit`.
+    pub fn door(&mut self, exit: Exit) {
+        self.mode = Mode::Door(exit);
+        self.left_corridor = false;
+        self.corridor_run = 0;
+        self.open_run = 0;
+    }
+
+    /// Starts the turnaround (as if the dead end had just been seen).
+    pub fn dead_end(&mut self) {
+        self.mode = Mode::DeadEnd;
+        self.dead_end_run = 0;
+        self.faced_out = false;
+    }
+
+    /// Updates the mode from the current IR levels.
+    #[inline]
+    pub fn update(&mut self, lv: &[u8; 6], cfg: &DriverConfig) {
+        let corridor = is_corridor(lv);
+        self.corridor_run = if corridor { self.corridor_run + 1 } else { 0 };
+        self.open_run = if is_side_open(lv) {
+            self.open_run + 1
+        } else {
+            0
+        };
+        match self.mode {
+            Mode::Corridor | Mode::Invert => {
+                self.mode = Mode::Corridor;
+                self.dead_end_run = if is_dead_end(lv) {
+                    self.dead_end_run + 1
+                } else {
+                    0
+                };
+                if self.dead_end_run >= cfg.dead_end_hold {
+                    self.dead_end();
+                    return;
+                }
+                for side in [Exit::Right, Exit::Left] {
+                    if is_corner(lv, side, cfg.corner_front_level) {
+                        self.mode = Mode::Corner;
+                        self.corner_side = side;
+                        break;
+                    }
+                }
+            }
+            Mode::Corner => {
+                if self.corridor_run >= cfg.corridor_hold {
+                    self.mode = Mode::Corridor;
+                }
+            }
+            Mode::DeadEnd => {
+                self.dead_end_run = if is_way_out(lv) {
+                    self.dead_end_run + 1
+                } else {
+                    0
+                };
+                if self.dead_end_run >= cfg.corridor_hold {
+                    self.mode = Mode::Corridor;
+                    self.dead_end_run = 0;
+                    return;
+                }
+                // A corner ahead hands over to the corner skill (a dead end one cell past
+                // a corner), but only once the robot has faced out (nothing ahead, walls
+                // on both sides): half-way round in a stub the back ray and a side ray
+                // look out of it and the IR state is a corner's (measured: handed over
+                // there, the corner table drove into the stub's wall now and then).
+                self.faced_out |= is_facing_out(lv);
+                for side in [Exit::Right, Exit::Left] {
+                    if self.faced_out && is_corner(lv, side, cfg.corner_front_level) {
+                        self.mode = Mode::Corner;
+                        self.corner_side = side;
+                        self.dead_end_run = 0;
+                        break;
+                    }
+                }
+            }
+            Mode::Door(_) => {
+                if self.open_run >= cfg.junction_hold {
+                    self.left_corridor = true;
+                } else if self.left_corridor && self.corridor_run >= cfg.corridor_hold {
+                    self.mode = Mode::Corridor;
+                }
+            }
+        }
+    }
+
+    /// The table the active mode drives with.
+    #[inline]
+    pub fn skill(&self) -> Skill {
+        match self.mode {
+            Mode::Corridor | Mode::Invert => Skill::Forward,
+            Mode::Corner => Skill::of_exit(self.corner_side),
+            Mode::Door(e) => Skill::of_exit(e),
+            Mode::DeadEnd => Skill::Turnaround,
+        }
+    }
+}
+
+impl Default for Switch {
+    fn default() -> Self {
+        Switch::new()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn switch_turns_round_in_a_dead_end_until_the_way_out() {
+        let cfg = DriverConfig::default();
+        let mut sw = Switch::new();
+        let dead_end = [5, 5, 4, 6, 4, 5];
+        for _ in 1..cfg.dead_end_hold {
+            sw.update(&dead_end, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::Corridor, "one step short of the hold");
+        sw.update(&dead_end, &cfg);
+        assert_eq!((sw.mode, sw.skill()), (Mode::DeadEnd, Skill::Turnaround));
+        // Turning, a wall behind or a diagonal on a wall: still turning round.
+        for lv in [[3, 3, 2, 3, 6, 5], [3, 3, 5, 5, 6, 5], [6, 6, 6, 6, 3, 3]] {
+            for _ in 0..10 {
+                sw.update(&lv, &cfg);
+            }
+            assert_eq!(sw.mode, Mode::DeadEnd, "{lv:?}");
+        }
+        let out = [6, 5, 4, 5, 4, 5];
+        for _ in 1..cfg.corridor_hold {
+            sw.update(&out, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::DeadEnd, "one step short of the hold");
+        sw.update(&out, &cfg);
+        assert_eq!(sw.mode, Mode::Corridor);
+        // Half-way round in a stub, the IR state of a left corner: not before the robot
+        // has faced out. Facing out of a dead end that ends at a corner: the corner's
+        // far wall coming into range hands over to the corner skill.
+        let mut sw = Switch::new();
+        sw.dead_end();
+        let corner = [5, 6, 6, 6, 4, 5];
+        sw.update(&corner, &cfg);
+        assert_eq!(sw.mode, Mode::DeadEnd);
+        sw.update(&[6, 6, 4, 6, 4, 4], &cfg);
+        sw.update(&corner, &cfg);
+        assert_eq!((sw.mode, sw.skill()), (Mode::Corner, Skill::Left));
+        // Without the turnaround skill the forward table drives on in a dead end.
+        let off = DriverConfig {
+            dead_end_hold: u32::MAX,
+            ..cfg
+        };
+        let mut sw = Switch::new();
+        for _ in 0..20 {
+            sw.update(&dead_end, &off);
+        }
+        assert_eq!(sw.mode, Mode::Corridor);
+    }
+
+    #[test]
+    fn switch_runs_a_door_skill_until_the_corridor_returns() {
+        let cfg = DriverConfig::default();
+        let mut sw = Switch::new();
+        sw.door(Exit::Right);
+        let corridor = [6, 5, 4, 6, 3, 5];
+        let junction = [6, 5, 4, 6, 6, 6];
+        // Still in the approach corridor: the door skill keeps running.
+        for _ in 0..10 {
+            sw.update(&corridor, &cfg);
+            assert_eq!(sw.mode, Mode::Door(Exit::Right));
+        }
+        // Turned 10° in the approach corridor (a diagonal open): not the junction.
+        for _ in 0..10 {
+            sw.update(&[6, 6, 4, 6, 3, 5], &cfg);
+        }
+        for _ in 0..10 {
+            sw.update(&corridor, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::Door(Exit::Right));
+        // A flicker shorter than the junction hold does not count.
+        sw.update(&junction, &cfg);
+        sw.update(&corridor, &cfg);
+        for _ in 0..10 {
+            sw.update(&corridor, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::Door(Exit::Right));
+        for _ in 0..cfg.junction_hold {
+            sw.update(&junction, &cfg);
+        }
+        assert_eq!(sw.skill(), Skill::Right);
+        for _ in 0..cfg.corridor_hold {
+            sw.update(&corridor, &cfg);
+        }
+        assert_eq!(sw.mode, Mode::Corridor);
+        assert_eq!(sw.skill(), Skill::Forward);
+    }
+}

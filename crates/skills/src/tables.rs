@@ -1,0 +1,186 @@
+//! The low-level tables as one bundle: the three final tables of §3.5 and the dead-end
+//! turnaround, their file names, loading and saving.
+
+use std::path::Path;
+
+use maze::Exit;
+use tabular::{Format, Table};
+
+use crate::SkillsError;
+use crate::action::ACTIONS;
+use crate::discretize::STATES;
+use crate::transform::mirror_table;
+
+/// The three final low-level tables of §3.5, and the dead-end turnaround.
+///
+/// The thesis turns round in dead ends with the forward table (its reward table covers
+/// dead-end poses, §3.4.1). Here the turnaround has a table of its own, a copy of the
+/// forward table fine-tuned in dead ends only: learning the turnaround in the forward
+/// table's rows changed rows that corridor following and doors share, and dead ends
+/// next to a junction failed 218 times in 500 (measured, see the README).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Skills {
+    /// Corridors and the forward action at doors.
+    pub forward: Table,
+    /// Left corners and the left action at doors (the mirror of `right`).
+    pub left: Table,
+    /// Right corners and the right action at doors.
+    pub right: Table,
+    /// Turning round in a dead end (every entry fine-tuning writes, it writes in
+    /// mirror image too).
+    pub turnaround: Table,
+}
+
+/// Which of the four tables.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Skill {
+    /// The forward table.
+    Forward,
+    /// The left table.
+    Left,
+    /// The right table.
+    Right,
+    /// The dead-end turnaround table.
+    Turnaround,
+}
+
+impl Skill {
+    /// Every skill, in table-file order.
+    pub const ALL: [Skill; 4] = [Skill::Forward, Skill::Left, Skill::Right, Skill::Turnaround];
+}
+
+impl Skill {
+    /// The skill of a door exit.
+    pub fn of_exit(e: Exit) -> Skill {
+        match e {
+            Exit::Forward => Skill::Forward,
+            Exit::Left => Skill::Left,
+            Exit::Right => Skill::Right,
+        }
+    }
+
+    /// `"forward"`, `"left"`, `"right"` or `"turnaround"` (also the table file stem).
+    pub fn name(self) -> &'static str {
+        match self {
+            Skill::Forward => "forward",
+            Skill::Left => "left",
+            Skill::Right => "right",
+            Skill::Turnaround => "turnaround",
+        }
+    }
+}
+
+impl Skills {
+    /// The forward and right tables, the left one by mirror symmetry (§3.5), and the
+    /// turnaround as a copy of the forward table (to be fine-tuned in dead ends).
+    pub fn from_forward_right(forward: Table, right: Table) -> Skills {
+        let left = mirror_table(&right);
+        let turnaround = forward.clone();
+        Skills {
+            forward,
+            left,
+            right,
+            turnaround,
+        }
+    }
+
+    /// The table of a skill.
+    pub fn table(&self, s: Skill) -> &Table {
+        match s {
+            Skill::Forward => &self.forward,
+            Skill::Left => &self.left,
+            Skill::Right => &self.right,
+            Skill::Turnaround => &self.turnaround,
+        }
+    }
+
+    /// The table of a skill, writable.
+    pub fn table_mut(&mut self, s: Skill) -> &mut Table {
+        match s {
+            Skill::Forward => &mut self.forward,
+            Skill::Left => &mut self.left,
+            Skill::Right => &mut self.right,
+            Skill::Turnaround => &mut self.turnaround,
+        }
+    }
+
+    /// Loads `forward.table`, `left.table`, `right.table` and `turnaround.table` from
+    /// `dir`.
+    pub fn load(dir: &Path) -> Result<Skills, SkillsError> {
+        let read = |name: &str| -> Result<Table, SkillsError> {
+            let path = dir.join(format!("{name}.table"));
+            let t = Table::read_file(&path).map_err(|source| SkillsError::Table {
+                path: path.display().to_string(),
+                source,
+            })?;
+            if t.states() != STATES || t.actions() != ACTIONS {
+                return Err(SkillsError::Dimensions {
+                    path: path.display().to_string(),
+                    states: t.states(),
+                    actions: t.actions(),
+                });
+            }
+            Ok(t)
+        };
+        Ok(Skills {
+            forward: read("forward")?,
+            left: read("left")?,
+            right: read("right")?,
+            turnaround: read("turnaround")?,
+        })
+    }
+
+    /// Loads the four tables from their file bytes (e.g. fetched by the page), in the
+    /// order of [`Skill::ALL`].
+    pub fn from_bytes(
+        forward: &[u8],
+        left: &[u8],
+        right: &[u8],
+        turnaround: &[u8],
+    ) -> Result<Skills, SkillsError> {
+        let read = |name: &str, b: &[u8]| -> Result<Table, SkillsError> {
+            let t = Table::from_bytes(b).map_err(|source| SkillsError::Table {
+                path: name.to_string(),
+                source,
+            })?;
+            if t.states() != STATES || t.actions() != ACTIONS {
+                return Err(SkillsError::Dimensions {
+                    path: name.to_string(),
+                    states: t.states(),
+                    actions: t.actions(),
+                });
+            }
+            Ok(t)
+        };
+        Ok(Skills {
+            forward: read("forward", forward)?,
+            left: read("left", left)?,
+            right: read("right", right)?,
+            turnaround: read("turnaround", turnaround)?,
+        })
+    }
+
+    /// Writes the four tables to `dir` (sparse format), creating it.
+    pub fn save(&self, dir: &Path) -> Result<(), SkillsError> {
+        let err = |path: &Path, source| SkillsError::Table {
+            path: path.display().to_string(),
+            source,
+        };
+        std::fs::create_dir_all(dir).map_err(|e| {
+            err(
+                dir,
+                tabular::TableError::Io {
+                    path: dir.display().to_string(),
+                    message: e.to_string(),
+                },
+            )
+        })?;
+        for s in Skill::ALL {
+            let path = dir.join(format!("{}.table", s.name()));
+            self.table(s)
+                .write_file(&path, Format::Sparse)
+                .map_err(|e| err(&path, e))?;
+        }
+        Ok(())
+    }
+}
