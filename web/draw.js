@@ -30,7 +30,8 @@ export function makeView(canvas, maze) {
   const h = maze.rows * s;
   const dpr = window.devicePixelRatio || 1;
   const pad = 6 * dpr;
-  const scale = Math.min((canvas.width - 2 * pad) / w, (canvas.height - 2 * pad) / h);
+  // Positive even before the canvas has its size (a first frame may see a 1-pixel box).
+  const scale = Math.max(1e-3, Math.min((canvas.width - 2 * pad) / w, (canvas.height - 2 * pad) / h));
   const ox = (canvas.width - w * scale) / 2;
   const oy = (canvas.height - h * scale) / 2;
   const cs = s * scale;
