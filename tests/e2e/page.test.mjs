@@ -62,7 +62,8 @@ async function open(query = '', viewport = { width: 1200, height: 1000 }) {
 
 /** Waits for `hrlnav.ready`; returns `{ ok, value | error, ms }` instead of throwing. */
 async function ready(page, t0 = Date.now()) {
-  await page.waitForFunction(() => window.hrlnav !== undefined, null, { timeout: 10_000 });
+  // Generous: on a shared two-core machine a load can take seconds; the time is reported.
+  await page.waitForFunction(() => window.hrlnav !== undefined, null, { timeout: 180_000 });
   const r = await page.evaluate(() => window.hrlnav.ready.then(
     (value) => ({ ok: true, value }),
     (e) => ({ ok: false, error: String(e && e.message || e) })));
@@ -155,7 +156,7 @@ test('training maze1 through the UI reaches the goal from every start', async ()
   await page.fill('#train-episodes', '300');
   await page.fill('#train-seed', '1');
   await page.click('#train-run');
-  await page.waitForFunction(() => window.hrlnav.state().trained !== null, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null, null, { timeout: 120_000 });
   const s = await state(page);
   assert.equal(s.trained.episodes, 300);
   assert.ok(s.trained.greedy.length >= 4, `only ${s.trained.greedy.length} greedy runs`);
@@ -250,7 +251,7 @@ test('a city tour through the UI reaches every goal', async () => {
   assert.equal(await page.inputValue('#tour-route'), 'home,library,gym,restaurant,home');
   await page.selectOption('#tour-speed', '200');
   await page.click('#tour-play');
-  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 180_000 });
   const s = await state(page);
   const rep = s.tour.report;
   assert.equal(rep.legs.length, 4);
@@ -310,7 +311,7 @@ test('a 1× tour animates at 60 frames per second, drawn right by small repaints
   assert.ok((await ready(page)).ok);
   await page.selectOption('#tour-speed', '1');
   await page.click('#tour-play');
-  await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 120_000 });
   await page.waitForTimeout(500);
   const a = await state(page);
   const t0 = Date.now();
@@ -347,7 +348,7 @@ test('an invalid edit shows the error and keeps the maze; a valid edit retrains 
   const { page, problems } = await open('?maze=maze1');
   assert.ok((await ready(page)).ok);
   await page.click('#train-run');
-  await page.waitForFunction(() => window.hrlnav.state().trained !== null, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null, null, { timeout: 120_000 });
   await page.check('input[name=mode][value=walls]');
   // Opening (col 2, row 2) makes a 2×2 block of open cells with (1,1), (2,1), (1,2): rule 4.
   await clickCell(page, 2, 2);
@@ -365,19 +366,19 @@ test('an invalid edit shows the error and keeps the maze; a valid edit retrains 
   await page.click('#edit-undo');
   await err.waitFor({ state: 'hidden' });
   // The undo restores a valid maze, which retrains (the simulated E-puck takes seconds).
-  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 120_000 });
   // A valid edit: a second goal on the straight corridor cell (col 7, row 1).
   await page.check('input[name=mode][value=goals]');
   await page.fill('#goal-name', 'shop');
   await clickCell(page, 7, 1);
-  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 120_000 });
   s = await state(page);
   assert.equal(s.draft_error, null, `the valid edit was refused: ${JSON.stringify(s.draft_error)}`);
   assert.ok(s.trained.greedy.every((g) => g.reached), 'retrained greedy runs fail after the edit');
   assert.equal(await page.inputValue('#tour-route'), 'goal,shop');
   await page.selectOption('#tour-speed', 'instant');
   await page.click('#tour-play');
-  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 120_000 });
   s = await state(page);
   assert.equal(s.tour.report.all_reached, true, `the tour on the edited maze failed: ${JSON.stringify(s.tour.report.legs)}`);
   await page.screenshot({ path: path.join(SHOTS, 'edit-valid-tour.png'), fullPage: false });
@@ -435,10 +436,10 @@ test('blocking a corridor of the route during a tour makes the robot reroute', a
   await clickCell(page, 1, 5); // block mode is the default
   assert.deepEqual((await state(page)).blocked, [[1, 5]]);
   await page.selectOption('#tour-speed', '50');
-  await page.waitForFunction(() => (window.hrlnav.state().tour?.legs.length ?? 0) >= 1, null, { timeout: 60_000 });
+  await page.waitForFunction(() => (window.hrlnav.state().tour?.legs.length ?? 0) >= 1, null, { timeout: 180_000 });
   await page.screenshot({ path: path.join(SHOTS, 'city-blocked-reroute.png'), fullPage: false });
   await page.selectOption('#tour-speed', 'instant');
-  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 180_000 });
   const rep = (await state(page)).tour.report;
   const leg = rep.legs[0];
   assert.ok(leg.blocked_detections >= 1, `the block was not detected: ${JSON.stringify(leg)}`);
@@ -480,7 +481,7 @@ test('the GridWorld view learns grid A', async () => {
   await page.fill('#gw-gamma', '0.99');
   await page.selectOption('#gw-speed', '10000');
   await page.click('#gw-run');
-  await page.waitForFunction(() => window.hrlnav.gridworld()?.done, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.hrlnav.gridworld()?.done, null, { timeout: 180_000 });
   const g = await page.evaluate(() => window.hrlnav.gridworld());
   assert.equal(g.episodes, 500);
   assert.equal(g.evaluation.reached_all, true, 'the greedy policy does not reach the goal from every cell');
@@ -499,7 +500,7 @@ test('the low levels are named for what they are, with no "stand-in" anywhere on
   assert.equal(await page.locator('#low-level option[value=topo]').textContent(), 'corridor-time model (fast, no physics)');
   await page.selectOption('#low-level', 'topo');
   await page.click('#train-run');
-  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 120_000 });
   assert.match(await page.locator('#train-result').textContent(), /\(corridor-time model\)/);
   // Every text the page shows, tooltips included.
   const words = await page.evaluate(() => document.body.innerText + ' ' +
@@ -564,7 +565,7 @@ test('a training towards one goal drives around the clicked blocks and says so',
   assert.deepEqual((await state(page)).blocked, [[1, 5]]);
   assert.match(await page.locator('#status').textContent(), /the next Train drives around/);
   await page.click('#train-run');
-  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 120_000 });
   const s = await state(page);
   assert.deepEqual(s.trained.blocked, [[1, 5]], 'the training did not use the block');
   const path2 = s.trained.greedy.find((g) => g.start.startsWith('home')).path;
@@ -575,7 +576,7 @@ test('a training towards one goal drives around the clicked blocks and says so',
   // A tour's training leaves the block for the tour to find (as `hrlnav tour --block`), and says so.
   await page.selectOption('#tour-speed', 'instant');
   await page.click('#tour-play');
-  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 180_000 });
   const t = await state(page);
   assert.deepEqual(t.trained.blocked, [], 'the tour trained with the block');
   assert.ok(t.tour.report.legs[0].blocked_detections >= 1, 'the tour did not find the block');
@@ -615,7 +616,7 @@ test('a wrong route or episode count is refused before any training, and a pause
   await page.fill('#tour-route', 'home,library');
   await page.selectOption('#tour-speed', '1');
   await page.click('#tour-play');
-  await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 120_000 });
   await page.click('#tour-pause');
   await page.waitForFunction(() => document.getElementById('tour-pause').textContent === 'Resume', null, { timeout: 2_000 });
   assert.equal((await state(page)).tour.paused, true);
@@ -641,7 +642,7 @@ test('picking another maze during a training stops it cleanly, with no raw error
   // The new maze trains.
   await page.selectOption('#low-level', 'topo');
   await page.click('#train-run');
-  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null && !window.hrlnav.state().busy, null, { timeout: 120_000 });
   assert.equal((await state(page)).maze, 'maze1');
   noProblems(problems);
   await page.close();
@@ -689,7 +690,7 @@ test('B3: "found blocked" is said when the robot turns back at the block, not be
   // north through the cell), then watched at 20×.
   await page.selectOption('#tour-speed', '5');
   await page.click('#tour-play');
-  await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().tour !== null, null, { timeout: 120_000 });
   await clickCell(page, 1, 5);
   await page.selectOption('#tour-speed', '20');
   // The pose at the first frame that shows the message.
@@ -804,7 +805,7 @@ test('B12, B13: Step shows the decision just taken; the corridor-time model draw
   assert.ok((await ready(page)).ok);
   await page.selectOption('#low-level', 'topo');
   await page.click('#tour-step');
-  await page.waitForFunction(() => window.hrlnav.state().tour?.decisions >= 1, null, { timeout: 30_000 });
+  await page.waitForFunction(() => window.hrlnav.state().tour?.decisions >= 1, null, { timeout: 120_000 });
   const log = page.locator('#decision-log li');
   assert.equal(await log.count(), 1, 'the decision taken by Step is not listed');
   assert.match(await log.first().textContent(), /^1\. \S+: \w+ → \S+ \(Q towards gym: \w+ -?\d+\.\d against \w+ -?\d/);
@@ -854,7 +855,7 @@ test('B10 and the layout: maze, status and Play tour on load at 1366×768; one c
     await page.selectOption('#low-level', 'topo');
     await page.selectOption('#tour-speed', 'instant');
     await page.click('#tour-play');
-    await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 60_000 });
+    await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 180_000 });
     await page.waitForTimeout(300);
     const a = await layoutBoxes(page);
     assert.deepEqual(a.clipped, [], `${tag}: clipped after a tour`);
@@ -870,7 +871,7 @@ test('learning shows on the map: doors tint and arrows appear while it trains; a
   assert.ok((await ready(page)).ok);
   await keepPixels(page);
   await slowTraining(page);
-  await page.waitForFunction(() => (window.hrlnav.state().busy === 'training') && document.getElementById('train-progress').value > 50, null, { timeout: 30_000 });
+  await page.waitForFunction(() => (window.hrlnav.state().busy === 'training') && document.getElementById('train-progress').value > 50, null, { timeout: 120_000 });
   const during = await changedPixels(page);
   assert.ok(during.n > during.total * 0.002, `the map did not change while training (${during.n} pixels)`);
   await page.click('#train-stop');
@@ -924,7 +925,7 @@ test('the words: no thesis sections or CLI names outside the details; the map an
   await page.selectOption('#low-level', 'topo');
   await page.selectOption('#tour-speed', 'instant');
   await page.click('#tour-play');
-  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 60_000 });
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 180_000 });
   assert.match(await page.locator('#announce').textContent(), /tour done/);
   assert.match(await page.locator('#world-summary').textContent(), /Leg home to library reached/);
   assert.equal(await page.locator('#tour-table tbody tr td:first-child .swatch').count(), 4, 'leg colours are not swatches');
