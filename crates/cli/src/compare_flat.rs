@@ -257,7 +257,7 @@ pub fn run(args: Args) -> CmdResult {
 pub struct GrowthArgs {
     /// Random mazes as lattice sizes `WxH` (comma-separated; see `hrlnav generate`),
     /// besides maze 1, maze 2 and the city.
-    #[arg(long, value_delimiter = ',', default_value = "3x2,4x4,7x5,9x8,13x11")]
+    #[arg(long, value_delimiter = ',', default_value = "4x3,5x4,8x7,11x9,15x13")]
     nodes: Vec<String>,
     /// Seeds of the random mazes (each maze is `maze::random`'s first valid draw from
     /// that seed on) and of both learners.
