@@ -38,6 +38,11 @@ pub struct Walls {
     all: Vec<Segment>,
 }
 
+/// Metres by which [`Walls::surely_missed`] wants a wall clear of a ray before it skips
+/// the exact cast: far above f32 rounding at maze scale (~1e-7 m), far below a sensor's
+/// resolution.
+const MISS_MARGIN: f32 = 1e-4;
+
 /// Squared distance from `p` to the segment `a`–`b`.
 #[inline]
 pub(crate) fn dist2_point_segment(p: Vector, a: Vector, b: Vector) -> f32 {
@@ -249,6 +254,9 @@ impl Walls {
         let ray = Ray::new(origin, dir);
         let mut best = max;
         for s in segs {
+            if Walls::surely_missed(s, origin, dir, best) {
+                continue;
+            }
             if let Some(t) = s.cast_local_ray(&ray, best, true)
                 && t < best
             {
@@ -256,6 +264,24 @@ impl Walls {
             }
         }
         best
+    }
+
+    /// A cheap test that the unit ray from `origin` along `dir` cannot hit `s` nearer
+    /// than `best`: both end points lie, by more than [`MISS_MARGIN`], on one side of the
+    /// ray's line, or behind the origin, or beyond `best`. Only segments for which
+    /// parry's cast returns no hit or one at `best` or further pass it, so skipping them
+    /// changes no result (the simulator's trajectories stay bit for bit the same); it
+    /// spares the exact cast for most of a cell's walls.
+    #[inline]
+    fn surely_missed(s: &Segment, origin: Vector, dir: Vector, best: f32) -> bool {
+        let (a, b) = (s.a - origin, s.b - origin);
+        let (ca, cb) = (dir.x * a.y - dir.y * a.x, dir.x * b.y - dir.y * b.x);
+        if (ca > MISS_MARGIN && cb > MISS_MARGIN) || (ca < -MISS_MARGIN && cb < -MISS_MARGIN) {
+            return true;
+        }
+        let (pa, pb) = (a.dot(dir), b.dot(dir));
+        (pa < -MISS_MARGIN && pb < -MISS_MARGIN)
+            || (pa > best + MISS_MARGIN && pb > best + MISS_MARGIN)
     }
 }
 
