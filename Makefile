@@ -12,12 +12,13 @@ PORT ?= 8000
 WASM_TEST_CRATES := maze sim tabular web
 LOGS := target/ci
 
-.PHONY: demo serve wasm test test-scripts test-native test-wasm test-e2e tools summary help tables fresh-check
+.PHONY: demo serve wasm test test-scripts test-native test-wasm test-e2e tools summary help tables reproduce fresh-check
 
 help:
 	@echo "make demo   build the wasm package and serve the page on http://127.0.0.1:$(PORT)/"
 	@echo "make test   native tests, wasm tests under node, browser tests in headless Chromium"
 	@echo "parts: make wasm | serve | test-scripts | test-native | test-wasm | test-e2e | tools"
+	@echo "make reproduce   regenerate docs/reproduction (the thesis's figures and tables beside ours)"
 	@echo "make fresh-check   install every tool into an empty temporary root and build (minutes; not in CI)"
 
 ## demo: install what is missing, build web/pkg, serve the page until Ctrl-C.
@@ -97,6 +98,14 @@ summary:
 tables:
 	cargo run --release -p cli -- skills train --out web/tables --seed 1 --json > /dev/null
 	@echo "web/tables: $$(du -ch web/tables/*.table | tail -1)"
+
+## reproduce: the reproduction report, docs/reproduction/README.md and its SVG figures,
+## regenerated from seeds (every thesis figure and table the project reproduces; at most
+## 20 minutes on two cores, a progress line per item). QUICK=1 runs the small budgets.
+QUICK ?=
+reproduce:
+	cargo build --release -p cli --features localise
+	target/release/hrlnav reproduce --out docs/reproduction $(if $(QUICK),--quick)
 
 ## fresh-check: the fresh-machine path for real, for whoever changes scripts/ensure.sh. A clone
 ## of HEAD in a temporary folder, with an empty CARGO_HOME (registry included), an empty

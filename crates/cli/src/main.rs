@@ -13,6 +13,7 @@ mod hl_svg;
 #[cfg(feature = "localise")]
 mod localise;
 mod output;
+mod reproduce;
 mod skills;
 mod svg;
 mod tour;
@@ -52,6 +53,8 @@ enum Command {
     Unseen(unseen::Args),
     /// Low-level skills (ch. 3): train, evaluate, compare learners.
     Skills(skills::Args),
+    /// Regenerate the thesis's figures and tables this project reproduces into one report.
+    Reproduce(reproduce::Args),
     /// Appendix B: localise a Khepera IV from its range readings (collect, train, eval).
     #[cfg(feature = "localise")]
     Localise(localise::Args),
@@ -77,6 +80,7 @@ fn main() {
         Command::Dynamic(args) => dynamic::run(args),
         Command::Unseen(args) => unseen::run(args),
         Command::Skills(args) => skills::run(args),
+        Command::Reproduce(args) => reproduce::run(args),
         #[cfg(feature = "localise")]
         Command::Localise(args) => localise::run(args),
         #[cfg(not(feature = "localise"))]

@@ -1,0 +1,413 @@
+//! Chapter 4, the high level on the simulated E-puck with the shipped tables: learning on
+//! maze 1 and maze 2 (Figs. 4.3–4.6), the multi-goal tour with and without the invert
+//! action (Fig. 4.7) and the blocked path (§4.4, Fig. 4.9), by `hierarchy`'s `Trainer`,
+//! `Oracle`, `Tour` and `run_dynamic`.
+
+use hierarchy::{
+    DynamicConfig, HlConfig, LowLevel, Oracle, Planner, SimLowLevel, Tour, TourConfig, TourEvent,
+    Trainer, World, run_dynamic,
+};
+use maze::Maze;
+use rayon::prelude::*;
+
+use super::{Ctx, Item, Table};
+use crate::hl_svg::{self, TrailedRun};
+
+const SECTION: &str = "Chapter 4: the high level";
+
+/// The seed of the oracle's own low level (as `hrlnav train`).
+const ORACLE_SEED: u64 = 0x6f72_6163;
+
+fn low_level(ctx: &Ctx, maze: &Maze, seed: u64) -> Result<SimLowLevel, String> {
+    Ok(SimLowLevel::new(
+        maze,
+        ctx.skills()?,
+        sim::SimConfig::default(),
+        skills::DriverConfig::default(),
+        seed,
+    ))
+}
+
+fn train(trainer: &mut Trainer, ll: &mut dyn LowLevel, episodes: usize) -> Result<(), String> {
+    for _ in 0..episodes {
+        trainer.run_episode(ll).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// `per_start` greedy runs from every start, trails recorded.
+fn greedy_runs(trainer: &Trainer, ll: &mut dyn LowLevel, per_start: usize) -> Vec<TrailedRun> {
+    let mut out = Vec::new();
+    for &s in trainer.starts() {
+        for _ in 0..per_start {
+            ll.record_trail(true);
+            let run = trainer.greedy(ll, s);
+            let trail = ll.take_trail();
+            ll.record_trail(false);
+            out.push((run, trail));
+        }
+    }
+    out
+}
+
+/// One start's greedy runs judged: `(runs reaching the goal, runs, mean time, oracle)`.
+fn judge_start(
+    world: &World,
+    oracle: &Oracle,
+    runs: &[TrailedRun],
+    s: usize,
+) -> (usize, usize, f32, Option<f32>) {
+    let label = world.label(s);
+    let mine: Vec<_> = runs.iter().filter(|(r, _)| r.start == label).collect();
+    let reached = mine.iter().filter(|(r, _)| r.reached).count();
+    let mean = mine.iter().map(|(r, _)| r.time_s).sum::<f32>() / mine.len().max(1) as f32;
+    (reached, mine.len(), mean, oracle.time(world, s, 0))
+}
+
+/// `(starts whose every run reaches the goal, of those within 5 % of the oracle)`.
+fn score(world: &World, oracle: &Oracle, trainer: &Trainer, runs: &[TrailedRun]) -> (usize, usize) {
+    let (mut all, mut near) = (0, 0);
+    for &s in trainer.starts() {
+        let (reached, n, mean, o) = judge_start(world, oracle, runs, s);
+        if reached == n {
+            all += 1;
+            if o.is_some_and(|o| mean <= 1.05 * o) {
+                near += 1;
+            }
+        }
+    }
+    (all, near)
+}
+
+/// Trains one goal on `name` with `Budget::hl_seeds` seeds (in parallel) and writes
+/// Figs. 4.3–4.6 of the first into `DIR/name/`; returns the item and the first seed's
+/// trainer with its low level (maze 2 goes on to §4.4).
+fn single_goal(
+    ctx: &Ctx,
+    name: &str,
+    episodes: usize,
+    thesis: &str,
+) -> Result<(Item, Trainer, SimLowLevel), String> {
+    let maze = ctx.maze(name)?;
+    let world = World::new(&maze);
+    let seeds: Vec<u64> = (0..ctx.budget.hl_seeds.max(1))
+        .map(|k| ctx.seed + k)
+        .collect();
+    let trained: Vec<Result<(Trainer, SimLowLevel), String>> = seeds
+        .par_iter()
+        .map(|&seed| {
+            let mut ll = low_level(ctx, &maze, seed)?;
+            let mut trainer = Trainer::new(
+                world.clone(),
+                0,
+                world.start_states().to_vec(),
+                HlConfig::default(),
+                seed,
+            )
+            .map_err(|e| e.to_string())?;
+            train(&mut trainer, &mut ll, episodes)?;
+            Ok((trainer, ll))
+        })
+        .collect();
+    let mut trained = trained.into_iter().collect::<Result<Vec<_>, _>>()?;
+    let mut oll = low_level(ctx, &maze, ctx.seed ^ ORACLE_SEED)?;
+    let oracle = Oracle::judge(&world, &mut oll);
+    let mut scores = Vec::new();
+    let mut first_runs = Vec::new();
+    for (k, (trainer, ll)) in trained.iter_mut().enumerate() {
+        let runs = greedy_runs(trainer, ll, ctx.budget.greedy_runs);
+        scores.push(score(&world, &oracle, trainer, &runs));
+        if k == 0 {
+            first_runs = runs;
+        }
+    }
+    let (trainer, mut ll) = trained.swap_remove(0);
+    let runs = first_runs;
+    let dir = ctx.dir(name)?;
+    hl_svg::train_figures(&dir, &trainer, &runs, ll.name())?;
+    let mut table = Table::new(&[
+        "start",
+        "greedy runs reaching the goal",
+        "mean time (s)",
+        "oracle (s)",
+        "path of the first run",
+    ]);
+    for &s in trainer.starts() {
+        let (reached, n, mean, o) = judge_start(&world, &oracle, &runs, s);
+        table.row(vec![
+            world.label(s).to_string(),
+            format!("{reached} of {n}"),
+            format!("{mean:.1}"),
+            o.map_or("-".into(), |o| format!("{o:.1}")),
+            runs.iter()
+                .find(|(r, _)| r.start == world.label(s))
+                .map_or(String::new(), |(r, _)| r.path.join(" ")),
+        ]);
+    }
+    let mut seeds_table = Table::new(&[
+        "seed",
+        "starts whose every greedy run reaches the goal",
+        "of them within 5 % of the oracle",
+    ]);
+    for (s, (all, near)) in seeds.iter().zip(&scores) {
+        seeds_table.row(vec![s.to_string(), all.to_string(), near.to_string()]);
+    }
+    let nears: Vec<f64> = scores.iter().map(|&(_, n)| n as f64).collect();
+    let (mean_near, worst_near) = super::mean_worst(&nears, true);
+    let unvisited = trainer.visits().iter().filter(|&&v| v == 0).count();
+    let capped = trainer.episodes().iter().filter(|e| e.capped).count();
+    let starts = trainer.starts().len();
+    let (reached_all, near) = scores[0];
+    let mut it = Item::new(
+        &format!("fig-4.3-4.6-{name}"),
+        SECTION,
+        &format!("Figs. 4.3–4.6, {}", maze_title(name)),
+        "Most visited states / Steps per episode / Reward sum per episode / Superposition of the robot's trajectories to four different starting positions.",
+    );
+    it.thesis = thesis.into();
+    it.ours = format!(
+        "After {episodes} episodes (seed {}) every greedy run reaches the goal from {reached_all} of {starts} starts, {near} of them within 5 % of the oracle; over seeds {}–{}: {mean_near:.1} of {starts} within 5 % on average, {worst_near:.0} at worst; {unvisited} of {} states never visited, {capped} episodes capped (seed {}).",
+        ctx.seed,
+        seeds[0],
+        seeds[seeds.len() - 1],
+        world.len(),
+        ctx.seed
+    );
+    it.differs = "The oracle (Dijkstra over driven corridor times) is ours; the thesis judges the paths by eye, from one training.".into();
+    it.command = format!(
+        "`{}` (one seed: `hrlnav train --maze mazes/{name}.json --episodes {episodes} --seed S --svg DIR`)",
+        ctx.command(&format!("ch4-{name}"))
+    );
+    for f in ["visits", "steps", "rewards", "greedy"] {
+        it.figures.push(format!("{name}/{f}.svg"));
+    }
+    it.tables.push(table);
+    it.tables.push(seeds_table);
+    ll.record_trail(false);
+    Ok((it, trainer, ll))
+}
+
+fn maze_title(name: &str) -> &'static str {
+    match name {
+        "maze1" => "maze 1",
+        "maze2" => "maze 2",
+        _ => "maze",
+    }
+}
+
+/// Figs. 4.3–4.6 on maze 1 (§4.2.1: 300 episodes).
+pub fn maze1(ctx: &Ctx) -> Result<Vec<Item>, String> {
+    let (it, ..) = single_goal(
+        ctx,
+        "maze1",
+        ctx.budget.maze1_episodes,
+        "300 episodes reach optimal paths from all four starts; every state visited, the goal most.",
+    )?;
+    Ok(vec![it])
+}
+
+/// Figs. 4.3–4.6 on maze 2 (§4.2.1: 500 episodes), then §4.4's block on it (Fig. 4.9).
+pub fn maze2(ctx: &Ctx) -> Result<Vec<Item>, String> {
+    let (it, mut trainer, mut ll) = single_goal(
+        ctx,
+        "maze2",
+        ctx.budget.maze2_episodes,
+        "500 episodes to perform the best path; the start facing away from the goal turns back in a dead end.",
+    )?;
+    // §4.4, Fig. 4.8: the top-right corner of maze 2 blocked.
+    let block = vec![maze::Cell::new(13, 1)];
+    let world = trainer.world().clone();
+    let starts = trainer.starts().to_vec();
+    let start = starts
+        .iter()
+        .copied()
+        .find(|&s| {
+            hierarchy::dynamic::route_crosses(&world, &trainer.greedy(&mut ll, s).states, &block)
+        })
+        .unwrap_or(starts[0]);
+    let rep = run_dynamic(
+        &mut trainer,
+        &mut ll,
+        start,
+        &block,
+        &DynamicConfig::default(),
+    )
+    .map_err(|e| e.to_string())?;
+    let runs = [
+        ("before", &rep.before, None),
+        ("blocked, adapted", &rep.blocked.greedy, None),
+        ("reopened", &rep.reopened.greedy, None),
+    ];
+    hl_svg::dynamic_figure(
+        &ctx.out.join("fig-4.9.svg"),
+        &world,
+        &runs,
+        ll.name(),
+        &block,
+    )?;
+    let mut d = Item::new(
+        "fig-4.9",
+        SECTION,
+        "Fig. 4.9 (block of Fig. 4.8), §4.4",
+        "Robot normal trajectories (top) and adaptation to blocked path (bottom).",
+    );
+    d.thesis = "With the top corner blocked the robot keeps its trajectories and adapts the action only in the state that led to the block, reaching the goal by another path.".into();
+    d.ours = format!(
+        "From {}: before {:.0} s; block on the route {}, detected {}, reached {} after {} decisions to adapt, greedy after {}: {:.0} s; reopened: shorter route rediscovered {} ({:.0} s).",
+        world.label(start),
+        rep.before.time_s,
+        rep.block_on_route,
+        rep.blocked.detected,
+        rep.blocked.reached,
+        rep.blocked.decisions_to_adapt,
+        rep.blocked
+            .episodes_to_adapt
+            .map_or("no adaptation".into(), |e| format!("{e} episodes")),
+        rep.blocked.greedy.time_s,
+        rep.reopened.rediscovered,
+        rep.reopened.greedy.time_s
+    );
+    d.differs = "The thesis does not reopen the block; ours also shows the route after reopening, and draws the routes as corridor centre lines of the states passed.".into();
+    d.command = format!(
+        "`{}` (the same run: `hrlnav dynamic --maze mazes/maze2.json --block 13,1 --episodes {} --svg FILE`)",
+        ctx.command("ch4-maze2"),
+        ctx.budget.maze2_episodes
+    );
+    d.figures.push("fig-4.9.svg".into());
+    Ok(vec![it, d])
+}
+
+/// One multi-goal training (Alg. 6) and tour of the route; returns the report row and
+/// writes the figure.
+fn one_tour(
+    ctx: &Ctx,
+    maze: &Maze,
+    invert: bool,
+    file: &str,
+) -> Result<hierarchy::TourReport, String> {
+    let world = World::new(maze);
+    let gym = maze.goal_index("gym").ok_or("city.json has no gym")?;
+    let route: Vec<usize> = ["home", "library", "gym", "restaurant", "home"]
+        .iter()
+        .map(|n| {
+            maze.goal_index(n)
+                .ok_or_else(|| format!("city.json has no {n}"))
+        })
+        .collect::<Result<_, _>>()?;
+    let starts: Vec<usize> = (0..maze.goals.len())
+        .filter(|&g| g != gym)
+        .filter_map(|g| world.goal_states(g))
+        .flatten()
+        .collect();
+    let cfg = HlConfig {
+        invert,
+        ..HlConfig::default()
+    };
+    let mut trainer =
+        Trainer::new(world.clone(), gym, starts, cfg, ctx.seed).map_err(|e| e.to_string())?;
+    let mut ll = low_level(ctx, maze, ctx.seed)?;
+    train(&mut trainer, &mut ll, ctx.budget.tour_episodes)?;
+    let mut oll = low_level(ctx, maze, ctx.seed ^ ORACLE_SEED)?;
+    let mut oracle = Oracle::judge(&world, &mut oll);
+    if !invert {
+        oracle.drop_inverts(&world);
+    }
+    let mut tll = low_level(ctx, maze, ctx.seed.wrapping_add(1))?;
+    let tcfg = TourConfig {
+        planner: Planner::Memorised,
+        invert,
+        ..TourConfig::default()
+    };
+    let mut tour = Tour::new(&trainer, route, tcfg, Some(oracle)).map_err(|e| e.to_string())?;
+    let mut trails = Vec::new();
+    tll.record_trail(true);
+    loop {
+        match tour.step(&mut tll).map_err(|e| e.to_string())? {
+            TourEvent::Moved => {}
+            TourEvent::LegDone(_) => trails.push(tll.take_trail()),
+            TourEvent::Finished => break,
+        }
+    }
+    let report = tour.report();
+    hl_svg::tour_figure(
+        &ctx.out.join(file),
+        &world,
+        &report,
+        &trails,
+        tll.name(),
+        if invert {
+            "memorised, with invert"
+        } else {
+            "memorised, without invert"
+        },
+        &[],
+    )?;
+    Ok(report)
+}
+
+/// Fig. 4.7: the multi-goal tour without and with the invert action.
+pub fn tour(ctx: &Ctx) -> Result<Vec<Item>, String> {
+    let maze = ctx.maze("city")?;
+    let (a, b) = rayon::join(
+        || one_tour(ctx, &maze, false, "fig-4.7a.svg"),
+        || one_tour(ctx, &maze, true, "fig-4.7b.svg"),
+    );
+    let (a, b) = (a?, b?);
+    let mut table = Table::new(&[
+        "leg",
+        "without invert (s)",
+        "oracle without (s)",
+        "with invert (s)",
+        "oracle with (s)",
+    ]);
+    for (x, y) in a.legs.iter().zip(&b.legs) {
+        let t = |l: &hierarchy::LegResult| {
+            if l.reached {
+                format!("{:.0}", l.time_s)
+            } else {
+                format!("not reached ({:.0})", l.time_s)
+            }
+        };
+        let o =
+            |l: &hierarchy::LegResult| l.oracle_time_s.map_or("-".into(), |o| format!("{o:.0}"));
+        table.row(vec![
+            format!("{} → {}", x.from, x.to),
+            t(x),
+            o(x),
+            t(y),
+            o(y),
+        ]);
+    }
+    let total = |r: &hierarchy::TourReport| {
+        format!(
+            "{:.0} s (oracle {})",
+            r.total_time_s,
+            r.oracle_total_s.map_or("-".into(), |o| format!("{o:.0} s"))
+        )
+    };
+    let mut it = Item::new(
+        "fig-4.7",
+        SECTION,
+        "Fig. 4.7, §4.3",
+        "Multi-goal trajectories w/o action to invert direction (top) and with (bottom).",
+    );
+    it.thesis = "Without inverting, some legs (restaurant → home, library → gym) take longer ways; with the invert action (Alg. 8) both turn back and get shorter.".into();
+    it.ours = format!(
+        "Tour home, library, gym, restaurant, home after {} episodes: {} without invert (all reached {}), {} with (all reached {}).",
+        ctx.budget.tour_episodes,
+        total(&a),
+        a.all_reached,
+        total(&b),
+        b.all_reached
+    );
+    it.differs = "The thesis gives no times; ours are simulated seconds beside the oracle's, each variant trained anew with its own action set.".into();
+    it.command = format!(
+        "`{}` (the same runs: `hrlnav tour --maze mazes/city.json --route home,library,gym,restaurant,home --episodes {} [--no-invert] --svg FILE`)",
+        ctx.command("ch4-tour"),
+        ctx.budget.tour_episodes
+    );
+    it.figures.push("fig-4.7a.svg".into());
+    it.figures.push("fig-4.7b.svg".into());
+    it.tables.push(table);
+    Ok(vec![it])
+}
