@@ -15,6 +15,7 @@ mod limits;
 #[cfg(feature = "localise")]
 mod localise;
 mod output;
+mod reproduce;
 mod skills;
 mod svg;
 mod tour;
@@ -59,6 +60,8 @@ enum Command {
     Growth(compare_flat::GrowthArgs),
     /// Low-level skills (ch. 3): train, evaluate, compare learners.
     Skills(skills::Args),
+    /// Regenerate the thesis's figures and tables this project reproduces into one report.
+    Reproduce(reproduce::Args),
     /// Appendix B: localise a Khepera IV from its range readings (collect, train, eval).
     #[cfg(feature = "localise")]
     Localise(localise::Args),
@@ -86,6 +89,7 @@ fn main() {
         Command::CompareFlat(args) => compare_flat::run(args),
         Command::Growth(args) => compare_flat::growth(args),
         Command::Skills(args) => skills::run(args),
+        Command::Reproduce(args) => reproduce::run(args),
         #[cfg(feature = "localise")]
         Command::Localise(args) => localise::run(args),
         #[cfg(not(feature = "localise"))]
