@@ -383,14 +383,22 @@ pub fn run(args: Args) -> CmdResult {
 
 /// A short cell for the summary table: the first sentence, without a final full stop.
 fn short(s: &str) -> String {
-    let first = s
-        .split(". ")
-        .next()
-        .unwrap_or(s)
-        .lines()
-        .next()
-        .unwrap_or("");
-    first.trim_end_matches('.').to_string()
+    // The first sentence of the first line: a ". " after an abbreviation such as "Eq." or
+    // "Fig." does not end it.
+    const ABBREVIATIONS: [&str; 8] = ["Eq", "Eqs", "Alg", "Fig", "Figs", "Tab", "App", "cf"];
+    let line = s.lines().next().unwrap_or("");
+    let mut end = line.len();
+    let mut from = 0;
+    while let Some(i) = line[from..].find(". ") {
+        let at = from + i;
+        let word = line[..at].rsplit([' ', '(']).next().unwrap_or("");
+        if !ABBREVIATIONS.contains(&word) {
+            end = at;
+            break;
+        }
+        from = at + 2;
+    }
+    line[..end].trim_end_matches('.').to_string()
 }
 
 fn anchor(item: &Item) -> String {

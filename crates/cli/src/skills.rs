@@ -478,7 +478,10 @@ fn train(a: TrainArgs) -> CmdResult {
             .map_err(|e| e.to_string())?;
     }
     let svg_path = a.out.join("curve.svg");
-    crate::output::write_file(&svg_path, curve_svg(&t.run, cfg.corridor.learner).as_bytes())?;
+    crate::output::write_file(
+        &svg_path,
+        curve_svg(&t.run, cfg.corridor.learner).as_bytes(),
+    )?;
     let mut report = t.report;
     report["out"] = json!(a.out.display().to_string());
     let report_path = a.out.join("report.json");

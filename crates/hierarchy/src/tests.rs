@@ -875,6 +875,7 @@ fn a_block_is_told_from_a_dead_end_by_experience_not_by_the_map() {
     let (ds, da, dn) = dead.expect("a dead-end stub");
     g.observe(&w, ds, da, dn, 10.0);
     assert!(!g.knows_through(&w, ds, da), "a known dead end stays one");
+}
 
 /// Applies byte edits (change, insert, remove) to `bytes`.
 fn mutate(bytes: &mut Vec<u8>, edits: &[(u16, u8, u8)]) {
