@@ -191,7 +191,12 @@ fn quick_report_produces_every_item() {
         );
         let figures = item["figures"].as_array().expect("figures");
         let localise_off = id == "fig-B.4" && !cfg!(feature = "localise");
-        assert!(!figures.is_empty() || localise_off, "{id}: no figure");
+        // A table item (Table 3.4, the 27 configurations) has its rows instead of a figure.
+        let table_item = id.starts_with("table-");
+        assert!(
+            !figures.is_empty() || localise_off || table_item,
+            "{id}: no figure"
+        );
         for f in figures {
             let name = f.as_str().expect("file name");
             let text = std::fs::read_to_string(out.join(name)).expect(name);

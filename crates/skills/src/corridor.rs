@@ -164,7 +164,9 @@ impl CorridorConfig {
         )?;
         bounds::within("start_max_offset_m", self.start_max_offset_m, 0.0, 1.0)?;
         bounds::count("curve_points", self.curve_points as u64, 0, 1_000_000)?;
-        bounds::finite("collision_reward", self.collision_reward, 1e6)?;
+        if let Some(r) = self.collision_reward {
+            bounds::finite("collision_reward", r, 1e6)?;
+        }
         bounds::count("checkpoints", self.checkpoints.into(), 0, 1000)?;
         Ok(())
     }

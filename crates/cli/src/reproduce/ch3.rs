@@ -13,7 +13,7 @@ use rand_pcg::Pcg32;
 use rayon::prelude::*;
 use sim::{Platform, Sim, SimConfig};
 use skills::eval::{
-    ConvergeConfig, DoorStats, DoorsConfig, converge, door_start, doors, doors_offering,
+    ConvergeConfig, TrialStats, DoorsConfig, converge, door_start, doors, doors_offering,
 };
 use skills::frame::{Frame, Local};
 use skills::{Action, Driver, Landmark, Mode, RewardTable, RewardTableConfig, Skills, StraightRun};
@@ -435,13 +435,13 @@ fn door_stats(
     exit: Exit,
     laps: usize,
     seed: u64,
-) -> Result<DoorStats, String> {
+) -> Result<TrialStats, String> {
     let cfg = DoorsConfig {
         laps,
         ..DoorsConfig::default()
     };
     let chunk = laps.div_ceil(8).max(1);
-    let parts: Vec<Result<DoorStats, String>> = (0..laps.div_ceil(chunk))
+    let parts: Vec<Result<TrialStats, String>> = (0..laps.div_ceil(chunk))
         .into_par_iter()
         .map(|k| {
             doors(
@@ -455,7 +455,7 @@ fn door_stats(
             .map_err(|e| e.to_string())
         })
         .collect();
-    let mut s = DoorStats::default();
+    let mut s = TrialStats::default();
     for p in parts {
         s.merge(&p?);
     }
@@ -502,7 +502,7 @@ const ACTIONS: [(Exit, &str); 3] = [
 fn door_panels<'a>(
     fig: &str,
     world: &'a hierarchy::World,
-    per_action: &[(Exit, &str, DoorStats, Vec<Trail>)],
+    per_action: &[(Exit, &str, TrialStats, Vec<Trail>)],
 ) -> Vec<MazePanel<'a>> {
     per_action
         .iter()
@@ -600,7 +600,7 @@ pub fn tmaze(ctx: &Ctx) -> Result<Vec<Item>, String> {
     i16.figures.push(f16);
 
     // Fig. 3.17: each action at every door offering it.
-    let per_action: Vec<(Exit, &str, DoorStats, Vec<Trail>)> = ACTIONS
+    let per_action: Vec<(Exit, &str, TrialStats, Vec<Trail>)> = ACTIONS
         .iter()
         .map(|&(e, name)| {
             Ok((
@@ -645,7 +645,7 @@ pub fn lowlevel_doors(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let maze = ctx.maze("lowlevel")?;
     let world = hierarchy::World::new(&maze);
     let b = ctx.budget;
-    let per_action: Vec<(Exit, &str, DoorStats, Vec<Trail>)> = ACTIONS
+    let per_action: Vec<(Exit, &str, TrialStats, Vec<Trail>)> = ACTIONS
         .iter()
         .map(|&(e, name)| {
             Ok((
@@ -677,7 +677,7 @@ pub fn lowlevel_doors(ctx: &Ctx) -> Result<Vec<Item>, String> {
         table.row(vec![
             name.to_string(),
             format!("{t:.1} %"),
-            format!("{:.1} %", s.fail_rate() * 100.0),
+            format!("{:.1} %", s.fail_rate * 100.0),
             format!("{} of {}", s.fails, s.trials),
             format!("{} / {} / {}", s.collisions, s.wrong_way, s.timeouts),
             format!("{:.1}", s.mean_time_s),
@@ -687,7 +687,7 @@ pub fn lowlevel_doors(ctx: &Ctx) -> Result<Vec<Item>, String> {
         per_action
             .iter()
             .find(|x| x.0 == e)
-            .map_or(0.0, |x| x.2.fail_rate() * 100.0)
+            .map_or(0.0, |x| x.2.fail_rate * 100.0)
     };
     let mut it = Item::new(
         "table-3.4",
