@@ -356,7 +356,11 @@ impl Nav {
             self.seed ^ ORACLE_SEED_XOR,
         )?;
         let oracle = Oracle::judge(&self.world, oll.as_mut());
-        to_js(&train_json(t, ll.as_mut(), &oracle, wall_s))
+        let mut report = train_json(t, ll.as_mut(), &oracle, wall_s);
+        // The page trains with `HlConfig::default()`, the `ours` preset (as `hrlnav train`
+        // without `--preset` does, whose report names it).
+        report["preset"] = hierarchy::Preset::Ours.name().into();
+        to_js(&report)
     }
 
     /// The greedy trajectory from every start (Fig. 4.6), `[{start, reached,

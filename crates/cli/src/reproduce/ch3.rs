@@ -13,7 +13,7 @@ use rand_pcg::Pcg32;
 use rayon::prelude::*;
 use sim::{Platform, Sim, SimConfig};
 use skills::eval::{
-    ConvergeConfig, TrialStats, DoorsConfig, converge, door_start, doors, doors_offering,
+    ConvergeConfig, DoorsConfig, TrialStats, converge, door_start, doors, doors_offering,
 };
 use skills::frame::{Frame, Local};
 use skills::{Action, Driver, Landmark, Mode, RewardTable, RewardTableConfig, Skills, StraightRun};
