@@ -201,9 +201,11 @@ fn nav_training_matches_the_core_trainer() {
     let mut oll = hierarchy::TopologicalLowLevel::new(&m, hierarchy::TopoConfig::default());
     let oracle = hierarchy::Oracle::measure(&world, &mut oll, 600.0);
     // Both through the same path to JS and back (serde_json's parser is not exactly round-trip for floats).
-    let core = json(&as_js(&hierarchy::report::train_json(
+    let mut core = json(&as_js(&hierarchy::report::train_json(
         &t, &mut ll, &oracle, 0.0,
     )));
+    // The page names the preset it trains with, as `hrlnav train`'s report does.
+    core["preset"] = hierarchy::Preset::Ours.name().into();
     for (k, v) in core.as_object().into_iter().flatten() {
         assert_eq!(
             &page[k], v,
