@@ -8,6 +8,7 @@
 #   chromium      apt-get install chromium (headless browser for tests/e2e)
 #   node          node + npm (apt-get) when absent
 #   e2e-deps      npm ci in tests/e2e (playwright-core, pinned by package-lock.json)
+#   cargo-machete cargo install cargo-machete --version =0.9.1 (unused dependency check of make lint)
 #
 # Each step is idempotent: silent when already satisfied, one line and a timing when it
 # installs, and the full log on failure (logs live in target/install-logs/).
@@ -121,6 +122,16 @@ ensure_wasm_bindgen() {
   fi
 }
 
+# A pinned version: cargo-machete 0.10 needs a newer Rust than the toolchain here (it uses
+# `Path::is_empty`, unstable in 1.95), so an unpinned install fails on a fresh machine.
+MACHETE_VERSION=0.9.1
+ensure_cargo_machete() {
+  command -v cargo-machete >/dev/null && return 0
+  wait_for "cargo install cargo-machete"
+  command -v cargo-machete >/dev/null && return 0
+  cargo_install "cargo-machete-$MACHETE_VERSION" cargo-machete --version "=$MACHETE_VERSION"
+}
+
 ensure_chromium() {
   [ -x /usr/bin/chromium ] && return 0
   wait_for "apt-get install"
@@ -143,7 +154,7 @@ ensure_e2e_deps() {
   cp "$dir/package-lock.json" "$stamp"
 }
 
-[ $# -gt 0 ] || { sed -n '2,13p' "$0"; exit 2; }
+[ $# -gt 0 ] || { sed -n '2,14p' "$0"; exit 2; }
 for step in "$@"; do
   case "$step" in
     wasm-target)  ensure_wasm_target ;;
@@ -152,6 +163,7 @@ for step in "$@"; do
     chromium)     ensure_chromium ;;
     node)         ensure_node ;;
     e2e-deps)     ensure_e2e_deps ;;
+    cargo-machete) ensure_cargo_machete ;;
     *) echo "ensure: unknown step '$step'" >&2; exit 2 ;;
   esac
 done

@@ -14,13 +14,19 @@ for t in rustup cargo rustc; do
 done
 git clone -q "$ROOT" "$tmp/clone"
 t0=$SECONDS
-env -i PATH="$tmp/bin:/usr/local/bin:/usr/bin:/bin" HOME="$tmp/home" \
+# The install root's bin/ is on PATH as ~/.cargo/bin is on a rustup user's.
+env -i PATH="$tmp/install-root/bin:$tmp/bin:/usr/local/bin:/usr/bin:/bin" HOME="$tmp/home" \
   RUSTUP_HOME="${RUSTUP_HOME:-$HOME/.rustup}" CARGO_HOME="$tmp/cargo-home" \
   CARGO_INSTALL_ROOT="$tmp/install-root" npm_config_cache="$tmp/npm-cache" \
+  FRESH_FULL="${FRESH_FULL:-}" \
   bash -c 'set -euo pipefail
     cd "$0"
-    scripts/ensure.sh wasm-target wasm-pack wasm-bindgen e2e-deps
+    scripts/ensure.sh wasm-target wasm-pack wasm-bindgen e2e-deps cargo-machete
     echo "fresh-check: tools: $(command -v wasm-pack) $(command -v wasm-bindgen)"
     wasm-pack --log-level warn build crates/web --target web --out-dir ../../web/pkg
-    test -s web/pkg/web_bg.wasm' "$tmp/clone"
-echo "fresh-check: OK in $((SECONDS - t0)) s (tools installed into an empty root, web/pkg built)"
+    test -s web/pkg/web_bg.wasm
+    echo "fresh-check: tools installed and web/pkg built in ${SECONDS} s"
+    if [ -n "${FRESH_FULL:-}" ]; then bash .ci/run; fi' "$tmp/clone"
+what="tools installed into an empty root, web/pkg built"
+[ -z "${FRESH_FULL:-}" ] || what="$what, then bash .ci/run passed"
+echo "fresh-check: OK in $((SECONDS - t0)) s ($what)"
