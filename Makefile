@@ -12,12 +12,14 @@ PORT ?= 8000
 WASM_TEST_CRATES := maze sim tabular web
 LOGS := target/ci
 
-.PHONY: demo serve wasm test test-scripts test-native test-wasm test-e2e tools summary help tables reproduce fresh-check
+.PHONY: demo serve wasm lint bench test test-scripts test-native test-wasm test-e2e tools summary help tables reproduce fresh-check
 
 help:
 	@echo "make demo   build the wasm package and serve the page on http://127.0.0.1:$(PORT)/"
 	@echo "make test   native tests, wasm tests under node, browser tests in headless Chromium"
-	@echo "parts: make wasm | serve | test-scripts | test-native | test-wasm | test-e2e | tools"
+	@echo "make lint   style gates: rustfmt, clippy, rustdoc, unused dependencies (first in make test)"
+	@echo "parts: make wasm | serve | lint | test-scripts | test-native | test-wasm | test-e2e | tools"
+	@echo "make bench   speed of hrlnav train on maze 2 (wall, CPU, steps/s; figures, not a test)"
 	@echo "make reproduce   regenerate docs/reproduction (the thesis's figures and tables beside ours)"
 	@echo "make fresh-check   install every tool into an empty temporary root and build (minutes; not in CI)"
 
@@ -33,9 +35,31 @@ wasm:
 	@$(ENSURE) wasm-target wasm-pack wasm-bindgen
 	wasm-pack --log-level warn build crates/web --target web --out-dir ../../web/pkg
 
+## bench: the speed figures (printed, not asserted): `hrlnav train --maze mazes/maze2.json
+## --episodes 500` on the simulated E-puck, three runs in one process — wall and CPU seconds,
+## the training's control steps per second, the load average.
+bench:
+	cargo build --release --quiet -p cli
+	target/release/hrlnav bench --train mazes/maze2.json --episodes 500 --repeat 3
+
 ## tools: everything `make test` needs.
 tools:
 	@$(ENSURE) wasm-target wasm-pack wasm-bindgen chromium e2e-deps
+
+## lint: the style gates, each naming the file and the rule it breaks. rustfmt.toml is the
+## format; clippy's lints are the workspace's [workspace.lints]; rustdoc catches broken
+## intra-doc links; cargo-machete finds declared dependencies no source uses.
+lint:
+	@$(ENSURE) cargo-machete
+	@mkdir -p $(LOGS)
+	@rc=0; \
+	  echo "== cargo fmt --all --check"; cargo fmt --all --check || rc=$$?; \
+	  echo "== cargo clippy --workspace --all-targets --all-features -- -D warnings"; \
+	  cargo clippy --workspace --all-targets --all-features -- -D warnings || rc=$$?; \
+	  echo "== cargo doc --workspace --no-deps (warnings are errors)"; \
+	  RUSTDOCFLAGS=-Dwarnings cargo doc --workspace --no-deps --quiet || rc=$$?; \
+	  echo "== cargo machete"; cargo machete || rc=$$?; \
+	  if [ $$rc != 0 ]; then echo "make lint: FAILED (see above)"; fi; exit $$rc
 
 ## test: all tests (each part runs even if an earlier one fails); the closing lines
 ## summarise every part. Incremental caches are off for the test parts: they are no use on
@@ -49,6 +73,7 @@ test: tools
 	@mkdir -p $(LOGS) && rm -f $(LOGS)/*.log
 	@scripts/disk.sh start
 	@rc=0; \
+	  $(MAKE) --no-print-directory lint > $(LOGS)/lint.log 2>&1 || rc=$$?; cat $(LOGS)/lint.log; \
 	  $(MAKE) --no-print-directory test-scripts || rc=$$?; \
 	  $(MAKE) --no-print-directory test-native || rc=$$?; \
 	  $(call prune,target/debug); \
@@ -84,6 +109,9 @@ test-e2e: wasm
 summary:
 	@echo
 	@scripts/disk.sh end
+	@echo "== summary: make lint"
+	@grep -E '^make lint: FAILED' $(LOGS)/lint.log || \
+	  { [ -s $(LOGS)/lint.log ] && echo "lint: clean"; } || echo "(no lint results)"
 	@echo "== summary: scripts/test-ensure.sh"
 	@grep -E '^[0-9]+ passed, [0-9]+ failed' $(LOGS)/scripts-test.log || echo "(no install-script results)"
 	@echo "== summary: cargo test --workspace"
@@ -95,9 +123,15 @@ summary:
 
 ## tables: the pretrained low-level tables in web/tables (forward, left, right, turnaround,
 ## report.json, curve.svg), trained from scratch by `hrlnav skills train` with the default
-## recipe and a fixed seed (docs/low-level.md).
+## recipe and a fixed seed (docs/low-level.md). The fine-tuning mazes are named here: the
+## shipped tables are still fine-tuned in maze1/tmaze/deadends (evaluation mazes), because
+## the CLI's defaults, training mazes of our own (mazes/training/), do not yet give tables as
+## good (docs/low-level.md, "Where the shipped tables fail"). Those are TABLES_MAZES=own.
+TABLES_MAZES ?= shipped
+shipped_mazes = --finetune-mazes mazes/maze1.json,mazes/tmaze.json --deadend-mazes mazes/corridor.json,mazes/tmaze.json,mazes/deadends.json
+tables_flags = $(if $(filter shipped,$(TABLES_MAZES)),$(shipped_mazes))
 tables:
-	cargo run --release -p cli -- skills train --recipe default --out web/tables --seed 1 --json > /dev/null
+	cargo run --release -p cli -- skills train --recipe default $(tables_flags) --out web/tables --seed 1 --json > /dev/null
 	@echo "web/tables: $$(du -ch web/tables/*.table | tail -1)"
 
 ## reproduce: the reproduction report, docs/reproduction/README.md and its SVG figures,
@@ -111,8 +145,9 @@ reproduce:
 ## fresh-check: the fresh-machine path for real, for whoever changes scripts/ensure.sh. A clone
 ## of HEAD in a temporary folder, with an empty CARGO_HOME (registry included), an empty
 ## CARGO_INSTALL_ROOT, an empty npm cache and a PATH holding only rustup's cargo/rustc/rustup
-## and the system's tools, installs wasm-pack, wasm-bindgen-cli and the npm packages and
+## and the system's tools, installs wasm-pack, wasm-bindgen-cli, cargo-machete and the npm packages and
 ## builds the page's wasm package. Chromium is a system package (apt-get) and is not
-## re-installed. The temporary folder is removed afterwards (KEEP=1 keeps it).
+## re-installed. The temporary folder is removed afterwards (KEEP=1 keeps it). FRESH_FULL=1
+## then runs `bash .ci/run` in that clone with those tools: the whole CI as on a new machine.
 fresh-check:
 	@scripts/fresh-check.sh

@@ -28,7 +28,9 @@ export function state() {
     trained: app.trained ? {
       goal: app.trained.report.goal ?? null, episodes: app.trained.episodes, multi: app.trained.multi, wall_s: app.trained.wallS,
       greedy: app.trained.report.greedy.map((g) => ({ start: g.start, reached: g.reached, path: g.path })),
-      blocked: app.trained.blocked,
+      blocked: app.trained.blocked, preset: app.trained.preset,
+      /** The whole report, `hrlnav train --json`'s object. */
+      report: app.trained.report,
     } : null,
     pose: app.robot?.pose ?? null,
     readings: app.robot?.sense?.length ? app.robot.sense.slice(0, 6) : null,
@@ -61,19 +63,19 @@ export function installApi(ready) {
       return res.maze;
     },
     /** `hrlnav train --json`'s object, trained in the page. */
-    async train({ goal = '', episodes = 300, seed = 1, lowLevel = defaultLowLevel() } = {}) {
+    async train({ goal = '', episodes = 300, seed = 1, lowLevel = defaultLowLevel(), preset = 'ours' } = {}) {
       await ready;
-      const r = await runTraining({ goal, episodes, seed, lowLevel });
+      const r = await runTraining({ goal, episodes, seed, lowLevel, preset });
       showTrainReport(r);
       return r;
     },
     /** `hrlnav tour --json`'s object: trains like the CLI (Alg. 6), then drives the route at once. */
-    async tour({ route = DEFAULT_ROUTE, seed = 1, episodes = TOUR_EPISODES, planner = 'memorised', lowLevel = defaultLowLevel() } = {}) {
+    async tour({ route = DEFAULT_ROUTE, seed = 1, episodes = TOUR_EPISODES, planner = 'memorised', lowLevel = defaultLowLevel(), preset = 'ours' } = {}) {
       await ready;
       const r = Array.isArray(route) ? route.join(',') : route;
       const t = app.trained;
-      if (!(t?.multi && t.seed === seed && t.episodes === episodes && t.lowLevel === lowLevel)) {
-        await runTraining({ goal: '', episodes, seed, lowLevel, multi: true });
+      if (!(t?.multi && t.seed === seed && t.episodes === episodes && t.lowLevel === lowLevel && t.preset === preset)) {
+        await runTraining({ goal: '', episodes, seed, lowLevel, preset, multi: true });
       }
       beginTour(r, planner);
       const T = app.tour;

@@ -180,7 +180,7 @@ function wireCanvas() {
 function tourArgs() {
   const seed = seedValue();
   if (seed === null) return null;
-  return { route: $('tour-route').value, seed, planner: $('tour-planner').value, lowLevel: $('low-level').value };
+  return { route: $('tour-route').value, seed, planner: $('tour-planner').value, lowLevel: $('low-level').value, preset: $('preset').value };
 }
 
 /** Wires every control; called once the page is ready. */
@@ -253,7 +253,7 @@ export function wireControls() {
     const seed = episodes === null ? null : seedValue();
     if (seed === null) return;
     try {
-      const r = await runTraining({ goal: $('train-goal').value, episodes, seed, lowLevel: $('low-level').value });
+      const r = await runTraining({ goal: $('train-goal').value, episodes, seed, lowLevel: $('low-level').value, preset: $('preset').value });
       showTrainReport(r);
       const blocked = app.trained?.blocked ?? [];
       const done = `trained${blocked.length ? ` with ${blockedWords(blocked)} as walls` : ''}: ` +

@@ -200,19 +200,20 @@ export function drawTrails(ctx, v, legs) {
 /**
  * Draws the robot at `pose` `[x, y, θ]` with radius `radius` (m); `sense` is the
  * 12 numbers of `Nav.sense_at` (6 readings in m, 6 levels) or empty; `angles` the six
- * sensor directions.
+ * sensor directions; `mount` the sensors' distance from the centre (m): each ray is drawn
+ * from its sensor on the belt to the point it reads, `mount + reading` from the centre.
  */
-export function drawRobot(ctx, v, pose, radius, angles, sense) {
+export function drawRobot(ctx, v, pose, radius, angles, sense, mount = 0) {
   const [x, y, th] = pose;
   const { dpr } = v;
   if (sense && sense.length === 12) {
     ctx.lineWidth = 1.8 * dpr;
     for (let i = 0; i < 6; i++) {
       const a = th + angles[i];
-      const d = sense[i];
+      const d = mount + sense[i];
       ctx.strokeStyle = LEVEL_COLOURS[Math.max(0, Math.min(5, sense[6 + i] - 1))];
       ctx.beginPath();
-      ctx.moveTo(v.x(x), v.y(y));
+      ctx.moveTo(v.x(x + mount * Math.cos(a)), v.y(y + mount * Math.sin(a)));
       ctx.lineTo(v.x(x + d * Math.cos(a)), v.y(y + d * Math.sin(a)));
       ctx.stroke();
       ctx.fillStyle = ctx.strokeStyle;

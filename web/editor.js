@@ -1,4 +1,4 @@
-// editor.js — edits of a maze *document* (the JSON file format of DESIGN §3, as a plain
+// editor.js — edits of a maze *document* (the JSON file format of docs/design.md, as a plain
 // object): toggle a cell open/solid, place / rename / delete goals and starts, toggle
 // blocked cells, with an undo stack. Validation is not done here: the page hands every
 // draft to the Rust validator (`check_maze`) and only a valid draft replaces the maze.

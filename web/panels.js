@@ -121,7 +121,7 @@ export function showGoalHints(summary) {
   train.textContent = n > 0 ? '' : `This maze has no goal to learn: ${how}, or pick city, maze1 or maze2.`;
   const tour = $('tour-hint');
   tour.hidden = n > 1;
-  tour.textContent = n > 1 ? '' : `A tour needs at least two goals and this maze has ${n}: ${how}, or pick city.`;
+  tour.textContent = n > 1 ? '' : `A tour needs at least two goals and this maze has ${n}: ${how}, or pick city, maze1-tour or maze2-tour (the thesis mazes with a goal at each start).`;
   syncControls();
 }
 
@@ -135,7 +135,7 @@ export function syncControls() {
   set('tour-play', app.ready && goals > 1 && (idle || Boolean(app.tour?.paused)));
   set('tour-step', idle && goals > 1);
   set('train-stop', app.busy === 'training');
-  for (const id of ['maze-select', 'maze-import', 'maze-export', 'maze-save', 'low-level']) set(id, app.ready);
+  for (const id of ['maze-select', 'maze-import', 'maze-export', 'maze-save', 'low-level', 'preset']) set(id, app.ready);
 }
 
 /** Shows the blocked-door memory's entries (`app.blockedMemory`). */

@@ -181,7 +181,7 @@ export function draw() {
     if (pose) {
       // Rays only for the simulated robot: the corridor-time model senses nothing.
       if (shownLowLevel() === 'sim' && !app.draft) sense = Array.from(app.nav.sense_at(pose[0], pose[1], pose[2]));
-      drawRobot(ctx, v, pose, app.radius, app.angles, sense);
+      drawRobot(ctx, v, pose, app.radius, app.angles, sense, app.mount);
       app.robotBox = robotBox(v, pose);
     } else {
       app.robotBox = null;

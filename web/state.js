@@ -6,7 +6,7 @@
 import { History } from './editor.js';
 
 /** The shipped maze files offered by the picker (mazes/<name>.json). */
-export const SHIPPED = ['city', 'maze1', 'maze2', 'tmaze', 'corridor', 'lowlevel'];
+export const SHIPPED = ['city', 'maze1', 'maze2', 'maze1-tour', 'maze2-tour', 'tmaze', 'corridor', 'lowlevel'];
 /** The tour the page offers on a maze that has these goals (city's). */
 export const DEFAULT_ROUTE = 'home,library,gym,restaurant,home';
 /** localStorage key of the mazes saved in this browser (`{name: file text}`). */
@@ -29,9 +29,13 @@ export const app = {
   pkg: null,
   /** The wasm instance's `WebAssembly.Memory` (GridWorld reads Q values straight out of it). */
   wasmMemory: null,
-  /** The six IR sensor directions (rad, robot frame) and the body radius (m), from wasm. */
+  /**
+   * The six IR sensor directions (rad, robot frame), the body radius (m) and the sensors'
+   * distance from the body centre (m, where each ray starts), from wasm.
+   */
   angles: null,
   radius: 0.0355,
+  mount: 0.0355,
   /** Whether `main` finished booting (controls are off until then). */
   ready: false,
 

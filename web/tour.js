@@ -19,11 +19,11 @@ export function tourSpeed() {
   return v === 'instant' ? Infinity : Number(v);
 }
 
-/** Trains for a tour unless the last training was one with this seed and low level. */
-async function ensureTourTraining(seed, lowLevel, episodes = TOUR_EPISODES) {
+/** Trains for a tour unless the last training was one with this seed, low level and preset. */
+async function ensureTourTraining(seed, lowLevel, preset, episodes = TOUR_EPISODES) {
   const t = app.trained;
-  if (t && t.multi && t.seed === seed && t.lowLevel === lowLevel && t.episodes === episodes) return;
-  await runTraining({ goal: '', episodes, seed, lowLevel, multi: true });
+  if (t && t.multi && t.seed === seed && t.lowLevel === lowLevel && t.preset === preset && t.episodes === episodes) return;
+  await runTraining({ goal: '', episodes, seed, lowLevel, preset, multi: true });
 }
 
 /** The cells blocked when the tour began (`col,row`): the oracle's map has them. */
@@ -111,7 +111,7 @@ function refuseRoute(route, e) {
 }
 
 /** Trains if needed and starts a tour; resolves once it plays (false: refused). */
-export async function playTour({ route, seed, planner, lowLevel, episodes = TOUR_EPISODES }) {
+export async function playTour({ route, seed, planner, lowLevel, preset = 'ours', episodes = TOUR_EPISODES }) {
   // Checked before the training, which takes seconds with the simulated E-puck.
   try {
     app.nav.check_route(route);
@@ -119,7 +119,7 @@ export async function playTour({ route, seed, planner, lowLevel, episodes = TOUR
     refuseRoute(route, e);
     return false;
   }
-  await ensureTourTraining(seed, lowLevel, episodes);
+  await ensureTourTraining(seed, lowLevel, preset, episodes);
   try {
     beginTour(route, planner);
   } catch (e) {

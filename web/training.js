@@ -44,11 +44,11 @@ function showProgress(what, done, episodes) {
  * Trains in slices; resolves to the report (`hrlnav train --json`'s object, or for
  * `multi` the trainer of a tour). Refuses to start while another run is busy.
  */
-export async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'topo', multi = false } = {}) {
+export async function runTraining({ goal = '', episodes = 300, seed = 1, lowLevel = 'topo', preset = 'ours', multi = false } = {}) {
   if (app.busy) throw new Error(`the page is still ${app.busy}; wait for it to finish`);
   const nav = app.nav;
   app.tour = null;
-  nav.train_begin(goal, episodes, BigInt(seed), multi, lowLevel);
+  nav.train_begin(goal, episodes, BigInt(seed), multi, lowLevel, preset);
   // The cells this training drives around (wasm's word: the page's blocks towards one
   // goal, the maze file's for a tour), said in the status line with the progress.
   const blocked = navRead.trainBlocked(nav);
@@ -104,7 +104,7 @@ export async function runTraining({ goal = '', episodes = 300, seed = 1, lowLeve
     saveMemory();
     const t0 = performance.now();
     const report = navRead.trainReport(nav, wallMs / 1000);
-    app.trained = { goal, episodes, seed, lowLevel, multi, report, blocked, wallS: wallMs / 1000, reportMs: performance.now() - t0 };
+    app.trained = { goal, episodes, seed, lowLevel, preset, multi, report, blocked, wallS: wallMs / 1000, reportMs: performance.now() - t0 };
     // Fig. 4.6: the greedy trajectory from every start, drawn while no tour plays.
     app.greedyTrails = navRead.greedyTrails(nav).map((g, i) => ({
       colour: LEG_COLOURS[i % LEG_COLOURS.length] + 'aa', points: g.points.map((x) => x ?? NaN), start: g.start,

@@ -54,10 +54,13 @@ export function checkMaze(pkg, source, text) {
   return value(pkg.check_maze(source, text));
 }
 
-/** The sensor directions (rad) and the body radius (m) of the E-puck. */
+/**
+ * The sensor directions (rad), the body radius (m) and the sensors' mount distance from the
+ * body centre (m) of the E-puck: a reading starts at the mount.
+ */
 export function robotGeometry(pkg) {
   const geo = pkg.robot_geometry();
-  return { angles: Array.from(geo.slice(0, 6)), radius: geo[6] };
+  return { angles: Array.from(geo.slice(0, 6)), radius: geo[6], mount: geo[7] };
 }
 
 /** Typed reads of a `Nav`: each returns what the binding documents, as JS values. */

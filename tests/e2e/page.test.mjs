@@ -13,7 +13,8 @@
 // refused before any training, Pause reads Resume while paused; then the visitor's page:
 // each rough edge (B1–B14 of issue 17) reproduced, the layout's bounding boxes at four
 // window sizes, learning drawn on the map, the words, the accessibility, the GridWorld's
-// Step. A screenshot of most tests lands in target/e2e/<name>.png. Needs web/pkg
+// Step; the preset picked in the page reaches the training and the tour. A screenshot
+// of most tests lands in target/e2e/<name>.png. Needs web/pkg
 // (`make wasm`). Timings (ready, training speed, frames per second, page work per frame)
 // are printed as `# benchmark:` lines, not asserted.
 import { test, before, after } from 'node:test';
@@ -201,8 +202,10 @@ test('the page trains maze2 like the native CLI: same runs with either low level
   for (let i = 0; i < 7; i++) nat.push(cliTrain(cli, ['--episodes', '500', '--seed', '7', '--low-level', 'topo']));
   const n = nat[0];
   const nbest = Math.min(...nat.map((x) => x.train_wall_s));
-  console.log(`# topo, maze2, 500 episodes: page ${(best * 1000).toFixed(2)} ms, native ${(nbest * 1000).toFixed(2)} ms ` +
-    `(best of 7): the page at ${(nbest / best * 100).toFixed(0)} % of native speed`);
+  // The same work on both sides (seed 7, 500 episodes; the runs are equal, asserted
+  // below): the ratio of training times is the ratio of training rates.
+  console.log(`# benchmark: topo, maze2, 500 episodes: page ${(best * 1000).toFixed(2)} ms, native ${(nbest * 1000).toFixed(2)} ms ` +
+    `(best of 7): the page at ${(nbest / best * 100).toFixed(0)} % of native speed (target ≥ 80 %)`);
   assert.equal(r.episodes, 500);
   assert.ok(r.greedy.every((g) => g.reached), 'a greedy run failed in the page');
   assert.deepEqual(r.greedy.map((g) => g.path), n.greedy.map((g) => g.path), 'greedy paths differ from the CLI');
@@ -216,8 +219,10 @@ test('the page trains maze2 like the native CLI: same runs with either low level
   // slip draws in wasm as natively, so the very same episodes.
   const rs = await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'sim' }));
   const ns = cliTrain(cli, ['--episodes', '500', '--seed', '7', '--low-level', 'sim']);
-  console.log(`# sim, maze2, 500 episodes: page ${rs.train_wall_s.toFixed(3)} s, native ${ns.train_wall_s.toFixed(3)} s: ` +
-    `the page at ${(ns.train_wall_s / rs.train_wall_s * 100).toFixed(0)} % of native speed`);
+  const simSteps = rs.time_per_episode_s.reduce((a, b) => a + b, 0) / 0.064;
+  console.log(`# benchmark: sim, maze2, 500 episodes (${Math.round(simSteps)} control steps): page ${rs.train_wall_s.toFixed(3)} s ` +
+    `(${Math.round(simSteps / rs.train_wall_s)} steps/s), native ${ns.train_wall_s.toFixed(3)} s ` +
+    `(${Math.round(simSteps / ns.train_wall_s)} steps/s): the page at ${(ns.train_wall_s / rs.train_wall_s * 100).toFixed(0)} % of native speed (target ≥ 80 %)`);
   assert.equal(rs.low_level, 'sim');
   assert.deepEqual(rs.steps_per_episode, ns.steps_per_episode, 'sim: per-episode steps differ from the CLI');
   assert.deepEqual(rs.time_per_episode_s, ns.time_per_episode_s, 'sim: per-episode simulated times differ from the CLI');
@@ -245,6 +250,45 @@ test('the simulated E-puck with the pretrained tables drives in the page', async
   await page.close();
 });
 
+test('the preset picked in the page (thesis) trains and tours as `hrlnav --preset thesis` does, and the reports name it', async () => {
+  const { page, problems } = await open('?maze=maze2');
+  assert.ok((await ready(page)).ok);
+  await page.selectOption('#low-level', 'topo');
+  await page.selectOption('#preset', 'thesis');
+  await page.fill('#train-episodes', '500');
+  await page.fill('#train-seed', '7');
+  await page.click('#train-run');
+  await page.waitForFunction(() => window.hrlnav.state().trained !== null, null, { timeout: 120_000 });
+  const r = (await state(page)).trained.report;
+  assert.equal(r.preset, 'thesis');
+  const cli = nativeCli();
+  assert.ok(cli, 'no native hrlnav binary to compare with');
+  const n = cliTrain(cli, ['--episodes', '500', '--seed', '7', '--low-level', 'topo', '--preset', 'thesis']);
+  assert.equal(n.preset, 'thesis');
+  assert.deepEqual(r.config, n.config, 'the thesis preset\'s settings differ from the CLI\'s');
+  assert.deepEqual(r.steps_per_episode, n.steps_per_episode, 'per-episode steps differ from the CLI');
+  assert.deepEqual(r.greedy.map((g) => g.path), n.greedy.map((g) => g.path), 'greedy paths differ from the CLI');
+  const ours = await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'topo' }));
+  assert.equal(ours.preset, 'ours');
+  assert.notDeepEqual(ours.config, r.config, 'the two presets trained with the same settings');
+
+  const c = await open();
+  assert.ok((await ready(c.page)).ok);
+  await c.page.selectOption('#low-level', 'topo');
+  await c.page.selectOption('#preset', 'thesis');
+  await c.page.fill('#tour-route', 'home,library,home');
+  await c.page.selectOption('#tour-speed', '200');
+  await c.page.click('#tour-play');
+  await c.page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 180_000 });
+  const rep = (await state(c.page)).tour.report;
+  assert.equal(rep.preset, 'thesis');
+  assert.equal(rep.legs.length, 2);
+  noProblems(problems);
+  noProblems(c.problems);
+  await page.close();
+  await c.page.close();
+});
+
 test('a city tour through the UI reaches every goal', async () => {
   const { page, problems } = await open();
   assert.ok((await ready(page)).ok);
@@ -262,6 +306,24 @@ test('a city tour through the UI reaches every goal', async () => {
   await page.screenshot({ path: path.join(SHOTS, 'city-tour.png'), fullPage: true });
   noProblems(problems);
   await page.close();
+});
+
+test('maze1-tour and maze2-tour (a goal at each thesis start) can tour, every goal reached', async () => {
+  for (const maze of ['maze1-tour', 'maze2-tour']) {
+    const { page, problems } = await open(`?maze=${maze}`);
+    assert.ok((await ready(page)).ok);
+    assert.equal(await page.inputValue('#tour-route'), 'start1,start2,start3,start4,goal');
+    assert.equal(await page.isDisabled('#tour-play'), false, `${maze}: Play tour is off`);
+    await page.selectOption('#low-level', 'topo');
+    await page.selectOption('#tour-speed', '200');
+    await page.click('#tour-play');
+    await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 180_000 });
+    const rep = (await state(page)).tour.report;
+    assert.equal(rep.legs.length, 4);
+    for (const l of rep.legs) assert.ok(l.reached, `${maze}: leg ${l.from} → ${l.to} not reached: ${l.note}`);
+    noProblems(problems);
+    await page.close();
+  }
 });
 
 /**

@@ -1,5 +1,5 @@
 //! `hrlnav check FILE...`: validates maze files and reports their topology — cell
-//! classes, door labels with arrival headings, and the door graph (DESIGN §3).
+//! classes, door labels with arrival headings, and the door graph (`docs/design.md`).
 
 use std::path::PathBuf;
 

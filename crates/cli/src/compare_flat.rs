@@ -18,7 +18,7 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use hierarchy::flat::{FlatLearner, FlatWorld};
-use hierarchy::{Task, TopoConfig, Trainer, World};
+use hierarchy::{CorridorTimeConfig, Task, Trainer, World};
 use serde_json::{Value, json};
 
 use crate::output::{CmdResult, Report};
@@ -137,7 +137,8 @@ fn hierarchical(
 
 /// The flat learner until every start is within the target of its own optimum.
 fn flat(common: &Common, maze: &maze::Maze, goal: usize, budget: &Budget) -> Result<Value, String> {
-    let fw = FlatWorld::new(maze, goal, TopoConfig::default()).map_err(|e| e.to_string())?;
+    let fw =
+        FlatWorld::new(maze, goal, CorridorTimeConfig::default()).map_err(|e| e.to_string())?;
     let optimum: Vec<Option<f32>> = fw.starts().iter().map(|&s| fw.optimum(s)).collect();
     let mut learner = FlatLearner::new(fw.clone(), common.config(Task::SingleGoal), common.seed);
     let worst = |l: &FlatLearner| -> Option<f64> {
@@ -276,6 +277,7 @@ pub struct GrowthArgs {
 /// random mazes, each with every seed of `--seeds`, in parallel; a markdown table as text.
 pub fn growth(args: GrowthArgs) -> CmdResult {
     use rayon::prelude::*;
+    crate::output::check_outputs(&[args.svg.as_deref()], &[])?;
     let mut jobs: Vec<(maze::Maze, usize, u64)> = Vec::new();
     for (file, goal) in [
         ("mazes/maze1.json", None),
@@ -345,7 +347,7 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
         ));
     }
     if let Some(path) = &args.svg {
-        std::fs::write(path, growth_svg(&rows)).map_err(|e| format!("{}: {e}", path.display()))?;
+        crate::output::write_file(path, growth_svg(&rows).as_bytes())?;
     }
     Ok(Report {
         json: json!({

@@ -7,12 +7,12 @@
 
 use std::path::PathBuf;
 
+use hierarchy::report::{DynamicContext, dynamic_report};
 use hierarchy::{BlockedMemory, DynamicConfig, Task, Trainer, World, run_dynamic};
-use serde_json::json;
 
 use crate::output::{CmdResult, Report};
 use crate::tour::parse_cell;
-use crate::train::{Common, config_json, load_maze, low_level, pick_goal, train};
+use crate::train::{Common, load_maze, low_level, pick_goal, train};
 
 /// Arguments of `hrlnav dynamic`.
 #[derive(clap::Args)]
@@ -46,6 +46,8 @@ pub struct Args {
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
     crate::output::check_outputs(&[args.memory.as_deref(), args.svg.as_deref()], &[])?;
+    let dynamic_cfg = DynamicConfig::default();
+    dynamic_cfg.check().map_err(|e| e.to_string())?;
     let maze = load_maze(&args.maze)?;
     let goal = pick_goal(&maze, args.goal.as_deref())?;
     maze.with_blocked(args.block.clone())
@@ -90,15 +92,9 @@ pub fn run(args: Args) -> CmdResult {
                 .unwrap_or(starts[0])
         }
     };
-    let report = run_dynamic(
-        &mut trainer,
-        ll.as_mut(),
-        start,
-        &args.block,
-        &DynamicConfig::default(),
-    )
-    .map_err(|e| e.to_string())?;
-    // The picture first, the memory last: a failing write leaves the memory as it was.
+    let report = run_dynamic(&mut trainer, ll.as_mut(), start, &args.block, &dynamic_cfg)
+        .map_err(|e| e.to_string())?;
+    // Both are written together at the end, or neither (`output::write_file`).
     if let Some(p) = &args.svg {
         let runs = [
             ("before", &report.before, None),
@@ -108,7 +104,7 @@ pub fn run(args: Args) -> CmdResult {
         crate::hl_svg::dynamic_figure(p, &world, &runs, ll.name(), &args.block)?;
     }
     if let Some(p) = &args.memory {
-        trainer.blocked.save(&world, p).map_err(|e| e.to_string())?;
+        crate::output::write_file(p, trainer.blocked.to_json(&world).as_bytes())?;
     }
     let text = format!(
         "{} dynamic (low level {}, preset {}), start {}, block {:?}\n  before:   {:.1} s  {}\n  blocked:  detected {} reached {} {:.1} s, {} decisions to adapt, greedy after {:?} episodes: {:.1} s {}\n  reopened: rediscovered {} after {:?} episodes: {:.1} s {}\n",
@@ -134,20 +130,14 @@ pub fn run(args: Args) -> CmdResult {
         report.reopened.greedy.time_s,
         report.reopened.greedy.path.join(" "),
     );
-    let json = json!({
-        "maze": maze.name, "goal": maze.goals[goal].name, "low_level": ll.name(), "start": world.label(start),
-        "block": args.block.iter().map(|c| [c.col, c.row]).collect::<Vec<_>>(),
-        "episodes": args.episodes, "train_wall_s": wall,
-        "memory_loaded": memory_in,
-        "block_on_route": report.block_on_route,
-        "before": report.before, "blocked": report.blocked, "reopened": report.reopened,
-        "memory_written": args.memory.as_ref().map(|p| p.display().to_string()),
-        "preset": args.common.preset().name(),
-        "config": config_json(trainer.config()),
-    });
-    Ok(Report {
-        json,
-        text,
-        status: 0,
-    })
+    let ctx = DynamicContext {
+        start,
+        block: &args.block,
+        episodes: args.episodes,
+        train_wall_s: wall,
+        memory_loaded: memory_in,
+        memory_written: args.memory.as_ref().map(|p| p.display().to_string()),
+        preset: args.common.preset(),
+    };
+    Report::new(&dynamic_report(&trainer, ll.as_ref(), report, ctx), text)
 }

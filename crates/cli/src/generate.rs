@@ -1,5 +1,5 @@
 //! `hrlnav generate`: write a random valid maze (`maze::random`) in the file format of
-//! DESIGN §3, for trying the learners on mazes nobody tuned them on.
+//! `docs/design.md`, for trying the learners on mazes nobody tuned them on.
 
 use std::path::PathBuf;
 
@@ -18,7 +18,7 @@ pub struct Args {
     #[arg(long, default_value = "5x4", value_parser = maze::random::parse_nodes)]
     nodes: (i32, i32),
     /// Cells from one lattice node to the next (`pitch − 1` corridor cells between
-    /// neighbouring junctions or corners; DESIGN §3 rule 6 needs at least one).
+    /// neighbouring junctions or corners; the maze rule 6 needs at least one).
     #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(i32).range(3..=10))]
     pitch: i32,
     /// Write the maze here (atomically) instead of printing it.

@@ -2,13 +2,12 @@
 //! or the 27-configuration hyper-parameter sweep (Fig. 2.3–2.5) in parallel.
 
 use crate::output::{CmdResult, Report};
-use crate::svg::{self, ArrowGrid, HeatMap, LineChart, Mark, Series, Svg};
+use crate::svg::{self, ArrowGrid, HeatMap, LineChart, Series, Svg};
+use gridworld::report::{DifficultyReport, RunReport, SingleReport, SweepReport, mean_last};
 use gridworld::{
-    Action, Cell, Config, ConfigError, Difficulty, Evaluation, Experiment, GoalUpdate, Grid,
-    builtin, difficulty, evaluate,
+    Config, ConfigError, Evaluation, Experiment, GoalUpdate, Grid, builtin, difficulty, evaluate,
 };
 use rayon::prelude::*;
-use serde_json::{Value, json};
 use std::fmt::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -131,70 +130,11 @@ pub fn run(args: Args) -> CmdResult {
     }
 }
 
-fn rows_of<T: Clone>(grid: &Grid, values: &[T]) -> Vec<Vec<T>> {
-    values.chunks(grid.cols()).map(|r| r.to_vec()).collect()
-}
-
 fn policy_rows(grid: &Grid, policy: &[char]) -> Vec<String> {
     policy
         .chunks(grid.cols())
         .map(|r| r.iter().collect())
         .collect()
-}
-
-fn mean_last(values: &[u32], n: usize) -> f64 {
-    let tail = &values[values.len().saturating_sub(n)..];
-    if tail.is_empty() {
-        0.0
-    } else {
-        tail.iter().map(|&v| v as f64).sum::<f64>() / tail.len() as f64
-    }
-}
-
-/// An `f32` as the `f64` with the same shortest decimal spelling (0.3, not
-/// 0.30000001192092896).
-fn dec(x: f32) -> f64 {
-    x.to_string().parse().unwrap_or(x as f64)
-}
-
-fn run_json(grid: &Grid, run: &Run) -> Value {
-    let e = &run.experiment;
-    let c = e.config();
-    let policy = e.policy();
-    json!({
-        "alpha": dec(c.alpha),
-        "gamma": dec(c.gamma),
-        "epsilon": dec(c.epsilon),
-        "episodes": c.episodes,
-        "seed": c.seed,
-        "max_steps_per_episode": c.max_steps_per_episode,
-        "initial_q": dec(c.initial_q),
-        "goal_update": c.goal_update.name(),
-        "steps_per_episode": e.steps_per_episode(),
-        "reward_per_episode": e.reward_per_episode(),
-        "visits": rows_of(grid, e.visits()),
-        "policy": rows_of(grid, &policy.iter().map(|c| c.to_string()).collect::<Vec<_>>()),
-        "reached_all": run.eval.reached_all,
-        "reached": run.eval.reached,
-        "free_cells": run.eval.cells,
-        "optimal_ratio": run.eval.optimal_ratio,
-        "mean_excess_steps": run.eval.mean_excess_steps,
-        "capped_episodes": e.capped_episodes(),
-        "total_steps": e.total_steps(),
-        "mean_steps_last_50": mean_last(e.steps_per_episode(), 50),
-        "elapsed_ms": run.elapsed_ms,
-    })
-}
-
-/// The grid's difficulty figures (`gridworld::difficulty`) as JSON.
-fn difficulty_json(d: &Difficulty) -> Value {
-    json!({
-        "free_cells": d.free_cells,
-        "mean_distance": d.mean_distance,
-        "longest_path": d.longest_path,
-        "dead_ends": d.dead_ends,
-        "loops": d.loops,
-    })
 }
 
 fn label(c: &Config) -> String {
@@ -223,73 +163,17 @@ fn curves(run: &Run, what: &str) -> LineChart {
         },
         label(e.config())
     );
-    let mut chart = LineChart::new(&title, "episode", y);
-    let raw: Vec<(f64, f64)> = values
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| (i as f64, v))
-        .collect();
-    chart.add(
-        Series::new("per episode", raw)
-            .color(svg::PALETTE[0])
-            .style(1.0, 0.45),
-    );
-    chart.add(
-        Series::new("mean of 20", svg::moving_average(&values, 20))
-            .color(svg::PALETTE[2])
-            .style(2.0, 1.0),
-    );
-    chart
+    svg::episode_curve(&title, y, &values)
 }
 
 fn heat_map(grid: &Grid, run: &Run, title: &str) -> HeatMap {
-    let values = (0..grid.states())
-        .map(|s| grid.is_free(s).then(|| run.experiment.visits()[s] as f64))
-        .collect();
-    let mut map = HeatMap::new(title, grid.rows(), grid.cols(), values);
-    map.labels = (0..grid.states())
-        .map(|s| {
-            if s == grid.goal() {
-                "G".into()
-            } else {
-                String::new()
-            }
-        })
-        .collect();
+    let mut map = svg::gridworld_visits(grid, run.experiment.visits(), title);
     map.show_values = true;
     map
 }
 
 fn arrows(grid: &Grid, run: &Run, title: &str) -> ArrowGrid {
-    let policy = run.experiment.policy();
-    let marks = (0..grid.states())
-        .map(|s| match grid.cell(s) {
-            Cell::Obstacle => Mark::Blocked,
-            Cell::Goal => Mark::Target("G".into()),
-            Cell::Free => {
-                let a = match policy[s] {
-                    'N' => Action::N,
-                    'E' => Action::E,
-                    'S' => Action::S,
-                    _ => Action::W,
-                };
-                let (dx, dy) = a.delta();
-                Mark::Arrow(dx as f64, dy as f64)
-            }
-        })
-        .collect();
-    let highlight = (0..grid.states())
-        .map(|s| {
-            grid.cell(s) == Cell::Free && run.eval.greedy_lengths[s] != run.eval.shortest_lengths[s]
-        })
-        .collect();
-    ArrowGrid {
-        title: title.to_owned(),
-        rows: grid.rows(),
-        cols: grid.cols(),
-        marks,
-        highlight,
-    }
+    svg::gridworld_policy(grid, &run.experiment.policy(), &run.eval, title)
 }
 
 fn write_svg(
@@ -306,11 +190,7 @@ fn write_svg(
 
 fn single(grid: &Grid, config: Config, svg_dir: Option<&Path>) -> CmdResult {
     let run = run_one(grid, config);
-    let mut json = run_json(grid, &run);
-    json["ok"] = json!(true);
-    json["maze"] = json!(grid.name());
     let dif = difficulty(grid);
-    json["difficulty"] = difficulty_json(&dif);
     let mut written = Vec::new();
     if let Some(dir) = svg_dir {
         let tag = format!("gridworld_{}", grid.name());
@@ -347,7 +227,6 @@ fn single(grid: &Grid, config: Config, svg_dir: Option<&Path>) -> CmdResult {
             &mut written,
         )?;
     }
-    json["svg"] = json!(written);
     let e = &run.experiment;
     let mut text = String::new();
     let _ = writeln!(
@@ -387,11 +266,18 @@ fn single(grid: &Grid, config: Config, svg_dir: Option<&Path>) -> CmdResult {
     for path in &written {
         let _ = writeln!(text, "  wrote {path}");
     }
-    Ok(Report {
-        json,
-        text,
-        status: 0,
-    })
+    let report = SingleReport {
+        ok: true,
+        maze: grid.name().to_string(),
+        difficulty: DifficultyReport::from(&dif),
+        run: run_report(grid, &run),
+        svg: written,
+    };
+    Report::new(&report, text)
+}
+
+fn run_report(grid: &Grid, run: &Run) -> RunReport {
+    RunReport::new(grid, &run.experiment, &run.eval, run.elapsed_ms)
 }
 
 /// The hyper-parameter values of §2.1.3.
@@ -540,21 +426,17 @@ fn sweep(grid: &Grid, base: Config, svg_dir: Option<&Path>) -> CmdResult {
     for path in &written {
         let _ = writeln!(text, "  wrote {path}");
     }
-    let json = json!({
-        "ok": true,
-        "maze": grid.name(),
-        "difficulty": difficulty_json(&difficulty(grid)),
-        "episodes": base.episodes,
-        "seed": base.seed,
-        "wall_clock_ms": wall_ms,
-        "sum_of_runs_ms": cpu_ms,
-        "threads": rayon::current_num_threads(),
-        "runs": runs.iter().map(|r| run_json(grid, r)).collect::<Vec<_>>(),
-        "svg": written,
-    });
-    Ok(Report {
-        json,
-        text,
-        status: 0,
-    })
+    let report = SweepReport {
+        ok: true,
+        maze: grid.name().to_string(),
+        difficulty: DifficultyReport::from(&difficulty(grid)),
+        episodes: base.episodes,
+        seed: base.seed,
+        wall_clock_ms: wall_ms,
+        sum_of_runs_ms: cpu_ms,
+        threads: rayon::current_num_threads(),
+        runs: runs.iter().map(|r| run_report(grid, r)).collect(),
+        svg: written,
+    };
+    Report::new(&report, text)
 }

@@ -95,6 +95,12 @@ impl Panel for Bars {
 /// A recorded trajectory: (x, y) in m, NaN pairs break the line.
 pub type Trail = Vec<(f32, f32)>;
 
+/// The positions of a recorded trail (`None` when nothing was recorded: the figure then
+/// draws the corridors of the states passed).
+pub fn positions(trail: &[hierarchy::TrailPoint]) -> Option<Trail> {
+    (!trail.is_empty()).then(|| trail.iter().map(|p| (p.x, p.y)).collect())
+}
+
 /// A greedy run with its trail, when the low level recorded one.
 pub type TrailedRun = (GreedyRun, Option<Trail>);
 

@@ -9,13 +9,12 @@ use std::path::PathBuf;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressStyle};
+use localise::report::{CollectReport, EvalReport, SetReport, SplitSizes, TrainRunReport};
 use localise::{
-    Arena, Dataset, Encoding, Errors, Evaluation, Knn, MeanPose, Model, TrainConfig, WanderConfig,
+    Arena, Dataset, Encoding, Evaluation, Knn, MeanPose, Model, TrainConfig, WanderConfig,
 };
-use serde_json::{Value, json};
 
 use crate::output::{CmdResult, Report};
-use crate::svg::{LineChart, Series, Svg};
 
 /// Arguments of `hrlnav localise`.
 #[derive(clap::Args)]
@@ -121,6 +120,11 @@ fn style(template: &str) -> ProgressStyle {
 
 fn collect(a: CollectArgs) -> CmdResult {
     let arena = Arena::load(&a.arena).map_err(|e| e.to_string())?;
+    // The output is checked before the wander, as every command's is.
+    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    crate::output::check_outputs(&[Some(&a.out)], &[])?;
     let cfg = WanderConfig {
         rows: a.rows,
         log_every: a.log_every,
@@ -138,37 +142,33 @@ fn collect(a: CollectArgs) -> CmdResult {
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     }
-    data.save(&a.out).map_err(|e| e.to_string())?;
-    let json = json!({
-        "ok": true,
-        "out": a.out.display().to_string(),
-        "arena": a.arena.display().to_string(),
-        "rows": data.len(),
-        "seed": a.seed,
-        "log_every": a.log_every,
-        "steps": stats.steps,
-        "collisions": stats.collisions,
-        "turns": stats.turns,
-        "sim_time_s": stats.sim_time_s,
-        "wall_s": started.elapsed().as_secs_f64(),
-        "fingerprint": format!("{:016x}", data.fingerprint()),
-    });
+    crate::output::write_file(&a.out, data.to_csv().as_bytes())?;
+    let report = CollectReport {
+        ok: true,
+        out: a.out.display().to_string(),
+        arena: a.arena.display().to_string(),
+        rows: data.len(),
+        seed: a.seed,
+        log_every: a.log_every,
+        steps: stats.steps,
+        collisions: stats.collisions,
+        turns: stats.turns,
+        sim_time_s: stats.sim_time_s,
+        wall_s: started.elapsed().as_secs_f64(),
+        fingerprint: format!("{:016x}", data.fingerprint()),
+    };
     let text = format!(
         "{}: {} rows (seed {}), {} control steps = {:.0} s simulated, {} turns, {} collisions, {:.1} s\n",
-        a.out.display(),
-        data.len(),
-        a.seed,
-        stats.steps,
-        stats.sim_time_s,
-        stats.turns,
-        stats.collisions,
-        started.elapsed().as_secs_f64()
+        report.out,
+        report.rows,
+        report.seed,
+        report.steps,
+        report.sim_time_s,
+        report.turns,
+        report.collisions,
+        report.wall_s
     );
-    Ok(Report {
-        json,
-        text,
-        status: 0,
-    })
+    Report::new(&report, text)
 }
 
 fn parse_hidden(s: &str) -> Result<Vec<usize>, String> {
@@ -197,7 +197,8 @@ fn train(a: TrainArgs) -> CmdResult {
         seed: a.seed,
         ..TrainConfig::default()
     };
-    std::fs::create_dir_all(&a.out).map_err(|e| format!("{}: {e}", a.out.display()))?;
+    // The output folder is made and checked before the training, as every command's is.
+    crate::output::check_outputs(&[], &[Some(&a.out)])?;
     let bar = ProgressBar::new(a.epochs as u64);
     bar.set_style(style("train {bar:40} {pos}/{len} epochs eta {eta} {msg}"));
     let (model, report) = localise::train(
@@ -217,31 +218,28 @@ fn train(a: TrainArgs) -> CmdResult {
     .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
     let model_path = a.out.join("model.json");
-    model.save(&model_path).map_err(|e| e.to_string())?;
+    crate::output::write_file(&model_path, model.to_json().as_bytes())?;
     let curves = a.out.join("curves.svg");
-    crate::output::write_file(&curves, curves_svg(&report).as_bytes())?;
-    let best = report
-        .epochs
-        .get(report.best_epoch.saturating_sub(1))
-        .copied();
-    let json = json!({
-        "ok": true,
-        "data": a.data.display().to_string(),
-        "rows": data.len(),
-        "split": { "train": split.train.len(), "validation": split.validation.len(), "test": split.test.len(), "seed": a.split_seed },
-        "model": model_path.display().to_string(),
-        "curves": curves.display().to_string(),
-        "layers": model.sizes,
-        "parameters": report.parameters,
-        "seed": a.seed,
-        "batch": a.batch,
-        "epochs_run": report.epochs.len(),
-        "best_epoch": report.best_epoch,
-        "best": best,
-        "stopped_by": report.stopped_by,
-        "wall_s": report.seconds,
-        "epochs": report.epochs,
-    });
+    crate::output::write_file(&curves, crate::svg::localise_curves(&report).as_bytes())?;
+    let full = TrainRunReport {
+        ok: true,
+        data: a.data.display().to_string(),
+        rows: data.len(),
+        split: SplitSizes::of(&split, a.split_seed),
+        model: model_path.display().to_string(),
+        curves: curves.display().to_string(),
+        layers: model.sizes.clone(),
+        parameters: report.parameters,
+        seed: a.seed,
+        batch: a.batch,
+        epochs_run: report.epochs.len(),
+        best_epoch: report.best_epoch,
+        best: TrainRunReport::best_of(&report),
+        stopped_by: report.stopped_by.clone(),
+        wall_s: report.seconds,
+        epochs: report.epochs.clone(),
+    };
+    let json = serde_json::to_value(&full).map_err(|e| format!("report: {e}"))?;
     let report_path = a.out.join("train.json");
     crate::output::write_file(
         &report_path,
@@ -251,18 +249,18 @@ fn train(a: TrainArgs) -> CmdResult {
     )?;
     let mut text = format!(
         "{} rows → train {} / validation {} / test {}; network {:?} ({} parameters)\n{} epochs in {:.0} s (stopped by {}), best epoch {}",
-        data.len(),
-        split.train.len(),
-        split.validation.len(),
-        split.test.len(),
-        model.sizes,
-        report.parameters,
-        report.epochs.len(),
-        report.seconds,
-        report.stopped_by,
-        report.best_epoch
+        full.rows,
+        full.split.train,
+        full.split.validation,
+        full.split.test,
+        full.layers,
+        full.parameters,
+        full.epochs_run,
+        full.wall_s,
+        full.stopped_by,
+        full.best_epoch
     );
-    if let Some(b) = best {
+    if let Some(b) = full.best {
         text += &format!(
             ": validation loss {:.4}, mean error {:.2} cm, {:.2}°",
             b.val_loss, b.val_position_cm, b.val_heading_deg
@@ -278,49 +276,6 @@ fn train(a: TrainArgs) -> CmdResult {
         json,
         text,
         status: 0,
-    })
-}
-
-/// Fig. B.3–B.4 as four panels: training and validation loss (log scale), validation
-/// position and heading error, and the learning rate (log scale) per epoch.
-fn curves_svg(report: &localise::TrainReport) -> String {
-    let pts = |f: &dyn Fn(&localise::Epoch) -> f64| {
-        report
-            .epochs
-            .iter()
-            .map(|e| (e.epoch as f64, f(e)))
-            .collect::<Vec<_>>()
-    };
-    let mut loss = LineChart::new("Model loss (MSE, scaled targets)", "epoch", "log10 loss");
-    loss.add(Series::new(
-        "train",
-        pts(&|e| e.train_loss.max(1e-12).log10()),
-    ));
-    loss.add(Series::new(
-        "validation",
-        pts(&|e| e.val_loss.max(1e-12).log10()),
-    ));
-    let mut pos = LineChart::new("Validation mean position error", "epoch", "cm");
-    pos.add(Series::new("position", pts(&|e| e.val_position_cm)));
-    let mut head = LineChart::new("Validation mean heading error", "epoch", "degrees");
-    head.add(Series::new("heading", pts(&|e| e.val_heading_deg)));
-    let mut lr = LineChart::new("Learning rate (reduce on plateau)", "epoch", "log10 lr");
-    lr.add(Series::new("lr", pts(&|e| e.lr.log10())));
-    Svg::grid(
-        Some("Appendix B: training of the localisation network"),
-        &[&loss, &pos, &head, &lr],
-        2,
-        520.0,
-        340.0,
-    )
-}
-
-fn errors_json(e: &Errors) -> Value {
-    json!({
-        "position_mean_cm": e.position_mean_cm,
-        "position_p95_cm": e.position_p95_cm,
-        "heading_mean_deg": e.heading_mean_deg,
-        "heading_p95_deg": e.heading_p95_deg,
     })
 }
 
@@ -385,31 +340,13 @@ fn eval(a: EvalArgs) -> CmdResult {
             );
         }
     }
-    let sets_json: Vec<Value> = evals
-        .iter()
-        .map(|e| {
-            json!({
-                "name": e.name,
-                "rows": e.rows,
-                "network": errors_json(&e.network),
-                "mean_pose": errors_json(&e.mean_pose),
-                "knn": errors_json(&e.knn),
-                "network_vs_knn_position_ratio": e.network.position_mean_cm / e.knn.position_mean_cm,
-                "network_vs_mean_position_ratio": e.network.position_mean_cm / e.mean_pose.position_mean_cm,
-            })
-        })
-        .collect();
-    let json = json!({
-        "ok": true,
-        "model": a.model.display().to_string(),
-        "data": a.data.display().to_string(),
-        "symmetry": model.symmetry,
-        "knn_k": a.knn,
-        "sets": sets_json,
-    });
-    Ok(Report {
-        json,
-        text,
-        status: 0,
-    })
+    let report = EvalReport {
+        ok: true,
+        model: a.model.display().to_string(),
+        data: a.data.display().to_string(),
+        symmetry: model.symmetry,
+        knn_k: a.knn,
+        sets: evals.iter().map(SetReport::from).collect(),
+    };
+    Report::new(&report, text)
 }

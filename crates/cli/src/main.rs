@@ -77,7 +77,21 @@ enum Command {
 
 fn main() {
     let cli = Cli::parse();
-    let result = match cli.command {
+    // A run stopped by Ctrl-C, `kill` or a closed terminal removes the temporaries of the
+    // outputs it is writing and exits 128 + the signal; its previous outputs stay.
+    if let Err(e) = files::remove_temporaries_on_signals() {
+        output::print_error(&e.to_string());
+    }
+    let json = cli.json;
+    // The command's outputs are written only now, all or nothing, and only if it
+    // succeeded (`output::write_file`).
+    let result = run(cli.command).and_then(|report| output::commit_outputs().map(|()| report));
+    std::process::exit(output::finish(json, result));
+}
+
+/// Runs one command.
+fn run(command: Command) -> output::CmdResult {
+    match command {
         Command::Gridworld(args) => gridworld::run(args),
         Command::Check(args) => check::run(args),
         Command::Generate(args) => generate::run(args),
@@ -96,6 +110,8 @@ fn main() {
         Command::Localise { .. } => Err("this hrlnav was built without `hrlnav localise` (it brings the deep-learning crate \
              candle into the build); rebuild it with `cargo build --release -p cli --features localise`"
             .to_string()),
-    };
-    std::process::exit(output::finish(cli.json, result));
+    }
 }
+
+#[cfg(test)]
+mod tests;

@@ -23,6 +23,17 @@ pub struct Report {
     pub status: i32,
 }
 
+impl Report {
+    /// A report whose JSON is `value` serialised (a typed report of the core).
+    pub fn new(value: &impl serde::Serialize, text: String) -> Result<Report, String> {
+        Ok(Report {
+            json: serde_json::to_value(value).map_err(|e| format!("report: {e}"))?,
+            text,
+            status: 0,
+        })
+    }
+}
+
 /// An error that ends a command: printed as `error: …` on stderr.
 pub type CmdResult = Result<Report, String>;
 
@@ -44,10 +55,34 @@ pub fn escape_controls(text: &str, keep_newlines: bool) -> String {
     out
 }
 
-/// Writes an output file atomically (`files::write`: a temporary file beside it, synced,
-/// renamed over it); the error names the file once.
+/// The outputs the running command has produced, written only when it succeeds.
+static PENDING: std::sync::Mutex<Vec<(std::path::PathBuf, Vec<u8>)>> =
+    std::sync::Mutex::new(Vec::new());
+
+fn pending() -> std::sync::MutexGuard<'static, Vec<(std::path::PathBuf, Vec<u8>)>> {
+    PENDING.lock().unwrap_or_else(|e| e.into_inner())
+}
+
+/// Queues an output file of the running command. Nothing is written yet: when the
+/// command returns `Ok`, [`commit_outputs`] writes all its outputs as one
+/// `files::Batch` (each to a temporary beside its target, synced, then all renamed);
+/// when it fails, none of them is written and every previous file stays. The path is
+/// checked now (`files::check_output`) so that a bad one stops the command here. The
+/// error names the file once.
 pub fn write_file(path: &std::path::Path, bytes: &[u8]) -> Result<(), String> {
-    files::write(path, bytes).map_err(|e| e.to_string())
+    files::check_output(path).map_err(|e| e.to_string())?;
+    pending().push((path.to_path_buf(), bytes.to_vec()));
+    Ok(())
+}
+
+/// Writes the queued outputs all or nothing (see [`write_file`]) and empties the queue.
+pub fn commit_outputs() -> Result<(), String> {
+    let queued = std::mem::take(&mut *pending());
+    let mut batch = files::Batch::new();
+    for (path, bytes) in &queued {
+        batch.add(path, bytes).map_err(|e| e.to_string())?;
+    }
+    batch.commit().map_err(|e| e.to_string())
 }
 
 /// Checks a command's outputs before its work starts, so that a missing directory is

@@ -3,9 +3,12 @@
 //! its SVG figures beside it and the same items as `DIR/report.json`.
 //!
 //! Every item calls the core crates (`gridworld`, `sim`, `skills`, `hierarchy`,
-//! `localise`) directly, never the CLI's other commands, so an item changes by changing
-//! the calls in its module: `ch2` (§2.1.3), `ch3` (the low level), `ch4` (the high
-//! level), `appendix` (Appendix A's sensor model, Appendix B's localisation). Each item
+//! `localise`) directly — or, for the flat-against-hierarchical comparison, whose
+//! computation lives in the CLI, `compare_flat::compare` and `compare_flat::growth` — and
+//! draws with the figure functions the other commands use (`svg`, `hl_svg`), so an item
+//! changes by changing the calls in its module: `ch2` (§2.1.3), `ch3` (the low level),
+//! `recipes` (Table 3.4's seed study of both recipes), `ch4` (the high level),
+//! `appendix` (Appendix A's sensor model, Appendix B's localisation). Each item
 //! carries the thesis's figure number and caption, the thesis's number where it gives
 //! one, ours, the command that made it and one sentence where they differ.
 //!
@@ -16,6 +19,7 @@ mod appendix;
 mod ch2;
 mod ch3;
 mod ch4;
+mod recipes;
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -80,11 +84,31 @@ pub struct Budget {
     pub localise_epochs: usize,
     /// Appendix B: training wall-clock limit, seconds.
     pub localise_limit_s: f64,
+    /// Table 3.4's seed study: seeds of the default recipe.
+    pub default_seeds: u64,
+    /// Table 3.4's seed study: seeds of the thesis recipe.
+    pub thesis_seeds: u64,
+    /// Table 3.4's seed study: corridor steps of the thesis recipe (§3.5: 17 500 h,
+    /// `skills::pipeline::THESIS_STEPS`).
+    pub thesis_steps: u64,
+    /// Table 3.4's seed study: every phase of the default recipe runs 1/this of its steps.
+    pub study_step_divisor: u64,
+    /// Table 3.4's seed study: door actions per action and protocol.
+    pub study_laps: usize,
+    /// The low level under the hierarchical learner of `compare-flat` (`sim` or `topo`).
+    pub compare_low_level: &'static str,
+    /// `growth`'s random lattices (`hrlnav growth --nodes`).
+    pub growth_nodes: &'static str,
+    /// `growth`'s seeds (`hrlnav growth --seeds`).
+    pub growth_seeds: &'static str,
 }
 
 impl Budget {
-    /// The full report: the thesis's budgets, except Appendix B's training (a shorter
-    /// wall-clock limit, said in the report) and the drawn subsets of trials.
+    /// The full report: the thesis's budgets, except where the 20-minute run needs less,
+    /// each said in its item: Appendix B's training (a wall-clock limit), the drawn
+    /// subsets of trials, and Table 3.4's seed study (four default and five thesis-recipe
+    /// seeds, the thesis recipe's corridor at 20 M steps, about 2 % of §3.5's 17 500 h,
+    /// 100 door actions per action and protocol).
     pub fn full() -> Budget {
         Budget {
             gridworld_seeds: 20,
@@ -101,7 +125,15 @@ impl Budget {
             hl_seeds: 3,
             localise_rows: 60_000,
             localise_epochs: 1_500,
-            localise_limit_s: 300.0,
+            localise_limit_s: 180.0,
+            default_seeds: 4,
+            thesis_seeds: 5,
+            thesis_steps: 20_000_000,
+            study_step_divisor: 1,
+            study_laps: 100,
+            compare_low_level: "sim",
+            growth_nodes: "4x3,5x4,8x7,11x9,15x13",
+            growth_seeds: "1,2,3",
         }
     }
 
@@ -123,6 +155,14 @@ impl Budget {
             localise_rows: 1_500,
             localise_epochs: 3,
             localise_limit_s: 10.0,
+            default_seeds: 1,
+            thesis_seeds: 1,
+            thesis_steps: 200_000,
+            study_step_divisor: 100,
+            study_laps: 4,
+            compare_low_level: "topo",
+            growth_nodes: "4x3",
+            growth_seeds: "1",
         }
     }
 }
@@ -247,7 +287,7 @@ impl Ctx {
     /// Writes an SVG document as `name` in the output directory; returns `name`.
     pub fn svg(&self, name: &str, text: &str) -> Result<String, String> {
         let path = self.out.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        crate::output::write_file(&path, text.as_bytes())?;
         Ok(name.to_string())
     }
 
@@ -280,9 +320,12 @@ fn groups() -> Vec<(&'static str, Group)> {
         ("ch3-fig-3.14", ch3::corners),
         ("ch3-fig-3.16-3.17", ch3::tmaze),
         ("ch3-fig-3.19", ch3::lowlevel_doors),
+        ("ch3-table-3.4-recipes", recipes::table),
         ("ch4-maze1", ch4::maze1),
         ("ch4-maze2", ch4::maze2),
         ("ch4-tour", ch4::tour),
+        ("ch4-presets", ch4::presets),
+        ("ch4-flat", ch4::flat),
         ("appA-sensor", appendix::sensor),
         ("appB-localise", appendix::localise),
     ]
@@ -351,7 +394,7 @@ pub fn run(args: Args) -> CmdResult {
     let total_s = t0.elapsed().as_secs_f64();
     let md = markdown(&ctx, &items, total_s);
     let readme = ctx.out.join("README.md");
-    std::fs::write(&readme, &md).map_err(|e| format!("{}: {e}", readme.display()))?;
+    crate::output::write_file(&readme, md.as_bytes())?;
     let json = serde_json::json!({
         "ok": true,
         "quick": quick,
@@ -362,11 +405,12 @@ pub fn run(args: Args) -> CmdResult {
         "items": items,
     });
     let report = ctx.out.join("report.json");
-    std::fs::write(
+    crate::output::write_file(
         &report,
-        serde_json::to_string_pretty(&json).unwrap_or_default(),
-    )
-    .map_err(|e| format!("{}: {e}", report.display()))?;
+        serde_json::to_string_pretty(&json)
+            .unwrap_or_default()
+            .as_bytes(),
+    )?;
     let text = format!(
         "{} items in {:.0} s; wrote {} and {}\n",
         items.len(),
@@ -436,10 +480,6 @@ fn markdown(ctx: &Ctx, items: &[Item], total_s: f64) -> String {
         ]);
     }
     md += &sum.markdown();
-    md += "\nNot reproduced here yet: Table 3.4 under the lap protocol and for the thesis \
-           recipe with a seed study, the thesis preset of the high level beside its defaults, \
-           and the flat-against-hierarchical comparison with its growth plot (they wait for \
-           the commands that compute them).\n";
     for section in SECTIONS {
         let in_section: Vec<&Item> = items.iter().filter(|i| i.section == section).collect();
         if in_section.is_empty() {

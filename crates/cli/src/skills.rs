@@ -120,10 +120,11 @@ struct TrainOpts {
     /// [default: 30].
     #[arg(long, value_parser = crate::limits::count(1, crate::limits::LAPS))]
     deadend_validation_laps: Option<usize>,
-    /// Mazes for the dead-end fine-tuning, comma-separated.
+    /// Mazes for the dead-end fine-tuning, comma-separated (the defaults are training
+    /// mazes no evaluation uses, `mazes/training/`).
     #[arg(
         long,
-        default_value = "mazes/corridor.json,mazes/tmaze.json,mazes/deadends.json"
+        default_value = "mazes/training/stubs.json,mazes/training/random-3.json"
     )]
     deadend_mazes: String,
     /// Independent whole trainings (seeds S, S+1000003, …, in parallel); the one that
@@ -131,8 +132,12 @@ struct TrainOpts {
     /// [default: 1].
     #[arg(long, value_parser = crate::limits::count(1, crate::limits::RESTARTS))]
     restarts: Option<usize>,
-    /// Mazes for fine-tuning, comma-separated.
-    #[arg(long, default_value = "mazes/maze1.json,mazes/tmaze.json")]
+    /// Mazes for fine-tuning, comma-separated (the defaults are training mazes no
+    /// evaluation uses, `mazes/training/`).
+    #[arg(
+        long,
+        default_value = "mazes/training/junctions.json,mazes/training/random-1.json"
+    )]
     finetune_mazes: String,
 }
 
@@ -469,13 +474,17 @@ fn train(a: TrainArgs) -> CmdResult {
     );
     let t = train_all(&a.opts, &cfg, a.seed, Some(&bar))?;
     bar.finish_and_clear();
-    t.skills.save(&a.out).map_err(|e| e.to_string())?;
+    for (path, bytes) in t.skills.files(&a.out).map_err(|e| e.to_string())? {
+        crate::output::write_file(&path, &bytes)?;
+    }
     if a.save_corridor {
         let p = a.out.join("corridor.table");
-        t.run
+        let bytes = t
+            .run
             .table
-            .write_file(&p, tabular::Format::Sparse)
+            .file_bytes(&p, tabular::Format::Sparse)
             .map_err(|e| e.to_string())?;
+        crate::output::write_file(&p, &bytes)?;
     }
     let svg_path = a.out.join("curve.svg");
     crate::output::write_file(
@@ -862,6 +871,59 @@ mod tests {
                 .expect_err("refused")
                 .contains("--protocol lap")
         );
+    }
+
+    /// The walls of a maze, for telling two mazes apart whatever their names.
+    fn layout(m: &Maze) -> (i32, i32, Vec<bool>) {
+        (
+            m.cols(),
+            m.rows(),
+            m.cells().map(|c| m.is_open(c)).collect(),
+        )
+    }
+
+    /// No default training maze is an evaluation maze: not one of `skills study`'s groups,
+    /// not `skills eval`'s default maze, not one of the random mazes of seeds 1–10.
+    #[test]
+    fn default_training_mazes_are_no_evaluation_maze() {
+        #[derive(Parser)]
+        struct Study {
+            #[command(flatten)]
+            a: StudyArgs,
+        }
+        #[derive(Parser)]
+        struct Eval {
+            #[command(flatten)]
+            a: EvalArgs,
+        }
+        let study = Study::try_parse_from(["study"]).expect("parses").a;
+        let eval = Eval::try_parse_from(["eval", "--tables", "x"])
+            .expect("parses")
+            .a;
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let get = |p: &str| load(&root.join(p.trim())).expect("maze");
+        let training: Vec<Maze> = [&study.opts.finetune_mazes, &study.opts.deadend_mazes]
+            .iter()
+            .flat_map(|list| list.split(','))
+            .map(get)
+            .collect();
+        assert!(training.len() >= 3, "{}", training.len());
+        let mut evaluation: Vec<Maze> = study
+            .groups
+            .split(',')
+            .filter_map(|g| g.split_once('=').map(|(_, paths)| paths))
+            .flat_map(|paths| paths.split('+'))
+            .map(get)
+            .collect();
+        evaluation.push(get(&eval.maze.display().to_string()));
+        for seed in 1..=10 {
+            evaluation.extend(random_mazes(study.random, seed, 5, 4).expect("random mazes"));
+        }
+        for t in &training {
+            for e in &evaluation {
+                assert_ne!(layout(t), layout(e), "{} is {}", t.name, e.name);
+            }
+        }
     }
 
     #[test]

@@ -648,6 +648,117 @@ impl Panel for ArrowGrid {
     }
 }
 
+/// A per-episode curve with its moving mean of 20 (the GridWorld figures, Figs. 2.3–2.5).
+pub fn episode_curve(title: &str, y: &str, values: &[f64]) -> LineChart {
+    let mut c = LineChart::new(title, "episode", y);
+    let raw = values
+        .iter()
+        .enumerate()
+        .map(|(i, &v)| (i as f64, v))
+        .collect();
+    c.add(
+        Series::new("per episode", raw)
+            .color(PALETTE[0])
+            .style(1.0, 0.45),
+    );
+    c.add(
+        Series::new("mean of 20", moving_average(values, 20))
+            .color(PALETTE[2])
+            .style(2.0, 1.0),
+    );
+    c
+}
+
+/// The visits of a GridWorld run as a heat map, the goal marked `G` (obstacles blank).
+pub fn gridworld_visits(grid: &gridworld::Grid, visits: &[u32], title: &str) -> HeatMap {
+    let values = (0..grid.states())
+        .map(|s| grid.is_free(s).then(|| visits[s] as f64))
+        .collect();
+    let mut map = HeatMap::new(title, grid.rows(), grid.cols(), values);
+    map.labels = (0..grid.states())
+        .map(|s| {
+            if s == grid.goal() {
+                "G".into()
+            } else {
+                String::new()
+            }
+        })
+        .collect();
+    map
+}
+
+/// A GridWorld greedy policy (`N`, `E`, `S`, `W` per state) as arrows, the states whose
+/// greedy path is longer than the shortest highlighted.
+pub fn gridworld_policy(
+    grid: &gridworld::Grid,
+    policy: &[char],
+    eval: &gridworld::Evaluation,
+    title: &str,
+) -> ArrowGrid {
+    use gridworld::{Action, Cell};
+    let marks = (0..grid.states())
+        .map(|s| match grid.cell(s) {
+            Cell::Obstacle => Mark::Blocked,
+            Cell::Goal => Mark::Target("G".into()),
+            Cell::Free => {
+                let a = match policy[s] {
+                    'N' => Action::N,
+                    'E' => Action::E,
+                    'S' => Action::S,
+                    _ => Action::W,
+                };
+                let (dx, dy) = a.delta();
+                Mark::Arrow(dx as f64, dy as f64)
+            }
+        })
+        .collect();
+    let highlight = (0..grid.states())
+        .map(|s| grid.cell(s) == Cell::Free && eval.greedy_lengths[s] != eval.shortest_lengths[s])
+        .collect();
+    ArrowGrid {
+        title: title.to_owned(),
+        rows: grid.rows(),
+        cols: grid.cols(),
+        marks,
+        highlight,
+    }
+}
+
+/// Fig. B.3–B.4 (Appendix B, `hrlnav localise train` and the report) as four panels: training and validation loss (log scale), validation
+/// position and heading error, and the learning rate (log scale) per epoch.
+#[cfg(feature = "localise")]
+pub fn localise_curves(report: &localise::TrainReport) -> String {
+    let pts = |f: &dyn Fn(&localise::Epoch) -> f64| {
+        report
+            .epochs
+            .iter()
+            .map(|e| (e.epoch as f64, f(e)))
+            .collect::<Vec<_>>()
+    };
+    let mut loss = LineChart::new("Model loss (MSE, scaled targets)", "epoch", "log10 loss");
+    loss.add(Series::new(
+        "train",
+        pts(&|e| e.train_loss.max(1e-12).log10()),
+    ));
+    loss.add(Series::new(
+        "validation",
+        pts(&|e| e.val_loss.max(1e-12).log10()),
+    ));
+    let mut pos = LineChart::new("Validation mean position error", "epoch", "cm");
+    pos.add(Series::new("position", pts(&|e| e.val_position_cm)));
+    let mut head = LineChart::new("Validation mean heading error", "epoch", "degrees");
+    head.add(Series::new("heading", pts(&|e| e.val_heading_deg)));
+    let mut lr = LineChart::new("Learning rate (reduce on plateau)", "epoch", "log10 lr");
+    lr.add(Series::new("lr", pts(&|e| e.lr.log10())));
+    Svg::grid(
+        Some("Appendix B: training of the localisation network"),
+        &[&loss, &pos, &head, &lr],
+        2,
+        520.0,
+        340.0,
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

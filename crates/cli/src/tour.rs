@@ -6,6 +6,7 @@
 
 use std::path::PathBuf;
 
+use hierarchy::session;
 use hierarchy::{Planner, Preset, Task, Tour, TourConfig, TourEvent, Trainer, World};
 
 use crate::output::{CmdResult, Report};
@@ -80,11 +81,7 @@ pub fn multi_goal_trainer(
     q: Option<&std::path::Path>,
     thesis_paths: bool,
 ) -> Result<(Trainer, Option<f64>, bool), String> {
-    let starts: Vec<usize> = (0..maze.goals.len())
-        .filter(|&g| g != train_goal)
-        .filter_map(|g| world.goal_states(g))
-        .flatten()
-        .collect();
+    let starts = session::tour_starts(world, train_goal);
     let mut trainer = Trainer::new(
         world.clone(),
         train_goal,
@@ -108,10 +105,7 @@ pub fn multi_goal_trainer(
     let mut ll = low_level(common, maze, common.seed)?;
     let wall = train(&mut trainer, ll.as_mut(), episodes)?;
     if let Some(path) = q {
-        trainer
-            .knowledge_table()
-            .write_file(path, tabular::Format::Dense)
-            .map_err(|e| e.to_string())?;
+        crate::train::save_table(&trainer.knowledge_table(), path)?;
     }
     Ok((trainer, Some(wall), false))
 }
@@ -119,22 +113,23 @@ pub fn multi_goal_trainer(
 /// Runs the command.
 pub fn run(args: Args) -> CmdResult {
     crate::output::check_outputs(&[args.q.as_deref(), args.svg.as_deref()], &[])?;
+    let planner = match args.planner {
+        PlannerArg::Memorised => Planner::Memorised,
+        PlannerArg::Graph => Planner::Graph,
+    };
+    // Checked before the training, as every configuration is; `invert` follows the
+    // trainer's configuration below.
+    let tour_cfg = TourConfig {
+        planner,
+        ..TourConfig::default()
+    };
+    tour_cfg.check().map_err(|e| e.to_string())?;
     let maze = load_maze(&args.maze)?;
     let world = World::new(&maze);
-    let route: Vec<usize> = args
-        .route
-        .iter()
-        .map(|n| hierarchy::goal_index(&maze, n).map_err(|e| e.to_string()))
-        .collect::<Result<_, _>>()?;
-    if route.len() < 2 {
-        return Err("--route needs at least two goals".into());
-    }
-    let train_goal = match &args.train_goal {
-        Some(n) => hierarchy::goal_index(&maze, n).map_err(|e| e.to_string())?,
-        None => maze
-            .goal_index("gym")
-            .unwrap_or(maze.goals.len().saturating_sub(1)),
-    };
+    let route = session::route(&maze, args.route.iter().map(String::as_str))
+        .map_err(|e| format!("--route: {e}"))?;
+    let train_goal = session::tour_training_goal(&maze, args.train_goal.as_deref())
+        .map_err(|e| e.to_string())?;
     let (trainer, wall, loaded) = multi_goal_trainer(
         &args.common,
         &maze,
@@ -150,34 +145,26 @@ pub fn run(args: Args) -> CmdResult {
     let mut ll = low_level(
         &args.common,
         &blocked_maze,
-        args.common.seed.wrapping_add(1),
+        session::tour_seed(args.common.seed),
     )?;
     ll.set_blocked(&args.block);
     let oracle = oracle(&args.common, trainer.config(), &blocked_maze, &world)?;
-    let planner = match args.planner {
-        PlannerArg::Memorised => Planner::Memorised,
-        PlannerArg::Graph => Planner::Graph,
-    };
     let cfg = TourConfig {
-        planner,
         invert: trainer.config().invert,
-        ..TourConfig::default()
+        ..tour_cfg
     };
     let mut tour = Tour::new(&trainer, route, cfg, Some(oracle)).map_err(|e| e.to_string())?;
     let mut trails = Vec::new();
     ll.record_trail(args.svg.is_some());
     loop {
         match tour.step(ll.as_mut()).map_err(|e| e.to_string())? {
-            TourEvent::Moved => {}
-            TourEvent::LegDone(_) => trails.push(ll.take_trail()),
+            TourEvent::Moved | TourEvent::Blocked { .. } => {}
+            TourEvent::LegDone(_) => trails.push(crate::hl_svg::positions(&ll.take_trail())),
             TourEvent::Finished => break,
         }
     }
     let report = tour.report();
-    let planner_name = match planner {
-        Planner::Memorised => "memorised",
-        Planner::Graph => "graph",
-    };
+    let planner_name = planner.name();
     if let Some(path) = &args.svg {
         crate::hl_svg::tour_figure(
             path,
@@ -189,21 +176,28 @@ pub fn run(args: Args) -> CmdResult {
             &args.block,
         )?;
     }
-    let ratio = report.oracle_total_s.map(|o| report.total_time_s / o);
+    // One report builder for the CLI and the page (hierarchy::report).
+    let ctx = hierarchy::report::TourContext {
+        planner,
+        low_level: ll.name(),
+        episodes: if loaded { None } else { Some(args.episodes) },
+        loaded,
+        train_wall_s: wall,
+        blocked: &args.block,
+        preset: args.common.preset(),
+    };
+    let full = hierarchy::report::tour_report(&trainer, &report, &ctx);
     let mut text = format!(
         "{} tour ({} planner, low level {}, preset {}, {} training episodes towards {}{})\n",
-        maze.name,
-        match planner {
-            Planner::Memorised => "memorised",
-            Planner::Graph => "graph",
-        },
-        ll.name(),
-        args.common.preset().name(),
+        full.maze,
+        full.planner,
+        full.low_level,
+        full.preset.name(),
         args.episodes,
-        maze.goals[train_goal].name,
-        if loaded { ", loaded" } else { "" }
+        full.train_goal,
+        if full.loaded { ", loaded" } else { "" }
     );
-    for l in &report.legs {
+    for l in &full.legs {
         text.push_str(&format!(
             "  {:>10} → {:<10} reached {:<5} {:7.1} s  oracle {:>7}  [{}] {}{}\n",
             l.from,
@@ -222,26 +216,11 @@ pub fn run(args: Args) -> CmdResult {
     }
     text.push_str(&format!(
         "  total {:.1} s, oracle {}, ratio {}\n",
-        report.total_time_s,
-        report
-            .oracle_total_s
+        full.total_time_s,
+        full.oracle_total_s
             .map_or("-".into(), |o| format!("{o:.1} s")),
-        ratio.map_or("-".into(), |r| format!("{r:.3}"))
+        full.ratio_to_oracle
+            .map_or("-".into(), |r| format!("{r:.3}"))
     ));
-    // One report builder for the CLI and the page (hierarchy::report).
-    let ctx = hierarchy::report::TourContext {
-        planner,
-        low_level: ll.name(),
-        episodes: if loaded { None } else { Some(args.episodes) },
-        loaded,
-        train_wall_s: wall,
-        blocked: &args.block,
-    };
-    let mut json = hierarchy::report::tour_json(&trainer, &report, &ctx);
-    json["preset"] = args.common.preset().name().into();
-    Ok(Report {
-        json,
-        text,
-        status: 0,
-    })
+    Report::new(&full, text)
 }

@@ -6,11 +6,8 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use hierarchy::{
-    HlConfig, LowLevel, Oracle, Preset, SimLowLevel, Task, TopoConfig, TopologicalLowLevel,
-    Trainer, World,
-};
-use serde_json::Value;
+use hierarchy::session::{self, LowLevelKind as Kind};
+use hierarchy::{HlConfig, LowLevel, Oracle, Preset, Task, Trainer, World};
 
 use crate::output::{CmdResult, Report};
 
@@ -75,6 +72,15 @@ pub struct Common {
     pub no_invert: bool,
 }
 
+impl From<LowLevelKind> for Kind {
+    fn from(k: LowLevelKind) -> Kind {
+        match k {
+            LowLevelKind::Topo => Kind::Topo,
+            LowLevelKind::Sim => Kind::Sim,
+        }
+    }
+}
+
 /// `--preset`: [`Preset`]'s two values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum PresetArg {
@@ -117,46 +123,33 @@ pub fn load_maze(path: &Path) -> Result<maze::Maze, String> {
     maze::Maze::load(path).map_err(|e| e.to_string())
 }
 
+/// The low-level tables when the simulated robot is asked for (none for the model).
+fn skills_for(common: &Common) -> Result<Option<skills::Skills>, String> {
+    match common.low_level {
+        LowLevelKind::Topo => Ok(None),
+        LowLevelKind::Sim => skills::Skills::load(&common.skills)
+            .map(Some)
+            .map_err(|e| e.to_string()),
+    }
+}
+
 /// Builds the chosen low level for `maze` (`seed` seeds the simulator's noise and slip).
 pub fn low_level(
     common: &Common,
     maze: &maze::Maze,
     seed: u64,
 ) -> Result<Box<dyn LowLevel>, String> {
-    match common.low_level {
-        LowLevelKind::Topo => Ok(Box::new(TopologicalLowLevel::new(
-            maze,
-            TopoConfig::default(),
-        ))),
-        LowLevelKind::Sim => {
-            let skills = skills::Skills::load(&common.skills).map_err(|e| e.to_string())?;
-            Ok(Box::new(SimLowLevel::new(
-                maze,
-                skills,
-                sim::SimConfig::default(),
-                skills::DriverConfig::default(),
-                seed,
-            )))
-        }
-    }
+    let skills = skills_for(common)?;
+    session::low_level(common.low_level.into(), maze, skills.as_ref(), seed)
+        .map_err(|e| e.to_string())
 }
 
 /// The goal index: `--goal NAME`, or the maze's only goal.
 pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<usize, String> {
-    match name {
-        Some(n) => hierarchy::goal_index(maze, n).map_err(|e| e.to_string()),
-        None if maze.goals.len() == 1 => Ok(0),
-        None => Err(format!(
-            "maze {:?} has {} goals; pick one with --goal ({})",
-            maze.name,
-            maze.goals.len(),
-            maze.goals
-                .iter()
-                .map(|g| g.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", ")
-        )),
-    }
+    session::training_goal(maze, name).map_err(|e| match e {
+        hierarchy::HierError::PickGoal { .. } => format!("{e}: --goal NAME"),
+        e => e.to_string(),
+    })
 }
 
 /// Measures the oracle with a fresh low level of the same kind; without the invert
@@ -167,12 +160,16 @@ pub fn oracle(
     maze: &maze::Maze,
     world: &World,
 ) -> Result<Oracle, String> {
-    let mut ll = low_level(common, maze, common.seed ^ 0x6f72_6163)?;
-    let mut o = Oracle::judge(world, ll.as_mut());
-    if !cfg.invert {
-        o.drop_inverts(world);
-    }
-    Ok(o)
+    let skills = skills_for(common)?;
+    session::oracle(
+        common.low_level.into(),
+        maze,
+        world,
+        skills.as_ref(),
+        common.seed,
+        cfg.invert,
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// Arguments of `hrlnav train`.
@@ -227,11 +224,14 @@ pub fn run(args: Args) -> CmdResult {
     let wall_s = train(&mut trainer, ll.as_mut(), args.episodes)?;
     let oracle = oracle(&args.common, trainer.config(), &maze, &world)?;
 
-    let eps = trainer.episodes();
-    let capped = eps.iter().filter(|e| e.capped).count();
     // One report builder for the CLI and the page (hierarchy::report).
-    let mut json = hierarchy::report::train_json(&trainer, ll.as_mut(), &oracle, wall_s);
-    json["preset"] = args.common.preset().name().into();
+    let report = hierarchy::report::train_report(
+        &trainer,
+        ll.as_mut(),
+        &oracle,
+        wall_s,
+        args.common.preset(),
+    );
     if let Some(path) = &args.out {
         // The Q table with the paths, graph and memory in its metadata (`tour --q` reads it).
         save_table(&trainer.knowledge_table(), path)?;
@@ -242,41 +242,28 @@ pub fn run(args: Args) -> CmdResult {
         let runs = greedy_runs(&trainer, ll.as_mut(), per_start);
         crate::hl_svg::train_figures(dir, &trainer, &runs, ll.name())?;
     }
-    let mut text = String::new();
-    for row in json["greedy"].as_array().into_iter().flatten() {
+    let mut text = format!(
+        "{} → {} ({} states, {} episodes, {} capped, {:.3} s wall, low level {}, preset {})\n",
+        report.maze,
+        report.goal.as_deref().unwrap_or(""),
+        report.states,
+        report.episodes,
+        report.capped_episodes,
+        report.train_wall_s,
+        report.low_level,
+        report.preset.name()
+    );
+    for row in &report.greedy {
         text.push_str(&format!(
             "  {:<12} reached {:<5} time {:7.1} s  oracle {:>7} s  path {}\n",
-            row["start"].as_str().unwrap_or(""),
-            row["reached"].as_bool().unwrap_or(false),
-            row["time_s"].as_f64().unwrap_or(0.0),
-            row["oracle_time_s"]
-                .as_f64()
-                .map_or("-".into(), |o| format!("{o:.1}")),
-            row["path"]
-                .as_array()
-                .into_iter()
-                .flatten()
-                .filter_map(|p| p.as_str())
-                .collect::<Vec<_>>()
-                .join(" ")
+            row.start,
+            row.reached,
+            row.time_s,
+            row.oracle_time_s.map_or("-".into(), |o| format!("{o:.1}")),
+            row.path.join(" ")
         ));
     }
-    let text = format!(
-        "{} → {} ({} states, {} episodes, {} capped, {:.3} s wall, low level {}, preset {})\n{text}",
-        maze.name,
-        maze.goals[goal].name,
-        world.len(),
-        eps.len(),
-        capped,
-        wall_s,
-        ll.name(),
-        args.common.preset().name()
-    );
-    Ok(Report {
-        json,
-        text,
-        status: 0,
-    })
+    Report::new(&report, text)
 }
 
 /// `per_start` greedy runs from every start with their recorded trails (for the pictures).
@@ -290,7 +277,7 @@ pub fn greedy_runs(
         for _ in 0..per_start {
             ll.record_trail(true);
             let run = trainer.greedy(ll, s);
-            let trail = ll.take_trail();
+            let trail = crate::hl_svg::positions(&ll.take_trail());
             ll.record_trail(false);
             out.push((run, trail));
         }
@@ -298,13 +285,10 @@ pub fn greedy_runs(
     out
 }
 
-/// The hyper-parameters as JSON (hierarchy::report's, shared with the page).
-pub fn config_json(c: &HlConfig) -> Value {
-    hierarchy::report::config_json(c)
-}
-
-/// Saves a Q table in the tabular file format.
+/// Queues a Q table in the tabular file format as an output (`output::write_file`).
 pub fn save_table(q: &tabular::Table, path: &Path) -> Result<(), String> {
-    q.write_file(path, tabular::Format::Dense)
-        .map_err(|e| e.to_string())
+    let bytes = q
+        .file_bytes(path, tabular::Format::Dense)
+        .map_err(|e| e.to_string())?;
+    crate::output::write_file(path, &bytes)
 }

@@ -1,4 +1,4 @@
-//! `hrlnav unseen`: the high level on mazes nobody tuned it on (issue 4). Generates `N`
+//! `hrlnav unseen`: the high level on mazes nobody tuned it on. Generates `N`
 //! random valid mazes (`maze::random`), trains on each from its starts towards its goal
 //! — episodes scaled with the door count as the thesis's 300 for 12 doors and 500 for
 //! 33 — and judges every start's greedy run against the oracle. The mazes run in
@@ -7,10 +7,10 @@
 
 use std::time::Instant;
 
+use hierarchy::report::{UnseenMazeReport, UnseenReport, unseen_maze_report};
 use hierarchy::{Task, Trainer, World};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
-use serde_json::{Value, json};
 
 use crate::output::{CmdResult, Report};
 use crate::train::{Common, low_level, oracle, train};
@@ -54,7 +54,7 @@ pub fn run(args: Args) -> CmdResult {
     );
     bar.set_prefix("unseen");
     let t0 = Instant::now();
-    let rows: Vec<Result<Value, String>> = mazes
+    let rows: Vec<Result<UnseenMazeReport, String>> = mazes
         .par_iter()
         .map(|(s, m)| {
             let r = one(&args, *s, m);
@@ -63,42 +63,41 @@ pub fn run(args: Args) -> CmdResult {
         })
         .collect();
     bar.finish_and_clear();
-    let rows: Vec<Value> = rows.into_iter().collect::<Result<_, _>>()?;
-    let count = |key: &str| rows.iter().filter(|r| r[key] == Value::Bool(true)).count();
-    let (reached, within) = (count("all_reached"), count("all_within_5pct"));
+    let rows: Vec<UnseenMazeReport> = rows.into_iter().collect::<Result<_, _>>()?;
+    let reached = rows.iter().filter(|r| r.all_reached).count();
+    let within = rows.iter().filter(|r| r.all_within_5pct).count();
     let mut text = String::new();
     for r in &rows {
         text.push_str(&format!(
             "  {:<18} {:>3} doors {:>4} episodes  reached {:<5} within 5 % {:<5} worst ratio {}\n",
-            r["maze"].as_str().unwrap_or(""),
-            r["doors"],
-            r["episodes"],
-            r["all_reached"],
-            r["all_within_5pct"],
-            r["worst_ratio"]
-                .as_f64()
-                .map_or("-".into(), |x| format!("{x:.3}"))
+            r.maze,
+            r.doors,
+            r.episodes,
+            r.all_reached,
+            r.all_within_5pct,
+            r.worst_ratio.map_or("-".into(), |x| format!("{x:.3}"))
         ));
     }
+    let wall_s = t0.elapsed().as_secs_f64();
     text.push_str(&format!(
-        "{} random {w}x{h} mazes, low level {:?}: every start reached on {reached}, every start within 5 % of the oracle on {within} ({:.2} s wall)\n",
+        "{} random {w}x{h} mazes, low level {:?}: every start reached on {reached}, every start within 5 % of the oracle on {within} ({wall_s:.2} s wall)\n",
         rows.len(),
         args.common.low_level,
-        t0.elapsed().as_secs_f64()
     ));
-    let json = json!({
-        "nodes": [w, h], "pitch": args.pitch, "mazes": rows.len(), "all_reached": reached, "all_within_5pct": within,
-        "wall_s": t0.elapsed().as_secs_f64(), "results": rows,
-    });
-    Ok(Report {
-        json,
-        text,
-        status: 0,
-    })
+    let report = UnseenReport {
+        nodes: [w, h],
+        pitch: args.pitch,
+        mazes: rows.len(),
+        all_reached: reached,
+        all_within_5pct: within,
+        wall_s,
+        results: rows,
+    };
+    Report::new(&report, text)
 }
 
 /// Trains and judges one random maze; its row of the report.
-fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<Value, String> {
+fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<UnseenMazeReport, String> {
     let common = Common {
         seed,
         ..args.common.clone()
@@ -118,21 +117,11 @@ fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<Value, String> {
     .map_err(|e| e.to_string())?;
     let wall_s = train(&mut trainer, ll.as_mut(), episodes)?;
     let oracle = oracle(&common, trainer.config(), m, &world)?;
-    let mut greedy = Vec::new();
-    let (mut all_reached, mut all_within, mut worst) = (true, true, None::<f64>);
-    for &s in trainer.starts() {
-        let (run, row) = hierarchy::report::greedy_row(&trainer, ll.as_mut(), &oracle, s);
-        all_reached &= run.reached;
-        all_within &= row["within_5pct"] == Value::Bool(true);
-        if let (true, Some(o)) = (run.reached, row["oracle_time_s"].as_f64()) {
-            let ratio = f64::from(run.time_s) / o;
-            worst = Some(worst.map_or(ratio, |w: f64| w.max(ratio)));
-        }
-        greedy.push(row);
-    }
-    Ok(json!({
-        "maze": m.name, "seed": seed, "doors": doors, "episodes": episodes, "wall_s": wall_s,
-        "capped_episodes": trainer.episodes().iter().filter(|e| e.capped).count(),
-        "all_reached": all_reached, "all_within_5pct": all_within, "worst_ratio": worst, "greedy": greedy,
-    }))
+    Ok(unseen_maze_report(
+        &trainer,
+        ll.as_mut(),
+        &oracle,
+        seed,
+        wall_s,
+    ))
 }

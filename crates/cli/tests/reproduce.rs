@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 /// The items the report must hold (issue 16's list, as far as today's code computes it).
-const ITEMS: [&str; 17] = [
+const ITEMS: [&str; 20] = [
     "fig-2.3",
     "fig-2.4",
     "fig-2.5",
@@ -18,10 +18,13 @@ const ITEMS: [&str; 17] = [
     "fig-3.16",
     "fig-3.17",
     "table-3.4",
+    "table-3.4-recipes",
     "fig-4.3-4.6-maze1",
     "fig-4.3-4.6-maze2",
     "fig-4.9",
     "fig-4.7",
+    "table-4-presets",
+    "table-flat",
     "fig-A",
     "fig-B.4",
 ];
@@ -129,14 +132,21 @@ fn check_attributes(mut a: &str) -> Result<(), String> {
     }
 }
 
-/// Data in a figure: a drawn line with at least two points, or more cells than a frame.
+/// Data in a figure: a drawn line with at least two points, more cells than a frame, or
+/// at least two scatter points (outlined circles; a legend's marks have no outline).
 fn has_data(svg: &str) -> bool {
     let lines = svg
         .split("<path d=\"")
         .skip(1)
         .any(|p| p.split('"').next().is_some_and(|d| d.contains('L')));
     let cells = svg.matches("<rect").count() > 20;
-    lines || cells
+    let points = svg
+        .split("<circle")
+        .skip(1)
+        .filter(|c| c.split('>').next().is_some_and(|t| t.contains("stroke=")))
+        .count()
+        >= 2;
+    lines || cells || points
 }
 
 #[test]
@@ -154,6 +164,12 @@ fn svg_checker_refuses_broken_documents() {
     check(r#"<html></html>"#, false);
     assert!(has_data(r#"<svg><path d="M0,0 L1,1"/></svg>"#));
     assert!(!has_data(r#"<svg><path d="M0,0 "/><rect/></svg>"#));
+    assert!(has_data(
+        r#"<svg><circle r="4" stroke="red"/><circle r="4" stroke="red"/></svg>"#
+    ));
+    assert!(!has_data(
+        r#"<svg><circle r="4" fill="red"/><circle r="4" fill="red"/></svg>"#
+    ));
 }
 
 #[test]
@@ -233,5 +249,11 @@ fn quick_report_produces_every_item() {
     };
     assert_eq!(rows("table-2.1.3"), 27);
     assert_eq!(rows("table-3.4"), 3);
+    // The thesis's row, then each recipe by each protocol.
+    assert_eq!(rows("table-3.4-recipes"), 1 + 2 * 2);
+    // Each preset on maze 1 and maze 2.
+    assert_eq!(rows("table-4-presets"), 4);
+    // Each learner on maze 1 and maze 2.
+    assert_eq!(rows("table-flat"), 4);
     let _ = std::fs::remove_dir_all(&out);
 }

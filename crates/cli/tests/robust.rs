@@ -508,3 +508,86 @@ fn f14_exit_codes_are_0_1_2() {
     let o = run(&["generate", "--nodes", "2×3", "--seed", "1"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
 }
+
+/// The Q table and the pictures of one `train`: all or none. A picture that cannot be
+/// written (its name taken by a directory after the early checks passed) fails the
+/// command, and the Q table written before it stays as it was.
+#[test]
+fn a_failing_output_among_several_replaces_none_of_them() {
+    let d = Scratch::new("batch");
+    let q = d.s("q.table");
+    let svg = d.path("svg");
+    let mut args = TRAIN_TOPO.to_vec();
+    args.extend(["--episodes", "20", "--out", &q, "--svg"]);
+    args.push(svg.to_str().expect("utf-8"));
+    let o = run(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let q_before = std::fs::read(&q).expect("q written");
+    let steps_before = std::fs::read(svg.join("steps.svg")).expect("steps.svg written");
+    std::fs::remove_file(svg.join("visits.svg")).expect("visits.svg written");
+    std::fs::create_dir(svg.join("visits.svg")).expect("mkdir");
+
+    let mut seeded = args.clone();
+    seeded.extend(["--seed", "2"]);
+    let o = run(&seeded);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    assert!(stderr(&o).contains("visits.svg"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read(&q).expect("q"),
+        q_before,
+        "the Q table changed"
+    );
+    assert_eq!(
+        std::fs::read(svg.join("steps.svg")).expect("steps.svg"),
+        steps_before,
+        "steps.svg changed"
+    );
+    assert_eq!(listing(&d.0), ["q.table", "svg"]);
+    assert!(!listing(&svg).iter().any(|n| n.ends_with(".tmp")));
+}
+
+/// SIGINT, SIGTERM and SIGHUP end a run with 128 + the signal, leaving the previous
+/// output as it was and no temporary beside it.
+#[test]
+fn a_signalled_run_leaves_the_previous_output_and_no_temporary() {
+    let d = Scratch::new("signal");
+    let q = d.s("q.table");
+    std::fs::write(&q, b"the previous table").expect("write");
+    for (signal, name) in [(2, "INT"), (15, "TERM"), (1, "HUP")] {
+        let args = [
+            "train",
+            "--maze",
+            "mazes/city.json",
+            "--goal",
+            "gym",
+            "--low-level",
+            "topo",
+            "--episodes",
+            "100000",
+            "--out",
+            &q,
+        ];
+        let mut child = hrlnav()
+            .args(args)
+            .stdout(Stdio::null())
+            .stderr(Stdio::piped())
+            .spawn()
+            .expect("hrlnav runs");
+        // Long enough to be past start-up and into the training.
+        std::thread::sleep(Duration::from_millis(500));
+        let sent = Command::new("kill")
+            .args([format!("-{name}"), child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(sent.success());
+        let status = child.wait().expect("wait");
+        let mut err = String::new();
+        if let Some(mut e) = child.stderr.take() {
+            let _ = e.read_to_string(&mut err);
+        }
+        assert_eq!(status.code(), Some(128 + signal), "SIG{name}: {err}");
+        assert_eq!(std::fs::read(&q).expect("q"), b"the previous table");
+        assert_eq!(listing(&d.0), ["q.table"], "SIG{name}");
+    }
+}

@@ -16,15 +16,149 @@ fn a_write_replaces_the_file_and_leaves_no_temporary() {
     assert_eq!(temporaries_in(d.path()), Vec::<PathBuf>::new());
 }
 
-#[cfg(unix)]
+/// The process's umask, from `/proc/self/status` (reading it with umask(2) would set it
+/// for every thread of the test binary meanwhile).
+#[cfg(target_os = "linux")]
+fn umask() -> u32 {
+    let status = std::fs::read_to_string("/proc/self/status").expect("/proc/self/status");
+    let line = status
+        .lines()
+        .find_map(|l| l.strip_prefix("Umask:"))
+        .expect("an Umask line");
+    u32::from_str_radix(line.trim(), 8).expect("octal")
+}
+
+#[cfg(target_os = "linux")]
 #[test]
-fn written_files_are_private() {
+fn new_files_get_the_usual_mode_and_replaced_files_keep_theirs() {
     use std::os::unix::fs::PermissionsExt;
+    let mode = |p: &Path| std::fs::metadata(p).expect("meta").permissions().mode() & 0o7777;
     let d = dir();
     let p = d.path().join("q.table");
     write(&p, b"x").expect("write");
-    let mode = std::fs::metadata(&p).expect("meta").permissions().mode();
-    assert_eq!(mode & 0o077, 0, "mode {mode:o}");
+    assert_eq!(mode(&p), 0o666 & !umask(), "a new file");
+    for kept in [0o600, 0o644, 0o640] {
+        std::fs::set_permissions(&p, std::fs::Permissions::from_mode(kept)).expect("chmod");
+        write(&p, b"y").expect("write");
+        assert_eq!(mode(&p), kept, "a replaced file");
+    }
+}
+
+#[test]
+fn a_batch_with_one_failing_output_replaces_none_of_its_targets() {
+    let d = dir();
+    let (a, b) = (d.path().join("q.table"), d.path().join("plot.svg"));
+    write(&a, b"old table").expect("write");
+    write(&b, b"old plot").expect("write");
+    let mut batch = Batch::new();
+    batch.add(&a, b"new table").expect("staged");
+    batch.add(&b, b"new plot").expect("staged");
+    // Written and synced, not yet visible.
+    assert_eq!(std::fs::read(&a).expect("read"), b"old table");
+    assert_eq!(temporaries_in(d.path()).len(), 2);
+    let err = batch
+        .add(&d.path().join("missing/memory.json"), b"x")
+        .expect_err("a missing directory");
+    assert!(err.to_string().contains("does not exist"), "{err}");
+    drop(batch);
+    assert_eq!(std::fs::read(&a).expect("read"), b"old table");
+    assert_eq!(std::fs::read(&b).expect("read"), b"old plot");
+    assert_eq!(temporaries_in(d.path()), Vec::<PathBuf>::new());
+}
+
+#[test]
+fn a_batch_whose_target_became_a_directory_renames_nothing() {
+    let d = dir();
+    let (a, b) = (d.path().join("a.json"), d.path().join("b.json"));
+    write(&a, b"old").expect("write");
+    let mut batch = Batch::new();
+    batch.add(&a, b"new").expect("staged");
+    batch.add(&b, b"new").expect("staged");
+    std::fs::create_dir(&b).expect("mkdir");
+    let err = batch.commit().expect_err("refused");
+    assert!(err.to_string().contains("a directory"), "{err}");
+    assert_eq!(std::fs::read(&a).expect("read"), b"old");
+    assert_eq!(temporaries_in(d.path()), Vec::<PathBuf>::new());
+}
+
+#[test]
+fn a_committed_batch_replaces_every_target() {
+    let d = dir();
+    let paths: Vec<PathBuf> = (0..3).map(|i| d.path().join(format!("out{i}"))).collect();
+    let mut batch = Batch::new();
+    for (i, p) in paths.iter().enumerate() {
+        batch
+            .add(p, format!("content {i}").as_bytes())
+            .expect("staged");
+    }
+    assert_eq!(batch.len(), 3);
+    batch.commit().expect("commit");
+    for (i, p) in paths.iter().enumerate() {
+        assert_eq!(
+            std::fs::read_to_string(p).expect("read"),
+            format!("content {i}")
+        );
+    }
+    assert_eq!(temporaries_in(d.path()), Vec::<PathBuf>::new());
+}
+
+/// The child half of [`a_signal_removes_the_temporaries_in_flight`]: stages a batch
+/// over an existing file, says so on stdout, and waits to be signalled.
+#[cfg(unix)]
+#[test]
+fn signal_child() {
+    let Ok(dir) = std::env::var("FILES_SIGNAL_CHILD_DIR") else {
+        return;
+    };
+    remove_temporaries_on_signals().expect("handler");
+    let dir = PathBuf::from(dir);
+    let mut batch = Batch::new();
+    batch.add(&dir.join("q.table"), b"new").expect("staged");
+    batch.add(&dir.join("plot.svg"), b"new").expect("staged");
+    println!("staged");
+    std::thread::sleep(std::time::Duration::from_secs(60));
+    batch.commit().expect("commit");
+}
+
+#[cfg(unix)]
+#[test]
+fn a_signal_removes_the_temporaries_in_flight() {
+    use std::io::BufRead;
+    for signal in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+        let d = dir();
+        write(&d.path().join("q.table"), b"old").expect("write");
+        let mut child = std::process::Command::new(std::env::current_exe().expect("exe"))
+            .args([
+                "--exact",
+                "tests::signal_child",
+                "--nocapture",
+                "--test-threads=1",
+            ])
+            .env("FILES_SIGNAL_CHILD_DIR", d.path())
+            .stdout(std::process::Stdio::piped())
+            .spawn()
+            .expect("child");
+        let mut out = std::io::BufReader::new(child.stdout.take().expect("stdout"));
+        let mut line = String::new();
+        while !line.contains("staged") {
+            line.clear();
+            assert!(out.read_line(&mut line).expect("read") > 0, "child ended");
+        }
+        assert_eq!(temporaries_in(d.path()).len(), 2, "the batch is in flight");
+        let sent = std::process::Command::new("kill")
+            .args([format!("-{signal}"), child.id().to_string()])
+            .status()
+            .expect("kill runs");
+        assert!(sent.success());
+        let status = child.wait().expect("wait");
+        assert_eq!(status.code(), Some(128 + signal), "signal {signal}");
+        assert_eq!(temporaries_in(d.path()), Vec::<PathBuf>::new());
+        assert_eq!(
+            std::fs::read(d.path().join("q.table")).expect("read"),
+            b"old"
+        );
+        assert!(!d.path().join("plot.svg").exists());
+    }
 }
 
 #[test]

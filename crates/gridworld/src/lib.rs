@@ -12,17 +12,20 @@
 //! animate it; it records the steps and reward sum of every episode (Fig. 2.3) and the
 //! visits of every cell (Fig. 2.4). [`evaluate`] compares the greedy policy (Fig. 2.5)
 //! with breadth-first shortest paths; [`difficulty`] measures a grid (how far and how
-//! tortuous the way to the goal is, how many alternative routes there are).
+//! tortuous the way to the goal is, how many alternative routes there are); [`report`]
+//! holds the reports `hrlnav gridworld --json` prints.
 
 mod difficulty;
 mod eval;
 mod experiment;
 mod grid;
+pub mod report;
 
 pub use difficulty::{Difficulty, difficulty};
 pub use eval::{Evaluation, bfs_distances, evaluate, greedy_path};
 pub use experiment::{
-    Config, ConfigError, EpisodeEnd, Experiment, GoalUpdate, Rewards, StartRotation, StepEvent,
+    Config, ConfigError, EpisodeEnd, Experiment, GoalUpdate, MAX_EPISODES, MAX_STEPS_PER_EPISODE,
+    Rewards, StartRotation, StepEvent,
 };
 pub use grid::{ACTIONS, Action, Cell, Grid, GridError, Move, builtin, builtin_names};
 

@@ -14,7 +14,8 @@ fn main() {
         sim::SimConfig::default(),
         skills::DriverConfig::default(),
         1,
-    );
+    )
+    .expect("the default configuration passes its check");
     let (mut ok, mut bad) = (0, 0);
     for s in 0..world.len() {
         for a in 0..2 {

@@ -263,6 +263,28 @@ pub struct DynamicConfig {
     pub max_reopen_episodes: usize,
 }
 
+impl DynamicConfig {
+    /// Checks every field's range before the experiment: 1 ..= [`crate::MAX_EPISODES`]
+    /// episodes for each phase (each episode is a full training episode). The error
+    /// names the field, its range and the value. [`run_dynamic`] calls it.
+    pub fn check(&self) -> Result<(), bounds::RangeError> {
+        let max = crate::MAX_EPISODES as u64;
+        bounds::count(
+            "dynamic.max_blocked_episodes",
+            self.max_blocked_episodes as u64,
+            1,
+            max,
+        )?;
+        bounds::count(
+            "dynamic.max_reopen_episodes",
+            self.max_reopen_episodes as u64,
+            1,
+            max,
+        )?;
+        Ok(())
+    }
+}
+
 impl Default for DynamicConfig {
     fn default() -> DynamicConfig {
         DynamicConfig {
@@ -350,6 +372,7 @@ pub fn run_dynamic(
     block: &[Cell],
     cfg: &DynamicConfig,
 ) -> Result<DynamicReport, HierError> {
+    cfg.check()?;
     let before = trainer.greedy(ll, start);
     let block_on_route = route_crosses(trainer.world(), &before.states, block);
     let epsilon = trainer.config().epsilon;

@@ -9,10 +9,10 @@
 //! chosen or bootstrapped on. The reward is the high level's Eq. 4.1 ([`HlConfig::reward`],
 //! the same preset), the exploration its ε-greedy, the starts the maze's start poses.
 //!
-//! Each decision is timed by the corridor-time model at cell scale ([`TopoConfig`]): a
+//! Each decision is timed by the corridor-time model at cell scale ([`CorridorTimeConfig`]): a
 //! cell driven takes `cell size / speed`, a turn adds the corner time (at a junction,
 //! the junction-turn time instead), an invert the 180° time. A route therefore costs
-//! the flat learner exactly what it costs [`crate::TopologicalLowLevel`], so both are
+//! the flat learner exactly what it costs [`crate::CorridorTimeModel`], so both are
 //! judged on one clock. It does not drive the simulated E-puck: the learned skills run
 //! from landmark to landmark, and stopping them at every cell centre is another low
 //! level, not built here.
@@ -25,7 +25,7 @@ use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 
 use crate::HierError;
-use crate::topo::TopoConfig;
+use crate::topo::CorridorTimeConfig;
 use crate::train::HlConfig;
 
 /// Drive on to the next cell.
@@ -63,7 +63,11 @@ fn heading_index(h: Heading) -> usize {
 
 impl FlatWorld {
     /// The flat world of `maze` towards goal `goal`, timed by `timing`.
-    pub fn new(maze: &Maze, goal: usize, timing: TopoConfig) -> Result<FlatWorld, HierError> {
+    pub fn new(
+        maze: &Maze,
+        goal: usize,
+        timing: CorridorTimeConfig,
+    ) -> Result<FlatWorld, HierError> {
         let Some(g) = maze.goals.get(goal) else {
             return Err(HierError::NoGoal {
                 index: goal,
@@ -363,7 +367,7 @@ impl FlatLearner {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{LowLevel, Oracle, TopologicalLowLevel, World};
+    use crate::{CorridorTimeModel, LowLevel, Oracle, World};
 
     fn maze(name: &str) -> Maze {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -382,9 +386,9 @@ mod tests {
         // flat world allows it is never used by the oracle's routes on maze 1).
         for file in ["maze1.json", "maze2.json"] {
             let m = maze(file);
-            let fw = FlatWorld::new(&m, 0, TopoConfig::default()).expect("flat world");
+            let fw = FlatWorld::new(&m, 0, CorridorTimeConfig::default()).expect("flat world");
             let w = World::new(&m);
-            let mut ll = TopologicalLowLevel::new(&m, TopoConfig::default());
+            let mut ll = CorridorTimeModel::new(&m, CorridorTimeConfig::default());
             let oracle = Oracle::judge(&w, &mut ll as &mut dyn LowLevel);
             for (&hs, &fs) in w.start_states().iter().zip(fw.starts()) {
                 let o = oracle.time(&w, hs, 0).expect("oracle route");
@@ -393,7 +397,7 @@ mod tests {
                 // only at starts and goals: never slower, and on these mazes within a turn.
                 assert!(f <= o + 1e-3, "{file}: flat {f} > oracle {o}");
                 assert!(
-                    f >= o - 2.0 * TopoConfig::default().uturn_s - 1e-3,
+                    f >= o - 2.0 * CorridorTimeConfig::default().uturn_s - 1e-3,
                     "{file}: flat {f} ≪ oracle {o}"
                 );
             }
@@ -403,7 +407,7 @@ mod tests {
     #[test]
     fn flat_learner_learns_maze1_and_repeats_per_seed() {
         let m = maze("maze1.json");
-        let fw = FlatWorld::new(&m, 0, TopoConfig::default()).expect("flat world");
+        let fw = FlatWorld::new(&m, 0, CorridorTimeConfig::default()).expect("flat world");
         let run = |seed| {
             let mut l = FlatLearner::new(fw.clone(), HlConfig::default(), seed);
             let eps: Vec<FlatEpisode> = (0..3000).map(|_| l.run_episode()).collect();
@@ -424,7 +428,7 @@ mod tests {
     #[test]
     fn moves_respect_the_walls() {
         let m = maze("maze1.json");
-        let fw = FlatWorld::new(&m, 0, TopoConfig::default()).expect("flat world");
+        let fw = FlatWorld::new(&m, 0, CorridorTimeConfig::default()).expect("flat world");
         for s in 0..fw.len() {
             let (c, h) = fw.pose(s);
             assert_eq!(fw.state_of(c, h), Some(s));

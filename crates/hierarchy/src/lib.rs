@@ -6,8 +6,8 @@
 //!   two actions each (a door's exits, or forward / invert direction in a corridor).
 //! * [`LowLevel`] — what the layer below must do: reset, take an exit to the next
 //!   landmark, invert, place obstacles. [`SimLowLevel`] drives the simulated E-puck
-//!   with the learned skills; [`TopologicalLowLevel`] is a fast stand-in over the
-//!   topology (a test double and quick model).
+//!   with the learned skills; [`CorridorTimeModel`] is the corridor-time model
+//!   over the topology (fast, no physics: for tests and quick runs).
 //! * [`Trainer`] — Q-learning episodes (§4.2, Eq. 4.1), one decision at a time, with
 //!   visits, steps, reward sums, Alg. 6's path memory and the experience graph.
 //! * [`Oracle`] — shortest-time routes over the true topology with driven edge times.
@@ -15,6 +15,8 @@
 //! * [`Preset`] — chapter 4 as written or this project's defaults (the four settings
 //!   that differ, each switchable on its own).
 //! * [`paths`] — Alg. 6–8; [`Tour`] — multi-goal tours; [`dynamic`] — §4.4.
+//! * [`session`] — the rules every front end follows (low level and seeds, a tour's
+//!   training goal and starts, names and route checks), so the CLI and the page agree.
 //!
 //! Result structs ([`EpisodeStats`], [`GreedyRun`], [`LegResult`], [`TourReport`],
 //! [`DynamicReport`] …) are plain data deriving `serde::Serialize` so the CLI and the
@@ -29,6 +31,7 @@ pub mod oracle;
 pub mod paths;
 pub mod preset;
 pub mod report;
+pub mod session;
 mod sim_ll;
 mod topo;
 pub mod tour;
@@ -37,12 +40,12 @@ pub mod world;
 
 pub use dynamic::{BlockedMemory, DynamicConfig, DynamicReport, run_dynamic};
 pub use graph::ExperienceGraph;
-pub use lowlevel::{Arrival, Landmark, LowLevel};
+pub use lowlevel::{Arrival, Landmark, LowLevel, TrailPoint};
 pub use oracle::{ORACLE_CAP_S, Oracle};
 pub use preset::{Preset, Task};
 pub use sim_ll::SimLowLevel;
-pub use topo::{TopoConfig, TopologicalLowLevel};
-pub use tour::{LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};
+pub use topo::{CorridorTimeConfig, CorridorTimeModel};
+pub use tour::{Decision, LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};
 pub use train::{EpisodeStats, GreedyRun, HlConfig, MAX_EPISODES, StepInfo, Trainer, greedy_run};
 pub use world::{HlAction, HlState, LOST_SLOWEST_M_PER_S, StateKind, Transition, World};
 
@@ -85,6 +88,38 @@ pub enum HierError {
         /// The names there are.
         known: String,
     },
+    /// No goal named where the maze has several.
+    #[error("maze {maze:?} has {goals} goals; pick one ({known})")]
+    PickGoal {
+        /// The maze.
+        maze: String,
+        /// How many goals it has.
+        goals: usize,
+        /// Their names.
+        known: String,
+    },
+    /// A route of fewer than two goals.
+    #[error("a route needs at least two goals")]
+    ShortRoute,
+    /// A route that goes from a goal to itself: that leg has nothing to drive.
+    #[error("a route cannot go from {goal} to {goal}: name another goal in between")]
+    RepeatedGoal {
+        /// The goal named twice in a row.
+        goal: String,
+    },
+    /// A name (of a planner, a low level) that names nothing.
+    #[error("unknown {what} {name:?} ({known})")]
+    UnknownName {
+        /// What was named.
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The names there are.
+        known: String,
+    },
+    /// The simulated robot asked for without its low-level tables.
+    #[error("the low-level tables are not loaded: the simulated robot cannot drive")]
+    NoTables,
     /// No start to train from.
     #[error("maze {maze:?} has no start pose to train from (besides the goal itself)")]
     NoStarts {

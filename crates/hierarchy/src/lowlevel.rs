@@ -27,6 +27,35 @@ pub struct Arrival {
     pub time_s: f32,
 }
 
+/// One point of the robot's recorded path: where it was and when.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize)]
+pub struct TrailPoint {
+    /// East, m; NaN with `y` at a supervisor jump (the line breaks there).
+    pub x: f32,
+    /// North, m.
+    pub y: f32,
+    /// Simulated seconds since the trail was last taken ([`LowLevel::take_trail`]) or
+    /// switched on: the low level's own clock, so that playback runs at the times the
+    /// high level was charged.
+    pub t_s: f32,
+}
+
+impl TrailPoint {
+    /// The break at a supervisor jump, at time `t_s`.
+    pub fn jump(t_s: f32) -> TrailPoint {
+        TrailPoint {
+            x: f32::NAN,
+            y: f32::NAN,
+            t_s,
+        }
+    }
+
+    /// Whether this point is a break ([`TrailPoint::jump`]).
+    pub fn is_jump(&self) -> bool {
+        self.x.is_nan()
+    }
+}
+
 /// What the high level needs from the layer below (§4.1).
 pub trait LowLevel {
     /// Puts the robot in a corridor cell with a heading (the supervisor reset of a new
@@ -51,11 +80,18 @@ pub trait LowLevel {
     fn oracle_repeats(&self) -> usize {
         1
     }
-    /// Starts (or stops) recording the robot's path for drawing, if the low level can.
-    fn record_trail(&mut self, _on: bool) {}
-    /// The positions (x, y in m) recorded since the last call; a NaN pair separates
-    /// resets. `None` if this low level records nothing (draw the topology instead).
-    fn take_trail(&mut self) -> Option<Vec<(f32, f32)>> {
+    /// An independent copy for drives run in parallel: the same maze, obstacles, skills
+    /// and configuration, placed where this one is, with its random draws from stream
+    /// `stream` of this low level's seed (so a stream gives one run whatever the thread
+    /// count). `None` when this low level cannot be copied; the oracle then drives its
+    /// repeats one after another on this one.
+    fn fork(&self, _stream: u64) -> Option<Box<dyn LowLevel + Send>> {
         None
     }
+    /// Starts (or stops) recording the robot's path, each point with its time.
+    fn record_trail(&mut self, on: bool);
+    /// The points recorded since the last call (or since recording started), and the
+    /// clock of the next ones restarts at 0; empty when not recording. A supervisor
+    /// reset adds a [`TrailPoint::jump`] and the new position.
+    fn take_trail(&mut self) -> Vec<TrailPoint>;
 }

@@ -1,9 +1,11 @@
-//! The oracle (issue 4): the shortest-time route between any two places over the *true*
+//! The oracle: the shortest-time route between any two places over the *true*
 //! topology, each edge's time measured once by driving it with the low level (a
 //! supervisor reset at the edge's start pose, then the action). It exists to judge the
 //! learner, never to drive it.
 
 use std::collections::BTreeSet;
+
+use rayon::prelude::*;
 
 use crate::graph::{GraphEdge, best_action, time_to};
 use crate::lowlevel::LowLevel;
@@ -22,11 +24,26 @@ pub const ORACLE_CAP_S: f32 = 600.0;
 
 impl Oracle {
     /// The oracle every report judges by: each edge driven
-    /// [`LowLevel::oracle_repeats`] times with `ll`, each drive capped at [`ORACLE_CAP_S`]
-    /// (or longer on a maze whose longest corridor needs it, as the learner's leg cap).
+    /// [`LowLevel::oracle_repeats`] times, each drive capped at [`ORACLE_CAP_S`] (or
+    /// longer on a maze whose longest corridor needs it, as the learner's leg cap).
+    /// With more than one repeat and a low level that forks ([`LowLevel::fork`]),
+    /// repeat `k` runs on fork `k` of `ll`, the repeats in parallel (rayon) and gathered
+    /// in order, so the result is one per seed whatever the thread count; otherwise
+    /// every repeat drives `ll` in turn.
     pub fn judge(world: &World, ll: &mut dyn LowLevel) -> Oracle {
-        let repeats = ll.oracle_repeats();
+        let repeats = ll.oracle_repeats().max(1);
         let cap = ORACLE_CAP_S.max(world.longest_action_m() / crate::LOST_SLOWEST_M_PER_S);
+        if repeats > 1
+            && let Some(forks) = (0..repeats as u64)
+                .map(|k| ll.fork(k))
+                .collect::<Option<Vec<_>>>()
+        {
+            let runs: Vec<Oracle> = forks
+                .into_par_iter()
+                .map(|mut f| Oracle::measure_once(world, f.as_mut(), cap))
+                .collect();
+            return Oracle::combine(world, &runs);
+        }
         Oracle::measure_repeated(world, ll, cap, repeats)
     }
 
@@ -48,6 +65,12 @@ impl Oracle {
         for _ in 0..repeats {
             runs.push(Oracle::measure_once(world, ll, cap_s));
         }
+        Oracle::combine(world, &runs)
+    }
+
+    /// One oracle from repeated measurements: per state-action the mean time of the
+    /// drives that ended at the most frequent landmark.
+    fn combine(world: &World, runs: &[Oracle]) -> Oracle {
         let mut edges: Vec<[Option<GraphEdge>; 2]> = vec![[None, None]; world.len()];
         for (s, row) in edges.iter_mut().enumerate() {
             for (a, slot) in row.iter_mut().enumerate() {

@@ -13,11 +13,15 @@
 //! trains the tour "one more time" with it (Fig. 4.7b, Alg. 8). Every other setting —
 //! α, γ, ε, the caps, §4.4's replays — is the same in both.
 
+use serde::Serialize;
+
 use crate::paths::{PathConfig, PathCriterion};
 use crate::train::HlConfig;
 
-/// Which reading of chapter 4 a run uses (see the module docs).
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+/// Which reading of chapter 4 a run uses (see the module docs); reports spell it as
+/// [`Preset::name`] does.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Preset {
     /// This project's defaults ([`HlConfig::default`], [`PathConfig::default`]).
     #[default]
@@ -111,6 +115,8 @@ mod tests {
         assert_eq!(Preset::Ours.path_config(), PathConfig::default());
         for p in [Preset::Ours, Preset::Thesis] {
             assert_eq!(Preset::from_name(p.name()), Some(p));
+            let spelled = serde_json::to_value(p).ok();
+            assert_eq!(spelled.as_ref().and_then(|v| v.as_str()), Some(p.name()));
         }
         assert_eq!(Preset::from_name("Thesis"), None);
     }

@@ -14,9 +14,15 @@ use sim::{Pose, Sim, SimConfig};
 use skills::{Driver, DriverConfig, Skills};
 
 use crate::HierError;
-use crate::lowlevel::{Arrival, Landmark, LowLevel};
+use crate::lowlevel::{Arrival, Landmark, LowLevel, TrailPoint};
+
+/// Control steps between two recorded trail points (a landmark is always recorded): a
+/// point every 0.256 s of simulated time draws the path smoothly at a quarter of the
+/// memory.
+const TRAIL_EVERY: u32 = 4;
 
 /// The simulator + skills low level (see the module docs).
+#[derive(Clone)]
 pub struct SimLowLevel {
     maze: Maze,
     skills: Skills,
@@ -24,34 +30,84 @@ pub struct SimLowLevel {
     cfg: DriverConfig,
     at_door: Option<usize>,
     collisions: u64,
-    trail: Option<Vec<(f32, f32)>>,
-    trail_every: u32,
+    trail: Recorder,
+    /// The seed the simulator was built with ([`LowLevel::fork`] derives its streams).
+    seed: u64,
+}
+
+/// The robot's recorded path, when recording.
+#[derive(Clone)]
+struct Recorder {
+    points: Option<Vec<TrailPoint>>,
+    /// The simulator's clock at which the trail's clock is 0.
+    t0: f64,
+}
+
+impl Recorder {
+    /// Seconds on the trail's clock at the simulator's time now.
+    fn clock(&self, sim: &Sim) -> f32 {
+        (sim.time_s() - self.t0) as f32
+    }
+
+    /// Records the robot's pose now.
+    fn pose(&mut self, sim: &Sim) {
+        let t_s = self.clock(sim);
+        let p = sim.pose();
+        if let Some(t) = self.points.as_mut() {
+            t.push(TrailPoint {
+                x: p.x,
+                y: p.y,
+                t_s,
+            });
+        }
+    }
+
+    /// Records the pose an action starts from when the trail holds none yet (a trail
+    /// just taken), so that each taken trail begins where the robot stands.
+    fn start(&mut self, sim: &Sim) {
+        if self.points.as_ref().is_some_and(Vec::is_empty) {
+            self.pose(sim);
+        }
+    }
+
+    /// Records a supervisor jump to `(x, y)`.
+    fn jump(&mut self, sim: &Sim, x: f32, y: f32) {
+        let t_s = self.clock(sim);
+        if let Some(t) = self.points.as_mut() {
+            t.push(TrailPoint::jump(t_s));
+            t.push(TrailPoint { x, y, t_s });
+        }
+    }
 }
 
 impl SimLowLevel {
     /// A simulator of `maze` (its own blocked cells in place) with `skills`, random draws
-    /// seeded with `seed`.
+    /// seeded with `seed`. A simulator configuration out of range is refused
+    /// ([`sim::SimConfig::check`]).
     pub fn new(
         maze: &Maze,
         skills: Skills,
         sim_cfg: SimConfig,
         driver_cfg: DriverConfig,
         seed: u64,
-    ) -> SimLowLevel {
-        let sim = Sim::new(maze, sim_cfg, seed);
+    ) -> Result<SimLowLevel, bounds::RangeError> {
+        let sim = Sim::new(maze, sim_cfg, seed)?;
         let topo_maze = maze
             .with_blocked(Vec::new())
             .unwrap_or_else(|_| maze.clone());
-        SimLowLevel {
+        Ok(SimLowLevel {
             maze: topo_maze,
             skills,
             sim,
             cfg: driver_cfg,
             at_door: None,
             collisions: 0,
-            trail: None,
-            trail_every: 4,
-        }
+            trail: Recorder {
+                points: None,
+                t0: 0.0,
+            },
+            seed,
+        })
     }
 
     /// The simulator (read-only).
@@ -88,12 +144,17 @@ impl SimLowLevel {
                 heading,
                 why: e.to_string(),
             })?;
-        if let Some(t) = self.trail.as_mut() {
-            t.push((f32::NAN, f32::NAN));
-            t.push((x, y));
-        }
+        self.trail.jump(&self.sim, x, y);
         Ok(())
     }
+}
+
+/// SplitMix64's finaliser of `stream + 1`: well-spread seed offsets for streams 0, 1, 2, …
+fn stream_offset(stream: u64) -> u64 {
+    let mut z = stream.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+    z ^ (z >> 31)
 }
 
 impl LowLevel for SimLowLevel {
@@ -128,6 +189,7 @@ impl LowLevel for SimLowLevel {
                 time_s: 0.0,
             };
         }
+        self.trail.start(&self.sim);
         driver.begin(&self.sim, exit);
         let (t0, c0) = (self.sim.time_s(), self.sim.collisions());
         let mut landmark = None;
@@ -135,11 +197,8 @@ impl LowLevel for SimLowLevel {
         while ((self.sim.time_s() - t0) as f32) < cap_s {
             let seen = driver.tick(&mut self.sim);
             k += 1;
-            if let Some(t) = self.trail.as_mut()
-                && (k.is_multiple_of(self.trail_every) || seen.is_some())
-            {
-                let p = self.sim.pose();
-                t.push((p.x, p.y));
+            if k.is_multiple_of(TRAIL_EVERY) || seen.is_some() {
+                self.trail.pose(&self.sim);
             }
             if let Some(l) = seen {
                 landmark = Some(match l {
@@ -161,11 +220,13 @@ impl LowLevel for SimLowLevel {
     }
 
     fn invert(&mut self) -> Result<f32, HierError> {
+        self.trail.start(&self.sim);
         let mut driver = Driver::with_config(&self.skills, &self.maze, self.cfg);
         let t = driver
             .invert_direction(&mut self.sim)
             .map_err(|e| HierError::LowLevel(e.to_string()))?;
         self.at_door = None;
+        self.trail.pose(&self.sim);
         Ok(t)
     }
 
@@ -184,11 +245,27 @@ impl LowLevel for SimLowLevel {
         5
     }
 
-    fn record_trail(&mut self, on: bool) {
-        self.trail = on.then(Vec::new);
+    /// A clone (the physical maze with its obstacles, the skills, the pose) whose
+    /// simulator draws from `seed ^ splitmix(stream)`; no trail is recorded.
+    fn fork(&self, stream: u64) -> Option<Box<dyn LowLevel + Send>> {
+        let mut copy = self.clone();
+        copy.seed = self.seed ^ stream_offset(stream);
+        copy.sim.reseed(copy.seed);
+        copy.trail.points = None;
+        Some(Box::new(copy))
     }
 
-    fn take_trail(&mut self) -> Option<Vec<(f32, f32)>> {
-        self.trail.as_mut().map(std::mem::take)
+    fn record_trail(&mut self, on: bool) {
+        self.trail.points = on.then(Vec::new);
+        self.trail.t0 = self.sim.time_s();
+    }
+
+    fn take_trail(&mut self) -> Vec<TrailPoint> {
+        self.trail.t0 = self.sim.time_s();
+        self.trail
+            .points
+            .as_mut()
+            .map(std::mem::take)
+            .unwrap_or_default()
     }
 }

@@ -1,4 +1,4 @@
-//! Tests of the high level over the topological stand-in: state space, stand-in model,
+//! Tests of the high level over the corridor-time model: state space, the model itself,
 //! blocked detection, learning against the oracle, multi-goal paths and tours, the
 //! dynamic experiment and the memory and knowledge files.
 
@@ -7,8 +7,8 @@ use maze::{Cell, Exit, Heading, Maze, Start};
 use crate::dynamic::{BlockedMemory, DynamicConfig, run_dynamic};
 use crate::paths::{PathConfig, PathMemory, reverse_path};
 use crate::{
-    HlAction, HlConfig, LowLevel, Oracle, Planner, TopoConfig, TopologicalLowLevel, Tour,
-    TourConfig, Trainer, World, greedy_run,
+    CorridorTimeConfig, CorridorTimeModel, HlAction, HlConfig, LowLevel, Oracle, Planner, Tour,
+    TourConfig, TourEvent, Trainer, World, greedy_run,
 };
 
 fn maze_file(name: &str) -> Maze {
@@ -21,8 +21,8 @@ fn maze_file(name: &str) -> Maze {
     }
 }
 
-fn topo(m: &Maze) -> TopologicalLowLevel {
-    TopologicalLowLevel::new(m, TopoConfig::default())
+fn topo(m: &Maze) -> CorridorTimeModel {
+    CorridorTimeModel::new(m, CorridorTimeConfig::default())
 }
 
 fn trained(m: &Maze, goal: usize, starts: Vec<usize>, episodes: usize, seed: u64) -> Trainer {
@@ -85,7 +85,7 @@ fn reverse_is_an_involution_and_mirrors_the_thesis_example() {
 }
 
 #[test]
-fn stand_in_drives_the_true_topology() {
+fn the_corridor_time_model_drives_the_true_topology() {
     for file in ["maze1.json", "maze2.json", "city.json"] {
         let m = maze_file(file);
         let w = World::new(&m);
@@ -108,7 +108,7 @@ fn stand_in_drives_the_true_topology() {
                     w.label(s),
                     w.actions(s)[a].name()
                 );
-                let min = t.length_m / TopoConfig::default().speed_mps;
+                let min = t.length_m / CorridorTimeConfig::default().speed_mps;
                 assert!(
                     dt >= min - 1e-3 && dt > 0.0,
                     "{file} {}: {dt} s for {} m",
@@ -123,6 +123,54 @@ fn stand_in_drives_the_true_topology() {
             }
         }
     }
+}
+
+/// The model's trail of one action: from the state's cell at 0 s to the arrival state's
+/// cell at the seconds the action was charged, never back in time.
+#[test]
+fn the_corridor_time_model_records_its_timed_trail() {
+    let m = maze_file("city.json");
+    let w = World::new(&m);
+    let mut ll = topo(&m);
+    ll.record_trail(true);
+    let mut n_checked = 0;
+    for s in 0..w.len() {
+        for a in 0..2 {
+            let Some(t) = w.truth(s, a) else { continue };
+            w.place(&mut ll, s).expect("reset");
+            let placed = ll.take_trail();
+            assert!(
+                placed.first().is_some_and(|p| p.is_jump()),
+                "a reset is a jump"
+            );
+            let (next, dt) = w.execute(&mut ll, s, a, 1e4);
+            assert_eq!(next, Some(t.next));
+            let trail = ll.take_trail();
+            let what = format!("{} {}", w.label(s), w.actions(s)[a].name());
+            let (first, last) = match (trail.first(), trail.last()) {
+                (Some(f), Some(l)) if trail.len() >= 2 => (*f, *l),
+                _ => panic!("{what}: trail {trail:?}"),
+            };
+            assert_eq!((first.x, first.y), m.cell_center(w.state(s).cell), "{what}");
+            assert_eq!(first.t_s, 0.0, "{what}");
+            assert_eq!(
+                (last.x, last.y),
+                m.cell_center(w.state(t.next).cell),
+                "{what}"
+            );
+            assert!(
+                (last.t_s - dt).abs() < 1e-3,
+                "{what}: ends at {} s, charged {dt} s",
+                last.t_s
+            );
+            assert!(
+                trail.windows(2).all(|p| p[1].t_s >= p[0].t_s),
+                "{what}: {trail:?}"
+            );
+            n_checked += 1;
+        }
+    }
+    assert!(n_checked > 50, "only {n_checked} actions checked");
 }
 
 #[test]
@@ -320,7 +368,7 @@ fn a_looping_greedy_policy_is_reported() {
     let w = World::new(&m);
     let mut ll = topo(&m);
     // Every state prefers an action that does not lead to the goal: the deterministic
-    // stand-in can only go round in circles.
+    // corridor-time model can only go round in circles.
     let mut q = tabular::Table::new(w.len(), 2);
     for s in 0..w.len() {
         let avoid = (0..2).find(|&a| w.truth(s, a).is_some_and(|t| w.goal_of(t.next).is_none()));
@@ -372,7 +420,7 @@ fn an_invert_is_followed_by_forward() {
         run.path
     );
     assert!(flips >= 1);
-    // Random exploration (off-policy Q-learning still converges on the deterministic stand-in).
+    // Random exploration (off-policy Q-learning still converges on the deterministic corridor-time model).
     let cfg = HlConfig {
         gamma: 1.0,
         epsilon: 1.0,
@@ -503,6 +551,47 @@ fn a_tour_adapts_to_a_block() {
         assert!(
             r.legs.iter().map(|l| l.blocked_detections).sum::<usize>() >= 1,
             "{planner:?}: block never detected"
+        );
+    }
+}
+
+/// A blocked return is an event of the tour, and the tour's blocked-door memory holds
+/// the door it came back from.
+#[test]
+fn a_tour_reports_a_block_and_remembers_it() {
+    let t = city_trainer(1);
+    let m = t.world().maze().clone();
+    let route = ["home", "library"]
+        .map(|n| m.goal_index(n).expect("goal"))
+        .to_vec();
+    let mut ll = topo(&m);
+    ll.set_blocked(&[Cell::new(1, 4)]);
+    let mut tour = Tour::new(&t, route, TourConfig::default(), None).expect("tour");
+    assert!(tour.blocked_memory().entries().is_empty());
+    let mut events = Vec::new();
+    loop {
+        let e = tour.step(&mut ll).expect("step");
+        if let TourEvent::Blocked { state, action } = e {
+            let d = tour.last_decision().expect("a decision was taken");
+            assert!(d.blocked && d.from == state && d.action == action);
+            events.push((state, action));
+        }
+        if e == TourEvent::Finished {
+            break;
+        }
+    }
+    let detections: usize = tour.legs().iter().map(|l| l.blocked_detections).sum();
+    assert!(!events.is_empty(), "the block was never reported");
+    assert!(
+        events.len() <= detections,
+        "{events:?} vs {detections} detections"
+    );
+    for &(s, a) in &events {
+        assert!(
+            tour.blocked_memory().contains(s, a),
+            "{} {} not remembered",
+            t.world().label(s),
+            t.world().actions(s)[a].name()
         );
     }
 }
@@ -949,5 +1038,83 @@ mod props {
                 prop_assert!(t3.load_knowledge(again).is_ok());
             }
         }
+    }
+}
+
+#[test]
+fn tour_and_dynamic_configs_out_of_range_are_refused_before_any_work() {
+    let m = maze_file("city.json");
+    let t = trained(&m, 0, World::new(&m).start_states().to_vec(), 1, 1);
+    let route = vec![0, 1];
+    let d = TourConfig::default();
+    for (cfg, expect) in [
+        (
+            TourConfig {
+                leg_cap_s: f32::NAN,
+                ..d
+            },
+            "tour.leg_cap_s must be in (0, 86400], got NaN",
+        ),
+        (
+            TourConfig {
+                leg_cap_s: 0.0,
+                ..d
+            },
+            "tour.leg_cap_s must be in (0, 86400], got 0",
+        ),
+        (
+            TourConfig {
+                max_decisions: 0,
+                ..d
+            },
+            "tour.max_decisions must be in 1 ..= 100000, got 0",
+        ),
+        (
+            TourConfig {
+                max_decisions: 100_001,
+                ..d
+            },
+            "tour.max_decisions must be in 1 ..= 100000, got 100001",
+        ),
+    ] {
+        assert_eq!(cfg.check().expect_err("refused").to_string(), expect);
+        match Tour::new(&t, route.clone(), cfg, None) {
+            Err(e) => assert_eq!(e.to_string(), expect),
+            Ok(_) => panic!("Tour::new accepted {cfg:?}"),
+        }
+    }
+    d.check().expect("the default passes");
+
+    let d = DynamicConfig::default();
+    d.check().expect("the default passes");
+    let too_many = crate::MAX_EPISODES + 1;
+    for (cfg, field) in [
+        (
+            DynamicConfig {
+                max_blocked_episodes: 0,
+                ..d
+            },
+            "dynamic.max_blocked_episodes",
+        ),
+        (
+            DynamicConfig {
+                max_reopen_episodes: too_many,
+                ..d
+            },
+            "dynamic.max_reopen_episodes",
+        ),
+    ] {
+        let err = cfg.check().expect_err("refused").to_string();
+        assert!(err.starts_with(field), "{err}");
+        let mut t = trained(&m, 0, World::new(&m).start_states().to_vec(), 1, 1);
+        let mut ll = topo(&m);
+        let start = t.starts()[0];
+        let visits: f32 = t.knowledge_table().values().iter().sum();
+        let err = run_dynamic(&mut t, &mut ll, start, &[], &cfg)
+            .expect_err("refused")
+            .to_string();
+        assert!(err.contains(field), "{err}");
+        let after: f32 = t.knowledge_table().values().iter().sum();
+        assert_eq!(visits, after, "no episode ran");
     }
 }

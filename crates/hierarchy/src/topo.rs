@@ -1,5 +1,5 @@
-//! [`TopologicalLowLevel`]: a fast *model* of the low level — a test double, not the
-//! robot. It moves over the maze topology's corridors (`maze::Topology::follow`,
+//! [`CorridorTimeModel`], the *corridor-time model*: a fast model of the low level, not
+//! the robot. It moves over the maze topology's corridors (`maze::Topology::follow`,
 //! `follow_from`) with time = length / nominal speed + fixed penalties per corner,
 //! per turn at a junction and per 180° turn, and honours blocked cells: a blocked
 //! corridor sends the robot back (it turns around in front of the block and drives back
@@ -7,18 +7,20 @@
 //!
 //! It exists so that the high level can be built, tested and tuned in milliseconds; the
 //! real low level is [`crate::SimLowLevel`] (simulator + learned skills). Reports say
-//! which one produced a number.
+//! which one produced a number. Its trail is the cell centres it walks, each at the
+//! model's time (corner and turn penalties included), so a drawing replays what the
+//! high level was charged.
 
 use maze::{Cell, Exit, Heading, Maze, Place};
 
 use crate::HierError;
-use crate::lowlevel::{Arrival, Landmark, LowLevel};
+use crate::lowlevel::{Arrival, Landmark, LowLevel, TrailPoint};
 use crate::world::heading_between;
 
-/// Timing of the stand-in model.
+/// Timing of the corridor-time model.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct TopoConfig {
-    /// Nominal corridor speed, m/s (the E-puck's top speed is 6.14 rad/s × 2.05 cm ≈ 0.126 m/s, DESIGN §4).
+pub struct CorridorTimeConfig {
+    /// Nominal corridor speed, m/s (below the E-puck's top speed, 6.14 rad/s × 2.05 cm ≈ 0.126 m/s).
     pub speed_mps: f32,
     /// Extra seconds per 90° corner.
     pub corner_s: f32,
@@ -28,9 +30,9 @@ pub struct TopoConfig {
     pub uturn_s: f32,
 }
 
-impl Default for TopoConfig {
-    fn default() -> TopoConfig {
-        TopoConfig {
+impl Default for CorridorTimeConfig {
+    fn default() -> CorridorTimeConfig {
+        CorridorTimeConfig {
             speed_mps: 0.1,
             corner_s: 1.0,
             junction_turn_s: 1.0,
@@ -45,30 +47,107 @@ enum Pos {
     Corridor(Cell, Heading),
 }
 
-/// The stand-in low level over the maze topology (see the module docs).
+/// The corridor-time model over the maze topology (see the module docs).
 #[derive(Clone, Debug)]
-pub struct TopologicalLowLevel {
+pub struct CorridorTimeModel {
     maze: Maze,
-    cfg: TopoConfig,
+    cfg: CorridorTimeConfig,
     pos: Pos,
     blocked: Vec<Cell>,
+    rec: Recorder,
 }
 
-impl TopologicalLowLevel {
-    /// A stand-in over `maze`, with the maze's own blocked cells in place.
-    pub fn new(maze: &Maze, cfg: TopoConfig) -> TopologicalLowLevel {
+/// The cells driven, each at the model's time, when recording.
+#[derive(Clone, Debug, Default)]
+struct Recorder {
+    trail: Option<Vec<TrailPoint>>,
+    /// Seconds on the trail's clock at the start of the current action.
+    clock_s: f32,
+}
+
+impl Recorder {
+    /// Records the centre of `cell` at `t_s` seconds into the current action.
+    fn mark(&mut self, maze: &Maze, cell: Cell, t_s: f32) {
+        let (x, y) = maze.cell_center(cell);
+        let t_s = self.clock_s + t_s;
+        if let Some(t) = self.trail.as_mut() {
+            if t.last()
+                .is_some_and(|p| p.x == x && p.y == y && p.t_s == t_s)
+            {
+                return;
+            }
+            t.push(TrailPoint { x, y, t_s });
+        }
+    }
+}
+
+impl CorridorTimeModel {
+    /// The model over `maze`, with the maze's own blocked cells in place.
+    pub fn new(maze: &Maze, cfg: CorridorTimeConfig) -> CorridorTimeModel {
         let start = maze
             .starts
             .first()
             .map_or(Pos::Corridor(Cell::new(0, 0), Heading::E), |s| {
                 Pos::Corridor(s.cell, s.heading)
             });
-        TopologicalLowLevel {
+        CorridorTimeModel {
             maze: maze.clone(),
             cfg,
             pos: start,
             blocked: maze.blocked.clone(),
+            rec: Recorder::default(),
         }
+    }
+
+    /// The cell the robot stands in.
+    fn here(&self) -> Cell {
+        match self.pos {
+            Pos::Door(d) => self
+                .maze
+                .topology()
+                .doors()
+                .get(d)
+                .map_or(Cell::new(0, 0), |d| d.approach),
+            Pos::Corridor(c, _) => c,
+        }
+    }
+
+    /// Records a supervisor jump to the robot's new place.
+    fn mark_jump(&mut self) {
+        let t_s = self.rec.clock_s;
+        if let Some(t) = self.rec.trail.as_mut() {
+            t.push(TrailPoint::jump(t_s));
+        }
+        let here = self.here();
+        self.rec.mark(&self.maze, here, 0.0);
+    }
+
+    /// Ends an action of `time_s` seconds: the trail's clock moves on. A door is
+    /// recognised in its approach cell, before the junction the walk ends in, so a trail
+    /// that ends at a door is cut back to that cell, reached at the arrival time.
+    fn finish(&mut self, first_point: usize, arrival: Arrival) -> Arrival {
+        if let (Some(Landmark::Door(d)), Some(trail)) = (arrival.landmark, self.rec.trail.as_mut())
+            && let Some(door) = self.maze.topology().doors().get(d)
+        {
+            let (ax, ay) = self.maze.cell_center(door.approach);
+            let t_end = self.rec.clock_s + arrival.time_s;
+            let found = trail[first_point.min(trail.len())..]
+                .iter()
+                .rposition(|p| p.x == ax && p.y == ay);
+            match found {
+                Some(k) => trail.truncate(first_point + k + 1),
+                None => trail.push(TrailPoint {
+                    x: ax,
+                    y: ay,
+                    t_s: t_end,
+                }),
+            }
+            if let Some(last) = trail.last_mut() {
+                last.t_s = t_end;
+            }
+        }
+        self.rec.clock_s += arrival.time_s;
+        arrival
     }
 
     fn cell_s(&self) -> f32 {
@@ -77,10 +156,27 @@ impl TopologicalLowLevel {
 
     /// Drives `cells` (a walk of the topology) from `cells[0]`, turning at blocks and
     /// dead-ends; returns the landmark reached and adds to `t`.
-    fn drive(&mut self, mut cells: Vec<Cell>, mut to: Place, mut t: f32, cap_s: f32) -> Arrival {
+    fn drive(&mut self, cells: Vec<Cell>, to: Place, t: f32, cap_s: f32) -> Arrival {
+        let first_point = self.rec.trail.as_ref().map_or(0, Vec::len);
+        let here = self.here();
+        self.rec.mark(&self.maze, here, 0.0);
+        let arrival = self.drive_walk(cells, to, t, cap_s);
+        self.finish(first_point, arrival)
+    }
+
+    fn drive_walk(
+        &mut self,
+        mut cells: Vec<Cell>,
+        mut to: Place,
+        mut t: f32,
+        cap_s: f32,
+    ) -> Arrival {
         let topo = self.maze.topology();
         let mut origin_is_junction = matches!(self.pos, Pos::Door(_));
         for _ in 0..64 {
+            if let Some(&first) = cells.first() {
+                self.rec.mark(&self.maze, first, t);
+            }
             let mut prev_h: Option<Heading> = None;
             let mut stop: Option<usize> = None;
             for i in 1..cells.len() {
@@ -94,6 +190,7 @@ impl TopologicalLowLevel {
                 }
                 prev_h = h;
                 t += self.cell_s();
+                self.rec.mark(&self.maze, cells[i], t);
             }
             if t > cap_s {
                 return Arrival {
@@ -130,6 +227,7 @@ impl TopologicalLowLevel {
                             };
                         };
                         t += self.cfg.uturn_s;
+                        self.rec.mark(&self.maze, c, t);
                         let e = topo.follow_from(c, back);
                         cells = e.cells;
                         to = e.to;
@@ -141,9 +239,12 @@ impl TopologicalLowLevel {
             // Blocked at cells[i]: turn around in cells[i-1] and drive back.
             t += self.cfg.uturn_s;
             let here = cells[i - 1];
+            self.rec.mark(&self.maze, here, t);
             let back: Vec<Cell> = cells[..i].iter().rev().copied().collect();
             // Goals passed on the way back stop the robot (§4.3).
             for k in 1..back.len() {
+                self.rec
+                    .mark(&self.maze, back[k], t + k as f32 * self.cell_s());
                 if let Some(g) = topo.goal_at(back[k]) {
                     t += k as f32 * self.cell_s();
                     let h = heading_between(back[k - 1], back[k]).unwrap_or(Heading::E);
@@ -213,7 +314,7 @@ impl TopologicalLowLevel {
     }
 }
 
-impl LowLevel for TopologicalLowLevel {
+impl LowLevel for CorridorTimeModel {
     fn reset(&mut self, cell: Cell, heading: Heading) -> Result<(), HierError> {
         if !self.maze.is_open(cell) {
             return Err(HierError::Pose {
@@ -223,6 +324,7 @@ impl LowLevel for TopologicalLowLevel {
             });
         }
         self.pos = Pos::Corridor(cell, heading);
+        self.mark_jump();
         Ok(())
     }
 
@@ -231,6 +333,7 @@ impl LowLevel for TopologicalLowLevel {
             return Err(HierError::LowLevel(format!("no door {door}")));
         }
         self.pos = Pos::Door(door);
+        self.mark_jump();
         Ok(())
     }
 
@@ -254,6 +357,9 @@ impl LowLevel for TopologicalLowLevel {
         match self.pos {
             Pos::Corridor(c, h) => {
                 self.pos = Pos::Corridor(c, h.opposite());
+                self.rec.mark(&self.maze, c, 0.0);
+                self.rec.mark(&self.maze, c, self.cfg.uturn_s);
+                self.rec.clock_s += self.cfg.uturn_s;
                 Ok(self.cfg.uturn_s)
             }
             Pos::Door(d) => Err(HierError::InvertAtDoor { door: d }),
@@ -266,5 +372,19 @@ impl LowLevel for TopologicalLowLevel {
 
     fn name(&self) -> &'static str {
         "topo"
+    }
+
+    fn record_trail(&mut self, on: bool) {
+        self.rec.trail = on.then(Vec::new);
+        self.rec.clock_s = 0.0;
+    }
+
+    fn take_trail(&mut self) -> Vec<TrailPoint> {
+        self.rec.clock_s = 0.0;
+        self.rec
+            .trail
+            .as_mut()
+            .map(std::mem::take)
+            .unwrap_or_default()
     }
 }

@@ -7,11 +7,15 @@
 //!
 //! Blocked corridors (§4.4) are detected on the way like in training; the blocked
 //! state-action leaves the experience graph and the leg is replanned on it (with the
-//! memorised planner too: its paths know no way around a block).
+//! memorised planner too: its paths know no way around a block). The tour says so
+//! ([`TourEvent::Blocked`]) and adds the blocked door, with the leg's way to it, to the
+//! blocked-door memory it carries ([`Tour::blocked_memory`]), which the next training
+//! starts from.
 
 use serde::Serialize;
 
 use crate::HierError;
+use crate::dynamic::BlockedMemory;
 use crate::graph::ExperienceGraph;
 use crate::lowlevel::LowLevel;
 use crate::oracle::Oracle;
@@ -39,6 +43,18 @@ pub struct TourConfig {
     pub leg_cap_s: f32,
     /// … or this many decisions.
     pub max_decisions: usize,
+}
+
+impl TourConfig {
+    /// Checks every field's range before a tour: the leg cap in (0, 86 400] s (at most
+    /// a simulated day, as [`crate::HlConfig::check`]'s caps) and 1 ..= 100 000
+    /// decisions per leg. The error names the field, its range and the value.
+    /// [`Tour::new`] calls it.
+    pub fn check(&self) -> Result<(), bounds::RangeError> {
+        bounds::above("tour.leg_cap_s", self.leg_cap_s, 0.0, 86_400.0)?;
+        bounds::count("tour.max_decisions", self.max_decisions as u64, 1, 100_000)?;
+        Ok(())
+    }
 }
 
 impl Default for TourConfig {
@@ -102,6 +118,23 @@ struct LegRun {
     result: LegResult,
     decisions: usize,
     seen: Vec<u8>,
+    /// The decisions `(state, action)` of the leg so far that drove where the map says or
+    /// into a block: the way to a blocked door the memory keeps.
+    trace: Vec<(usize, usize)>,
+}
+
+/// One decision of a tour: where the robot was, what it did, where it arrived.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Decision {
+    /// The state it decided in.
+    pub from: usize,
+    /// The action index taken in `from`.
+    pub action: usize,
+    /// The state it arrived in (`None`: lost or out of time between landmarks).
+    pub to: Option<usize>,
+    /// Whether the robot took the arrival for §4.4's blocked return (back where it left,
+    /// from a corridor its experience graph knows leads on).
+    pub blocked: bool,
 }
 
 /// What [`Tour::step`] did.
@@ -109,6 +142,14 @@ struct LegRun {
 pub enum TourEvent {
     /// A decision was taken; the leg goes on.
     Moved,
+    /// A decision ran into a block and came back (§4.4): the corridor left the experience
+    /// graph, the door entered the blocked-door memory, and the leg, replanned, goes on.
+    Blocked {
+        /// The state the blocked action was taken in.
+        state: usize,
+        /// The blocked action's index.
+        action: usize,
+    },
     /// A leg ended.
     LegDone(LegResult),
     /// The route is done.
@@ -128,17 +169,20 @@ pub struct Tour {
     started: bool,
     current: Option<LegRun>,
     legs: Vec<LegResult>,
+    blocked: BlockedMemory,
+    last: Option<Decision>,
 }
 
 impl Tour {
-    /// A tour over `route` (goal indices) with what `trainer` learned; `oracle` (if
-    /// given) judges each leg.
+    /// A tour over `route` (goal indices) with what `trainer` learned (its paths, its
+    /// experience graph, its blocked-door memory); `oracle` (if given) judges each leg.
     pub fn new(
         trainer: &Trainer,
         route: Vec<usize>,
         cfg: TourConfig,
         oracle: Option<Oracle>,
     ) -> Result<Tour, HierError> {
+        cfg.check()?;
         let world = trainer.world().clone();
         for &g in &route {
             if world.goal_states(g).is_none() {
@@ -164,7 +208,25 @@ impl Tour {
             started: false,
             current: None,
             legs: Vec::new(),
+            blocked: trainer.blocked.clone(),
+            last: None,
         })
+    }
+
+    /// The blocked-door memory: the trainer's, with every block this tour detected.
+    pub fn blocked_memory(&self) -> &BlockedMemory {
+        &self.blocked
+    }
+
+    /// Replaces the blocked-door memory the tour adds its detections to.
+    pub fn set_blocked_memory(&mut self, memory: BlockedMemory) {
+        self.blocked = memory;
+    }
+
+    /// The decision the last [`Tour::step`] took (`None` if it took none: a leg with no
+    /// plan, or the end of the route).
+    pub fn last_decision(&self) -> Option<Decision> {
+        self.last
     }
 
     /// The legs done so far.
@@ -259,6 +321,7 @@ impl Tour {
             result,
             decisions: 0,
             seen: vec![0; self.world.len()],
+            trace: Vec::new(),
         })
     }
 
@@ -289,6 +352,7 @@ impl Tour {
 
     /// One decision of the tour (or the end of a leg, or of the route).
     pub fn step(&mut self, ll: &mut dyn LowLevel) -> Result<TourEvent, HierError> {
+        self.last = None;
         if !self.started {
             self.started = true;
             if let Some(&g) = self.route.first() {
@@ -356,12 +420,34 @@ impl Tour {
         run.result.time_s += dt;
         run.decisions += 1;
         let Some(n) = next else {
+            self.last = Some(Decision {
+                from: s,
+                action: a,
+                to: None,
+                blocked: false,
+            });
             return self.end_leg(ll, run, false, "lost or out of time between landmarks");
         };
         run.result.path.push(self.world.label(n).to_string());
         run.result.states.push(n);
         self.state = n;
-        if self.world.returned_same_side(s, a, n) && self.graph.knows_through(&self.world, s, a) {
+        // §4.4 from what the robot recognised (as in training): back at the junction or
+        // goal it left, through the side it left by, from a corridor its own experience
+        // says leads on.
+        let blocked =
+            self.world.returned_same_side(s, a, n) && self.graph.knows_through(&self.world, s, a);
+        self.last = Some(Decision {
+            from: s,
+            action: a,
+            to: Some(n),
+            blocked,
+        });
+        if blocked {
+            // The blocked door enters the memory, with the leg's way to it.
+            self.blocked.insert(&self.world, s, a, &run.trace);
+        }
+        run.trace.push((s, a));
+        if blocked {
             run.result.blocked_detections += 1;
             for sa in self.world.same_corridor(s, a) {
                 self.graph.blocked.insert(sa);
@@ -387,7 +473,14 @@ impl Tour {
             return self.end_leg(ll, run, false, "leg cap");
         }
         self.current = Some(run);
-        Ok(TourEvent::Moved)
+        Ok(if blocked {
+            TourEvent::Blocked {
+                state: s,
+                action: a,
+            }
+        } else {
+            TourEvent::Moved
+        })
     }
 
     /// Drives the whole route and sums it up.

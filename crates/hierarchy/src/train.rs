@@ -20,8 +20,8 @@ use crate::world::{HlAction, World};
 /// The `hl.format` metadata value of a saved high level.
 pub const KNOWLEDGE_FORMAT: &str = "hrlnav-high-level 1";
 
-/// Hyper-parameters of the high level (thesis defaults, §4.2.1).
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Hyper-parameters of the high level (thesis defaults, §4.2.1); reports list them.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct HlConfig {
     /// Learning rate α = 0.3 (§2.1.3, kept in §4.2.1).
     pub alpha: f32,

@@ -6,7 +6,7 @@
 //! [`HlAction::Invert`] in a corridor.
 //!
 //! The world also holds the *true* transition of every state-action over the maze
-//! without blocks (the oracle's graph and the stand-in low level's model); the learner
+//! without blocks (the oracle's graph and the corridor-time model); the learner
 //! never reads it. Its only other use is the evaluation's blocked-path test
 //! ([`World::is_blocked_return`]); the learner's own (§4.4) uses what it recognised and
 //! learned ([`World::returned_same_side`], [`crate::ExperienceGraph::knows_through`]).
@@ -65,7 +65,7 @@ pub struct Transition {
     pub next: usize,
     /// Corridor metres driven (0 for an invert).
     pub length_m: f32,
-    /// The cells driven through, first to last (for drawing and the stand-in model).
+    /// The cells driven through, first to last (for drawing and the corridor-time model).
     pub cells: Vec<Cell>,
     /// Whether the corridor ends in a dead-end the robot turns around in.
     pub dead_end: bool,

@@ -88,9 +88,10 @@ impl Arena {
         Ok(a)
     }
 
-    /// A simulated Khepera IV in the arena, at its centre heading east.
-    pub fn sim(&self, config: KheperaConfig, seed: u64) -> Sim<KheperaConfig> {
-        Sim::room(self.side, config, seed)
+    /// A simulated Khepera IV in the arena, at its centre heading east; a configuration
+    /// out of range is refused ([`KheperaConfig::check`]).
+    pub fn sim(&self, config: KheperaConfig, seed: u64) -> crate::Result<Sim<KheperaConfig>> {
+        Ok(Sim::room(self.side, config, seed)?)
     }
 }
 
@@ -126,7 +127,9 @@ mod tests {
     #[test]
     fn the_robot_fits_at_the_centre_and_sees_the_walls() {
         let a = Arena::thesis();
-        let s = a.sim(KheperaConfig::noiseless(), 0);
+        let s = a
+            .sim(KheperaConfig::noiseless(), 0)
+            .expect("a checked configuration");
         assert_eq!(s.pose().x, 0.5);
         assert!(s.fits(0.5, 0.5) && !s.fits(0.05, 0.5));
         assert!(

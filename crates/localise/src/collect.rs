@@ -92,7 +92,7 @@ pub fn collect(
 ) -> crate::Result<(Dataset, WanderStats)> {
     cfg.check()?;
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = arena.sim(cfg.sim, seed ^ 0x6b68_6570_6572_6134);
+    let mut sim = arena.sim(cfg.sim, seed ^ 0x6b68_6570_6572_6134)?;
     let start = Pose::new(
         arena.centre.0,
         arena.centre.1,

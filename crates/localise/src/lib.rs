@@ -22,6 +22,7 @@ pub mod collect;
 pub mod data;
 pub mod eval;
 pub mod model;
+pub mod report;
 pub mod target;
 
 pub use arena::Arena;

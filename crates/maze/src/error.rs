@@ -1,11 +1,11 @@
 //! Why a maze was refused: one error type that names the file, the validation rule of
-//! DESIGN §3 and, for rules about a cell, the cell as `(col C, row R)`.
+//! `docs/design.md` and, for rules about a cell, the cell as `(col C, row R)`.
 
 use std::fmt;
 
 use crate::Cell;
 
-/// The validation rule a maze broke (DESIGN §3, "Validation").
+/// The validation rule a maze broke (`docs/design.md`, "Validation").
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Rule {
     /// The file could not be read.
@@ -30,7 +30,7 @@ pub enum Rule {
 }
 
 impl Rule {
-    /// The rule's number in DESIGN §3 (0 for reading and size problems).
+    /// The rule's number in `docs/design.md` (0 for reading and size problems).
     pub fn number(self) -> u32 {
         match self {
             Rule::Read | Rule::InputSize => 0,

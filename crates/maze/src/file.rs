@@ -1,4 +1,4 @@
-//! The maze file format of DESIGN §3 — the one place in the crate that knows JSON.
+//! The maze file format (`docs/design.md`) — the one place in the crate that knows JSON.
 //! [`MazeFile`] mirrors the file exactly (unknown fields refused); it is turned into
 //! plain [`Parts`] for validation, and a [`crate::Maze`] is written back by [`write`].
 

@@ -1,6 +1,6 @@
 //! Grid cells, compass headings and wall segments: the small value types every other
 //! part of the crate (and the simulator) speaks in. Cells are `(col, row)` with row 0
-//! the north line; headings follow the world frame of DESIGN §3 (E = 0, N = π/2,
+//! the north line; headings follow the world frame (E = 0, N = π/2,
 //! counter-clockwise).
 
 use std::fmt;

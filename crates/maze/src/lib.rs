@@ -1,4 +1,4 @@
-//! The maze crate: the maze file format of DESIGN §3, its seven validation rules, cell
+//! The maze crate: the maze file format (`docs/design.md`), its seven validation rules, cell
 //! classes, physical walls as segments, and the topology the high level plans over —
 //! junctions numbered in row-major order, doors labelled `fr4`/`fl4`/`lr4` (§4.4), and
 //! the graph from each door exit to the next door, goal or dead-end (§4.2.1, §4.3).

@@ -1,5 +1,5 @@
 //! The validated [`Maze`]: its grid, cell classes, wall segments and the seven
-//! validation rules of DESIGN §3, checked in a fixed order (rule by rule, cells in
+//! validation rules (`docs/design.md`), checked in a fixed order (rule by rule, cells in
 //! row-major order) so that a broken maze always gets the same error.
 
 use std::collections::VecDeque;
@@ -12,7 +12,7 @@ use crate::{Cell, Heading, MazeError, Rule, Segment};
 /// The largest grid side, in cells (rule 2).
 pub const MAX_SIDE: usize = 100;
 
-/// What a cell is, by its open 4-neighbours (DESIGN §3); blocked cells count as open.
+/// What a cell is, by its open 4-neighbours; blocked cells count as open.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 pub enum CellClass {
     /// A wall cell, or outside the grid.
@@ -86,7 +86,7 @@ impl Grid {
     }
 }
 
-/// A validated maze (DESIGN §3). Every value of this type passed all seven rules.
+/// A validated maze. Every value of this type passed all seven rules.
 ///
 /// The public fields are for reading; change a maze through [`Maze::with_blocked`],
 /// [`Maze::set_open`] and friends, which revalidate.
@@ -187,7 +187,7 @@ impl Maze {
         self.grid.class(c)
     }
 
-    /// The world position `(x, y)` in metres of a cell's centre (DESIGN §3).
+    /// The world position `(x, y)` in metres of a cell's centre.
     pub fn cell_center(&self, c: Cell) -> (f32, f32) {
         let s = self.cell_size;
         (

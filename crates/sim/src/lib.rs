@@ -1,4 +1,4 @@
-//! The simulated E-puck of DESIGN §4: exact differential-drive kinematics, six Sharp
+//! The simulated E-puck (§3.1.2, Appendix A; `docs/design.md`): exact differential-drive kinematics, six Sharp
 //! GP2Y0A41SK0F rays cast with parry2d against the walls near the robot only, the
 //! voltage model (Eq. A.6 inverted, Gaussian noise of 0.5 % of the voltage, converted
 //! back with Eq. A.6), wheel slip, collision stop and count, 16 ms physics sub-steps
@@ -19,8 +19,8 @@ mod walls;
 
 pub use noise::Gaussian;
 pub use robot::{
-    DiffDrive, EPuck, KHEPERA_IR_COUNT, KHEPERA_SENSOR_ANGLES, KHEPERA_SENSOR_COUNT, KheperaConfig,
-    Mount, Platform, Pose, SimConfig, wrap_angle,
+    DiffDrive, KHEPERA_IR_COUNT, KHEPERA_SENSOR_ANGLES, KHEPERA_SENSOR_COUNT, KheperaConfig, Mount,
+    Platform, Pose, SimConfig, wrap_angle,
 };
 pub use sensor::{
     KHEPERA_IR_TABLE, KHEPERA_US_TABLE, LookupSensor, RangeSensor, SENSOR_ANGLES, SENSOR_COUNT,
@@ -65,15 +65,25 @@ fn initial_pose(maze: &maze::Maze) -> Pose {
 
 impl<C: Platform> Sim<C> {
     /// A simulator of `maze` with the robot at the maze's first start (or its first open
-    /// cell, heading east), random draws from `Pcg32::seed_from_u64(seed)`.
-    pub fn new(maze: &maze::Maze, config: C, seed: u64) -> Sim<C> {
-        Sim::from_walls(walls_of(maze, &config), config, seed, initial_pose(maze))
+    /// cell, heading east), random draws from `Pcg32::seed_from_u64(seed)`. The
+    /// configuration is checked first ([`Platform::check`]): a field out of range is
+    /// refused, naming it, instead of a simulator that would misbehave.
+    pub fn new(maze: &maze::Maze, config: C, seed: u64) -> Result<Sim<C>, bounds::RangeError> {
+        config.check()?;
+        Ok(Sim::from_walls(
+            walls_of(maze, &config),
+            config,
+            seed,
+            initial_pose(maze),
+        ))
     }
 
     /// A simulator in an empty square room of `side` metres (Appendix B's arena: no maze
     /// file can hold it, corridors being one cell wide): walls on the four sides of
-    /// `[0, side]²`, the robot at the centre heading east.
-    pub fn room(side: f32, config: C, seed: u64) -> Sim<C> {
+    /// `[0, side]²`, the robot at the centre heading east. The configuration is checked
+    /// first, as by [`Sim::new`].
+    pub fn room(side: f32, config: C, seed: u64) -> Result<Sim<C>, bounds::RangeError> {
+        config.check()?;
         let side = if side.is_finite() && side > 0.0 {
             side
         } else {
@@ -84,7 +94,12 @@ impl<C: Platform> Sim<C> {
         let segments = [(o, a), (a, b), (b, c), (c, o)];
         let (ray, body) = Sim::reaches(&config);
         let walls = Walls::new(1, 1, side, vec![false], &segments, ray, body);
-        Sim::from_walls(walls, config, seed, Pose::new(side / 2.0, side / 2.0, 0.0))
+        Ok(Sim::from_walls(
+            walls,
+            config,
+            seed,
+            Pose::new(side / 2.0, side / 2.0, 0.0),
+        ))
     }
 
     /// Rebuilds the walls from `maze` (e.g. blocked cells changed), keeping the pose,

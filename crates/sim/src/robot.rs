@@ -1,5 +1,5 @@
-//! The robots' constants, their pose, and the simulator configurations (thesis §3.1.1–3.1.2,
-//! DESIGN §4): the E-puck's [`SimConfig`] and the Khepera IV's [`KheperaConfig`] (Appendix B),
+//! The robots' constants, their pose, and the simulator configurations (thesis §3.1.1–3.1.2):
+//! the E-puck's [`SimConfig`] and the Khepera IV's [`KheperaConfig`] (Appendix B),
 //! both differential-drive disks ([`DiffDrive`]) that the one simulator drives through the
 //! [`Platform`] trait.
 
@@ -58,9 +58,6 @@ pub struct DiffDrive {
     pub max_wheel_speed: f32,
 }
 
-/// The E-puck's geometry under its historical name.
-pub type EPuck = DiffDrive;
-
 impl Default for DiffDrive {
     /// The E-puck ([`DiffDrive::EPUCK`]).
     fn default() -> Self {
@@ -118,10 +115,10 @@ pub struct SimConfig {
     /// Physics sub-steps per control step (4 → the controller's 64 ms `TIME_STEP`).
     pub substeps: u32,
     /// Sensor voltage noise, σ as a fraction of the voltage (0.005, Webots' Sharp
-    /// lookup table; DESIGN §4). 0 switches it off.
+    /// lookup table). 0 switches it off.
     pub voltage_noise: f32,
     /// Wheel slip: each commanded wheel speed is multiplied by `1 + N(0, slip_sigma)`
-    /// once per control step (0.02; DESIGN §4). 0 switches it off.
+    /// once per control step (0.02). 0 switches it off.
     pub slip_sigma: f32,
 }
 
@@ -141,6 +138,29 @@ impl Default for SimConfig {
     }
 }
 
+/// The checks every platform shares: a body, wheels and axle between 1 mm and 1 m, a
+/// wheel speed limit in (0, 100] rad/s, a physics step in (0, 0.1] s with 1 ..= 100
+/// sub-steps and a travel per sub-step under the body radius (the collision check
+/// assumes the body cannot jump over a wall in one sub-step).
+fn check_motion(p: &impl Platform) -> Result<(), bounds::RangeError> {
+    let r = p.body();
+    bounds::within("body_radius", r.body_radius, 0.001, 1.0)?;
+    bounds::within("wheel_radius", r.wheel_radius, 0.001, 1.0)?;
+    bounds::within("axle", r.axle, 0.001, 1.0)?;
+    bounds::above("max_wheel_speed", r.max_wheel_speed, 0.0, 100.0)?;
+    bounds::above("physics_dt", p.physics_dt(), 0.0, 0.1)?;
+    bounds::count("substeps", p.substeps().into(), 1, 100)?;
+    let travel = p.max_substep_travel();
+    if travel >= r.body_radius {
+        return Err(bounds::RangeError {
+            name: "max_wheel_speed × wheel_radius × physics_dt",
+            range: format!("[0, {}) m (the body radius)", r.body_radius),
+            value: travel.to_string(),
+        });
+    }
+    Ok(())
+}
+
 impl SimConfig {
     /// Checks every field's range: a body, wheels and axle between 1 mm and 1 m, a wheel
     /// speed limit in (0, 100] rad/s, a physics step in (0, 0.1] s with 1 ..= 100
@@ -148,21 +168,7 @@ impl SimConfig {
     /// collision check's assumption), sensor ranges with 0 < min < max ≤ 10 m, noise and
     /// slip σ in [0, 1]. The error names the field, its range and the value.
     pub fn check(&self) -> Result<(), bounds::RangeError> {
-        let r = &self.robot;
-        bounds::within("body_radius", r.body_radius, 0.001, 1.0)?;
-        bounds::within("wheel_radius", r.wheel_radius, 0.001, 1.0)?;
-        bounds::within("axle", r.axle, 0.001, 1.0)?;
-        bounds::above("max_wheel_speed", r.max_wheel_speed, 0.0, 100.0)?;
-        bounds::above("physics_dt", self.physics_dt, 0.0, 0.1)?;
-        bounds::count("substeps", self.substeps.into(), 1, 100)?;
-        let travel = self.max_substep_travel();
-        if travel >= r.body_radius {
-            return Err(bounds::RangeError {
-                name: "max_wheel_speed × wheel_radius × physics_dt",
-                range: format!("[0, {}) m (the body radius)", r.body_radius),
-                value: travel.to_string(),
-            });
-        }
+        check_motion(self)?;
         bounds::above("sensor.min_range", self.sensor.min_range, 0.0, 10.0)?;
         bounds::above(
             "sensor.max_range",
@@ -229,6 +235,9 @@ pub trait Platform: Clone + core::fmt::Debug {
     fn physics_dt(&self) -> f32;
     /// Physics sub-steps per control step.
     fn substeps(&self) -> u32;
+    /// Checks every field's range ([`SimConfig::check`], [`KheperaConfig::check`]);
+    /// [`crate::Sim::new`] calls it, so no simulator runs on an unchecked configuration.
+    fn check(&self) -> Result<(), bounds::RangeError>;
     /// Duration of one control step, seconds (`substeps × physics_dt`).
     fn control_dt(&self) -> f32 {
         self.substeps() as f32 * self.physics_dt()
@@ -270,6 +279,9 @@ pub trait Platform: Clone + core::fmt::Debug {
 }
 
 impl Platform for SimConfig {
+    fn check(&self) -> Result<(), bounds::RangeError> {
+        SimConfig::check(self)
+    }
     type Values = [f32; 6];
     type Points = [(f32, f32); 6];
     const READINGS_ARE_DISTANCES: bool = true;
@@ -412,6 +424,18 @@ impl Default for KheperaConfig {
 }
 
 impl KheperaConfig {
+    /// Checks every field's range: the body, wheels, speed limit and physics step as for
+    /// the E-puck ([`SimConfig::check`]), sensors mounted within [0, 1] m of the centre,
+    /// the noise scale in [0, 10] and slip σ in [0, 1]. The error names the field, its
+    /// range and the value.
+    pub fn check(&self) -> Result<(), bounds::RangeError> {
+        check_motion(self)?;
+        bounds::within("sensor_offset", self.sensor_offset, 0.0, 1.0)?;
+        bounds::within("noise_scale", self.noise_scale, 0.0, 10.0)?;
+        bounds::unit("slip_sigma", self.slip_sigma)?;
+        Ok(())
+    }
+
     /// The default with sensor noise and wheel slip off.
     pub fn noiseless() -> Self {
         KheperaConfig {
@@ -436,6 +460,9 @@ impl KheperaConfig {
 }
 
 impl Platform for KheperaConfig {
+    fn check(&self) -> Result<(), bounds::RangeError> {
+        KheperaConfig::check(self)
+    }
     type Values = [f32; KHEPERA_SENSOR_COUNT];
     type Points = [(f32, f32); KHEPERA_SENSOR_COUNT];
     const READINGS_ARE_DISTANCES: bool = false;

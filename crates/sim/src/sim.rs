@@ -15,7 +15,7 @@ use rand_pcg::Pcg32;
 
 use crate::noise::Gaussian;
 use crate::robot::{Platform, Pose, SimConfig, wrap_angle};
-use crate::walls::Walls;
+use crate::walls::{Located, Walls};
 
 /// Bisection iterations that locate the contact point of a blocked sub-step move
 /// (2 mm / 2¹² ≈ 0.5 µm).
@@ -81,6 +81,9 @@ pub struct Sim<C: Platform = SimConfig> {
     true_distances: C::Values,
     rng: Pcg32,
     gauss: Gaussian,
+    /// The cell of the last lookup in the current walls and its box
+    /// ([`Walls::relocate`]); rebuilt with the walls.
+    at: Located,
     physics_steps: u64,
     steps: u64,
     collisions: u64,
@@ -106,6 +109,7 @@ impl<C: Platform> Sim<C> {
     /// A simulator over `walls` with the robot at `pose`. A pose `set_pose` would refuse
     /// is kept anyway (the robot then cannot translate until teleported).
     pub(crate) fn from_walls(walls: Walls, config: C, seed: u64, pose: Pose) -> Sim<C> {
+        let at = walls.locate(pose.x, pose.y);
         let mut sim = Sim {
             readings: C::values(config.max_range(0)),
             voltages: C::values(0.0),
@@ -115,6 +119,7 @@ impl<C: Platform> Sim<C> {
             pose,
             rng: Pcg32::seed_from_u64(seed),
             gauss: Gaussian::new(),
+            at,
             physics_steps: 0,
             steps: 0,
             collisions: 0,
@@ -137,6 +142,13 @@ impl<C: Platform> Sim<C> {
     pub(crate) fn set_walls(&mut self, walls: Walls) {
         self.walls = walls;
         self.sense();
+    }
+
+    /// Restarts the random draws (sensor noise, wheel slip) from `seed`, as a fresh
+    /// simulator built with it would make them; pose, walls and counters stay.
+    pub fn reseed(&mut self, seed: u64) {
+        self.rng = Pcg32::seed_from_u64(seed);
+        self.gauss = Gaussian::new();
     }
 
     /// The true pose (the supervisor's view; the policy must not use it).
@@ -319,10 +331,12 @@ impl<C: Platform> Sim<C> {
             mut y,
             mut theta,
         } = self.pose;
+        let mut at = self.walls.locate(x, y);
         for _ in 0..n {
             // A centre outside every open cell (only after `set_maze` put a block on the
             // robot) has no wall list: it may turn but not move.
-            if let (true, Some(near)) = (chord != 0.0, self.walls.near_segments(x, y)) {
+            self.walls.relocate(&mut at, x, y);
+            if let (true, Some(near)) = (chord != 0.0, self.walls.near_segments_at(&at)) {
                 let (s, c) = libm::sincosf(theta + half);
                 let p0 = Vector::new(x, y);
                 let p1 = p0 + Vector::new(c, s) * chord;
@@ -348,6 +362,8 @@ impl<C: Platform> Sim<C> {
             self.physics_steps += 1;
         }
         self.pose = Pose { x, y, theta };
+        self.walls.relocate(&mut at, x, y);
+        self.at = at;
         collided
     }
 
@@ -356,7 +372,8 @@ impl<C: Platform> Sim<C> {
         let Pose { x, y, theta } = self.pose;
         let (s, c) = libm::sincosf(theta);
         let origin = Vector::new(x, y);
-        let segs = self.walls.ray_segments(x, y);
+        self.walls.relocate(&mut self.at, x, y);
+        let segs = self.walls.ray_segments_at(&self.at);
         let n = self.readings.as_ref().len();
         for i in 0..n {
             let m = self.config.mount(i);

@@ -26,7 +26,7 @@ fn maze(rows: &[&str]) -> maze::Maze {
 
 fn sim(rows: &[&str], config: SimConfig) -> (Sim, maze::Maze) {
     let m = maze(rows);
-    (Sim::new(&m, config, 1), m)
+    (Sim::new(&m, config, 1).expect("a checked configuration"), m)
 }
 
 /// Centre of cell `(col, row)`.
@@ -301,7 +301,7 @@ fn run_for_turns_half_a_circle_by_eq_4_4() {
 #[test]
 fn set_maze_sees_a_new_block() {
     let m = maze(CORRIDOR);
-    let mut s = Sim::new(&m, SimConfig::noiseless(), 1);
+    let mut s = Sim::new(&m, SimConfig::noiseless(), 1).expect("a checked configuration");
     let (x, y) = centre(&m, 4, 1);
     s.set_pose(Pose::new(x, y, 0.0)).expect("free");
     assert!((s.readings()[0] - 0.30).abs() < 1e-6);
@@ -320,7 +320,7 @@ fn set_maze_sees_a_new_block() {
 /// Drives `n` steps of random actions from the maze's start; returns the poses.
 fn trajectory(seed: u64, config: SimConfig, n: usize) -> Vec<Pose> {
     let m = maze(LOOPS);
-    let mut s = Sim::new(&m, config, seed);
+    let mut s = Sim::new(&m, config, seed).expect("a checked configuration");
     let (x, y) = centre(&m, 3, 1);
     s.set_pose(Pose::new(x, y, 0.0)).expect("free");
     let mut rng = Pcg32::seed_from_u64(99);
@@ -346,7 +346,7 @@ fn same_seed_same_trajectory_different_seeds_differ() {
 fn readings_depend_on_the_seed_only_through_noise() {
     let m = maze(LOOPS);
     let read = |seed, cfg| {
-        let mut s = Sim::new(&m, cfg, seed);
+        let mut s = Sim::new(&m, cfg, seed).expect("a checked configuration");
         s.step(2.0, 2.0);
         *s.readings()
     };
@@ -362,7 +362,7 @@ fn readings_depend_on_the_seed_only_through_noise() {
 /// maze, noise and slip on.
 fn fingerprint(seed: u64) -> u64 {
     let m = maze(LOOPS);
-    let mut s = Sim::new(&m, SimConfig::default(), seed);
+    let mut s = Sim::new(&m, SimConfig::default(), seed).expect("a checked configuration");
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut h = 0xcbf2_9ce4_8422_2325u64;
     let mut eat = |v: f32| {
@@ -407,7 +407,9 @@ fn trajectories_are_bit_identical_across_platforms() {
 const GOLDEN_FINGERPRINT: u64 = 0xa500_5e70_74cd_a0c6;
 
 /// Smallest distance from `(x, y)` to any wall segment, computed straight from the
-/// maze's segment list (independently of the simulator's per-cell buckets).
+/// maze's segment list (independently of the simulator's per-cell buckets). Used by the
+/// native property tests only.
+#[cfg(not(target_arch = "wasm32"))]
 fn clearance(m: &maze::Maze, x: f32, y: f32) -> f32 {
     m.wall_segments()
         .iter()
@@ -435,7 +437,7 @@ mod property {
         #[test]
         fn the_body_never_overlaps_a_wall(seed in any::<u64>(), pick in any::<u64>()) {
             let m = maze(LOOPS);
-            let mut s = Sim::new(&m, SimConfig::default(), seed);
+            let mut s = Sim::new(&m, SimConfig::default(), seed).expect("a checked configuration");
             let mut rng = Pcg32::seed_from_u64(pick);
             let (w, h) = (m.cols() as f32 * m.cell_size, m.rows() as f32 * m.cell_size);
             let mut placed = false;
@@ -466,7 +468,10 @@ mod property {
 
 /// The Khepera IV in the 1 m arena of Appendix B, `[0, 1]²`.
 fn khepera(config: KheperaConfig) -> (Sim<KheperaConfig>, ()) {
-    (Sim::room(1.0, config, 1), ())
+    (
+        Sim::room(1.0, config, 1).expect("a checked configuration"),
+        (),
+    )
 }
 
 #[test]
@@ -591,4 +596,58 @@ fn sim_configs_out_of_range_are_refused_naming_the_field() {
         },
         "max_wheel_speed × wheel_radius × physics_dt must be in [0, 0.0355)",
     );
+}
+
+#[test]
+fn simulators_are_built_from_checked_configurations_only() {
+    let m = maze(CORRIDOR);
+    let bad = SimConfig {
+        substeps: 0,
+        ..SimConfig::default()
+    };
+    let Err(err) = Sim::new(&m, bad, 1) else {
+        panic!("accepted")
+    };
+    assert_eq!(err.to_string(), "substeps must be in 1 ..= 100, got 0");
+    let bad = SimConfig {
+        slip_sigma: f32::NAN,
+        ..SimConfig::default()
+    };
+    assert!(Sim::new(&m, bad, 1).is_err());
+
+    KheperaConfig::default()
+        .check()
+        .expect("the default passes");
+    KheperaConfig::noiseless()
+        .check()
+        .expect("the noiseless one too");
+    for (bad, field) in [
+        (
+            KheperaConfig {
+                noise_scale: f32::INFINITY,
+                ..KheperaConfig::default()
+            },
+            "noise_scale",
+        ),
+        (
+            KheperaConfig {
+                sensor_offset: -0.1,
+                ..KheperaConfig::default()
+            },
+            "sensor_offset",
+        ),
+        (
+            KheperaConfig {
+                physics_dt: 0.0,
+                ..KheperaConfig::default()
+            },
+            "physics_dt",
+        ),
+    ] {
+        let Err(err) = Sim::room(2.0, bad, 1) else {
+            panic!("accepted {field}")
+        };
+        let err = err.to_string();
+        assert!(err.starts_with(field), "{err}");
+    }
 }

@@ -36,6 +36,47 @@ pub struct Walls {
     cells: Vec<CellRange>,
     /// Every wall once, as given.
     all: Vec<Segment>,
+    /// `xb[k]`: the smallest `x` whose column, `floor(x / cell_size)`, is at least `k`
+    /// (`k = 0 ..= cols`), so column `c` holds exactly the `x` in `[xb[c], xb[c + 1])`.
+    xb: Vec<f32>,
+    /// The same for `y` and the grid lines counted from the south (`k = 0 ..= rows`).
+    yb: Vec<f32>,
+}
+
+/// Where [`Walls::locate`] found a point: the open cell (row-major index) or none, and
+/// the box `[x0, x1) × [y0, y1)` of coordinates the same lookup maps to the same answer
+/// (empty when there is no cell: such points are always looked up again).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Located {
+    idx: Option<usize>,
+    x0: f32,
+    x1: f32,
+    y0: f32,
+    y1: f32,
+}
+
+/// The smallest non-negative `f32` `v` with `floor(v / cell) >= k` (bisection over the
+/// ordered bit patterns of non-negative floats; the predicate grows with `v` because
+/// rounded division and floor do). `k = 0` gives 0.
+fn grid_line(k: i32, cell: f32) -> f32 {
+    if k <= 0 {
+        return 0.0;
+    }
+    let reaches = |bits: u32| libm::floorf(f32::from_bits(bits) / cell) >= k as f32;
+    let (mut lo, mut hi) = (0u32, f32::MAX.to_bits());
+    if !reaches(hi) {
+        return f32::INFINITY;
+    }
+    // Invariant: !reaches(lo), reaches(hi).
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if reaches(mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    f32::from_bits(hi)
 }
 
 /// Metres by which [`Walls::surely_missed`] wants a wall clear of a ray before it skips
@@ -153,6 +194,8 @@ impl Walls {
                 };
             }
         }
+        let xb = (0..=cols).map(|k| grid_line(k, cell_size)).collect();
+        let yb = (0..=rows).map(|k| grid_line(k, cell_size)).collect();
         Walls {
             cols,
             rows,
@@ -161,6 +204,8 @@ impl Walls {
             segs,
             cells,
             all,
+            xb,
+            yb,
         }
     }
 
@@ -184,32 +229,94 @@ impl Walls {
         (!self.solid[idx]).then_some(idx)
     }
 
-    /// The collision list and the ray list of the open cell holding `(x, y)`.
+    /// The open cell holding `(x, y)` as [`Walls::open_cell_index`] finds it, with the
+    /// box of points that have the same answer.
+    pub(crate) fn locate(&self, x: f32, y: f32) -> Located {
+        let idx = self.open_cell_index(x, y);
+        let Some(i) = idx else {
+            return Located {
+                idx,
+                x0: f32::INFINITY,
+                x1: f32::NEG_INFINITY,
+                y0: f32::INFINITY,
+                y1: f32::NEG_INFINITY,
+            };
+        };
+        let (col, row) = (i % self.cols as usize, i / self.cols as usize);
+        let fr = self.rows as usize - 1 - row;
+        Located {
+            idx,
+            x0: self.xb[col],
+            x1: self.xb[col + 1],
+            y0: self.yb[fr],
+            y1: self.yb[fr + 1],
+        }
+    }
+
+    /// [`Walls::locate`] for a point that may still lie in `at`'s box: two comparisons
+    /// per axis instead of two divisions and two floors when it does, the same answer.
     #[inline]
-    fn lists(&self, x: f32, y: f32) -> Option<(&[Segment], &[Segment])> {
-        let c = self.cells[self.open_cell_index(x, y)?];
+    pub(crate) fn relocate(&self, at: &mut Located, x: f32, y: f32) {
+        if !(x >= at.x0 && x < at.x1 && y >= at.y0 && y < at.y1) {
+            *at = self.locate(x, y);
+        }
+    }
+
+    /// The collision list and the ray list of a located cell.
+    #[inline]
+    fn lists_at(&self, at: &Located) -> Option<(&[Segment], &[Segment])> {
+        let c = self.cells[at.idx?];
         let all = &self.segs[c.start as usize..(c.start + c.len) as usize];
         Some((&all[..c.near as usize], all))
     }
 
+    /// The collision list and the ray list of the open cell holding `(x, y)`.
+    #[inline]
+    fn lists(&self, x: f32, y: f32) -> Option<(&[Segment], &[Segment])> {
+        self.lists_at(&self.locate(x, y))
+    }
+
+    /// [`Walls::near_segments`] of a located cell.
+    #[inline]
+    pub(crate) fn near_segments_at(&self, at: &Located) -> Option<&[Segment]> {
+        self.lists_at(at).map(|l| l.0)
+    }
+
+    /// [`Walls::ray_segments`] of a located cell.
+    #[inline]
+    pub(crate) fn ray_segments_at(&self, at: &Located) -> &[Segment] {
+        self.lists_at(at).map_or(&[], |l| l.1)
+    }
+
     /// The collision list of the open cell holding `(x, y)`, or `None` outside the grid
     /// or in a solid cell (where the body must not move at all).
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn near_segments(&self, x: f32, y: f32) -> Option<&[Segment]> {
         self.lists(x, y).map(|l| l.0)
     }
 
     /// The ray list of the open cell holding `(x, y)` (empty outside).
-    #[inline]
+    #[cfg(test)]
     pub(crate) fn ray_segments(&self, x: f32, y: f32) -> &[Segment] {
         self.lists(x, y).map_or(&[], |l| l.1)
     }
 
-    /// Does a disk of `radius` at `p` overlap one of `segs`?
+    /// Does a disk of `radius` at `p` overlap one of `segs`? A segment whose bounding box,
+    /// grown by `radius` and [`MISS_MARGIN`], leaves `p` outside is farther than `radius`
+    /// and is skipped before the exact distance (a comparison instead of a division):
+    /// only segments the exact test would also find clear are skipped, so the answer is
+    /// the same.
     #[inline]
     pub(crate) fn overlaps(segs: &[Segment], p: Vector, radius: f32) -> bool {
         let r2 = radius * radius;
-        segs.iter().any(|s| dist2_point_segment(p, s.a, s.b) < r2)
+        let far = radius + MISS_MARGIN;
+        segs.iter().any(|s| {
+            let clear = p.x < s.a.x.min(s.b.x) - far
+                || p.x > s.a.x.max(s.b.x) + far
+                || p.y < s.a.y.min(s.b.y) - far
+                || p.y > s.a.y.max(s.b.y) + far;
+            !clear && dist2_point_segment(p, s.a, s.b) < r2
+        })
     }
 
     /// Distance from `(x, y)` to the nearest wall that a body centred in that cell can
@@ -364,6 +471,82 @@ mod tests {
         check(v(1.5, 0.0), v(0.0, 1.5), 0.0);
         // Line x/2 + y/2.5 = 1 passes 0.1/√0.41 from the corner (1, 1).
         check(v(2.0, 0.0), v(0.0, 2.5), 0.1 / 0.41f32.sqrt());
+    }
+
+    /// The bounding-box skip in [`Walls::overlaps`] never changes its answer: random
+    /// disks against random segments (axis-aligned, as maze walls are, and oblique),
+    /// many of them grazing, checked against the exact distance alone.
+    #[test]
+    fn overlap_skip_agrees_with_the_exact_distance() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_pcg::Pcg32::seed_from_u64(5);
+        let radius = 0.037;
+        let mut touching = 0;
+        for i in 0..200_000 {
+            let a = Vector::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0));
+            let b = match i % 3 {
+                0 => Vector::new(rng.random_range(0.0..1.0), a.y),
+                1 => Vector::new(a.x, rng.random_range(0.0..1.0)),
+                _ => Vector::new(rng.random_range(0.0..1.0), rng.random_range(0.0..1.0)),
+            };
+            // Points within a few radii of the segment, some at the radius to 1e-6 m.
+            let t: f32 = rng.random_range(-0.2..1.2);
+            let off = Vector::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0))
+                .normalize_or_zero()
+                * if i % 2 == 0 {
+                    radius + rng.random_range(-1e-6..1e-6)
+                } else {
+                    rng.random_range(0.0..3.0 * radius)
+                };
+            let p = a + (b - a) * t + off;
+            let seg = [Segment::new(a, b)];
+            let exact = dist2_point_segment(p, a, b) < radius * radius;
+            assert_eq!(
+                Walls::overlaps(&seg, p, radius),
+                exact,
+                "{a:?}-{b:?} at {p:?}"
+            );
+            touching += exact as u32;
+        }
+        assert!(
+            touching > 10_000,
+            "too few overlapping cases drawn: {touching}"
+        );
+    }
+
+    /// A located box answers as a fresh lookup does, at the grid lines to the last bit:
+    /// points a few ulps either side of every line, with the box of a neighbour cell.
+    #[test]
+    fn relocating_within_a_box_gives_the_lookup_answer() {
+        use rand::{Rng, SeedableRng};
+        let (w, _) = fixture::walls(
+            &["#####", "#...#", "#.#.#", "#...#", "#####"],
+            0.3,
+            0.34,
+            0.04,
+        );
+        let mut rng = rand_pcg::Pcg32::seed_from_u64(9);
+        let near_line = |rng: &mut rand_pcg::Pcg32, n: i32| {
+            let k = rng.random_range(0..=n);
+            let v = k as f32 * 0.3;
+            let ulps = rng.random_range(-4i32..=4);
+            f32::from_bits((v.to_bits() as i32 + ulps).max(0) as u32)
+        };
+        let mut at = w.locate(0.45, 0.45);
+        for i in 0..100_000 {
+            let x = if i % 2 == 0 {
+                near_line(&mut rng, 5)
+            } else {
+                rng.random_range(-0.1..1.6)
+            };
+            let y = if i % 3 == 0 {
+                near_line(&mut rng, 5)
+            } else {
+                rng.random_range(-0.1..1.6)
+            };
+            w.relocate(&mut at, x, y);
+            assert_eq!(at.idx, w.open_cell_index(x, y), "({x}, {y})");
+        }
     }
 
     #[test]

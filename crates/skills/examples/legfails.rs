@@ -21,7 +21,8 @@ fn main() {
         let spec = specs[i % specs.len()];
         let seed = 1 + i as u64;
         let mut rng = Pcg32::seed_from_u64(seed);
-        let mut sim = Sim::new(&maze, SimConfig::default(), seed ^ 0x2545_f491_4f6c_dd1d);
+        let mut sim = Sim::new(&maze, SimConfig::default(), seed ^ 0x2545_f491_4f6c_dd1d)
+            .expect("the built-in configuration passes its check");
         let d = maze.topology().doors()[spec.door];
         let f = Frame::through(&maze, d.approach, d.heading);
         let x = rng.random_range(-cfg.max_offset_m..=cfg.max_offset_m);

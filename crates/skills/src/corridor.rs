@@ -2,7 +2,7 @@
 //! the robot teleported by the supervisor to a random pose whenever it has reached the
 //! centre (and held it for a moment, so that the centre's own actions are learned), and
 //! also after a collision — without that reset R-learning settles on pressing into a
-//! wall (DESIGN §5). Q-learning and SARSA run the same loop for the comparison of §5.2.
+//! wall (docs/low-level.md). Q-learning and SARSA run the same loop for the comparison of §5.2.
 
 use core::f32::consts::PI;
 
@@ -270,7 +270,8 @@ fn train_corridor_into(
     };
     let mut best: Option<(u64, f32, Table)> = None;
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x9e37_79b9_7f4a_7c15);
+    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x9e37_79b9_7f4a_7c15)
+        .expect("the built-in configuration passes its check");
     let mut r_learn = RLearning {
         alpha: cfg.alpha,
         beta: cfg.beta,

@@ -1,5 +1,5 @@
 //! Fine-tuning the transformed tables by R-learning in corner and door situations — the
-//! honest extension DESIGN §5 and the issue allow when the pure Alg. 5 transform falls
+//! extension (docs/design.md, beyond the thesis) used when the pure Alg. 5 transform falls
 //! short. The robot is put in the corridor cell before a corner or a door (random
 //! offset and heading), the real skill switching of [`crate::driver`] runs, and the
 //! active turn (or door) table learns with Alg. 4 from Eq. 3.1 taken, at the
@@ -309,7 +309,10 @@ pub fn finetune(
     let mut sims: Vec<Sim> = mazes
         .iter()
         .enumerate()
-        .map(|(i, m)| Sim::new(m, SimConfig::default(), seed ^ ((i as u64 + 1) * 0x9e37)))
+        .map(|(i, m)| {
+            Sim::new(m, SimConfig::default(), seed ^ ((i as u64 + 1) * 0x9e37))
+                .expect("the built-in configuration passes its check")
+        })
         .collect();
     // A failure is worth less than any state of the forward table, minus the most an
     // episode can cost before its time cap.

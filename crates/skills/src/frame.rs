@@ -73,7 +73,7 @@ impl Frame {
 /// Corridor symmetry (§3.4.1, Fig. 3.6b): a pose turned more than 90° from the axis is
 /// the pose facing the other way, so θ is folded into [−90°, 90°] — and the lateral
 /// offset changes sign, because the right-hand wall becomes the left-hand one (the
-/// first trap of DESIGN §5).
+/// mirror convention of docs/design.md, Units and frames).
 #[inline]
 pub fn fold(x: f32, theta: f32) -> (f32, f32) {
     if theta > FRAC_PI_2 {

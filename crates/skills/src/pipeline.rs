@@ -299,9 +299,11 @@ impl PipelineConfig {
 pub struct PipelineMazes<'a> {
     /// The straight corridor of Fig. 3.5 (corridor learning, convergence validation).
     pub corridor: &'a Maze,
-    /// Phase 1 (corners and doors); the defaults: maze1 and the T-maze.
+    /// Phase 1 (corners and doors); the defaults: `mazes/training/junctions.json` and
+    /// `random-1.json` (generated from a seed no evaluation draws).
     pub finetune: &'a [Maze],
-    /// Phase 2 (dead ends); the defaults: corridor, T-maze and `deadends.json`.
+    /// Phase 2 (dead ends); the defaults: `mazes/training/stubs.json` (one- to three-cell
+    /// dead ends, stubs past corners) and `random-3.json`.
     pub dead_ends: &'a [Maze],
 }
 

@@ -77,8 +77,7 @@ pub struct RewardTable {
     pub corridor_states: usize,
     /// States produced only by dead-end poses.
     pub dead_end_states: usize,
-    /// Dead-end poses left out because they give a state a corridor pose gives too
-    /// (DESIGN §5, first probe finding).
+    /// Dead-end poses left out because they give a state a corridor pose gives too.
     pub dead_end_poses_skipped: usize,
 }
 
@@ -91,7 +90,8 @@ impl RewardTable {
         // The rows are a valid maze by construction; an error here is a bug in this file.
         let maze = Maze::from_rows("reward-sweep", &SWEEP_ROWS)
             .expect("the reward sweep corridor is a valid maze");
-        let mut sim = Sim::new(&maze, SimConfig::noiseless(), 0);
+        let mut sim = Sim::new(&maze, SimConfig::noiseless(), 0)
+            .expect("the built-in configuration passes its check");
         let s = maze.cell_size;
         let (cx, cy) = maze.cell_center(maze::Cell::new(6, 1));
         let mut sum = vec![0f64; STATES];

@@ -12,7 +12,7 @@ use crate::tables::Skill;
 pub enum Mode {
     /// Corridor following with the forward table.
     Corridor,
-    /// An automatic corner turn ([`Driver::corner_side`] says which way).
+    /// An automatic corner turn ([`crate::driver::Driver::corner_side`] says which way).
     Corner,
     /// A door action commanded by the high level.
     Door(Exit),
@@ -38,6 +38,18 @@ pub struct DriverConfig {
     /// turnaround skill, the forward table turns round as in the thesis (§3.4.1) — the
     /// corner and door fine-tuning runs so, before the turnaround table exists.
     pub dead_end_hold: u32,
+    /// A door skill that meets a dead end (the IR state of [`is_dead_end`] for
+    /// `dead_end_hold` steps) hands over to the turnaround. The door skill otherwise runs
+    /// until it has seen the junction (a side open for `junction_hold` steps) and then a
+    /// corridor; a door action into a one-cell stub turns into the stub before a side has
+    /// been open that long and never saw the junction, so the door table, never trained
+    /// facing a dead-end wall, stalled there (`docs/low-level.md`, "Where the shipped
+    /// tables fail"). Beyond the thesis, whose door skills have no stubs to meet. Off by
+    /// default: the teleported door trials judge a door into a one-cell stub by its
+    /// ending in corridor mode in the stub, which the hand-over prevents, and with the
+    /// hand-over on in training and evaluation the stub turnarounds did not improve
+    /// (`docs/low-level.md`).
+    pub door_dead_end: bool,
 }
 
 impl Default for DriverConfig {
@@ -48,6 +60,7 @@ impl Default for DriverConfig {
             corner_front_level: 5,
             invert_wheel_speed: 2.0,
             dead_end_hold: 2,
+            door_dead_end: false,
         }
     }
 }
@@ -65,8 +78,8 @@ pub struct Switch {
     pub corridor_run: u32,
     /// Consecutive IR states with a side open ([`is_side_open`]).
     pub open_run: u32,
-    /// Consecutive dead-end IR states in corridor mode, or consecutive way-out IR states
-    /// in a turnaround.
+    /// Consecutive dead-end IR states in corridor or door mode, or consecutive way-out IR
+    /// states in a turnaround.
     pub dead_end_run: u32,
     /// In a turnaround: the IR state has shown nothing ahead between two side walls.
     pub faced_out: bool,
@@ -101,6 +114,21 @@ impl Switch {
         self.faced_out = false;
     }
 
+    /// Counts the consecutive dead-end states; once they have lasted
+    /// `cfg.dead_end_hold` control steps, starts the turnaround and says so.
+    fn held_dead_end(&mut self, lv: &[u8; 6], cfg: &DriverConfig) -> bool {
+        self.dead_end_run = if is_dead_end(lv) {
+            self.dead_end_run + 1
+        } else {
+            0
+        };
+        let held = self.dead_end_run >= cfg.dead_end_hold;
+        if held {
+            self.dead_end();
+        }
+        held
+    }
+
     /// Updates the mode from the current IR levels.
     #[inline]
     pub fn update(&mut self, lv: &[u8; 6], cfg: &DriverConfig) {
@@ -114,13 +142,7 @@ impl Switch {
         match self.mode {
             Mode::Corridor | Mode::Invert => {
                 self.mode = Mode::Corridor;
-                self.dead_end_run = if is_dead_end(lv) {
-                    self.dead_end_run + 1
-                } else {
-                    0
-                };
-                if self.dead_end_run >= cfg.dead_end_hold {
-                    self.dead_end();
+                if self.held_dead_end(lv, cfg) {
                     return;
                 }
                 for side in [Exit::Right, Exit::Left] {
@@ -163,6 +185,9 @@ impl Switch {
                 }
             }
             Mode::Door(_) => {
+                if cfg.door_dead_end && self.held_dead_end(lv, cfg) {
+                    return;
+                }
                 if self.open_run >= cfg.junction_hold {
                     self.left_corridor = true;
                 } else if self.left_corridor && self.corridor_run >= cfg.corridor_hold {
@@ -240,6 +265,32 @@ mod tests {
             sw.update(&dead_end, &off);
         }
         assert_eq!(sw.mode, Mode::Corridor);
+    }
+
+    #[test]
+    fn a_door_skill_facing_a_dead_end_hands_over_to_the_turnaround() {
+        let cfg = DriverConfig {
+            door_dead_end: true,
+            ..DriverConfig::default()
+        };
+        // Turned into a one-cell stub: walls ahead, on the diagonals and the sides, the
+        // junction open behind; no side was open for the junction hold on the way.
+        let stub = [5, 3, 3, 6, 3, 5];
+        let run = |cfg: &DriverConfig| {
+            let mut sw = Switch::new();
+            sw.door(Exit::Right);
+            sw.update(&[6, 5, 4, 6, 6, 6], cfg);
+            for _ in 0..cfg.dead_end_hold.min(50) {
+                sw.update(&stub, cfg);
+            }
+            sw.skill()
+        };
+        assert_eq!(run(&cfg), Skill::Turnaround);
+        let off = DriverConfig {
+            door_dead_end: false,
+            ..cfg
+        };
+        assert_eq!(run(&off), Skill::Right);
     }
 
     #[test]

@@ -149,8 +149,27 @@ impl Skills {
         })
     }
 
-    /// Writes the four tables to `dir` (sparse format), creating it.
+    /// Writes the four tables to `dir` (sparse format), creating it: all four or none
+    /// (a `files::Batch`), so that a failure does not leave a directory of mixed old and
+    /// new tables.
     pub fn save(&self, dir: &Path) -> Result<(), SkillsError> {
+        let mut batch = files::Batch::new();
+        for (path, bytes) in self.files(dir)? {
+            batch.add(&path, &bytes).map_err(|e| SkillsError::Table {
+                path: path.display().to_string(),
+                source: e.into(),
+            })?;
+        }
+        batch.commit().map_err(|e| SkillsError::Table {
+            path: e.path().to_string(),
+            source: e.into(),
+        })
+    }
+
+    /// The four table files [`Skills::save`] writes to `dir` (created), as paths and
+    /// bytes, for a caller that writes them together with other outputs. A table holding
+    /// NaN or an infinity is refused, naming its file.
+    pub fn files(&self, dir: &Path) -> Result<Vec<(std::path::PathBuf, Vec<u8>)>, SkillsError> {
         let err = |path: &Path, source| SkillsError::Table {
             path: path.display().to_string(),
             source,
@@ -164,27 +183,17 @@ impl Skills {
                 },
             )
         })?;
-        // All four are checked before any is written, so that a refused table does not
-        // leave a directory of mixed old and new tables.
-        for s in Skill::ALL {
-            let path = dir.join(format!("{}.table", s.name()));
-            if let Some((state, action, value)) = self.table(s).first_non_finite() {
-                let e = tabular::TableError::NotFinite {
-                    state,
-                    action,
-                    value,
-                };
-                return Err(err(&path, e.in_file(&path)));
-            }
-            files::check_output(&path).map_err(|e| err(&path, e.into()))?;
-        }
-        for s in Skill::ALL {
-            let path = dir.join(format!("{}.table", s.name()));
-            self.table(s)
-                .write_file(&path, Format::Sparse)
-                .map_err(|e| err(&path, e))?;
-        }
-        Ok(())
+        Skill::ALL
+            .iter()
+            .map(|&s| {
+                let path = dir.join(format!("{}.table", s.name()));
+                let bytes = self
+                    .table(s)
+                    .file_bytes(&path, Format::Sparse)
+                    .map_err(|e| err(&path, e))?;
+                Ok((path, bytes))
+            })
+            .collect()
     }
 }
 

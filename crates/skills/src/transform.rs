@@ -188,8 +188,10 @@ fn sweep(sit: &Situation, corridor: &Table, cfg: &TransformConfig, votes: &mut V
     let Ok(straight) = Maze::from_rows("alg5-corridor", STRAIGHT_ROWS) else {
         return 0;
     };
-    let mut real = Sim::new(&maze, SimConfig::noiseless(), 0);
-    let mut equiv = Sim::new(&straight, SimConfig::noiseless(), 0);
+    let mut real = Sim::new(&maze, SimConfig::noiseless(), 0)
+        .expect("the built-in configuration passes its check");
+    let mut equiv = Sim::new(&straight, SimConfig::noiseless(), 0)
+        .expect("the built-in configuration passes its check");
     let s = maze.cell_size;
     let out = sit.exit.heading(sit.arrival);
     let arrival_frame = Frame::through(&maze, sit.junction, sit.arrival);

@@ -301,6 +301,13 @@ impl Table {
     /// infinity is refused (the loader would refuse it) and nothing is written.
     pub fn write_file(&self, path: impl AsRef<Path>, format: Format) -> Result<(), TableError> {
         let path = path.as_ref();
+        files::write(path, &self.file_bytes(path, format)?)?;
+        Ok(())
+    }
+
+    /// The bytes [`Table::write_file`] would write to `path`, for a caller that writes
+    /// several files together (`files::Batch`); the same refusals, naming `path`.
+    pub fn file_bytes(&self, path: &Path, format: Format) -> Result<Vec<u8>, TableError> {
         if let Some((state, action, value)) = self.first_non_finite() {
             return Err(TableError::NotFinite {
                 state,
@@ -320,7 +327,6 @@ impl Table {
             }
             .in_file(path));
         }
-        files::write(path, &self.to_bytes(format))?;
-        Ok(())
+        Ok(self.to_bytes(format))
     }
 }

@@ -11,10 +11,10 @@
 //! `hrlnav train` on the maze file with those `blocked` cells), while a tour's training
 //! is `hrlnav tour --block`'s: on the maze file, the blocks left for the tour to find.
 
-use hierarchy::report::{TourContext, tour_json, train_json};
+use hierarchy::report::{TourContext, tour_report, train_report};
+use hierarchy::session::{self, LowLevelKind};
 use hierarchy::{
-    BlockedMemory, LowLevel, Oracle, Planner, SimLowLevel, TopoConfig, TopologicalLowLevel, Tour,
-    TourConfig, TourEvent, Trainer, World,
+    BlockedMemory, LowLevel, Planner, Preset, Task, Tour, TourConfig, TourEvent, Trainer, World,
 };
 use maze::{Cell, Maze};
 use serde_json::{Value, json};
@@ -24,28 +24,11 @@ use wasm_bindgen::prelude::*;
 
 use crate::{err, maze_summary, to_js};
 
-/// Which low level drives the high-level actions.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Kind {
-    Topo,
-    Sim,
-}
-
-/// The seed offsets the CLI uses for the oracle's and the tour's low levels
-/// (crates/cli/src/train.rs, tour.rs), so that a `sim` run agrees with the CLI's.
-const ORACLE_SEED_XOR: u64 = 0x6f72_6163;
-
-/// Seconds between two recorded trail points of the simulator (it records every 4th
-/// control step of 64 ms).
-const SIM_TRAIL_DT_S: f32 = 4.0 * 0.064;
-
 struct TourRun {
     tour: Tour,
     ll: Box<dyn LowLevel>,
     planner: Planner,
     started_blocked: Vec<Cell>,
-    /// The decisions `(state, action)` of the current leg so far (a blocked entry's way).
-    trace: Vec<(usize, usize)>,
 }
 
 /// A maze, its state space and what was learned on it (see the module docs).
@@ -56,8 +39,10 @@ pub struct Nav {
     skills: Option<Skills>,
     display: Sim,
     blocked: Vec<Cell>,
-    kind: Kind,
+    kind: LowLevelKind,
     seed: u64,
+    /// The preset of the current (or last) training.
+    preset: Preset,
     trainer: Option<Trainer>,
     train_ll: Option<Box<dyn LowLevel>>,
     target_episodes: usize,
@@ -72,31 +57,12 @@ pub struct Nav {
 }
 
 fn low_level(
-    kind: Kind,
+    kind: LowLevelKind,
     maze: &Maze,
     skills: Option<&Skills>,
     seed: u64,
 ) -> Result<Box<dyn LowLevel>, JsError> {
-    match kind {
-        Kind::Topo => Ok(Box::new(TopologicalLowLevel::new(
-            maze,
-            TopoConfig::default(),
-        ))),
-        Kind::Sim => {
-            let skills = skills.ok_or_else(|| {
-                JsError::new(
-                    "the low-level tables are not loaded: the simulated robot cannot drive",
-                )
-            })?;
-            Ok(Box::new(SimLowLevel::new(
-                maze,
-                skills.clone(),
-                SimConfig::default(),
-                skills::DriverConfig::default(),
-                seed,
-            )))
-        }
-    }
+    session::low_level(kind, maze, skills, seed).map_err(err)
 }
 
 #[wasm_bindgen]
@@ -111,7 +77,7 @@ impl Nav {
             slip_sigma: 0.0,
             ..SimConfig::default()
         };
-        let display = Sim::new(&maze, cfg, 1);
+        let display = Sim::new(&maze, cfg, 1).map_err(err)?;
         let blocked = maze.blocked.clone();
         Ok(Nav {
             train_maze: maze.clone(),
@@ -120,8 +86,9 @@ impl Nav {
             skills: None,
             display,
             blocked,
-            kind: Kind::Topo,
+            kind: LowLevelKind::Topo,
             seed: 1,
+            preset: Preset::Ours,
             trainer: None,
             train_ll: None,
             target_episodes: 0,
@@ -197,7 +164,8 @@ impl Nav {
     /// (starts at the other goals, Alg. 6; the maze file's blocks only, the page's are
     /// left for the tour to find), otherwise like `hrlnav train` (the maze's starts,
     /// with the cells of [`Nav::set_blocked`] as obstacles). `low_level` is `"topo"`
-    /// (the corridor-time model) or `"sim"` (the simulated E-puck).
+    /// (the corridor-time model) or `"sim"` (the simulated E-puck); `preset` is `"ours"`
+    /// or `"thesis"` (`hrlnav train --preset`; empty: ours).
     pub fn train_begin(
         &mut self,
         goal: &str,
@@ -205,54 +173,27 @@ impl Nav {
         seed: u64,
         multi: bool,
         low_level_name: &str,
+        preset: &str,
     ) -> Result<(), JsError> {
         let kind = match low_level_name {
-            "topo" | "" => Kind::Topo,
-            "sim" => Kind::Sim,
-            other => {
-                return Err(JsError::new(&format!(
-                    "unknown low level {other:?} (topo or sim)"
-                )));
-            }
+            "" => LowLevelKind::Topo,
+            name => LowLevelKind::from_name(name).map_err(err)?,
         };
-        let g = if !goal.is_empty() {
-            hierarchy::goal_index(&self.maze, goal).map_err(err)?
-        } else if multi {
-            self.maze
-                .goal_index("gym")
-                .unwrap_or(self.maze.goals.len().saturating_sub(1))
-        } else if self.maze.goals.len() == 1 {
-            0
+        let preset = match preset {
+            "" => Preset::Ours,
+            name => session::preset(name).map_err(err)?,
+        };
+        let goal = (!goal.is_empty()).then_some(goal);
+        let (g, starts, task) = if multi {
+            let g = session::tour_training_goal(&self.maze, goal).map_err(err)?;
+            (g, session::tour_starts(&self.world, g), Task::MultiGoal)
         } else {
-            return Err(JsError::new(&format!(
-                "maze {:?} has {} goals; pick one ({})",
-                self.maze.name,
-                self.maze.goals.len(),
-                self.maze
-                    .goals
-                    .iter()
-                    .map(|g| g.name.as_str())
-                    .collect::<Vec<_>>()
-                    .join(", ")
-            )));
+            let g = session::training_goal(&self.maze, goal).map_err(err)?;
+            (g, self.world.start_states().to_vec(), Task::SingleGoal)
         };
-        let starts: Vec<usize> = if multi {
-            (0..self.maze.goals.len())
-                .filter(|&x| x != g)
-                .filter_map(|x| self.world.goal_states(x))
-                .flatten()
-                .collect()
-        } else {
-            self.world.start_states().to_vec()
-        };
-        let mut trainer = Trainer::new(
-            self.world.clone(),
-            g,
-            starts,
-            hierarchy::HlConfig::default(),
-            seed,
-        )
-        .map_err(err)?;
+        let mut trainer =
+            Trainer::new(self.world.clone(), g, starts, preset.config(task), seed).map_err(err)?;
+        trainer.set_path_config(preset.path_config());
         trainer.blocked = self.memory.clone();
         let train_maze = if multi {
             self.maze.clone()
@@ -264,6 +205,7 @@ impl Nav {
         self.trainer = Some(trainer);
         self.kind = kind;
         self.seed = seed;
+        self.preset = preset;
         self.target_episodes = episodes;
         self.multi = multi;
         self.tour = None;
@@ -349,18 +291,16 @@ impl Nav {
         let (Some(t), Some(ll)) = (self.trainer.as_ref(), self.train_ll.as_mut()) else {
             return Err(JsError::new("no training to report"));
         };
-        let mut oll = low_level(
+        let oracle = session::oracle(
             self.kind,
             &self.train_maze,
+            &self.world,
             self.skills.as_ref(),
-            self.seed ^ ORACLE_SEED_XOR,
-        )?;
-        let oracle = Oracle::judge(&self.world, oll.as_mut());
-        let mut report = train_json(t, ll.as_mut(), &oracle, wall_s);
-        // The page trains with `HlConfig::default()`, the `ours` preset (as `hrlnav train`
-        // without `--preset` does, whose report names it).
-        report["preset"] = hierarchy::Preset::Ours.name().into();
-        to_js(&report)
+            self.seed,
+            t.config().invert,
+        )
+        .map_err(err)?;
+        to_js(&train_report(t, ll.as_mut(), &oracle, wall_s, self.preset))
     }
 
     /// The greedy trajectory from every start (Fig. 4.6), `[{start, reached,
@@ -374,29 +314,12 @@ impl Nav {
         for &s in t.starts() {
             ll.record_trail(true);
             let run = t.greedy(ll.as_mut(), s);
-            let points: Vec<Value> = match ll.take_trail() {
-                Some(p) => p
-                    .iter()
-                    .flat_map(|&(x, y)| [x, y])
-                    .map(|v| if v.is_nan() { Value::Null } else { json!(v) })
-                    .collect(),
-                None => run
-                    .states
-                    .windows(2)
-                    .flat_map(|w| {
-                        let tr = topo_trail(
-                            &self.world,
-                            &self.train_maze.blocked,
-                            &self.train_maze.blocked,
-                            w[0],
-                            w[1],
-                        );
-                        tr.chunks(3)
-                            .flat_map(|c| [c[0].clone(), c[1].clone()])
-                            .collect::<Vec<_>>()
-                    })
-                    .collect(),
-            };
+            let points: Vec<Value> = ll
+                .take_trail()
+                .iter()
+                .flat_map(|p| [p.x, p.y])
+                .map(|v| if v.is_nan() { Value::Null } else { json!(v) })
+                .collect();
             ll.record_trail(false);
             out.push(json!({"start": run.start, "reached": run.reached, "points": points}));
         }
@@ -428,42 +351,40 @@ impl Nav {
             return Err(JsError::new("train the high level before a tour"));
         };
         let planner = match planner {
-            "memorised" | "" => Planner::Memorised,
-            "graph" => Planner::Graph,
-            other => {
-                return Err(JsError::new(&format!(
-                    "unknown planner {other:?} (memorised or graph)"
-                )));
-            }
+            "" => Planner::Memorised,
+            name => Planner::from_name(name).map_err(err)?,
         };
         let blocked_maze = self.maze.with_blocked(self.blocked.clone()).map_err(err)?;
         let mut ll = low_level(
             self.kind,
             &blocked_maze,
             self.skills.as_ref(),
-            self.seed.wrapping_add(1),
+            session::tour_seed(self.seed),
         )?;
         ll.set_blocked(&self.blocked);
-        let mut oll = low_level(
+        let invert = trainer.config().invert;
+        let oracle = session::oracle(
             self.kind,
             &blocked_maze,
+            &self.world,
             self.skills.as_ref(),
-            self.seed ^ ORACLE_SEED_XOR,
-        )?;
-        let oracle = Oracle::judge(&self.world, oll.as_mut());
+            self.seed,
+            invert,
+        )
+        .map_err(err)?;
         ll.record_trail(true);
         let cfg = TourConfig {
             planner,
-            invert: true,
+            invert,
             ..TourConfig::default()
         };
-        let tour = Tour::new(trainer, route, cfg, Some(oracle)).map_err(err)?;
+        let mut tour = Tour::new(trainer, route, cfg, Some(oracle)).map_err(err)?;
+        tour.set_blocked_memory(self.memory.clone());
         self.tour = Some(TourRun {
             tour,
             ll,
             planner,
             started_blocked: self.blocked.clone(),
-            trace: Vec::new(),
         });
         Ok(())
     }
@@ -484,32 +405,17 @@ impl Nav {
         let s = run.tour.state();
         let event = run.tour.step(run.ll.as_mut()).map_err(err)?;
         let n = run.tour.state();
-        let trail = match run.ll.take_trail() {
-            Some(points) => sim_trail(&points),
-            None => topo_trail(&self.world, &run.started_blocked, &self.blocked, s, n),
-        };
+        let trail = timed_trail(&run.ll.take_trail());
         let (name, leg) = match &event {
-            TourEvent::Moved => ("moved", Value::Null),
+            TourEvent::Moved | TourEvent::Blocked { .. } => ("moved", Value::Null),
             TourEvent::LegDone(l) => ("leg", json!(l)),
             TourEvent::Finished => ("finished", Value::Null),
         };
-        let driven = (0..2).find(|&a| self.world.truth(s, a).is_some_and(|t| t.next == n));
-        let returned = (0..2).find(|&a| self.world.is_blocked_return(s, a, n));
-        let taken = driven.or(returned);
-        let action = taken
-            .map(|a| self.world.actions(s)[a].name())
-            .or_else(|| (self.world.flip(s) == Some(n)).then_some("invert"));
-        let blocked = driven.is_none() && returned.is_some();
-        if let (true, Some(a)) = (blocked, returned) {
-            // §4.4: the blocked door enters the memory, with the leg's way to it.
-            self.memory.insert(&self.world, s, a, &run.trace);
-        }
-        if matches!(event, TourEvent::Moved) {
-            if let Some(a) = taken {
-                run.trace.push((s, a));
-            }
-        } else {
-            run.trace.clear();
+        let decision = run.tour.last_decision();
+        let action = decision.map(|d| self.world.actions(d.from)[d.action].name());
+        let blocked = decision.is_some_and(|d| d.blocked);
+        if blocked {
+            self.memory = run.tour.blocked_memory().clone();
         }
         to_js(&json!({
             "event": name, "from": self.world.label(s), "to": self.world.label(n), "state": n,
@@ -551,8 +457,9 @@ impl Nav {
             loaded: false,
             train_wall_s: Some(train_wall_s),
             blocked: &run.started_blocked,
+            preset: self.preset,
         };
-        to_js(&tour_json(trainer, &report, &ctx))
+        to_js(&tour_report(trainer, &report, &ctx))
     }
 
     /// The six IR readings (m) and their Table 3.2 levels (1–6) the robot would have at
@@ -574,129 +481,20 @@ impl Nav {
 impl Nav {
     /// The goal indices of a comma-separated route of goal names.
     fn route(&self, route: &str) -> Result<Vec<usize>, JsError> {
-        let route: Vec<usize> = route
-            .split(',')
-            .map(|n| hierarchy::goal_index(&self.maze, n.trim()).map_err(err))
-            .collect::<Result<_, _>>()?;
-        if route.len() < 2 {
-            return Err(JsError::new("a route needs at least two goals"));
-        }
-        // A leg from a goal to itself has nothing to drive: refused, not reported as failed.
-        if let Some(w) = route.windows(2).find(|w| w[0] == w[1]) {
-            let name = self.maze.goals.get(w[0]).map_or("?", |g| g.name.as_str());
-            return Err(JsError::new(&format!(
-                "a route cannot go from {name} to {name}: name another goal in between"
-            )));
-        }
-        Ok(route)
+        session::route(&self.maze, route.split(',')).map_err(err)
     }
 }
 
-/// The simulator's recorded points as `[x, y, t]` triples, `t` at the recording rate.
-fn sim_trail(points: &[(f32, f32)]) -> Vec<Value> {
-    let mut out = Vec::with_capacity(points.len() * 3);
-    let mut t = 0.0f32;
-    for &(x, y) in points {
-        if x.is_nan() {
-            out.extend([Value::Null, Value::Null, json!(t)]);
-        } else {
-            out.extend([json!(x), json!(y), json!(t)]);
-            t += SIM_TRAIL_DT_S;
-        }
-    }
-    out
-}
-
-/// The corridor-time model's drive from state `s` to `n` as cell centres at its nominal speed: the
-/// corridor the topology walks; up to the block and back when a blocked cell stops it;
-/// a jump when the supervisor moved the robot.
-fn topo_trail(
-    world: &World,
-    blocked_at_start: &[Cell],
-    blocked_now: &[Cell],
-    s: usize,
-    n: usize,
-) -> Vec<Value> {
-    let maze = world.maze();
-    let speed = TopoConfig::default().speed_mps;
-    let centre = |c: Cell| maze.cell_center(c);
-    let is_blocked = |c: &Cell| blocked_now.contains(c) || blocked_at_start.contains(c);
-    let mut cells: Option<Vec<Cell>> = None;
-    // Driven through to the landmark the topology names …
-    for a in 0..2 {
-        let Some(t) = world.truth(s, a) else { continue };
-        if t.next == n && !t.cells.iter().any(is_blocked) {
-            let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell)
-                .chain(t.cells.iter().copied())
-                .collect();
-            // A door is recognised in its approach cell, before the junction the walk ends in.
-            let target = world.state(n).cell;
-            match walk.iter().rposition(|c| *c == target) {
-                Some(p) => walk.truncate(p + 1),
-                None => walk.push(target),
+/// A recorded trail as flat `[x, y, t]` triples (null x, y: a supervisor jump).
+fn timed_trail(points: &[hierarchy::TrailPoint]) -> Vec<Value> {
+    points
+        .iter()
+        .flat_map(|p| {
+            if p.is_jump() {
+                [Value::Null, Value::Null, json!(p.t_s)]
+            } else {
+                [json!(p.x), json!(p.y), json!(p.t_s)]
             }
-            cells = Some(walk);
-            break;
-        }
-    }
-    // … or up to a block and back to the junction it left (§4.4's test).
-    for a in 0..2 {
-        if cells.is_some() || !world.is_blocked_return(s, a, n) {
-            continue;
-        }
-        let Some(t) = world.truth(s, a) else { continue };
-        if let Some(k) = t.cells.iter().position(is_blocked) {
-            // Up to the block, then back the same way until the arrival door's cell.
-            let mut walk: Vec<Cell> = std::iter::once(world.state(s).cell)
-                .chain(t.cells[..k].iter().copied())
-                .collect();
-            let target = world.state(n).cell;
-            if walk.last() != Some(&target) {
-                let back: Vec<Cell> = walk.iter().rev().skip(1).copied().collect();
-                for c in back {
-                    walk.push(c);
-                    if c == target {
-                        break;
-                    }
-                }
-                if walk.last() != Some(&target) {
-                    walk.push(target);
-                }
-            }
-            cells = Some(walk);
-        }
-    }
-    let mut out = Vec::new();
-    let Some(cells) = cells else {
-        // An invert (in place) or a supervisor jump.
-        let (x0, y0) = centre(world.state(s).cell);
-        let (x1, y1) = centre(world.state(n).cell);
-        let jump = world.state(s).cell != world.state(n).cell;
-        out.extend([json!(x0), json!(y0), json!(0.0)]);
-        if jump {
-            out.extend([Value::Null, Value::Null, json!(0.0)]);
-        }
-        out.extend([json!(x1), json!(y1), json!(if jump { 0.0 } else { 1.3 })]);
-        return out;
-    };
-    let mut t = 0.0f32;
-    let mut prev: Option<(f32, f32)> = None;
-    for c in cells {
-        let (x, y) = centre(c);
-        if let Some((px, py)) = prev {
-            let d = ((x - px).powi(2) + (y - py).powi(2)).sqrt();
-            if d < 1e-6 {
-                continue;
-            }
-            t += d / speed;
-        }
-        out.extend([json!(x), json!(y), json!(t)]);
-        prev = Some((x, y));
-    }
-    if out.len() == 3 && s != n {
-        // An in-place 180° turn (Eq. 4.4): no distance, the corridor-time model's turn time.
-        let (x, y) = prev.unwrap_or((0.0, 0.0));
-        out.extend([json!(x), json!(y), json!(TopoConfig::default().uturn_s)]);
-    }
-    out
+        })
+        .collect()
 }

@@ -1,21 +1,12 @@
 //! The JS-facing API, compiled to wasm32 and run under node (`wasm-pack test --node
-//! crates/web`): a `World` loads the shipped maze, exposes its walls as flat segments,
-//! moves under a wheel command exactly as the core simulator does, and a refused maze
-//! becomes a JS exception carrying the maze crate's message.
+//! crates/web`): the maze check, the high level's binding `Nav` against the core it wraps,
+//! and a refused maze becoming a JS exception carrying the maze crate's message.
 #![cfg(target_arch = "wasm32")]
 
 use wasm_bindgen::{JsCast, JsValue};
 use wasm_bindgen_test::wasm_bindgen_test;
-use web::World;
 
 const MAZE1: &str = include_str!("../../../mazes/maze1.json");
-
-fn world(seed: u64) -> World {
-    match World::new("mazes/maze1.json", MAZE1, seed) {
-        Ok(w) => w,
-        Err(e) => panic!("maze1 refused: {}", message(e.into())),
-    }
-}
 
 /// The `message` of a thrown JS `Error`.
 fn message(v: JsValue) -> String {
@@ -24,52 +15,9 @@ fn message(v: JsValue) -> String {
         .unwrap_or_else(|v| format!("{v:?}"))
 }
 
-#[wasm_bindgen_test]
-fn world_mirrors_the_core_maze() {
-    let w = world(1);
-    let m = maze::Maze::from_json("m", MAZE1.as_bytes()).expect("maze1 is valid");
-    assert_eq!(
-        (w.cols(), w.rows(), w.cell_size()),
-        (m.cols(), m.rows(), m.cell_size)
-    );
-    let flat: Vec<f32> = m
-        .wall_segments()
-        .iter()
-        .flat_map(|s| [s.a.0, s.a.1, s.b.0, s.b.1])
-        .collect();
-    assert_eq!(w.walls(), flat);
-    for cell in m.cells() {
-        assert_eq!(w.is_solid(cell.col, cell.row), m.is_solid(cell), "{cell}");
-    }
-    assert!(w.is_solid(-1, 0), "outside the grid is solid");
-    assert_eq!(w.sensor_angles(), sim::SENSOR_ANGLES.to_vec());
-    assert_eq!(w.readings().len(), 6);
-}
-
-#[wasm_bindgen_test]
-fn stepping_matches_the_core_simulator() {
-    let m = maze::Maze::from_json("m", MAZE1.as_bytes()).expect("maze1 is valid");
-    let mut core = sim::Sim::new(&m, sim::SimConfig::default(), 42);
-    let mut w = world(42);
-    let p0 = w.pose();
-    for i in 0..200 {
-        let collided = w.step(2.0, 2.0);
-        assert_eq!(collided, core.step(2.0, 2.0).collided, "step {i}");
-        let p = core.pose();
-        assert_eq!(w.pose(), vec![p.x, p.y, p.theta], "step {i}");
-        assert_eq!(w.readings(), core.readings().to_vec(), "step {i}");
-    }
-    assert_ne!(w.pose(), p0, "the robot did not move");
-    assert_eq!(w.time_s(), core.time_s());
-    w.reset()
-        .map_err(|e| message(e.into()))
-        .expect("reset to the start");
-    assert_eq!(w.pose(), p0);
-}
-
 #[track_caller]
 fn check_refused(text: &str, wanted: &[&str]) {
-    let Err(e) = World::new("bad.json", text, 1) else {
+    let Err(e) = web::Nav::new("bad.json", text) else {
         panic!("accepted {text:?}")
     };
     let msg = message(e.into());
@@ -109,7 +57,7 @@ fn returned(r: Result<JsValue, wasm_bindgen::JsError>) -> JsValue {
 }
 
 /// A core value as the binding hands it to JS (serde-wasm-bindgen, JSON-compatible).
-fn as_js(v: &serde_json::Value) -> JsValue {
+fn as_js<T: serde::Serialize>(v: &T) -> JsValue {
     serde::Serialize::serialize(v, &serde_wasm_bindgen::Serializer::json_compatible())
         .expect("serializable")
 }
@@ -167,7 +115,7 @@ fn nav_training_matches_the_core_trainer() {
     let mut nav = web::Nav::new("mazes/maze1.json", MAZE1)
         .map_err(|e| message(e.into()))
         .expect("maze1");
-    nav.train_begin("", 300, 3, false, "topo")
+    nav.train_begin("", 300, 3, false, "topo", "ours")
         .map_err(|e| message(e.into()))
         .expect("train_begin");
     let mut guard = 0;
@@ -186,7 +134,7 @@ fn nav_training_matches_the_core_trainer() {
 
     let m = maze::Maze::from_json("mazes/maze1.json", MAZE1.as_bytes()).expect("maze1");
     let world = hierarchy::World::new(&m);
-    let mut ll = hierarchy::TopologicalLowLevel::new(&m, hierarchy::TopoConfig::default());
+    let mut ll = hierarchy::CorridorTimeModel::new(&m, hierarchy::CorridorTimeConfig::default());
     let mut t = hierarchy::Trainer::new(
         world.clone(),
         0,
@@ -198,14 +146,17 @@ fn nav_training_matches_the_core_trainer() {
     for _ in 0..300 {
         t.run_episode(&mut ll).expect("episode");
     }
-    let mut oll = hierarchy::TopologicalLowLevel::new(&m, hierarchy::TopoConfig::default());
+    let mut oll = hierarchy::CorridorTimeModel::new(&m, hierarchy::CorridorTimeConfig::default());
     let oracle = hierarchy::Oracle::measure(&world, &mut oll, 600.0);
     // Both through the same path to JS and back (serde_json's parser is not exactly round-trip for floats).
-    let mut core = json(&as_js(&hierarchy::report::train_json(
-        &t, &mut ll, &oracle, 0.0,
+    // The page trains with the `ours` preset unless told otherwise, and its report says so.
+    let core = json(&as_js(&hierarchy::report::train_report(
+        &t,
+        &mut ll,
+        &oracle,
+        0.0,
+        hierarchy::Preset::Ours,
     )));
-    // The page names the preset it trains with, as `hrlnav train`'s report does.
-    core["preset"] = hierarchy::Preset::Ours.name().into();
     for (k, v) in core.as_object().into_iter().flatten() {
         assert_eq!(
             &page[k], v,
@@ -235,7 +186,7 @@ fn nav_tours_city_and_refuses_bad_blocks() {
     let mut nav = web::Nav::new("mazes/city.json", CITY)
         .map_err(|e| message(e.into()))
         .expect("city");
-    nav.train_begin("", 600, 1, true, "topo")
+    nav.train_begin("", 600, 1, true, "topo", "ours")
         .map_err(|e| message(e.into()))
         .expect("train_begin");
     while !nav.train_done() {
@@ -262,9 +213,13 @@ fn nav_tours_city_and_refuses_bad_blocks() {
                 .as_array()
                 .into_iter()
                 .flatten()
-                .filter_map(|v| v.as_f64())
+                // A supervisor jump is a point without a position (null x, y).
+                .map(|v| v.as_f64().unwrap_or(f64::NAN))
                 .collect();
-            let last = t.chunks(3).last().expect("a trail point");
+            let last = t
+                .chunks(3)
+                .rfind(|p| p[0].is_finite())
+                .expect("a trail point");
             let end = [
                 (last[0] / 0.3).floor() as i64,
                 (16.0 - 1.0 - (last[1] / 0.3).floor()) as i64,
@@ -351,7 +306,7 @@ fn a_blocked_decision_drives_up_to_the_block_and_back() {
     let mut nav = web::Nav::new("mazes/city.json", CITY)
         .map_err(|e| message(e.into()))
         .expect("city");
-    nav.train_begin("", 600, 1, true, "topo")
+    nav.train_begin("", 600, 1, true, "topo", "ours")
         .map_err(|e| message(e.into()))
         .expect("train_begin");
     while !nav.train_done() {
@@ -426,7 +381,7 @@ fn a_blocked_decision_drives_up_to_the_block_and_back() {
 #[wasm_bindgen_test]
 fn training_towards_a_goal_sees_the_blocked_cells() {
     let train = |nav: &mut web::Nav, multi: bool| {
-        nav.train_begin("library", 500, 1, multi, "topo")
+        nav.train_begin("library", 500, 1, multi, "topo", "ours")
             .map_err(|e| message(e.into()))
             .expect("train_begin");
         while !nav.train_done() {
@@ -456,7 +411,7 @@ fn training_towards_a_goal_sees_the_blocked_cells() {
         .expect("a valid block");
     let world = hierarchy::World::new(&m);
     let g = hierarchy::goal_index(&m, "library").expect("library");
-    let mut ll = hierarchy::TopologicalLowLevel::new(&mb, hierarchy::TopoConfig::default());
+    let mut ll = hierarchy::CorridorTimeModel::new(&mb, hierarchy::CorridorTimeConfig::default());
     let mut t = hierarchy::Trainer::new(
         world.clone(),
         g,
@@ -525,4 +480,49 @@ fn routes_are_checked_before_training() {
         let m = message(e.into());
         assert!(m.contains(wanted), "route {route:?}: {m}");
     }
+}
+
+/// The page draws each IR ray from its mount to `mount + reading` from the body centre
+/// (`robot_geometry`): that end point must lie on a wall, within the sensor noise, for every
+/// reading well short of the sensor's range (near 30 cm the noisy curve is flat and a
+/// reading there only says "far"). Drawn from the centre it would fall 3.55 cm short.
+#[wasm_bindgen_test]
+fn drawn_rays_end_on_the_walls() {
+    let m = maze::Maze::from_json("m", MAZE1.as_bytes()).expect("maze1 is valid");
+    let geo = web::robot_geometry();
+    assert_eq!(geo.len(), 8, "6 directions, the body radius, the mount");
+    let (angles, mount) = (&geo[..6], geo[7]);
+    let config = sim::SimConfig::default();
+    let sim = sim::Sim::new(&m, config, 3).expect("the default configuration passes its check");
+    let p = sim.pose();
+    let mut checked = 0;
+    for (i, (&a, &r)) in angles.iter().zip(sim.readings()).enumerate() {
+        if r >= config.sensor.max_range - 0.03 {
+            continue;
+        }
+        let (x, y) = (
+            p.x + (mount + r) * (p.theta + a).cos(),
+            p.y + (mount + r) * (p.theta + a).sin(),
+        );
+        let nearest = m
+            .wall_segments()
+            .iter()
+            .map(|s| segment_distance((x, y), s.a, s.b))
+            .fold(f32::INFINITY, f32::min);
+        assert!(
+            nearest < 0.006,
+            "sensor {i}: the ray ends {nearest} m from any wall"
+        );
+        checked += 1;
+    }
+    assert!(
+        checked >= 2,
+        "the start pose has walls in range of at least two sensors"
+    );
+}
+
+fn segment_distance(p: (f32, f32), a: (f32, f32), b: (f32, f32)) -> f32 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let t = (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / (dx * dx + dy * dy)).clamp(0.0, 1.0);
+    ((p.0 - a.0 - t * dx).powi(2) + (p.1 - a.1 - t * dy).powi(2)).sqrt()
 }

@@ -172,39 +172,7 @@ pub fn localise(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let knn = Knn::fit(&train, &model.input_scaler, enc, 5);
     let ev = localise::evaluate_set("test split", &data.select(&split.test), &model, &mean, &knn)
         .map_err(|e| e.to_string())?;
-    let pts = |f: &dyn Fn(&localise::Epoch) -> f64| {
-        report
-            .epochs
-            .iter()
-            .map(|e| (e.epoch as f64, f(e)))
-            .collect::<Vec<_>>()
-    };
-    let mut loss = LineChart::new("Loss (MSE, scaled targets)", "epoch", "log10 loss");
-    loss.add(Series::new(
-        "train",
-        pts(&|e| e.train_loss.max(1e-12).log10()),
-    ));
-    loss.add(Series::new(
-        "validation",
-        pts(&|e| e.val_loss.max(1e-12).log10()),
-    ));
-    let mut pos = LineChart::new("Validation mean position error", "epoch", "cm");
-    pos.add(Series::new("position", pts(&|e| e.val_position_cm)));
-    let mut head = LineChart::new("Validation mean heading error", "epoch", "degrees");
-    head.add(Series::new("heading", pts(&|e| e.val_heading_deg)));
-    let mut lr = LineChart::new("Learning rate (reduce on plateau)", "epoch", "log10 lr");
-    lr.add(Series::new("lr", pts(&|e| e.lr.log10())));
-    let refs: [&dyn Panel; 4] = [&loss, &pos, &head, &lr];
-    let f = ctx.svg(
-        "fig-B.4.svg",
-        &Svg::grid(
-            Some("Appendix B: training of the localisation network"),
-            &refs,
-            2,
-            520.0,
-            340.0,
-        ),
-    )?;
+    let f = ctx.svg("fig-B.4.svg", &crate::svg::localise_curves(&report))?;
     let mut table = Table::new(&[
         "estimator",
         "position mean",

@@ -1,11 +1,11 @@
 //! §2.1.3, the GridWorld: Figs. 2.3–2.5 and the 27-configuration table, over
 //! `Budget::gridworld_seeds` seeds (mean and worst), by `gridworld::Experiment`.
 
-use gridworld::{Action, Cell, Config, Evaluation, Experiment, Grid, builtin, evaluate};
+use gridworld::{Config, Evaluation, Experiment, Grid, builtin, evaluate};
 use rayon::prelude::*;
 
 use super::{Ctx, Item, Table, mean_worst};
-use crate::svg::{self, ArrowGrid, HeatMap, LineChart, Mark, Panel, Series, Svg};
+use crate::svg::{self, ArrowGrid, HeatMap, LineChart, Panel, Svg};
 
 const SECTION: &str = "§2.1.3 GridWorld";
 
@@ -36,72 +36,15 @@ fn mean_last(v: &[u32], n: usize) -> f64 {
 }
 
 fn heat(grid: &Grid, r: &Run) -> HeatMap {
-    let values = (0..grid.states())
-        .map(|s| grid.is_free(s).then(|| r.exp.visits()[s] as f64))
-        .collect();
-    let mut m = HeatMap::new(&label(r.exp.config()), grid.rows(), grid.cols(), values);
-    m.labels = (0..grid.states())
-        .map(|s| {
-            if s == grid.goal() {
-                "G".into()
-            } else {
-                String::new()
-            }
-        })
-        .collect();
-    m
+    svg::gridworld_visits(grid, r.exp.visits(), &label(r.exp.config()))
 }
 
 fn arrows(grid: &Grid, r: &Run, title: &str) -> ArrowGrid {
-    let policy = r.exp.policy();
-    let marks = (0..grid.states())
-        .map(|s| match grid.cell(s) {
-            Cell::Obstacle => Mark::Blocked,
-            Cell::Goal => Mark::Target("G".into()),
-            Cell::Free => {
-                let a = match policy[s] {
-                    'N' => Action::N,
-                    'E' => Action::E,
-                    'S' => Action::S,
-                    _ => Action::W,
-                };
-                let (dx, dy) = a.delta();
-                Mark::Arrow(dx as f64, dy as f64)
-            }
-        })
-        .collect();
-    let highlight = (0..grid.states())
-        .map(|s| {
-            grid.cell(s) == Cell::Free && r.eval.greedy_lengths[s] != r.eval.shortest_lengths[s]
-        })
-        .collect();
-    ArrowGrid {
-        title: title.into(),
-        rows: grid.rows(),
-        cols: grid.cols(),
-        marks,
-        highlight,
-    }
+    svg::gridworld_policy(grid, &r.exp.policy(), &r.eval, title)
 }
 
 fn curve(values: Vec<f64>, title: &str, y: &str) -> LineChart {
-    let mut c = LineChart::new(title, "episode", y);
-    let raw = values
-        .iter()
-        .enumerate()
-        .map(|(i, &v)| (i as f64, v))
-        .collect();
-    c.add(
-        Series::new("per episode", raw)
-            .color(svg::PALETTE[0])
-            .style(1.0, 0.45),
-    );
-    c.add(
-        Series::new("mean of 20", svg::moving_average(&values, 20))
-            .color(svg::PALETTE[2])
-            .style(2.0, 1.0),
-    );
-    c
+    svg::episode_curve(title, y, &values)
 }
 
 /// Figs. 2.3–2.5 and the 27-configuration table.

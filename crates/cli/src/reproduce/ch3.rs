@@ -156,7 +156,8 @@ pub fn convergence(ctx: &Ctx) -> Result<Vec<Item>, String> {
     for (oi, &off) in cfg.offsets_m.iter().enumerate() {
         for (hi, &head) in cfg.headings.iter().enumerate() {
             // The trial's own seed and start (skills::eval::converge).
-            let mut sim = Sim::new(&corridor, SimConfig::default(), ctx.seed.wrapping_add(i));
+            let mut sim = Sim::new(&corridor, SimConfig::default(), ctx.seed.wrapping_add(i))
+                .expect("the built-in configuration passes its check");
             i += 1;
             sim.set_pose(run.frame.world(Local {
                 x: off,
@@ -242,7 +243,8 @@ pub fn deviation(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let skills = ctx.skills()?;
     let corridor = ctx.maze("corridor")?;
     let run = StraightRun::longest(&corridor).ok_or("corridor.json has no straight run")?;
-    let mut sim = Sim::new(&corridor, SimConfig::default(), ctx.seed);
+    let mut sim = Sim::new(&corridor, SimConfig::default(), ctx.seed)
+        .expect("the built-in configuration passes its check");
     sim.set_pose(run.frame.world(Local {
         x: 0.05,
         along: run.start_wall() + 0.45,
@@ -339,7 +341,8 @@ pub fn corners(ctx: &Ctx) -> Result<Vec<Item>, String> {
             let mut collisions = 0;
             let mut trails = Vec::new();
             for lap in 0..laps {
-                let mut sim = Sim::new(&maze, SimConfig::default(), ctx.seed + 100 * lap as u64);
+                let mut sim = Sim::new(&maze, SimConfig::default(), ctx.seed + 100 * lap as u64)
+                    .expect("the built-in configuration passes its check");
                 sim.set_pose(start).map_err(|e| e.to_string())?;
                 let mut driver = Driver::new(&skills, &maze);
                 let mut trail = Vec::new();
@@ -482,7 +485,8 @@ fn door_trails(
             let mut rng = Pcg32::seed_from_u64(seed.wrapping_add(i as u64));
             let start = door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng)
                 .ok_or("no door start")?;
-            let mut sim = Sim::new(maze, SimConfig::default(), seed.wrapping_add(i as u64));
+            let mut sim = Sim::new(maze, SimConfig::default(), seed.wrapping_add(i as u64))
+                .expect("the built-in configuration passes its check");
             sim.set_pose(start).map_err(|e| e.to_string())?;
             let mut driver = Driver::new(skills, maze);
             let mut trail = Vec::new();
@@ -544,7 +548,8 @@ pub fn tmaze(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let world = hierarchy::World::new(&maze);
     let b = ctx.budget;
     // Fig. 3.16: one long run, a random exit at every door.
-    let mut sim = Sim::new(&maze, SimConfig::default(), ctx.seed);
+    let mut sim = Sim::new(&maze, SimConfig::default(), ctx.seed)
+        .expect("the built-in configuration passes its check");
     sim.set_pose(start_pose(&maze, 0)?)
         .map_err(|e| e.to_string())?;
     let mut driver = Driver::new(&skills, &maze);
@@ -600,17 +605,7 @@ pub fn tmaze(ctx: &Ctx) -> Result<Vec<Item>, String> {
     i16.figures.push(f16);
 
     // Fig. 3.17: each action at every door offering it.
-    let per_action: Vec<(Exit, &str, TrialStats, Vec<Trail>)> = ACTIONS
-        .iter()
-        .map(|&(e, name)| {
-            Ok((
-                e,
-                name,
-                door_stats(&skills, &maze, e, b.door_laps, ctx.seed)?,
-                door_trails(&skills, &maze, e, b.drawn_trials, ctx.seed)?,
-            ))
-        })
-        .collect::<Result<_, String>>()?;
+    let per_action = action_runs(ctx, &skills, &maze)?;
     let panels = door_panels("Fig. 3.17", &world, &per_action);
     let refs: Vec<&dyn Panel> = panels.iter().map(|p| p as &dyn Panel).collect();
     let f17 = ctx.svg("fig-3.17.svg", &Svg::grid(None, &refs, 1, 960.0, 520.0))?;
@@ -639,23 +634,33 @@ pub fn tmaze(ctx: &Ctx) -> Result<Vec<Item>, String> {
     Ok(vec![i16, i17])
 }
 
+/// One door action's exit, name, trial statistics and drawn trails.
+type ActionRun = (Exit, &'static str, TrialStats, Vec<Trail>);
+
+/// Each door action's trial statistics (`Budget::door_laps` trials) and drawn trails
+/// (`Budget::drawn_trials`) in `maze`.
+fn action_runs(ctx: &Ctx, skills: &Skills, maze: &Maze) -> Result<Vec<ActionRun>, String> {
+    let b = ctx.budget;
+    ACTIONS
+        .iter()
+        .map(|&(e, name)| {
+            Ok((
+                e,
+                name,
+                door_stats(skills, maze, e, b.door_laps, ctx.seed)?,
+                door_trails(skills, maze, e, b.drawn_trials, ctx.seed)?,
+            ))
+        })
+        .collect()
+}
+
 /// Fig. 3.19 and Table 3.4: the low-level maze, every door action.
 pub fn lowlevel_doors(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let skills = ctx.skills()?;
     let maze = ctx.maze("lowlevel")?;
     let world = hierarchy::World::new(&maze);
     let b = ctx.budget;
-    let per_action: Vec<(Exit, &str, TrialStats, Vec<Trail>)> = ACTIONS
-        .iter()
-        .map(|&(e, name)| {
-            Ok((
-                e,
-                name,
-                door_stats(&skills, &maze, e, b.door_laps, ctx.seed)?,
-                door_trails(&skills, &maze, e, b.drawn_trials, ctx.seed)?,
-            ))
-        })
-        .collect::<Result<_, String>>()?;
+    let per_action = action_runs(ctx, &skills, &maze)?;
     let panels = door_panels("Fig. 3.19", &world, &per_action);
     let refs: Vec<&dyn Panel> = panels.iter().map(|p| p as &dyn Panel).collect();
     let f = ctx.svg("fig-3.19.svg", &Svg::grid(None, &refs, 1, 960.0, 560.0))?;

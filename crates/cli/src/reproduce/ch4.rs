@@ -3,51 +3,33 @@
 //! action (Fig. 4.7) and the blocked path (§4.4, Fig. 4.9), by `hierarchy`'s `Trainer`,
 //! `Oracle`, `Tour` and `run_dynamic`.
 
+use hierarchy::session;
 use hierarchy::{
-    DynamicConfig, HlConfig, LowLevel, Oracle, Planner, SimLowLevel, Tour, TourConfig, TourEvent,
-    Trainer, World, run_dynamic,
+    DynamicConfig, HlConfig, LowLevel, Oracle, Planner, Preset, SimLowLevel, Task, Tour,
+    TourConfig, TourEvent, Trainer, World, run_dynamic,
 };
 use maze::Maze;
 use rayon::prelude::*;
 
 use super::{Ctx, Item, Table};
 use crate::hl_svg::{self, TrailedRun};
+use crate::train::greedy_runs;
+
+fn train(trainer: &mut Trainer, ll: &mut dyn LowLevel, episodes: usize) -> Result<(), String> {
+    crate::train::train(trainer, ll, episodes).map(|_| ())
+}
 
 const SECTION: &str = "Chapter 4: the high level";
 
-/// The seed of the oracle's own low level (as `hrlnav train`).
-const ORACLE_SEED: u64 = 0x6f72_6163;
-
 fn low_level(ctx: &Ctx, maze: &Maze, seed: u64) -> Result<SimLowLevel, String> {
-    Ok(SimLowLevel::new(
+    SimLowLevel::new(
         maze,
         ctx.skills()?,
         sim::SimConfig::default(),
         skills::DriverConfig::default(),
         seed,
-    ))
-}
-
-fn train(trainer: &mut Trainer, ll: &mut dyn LowLevel, episodes: usize) -> Result<(), String> {
-    for _ in 0..episodes {
-        trainer.run_episode(ll).map_err(|e| e.to_string())?;
-    }
-    Ok(())
-}
-
-/// `per_start` greedy runs from every start, trails recorded.
-fn greedy_runs(trainer: &Trainer, ll: &mut dyn LowLevel, per_start: usize) -> Vec<TrailedRun> {
-    let mut out = Vec::new();
-    for &s in trainer.starts() {
-        for _ in 0..per_start {
-            ll.record_trail(true);
-            let run = trainer.greedy(ll, s);
-            let trail = ll.take_trail();
-            ll.record_trail(false);
-            out.push((run, trail));
-        }
-    }
-    out
+    )
+    .map_err(|e| e.to_string())
 }
 
 /// One start's greedy runs judged: `(runs reaching the goal, runs, mean time, oracle)`.
@@ -110,7 +92,7 @@ fn single_goal(
         })
         .collect();
     let mut trained = trained.into_iter().collect::<Result<Vec<_>, _>>()?;
-    let mut oll = low_level(ctx, &maze, ctx.seed ^ ORACLE_SEED)?;
+    let mut oll = low_level(ctx, &maze, session::oracle_seed(ctx.seed))?;
     let oracle = Oracle::judge(&world, &mut oll);
     let mut scores = Vec::new();
     let mut first_runs = Vec::new();
@@ -294,11 +276,7 @@ fn one_tour(
                 .ok_or_else(|| format!("city.json has no {n}"))
         })
         .collect::<Result<_, _>>()?;
-    let starts: Vec<usize> = (0..maze.goals.len())
-        .filter(|&g| g != gym)
-        .filter_map(|g| world.goal_states(g))
-        .flatten()
-        .collect();
+    let starts = session::tour_starts(&world, gym);
     let cfg = HlConfig {
         invert,
         ..HlConfig::default()
@@ -307,12 +285,12 @@ fn one_tour(
         Trainer::new(world.clone(), gym, starts, cfg, ctx.seed).map_err(|e| e.to_string())?;
     let mut ll = low_level(ctx, maze, ctx.seed)?;
     train(&mut trainer, &mut ll, ctx.budget.tour_episodes)?;
-    let mut oll = low_level(ctx, maze, ctx.seed ^ ORACLE_SEED)?;
+    let mut oll = low_level(ctx, maze, session::oracle_seed(ctx.seed))?;
     let mut oracle = Oracle::judge(&world, &mut oll);
     if !invert {
         oracle.drop_inverts(&world);
     }
-    let mut tll = low_level(ctx, maze, ctx.seed.wrapping_add(1))?;
+    let mut tll = low_level(ctx, maze, session::tour_seed(ctx.seed))?;
     let tcfg = TourConfig {
         planner: Planner::Memorised,
         invert,
@@ -323,8 +301,8 @@ fn one_tour(
     tll.record_trail(true);
     loop {
         match tour.step(&mut tll).map_err(|e| e.to_string())? {
-            TourEvent::Moved => {}
-            TourEvent::LegDone(_) => trails.push(tll.take_trail()),
+            TourEvent::Moved | TourEvent::Blocked { .. } => {}
+            TourEvent::LegDone(_) => trails.push(hl_svg::positions(&tll.take_trail())),
             TourEvent::Finished => break,
         }
     }
@@ -409,5 +387,245 @@ pub fn tour(ctx: &Ctx) -> Result<Vec<Item>, String> {
     it.figures.push("fig-4.7a.svg".into());
     it.figures.push("fig-4.7b.svg".into());
     it.tables.push(table);
+    Ok(vec![it])
+}
+
+/// A seed and its `(starts all reached, starts within 5 % of the oracle)`.
+type SeedScore = (u64, (usize, usize));
+
+/// Per seed, `(starts whose every greedy run reaches the goal, of them within 5 % of the
+/// oracle)` after `episodes` episodes on `name` with `preset`.
+fn preset_scores(
+    ctx: &Ctx,
+    name: &str,
+    episodes: usize,
+    preset: Preset,
+) -> Result<Vec<SeedScore>, String> {
+    let maze = ctx.maze(name)?;
+    let world = World::new(&maze);
+    let seeds: Vec<u64> = (0..ctx.budget.hl_seeds.max(1))
+        .map(|k| ctx.seed + k)
+        .collect();
+    let mut oll = low_level(ctx, &maze, session::oracle_seed(ctx.seed))?;
+    let mut oracle = Oracle::judge(&world, &mut oll);
+    if !preset.config(Task::SingleGoal).invert {
+        // As `hrlnav train --preset thesis`: judged by the actions the robot has.
+        oracle.drop_inverts(&world);
+    }
+    seeds
+        .par_iter()
+        .map(|&seed| {
+            let mut ll = low_level(ctx, &maze, seed)?;
+            let mut trainer = Trainer::new(
+                world.clone(),
+                0,
+                world.start_states().to_vec(),
+                preset.config(Task::SingleGoal),
+                seed,
+            )
+            .map_err(|e| e.to_string())?;
+            trainer.set_path_config(preset.path_config());
+            train(&mut trainer, &mut ll, episodes)?;
+            let runs = greedy_runs(&trainer, &mut ll, ctx.budget.greedy_runs);
+            Ok((seed, score(&world, &oracle, &trainer, &runs)))
+        })
+        .collect()
+}
+
+/// The thesis preset (chapter 4 as written, `hierarchy::Preset::Thesis`) beside the
+/// defaults on maze 1 and maze 2, several seeds each.
+pub fn presets(ctx: &Ctx) -> Result<Vec<Item>, String> {
+    let b = ctx.budget;
+    let mut table = Table::new(&[
+        "maze, preset",
+        "episodes",
+        "seed: starts all reached / within 5 % of the oracle",
+        "within 5 %: mean / worst",
+    ]);
+    let mut summary = Vec::new();
+    for (name, episodes) in [("maze1", b.maze1_episodes), ("maze2", b.maze2_episodes)] {
+        for preset in [Preset::Ours, Preset::Thesis] {
+            let scores = preset_scores(ctx, name, episodes, preset)?;
+            let starts = World::new(&ctx.maze(name)?).start_states().len();
+            let nears: Vec<f64> = scores.iter().map(|(_, (_, n))| *n as f64).collect();
+            let (mean, worst) = super::mean_worst(&nears, true);
+            table.row(vec![
+                format!("{}, {}", maze_title(name), preset.name()),
+                episodes.to_string(),
+                scores
+                    .iter()
+                    .map(|(s, (a, n))| format!("{s}: {a} / {n}"))
+                    .collect::<Vec<_>>()
+                    .join(", "),
+                format!("{mean:.1} / {worst:.0} of {starts}"),
+            ]);
+            summary.push(format!(
+                "{} {}: {mean:.1} of {starts} starts within 5 % (worst seed {worst:.0})",
+                maze_title(name),
+                preset.name()
+            ));
+        }
+    }
+    let mut it = Item::new(
+        "table-4-presets",
+        SECTION,
+        "§4.2 settings: thesis preset beside ours",
+        "Optimal paths are achieved after 300 episodes in maze 1 and 500 in maze 2.",
+    );
+    it.thesis = "Q starts at 0, Eq. 4.1 pays +100 at the goal, no invert action, Alg. 6 keeps the shorter state list: 300 episodes (maze 1) and 500 (maze 2) reach the best paths.".into();
+    it.ours = summary.join("; ") + ".";
+    it.differs = "Ours (`--preset ours`) differs in four named settings (Q starts at the goal reward, the last decision's time is charged, invert is available, the faster loop-free path is kept; `hierarchy::preset`); both are judged against the oracle over several seeds, where the thesis judges one training by eye.".into();
+    it.command = format!(
+        "`{}` (one run: `hrlnav train --maze mazes/maze1.json --episodes {} --preset thesis --seed S`; all seeds and the tour: `scripts/presets.sh`)",
+        ctx.command("ch4-presets"),
+        b.maze1_episodes
+    );
+    it.tables.push(table);
+    Ok(vec![it])
+}
+
+/// Parses `hrlnav growth`'s arguments (its own defaults for everything not given).
+#[derive(clap::Parser)]
+struct GrowthCli {
+    #[command(flatten)]
+    args: crate::compare_flat::GrowthArgs,
+}
+
+/// Parses `hrlnav compare-flat`'s learner and stopping options.
+#[derive(clap::Parser)]
+struct CompareCli {
+    #[command(flatten)]
+    common: crate::train::Common,
+    #[command(flatten)]
+    budget: crate::compare_flat::Budget,
+}
+
+/// Flat against hierarchical (beyond the thesis, §5.2): `compare-flat` on maze 1 and
+/// maze 2 with the simulated E-puck under the hierarchical learner, and `growth` (both
+/// on the corridor-time model) over mazes of growing size with its log-log plot.
+pub fn flat(ctx: &Ctx) -> Result<Vec<Item>, String> {
+    use clap::Parser as _;
+    let b = ctx.budget;
+    let skills = ctx.root.join("web/tables");
+    let skills = skills.to_string_lossy();
+    let seed = ctx.seed.to_string();
+    let cli = CompareCli::try_parse_from([
+        "compare-flat",
+        "--low-level",
+        b.compare_low_level,
+        "--skills",
+        &skills,
+        "--seed",
+        &seed,
+    ])
+    .map_err(|e| e.to_string())?;
+    let mut table = Table::new(&[
+        "maze",
+        "learner",
+        "episodes",
+        "decisions",
+        "simulated h",
+        "worst ratio",
+    ]);
+    let mut ours = Vec::new();
+    for name in ["maze1", "maze2"] {
+        let maze = ctx.maze(name)?;
+        let v = crate::compare_flat::compare(&cli.common, &maze, 0, &cli.budget)?;
+        for learner in ["hierarchical", "flat"] {
+            let x = &v[learner];
+            let capped = if x["reached_target"] == serde_json::Value::Bool(true) {
+                ""
+            } else {
+                " (cap)"
+            };
+            table.row(vec![
+                maze_title(name).to_string(),
+                format!(
+                    "{learner} ({})",
+                    x["low_level"].as_str().unwrap_or_default()
+                ),
+                format!("{}{capped}", x["episodes"]),
+                x["decisions"].to_string(),
+                format!("{:.2}", x["sim_hours"].as_f64().unwrap_or(0.0)),
+                x["worst_ratio"]
+                    .as_f64()
+                    .map_or("-".into(), |r| format!("{r:.3}")),
+            ]);
+        }
+        ours.push(format!(
+            "{}: hierarchical {} episodes / {} decisions, flat {} / {}",
+            maze_title(name),
+            v["hierarchical"]["episodes"],
+            v["hierarchical"]["decisions"],
+            v["flat"]["episodes"],
+            v["flat"]["decisions"]
+        ));
+    }
+    let svg = ctx.out.join("growth.svg");
+    let svg_s = svg.to_string_lossy();
+    let g = GrowthCli::try_parse_from([
+        "growth",
+        "--low-level",
+        "topo",
+        "--nodes",
+        b.growth_nodes,
+        "--seeds",
+        b.growth_seeds,
+        "--seed",
+        &seed,
+        "--svg",
+        &svg_s,
+    ])
+    .map_err(|e| e.to_string())?;
+    let report = crate::compare_flat::growth(g.args)?;
+    let rows = report.json["rows"].as_array().cloned().unwrap_or_default();
+    let mut growth = Table::new(&[
+        "maze (growth, corridor-time model)",
+        "junctions",
+        "seed",
+        "hierarchical decisions",
+        "flat decisions",
+        "flat / hierarchical",
+    ]);
+    for r in &rows {
+        let d = |k: &str| r[k]["decisions"].as_f64().unwrap_or(0.0);
+        growth.row(vec![
+            r["maze"].as_str().unwrap_or_default().to_string(),
+            r["junctions"].to_string(),
+            r["seed"].to_string(),
+            format!("{:.0}", d("hierarchical")),
+            format!("{:.0}", d("flat")),
+            format!("{:.1}", d("flat") / d("hierarchical").max(1.0)),
+        ]);
+    }
+    let mut it = Item::new(
+        "table-flat",
+        SECTION,
+        "§5.2 (beyond the thesis): flat against hierarchical, growth plot",
+        "The hierarchical learner against a flat one on the same task.",
+    );
+    it.thesis = "The thesis names comparing the approach to others as future work (§5.2) and gives no number.".into();
+    it.ours = format!(
+        "Decisions until every start is within 5 % of its optimum — {}; over {} growth runs the flat learner needs more decisions than the hierarchical one in {}.",
+        ours.join("; "),
+        rows.len(),
+        rows.iter()
+            .filter(|r| {
+                r["flat"]["decisions"].as_f64().unwrap_or(0.0)
+                    > r["hierarchical"]["decisions"].as_f64().unwrap_or(0.0)
+            })
+            .count()
+    );
+    it.differs = "Not in the thesis; the flat learner acts at every cell on the corridor-time model (it has no simulated-E-puck version), so its simulated hours are not the E-puck's.".into();
+    it.command = format!(
+        "`{}` (the same runs: `hrlnav compare-flat --maze mazes/maze1.json --low-level {}` and `hrlnav growth --low-level topo --nodes {} --seeds {} --svg FILE`)",
+        ctx.command("ch4-flat"),
+        b.compare_low_level,
+        b.growth_nodes,
+        b.growth_seeds
+    );
+    it.tables.push(table);
+    it.tables.push(growth);
+    it.figures.push("growth.svg".into());
     Ok(vec![it])
 }

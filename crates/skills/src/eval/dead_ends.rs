@@ -131,7 +131,8 @@ pub fn dead_end_trial(
     s: u64,
 ) -> Result<(Sim, Frame), SkillsError> {
     let mut rng = Pcg32::seed_from_u64(s);
-    let mut sim = Sim::new(maze, SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3);
+    let mut sim = Sim::new(maze, SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3)
+        .expect("the built-in configuration passes its check");
     let (c0, h0) = a.start();
     let limits = StartLimits {
         max_offset_m: cfg.max_offset_m,

@@ -127,7 +127,8 @@ pub fn door_trial(
     seed: u64,
 ) -> Result<(Outcome, f32), SkillsError> {
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d);
+    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d)
+        .expect("the built-in configuration passes its check");
     let start =
         door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng).ok_or_else(|| {
             SkillsError::NoDoor {

@@ -99,7 +99,8 @@ pub fn laps(
     let topo = maze.topology();
     let specs = leg_specs(maze);
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x6c8e_9cf5_7093_2bd5);
+    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x6c8e_9cf5_7093_2bd5)
+        .expect("the built-in configuration passes its check");
     let mut driver = Driver::with_config(skills, maze, cfg.driver);
     let mut stats = LapStats::default();
     let put_at = |sim: &mut Sim, door: usize, rng: &mut Pcg32| -> Result<(), SkillsError> {

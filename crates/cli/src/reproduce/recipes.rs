@@ -1,0 +1,219 @@
+//! Table 3.4 by both evaluation protocols (`skills::eval`: teleported trials and §3.5's
+//! laps) for the two training recipes, each trained anew from several seeds by
+//! `skills::study` and evaluated in the low-level maze of Fig. 3.18: the default recipe
+//! (`make tables`) and the thesis's own (`--recipe thesis`) at a cut corridor budget,
+//! the fraction of §3.5's 17 500 simulated hours said in the item.
+
+use maze::Exit;
+use skills::eval::{DoorFigures, EvalReport};
+use skills::pipeline::{PipelineConfig, PipelineMazes, Recipe, THESIS_STEPS};
+use skills::study::{MazeGroup, StudyReport, study};
+
+use super::{Ctx, Item, Table};
+
+const SECTION: &str = "Chapter 3: the low level";
+
+/// Table 3.4's fail rates (§3.5, 500 laps): forward, left, right, in per cent.
+const THESIS_RATES: [f64; 3] = [0.0, 0.8, 7.0];
+
+/// The default recipe with every phase's steps divided by `divisor` (1: as `make tables`).
+fn default_recipe(divisor: u64) -> PipelineConfig {
+    let mut c = Recipe::Default.config();
+    let d = divisor.max(1);
+    c.corridor.steps = (c.corridor.steps / d).max(1);
+    c.finetune_steps /= d;
+    c.deadend_steps /= d;
+    c
+}
+
+/// The thesis recipe with `steps` corridor steps instead of [`THESIS_STEPS`].
+fn thesis_recipe(steps: u64) -> PipelineConfig {
+    let mut c = Recipe::Thesis.config();
+    c.corridor.steps = steps.max(1);
+    c
+}
+
+/// The door figures of one seed's evaluation by one protocol.
+fn figures(r: &EvalReport, laps: bool) -> Option<DoorFigures> {
+    if laps {
+        r.laps_protocol.map(|l| l.doors)
+    } else {
+        r.trials
+    }
+}
+
+/// Per action, `(mean, worst)` fail rate in per cent over the study's seeds.
+fn spread(r: &StudyReport, laps: bool) -> [(f64, f64); 3] {
+    let mut out = [(0.0, 0.0); 3];
+    for (k, e) in [Exit::Forward, Exit::Left, Exit::Right]
+        .into_iter()
+        .enumerate()
+    {
+        let rates: Vec<f64> = r
+            .seeds
+            .iter()
+            .filter_map(|s| s.groups.first())
+            .filter_map(|(_, g)| figures(g, laps))
+            .map(|mut d| f64::from(d.get_mut(e).fail_rate) * 100.0)
+            .collect();
+        out[k] = super::mean_worst(&rates, false);
+    }
+    out
+}
+
+/// Table 3.4 for the default and the thesis recipe, both protocols, mean and worst over
+/// the seeds.
+pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
+    let b = ctx.budget;
+    let corridor = ctx.maze("corridor")?;
+    let finetune = vec![ctx.maze("maze1")?, ctx.maze("tmaze")?];
+    let dead_ends = vec![
+        ctx.maze("corridor")?,
+        ctx.maze("tmaze")?,
+        ctx.maze("deadends")?,
+    ];
+    let groups = [MazeGroup {
+        name: "lowlevel".into(),
+        mazes: vec![ctx.maze("lowlevel")?],
+    }];
+    let mazes = PipelineMazes {
+        corridor: &corridor,
+        finetune: &finetune,
+        dead_ends: &dead_ends,
+    };
+    let seeds = |n: u64| -> Vec<u64> { (0..n.max(1)).map(|k| ctx.seed + k).collect() };
+    let default_cfg = default_recipe(b.study_step_divisor);
+    let thesis_cfg = thesis_recipe(b.thesis_steps);
+    let run = |name: &str, cfg: &PipelineConfig, n: u64| {
+        study(name, cfg, mazes, &groups, &seeds(n), b.study_laps, &|_| {})
+            .map_err(|e| format!("{name}: {e}"))
+    };
+    let default = run("default", &default_cfg, b.default_seeds)?;
+    let thesis = run("thesis", &thesis_cfg, b.thesis_seeds)?;
+
+    let mut table = Table::new(&[
+        "recipe (seeds)",
+        "protocol",
+        "forward: mean / worst",
+        "left: mean / worst",
+        "right: mean / worst",
+    ]);
+    table.row(vec![
+        "thesis, Table 3.4 (one training)".into(),
+        "500 laps".into(),
+        format!("{:.1} %", THESIS_RATES[0]),
+        format!("{:.1} %", THESIS_RATES[1]),
+        format!("{:.1} %", THESIS_RATES[2]),
+    ]);
+    let seed_range = |r: &StudyReport| {
+        let s: Vec<u64> = r.seeds.iter().map(|s| s.seed).collect();
+        match (s.first(), s.last()) {
+            (Some(a), Some(z)) if a != z => format!("{a}–{z}"),
+            (Some(a), _) => a.to_string(),
+            _ => String::new(),
+        }
+    };
+    for (label, r) in [("default", &default), ("thesis recipe", &thesis)] {
+        for (protocol, laps) in [
+            (format!("laps, {} per action", b.study_laps), true),
+            (format!("trials, {} per action", b.study_laps), false),
+        ] {
+            let s = spread(r, laps);
+            let mut row = vec![format!("{label} ({})", seed_range(r)), protocol];
+            row.extend(s.iter().map(|(m, w)| format!("{m:.1} / {w:.1} %")));
+            table.row(row);
+        }
+    }
+    let (dl, dt) = (spread(&default, true), spread(&default, false));
+    let (tl, tt) = (spread(&thesis, true), spread(&thesis, false));
+    let fraction = b.thesis_steps as f64 / THESIS_STEPS as f64 * 100.0;
+    let hours = b.thesis_steps as f64 * 0.064 / 3600.0;
+    let mut it = Item::new(
+        "table-3.4-recipes",
+        SECTION,
+        "Table 3.4, both protocols, both recipes",
+        "Robot low-level efficiency.",
+    );
+    it.thesis =
+        "Fail rates over 500 laps of one training: forward 0.0 %, left 0.8 %, right 7.0 %.".into();
+    it.ours = format!(
+        "Default recipe over {} seeds, laps protocol: worst seed forward {:.1} %, left {:.1} %, right {:.1} % (mean {:.1} / {:.1} / {:.1} %); trials: worst {:.1} / {:.1} / {:.1} %. Thesis recipe at {hours:.0} simulated hours over {} seeds, laps: worst {:.1} / {:.1} / {:.1} % (mean {:.1} / {:.1} / {:.1} %); trials: worst {:.1} / {:.1} / {:.1} %.",
+        default.seeds.len(),
+        dl[0].1,
+        dl[1].1,
+        dl[2].1,
+        dl[0].0,
+        dl[1].0,
+        dl[2].0,
+        dt[0].1,
+        dt[1].1,
+        dt[2].1,
+        thesis.seeds.len(),
+        tl[0].1,
+        tl[1].1,
+        tl[2].1,
+        tl[0].0,
+        tl[1].0,
+        tl[2].0,
+        tt[0].1,
+        tt[1].1,
+        tt[2].1,
+    );
+    it.differs = format!(
+        "The thesis reports one training; ours are fresh trainings from seeds with mean and worst, {} door actions per action and protocol instead of 500, and the thesis recipe's corridor ran {} steps, {fraction:.2} % of §3.5's 17 500 h ({} steps), to fit the report's time{}.",
+        b.study_laps,
+        b.thesis_steps,
+        THESIS_STEPS,
+        if b.study_step_divisor > 1 {
+            format!(
+                "; the default recipe ran 1/{} of its steps in every phase",
+                b.study_step_divisor
+            )
+        } else {
+            String::new()
+        }
+    );
+    it.command = format!(
+        "`{}` (the same studies: `hrlnav skills study --seeds {}-{} --laps {} --groups lowlevel=mazes/lowlevel.json` and `hrlnav skills study --recipe thesis --steps {} --seeds {}-{} --laps {} --groups lowlevel=mazes/lowlevel.json`)",
+        ctx.command("ch3-table-3.4"),
+        ctx.seed,
+        ctx.seed + b.default_seeds.max(1) - 1,
+        b.study_laps,
+        b.thesis_steps,
+        ctx.seed,
+        ctx.seed + b.thesis_seeds.max(1) - 1,
+        b.study_laps,
+    );
+    let mut per_seed = Table::new(&[
+        "recipe, seed",
+        "converged (of 48)",
+        "laps fwd / left / right failed",
+        "trials fwd / left / right failed",
+        "legs failed",
+        "train s",
+    ]);
+    for (label, r) in [("default", &default), ("thesis recipe", &thesis)] {
+        for s in &r.seeds {
+            let Some((_, g)) = s.groups.first() else {
+                continue;
+            };
+            let fails = |d: Option<DoorFigures>| {
+                d.map_or("-".into(), |d| {
+                    let [f, l, r] = d.all();
+                    format!("{} / {} / {} of {}", f.fails, l.fails, r.fails, f.trials)
+                })
+            };
+            per_seed.row(vec![
+                format!("{label}, seed {}", s.seed),
+                s.converged.to_string(),
+                fails(figures(g, true)),
+                fails(figures(g, false)),
+                format!("{} of {}", g.legs.fails, g.legs.trials),
+                format!("{:.0}", s.train_seconds),
+            ]);
+        }
+    }
+    it.tables.push(table);
+    it.tables.push(per_seed);
+    Ok(vec![it])
+}
