@@ -40,7 +40,7 @@ pub mod world;
 
 pub use dynamic::{BlockedMemory, DynamicConfig, DynamicReport, run_dynamic};
 pub use graph::ExperienceGraph;
-pub use lowlevel::{Arrival, Landmark, LowLevel, TrailPoint};
+pub use lowlevel::{Arrival, BlockChange, Checkpoint, Landmark, LowLevel, TrailPoint};
 pub use oracle::{ORACLE_CAP_S, Oracle};
 pub use preset::{Preset, Task};
 pub use sim_ll::SimLowLevel;

@@ -3,6 +3,8 @@
 //! the next landmark (a door or a goal) is recognised, and the high level sees only the
 //! landmark and the simulated seconds it took (the SMDP view of §4.2).
 
+use std::any::Any;
+
 use maze::{Cell, Exit, Heading};
 
 use crate::HierError;
@@ -56,6 +58,33 @@ impl TrailPoint {
     }
 }
 
+/// A change of the obstacles during an action ([`LowLevel::take_changing`]): from `at_s`
+/// seconds into the action on, the blocked cells are `cells` (all of them, not only the
+/// new ones).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BlockChange {
+    /// Seconds into the action (the clock of the action's trail, [`TrailPoint::t_s`]).
+    pub at_s: f32,
+    /// The blocked cells from then on.
+    pub cells: Vec<Cell>,
+}
+
+/// The whole state of a low level before an action ([`LowLevel::checkpoint`]): pose,
+/// obstacles, random generator, trail. Opaque; only the low level that made it reads it.
+pub struct Checkpoint(Box<dyn Any + Send>);
+
+impl Checkpoint {
+    /// Wraps a low level's own state.
+    pub fn new<T: Any + Send>(state: T) -> Checkpoint {
+        Checkpoint(Box::new(state))
+    }
+
+    /// The state, if it is of type `T`.
+    pub fn get<T: Any>(&self) -> Option<&T> {
+        self.0.downcast_ref()
+    }
+}
+
 /// What the high level needs from the layer below (§4.1).
 pub trait LowLevel {
     /// Puts the robot in a corridor cell with a heading (the supervisor reset of a new
@@ -68,6 +97,28 @@ pub trait LowLevel {
     /// Takes `exit` at the current door (or drives forward from a corridor, `exit` =
     /// [`Exit::Forward`]) until the next landmark, or until `cap_s` simulated seconds.
     fn take(&mut self, exit: Exit, cap_s: f32) -> Arrival;
+    /// [`LowLevel::take`] while the obstacles change: each change takes effect at its time
+    /// into the action (in order), so that the robot meets (or no longer meets) a block
+    /// placed while it drives. A change that would block the cell the robot occupies
+    /// waits until the robot is clear of it. The default applies every change at once,
+    /// then takes.
+    fn take_changing(&mut self, exit: Exit, cap_s: f32, changes: &[BlockChange]) -> Arrival {
+        if let Some(last) = changes.last() {
+            self.set_blocked(&last.cells);
+        }
+        self.take(exit, cap_s)
+    }
+    /// The state before an action, to drive it again ([`LowLevel::restore`]); `None` when
+    /// this low level cannot (a re-drive then does nothing).
+    fn checkpoint(&self) -> Option<Checkpoint> {
+        None
+    }
+    /// Puts back the state of a [`LowLevel::checkpoint`] of this low level: the same
+    /// action then drives exactly as it did from there (same random draws). False (and
+    /// nothing changed) for a checkpoint of another low level.
+    fn restore(&mut self, _checkpoint: &Checkpoint) -> bool {
+        false
+    }
     /// The atomic 180° turn (Eq. 4.4); corridors only. Returns its duration in s.
     fn invert(&mut self) -> Result<f32, HierError>;
     /// Places (or, with an empty slice, removes) dynamic obstacles (§4.4). They are

@@ -14,7 +14,7 @@ use sim::{Pose, Sim, SimConfig};
 use skills::{Driver, DriverConfig, Skills};
 
 use crate::HierError;
-use crate::lowlevel::{Arrival, Landmark, LowLevel, TrailPoint};
+use crate::lowlevel::{Arrival, BlockChange, Checkpoint, Landmark, LowLevel, TrailPoint};
 
 /// Control steps between two recorded trail points (a landmark is always recorded): a
 /// point every 0.256 s of simulated time draws the path smoothly at a quarter of the
@@ -149,6 +149,99 @@ impl SimLowLevel {
     }
 }
 
+/// What a [`Checkpoint`] of a [`SimLowLevel`] holds: everything an action changes.
+struct SimState {
+    sim: Sim,
+    at_door: Option<usize>,
+    collisions: u64,
+    trail: Recorder,
+}
+
+/// Whether the body of the robot of `sim` reaches into any of `cells` of `maze`: a block
+/// placed there now would close over it.
+fn touches(maze: &Maze, sim: &Sim, cells: &[Cell]) -> bool {
+    let p = sim.pose();
+    let s = maze.cell_size;
+    let r = sim::Platform::body(sim.config()).body_radius;
+    cells.iter().any(|&c| {
+        let (cx, cy) = maze.cell_center(c);
+        let dx = ((p.x - cx).abs() - s / 2.0).max(0.0);
+        let dy = ((p.y - cy).abs() - s / 2.0).max(0.0);
+        dx * dx + dy * dy < r * r
+    })
+}
+
+/// Makes `cells` the physical obstacles of `sim` in `maze` (the maze without blocks),
+/// between two control steps: no random draw, so a drive with a change draws the noise a
+/// drive without it does.
+fn place_blocks(maze: &Maze, sim: &mut Sim, cells: &[Cell]) {
+    if let Ok(physical) = maze.with_blocked(cells.to_vec()) {
+        sim.set_maze_between_steps(&physical);
+    }
+}
+
+impl SimLowLevel {
+    /// [`LowLevel::take`] with the obstacle changes of [`LowLevel::take_changing`].
+    fn drive(&mut self, exit: Exit, cap_s: f32, changes: &[BlockChange]) -> Arrival {
+        let mut driver = Driver::with_config(&self.skills, &self.maze, self.cfg);
+        let mut pending = changes.iter().peekable();
+        // A change due at the action's start (a door recognised at no cost ends it there).
+        if self.at_door.is_none()
+            && let Some(d) = driver.door_here(self.sim.pose())
+        {
+            if let Some(last) = changes.last() {
+                place_blocks(&self.maze, &mut self.sim, &last.cells);
+            }
+            self.at_door = Some(d);
+            return Arrival {
+                landmark: Some(Landmark::Door(d)),
+                time_s: 0.0,
+            };
+        }
+        self.trail.start(&self.sim);
+        driver.begin(&self.sim, exit);
+        let (t0, c0) = (self.sim.time_s(), self.sim.collisions());
+        let mut landmark = None;
+        let mut k = 0u32;
+        while ((self.sim.time_s() - t0) as f32) < cap_s {
+            while let Some(c) = pending.peek() {
+                if ((self.sim.time_s() - t0) as f32) < c.at_s
+                    || touches(&self.maze, &self.sim, &c.cells)
+                {
+                    break;
+                }
+                place_blocks(&self.maze, &mut self.sim, &c.cells);
+                pending.next();
+            }
+            let seen = driver.tick(&mut self.sim);
+            k += 1;
+            if k.is_multiple_of(TRAIL_EVERY) || seen.is_some() {
+                self.trail.pose(&self.sim);
+            }
+            if let Some(l) = seen {
+                landmark = Some(match l {
+                    skills::Landmark::Door(d) => Landmark::Door(d),
+                    skills::Landmark::Goal(g, h) => Landmark::Goal(g, h),
+                });
+                break;
+            }
+        }
+        // Changes due after the arrival hold from then on.
+        if let Some(c) = pending.last() {
+            place_blocks(&self.maze, &mut self.sim, &c.cells);
+        }
+        self.collisions += self.sim.collisions() - c0;
+        self.at_door = match landmark {
+            Some(Landmark::Door(d)) => Some(d),
+            _ => None,
+        };
+        Arrival {
+            landmark,
+            time_s: (self.sim.time_s() - t0) as f32,
+        }
+    }
+}
+
 /// SplitMix64's finaliser of `stream + 1`: well-spread seed offsets for streams 0, 1, 2, …
 fn stream_offset(stream: u64) -> u64 {
     let mut z = stream.wrapping_add(1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
@@ -179,44 +272,33 @@ impl LowLevel for SimLowLevel {
     }
 
     fn take(&mut self, exit: Exit, cap_s: f32) -> Arrival {
-        let mut driver = Driver::with_config(&self.skills, &self.maze, self.cfg);
-        if self.at_door.is_none()
-            && let Some(d) = driver.door_here(self.sim.pose())
-        {
-            self.at_door = Some(d);
-            return Arrival {
-                landmark: Some(Landmark::Door(d)),
-                time_s: 0.0,
-            };
-        }
-        self.trail.start(&self.sim);
-        driver.begin(&self.sim, exit);
-        let (t0, c0) = (self.sim.time_s(), self.sim.collisions());
-        let mut landmark = None;
-        let mut k = 0u32;
-        while ((self.sim.time_s() - t0) as f32) < cap_s {
-            let seen = driver.tick(&mut self.sim);
-            k += 1;
-            if k.is_multiple_of(TRAIL_EVERY) || seen.is_some() {
-                self.trail.pose(&self.sim);
-            }
-            if let Some(l) = seen {
-                landmark = Some(match l {
-                    skills::Landmark::Door(d) => Landmark::Door(d),
-                    skills::Landmark::Goal(g, h) => Landmark::Goal(g, h),
-                });
-                break;
-            }
-        }
-        self.collisions += self.sim.collisions() - c0;
-        self.at_door = match landmark {
-            Some(Landmark::Door(d)) => Some(d),
-            _ => None,
+        self.drive(exit, cap_s, &[])
+    }
+
+    /// A change is checked before each control step; one that would close a block over
+    /// the robot's body waits until the body is clear of the cells.
+    fn take_changing(&mut self, exit: Exit, cap_s: f32, changes: &[BlockChange]) -> Arrival {
+        self.drive(exit, cap_s, changes)
+    }
+
+    fn checkpoint(&self) -> Option<Checkpoint> {
+        Some(Checkpoint::new(SimState {
+            sim: self.sim.clone(),
+            at_door: self.at_door,
+            collisions: self.collisions,
+            trail: self.trail.clone(),
+        }))
+    }
+
+    fn restore(&mut self, checkpoint: &Checkpoint) -> bool {
+        let Some(s) = checkpoint.get::<SimState>() else {
+            return false;
         };
-        Arrival {
-            landmark,
-            time_s: (self.sim.time_s() - t0) as f32,
-        }
+        self.sim = s.sim.clone();
+        self.at_door = s.at_door;
+        self.collisions = s.collisions;
+        self.trail = s.trail.clone();
+        true
     }
 
     fn invert(&mut self) -> Result<f32, HierError> {

@@ -1118,3 +1118,202 @@ fn tour_and_dynamic_configs_out_of_range_are_refused_before_any_work() {
         assert_eq!(visits, after, "no episode ran");
     }
 }
+
+/// The first decision of a city tour from a door whose trail passes a blockable corridor
+/// cell well after its start: the tour (and its low level) just after that step, the trail,
+/// and those cells with the time the robot first reaches each.
+fn tour_with_a_stretch_ahead<L: LowLevel>(
+    t: &Trainer,
+    mut ll: L,
+    route: &[&str],
+) -> (Tour, L, Vec<crate::TrailPoint>, Vec<(Cell, f32)>) {
+    let m = t.world().maze().clone();
+    let route = route
+        .iter()
+        .map(|n| m.goal_index(n).expect("goal"))
+        .collect();
+    let mut tour = Tour::new(t, route, TourConfig::default(), None).expect("tour");
+    ll.record_trail(true);
+    for _ in 0..20 {
+        let e = tour.step(&mut ll).expect("step");
+        let trail = ll.take_trail();
+        assert!(
+            !matches!(e, TourEvent::Finished),
+            "no decision with a corridor"
+        );
+        // From a door: a drive from a goal that meets a block drives on past the goal
+        // in the simulator (the corridor-time model stops there).
+        if tour
+            .last_decision()
+            .is_none_or(|d| t.world().junction_of(d.from).is_none())
+        {
+            continue;
+        }
+        // A straight corridor cell, not a goal's, reached after the first 30 % of the
+        // decision's time.
+        let end = trail.last().map_or(0.0, |p| p.t_s);
+        let mut found: Vec<(Cell, f32)> = Vec::new();
+        for p in &trail {
+            let Some(c) = m.cell_at(p.x, p.y) else {
+                continue;
+            };
+            let blockable = p.t_s > 0.3 * end
+                && p.t_s < 0.8 * end
+                && m.class(c) == maze::CellClass::Corridor
+                && m.goals.iter().all(|g| g.cell != c)
+                && m.with_blocked(vec![c]).is_ok();
+            if blockable && found.iter().all(|f| f.0 != c) {
+                found.push((c, p.t_s));
+            }
+        }
+        if !found.is_empty() {
+            return (tour, ll, trail, found);
+        }
+    }
+    panic!("no decision drives a corridor");
+}
+
+/// The points of `trail` at or before `t_s` (the drive up to then), bit for bit (a
+/// jump's NaN equal to itself).
+fn trail_until(trail: &[crate::TrailPoint], t_s: f32) -> Vec<[u32; 3]> {
+    trail
+        .iter()
+        .filter(|p| p.t_s <= t_s)
+        .map(|p| [p.x.to_bits(), p.y.to_bits(), p.t_s.to_bits()])
+        .collect()
+}
+
+/// Whether the robot is in `cell` at a point of `trail` after `t_s`.
+fn passes_after(m: &Maze, trail: &[crate::TrailPoint], cell: Cell, t_s: f32) -> bool {
+    trail
+        .iter()
+        .any(|p| p.t_s > t_s && m.cell_at(p.x, p.y) == Some(cell))
+}
+
+/// A block placed on the stretch the robot is driving takes effect: the decision, driven
+/// again from its start with the block from that moment on, drives as before until then,
+/// comes back blocked without reaching the cell, and the leg is replanned (and still
+/// arrives) as for any block; the same re-drive gives the same run.
+#[test]
+fn a_block_placed_while_driving_is_met() {
+    let t = city_trainer(1);
+    let m = t.world().maze().clone();
+    let run = || {
+        let (mut tour, mut ll, before, cells) =
+            tour_with_a_stretch_ahead(&t, topo(&m), &["home", "library"]);
+        let (cell, t_cell) = cells[0];
+        let at_s = t_cell / 2.0;
+        let e = tour
+            .redrive(&mut ll, at_s, &[cell])
+            .expect("re-drive")
+            .expect("a drive to re-drive");
+        let after = ll.take_trail();
+        (tour, ll, e, before, after, cell, at_s)
+    };
+    let (mut tour, mut ll, e, before, after, cell, at_s) = run();
+    assert!(
+        passes_after(&m, &before, cell, at_s),
+        "the first drive passes {cell}"
+    );
+    assert!(
+        matches!(e, TourEvent::Blocked { .. })
+            || matches!(&e, TourEvent::LegDone(l) if l.blocked_detections == 1),
+        "{e:?}"
+    );
+    assert!(tour.last_decision().is_some_and(|d| d.blocked));
+    assert!(
+        !passes_after(&m, &after, cell, at_s),
+        "the re-driven robot reaches the block at {cell}"
+    );
+    assert_eq!(
+        trail_until(&before, at_s),
+        trail_until(&after, at_s),
+        "the drive before the block changed"
+    );
+    let d = tour.last_decision().expect("decision");
+    assert!(tour.blocked_memory().contains(d.from, d.action));
+    let (_, _, e2, _, after2, _, _) = run();
+    assert_eq!(e, e2, "one click, one run");
+    assert_eq!(
+        trail_until(&after, f32::MAX),
+        trail_until(&after2, f32::MAX)
+    );
+    let r = tour.run(&mut ll).expect("the tour goes on");
+    assert!(r.all_reached, "{:?}", r.legs);
+}
+
+/// Taking a block away while the robot drives towards it lets it through; an invert or a
+/// tour with no decision yet re-drives nothing (the obstacles are only placed).
+#[test]
+fn a_block_taken_away_while_driving_lets_the_robot_through() {
+    let t = city_trainer(1);
+    let m = t.world().maze().clone();
+    let (mut tour, mut ll, _, cells) =
+        tour_with_a_stretch_ahead(&t, topo(&m), &["home", "library"]);
+    let (cell, t_cell) = cells[0];
+    let at_s = t_cell / 2.0;
+    tour.redrive(&mut ll, 0.0, &[cell]).expect("re-drive");
+    assert!(tour.last_decision().is_some_and(|d| d.blocked));
+    let blocked = ll.take_trail();
+    assert!(!passes_after(&m, &blocked, cell, 0.0));
+    tour.redrive(&mut ll, at_s, &[]).expect("re-drive");
+    assert!(tour.last_decision().is_some_and(|d| !d.blocked));
+    assert!(passes_after(&m, &ll.take_trail(), cell, at_s));
+
+    let route = ["home", "library"]
+        .map(|n| m.goal_index(n).expect("goal"))
+        .to_vec();
+    let mut fresh = Tour::new(&t, route, TourConfig::default(), None).expect("tour");
+    let mut ll = topo(&m);
+    assert_eq!(fresh.redrive(&mut ll, 1.0, &[cell]).expect("nothing"), None);
+}
+
+/// The simulated E-puck re-drives exactly up to the block's time, then meets it.
+#[test]
+fn the_simulated_robot_meets_a_block_placed_while_it_drives() {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let skills = skills::Skills::load(&root.join("web/tables")).expect("shipped tables");
+    let t = city_trainer(1);
+    let m = t.world().maze().clone();
+    let ll = crate::SimLowLevel::new(
+        &m,
+        skills,
+        sim::SimConfig::default(),
+        skills::DriverConfig::default(),
+        7,
+    )
+    .expect("sim");
+    let (mut tour, mut ll, before, cells) = tour_with_a_stretch_ahead(&t, ll, &["home", "library"]);
+    // A cell the robot comes back from as from a block when the block is there from the
+    // decision's start (right next to a junction the simulated robot's turn can end at
+    // another door of it, which is no blocked return).
+    let met = cells.iter().copied().find(|&(c, _)| {
+        tour.redrive(&mut ll, 0.0, &[c]).expect("re-drive");
+        ll.take_trail();
+        tour.last_decision().is_some_and(|d| d.blocked)
+    });
+    let (cell, t_cell) = met.expect("a cell on the stretch that blocks it");
+    // A change from the start replaces the earlier ones: the first drive again.
+    tour.redrive(&mut ll, 0.0, &[]).expect("re-drive");
+    let again = ll.take_trail();
+    assert_eq!(
+        trail_until(&before, f32::MAX),
+        trail_until(&again, f32::MAX)
+    );
+    let at_s = t_cell / 2.0;
+    tour.redrive(&mut ll, at_s, &[cell]).expect("re-drive");
+    let after = ll.take_trail();
+    assert!(passes_after(&m, &before, cell, at_s));
+    assert_eq!(trail_until(&before, at_s), trail_until(&after, at_s));
+    assert!(
+        !passes_after(&m, &after, cell, at_s),
+        "the simulated robot drives into the block at {cell}"
+    );
+    let d = tour.last_decision().expect("decision");
+    assert!(
+        d.blocked,
+        "{} → {:?}: block {cell} at {at_s} s not met",
+        t.world().label(d.from),
+        d.to.map(|n| t.world().label(n))
+    );
+}

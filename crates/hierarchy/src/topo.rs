@@ -14,7 +14,7 @@
 use maze::{Cell, Exit, Heading, Maze, Place};
 
 use crate::HierError;
-use crate::lowlevel::{Arrival, Landmark, LowLevel, TrailPoint};
+use crate::lowlevel::{Arrival, BlockChange, Checkpoint, Landmark, LowLevel, TrailPoint};
 use crate::world::heading_between;
 
 /// Timing of the corridor-time model.
@@ -54,6 +54,8 @@ pub struct CorridorTimeModel {
     cfg: CorridorTimeConfig,
     pos: Pos,
     blocked: Vec<Cell>,
+    /// The obstacle changes of the action under way ([`LowLevel::take_changing`]).
+    changes: Vec<BlockChange>,
     rec: Recorder,
 }
 
@@ -95,6 +97,7 @@ impl CorridorTimeModel {
             cfg,
             pos: start,
             blocked: maze.blocked.clone(),
+            changes: Vec::new(),
             rec: Recorder::default(),
         }
     }
@@ -150,6 +153,18 @@ impl CorridorTimeModel {
         arrival
     }
 
+    /// Whether `cell` is blocked when the robot would enter it, `t_s` seconds into the
+    /// action: the last change due by then decides, else the obstacles the action began
+    /// with.
+    fn blocked_at(&self, cell: Cell, t_s: f32) -> bool {
+        self.changes
+            .iter()
+            .rev()
+            .find(|c| c.at_s <= t_s)
+            .map_or(&self.blocked, |c| &c.cells)
+            .contains(&cell)
+    }
+
     fn cell_s(&self) -> f32 {
         self.maze.cell_size / self.cfg.speed_mps
     }
@@ -180,14 +195,17 @@ impl CorridorTimeModel {
             let mut prev_h: Option<Heading> = None;
             let mut stop: Option<usize> = None;
             for i in 1..cells.len() {
-                if self.blocked.contains(&cells[i]) {
+                let h = heading_between(cells[i - 1], cells[i]);
+                let corner = if prev_h.is_some() && h != prev_h {
+                    self.cfg.corner_s
+                } else {
+                    0.0
+                };
+                if self.blocked_at(cells[i], t + corner + self.cell_s()) {
                     stop = Some(i);
                     break;
                 }
-                let h = heading_between(cells[i - 1], cells[i]);
-                if prev_h.is_some() && h != prev_h {
-                    t += self.cfg.corner_s;
-                }
+                t += corner;
                 prev_h = h;
                 t += self.cell_s();
                 self.rec.mark(&self.maze, cells[i], t);
@@ -314,6 +332,25 @@ impl CorridorTimeModel {
     }
 }
 
+impl CorridorTimeModel {
+    /// [`LowLevel::take`] under the changes in `self.changes`.
+    fn take_now(&mut self, exit: Exit, cap_s: f32) -> Arrival {
+        let topo = self.maze.topology();
+        let (edge, t0) = match self.pos {
+            Pos::Door(d) => {
+                let turn = if exit == Exit::Forward {
+                    0.0
+                } else {
+                    self.cfg.junction_turn_s
+                };
+                (topo.follow(d, exit).clone(), turn)
+            }
+            Pos::Corridor(c, h) => (topo.follow_from(c, h), 0.0),
+        };
+        self.drive(edge.cells, edge.to, t0, cap_s)
+    }
+}
+
 impl LowLevel for CorridorTimeModel {
     fn reset(&mut self, cell: Cell, heading: Heading) -> Result<(), HierError> {
         if !self.maze.is_open(cell) {
@@ -338,19 +375,32 @@ impl LowLevel for CorridorTimeModel {
     }
 
     fn take(&mut self, exit: Exit, cap_s: f32) -> Arrival {
-        let topo = self.maze.topology();
-        let (edge, t0) = match self.pos {
-            Pos::Door(d) => {
-                let turn = if exit == Exit::Forward {
-                    0.0
-                } else {
-                    self.cfg.junction_turn_s
-                };
-                (topo.follow(d, exit).clone(), turn)
-            }
-            Pos::Corridor(c, h) => (topo.follow_from(c, h), 0.0),
+        self.take_changing(exit, cap_s, &[])
+    }
+
+    /// A cell ahead counts as blocked if it is at the time the robot would enter it; the
+    /// cell the robot is in is never checked, so a block dropped on it counts only when
+    /// the robot comes back to it.
+    fn take_changing(&mut self, exit: Exit, cap_s: f32, changes: &[BlockChange]) -> Arrival {
+        self.changes = changes.to_vec();
+        let arrival = self.take_now(exit, cap_s);
+        if let Some(last) = self.changes.last() {
+            self.blocked = last.cells.clone();
+        }
+        self.changes.clear();
+        arrival
+    }
+
+    fn checkpoint(&self) -> Option<Checkpoint> {
+        Some(Checkpoint::new(self.clone()))
+    }
+
+    fn restore(&mut self, checkpoint: &Checkpoint) -> bool {
+        let Some(m) = checkpoint.get::<CorridorTimeModel>() else {
+            return false;
         };
-        self.drive(edge.cells, edge.to, t0, cap_s)
+        *self = m.clone();
+        true
     }
 
     fn invert(&mut self) -> Result<f32, HierError> {

@@ -12,12 +12,13 @@
 //! blocked-door memory it carries ([`Tour::blocked_memory`]), which the next training
 //! starts from.
 
+use maze::Cell;
 use serde::Serialize;
 
 use crate::HierError;
 use crate::dynamic::BlockedMemory;
 use crate::graph::ExperienceGraph;
-use crate::lowlevel::LowLevel;
+use crate::lowlevel::{BlockChange, Checkpoint, LowLevel};
 use crate::oracle::Oracle;
 use crate::paths::{PathMemory, PathPolicy, best_policy, forward_policy, reverse_path};
 use crate::train::Trainer;
@@ -107,11 +108,13 @@ pub struct TourReport {
     pub all_reached: bool,
 }
 
+#[derive(Clone)]
 enum LegPolicy {
     Path(PathPolicy),
     Graph,
 }
 
+#[derive(Clone)]
 struct LegRun {
     to: usize,
     policy: LegPolicy,
@@ -156,6 +159,21 @@ pub enum TourEvent {
     Finished,
 }
 
+/// What the last [`Tour::step`] found, to take its decision again ([`Tour::redrive`]):
+/// the tour's progress and the low level's state before it, and the obstacle changes
+/// the decision was driven with.
+struct Undo {
+    started: bool,
+    state: usize,
+    current: Option<LegRun>,
+    leg: usize,
+    legs: Vec<LegResult>,
+    blocked: BlockedMemory,
+    graph: ExperienceGraph,
+    ll: Checkpoint,
+    changes: Vec<BlockChange>,
+}
+
 /// A tour being driven (see the module docs).
 pub struct Tour {
     world: World,
@@ -171,6 +189,7 @@ pub struct Tour {
     legs: Vec<LegResult>,
     blocked: BlockedMemory,
     last: Option<Decision>,
+    undo: Option<Undo>,
 }
 
 impl Tour {
@@ -210,6 +229,7 @@ impl Tour {
             legs: Vec::new(),
             blocked: trainer.blocked.clone(),
             last: None,
+            undo: None,
         })
     }
 
@@ -352,6 +372,88 @@ impl Tour {
 
     /// One decision of the tour (or the end of a leg, or of the route).
     pub fn step(&mut self, ll: &mut dyn LowLevel) -> Result<TourEvent, HierError> {
+        self.step_with(ll, Vec::new())
+    }
+
+    /// Takes the last decision again with the obstacles changed to `cells` from `at_s`
+    /// seconds into it (a block placed, or taken away, while the robot drives it): the
+    /// tour and the low level go back to where they stood before the decision
+    /// ([`LowLevel::checkpoint`]), and the same action is driven again with the change
+    /// ([`LowLevel::take_changing`]). Up to `at_s` the robot drives exactly as it did (the
+    /// same random draws), so it meets the block from where it was at that moment; what
+    /// follows (a blocked return, the memory, the replanning, the leg's end) is then that
+    /// of any block. Changes accumulate over re-drives of one decision; a change replaces
+    /// those due at or after its time. The event is the decision's new one, and the low
+    /// level's trail is the whole decision's again.
+    ///
+    /// Returns `None` and only places the obstacles when there is nothing to re-drive:
+    /// no decision taken yet or since the last leg or route end without one, an invert
+    /// (in place, it passes no cell), or a low level that keeps no checkpoint.
+    pub fn redrive(
+        &mut self,
+        ll: &mut dyn LowLevel,
+        at_s: f32,
+        cells: &[Cell],
+    ) -> Result<Option<TourEvent>, HierError> {
+        let Some(undo) = self.undo.take() else {
+            ll.set_blocked(cells);
+            return Ok(None);
+        };
+        if !ll.restore(&undo.ll) {
+            ll.set_blocked(cells);
+            return Ok(None);
+        }
+        // NaN or negative: from the decision's start.
+        let at_s = at_s.max(0.0);
+        let mut changes = undo.changes;
+        changes.retain(|c| c.at_s < at_s);
+        changes.push(BlockChange {
+            at_s,
+            cells: cells.to_vec(),
+        });
+        self.started = undo.started;
+        self.state = undo.state;
+        self.current = undo.current;
+        self.leg = undo.leg;
+        self.legs = undo.legs;
+        self.blocked = undo.blocked;
+        self.graph = undo.graph;
+        self.step_with(ll, changes).map(Some)
+    }
+
+    fn step_with(
+        &mut self,
+        ll: &mut dyn LowLevel,
+        changes: Vec<BlockChange>,
+    ) -> Result<TourEvent, HierError> {
+        self.undo = ll.checkpoint().map(|cp| Undo {
+            started: self.started,
+            state: self.state,
+            current: self.current.clone(),
+            leg: self.leg,
+            legs: self.legs.clone(),
+            blocked: self.blocked.clone(),
+            graph: self.graph.clone(),
+            ll: cp,
+            changes: Vec::new(),
+        });
+        let event = self.decide(ll, &changes);
+        // Only a drive along corridors can be re-driven.
+        let drove = self
+            .last
+            .is_some_and(|d| self.world.actions(d.from)[d.action] != HlAction::Invert);
+        match (drove, self.undo.as_mut()) {
+            (true, Some(u)) => u.changes = changes,
+            _ => self.undo = None,
+        }
+        event
+    }
+
+    fn decide(
+        &mut self,
+        ll: &mut dyn LowLevel,
+        changes: &[BlockChange],
+    ) -> Result<TourEvent, HierError> {
         self.last = None;
         if !self.started {
             self.started = true;
@@ -416,7 +518,7 @@ impl Tour {
             a = 1 - a;
         }
         let remaining = (self.cfg.leg_cap_s - run.result.time_s).max(0.0);
-        let (next, dt) = self.world.execute(ll, s, a, remaining);
+        let (next, dt) = self.world.execute_changing(ll, s, a, remaining, changes);
         run.result.time_s += dt;
         run.decisions += 1;
         let Some(n) = next else {

@@ -309,13 +309,35 @@ impl World {
         a: usize,
         cap_s: f32,
     ) -> (Option<usize>, f32) {
+        self.execute_changing(ll, s, a, cap_s, &[])
+    }
+
+    /// [`World::execute`] while the obstacles change ([`crate::LowLevel::take_changing`];
+    /// an invert, in place, applies them all at once).
+    pub fn execute_changing(
+        &self,
+        ll: &mut dyn crate::LowLevel,
+        s: usize,
+        a: usize,
+        cap_s: f32,
+        changes: &[crate::BlockChange],
+    ) -> (Option<usize>, f32) {
         match self.actions(s)[a] {
-            HlAction::Invert => match ll.invert() {
-                Ok(t) => (self.flip(s), t),
-                Err(_) => (None, 0.0),
-            },
+            HlAction::Invert => {
+                if let Some(last) = changes.last() {
+                    ll.set_blocked(&last.cells);
+                }
+                match ll.invert() {
+                    Ok(t) => (self.flip(s), t),
+                    Err(_) => (None, 0.0),
+                }
+            }
             HlAction::Exit(e) => {
-                let arr = ll.take(e, cap_s);
+                let arr = if changes.is_empty() {
+                    ll.take(e, cap_s)
+                } else {
+                    ll.take_changing(e, cap_s, changes)
+                };
                 (arr.landmark.and_then(|l| self.state_of(l)), arr.time_s)
             }
         }

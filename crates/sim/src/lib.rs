@@ -109,6 +109,15 @@ impl<C: Platform> Sim<C> {
         let walls = walls_of(maze, self.config());
         self.set_walls(walls);
     }
+
+    /// [`Sim::set_maze`] without sensing: the readings stay those of the last control
+    /// step until the next one, and no random draw is made, so a run whose walls change
+    /// between two steps draws the same noise as one whose walls do not (an obstacle
+    /// placed while the robot drives changes what it senses from the next step on).
+    pub fn set_maze_between_steps(&mut self, maze: &maze::Maze) {
+        let walls = walls_of(maze, self.config());
+        self.replace_walls(walls);
+    }
 }
 
 #[cfg(test)]

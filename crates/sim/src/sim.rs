@@ -140,8 +140,13 @@ impl<C: Platform> Sim<C> {
 
     /// Replaces the world geometry, keeping pose, counters and random state.
     pub(crate) fn set_walls(&mut self, walls: Walls) {
-        self.walls = walls;
+        self.replace_walls(walls);
         self.sense();
+    }
+
+    /// Puts `walls` in place without sensing.
+    pub(crate) fn replace_walls(&mut self, walls: Walls) {
+        self.walls = walls;
     }
 
     /// Restarts the random draws (sensor noise, wheel slip) from `seed`, as a fresh
