@@ -7,13 +7,30 @@ import { showTrainReport } from './panels.js';
 import { loadMazeText } from './mazes.js';
 import { runTraining, yieldToBrowser } from './training.js';
 import { beginTour, advanceTour } from './tour.js';
-import { skillOf } from './playback.js';
+import { skillOf, cellAtPoint } from './playback.js';
 import { cellClient, shownLowLevel } from './render.js';
 
 /** The low level a run uses when none is named: the simulated E-puck when its tables
  *  loaded (as `hrlnav`'s default), else the corridor-time model. */
 function defaultLowLevel() {
   return app.tables.ok ? 'sim' : 'topo';
+}
+
+/** The decision under way as plain data: its clock and duration (s), states, action,
+ *  whether it came back blocked, and `ahead`, the straight corridor cells (no goal's) its
+ *  trail still drives through, `[col, row, t]` with the time it first reaches each. */
+function segmentState(seg) {
+  if (!seg) return null;
+  const m = app.maze;
+  const goal = (c, r) => m.goals.some((g) => g.cell[0] === c && g.cell[1] === r);
+  const ahead = [];
+  for (const [x, y, t] of seg.pts) {
+    if (Number.isNaN(x) || t <= seg.t) continue;
+    const [c, r] = cellAtPoint(m, x, y);
+    if (m.classes[r * m.cols + c] !== 2 || goal(c, r) || ahead.some((a) => a[0] === c && a[1] === r)) continue;
+    ahead.push([c, r, t]);
+  }
+  return { t: seg.t, duration: seg.duration, from: seg.r.from, action: seg.r.action, to: seg.r.to, blocked: seg.r.blocked, ahead };
 }
 
 /** A snapshot of what the page shows, as plain data. */
@@ -42,7 +59,7 @@ export function state() {
     hover_door: app.hoverDoor,
     blocked_memory: app.blockedMemory,
     draft_error: app.draftError ? { error: app.draftError.error, cell: app.draftError.cell } : null,
-    tour: T ? { route: T.route, paused: T.paused, finished: T.finished, decisions: T.decisions, sim_time_s: T.simTime, legs: T.rows, report: T.report } : null,
+    tour: T ? { route: T.route, paused: T.paused, finished: T.finished, decisions: T.decisions, sim_time_s: T.simTime, legs: T.rows, report: T.report, segment: segmentState(T.seg) } : null,
     frames: app.frames,
     fps: app.fps,
     frame_ms: app.frameMs,

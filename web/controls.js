@@ -13,7 +13,7 @@ import {
 } from './panels.js';
 import { loadMazeText, currentDoc, tryDoc, saveMemory, showSelected } from './mazes.js';
 import { runTraining } from './training.js';
-import { playTour, stepTour } from './tour.js';
+import { playTour, stepTour, redriveTour } from './tour.js';
 import { cellOf } from './render.js';
 
 /** The door whose label sits in `cell` (its approach cell), or null. */
@@ -59,12 +59,13 @@ export function toggleBlock(cell) {
     app.blocked = next;
     app.staticDirty = true;
     const T = app.tour;
-    // The decision under way was taken (and driven, in wasm) before this click: a block on
-    // its remaining stretch shows from the next decision on.
-    const ahead = i < 0 && T && aheadOnSegment(app.maze, T.seg, cell);
+    // On the stretch the robot is driving: the decision under way is driven again (in wasm)
+    // with the change from the moment shown on.
+    const ahead = T && aheadOnSegment(app.maze, T.seg, cell);
+    const redriven = redriveTour();
     const touring = T && !T.finished;
     showStatus(`${i >= 0 ? 'unblocked' : 'blocked'} (col ${cell[0]}, row ${cell[1]})` +
-      (ahead ? ' — the robot is already driving this stretch; the block counts from its next decision'
+      (ahead && redriven ? ` — on the stretch the robot is driving: it ${i >= 0 ? 'drives on through' : 'meets it'} from where it is now`
         : touring ? ' — the robot finds out when it gets there'
           : ` — ${next.length === 0 ? 'no blocked cell now'
             : `${next.length === 1 ? 'the next Train drives around it; a tour finds it'

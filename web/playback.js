@@ -211,6 +211,24 @@ export function step(T, next) {
   return events;
 }
 
+/**
+ * Puts decision `r` (the decision under way, driven again by `Nav.tour_redrive` with the
+ * obstacles changed now) in place of the segment under way, at the same clock: its trail is
+ * the whole decision's, the same as before up to now, so the robot goes on from where it is
+ * shown. A turn at a block already revealed stays revealed. Returns the events:
+ * `{kind: 'redriven', r, n, t}` (`n`: the decision's number, `t`: seconds into it).
+ */
+export function redrive(T, r) {
+  const old = T.seg;
+  if (!old || !r) return [];
+  const seg = makeSegment(r, old.h0);
+  seg.t = Math.min(old.t, seg.duration);
+  seg.turned = seg.turnT !== null && seg.turnT <= seg.t && old.turned;
+  if (seg.turnT !== null && seg.turnT < seg.t && !seg.turned) seg.turnT = seg.t;
+  T.seg = seg;
+  return [{ kind: 'redriven', r, n: T.decisions, t: seg.t }];
+}
+
 /** Whether cell `cell` lies on the part of segment `seg` still to be driven. */
 export function aheadOnSegment(maze, seg, cell) {
   if (!seg) return false;

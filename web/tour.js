@@ -6,7 +6,7 @@
 import { app, TOUR_EPISODES } from './state.js';
 import { navRead } from './wasm.js';
 import { LEG_COLOURS } from './draw.js';
-import { newTour, advance, step, skillOf } from './playback.js';
+import { newTour, advance, step, skillOf, redrive } from './playback.js';
 import {
   $, showStatus, blockedWords, addLegRow, logDecision, clearTourPanels, syncControls, updateSummary, announce,
 } from './panels.js';
@@ -60,6 +60,9 @@ function show(events) {
       const r = e.r;
       const what = r.action ? `${r.from}: ${r.action}` : `${r.from}: moved to ${r.to}`;
       logDecision(`${e.n}. ${what} → ${r.to}${qWords(r)} — ${skillOf(r, T.lowLevel)}`);
+    } else if (e.kind === 'redriven') {
+      const r = e.r;
+      logDecision(`${e.n}. driven again from ${e.t.toFixed(1)} s with the blocks changed: ${r.from}: ${r.action} → ${r.to}`, 'redriven');
     } else if (e.kind === 'blocked') {
       saveMemory();
       logDecision(`blocked: ${e.r.from} → ${e.r.action} is blocked; the robot turns back`, 'blocked');
@@ -84,6 +87,21 @@ function show(events) {
 }
 
 const nextDecision = () => navRead.tourStep(app.nav);
+
+/**
+ * The cells blocked (`Nav.set_blocked`) changed while the tour animates a decision: wasm
+ * drives that decision again with the change from the moment shown on, and playback goes on
+ * with the new drive. Returns whether a decision was driven again (false: none under way,
+ * or one with nothing to re-drive; the change then counts from the next decision).
+ */
+export function redriveTour() {
+  const T = app.tour;
+  if (!T || T.finished || !T.seg) return false;
+  const r = navRead.tourRedrive(app.nav, T.seg.t);
+  if (!r) return false;
+  show(redrive(T, r));
+  return true;
+}
 
 /**
  * Advances the tour by `simDt` simulated seconds (Infinity: as far as `budgetMs` of work

@@ -75,6 +75,12 @@ export const navRead = {
   trainReport: (nav, wallS) => value(nav.train_report(wallS)),
   greedyTrails: (nav) => value(nav.greedy_trails()),
   tourStep: (nav) => value(nav.tour_step()),
+  /** The decision under way driven again with the current blocks from `atS` seconds into
+   *  it (a `tourStep` object), or null when there is nothing to re-drive. */
+  tourRedrive: (nav, atS) => {
+    const v = nav.tour_redrive(atS);
+    return v === null || v === undefined ? null : value(v);
+  },
   tourReport: (nav, wallS) => value(nav.tour_report(wallS)),
   /** The learned Q values, two per state in the order of the states' `actions`. */
   qValues: (nav) => Float32Array.from(nav.q_values()),

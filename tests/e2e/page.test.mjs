@@ -10,7 +10,8 @@
 // learns (and refuses a bad α), the low levels are named in words a visitor knows, the
 // status line stays next to the maze while the panel scrolls, and a training towards one
 // goal drives around the blocked cells (and says so), a wrong route or episode count is
-// refused before any training, Pause reads Resume while paused; then the visitor's page:
+// refused before any training, Pause reads Resume while paused, a block clicked on the
+// stretch the robot is driving is met there; then the visitor's page:
 // each rough edge (B1–B14 of issue 17) reproduced, the layout's bounding boxes at four
 // window sizes, learning drawn on the map, the words, the accessibility, the GridWorld's
 // Step; the preset picked in the page reaches the training and the tour. A screenshot
@@ -740,6 +741,58 @@ test('B1, B2, B14: during a training Play and Step are off, a maze click says wh
   assert.match(await page.locator('#status').textContent(), /training stopped: Stop pressed after \d+ of 2000 episodes/);
   assert.equal(await page.locator('#status.error').count(), 0, 'a stopped training is shown as an error');
   assert.equal(await page.locator('#train-run').isDisabled(), false, 'Train stays off after Stop');
+  noProblems(problems);
+  await page.close();
+});
+
+test('a block clicked on the stretch the robot is driving takes effect: it turns back before the cell', async () => {
+  const { page, problems } = await open();
+  assert.ok((await ready(page)).ok);
+  await page.selectOption('#low-level', 'topo');
+  await page.selectOption('#tour-speed', '5');
+  await page.click('#tour-play');
+  // A decision from a door with a straight corridor cell at least 8 simulated seconds ahead.
+  const doors = (await state(page)).doors.map((d) => d.label);
+  await page.waitForFunction((doors) => {
+    const seg = window.hrlnav.state().tour?.segment;
+    return seg && doors.includes(seg.from) && seg.ahead.some(([, , t]) => t > seg.t + 8);
+  }, doors, { timeout: 180_000 });
+  await page.selectOption('#tour-speed', '1');
+  const seg = (await state(page)).tour.segment;
+  const n = (await state(page)).tour.decisions;
+  const [col, row] = seg.ahead.find(([, , t]) => t > seg.t + 4);
+  await clickCell(page, col, row);
+  assert.deepEqual((await state(page)).blocked, [[col, row]]);
+  assert.match(await page.locator('#status').textContent(), /on the stretch the robot is driving/);
+  await page.selectOption('#tour-speed', '20');
+  // Every frame until the decision after this one begins: the robot never stands in the
+  // blocked cell, and the decision under way comes back blocked.
+  const seen = await page.evaluate(([col, row, n]) => new Promise((resolve) => {
+    const cell = 0.3;
+    const rows = 16;
+    let inside = null;
+    let blocked = false;
+    const t0 = performance.now();
+    const tick = () => {
+      const s = window.hrlnav.state();
+      const p = s.pose;
+      if (p && Math.floor(p[0] / cell) === col && rows - 1 - Math.floor(p[1] / cell) === row) inside = p;
+      if (s.tour.decisions === n && s.tour.segment?.blocked) blocked = true;
+      if (s.tour.decisions > n || s.tour.finished || performance.now() - t0 > 60_000) resolve({ inside, blocked });
+      else requestAnimationFrame(tick);
+    };
+    tick();
+  }), [col, row, n]);
+  assert.equal(seen.inside, null, `the robot drove into the block at (${col}, ${row}): pose ${seen.inside}`);
+  assert.ok(seen.blocked, 'the decision under way did not come back blocked');
+  const log = await page.locator('#decision-log li.blocked').allTextContents();
+  assert.ok(log.some((l) => /is blocked; the robot turns back/.test(l)), `no blocked decision in the log: ${log}`);
+  await page.selectOption('#tour-speed', 'instant');
+  await page.waitForFunction(() => window.hrlnav.state().tour?.finished, null, { timeout: 180_000 });
+  const rep = (await state(page)).tour.report;
+  assert.ok(rep.legs.some((l) => l.blocked_detections >= 1), 'no leg counts the block');
+  assert.ok((await state(page)).blocked_memory.length >= 1, 'the block is not in the blocked-door memory');
+  await page.screenshot({ path: path.join(SHOTS, 'city-block-on-the-stretch.png'), fullPage: false });
   noProblems(problems);
   await page.close();
 });

@@ -5,6 +5,7 @@ import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import {
   newTour, advance, step, poseAt, makeSegment, trailPoints, tourPose, cellCentre, cellAtPoint, aheadOnSegment, skillOf,
+  redrive,
 } from '../../web/playback.js';
 
 const COLOURS = ['red', 'blue', 'green'];
@@ -125,4 +126,24 @@ test('cells and world points follow the core convention (row 0 on top, y north)'
 test('the corridor-time model names no table skill', () => {
   assert.match(skillOf({ action: 'left' }, 'sim'), /table/);
   assert.doesNotMatch(skillOf({ action: 'left' }, 'topo'), /table/);
+});
+
+test('a decision driven again replaces the one under way at the same clock; its turn shows at its time', () => {
+  const T = newTour('a,b', 'memorised', 'topo', COLOURS);
+  // East 0.6 m in 6 s, re-driven at 2 s into the blocked return (turn at 6 s there too).
+  advance(T, 2, feed([east(0.15, 0.75)]));
+  const before = tourPose(T);
+  const ev = redrive(T, blockedReturn());
+  assert.deepEqual(ev.map((e) => e.kind), ['redriven']);
+  assert.equal(ev[0].t, 2);
+  assert.equal(T.seg.t, 2);
+  assert.equal(T.seg.duration, 12);
+  // Both trails are at x = 0.35 m at 2 s: the robot goes on from where it was shown.
+  assert.ok(Math.abs(tourPose(T)[0] - before[0]) < 1e-9, `${tourPose(T)} vs ${before}`);
+  const kinds = advance(T, 5, feed([])).map((e) => e.kind);
+  assert.deepEqual(kinds, ['blocked'], 'the turn at 6 s is revealed once, at its time');
+  assert.equal(T.seg.t, 7);
+  assert.equal(T.simTime, 7);
+  // Nothing under way: nothing to replace.
+  assert.deepEqual(redrive(newTour('a,b', 'memorised', 'topo', COLOURS), blockedReturn()), []);
 });

@@ -328,7 +328,8 @@ impl Nav {
 
     /// Places the dynamic obstacles (flat `[col, row, …]`); refused with the maze
     /// crate's message if a cell is not a straight corridor cell. A running tour sees
-    /// them from its next decision on.
+    /// them from its next decision on, or from where the robot is in the decision under
+    /// way with [`Nav::tour_redrive`].
     pub fn set_blocked(&mut self, cells: &[i32]) -> Result<(), JsError> {
         let cells: Vec<Cell> = cells
             .chunks_exact(2)
@@ -404,23 +405,30 @@ impl Nav {
         };
         let s = run.tour.state();
         let event = run.tour.step(run.ll.as_mut()).map_err(err)?;
-        let n = run.tour.state();
-        let trail = timed_trail(&run.ll.take_trail());
-        let (name, leg) = match &event {
-            TourEvent::Moved | TourEvent::Blocked { .. } => ("moved", Value::Null),
-            TourEvent::LegDone(l) => ("leg", json!(l)),
-            TourEvent::Finished => ("finished", Value::Null),
+        self.decision_js(s, &event)
+    }
+
+    /// Takes the decision [`Nav::tour_step`] last returned again with the cells now blocked
+    /// ([`Nav::set_blocked`]) in place from `at_s` seconds into it (the playback clock of
+    /// that decision when the visitor blocked or unblocked a cell): `hierarchy`'s
+    /// [`Tour::redrive`]. Returns the decision's new object, as [`Nav::tour_step`]'s with
+    /// the whole decision's trail (the same as before up to `at_s`), or null when there is
+    /// nothing to re-drive (an invert, a leg ended without a decision); the blocks then
+    /// count from the next decision.
+    pub fn tour_redrive(&mut self, at_s: f32) -> Result<JsValue, JsError> {
+        let Some(run) = self.tour.as_mut() else {
+            return Err(JsError::new("no tour under way"));
         };
-        let decision = run.tour.last_decision();
-        let action = decision.map(|d| self.world.actions(d.from)[d.action].name());
-        let blocked = decision.is_some_and(|d| d.blocked);
-        if blocked {
-            self.memory = run.tour.blocked_memory().clone();
-        }
-        to_js(&json!({
-            "event": name, "from": self.world.label(s), "to": self.world.label(n), "state": n,
-            "action": action, "trail": trail, "leg": leg, "blocked": blocked,
-        }))
+        let Some(event) = run
+            .tour
+            .redrive(run.ll.as_mut(), at_s, &self.blocked)
+            .map_err(err)?
+        else {
+            return Ok(JsValue::NULL);
+        };
+        self.memory = run.tour.blocked_memory().clone();
+        let from = run.tour.last_decision().map_or(run.tour.state(), |d| d.from);
+        self.decision_js(from, &event)
     }
 
     /// The blocked-door memory as the file `hrlnav dynamic --memory FILE` reads and
@@ -479,6 +487,31 @@ impl Nav {
 }
 
 impl Nav {
+    /// The object of a tour decision taken in state `s` that ended in `event` (see
+    /// [`Nav::tour_step`]), with the trail the low level recorded (taken).
+    fn decision_js(&mut self, s: usize, event: &TourEvent) -> Result<JsValue, JsError> {
+        let Some(run) = self.tour.as_mut() else {
+            return Err(JsError::new("no tour under way"));
+        };
+        let n = run.tour.state();
+        let trail = timed_trail(&run.ll.take_trail());
+        let (name, leg) = match event {
+            TourEvent::Moved | TourEvent::Blocked { .. } => ("moved", Value::Null),
+            TourEvent::LegDone(l) => ("leg", json!(l)),
+            TourEvent::Finished => ("finished", Value::Null),
+        };
+        let decision = run.tour.last_decision();
+        let action = decision.map(|d| self.world.actions(d.from)[d.action].name());
+        let blocked = decision.is_some_and(|d| d.blocked);
+        if blocked {
+            self.memory = run.tour.blocked_memory().clone();
+        }
+        to_js(&json!({
+            "event": name, "from": self.world.label(s), "to": self.world.label(n), "state": n,
+            "action": action, "trail": trail, "leg": leg, "blocked": blocked,
+        }))
+    }
+
     /// The goal indices of a comma-separated route of goal names.
     fn route(&self, route: &str) -> Result<Vec<usize>, JsError> {
         session::route(&self.maze, route.split(',')).map_err(err)
