@@ -204,10 +204,17 @@ export function setHoverDoor(label) {
     : 'Point at a door on the map or a bar of the visits chart to see what was learned there.';
 }
 
+/** An oracle time with the spread of the drives it averaged (`oracle_sd_s`): `166.2 ± 4.1`
+ *  (s), as `hrlnav` prints it; '-' when the oracle knows no route. */
+export function oracleText(time, sd) {
+  if (time == null) return '-';
+  return sd == null ? time.toFixed(1) : `${time.toFixed(1)} ± ${sd.toFixed(1)}`;
+}
+
 /** A training report (`hrlnav train --json`'s object) under the Train button. */
 export function showTrainReport(r) {
   const rows = r.greedy.map((g) => `${g.start}: ${g.reached ? 'reached' : `not reached (${g.failure})`} in ${g.time_s.toFixed(1)} s` +
-    (g.oracle_time_s != null ? ` (oracle ${g.oracle_time_s.toFixed(1)} s)` : '') + ` — ${g.path.join(' → ')}`);
+    (g.oracle_time_s != null ? ` (oracle ${oracleText(g.oracle_time_s, g.oracle_sd_s)} s)` : '') + ` — ${g.path.join(' → ')}`);
   const blocked = app.trained?.blocked ?? [];
   $('train-result').textContent = `${r.maze} → ${r.goal}: ${r.episodes} episode${r.episodes === 1 ? '' : 's'} in ${(r.train_wall_s * 1000).toFixed(1)} ms ` +
     `(${LOW_LEVEL_NAMES[r.low_level] ?? r.low_level}${blocked.length ? `, ${blockedWords(blocked)} as walls` : ''}), ` +
@@ -225,7 +232,7 @@ export function clearTourPanels() {
 export function addLegRow(l, index, extra = '') {
   const tr = document.createElement('tr');
   const note = [l.plan, l.blocked_detections ? `${l.blocked_detections} block(s) detected` : '', l.note, extra].filter(Boolean).join('; ');
-  const cells = [`${l.from} → ${l.to}`, l.reached ? 'yes' : 'no', l.time_s.toFixed(1), l.oracle_time_s?.toFixed(1) ?? '-', note];
+  const cells = [`${l.from} → ${l.to}`, l.reached ? 'yes' : 'no', l.time_s.toFixed(1), oracleText(l.oracle_time_s, l.oracle_sd_s), note];
   cells.forEach((c, i) => {
     const td = document.createElement('td');
     if (i === 0) {

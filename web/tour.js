@@ -8,7 +8,7 @@ import { navRead } from './wasm.js';
 import { LEG_COLOURS } from './draw.js';
 import { newTour, advance, step, skillOf, redrive } from './playback.js';
 import {
-  $, showStatus, blockedWords, addLegRow, logDecision, clearTourPanels, syncControls, updateSummary, announce,
+  $, showStatus, blockedWords, addLegRow, logDecision, clearTourPanels, syncControls, updateSummary, announce, oracleText,
 } from './panels.js';
 import { runTraining } from './training.js';
 import { saveMemory } from './mazes.js';
@@ -77,7 +77,7 @@ function show(events) {
     } else if (e.kind === 'finished') {
       T.report = navRead.tourReport(app.nav, app.trainWallS);
       const done = `tour done: ${T.report.all_reached ? 'every goal reached' : 'some legs failed'}, ` +
-        `${T.report.total_time_s.toFixed(1)} s (oracle ${T.report.oracle_total_s?.toFixed(1) ?? '-'} s)`;
+        `${T.report.total_time_s.toFixed(1)} s (oracle ${oracleText(T.report.oracle_total_s, T.report.oracle_total_sd_s)} s)`;
       showStatus(done);
       announce(done);
       updateSummary();

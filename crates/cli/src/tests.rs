@@ -45,8 +45,8 @@ fn check_keys(v: &Value, path: &str, keys: &str) {
 const CONFIG: &str = "alpha gamma epsilon goal_reward time_penalty charge_final_leg \
     episode_cap_s max_decisions leg_cap_s invert q_init block_replays block_siblings \
     penalize_lost blocked_epsilon";
-const GREEDY_ROW: &str =
-    "start reached time_s oracle_time_s within_5pct path oracle_path on_oracle_route failure";
+const GREEDY_ROW: &str = "start reached time_s oracle_time_s oracle_sd_s within_5pct path oracle_path on_oracle_route \
+     failure";
 const GREEDY_RUN: &str = "start reached time_s path failure";
 
 #[test]
@@ -114,12 +114,13 @@ fn tour_report_keeps_its_fields() {
         &v,
         "tour",
         "maze low_level planner train_goal episodes loaded train_wall_s blocked legs \
-         total_time_s oracle_total_s ratio_to_oracle all_reached memorised_paths preset config",
+         total_time_s oracle_total_s oracle_total_sd_s ratio_to_oracle all_reached \
+         memorised_paths preset config",
     );
     check_keys(
         &v["legs"][0],
         "tour.legs[0]",
-        "from to reached time_s oracle_time_s path plan blocked_detections note",
+        "from to reached time_s oracle_time_s oracle_sd_s path plan blocked_detections note",
     );
     check_keys(&v["config"], "tour.config", CONFIG);
     if let Some(p) = v["memorised_paths"].get(0) {

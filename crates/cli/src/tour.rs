@@ -10,7 +10,7 @@ use hierarchy::session;
 use hierarchy::{Planner, Preset, Task, Tour, TourConfig, TourEvent, Trainer, World};
 
 use crate::output::{CmdResult, Report};
-use crate::train::{Common, load_maze, low_level, oracle, train};
+use crate::train::{Common, load_maze, low_level, oracle, oracle_text, train};
 
 /// The leg planner.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -199,12 +199,12 @@ pub fn run(args: Args) -> CmdResult {
     );
     for l in &full.legs {
         text.push_str(&format!(
-            "  {:>10} → {:<10} reached {:<5} {:7.1} s  oracle {:>7}  [{}] {}{}\n",
+            "  {:>10} → {:<10} reached {:<5} {:7.1} s  oracle {:>13} s  [{}] {}{}\n",
             l.from,
             l.to,
             l.reached,
             l.time_s,
-            l.oracle_time_s.map_or("-".into(), |o| format!("{o:.1}")),
+            oracle_text(l.oracle_time_s, l.oracle_sd_s),
             l.plan,
             l.path.join(" "),
             if l.note.is_empty() {
@@ -217,8 +217,13 @@ pub fn run(args: Args) -> CmdResult {
     text.push_str(&format!(
         "  total {:.1} s, oracle {}, ratio {}\n",
         full.total_time_s,
-        full.oracle_total_s
-            .map_or("-".into(), |o| format!("{o:.1} s")),
+        match full.oracle_total_s {
+            Some(_) => format!(
+                "{} s",
+                oracle_text(full.oracle_total_s, full.oracle_total_sd_s)
+            ),
+            None => "-".into(),
+        },
         full.ratio_to_oracle
             .map_or("-".into(), |r| format!("{r:.3}"))
     ));

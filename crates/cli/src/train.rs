@@ -255,15 +255,25 @@ pub fn run(args: Args) -> CmdResult {
     );
     for row in &report.greedy {
         text.push_str(&format!(
-            "  {:<12} reached {:<5} time {:7.1} s  oracle {:>7} s  path {}\n",
+            "  {:<12} reached {:<5} time {:7.1} s  oracle {:>13} s  path {}\n",
             row.start,
             row.reached,
             row.time_s,
-            row.oracle_time_s.map_or("-".into(), |o| format!("{o:.1}")),
+            oracle_text(row.oracle_time_s, row.oracle_sd_s),
             row.path.join(" ")
         ));
     }
     Report::new(&report, text)
+}
+
+/// An oracle time with the spread of the drives it averaged, `166.2 ± 4.1` (s), or `-`
+/// when the oracle knows no route.
+pub fn oracle_text(time_s: Option<f32>, sd_s: Option<f32>) -> String {
+    match (time_s, sd_s) {
+        (Some(t), Some(sd)) => format!("{t:.1} ± {sd:.1}"),
+        (Some(t), None) => format!("{t:.1}"),
+        (None, _) => "-".into(),
+    }
 }
 
 /// `per_start` greedy runs from every start with their recorded trails (for the pictures).

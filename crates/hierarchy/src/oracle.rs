@@ -2,6 +2,14 @@
 //! topology, each edge's time measured once by driving it with the low level (a
 //! supervisor reset at the edge's start pose, then the action). It exists to judge the
 //! learner, never to drive it.
+//!
+//! With a noisy low level each edge is driven several times ([`Oracle::judge`]); the
+//! oracle keeps the mean (its edge time) and the spread of those drives: per edge the
+//! sample standard deviation ([`Oracle::edge_sd`], 0 for a single drive) and the count
+//! ([`GraphEdge::count`]); per route the square root of the summed variances of its
+//! edges ([`Oracle::time_sd`]), the spread of one drive of the whole route if its edges
+//! vary independently. A time within that spread of the oracle's is what the noise alone
+//! can make of the same route.
 
 use std::collections::BTreeSet;
 
@@ -15,6 +23,8 @@ use crate::world::{HlAction, World};
 #[derive(Clone, Debug)]
 pub struct Oracle {
     edges: Vec<[Option<GraphEdge>; 2]>,
+    /// Per edge the sample standard deviation of the drives averaged, s.
+    sd: Vec<[f32; 2]>,
     /// Drives that did not end where the topology says (blocks, failures), summed over repeats.
     pub mismatches: usize,
 }
@@ -69,11 +79,13 @@ impl Oracle {
     }
 
     /// One oracle from repeated measurements: per state-action the mean time of the
-    /// drives that ended at the most frequent landmark.
+    /// drives that ended at the most frequent landmark, and their sample standard
+    /// deviation.
     fn combine(world: &World, runs: &[Oracle]) -> Oracle {
         let mut edges: Vec<[Option<GraphEdge>; 2]> = vec![[None, None]; world.len()];
-        for (s, row) in edges.iter_mut().enumerate() {
-            for (a, slot) in row.iter_mut().enumerate() {
+        let mut sd = vec![[0.0f32; 2]; world.len()];
+        for (s, (row, sd_row)) in edges.iter_mut().zip(sd.iter_mut()).enumerate() {
+            for (a, (slot, sd_slot)) in row.iter_mut().zip(sd_row.iter_mut()).enumerate() {
                 let drives: Vec<GraphEdge> = runs.iter().filter_map(|o| o.edges[s][a]).collect();
                 let Some(next) = drives
                     .iter()
@@ -88,6 +100,7 @@ impl Oracle {
                     .map(|e| e.time_s)
                     .collect();
                 let time_s = same.iter().sum::<f32>() / same.len() as f32;
+                *sd_slot = sample_sd(&same, time_s);
                 *slot = Some(GraphEdge {
                     next,
                     time_s,
@@ -96,7 +109,11 @@ impl Oracle {
             }
         }
         let mismatches = runs.iter().map(|o| o.mismatches).sum();
-        Oracle { edges, mismatches }
+        Oracle {
+            edges,
+            sd,
+            mismatches,
+        }
     }
 
     fn measure_once(world: &World, ll: &mut dyn LowLevel, cap_s: f32) -> Oracle {
@@ -137,7 +154,11 @@ impl Oracle {
                 });
             }
         }
-        Oracle { edges, mismatches }
+        Oracle {
+            sd: vec![[0.0; 2]; edges.len()],
+            edges,
+            mismatches,
+        }
     }
 
     /// Forgets the invert-direction edges: the oracle of a robot without that action
@@ -157,6 +178,28 @@ impl Oracle {
         &self.edges
     }
 
+    /// The sample standard deviation (s) of the drives averaged into edge `(s, a)`
+    /// (their number is the edge's [`GraphEdge::count`]); 0 for one drive, `None` for no
+    /// edge.
+    pub fn edge_sd(&self, s: usize, a: usize) -> Option<f32> {
+        self.edges.get(s)?.get(a)?.as_ref()?;
+        self.sd.get(s)?.get(a).copied()
+    }
+
+    /// The spread (s) of the oracle's time from `from` to goal `g`: the square root of the
+    /// summed variances of the edges of its route ([`Oracle::route`]), the drives of
+    /// different edges taken as independent; `None` when the oracle knows no route.
+    pub fn time_sd(&self, world: &World, from: usize, g: usize) -> Option<f32> {
+        self.time(world, from, g)?;
+        let var: f32 = self
+            .route_edges(world, from, g)
+            .into_iter()
+            .filter_map(|(s, a)| self.edge_sd(s, a))
+            .map(|sd| sd * sd)
+            .sum();
+        Some(var.sqrt())
+    }
+
     /// Shortest time from every state to goal `g` (`∞` if unreachable).
     pub fn times_to(&self, world: &World, g: usize) -> Vec<f32> {
         let targets = world.goal_states(g).map(|t| t.to_vec()).unwrap_or_default();
@@ -173,10 +216,21 @@ impl Oracle {
 
     /// The shortest route from `from` to goal `g` as state labels.
     pub fn route(&self, world: &World, from: usize, g: usize) -> Vec<String> {
+        let mut out = vec![world.label(from).to_string()];
+        for (s, a) in self.route_edges(world, from, g) {
+            if let Some(e) = self.edges[s][a] {
+                out.push(world.label(e.next).to_string());
+            }
+        }
+        out
+    }
+
+    /// The state-actions of the shortest route from `from` to goal `g`, in order.
+    fn route_edges(&self, world: &World, from: usize, g: usize) -> Vec<(usize, usize)> {
         let dist = self.times_to(world, g);
         let none = BTreeSet::new();
         let mut s = from;
-        let mut out = vec![world.label(s).to_string()];
+        let mut out = Vec::new();
         for _ in 0..world.len() {
             if world.goal_of(s) == Some(g) && s != from || dist.get(s) == Some(&0.0) {
                 break;
@@ -185,9 +239,32 @@ impl Oracle {
                 break;
             };
             let Some(e) = self.edges[s][a] else { break };
+            out.push((s, a));
             s = e.next;
-            out.push(world.label(s).to_string());
         }
         out
+    }
+}
+
+/// The sample standard deviation of `xs` around their mean `mean` (`n − 1` in the
+/// denominator: the spread of one drive estimated from a few); 0 for fewer than two.
+fn sample_sd(xs: &[f32], mean: f32) -> f32 {
+    if xs.len() < 2 {
+        return 0.0;
+    }
+    let ss: f32 = xs.iter().map(|x| (x - mean) * (x - mean)).sum();
+    (ss / (xs.len() - 1) as f32).sqrt()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sample_sd;
+
+    #[test]
+    fn the_sample_sd_divides_by_n_minus_one() {
+        assert_eq!(sample_sd(&[4.0], 4.0), 0.0);
+        assert_eq!(sample_sd(&[], 0.0), 0.0);
+        // Squares about the mean 2: 1 + 0 + 1 over 3 − 1.
+        assert!((sample_sd(&[1.0, 2.0, 3.0], 2.0) - 1.0).abs() < 1e-6);
     }
 }

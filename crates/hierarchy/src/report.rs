@@ -34,6 +34,9 @@ pub struct GreedyRow {
     pub time_s: f32,
     /// The oracle's shortest time from the start.
     pub oracle_time_s: Option<f32>,
+    /// The spread of that time over the drives the oracle averaged
+    /// ([`Oracle::time_sd`]): 0 for a deterministic low level.
+    pub oracle_sd_s: Option<f32>,
     /// Reached within 5 % of the oracle's time (`None` when the oracle knows no route).
     pub within_5pct: Option<bool>,
     /// The labels of the states passed.
@@ -66,6 +69,7 @@ pub fn greedy_row(
         reached: run.reached,
         time_s: run.time_s,
         oracle_time_s: o,
+        oracle_sd_s: oracle.time_sd(world, start, goal),
         within_5pct: within,
         path: run.path.clone(),
         oracle_path,
@@ -240,6 +244,8 @@ pub struct TourRunReport {
     pub total_time_s: f32,
     /// Sum of the legs' oracle times.
     pub oracle_total_s: Option<f32>,
+    /// The spread of that sum: the square root of the legs' summed `oracle_sd_s²`.
+    pub oracle_total_sd_s: Option<f32>,
     /// `total_time_s / oracle_total_s`.
     pub ratio_to_oracle: Option<f32>,
     /// Whether every leg arrived.
@@ -285,6 +291,7 @@ pub fn tour_report(trainer: &Trainer, report: &TourReport, ctx: &TourContext<'_>
         legs: report.legs.clone(),
         total_time_s: report.total_time_s,
         oracle_total_s: report.oracle_total_s,
+        oracle_total_sd_s: report.oracle_total_sd_s,
         ratio_to_oracle: report.oracle_total_s.map(|o| report.total_time_s / o),
         all_reached: report.all_reached,
         memorised_paths,

@@ -1317,3 +1317,81 @@ fn the_simulated_robot_meets_a_block_placed_while_it_drives() {
         d.to.map(|n| t.world().label(n))
     );
 }
+
+/// The oracle's spread: 0 on every edge and route with one drive per edge (the
+/// corridor-time model), positive with the simulated robot's five; a route's spread is the
+/// root of its edges' summed variances, so it lies between the largest edge's and their
+/// sum.
+#[test]
+fn the_oracle_keeps_the_spread_of_its_drives() {
+    let m = maze_file("maze1.json");
+    let w = World::new(&m);
+    let mut ll = topo(&m);
+    let o = Oracle::judge(&w, &mut ll);
+    let mut edges = 0;
+    for s in 0..w.len() {
+        for a in 0..2 {
+            if let Some(e) = o.edges()[s][a] {
+                assert_eq!(e.count, 1);
+                assert_eq!(o.edge_sd(s, a), Some(0.0));
+                edges += 1;
+            } else {
+                assert_eq!(o.edge_sd(s, a), None);
+            }
+        }
+    }
+    assert!(edges > 10);
+    for &s in w.start_states() {
+        assert_eq!(o.time_sd(&w, s, 0), Some(0.0));
+    }
+
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let skills = skills::Skills::load(&root.join("web/tables")).expect("shipped tables");
+    let mut sim = crate::SimLowLevel::new(
+        &m,
+        skills,
+        sim::SimConfig::default(),
+        skills::DriverConfig::default(),
+        3,
+    )
+    .expect("sim");
+    let o = Oracle::judge(&w, &mut sim);
+    let mut spread = 0;
+    for s in 0..w.len() {
+        for a in 0..2 {
+            let (Some(e), Some(sd)) = (o.edges()[s][a], o.edge_sd(s, a)) else {
+                continue;
+            };
+            assert!(sd.is_finite() && sd >= 0.0);
+            if e.count < 2 {
+                assert_eq!(sd, 0.0);
+            }
+            if sd > 0.0 {
+                spread += 1;
+            }
+        }
+    }
+    assert!(spread > 0, "no edge of the simulated robot varies");
+    for &s in w.start_states() {
+        let sd = o.time_sd(&w, s, 0).expect("a route");
+        assert!(sd > 0.0, "{}: no spread", w.label(s));
+        // The route's edges, followed as Oracle::route does.
+        let labels = o.route(&w, s, 0);
+        let mut sds = Vec::new();
+        let mut at = s;
+        for next in labels.iter().skip(1) {
+            let a = (0..2)
+                .find(|&a| o.edges()[at][a].is_some_and(|e| w.label(e.next) == next))
+                .expect("an edge of the route");
+            sds.push(o.edge_sd(at, a).expect("sd"));
+            at = o.edges()[at][a].expect("edge").next;
+        }
+        let max = sds.iter().copied().fold(0.0, f32::max);
+        let sum: f32 = sds.iter().sum();
+        assert!(
+            sd >= max - 1e-4 && sd <= sum + 1e-4,
+            "{}: {sd} outside [{max}, {sum}]",
+            w.label(s)
+        );
+    }
+}

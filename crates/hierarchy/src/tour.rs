@@ -80,8 +80,12 @@ pub struct LegResult {
     pub reached: bool,
     /// Simulated seconds.
     pub time_s: f32,
-    /// The oracle's shortest time from the state the leg started in.
+    /// The oracle's shortest time from the state the leg started in, over the map as it
+    /// was when the oracle was measured (with the blocks placed before the tour).
     pub oracle_time_s: Option<f32>,
+    /// The spread of that time over the drives the oracle averaged
+    /// ([`Oracle::time_sd`]).
+    pub oracle_sd_s: Option<f32>,
     /// The state labels passed, start and arrival included.
     pub path: Vec<String>,
     /// The states passed (indices into the world).
@@ -104,6 +108,9 @@ pub struct TourReport {
     pub total_time_s: f32,
     /// Sum of the legs' oracle times.
     pub oracle_total_s: Option<f32>,
+    /// The spread of that sum: the square root of the legs' summed `oracle_sd_s²` (legs
+    /// driven independently).
+    pub oracle_total_sd_s: Option<f32>,
     /// Whether every leg arrived.
     pub all_reached: bool,
 }
@@ -300,12 +307,17 @@ impl Tour {
             .oracle
             .as_ref()
             .and_then(|o| o.time(&self.world, self.state, to));
+        let oracle_sd_s = self
+            .oracle
+            .as_ref()
+            .and_then(|o| o.time_sd(&self.world, self.state, to));
         let mut result = LegResult {
             from: name(from),
             to: name(to),
             reached: false,
             time_s: 0.0,
             oracle_time_s,
+            oracle_sd_s,
             path: vec![self.world.label(self.state).to_string()],
             states: vec![self.state],
             plan: "none".into(),
@@ -599,10 +611,17 @@ impl Tour {
             .iter()
             .map(|l| l.oracle_time_s)
             .sum::<Option<f32>>();
+        let oracle_total_sd_s = self
+            .legs
+            .iter()
+            .map(|l| l.oracle_sd_s.map(|sd| sd * sd))
+            .sum::<Option<f32>>()
+            .map(f32::sqrt);
         TourReport {
             legs: self.legs.clone(),
             total_time_s,
             oracle_total_s,
+            oracle_total_sd_s,
             all_reached: self.legs.iter().all(|l| l.reached),
         }
     }

@@ -427,7 +427,10 @@ impl Nav {
             return Ok(JsValue::NULL);
         };
         self.memory = run.tour.blocked_memory().clone();
-        let from = run.tour.last_decision().map_or(run.tour.state(), |d| d.from);
+        let from = run
+            .tour
+            .last_decision()
+            .map_or(run.tour.state(), |d| d.from);
         self.decision_js(from, &event)
     }
 

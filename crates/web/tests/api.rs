@@ -375,6 +375,71 @@ fn a_blocked_decision_drives_up_to_the_block_and_back() {
     panic!("the tour never left fr4");
 }
 
+/// A block placed while a decision is under way re-drives it (`tour_redrive`): the same
+/// decision, now blocked, its trail up to the block and back.
+#[wasm_bindgen_test]
+fn a_block_placed_during_a_decision_redrives_it() {
+    let mut nav = web::Nav::new("mazes/city.json", CITY)
+        .map_err(|e| message(e.into()))
+        .expect("city");
+    assert!(nav.tour_redrive(0.0).is_err(), "a re-drive with no tour");
+    nav.train_begin("", 600, 1, true, "topo", "ours")
+        .map_err(|e| message(e.into()))
+        .expect("train_begin");
+    while !nav.train_done() {
+        nav.train_run(1000)
+            .map_err(|e| message(e.into()))
+            .expect("train_run");
+    }
+    nav.tour_begin("home,library", "memorised")
+        .map_err(|e| message(e.into()))
+        .expect("tour");
+    let rows = 16.0;
+    let trail_rows = |step: &serde_json::Value| -> Vec<i32> {
+        let t: Vec<f64> = step["trail"]
+            .as_array()
+            .expect("trail")
+            .iter()
+            .filter_map(|v| v.as_f64())
+            .collect();
+        t.chunks(3)
+            .map(|p| (rows - 1.0 - (p[1] / 0.3).floor()) as i32)
+            .collect()
+    };
+    for _ in 0..20 {
+        let step = json(
+            &nav.tour_step()
+                .map_err(|e| message(e.into()))
+                .expect("step"),
+        );
+        if step["from"] != "fr4" {
+            continue;
+        }
+        assert!(
+            trail_rows(&step).contains(&5),
+            "the free drive passes (1, 5)"
+        );
+        nav.set_blocked(&[1, 5])
+            .map_err(|e| message(e.into()))
+            .expect("(1, 5) is a corridor cell");
+        let again = json(
+            &nav.tour_redrive(1.0)
+                .map_err(|e| message(e.into()))
+                .expect("re-drive"),
+        );
+        assert_eq!(again["from"], "fr4");
+        assert_eq!(again["action"], step["action"]);
+        assert_eq!(again["blocked"], true, "{again}");
+        let r = trail_rows(&again);
+        assert!(
+            r.iter().all(|&r| r > 5) && r.contains(&6),
+            "the re-driven trail does not stop at the block: {r:?}"
+        );
+        return;
+    }
+    panic!("the tour never left fr4");
+}
+
 /// A training towards one goal drives in the maze with the page's blocks (as `hrlnav
 /// train` on the maze file with those cells blocked); a tour's training does not (the
 /// tour finds them, as `hrlnav tour --block`).
