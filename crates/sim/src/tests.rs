@@ -298,6 +298,46 @@ fn run_for_turns_half_a_circle_by_eq_4_4() {
     assert!((s.readings()[2] - (0.15 - MOUNT)).abs() < 1e-3);
 }
 
+/// Walls changed between two steps draw no noise: a noisy run whose walls are put back
+/// unchanged after every step is the run without, while `set_maze` (which senses) is not;
+/// and the new walls are sensed from the next step on.
+#[test]
+fn set_maze_between_steps_draws_nothing() {
+    let m = maze(CORRIDOR);
+    let run = |swap: u8| {
+        let mut s = Sim::new(&m, SimConfig::default(), 5).expect("a checked configuration");
+        let (x, y) = centre(&m, 2, 1);
+        s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+        let mut out = Vec::new();
+        for _ in 0..20 {
+            s.step(3.0, 3.0);
+            match swap {
+                1 => s.set_maze_between_steps(&m),
+                2 => s.set_maze(&m),
+                _ => {}
+            }
+            out.push((s.pose(), *s.readings()));
+        }
+        out
+    };
+    assert_eq!(run(0), run(1));
+    assert_ne!(run(0), run(2));
+    let mut s = Sim::new(&m, SimConfig::noiseless(), 1).expect("a checked configuration");
+    let (x, y) = centre(&m, 4, 1);
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    let before = s.readings()[0];
+    let blocked = m
+        .with_blocked(vec![maze::Cell::new(5, 1)])
+        .expect("valid block");
+    s.set_maze_between_steps(&blocked);
+    assert_eq!(s.readings()[0], before, "sensed at once");
+    s.step(0.0, 0.0);
+    assert!(
+        s.readings()[0] < before,
+        "the block is not sensed after a step"
+    );
+}
+
 #[test]
 fn set_maze_sees_a_new_block() {
     let m = maze(CORRIDOR);
