@@ -18,7 +18,7 @@ use maze::Maze;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 use serde_json::{Value, json};
-use sim::{Platform, Pose, Sim, EpuckConfig};
+use sim::{EpuckConfig, Platform, Pose, Sim};
 
 use crate::output::{CmdResult, Report};
 

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use hierarchy::session::{self, LowLevelKind as Kind};
-use hierarchy::{TrainerConfig, LowLevel, Oracle, Preset, Task, Trainer, World};
+use hierarchy::{LowLevel, Oracle, Preset, Task, Trainer, TrainerConfig, World};
 
 use crate::output::{CmdResult, Report};
 

@@ -46,8 +46,10 @@ pub use preset::{Preset, Task};
 pub use sim_ll::SimLowLevel;
 pub use topo::{CorridorTimeConfig, CorridorTimeModel};
 pub use tour::{Decision, LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};
-pub use train::{EpisodeStats, GreedyRun, TrainerConfig, MAX_EPISODES, StepInfo, Trainer, greedy_run};
-pub use world::{Action, State, LOST_SLOWEST_M_PER_S, StateKind, Transition, World};
+pub use train::{
+    EpisodeStats, GreedyRun, MAX_EPISODES, StepInfo, Trainer, TrainerConfig, greedy_run,
+};
+pub use world::{Action, LOST_SLOWEST_M_PER_S, State, StateKind, Transition, World};
 
 use maze::{Cell, Heading};
 

@@ -21,7 +21,7 @@ use crate::lowlevel::LowLevel;
 use crate::oracle::Oracle;
 use crate::preset::Preset;
 use crate::tour::{LegResult, Planner, TourReport};
-use crate::train::{GreedyRun, TrainerConfig, Trainer};
+use crate::train::{GreedyRun, Trainer, TrainerConfig};
 
 /// One greedy run judged against the oracle (a row of [`TrainReport::greedy`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]

@@ -10,7 +10,7 @@
 //! goal next to a junction behaves as the topology says (forward leads to that door).
 
 use maze::{Cell, Exit, Heading, Maze};
-use sim::{Pose, Sim, EpuckConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use skills::{Driver, DriverConfig, Skills};
 
 use crate::HierError;

@@ -7,8 +7,8 @@ use maze::{Cell, Exit, Heading, Maze, Start};
 use crate::dynamic::{BlockedMemory, DynamicConfig, run_dynamic};
 use crate::paths::{PathConfig, PathMemory, reverse_path};
 use crate::{
-    CorridorTimeConfig, CorridorTimeModel, Action, TrainerConfig, LowLevel, Oracle, Planner, Tour,
-    TourConfig, TourEvent, Trainer, World, greedy_run,
+    Action, CorridorTimeConfig, CorridorTimeModel, LowLevel, Oracle, Planner, Tour, TourConfig,
+    TourEvent, Trainer, TrainerConfig, World, greedy_run,
 };
 
 fn maze_file(name: &str) -> Maze {
@@ -684,8 +684,14 @@ fn a_knowledge_table_for_another_goal_is_refused_naming_both() {
         .find(|&g| g != t.goal())
         .expect("city has several goals");
     let starts = t.world().start_states().to_vec();
-    let mut t2 =
-        Trainer::new(t.world().clone(), other, starts, TrainerConfig::default(), 1).expect("trainer");
+    let mut t2 = Trainer::new(
+        t.world().clone(),
+        other,
+        starts,
+        TrainerConfig::default(),
+        1,
+    )
+    .expect("trainer");
     let err = t2
         .load_knowledge(t.knowledge_table())
         .expect_err("another goal")

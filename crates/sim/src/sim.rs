@@ -14,7 +14,7 @@ use rand::SeedableRng;
 use rand_pcg::Pcg32;
 
 use crate::noise::Gaussian;
-use crate::robot::{Platform, Pose, EpuckConfig, wrap_angle};
+use crate::robot::{EpuckConfig, Platform, Pose, wrap_angle};
 use crate::walls::{Located, Walls};
 
 /// Bisection iterations that locate the contact point of a blocked sub-step move

@@ -390,8 +390,14 @@ fn readings_depend_on_the_seed_only_through_noise() {
         s.step(2.0, 2.0);
         *s.readings()
     };
-    assert_eq!(read(1, EpuckConfig::default()), read(1, EpuckConfig::default()));
-    assert_ne!(read(1, EpuckConfig::default()), read(2, EpuckConfig::default()));
+    assert_eq!(
+        read(1, EpuckConfig::default()),
+        read(1, EpuckConfig::default())
+    );
+    assert_ne!(
+        read(1, EpuckConfig::default()),
+        read(2, EpuckConfig::default())
+    );
     assert_eq!(
         read(1, EpuckConfig::noiseless()),
         read(2, EpuckConfig::noiseless())
@@ -465,7 +471,7 @@ fn clearance(m: &maze::Maze, x: f32, y: f32) -> f32 {
 
 #[cfg(not(target_arch = "wasm32"))]
 mod property {
-    use super::{LOOPS, PI, Pcg32, Pose, Sim, EpuckConfig, clearance, maze};
+    use super::{EpuckConfig, LOOPS, PI, Pcg32, Pose, Sim, clearance, maze};
     use proptest::prelude::*;
     use rand::{Rng as _, SeedableRng as _};
 

@@ -4,7 +4,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use maze::Maze;
-use sim::{Pose, Sim, EpuckConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 /// A ring of corridor around a solid block, the robot starting east on the top corridor.

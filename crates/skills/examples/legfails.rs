@@ -4,7 +4,7 @@
 use maze::Maze;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
-use sim::{Sim, EpuckConfig};
+use sim::{EpuckConfig, Sim};
 use skills::eval::{LegsConfig, leg_specs};
 use skills::frame::{Frame, Local};
 use skills::{Driver, Skills};

@@ -9,7 +9,7 @@ use core::f32::consts::PI;
 use maze::Maze;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
-use sim::{Pose, Sim, EpuckConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use tabular::{QLearning, RLearning, Sarsa, Selection, Table, select};
 
 use crate::SkillsError;

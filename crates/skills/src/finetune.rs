@@ -20,7 +20,7 @@
 use maze::{Cell, CellClass, Exit, Heading, Maze};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
-use sim::{Platform, Sim, EpuckConfig, wrap_angle};
+use sim::{EpuckConfig, Platform, Sim, wrap_angle};
 use tabular::{Selection, Table, select};
 
 use crate::action::{Action, mirror_action};

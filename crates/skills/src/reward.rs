@@ -6,7 +6,7 @@
 use core::f32::consts::PI;
 
 use maze::Maze;
-use sim::{Pose, Sim, EpuckConfig};
+use sim::{EpuckConfig, Pose, Sim};
 
 use crate::discretize::{self, STATES};
 use crate::frame::{Frame, Local, fold};
@@ -212,7 +212,10 @@ mod tests {
         // The offset matters more than the heading.
         assert!(offset_heading_reward(0.10, 0.0) < offset_heading_reward(0.0, 0.3));
         // Symmetric under (x, θ) → (−x, −θ).
-        assert_eq!(offset_heading_reward(0.03, -0.1), offset_heading_reward(-0.03, 0.1));
+        assert_eq!(
+            offset_heading_reward(0.03, -0.1),
+            offset_heading_reward(-0.03, 0.1)
+        );
     }
 
     #[test]

@@ -9,7 +9,7 @@
 //! mirror symmetry (swap ±45°/±90° sensors and L/R actions).
 
 use maze::{Cell, Exit, Heading, Maze};
-use sim::{Pose, Sim, EpuckConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use tabular::Table;
 
 use crate::action::{ACTIONS, mirror_action};

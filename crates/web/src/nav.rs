@@ -18,7 +18,7 @@ use hierarchy::{
 };
 use maze::{Cell, Maze};
 use serde_json::{Value, json};
-use sim::{Pose, Sim, EpuckConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use skills::Skills;
 use wasm_bindgen::prelude::*;
 

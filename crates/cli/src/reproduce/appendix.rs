@@ -4,7 +4,7 @@
 
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
-use sim::{Gaussian, SharpSensor, EpuckConfig, eq_a6_cm, inverse_eq_a6_cm, measure};
+use sim::{EpuckConfig, Gaussian, SharpSensor, eq_a6_cm, inverse_eq_a6_cm, measure};
 
 use super::{Ctx, Item, Table};
 use crate::svg::{LineChart, Panel, Series, Svg};

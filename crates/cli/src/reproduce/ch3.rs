@@ -11,7 +11,7 @@ use maze::{Exit, Maze};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 use rayon::prelude::*;
-use sim::{Platform, Sim, EpuckConfig};
+use sim::{EpuckConfig, Platform, Sim};
 use skills::eval::{
     ConvergeConfig, DoorsConfig, TrialStats, converge, door_start, doors, doors_offering,
 };
@@ -103,7 +103,9 @@ pub fn reward(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let mut values = Vec::new();
     for &th in &thetas {
         for &x in &xs {
-            values.push(Some(skills::offset_heading_reward(x, th.to_radians()) as f64));
+            values.push(Some(
+                skills::offset_heading_reward(x, th.to_radians()) as f64
+            ));
         }
     }
     let mut map = HeatMap::new(

@@ -5,8 +5,8 @@
 
 use hierarchy::session;
 use hierarchy::{
-    DynamicConfig, TrainerConfig, LowLevel, Oracle, Planner, Preset, SimLowLevel, Task, Tour,
-    TourConfig, TourEvent, Trainer, World, run_dynamic,
+    DynamicConfig, LowLevel, Oracle, Planner, Preset, SimLowLevel, Task, Tour, TourConfig,
+    TourEvent, Trainer, TrainerConfig, World, run_dynamic,
 };
 use maze::Maze;
 use rayon::prelude::*;

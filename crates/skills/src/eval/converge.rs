@@ -3,7 +3,7 @@
 
 use maze::Maze;
 use serde::Serialize;
-use sim::{Platform, Pose, Sim, EpuckConfig};
+use sim::{EpuckConfig, Platform, Pose, Sim};
 use tabular::Table;
 
 use crate::SkillsError;

@@ -6,7 +6,7 @@ use core::f32::consts::PI;
 use maze::{Cell, Exit, Heading, Maze};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
-use sim::{Platform, Sim, EpuckConfig, wrap_angle};
+use sim::{EpuckConfig, Platform, Sim, wrap_angle};
 
 use super::doors::DoorsConfig;
 use super::start::{StartLimits, random_start};

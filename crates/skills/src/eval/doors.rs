@@ -5,7 +5,7 @@
 use maze::{Cell, Exit, Heading, Maze};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
-use sim::{Platform, Pose, Sim, EpuckConfig, wrap_angle};
+use sim::{EpuckConfig, Platform, Pose, Sim, wrap_angle};
 
 use super::start::{StartLimits, random_start};
 use super::stats::{Outcome, TrialStats};

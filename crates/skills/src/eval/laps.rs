@@ -11,7 +11,7 @@ use maze::{Exit, Maze, Place};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 use serde::Serialize;
-use sim::{Sim, EpuckConfig};
+use sim::{EpuckConfig, Sim};
 
 use super::doors::doors_offering;
 use super::legs::{LegSpec, judge_leg, leg_specs};

@@ -5,7 +5,7 @@
 use maze::{Exit, Heading, Maze};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
-use sim::{Sim, EpuckConfig};
+use sim::{EpuckConfig, Sim};
 
 use super::start::{StartLimits, random_start};
 use super::stats::{Outcome, TrialStats};
