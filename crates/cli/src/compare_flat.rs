@@ -258,8 +258,9 @@ pub fn run(args: Args) -> CmdResult {
 pub struct GrowthArgs {
     /// Random mazes as lattice sizes `WxH` (comma-separated; see `hrlnav generate`),
     /// besides maze 1, maze 2 and the city.
-    #[arg(long, value_delimiter = ',', default_value = "4x3,5x4,8x7,11x9,15x13")]
-    nodes: Vec<String>,
+    #[arg(long, value_delimiter = ',', default_value = "4x3,5x4,8x7,11x9,15x13",
+          value_parser = maze::random::parse_nodes)]
+    nodes: Vec<(i32, i32)>,
     /// Seeds of the random mazes (each maze is `maze::random`'s first valid draw from
     /// that seed on) and of both learners.
     #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
@@ -290,17 +291,7 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
             jobs.push((m.clone(), g, s));
         }
     }
-    for spec in &args.nodes {
-        let (w, h) = spec
-            .split_once(['x', 'X'])
-            .and_then(|(w, h)| Some((w.trim().parse::<i32>().ok()?, h.trim().parse::<i32>().ok()?)))
-            .filter(|(w, h)| maze::random::NODES.contains(w) && maze::random::NODES.contains(h))
-            .ok_or_else(|| {
-                format!(
-                    "--nodes {spec}: expected WxH, each in {:?}",
-                    maze::random::NODES
-                )
-            })?;
+    for &(w, h) in &args.nodes {
         for &s in &args.seeds {
             let (seed, m) = maze::random::generate_from(s, w, h, 3)
                 .ok_or_else(|| format!("no valid {w}x{h} maze from seed {s}"))?;

@@ -246,7 +246,7 @@ pub fn train_figures(
     runs: &[TrailedRun],
     low_level: &str,
 ) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    files::create_dir(dir).map_err(|e| e.to_string())?;
     let world = trainer.world();
     let m = world.maze();
     let tag = format!("{} — low level: {low_level}", m.name);

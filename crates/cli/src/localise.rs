@@ -122,7 +122,7 @@ fn collect(a: CollectArgs) -> CmdResult {
     let arena = Arena::load(&a.arena).map_err(|e| e.to_string())?;
     // The output is checked before the wander, as every command's is.
     if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+        files::create_dir(dir).map_err(|e| e.to_string())?;
     }
     crate::output::check_outputs(&[Some(&a.out)], &[])?;
     let cfg = WanderConfig {
@@ -139,9 +139,6 @@ fn collect(a: CollectArgs) -> CmdResult {
         localise::collect(&arena, &cfg, a.seed, &mut |n| bar.set_position(n as u64))
             .map_err(|e| e.to_string())?;
     bar.finish_and_clear();
-    if let Some(dir) = a.out.parent().filter(|d| !d.as_os_str().is_empty()) {
-        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-    }
     crate::output::write_file(&a.out, data.to_csv().as_bytes())?;
     let report = CollectReport {
         ok: true,

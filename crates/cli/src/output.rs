@@ -97,9 +97,7 @@ pub fn check_outputs(
         files::check_output(path).map_err(|e| e.to_string())?;
     }
     for dir in dirs.iter().flatten() {
-        if !dir.is_dir() {
-            std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
-        }
+        files::create_dir(dir).map_err(|e| e.to_string())?;
         files::check_output(&dir.join("probe.svg")).map_err(|e| e.to_string())?;
     }
     Ok(())

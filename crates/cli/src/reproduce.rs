@@ -294,7 +294,7 @@ impl Ctx {
     /// A sub-directory of the output directory (created).
     pub fn dir(&self, name: &str) -> Result<PathBuf, String> {
         let d = self.out.join(name);
-        std::fs::create_dir_all(&d).map_err(|e| format!("{}: {e}", d.display()))?;
+        files::create_dir(&d).map_err(|e| e.to_string())?;
         Ok(d)
     }
 
@@ -354,7 +354,7 @@ pub fn run(args: Args) -> CmdResult {
         quick,
         seed: args.seed,
     };
-    std::fs::create_dir_all(&ctx.out).map_err(|e| format!("{}: {e}", ctx.out.display()))?;
+    files::create_dir(&ctx.out).map_err(|e| e.to_string())?;
     let chosen: Vec<(&str, Group)> = groups()
         .into_iter()
         .filter(|(id, _)| args.only.is_empty() || args.only.iter().any(|p| id.starts_with(p)))

@@ -21,6 +21,8 @@
 //!   those bytes, not the work that produced them. [`temporaries_in`] finds leftovers.
 //! * [`check_output`]: the same path checks a write would hit, done before any long work,
 //!   so that a command does not train for an hour and then find its directory missing.
+//! * [`create_dir`]: an output folder (an option that names a folder of figures), created
+//!   with its parents when missing; a file in its place is refused by name.
 //! * [`read`] / [`read_string`]: a bounded read of a regular file. A FIFO, device, socket
 //!   or directory is refused at once (reading one could block forever or never end), and a
 //!   file larger than the caller's limit is refused with the limit named.
@@ -106,9 +108,12 @@ fn io(path: &Path, e: &std::io::Error) -> FileError {
     }
 }
 
-/// What a non-regular file is, for messages.
+/// What kind of file `meta` is, for messages.
 fn kind_of(meta: &std::fs::Metadata) -> &'static str {
     let t = meta.file_type();
+    if t.is_file() {
+        return "a regular file";
+    }
     if t.is_dir() {
         return "a directory";
     }
@@ -171,6 +176,20 @@ pub fn check_output(path: &Path) -> Result<(), FileError> {
         }
     }
     imp::probe(dir).map_err(|e| bad(e.to_string()))
+}
+
+/// Creates the output folder `dir` and its parents when missing. A path that exists and
+/// is not a folder is refused by name (an option that takes a folder of figures given a
+/// file name would otherwise fail with the bare "File exists" of mkdir).
+pub fn create_dir(dir: &Path) -> Result<(), FileError> {
+    match std::fs::metadata(dir) {
+        Ok(meta) if meta.is_dir() => Ok(()),
+        Ok(meta) => Err(FileError::BadOutput {
+            path: shown(dir),
+            reason: format!("it is {}, and a folder is wanted here", kind_of(&meta)),
+        }),
+        Err(_) => std::fs::create_dir_all(dir).map_err(|e| io(dir, &e)),
+    }
 }
 
 /// Writes `bytes` to `path` atomically (see the crate docs): a [`Batch`] of one.

@@ -293,3 +293,19 @@ fn text_reads_refuse_invalid_utf8_with_the_offset() {
     let err = read_string(&p, 100, "a grid file").expect_err("refused");
     assert!(err.to_string().contains("offset 3"), "{err}");
 }
+
+#[test]
+fn an_output_folder_is_created_and_a_file_in_its_place_is_refused_by_name() {
+    let d = dir();
+    let nested = d.path().join("a").join("b");
+    create_dir(&nested).unwrap();
+    assert!(nested.is_dir());
+    // Already there: fine.
+    create_dir(&nested).unwrap();
+    let file = d.path().join("fig.svg");
+    std::fs::write(&file, b"<svg/>").unwrap();
+    let e = create_dir(&file).unwrap_err().to_string();
+    assert!(e.starts_with(&file.display().to_string()), "{e}");
+    assert!(e.contains("a regular file") && e.contains("folder"), "{e}");
+    assert_eq!(std::fs::read(&file).unwrap(), b"<svg/>");
+}

@@ -25,7 +25,7 @@ pub const NODES: std::ops::RangeInclusive<i32> = 2..=crate::MAX_SIDE as i32 / 3;
 pub fn parse_nodes(s: &str) -> Result<(i32, i32), String> {
     let bad = || {
         format!(
-            "{s:?}: expected WxH lattice nodes, each in {}..={}, not 2x2",
+            "{s:?}: expected WxH lattice nodes, each side in {}..={} (but not 2x2, which has no T-junction)",
             NODES.start(),
             NODES.end()
         )

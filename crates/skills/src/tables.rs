@@ -174,12 +174,12 @@ impl Skills {
             path: path.display().to_string(),
             source,
         };
-        std::fs::create_dir_all(dir).map_err(|e| {
+        files::create_dir(dir).map_err(|e| {
             err(
                 dir,
                 tabular::TableError::Io {
                     path: dir.display().to_string(),
-                    message: e.to_string(),
+                    message: e.reason(),
                 },
             )
         })?;
