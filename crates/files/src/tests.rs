@@ -298,14 +298,14 @@ fn text_reads_refuse_invalid_utf8_with_the_offset() {
 fn an_output_folder_is_created_and_a_file_in_its_place_is_refused_by_name() {
     let d = dir();
     let nested = d.path().join("a").join("b");
-    create_dir(&nested).unwrap();
+    create_dir(&nested).expect("a new folder");
     assert!(nested.is_dir());
     // Already there: fine.
-    create_dir(&nested).unwrap();
+    create_dir(&nested).expect("an existing folder");
     let file = d.path().join("fig.svg");
-    std::fs::write(&file, b"<svg/>").unwrap();
-    let e = create_dir(&file).unwrap_err().to_string();
+    std::fs::write(&file, b"<svg/>").expect("a file");
+    let e = create_dir(&file).expect_err("a file is no folder").to_string();
     assert!(e.starts_with(&file.display().to_string()), "{e}");
     assert!(e.contains("a regular file") && e.contains("folder"), "{e}");
-    assert_eq!(std::fs::read(&file).unwrap(), b"<svg/>");
+    assert_eq!(std::fs::read(&file).expect("the file"), b"<svg/>");
 }
