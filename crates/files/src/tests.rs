@@ -304,7 +304,9 @@ fn an_output_folder_is_created_and_a_file_in_its_place_is_refused_by_name() {
     create_dir(&nested).expect("an existing folder");
     let file = d.path().join("fig.svg");
     std::fs::write(&file, b"<svg/>").expect("a file");
-    let e = create_dir(&file).expect_err("a file is no folder").to_string();
+    let e = create_dir(&file)
+        .expect_err("a file is no folder")
+        .to_string();
     assert!(e.starts_with(&file.display().to_string()), "{e}");
     assert!(e.contains("a regular file") && e.contains("folder"), "{e}");
     assert_eq!(std::fs::read(&file).expect("the file"), b"<svg/>");

@@ -819,8 +819,8 @@ fn learns_on_random_mazes() {
 #[test]
 fn gamma_bias_rate_on_random_mazes() {
     // γ = 0.99 costs ~1 % of the goal reward per decision, i.e. as much as 7.2 s of
-    // Eq. 4.1's time penalty, so it trades time for fewer decisions on some mazes
-    // (measured: 45 of 60 within 5 %); γ = 1 optimises time alone (59 of 60).
+    // Eq. 4.1's time penalty, so it trades time for fewer decisions on some mazes;
+    // γ = 1 optimises time alone, so it is within 5 % of the oracle on more of them.
     let mut stats = [(0, 0); 2];
     for seed in 0..60u64 {
         let Some(m) = random_maze(seed, 5, 4) else {

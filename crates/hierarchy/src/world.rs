@@ -71,9 +71,9 @@ pub struct Transition {
     pub dead_end: bool,
 }
 
-/// A speed below any the learned skills drive at along a corridor (measured 2–3 cm/s
-/// with the shipped tables): an action slower than this over the longest corridor of
-/// the maze is lost, not slow ([`World::leg_cap_s`]).
+/// A speed below any the learned skills drive at along a corridor (they drive a few
+/// cm/s): an action slower than this over the longest corridor of the maze is lost, not
+/// slow ([`World::leg_cap_s`]).
 pub const LOST_SLOWEST_M_PER_S: f32 = 0.01;
 
 /// The high-level state space of one maze.

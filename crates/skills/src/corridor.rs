@@ -67,7 +67,8 @@ impl Learner {
 }
 
 /// Corridor-training settings. Defaults: the thesis where it says (β = 0.05, §3.3;
-/// "high α is better", "more exploration is better"), measured choices elsewhere.
+/// "high α is better", "more exploration is better"), our own choices elsewhere
+/// (docs/low-level.md compares them).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CorridorConfig {
     /// Control steps of 64 ms.

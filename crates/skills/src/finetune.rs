@@ -39,7 +39,7 @@ pub struct FinetuneConfig {
     pub alpha: f32,
     /// β of Alg. 4. 0 keeps ρ at the corridor's: the turn tables are learned relative to
     /// the corridor's average reward, and a moving ρ diverged (to ±400) because the
-    /// episode ends bootstrap from a different table (measured).
+    /// episode ends bootstrap from a different table.
     pub beta: f32,
     /// ε-greedy exploration at the start…
     pub epsilon: f32,
@@ -57,25 +57,23 @@ pub struct FinetuneConfig {
     /// produces only, unless `forward_all`).
     pub forward: bool,
     /// Tune every forward row met in a forward door situation, corridor states too
-    /// (measured: fewer forward door failures, but the corridor rows it changes cost
-    /// convergence from the large offsets of Fig. 3.11).
+    /// (fewer forward door failures, but the corridor rows it changes cost convergence
+    /// from the large offsets of Fig. 3.11).
     pub forward_all: bool,
     /// Run the dead-end turnarounds, tuning the turnaround table: the corridor training
-    /// alone left two-state limit cycles facing the dead-end wall (measured: 0 of 50
-    /// turnarounds).
+    /// alone leaves two-state limit cycles facing the dead-end wall.
     pub dead_ends: bool,
     /// Also run the corner and door situations (false: a dead-end-only phase).
     pub junctions: bool,
     /// ε at the start of dead-end episodes (decaying to `epsilon_end` too): a turnaround
     /// takes some 30 steps of turning through coarse states, and with the door ε the
-    /// greedy two-state limit cycle facing the wall was never broken (0 successes in
-    /// 3 800 episodes, measured).
+    /// greedy two-state limit cycle facing the wall is never broken.
     pub dead_end_epsilon: f32,
     /// Share of dead-end episodes started at a random pose in the dead-end (any heading)
     /// instead of in front of it.
     pub dead_end_random_starts: f32,
     /// Share of episodes spent in dead-end situations (when the mazes have both kinds):
-    /// a turnaround needs far more episodes than a door or a corner (measured).
+    /// a turnaround needs far more episodes than a door or a corner.
     pub dead_end_share: f32,
     /// Skill switching.
     pub driver: DriverConfig,

@@ -37,8 +37,8 @@ pub fn open(level: u8) -> bool {
 
 /// The IR state of a corridor: the side sensors (±90°) and the diagonal ones (±45°) all
 /// see a wall within 25 cm. (With the side sensors alone, a robot half-way through a
-/// turn in a junction, its side rays on the junction's corners, looked like a corridor
-/// and handed over to the forward table too early — measured.)
+/// turn in a junction, its side rays on the junction's corners, looks like a corridor
+/// and would hand over to the forward table too early.)
 #[inline]
 pub fn is_corridor(lv: &[u8; 6]) -> bool {
     wall(lv[FRONT_LEFT]) && wall(lv[LEFT]) && wall(lv[RIGHT]) && wall(lv[FRONT_RIGHT])
@@ -46,8 +46,8 @@ pub fn is_corridor(lv: &[u8; 6]) -> bool {
 
 /// The IR state of a junction (or corner) around the robot: a side sensor (±90°) open,
 /// nothing within 25 cm. A robot merely turned 10° in a corridor has a diagonal ray
-/// open but both side rays on the walls, so this does not fire there (measured: with
-/// the negation of [`is_corridor`] instead, a door skill ended in the approach cell).
+/// open but both side rays on the walls, so this does not fire there (the negation of
+/// [`is_corridor`] would, and a door skill would end in the approach cell).
 #[inline]
 pub fn is_side_open(lv: &[u8; 6]) -> bool {
     open(lv[LEFT]) || open(lv[RIGHT])
@@ -56,9 +56,9 @@ pub fn is_side_open(lv: &[u8; 6]) -> bool {
 /// The IR state of a corner ahead turning to `side` (Left or Right): a wall ahead at or
 /// below `front_level`, the `side` sensor open (level 6), the other side a wall, and the
 /// corridor the robot came along open behind it (level 6). Without the last condition a
-/// robot turning round in a dead-end looked like a corner half-way (one side looking out
-/// of the dead-end, the other at its end wall) and the corner table took over and drove
-/// it into the side wall (measured).
+/// robot turning round in a dead-end looks like a corner half-way (one side looking out
+/// of the dead-end, the other at its end wall) and the corner table would take over and
+/// drive it into the side wall.
 #[inline]
 pub fn is_corner(lv: &[u8; 6], side: Exit, front_level: u8) -> bool {
     let (open, wall) = match side {

@@ -67,7 +67,7 @@ impl ForwardTuning {
 pub struct PipelineConfig {
     /// Corridor learning (step 2). The defaults differ from `CorridorConfig`'s own:
     /// 10 M steps, SARSA (γ 0.99), the pose reward and 20 validation checkpoints, the
-    /// combination `hrlnav skills compare` measured reaching the numbers.
+    /// combination that did best in `hrlnav skills compare` (docs/low-level.md).
     pub corridor: CorridorConfig,
     /// Independent corridor runs (seeds S, S+1000, …).
     pub corridor_restarts: usize,
@@ -88,11 +88,10 @@ pub struct PipelineConfig {
     /// Turnaround trials per maze at each validation checkpoint of phase 2.
     pub deadend_validation_laps: usize,
     /// Independent whole trainings (corridor to phase 2); the best on
-    /// [`training_score`] is kept. One run's outcome depends much on its seed: measured
-    /// with one run, seed 2 fails 48 % of the forward doors on `lowlevel.json`, and three
-    /// runs rescue it. The default stays 1 because the score does not see everything:
-    /// with three runs, seed 1's pick turned back at a blocked corridor in 2 of 6
-    /// `hrlnav dynamic` runs, where the single run's tables do in 6 of 6.
+    /// [`training_score`] is kept. One run's outcome depends much on its seed, and more
+    /// runs rescue a bad seed; the default stays 1 because the score does not see
+    /// everything (turning back at a blocked corridor, say), so a pick by the score can
+    /// be worse where the score does not look (docs/low-level.md).
     pub restarts: usize,
 }
 
@@ -443,8 +442,8 @@ fn train_once(
         let ms = mazes.finetune;
         // The turnaround table is tuned only in phase 2; until then the forward table
         // turns round in dead ends, as in the thesis. (With an untuned turnaround in
-        // place, this phase's choice of tables followed that table's quirks: measured,
-        // a restart with 2.8 % forward door failures won.)
+        // place, this phase's choice among restarts would follow that table's quirks
+        // rather than the quality of the door tables it is choosing.)
         let driver = DriverConfig {
             dead_end_hold: u32::MAX,
             ..DriverConfig::default()

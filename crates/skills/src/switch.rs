@@ -172,8 +172,8 @@ impl Switch {
                 // A corner ahead hands over to the corner skill (a dead end one cell past
                 // a corner), but only once the robot has faced out (nothing ahead, walls
                 // on both sides): half-way round in a stub the back ray and a side ray
-                // look out of it and the IR state is a corner's (measured: handed over
-                // there, the corner table drove into the stub's wall now and then).
+                // look out of it and the IR state is a corner's, and a corner table
+                // handed over there can drive into the stub's wall.
                 self.faced_out |= is_facing_out(lv);
                 for side in [Exit::Right, Exit::Left] {
                     if self.faced_out && is_corner(lv, side, cfg.corner_front_level) {

@@ -16,8 +16,8 @@ use crate::transform::mirror_table;
 /// The thesis turns round in dead ends with the forward table (its reward table covers
 /// dead-end poses, §3.4.1). Here the turnaround has a table of its own, a copy of the
 /// forward table fine-tuned in dead ends only: learning the turnaround in the forward
-/// table's rows changed rows that corridor following and doors share, and dead ends
-/// next to a junction failed 218 times in 500 (measured, see the README).
+/// table's rows changed rows that corridor following and doors share, and the doors
+/// next to a dead end failed where they had not.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Skills {
     /// Corridors and the forward action at doors.

@@ -227,9 +227,9 @@ fn converge_trial(
 
 /// A validation score for checkpoint selection: converged trials, minus the mean
 /// offset after convergence in centimetres / 10 as a tie-break, summed over four seeds
-/// of its own (`seed`, `seed + 1000`, …): with one seed the simulator's noise decided
-/// the last trial as often as the table did (measured: 47/48 on the evaluation seeds,
-/// the failing start changing with the run).
+/// of its own (`seed`, `seed + 1000`, …): with one seed the simulator's noise decides
+/// the last trial as often as the table does (the failing start changes with the
+/// run).
 pub fn converge_score(forward: &Table, maze: &Maze, seed: u64) -> f32 {
     let mut total = 0.0;
     for k in 0..4u64 {
