@@ -18,7 +18,7 @@ use maze::Maze;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 use serde_json::{Value, json};
-use sim::{Platform, Pose, Sim, SimConfig};
+use sim::{EpuckConfig, Platform, Pose, Sim};
 
 use crate::output::{CmdResult, Report};
 
@@ -165,7 +165,7 @@ fn run_train(args: &Args, maze: &std::path::Path) -> CmdResult {
     .iter()
     .map(|s| s.to_string())
     .collect();
-    let control_dt = SimConfig::default().control_dt() as f64;
+    let control_dt = EpuckConfig::default().control_dt() as f64;
     let load_before = load_average();
     let (mut runs, mut walls, mut cpus) = (Vec::new(), Vec::new(), Vec::new());
     let mut last = None;
@@ -271,9 +271,9 @@ pub fn run(args: Args) -> CmdResult {
     }
     let m = Maze::load(&args.maze).map_err(|e| e.to_string())?;
     let config = if args.noiseless {
-        SimConfig::noiseless()
+        EpuckConfig::noiseless()
     } else {
-        SimConfig::default()
+        EpuckConfig::default()
     };
     let mut sim = Sim::new(&m, config, args.seed).map_err(|e| format!("simulator: {e}"))?;
     let starts = start_poses(&m);

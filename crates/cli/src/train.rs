@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use hierarchy::session::{self, LowLevelKind as Kind};
-use hierarchy::{HlConfig, LowLevel, Oracle, Preset, Task, Trainer, World};
+use hierarchy::{LowLevel, Oracle, Preset, Task, Trainer, TrainerConfig, World};
 
 use crate::output::{CmdResult, Report};
 
@@ -35,13 +35,13 @@ pub struct Common {
     #[arg(long, default_value = "web/tables")]
     pub skills: PathBuf,
     /// Learning rate α (§4.2.1).
-    #[arg(long, default_value_t = HlConfig::default().alpha)]
+    #[arg(long, default_value_t = TrainerConfig::default().alpha)]
     pub alpha: f32,
     /// Discount γ (§4.2.1).
-    #[arg(long, default_value_t = HlConfig::default().gamma)]
+    #[arg(long, default_value_t = TrainerConfig::default().gamma)]
     pub gamma: f32,
     /// Exploration ε (§4.2.1).
-    #[arg(long, default_value_t = HlConfig::default().epsilon)]
+    #[arg(long, default_value_t = TrainerConfig::default().epsilon)]
     pub epsilon: f32,
     /// `thesis`: everything as chapter 4 writes it — Q starts at 0, Eq. 4.1 pays +100 at
     /// the goal, no invert action while learning one goal, Alg. 6 keeps the shorter state
@@ -58,7 +58,7 @@ pub struct Common {
     pub q_init: Option<f32>,
     /// §4.4: repeat the backup at a detected block until another action is preferred
     /// (at most this many times; 0 = plain Q-learning).
-    #[arg(long, default_value_t = HlConfig::default().block_replays)]
+    #[arg(long, default_value_t = TrainerConfig::default().block_replays)]
     pub block_replays: usize,
     /// On a detected block, update the other doors entering the same corridor too.
     #[arg(long)]
@@ -101,9 +101,9 @@ impl Common {
 
     /// The hyper-parameters these flags give for `task`: the preset's, then each flag
     /// given on top of it.
-    pub fn config(&self, task: Task) -> HlConfig {
+    pub fn config(&self, task: Task) -> TrainerConfig {
         let base = self.preset().config(task);
-        HlConfig {
+        TrainerConfig {
             alpha: self.alpha,
             gamma: self.gamma,
             epsilon: self.epsilon,
@@ -156,7 +156,7 @@ pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<usize, String>
 /// action in `cfg`, the oracle's robot has none either.
 pub fn oracle(
     common: &Common,
-    cfg: &HlConfig,
+    cfg: &TrainerConfig,
     maze: &maze::Maze,
     world: &World,
 ) -> Result<Oracle, String> {

@@ -1,7 +1,7 @@
 //! Probe: drive every state-action of a maze once with the simulator + skills and compare
 //! with the topology (`cargo run --release -p hierarchy --example probe_sim -- mazes/maze1.json web/tables`).
 
-use hierarchy::{HlAction, LowLevel, SimLowLevel, World};
+use hierarchy::{Action, LowLevel, SimLowLevel, World};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -11,7 +11,7 @@ fn main() {
     let mut ll = SimLowLevel::new(
         &maze,
         skills,
-        sim::SimConfig::default(),
+        sim::EpuckConfig::default(),
         skills::DriverConfig::default(),
         1,
     )
@@ -22,14 +22,14 @@ fn main() {
             let Some(t) = world.truth(s, a) else { continue };
             world.place(&mut ll, s).expect("place");
             let (next, dt) = match world.actions(s)[a] {
-                HlAction::Invert => match ll.invert() {
+                Action::Invert => match ll.invert() {
                     Ok(t) => (world.flip(s), t),
                     Err(e) => {
                         println!("{} invert: {e}", world.label(s));
                         (None, 0.0)
                     }
                 },
-                HlAction::Exit(e) => {
+                Action::Exit(e) => {
                     let arr = ll.take(e, 300.0);
                     (arr.landmark.and_then(|l| world.state_of(l)), arr.time_s)
                 }

@@ -6,7 +6,7 @@
 //! decision at every cell: drive on to the next cell, turn left or right where the cell
 //! has an opening on that side, or invert direction (Eq. 4.4's 180° turn, in corridor
 //! cells and dead ends only, as §4.2.3 allows it). Only the actions a cell allows are
-//! chosen or bootstrapped on. The reward is the high level's Eq. 4.1 ([`HlConfig::reward`],
+//! chosen or bootstrapped on. The reward is the high level's Eq. 4.1 ([`TrainerConfig::reward`],
 //! the same preset), the exploration its ε-greedy, the starts the maze's start poses.
 //!
 //! Each decision is timed by the corridor-time model at cell scale ([`CorridorTimeConfig`]): a
@@ -26,7 +26,7 @@ use rand_pcg::Pcg32;
 
 use crate::HierError;
 use crate::topo::CorridorTimeConfig;
-use crate::train::HlConfig;
+use crate::train::TrainerConfig;
 
 /// Drive on to the next cell.
 pub const FORWARD: usize = 0;
@@ -248,10 +248,10 @@ pub struct FlatGreedy {
 #[derive(Clone, Debug)]
 pub struct FlatLearner {
     world: FlatWorld,
-    cfg: HlConfig,
+    cfg: TrainerConfig,
     q: Vec<[f32; ACTIONS]>,
     rng: Pcg32,
-    /// The decision cap of one episode (besides [`HlConfig::episode_cap_s`]).
+    /// The decision cap of one episode (besides [`TrainerConfig::episode_cap_s`]).
     pub max_decisions: usize,
 }
 
@@ -259,7 +259,7 @@ impl FlatLearner {
     /// A learner over `world` with `cfg`'s α, γ, ε, initial Q and Eq. 4.1 reward; its
     /// generator seeded with `seed`. An episode is capped at `cfg.episode_cap_s` and at
     /// ten decisions per state (enough to cross any maze several times).
-    pub fn new(world: FlatWorld, cfg: HlConfig, seed: u64) -> FlatLearner {
+    pub fn new(world: FlatWorld, cfg: TrainerConfig, seed: u64) -> FlatLearner {
         let n = world.len();
         FlatLearner {
             q: vec![[cfg.q_init; ACTIONS]; n],
@@ -409,7 +409,7 @@ mod tests {
         let m = maze("maze1.json");
         let fw = FlatWorld::new(&m, 0, CorridorTimeConfig::default()).expect("flat world");
         let run = |seed| {
-            let mut l = FlatLearner::new(fw.clone(), HlConfig::default(), seed);
+            let mut l = FlatLearner::new(fw.clone(), TrainerConfig::default(), seed);
             let eps: Vec<FlatEpisode> = (0..3000).map(|_| l.run_episode()).collect();
             (l, eps)
         };

@@ -7,7 +7,7 @@
 
 use std::collections::BTreeSet;
 
-use crate::world::{HlAction, StateKind, World};
+use crate::world::{Action, StateKind, World};
 
 /// One directed edge `(state, action) → next` with its time.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -123,7 +123,7 @@ impl ExperienceGraph {
 
     /// Records a driven transition and infers its reverse.
     pub fn observe(&mut self, world: &World, s: usize, a: usize, next: usize, time_s: f32) {
-        if world.actions(s)[a] == HlAction::Invert {
+        if world.actions(s)[a] == Action::Invert {
             self.inverts += 1;
             self.invert_s += (time_s - self.invert_s) / self.inverts as f32;
             self.record(s, a, next, time_s, true);
@@ -176,7 +176,7 @@ impl ExperienceGraph {
     fn with_inverts(&self, world: &World) -> Vec<[Option<GraphEdge>; 2]> {
         let mut edges = self.edges.clone();
         for (s, row) in edges.iter_mut().enumerate() {
-            if let (Some(a), Some(f)) = (world.action_index(s, HlAction::Invert), world.flip(s))
+            if let (Some(a), Some(f)) = (world.action_index(s, Action::Invert), world.flip(s))
                 && row[a].is_none()
             {
                 row[a] = Some(GraphEdge {
@@ -233,7 +233,7 @@ pub fn reverse_edges(world: &World, s: usize, a: usize, next: usize) -> Vec<(usi
                     continue;
                 }
                 for (k, act) in world.actions(x).iter().enumerate() {
-                    if let HlAction::Exit(e) = act
+                    if let Action::Exit(e) = act
                         && e.heading(xs.heading) == leave
                     {
                         out.push((x, k, arrive));
@@ -244,7 +244,7 @@ pub fn reverse_edges(world: &World, s: usize, a: usize, next: usize) -> Vec<(usi
         StateKind::Goal(_) => {
             if let (Some(f), Some(k)) = (
                 world.flip(next),
-                world.action_index(next, HlAction::Exit(maze::Exit::Forward)),
+                world.action_index(next, Action::Exit(maze::Exit::Forward)),
             ) {
                 out.push((f, k, arrive));
             }

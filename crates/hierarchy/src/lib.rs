@@ -46,8 +46,10 @@ pub use preset::{Preset, Task};
 pub use sim_ll::SimLowLevel;
 pub use topo::{CorridorTimeConfig, CorridorTimeModel};
 pub use tour::{Decision, LegResult, Planner, Tour, TourConfig, TourEvent, TourReport};
-pub use train::{EpisodeStats, GreedyRun, HlConfig, MAX_EPISODES, StepInfo, Trainer, greedy_run};
-pub use world::{HlAction, HlState, LOST_SLOWEST_M_PER_S, StateKind, Transition, World};
+pub use train::{
+    EpisodeStats, GreedyRun, MAX_EPISODES, StepInfo, Trainer, TrainerConfig, greedy_run,
+};
+pub use world::{Action, LOST_SLOWEST_M_PER_S, State, StateKind, Transition, World};
 
 use maze::{Cell, Heading};
 
@@ -152,7 +154,7 @@ pub enum HierError {
         /// The cause.
         source: std::io::Error,
     },
-    /// A configuration field out of range ([`HlConfig::check`]).
+    /// A configuration field out of range ([`TrainerConfig::check`]).
     #[error(transparent)]
     Config(#[from] bounds::RangeError),
     /// A file that could not be read or written (the error names it).

@@ -9,7 +9,7 @@ use rayon::prelude::*;
 
 use crate::graph::{GraphEdge, best_action, time_to};
 use crate::lowlevel::LowLevel;
-use crate::world::{HlAction, World};
+use crate::world::{Action, World};
 
 /// Measured true graph and shortest times (see the module docs).
 #[derive(Clone, Debug)]
@@ -112,11 +112,11 @@ impl Oracle {
                     continue;
                 }
                 let (arrived, time_s) = match world.actions(s)[a] {
-                    HlAction::Invert => match ll.invert() {
+                    Action::Invert => match ll.invert() {
                         Ok(t) => (Some(truth.next), t),
                         Err(_) => (None, 0.0),
                     },
-                    HlAction::Exit(e) => {
+                    Action::Exit(e) => {
                         let arr = ll.take(e, cap_s);
                         (arr.landmark.and_then(|l| world.state_of(l)), arr.time_s)
                     }
@@ -145,7 +145,7 @@ impl Oracle {
     pub fn drop_inverts(&mut self, world: &World) {
         for (s, row) in self.edges.iter_mut().enumerate() {
             for (a, e) in row.iter_mut().enumerate() {
-                if world.actions(s)[a] == HlAction::Invert {
+                if world.actions(s)[a] == Action::Invert {
                     *e = None;
                 }
             }

@@ -13,7 +13,7 @@
 
 use std::collections::BTreeMap;
 
-use crate::world::{HlAction, StateKind, World};
+use crate::world::{Action, StateKind, World};
 
 /// How Alg. 6 decides that a new path is better than the memorised one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -178,12 +178,12 @@ pub struct PathPolicy {
 
 fn forward_index(world: &World, s: usize) -> usize {
     world
-        .action_index(s, HlAction::Exit(maze::Exit::Forward))
+        .action_index(s, Action::Exit(maze::Exit::Forward))
         .unwrap_or(0)
 }
 
 fn invert_index(world: &World, s: usize) -> usize {
-    world.action_index(s, HlAction::Invert).unwrap_or(1)
+    world.action_index(s, Action::Invert).unwrap_or(1)
 }
 
 /// A memorised path as a policy in its own direction. With `invert`, the start goal's
@@ -232,7 +232,7 @@ pub fn reverse_path(world: &World, path: &MemorisedPath, invert: bool) -> PathPo
     }
     let mut estimate_s = 0.0;
     for st in &path.steps {
-        if world.actions(st.state)[st.action] != HlAction::Invert {
+        if world.actions(st.state)[st.action] != Action::Invert {
             estimate_s += st.time_s;
         }
         if !matches!(world.state(st.state).kind, StateKind::Door(_)) {

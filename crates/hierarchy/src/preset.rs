@@ -4,9 +4,9 @@
 //!
 //! | setting | thesis (ch. 4) | ours | switch |
 //! |---|---|---|---|
-//! | initial Q | 0 (Alg. 6 line 5) | 100, the goal reward | [`HlConfig::q_init`] |
-//! | reward of the decision that reaches the goal | +100 (Eq. 4.1) | 100 − 500·t/3600 | [`HlConfig::charge_final_leg`] |
-//! | invert direction while learning one goal | none (§4.2.3: the robot drives on to the first door) | available | [`HlConfig::invert`] |
+//! | initial Q | 0 (Alg. 6 line 5) | 100, the goal reward | [`TrainerConfig::q_init`] |
+//! | reward of the decision that reaches the goal | +100 (Eq. 4.1) | 100 − 500·t/3600 | [`TrainerConfig::charge_final_leg`] |
+//! | invert direction while learning one goal | none (§4.2.3: the robot drives on to the first door) | available | [`TrainerConfig::invert`] |
 //! | which path Alg. 6 keeps | the shorter state list, loops included (Alg. 6 l. 11) | the faster, loops erased | [`PathConfig`] |
 //!
 //! Multi-goal training (§4.3) keeps the invert action in both presets: the thesis
@@ -16,14 +16,14 @@
 use serde::Serialize;
 
 use crate::paths::{PathConfig, PathCriterion};
-use crate::train::HlConfig;
+use crate::train::TrainerConfig;
 
 /// Which reading of chapter 4 a run uses (see the module docs); reports spell it as
 /// [`Preset::name`] does.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Preset {
-    /// This project's defaults ([`HlConfig::default`], [`PathConfig::default`]).
+    /// This project's defaults ([`TrainerConfig::default`], [`PathConfig::default`]).
     #[default]
     Ours,
     /// Everything as chapter 4 writes it.
@@ -59,11 +59,11 @@ impl Preset {
     }
 
     /// The hyper-parameters of this preset for `task`.
-    pub fn config(self, task: Task) -> HlConfig {
-        let ours = HlConfig::default();
+    pub fn config(self, task: Task) -> TrainerConfig {
+        let ours = TrainerConfig::default();
         match self {
             Preset::Ours => ours,
-            Preset::Thesis => HlConfig {
+            Preset::Thesis => TrainerConfig {
                 q_init: 0.0,
                 charge_final_leg: false,
                 invert: task == Task::MultiGoal,
@@ -91,7 +91,7 @@ mod tests {
     #[test]
     fn thesis_preset_changes_exactly_the_four_settings() {
         let ours = Preset::Ours.config(Task::SingleGoal);
-        assert_eq!(ours, HlConfig::default());
+        assert_eq!(ours, TrainerConfig::default());
         let t = Preset::Thesis.config(Task::SingleGoal);
         assert_eq!(t.q_init, 0.0);
         assert!(!t.charge_final_leg);
@@ -99,7 +99,7 @@ mod tests {
         // Eq. 4.1 literally: +100 at the goal whatever the time.
         assert_eq!(t.reward(360.0, true), 100.0);
         assert_eq!(t.reward(360.0, false), -50.0);
-        let back = HlConfig {
+        let back = TrainerConfig {
             q_init: ours.q_init,
             charge_final_leg: ours.charge_final_leg,
             invert: ours.invert,

@@ -21,7 +21,7 @@ use crate::lowlevel::LowLevel;
 use crate::oracle::Oracle;
 use crate::preset::Preset;
 use crate::tour::{LegResult, Planner, TourReport};
-use crate::train::{GreedyRun, HlConfig, Trainer};
+use crate::train::{GreedyRun, Trainer, TrainerConfig};
 
 /// One greedy run judged against the oracle (a row of [`TrainReport::greedy`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -118,7 +118,7 @@ pub struct TrainReport {
     /// `config` holds what was used).
     pub preset: Preset,
     /// The hyper-parameters.
-    pub config: HlConfig,
+    pub config: TrainerConfig,
 }
 
 /// The report of a training run: maze, goal, state space, per-episode steps, rewards,
@@ -249,7 +249,7 @@ pub struct TourRunReport {
     /// The preset the hyper-parameters started from.
     pub preset: Preset,
     /// The hyper-parameters.
-    pub config: HlConfig,
+    pub config: TrainerConfig,
 }
 
 /// The report of a tour: its legs next to the oracle, the memorised paths Alg. 6 found,
@@ -329,7 +329,7 @@ pub struct DynamicRunReport {
     /// The preset the hyper-parameters started from.
     pub preset: Preset,
     /// The hyper-parameters.
-    pub config: HlConfig,
+    pub config: TrainerConfig,
 }
 
 /// What a §4.4 report needs besides the experiment's outcome.

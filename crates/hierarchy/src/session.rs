@@ -6,7 +6,7 @@
 //! and calls these; it decides nothing of its own.
 
 use maze::Maze;
-use sim::SimConfig;
+use sim::EpuckConfig;
 use skills::{DriverConfig, Skills};
 
 use crate::HierError;
@@ -110,7 +110,7 @@ pub fn low_level(
             Ok(Box::new(SimLowLevel::new(
                 maze,
                 skills.clone(),
-                SimConfig::default(),
+                EpuckConfig::default(),
                 DriverConfig::default(),
                 seed,
             )?))

@@ -10,7 +10,7 @@
 //! goal next to a junction behaves as the topology says (forward leads to that door).
 
 use maze::{Cell, Exit, Heading, Maze};
-use sim::{Pose, Sim, SimConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use skills::{Driver, DriverConfig, Skills};
 
 use crate::HierError;
@@ -83,11 +83,11 @@ impl Recorder {
 impl SimLowLevel {
     /// A simulator of `maze` (its own blocked cells in place) with `skills`, random draws
     /// seeded with `seed`. A simulator configuration out of range is refused
-    /// ([`sim::SimConfig::check`]).
+    /// ([`sim::EpuckConfig::check`]).
     pub fn new(
         maze: &Maze,
         skills: Skills,
-        sim_cfg: SimConfig,
+        sim_cfg: EpuckConfig,
         driver_cfg: DriverConfig,
         seed: u64,
     ) -> Result<SimLowLevel, bounds::RangeError> {

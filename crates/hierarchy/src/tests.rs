@@ -7,8 +7,8 @@ use maze::{Cell, Exit, Heading, Maze, Start};
 use crate::dynamic::{BlockedMemory, DynamicConfig, run_dynamic};
 use crate::paths::{PathConfig, PathMemory, reverse_path};
 use crate::{
-    CorridorTimeConfig, CorridorTimeModel, HlAction, HlConfig, LowLevel, Oracle, Planner, Tour,
-    TourConfig, TourEvent, Trainer, World, greedy_run,
+    Action, CorridorTimeConfig, CorridorTimeModel, LowLevel, Oracle, Planner, Tour, TourConfig,
+    TourEvent, Trainer, TrainerConfig, World, greedy_run,
 };
 
 fn maze_file(name: &str) -> Maze {
@@ -28,7 +28,7 @@ fn topo(m: &Maze) -> CorridorTimeModel {
 fn trained(m: &Maze, goal: usize, starts: Vec<usize>, episodes: usize, seed: u64) -> Trainer {
     let world = World::new(m);
     let mut ll = topo(m);
-    let mut t = Trainer::new(world, goal, starts, HlConfig::default(), seed).expect("trainer");
+    let mut t = Trainer::new(world, goal, starts, TrainerConfig::default(), seed).expect("trainer");
     for _ in 0..episodes {
         t.run_episode(&mut ll).expect("episode");
     }
@@ -73,7 +73,7 @@ fn reverse_is_an_involution_and_mirrors_the_thesis_example() {
             assert_eq!(w.reverse(s2, a2), Some((s, a)), "{}", w.label(s));
             let name = |s: usize, a: usize| format!("{}+{}", w.label(s), w.actions(s)[a].name());
             // §4.3: fl + left reverses to lr + right.
-            if w.label(s).starts_with("fl") && w.actions(s)[a] == HlAction::Exit(maze::Exit::Left) {
+            if w.label(s).starts_with("fl") && w.actions(s)[a] == Action::Exit(maze::Exit::Left) {
                 assert!(
                     name(s2, a2).starts_with("lr") && name(s2, a2).ends_with("+right"),
                     "{}",
@@ -95,8 +95,8 @@ fn the_corridor_time_model_drives_the_true_topology() {
                 let Some(t) = w.truth(s, a) else { continue };
                 w.place(&mut ll, s).expect("reset");
                 let (next, dt) = match w.actions(s)[a] {
-                    HlAction::Invert => (w.flip(s), ll.invert().expect("invert")),
-                    HlAction::Exit(e) => {
+                    Action::Invert => (w.flip(s), ll.invert().expect("invert")),
+                    Action::Exit(e) => {
                         let arr = ll.take(e, 1e4);
                         (arr.landmark.and_then(|l| w.state_of(l)), arr.time_s)
                     }
@@ -193,7 +193,7 @@ fn a_block_sends_the_robot_back_and_is_detected() {
             let mut ll = topo(&m);
             ll.set_blocked(&[c]);
             w.place(&mut ll, s).expect("reset");
-            let HlAction::Exit(e) = w.actions(s)[a] else {
+            let Action::Exit(e) = w.actions(s)[a] else {
                 continue;
             };
             let arr = ll.take(e, 1e4);
@@ -220,9 +220,9 @@ fn a_block_sends_the_robot_back_and_is_detected() {
 
 #[test]
 fn reward_is_eq_4_1() {
-    let c = HlConfig::default();
+    let c = TrainerConfig::default();
     let check = |t: f32, goal: bool, charge: bool, want: f32| {
-        let cfg = HlConfig {
+        let cfg = TrainerConfig {
             charge_final_leg: charge,
             ..c
         };
@@ -239,11 +239,11 @@ fn reward_is_eq_4_1() {
 
 #[track_caller]
 fn check_learns(m: &Maze, episodes: usize, seed: u64) {
-    check_learns_with(m, episodes, seed, HlConfig::default())
+    check_learns_with(m, episodes, seed, TrainerConfig::default())
 }
 
 #[track_caller]
-fn check_learns_with(m: &Maze, episodes: usize, seed: u64, cfg: HlConfig) {
+fn check_learns_with(m: &Maze, episodes: usize, seed: u64, cfg: TrainerConfig) {
     let world = World::new(m);
     let mut ll = topo(m);
     let mut t =
@@ -345,9 +345,9 @@ fn learns_on_a_maze_it_was_never_tuned_on() {
 fn episodes_hitting_the_cap_are_counted() {
     let m = maze_file("maze2.json");
     let w = World::new(&m);
-    let cfg = HlConfig {
+    let cfg = TrainerConfig {
         episode_cap_s: 20.0,
-        ..HlConfig::default()
+        ..TrainerConfig::default()
     };
     let mut t = Trainer::new(w.clone(), 0, w.start_states().to_vec(), cfg, 1).expect("trainer");
     let mut ll = topo(&m);
@@ -381,7 +381,7 @@ fn a_looping_greedy_policy_is_reported() {
         0,
         &mut ll,
         w.start_states()[0],
-        &HlConfig::default(),
+        &TrainerConfig::default(),
     );
     assert!(!run.reached, "{:?}", run.path);
     assert_eq!(run.failure, "loop", "{:?}", run.path);
@@ -396,12 +396,12 @@ fn an_invert_is_followed_by_forward() {
     // invert would only undo the first), and training bootstraps accordingly.
     let mut q = tabular::Table::new(w.len(), 2);
     for s in 0..w.len() {
-        if let Some(a) = w.action_index(s, HlAction::Invert) {
+        if let Some(a) = w.action_index(s, Action::Invert) {
             q.set(s, a, 1.0);
         }
     }
     let start = w.start_states()[0];
-    let run = greedy_run(&w, &q, 0, &mut ll, start, &HlConfig::default());
+    let run = greedy_run(&w, &q, 0, &mut ll, start, &TrainerConfig::default());
     let flips = run
         .states
         .windows(2)
@@ -421,22 +421,22 @@ fn an_invert_is_followed_by_forward() {
     );
     assert!(flips >= 1);
     // Random exploration (off-policy Q-learning still converges on the deterministic corridor-time model).
-    let cfg = HlConfig {
+    let cfg = TrainerConfig {
         gamma: 1.0,
         epsilon: 1.0,
-        ..HlConfig::default()
+        ..TrainerConfig::default()
     };
     let mut t = Trainer::new(w.clone(), 0, vec![start], cfg, 3).expect("trainer");
     for _ in 0..300 {
         t.run_episode(&mut ll).expect("episode");
     }
     let inv = w
-        .action_index(start, HlAction::Invert)
+        .action_index(start, Action::Invert)
         .expect("a start can invert");
     let fwd = w
         .action_index(
             w.flip(start).expect("two facings"),
-            HlAction::Exit(Exit::Forward),
+            Action::Exit(Exit::Forward),
         )
         .expect("forward");
     // Q(start, invert) backs up the other facing's forward value minus the turn's cost
@@ -499,11 +499,11 @@ fn memorised_paths_reverse_into_working_paths() {
                 break;
             };
             s = match w.actions(s)[a] {
-                HlAction::Invert => {
+                Action::Invert => {
                     ll.invert().expect("invert");
                     w.flip(s).expect("flip")
                 }
-                HlAction::Exit(e) => match ll.take(e, 1e4).landmark.and_then(|l| w.state_of(l)) {
+                Action::Exit(e) => match ll.take(e, 1e4).landmark.and_then(|l| w.state_of(l)) {
                     Some(x) => x,
                     None => break,
                 },
@@ -654,7 +654,7 @@ fn knowledge_table_round_trips() {
         t.world().clone(),
         t.goal(),
         t.starts().to_vec(),
-        HlConfig::default(),
+        TrainerConfig::default(),
         99,
     )
     .expect("trainer");
@@ -669,7 +669,7 @@ fn knowledge_table_round_trips() {
         World::new(&other),
         0,
         World::new(&other).start_states().to_vec(),
-        HlConfig::default(),
+        TrainerConfig::default(),
         1,
     )
     .expect("t3");
@@ -684,8 +684,14 @@ fn a_knowledge_table_for_another_goal_is_refused_naming_both() {
         .find(|&g| g != t.goal())
         .expect("city has several goals");
     let starts = t.world().start_states().to_vec();
-    let mut t2 =
-        Trainer::new(t.world().clone(), other, starts, HlConfig::default(), 1).expect("trainer");
+    let mut t2 = Trainer::new(
+        t.world().clone(),
+        other,
+        starts,
+        TrainerConfig::default(),
+        1,
+    )
+    .expect("trainer");
     let err = t2
         .load_knowledge(t.knowledge_table())
         .expect_err("another goal")
@@ -700,7 +706,7 @@ fn a_knowledge_table_for_another_goal_is_refused_naming_both() {
 #[test]
 fn hyper_parameters_out_of_range_are_refused_naming_the_field() {
     #[track_caller]
-    fn check(cfg: HlConfig, expect: &str) {
+    fn check(cfg: TrainerConfig, expect: &str) {
         let m = maze_file("city.json");
         let w = World::new(&m);
         let starts = w.start_states().to_vec();
@@ -709,35 +715,35 @@ fn hyper_parameters_out_of_range_are_refused_naming_the_field() {
             Ok(_) => panic!("accepted; expected {expect:?}"),
         }
     }
-    let d = HlConfig::default();
+    let d = TrainerConfig::default();
     check(
-        HlConfig {
+        TrainerConfig {
             alpha: f32::NAN,
             ..d
         },
         "alpha must be in (0, 1], got NaN",
     );
     check(
-        HlConfig { alpha: 0.0, ..d },
+        TrainerConfig { alpha: 0.0, ..d },
         "alpha must be in (0, 1], got 0",
     );
     check(
-        HlConfig { gamma: 2.0, ..d },
+        TrainerConfig { gamma: 2.0, ..d },
         "gamma must be in [0, 1], got 2",
     );
     check(
-        HlConfig { epsilon: -1.0, ..d },
+        TrainerConfig { epsilon: -1.0, ..d },
         "epsilon must be in [0, 1], got -1",
     );
     check(
-        HlConfig {
+        TrainerConfig {
             q_init: f32::INFINITY,
             ..d
         },
         "q_init must be in [-1000000, 1000000], got inf",
     );
     check(
-        HlConfig {
+        TrainerConfig {
             max_decisions: usize::MAX,
             ..d
         },
@@ -803,9 +809,9 @@ fn learns_on_random_mazes() {
             &m,
             episodes,
             seed,
-            HlConfig {
+            TrainerConfig {
                 gamma: GAMMA,
-                ..HlConfig::default()
+                ..TrainerConfig::default()
             },
         );
         tried += 1;
@@ -833,9 +839,9 @@ fn gamma_bias_rate_on_random_mazes() {
                     &m,
                     episodes,
                     seed,
-                    HlConfig {
+                    TrainerConfig {
                         gamma,
-                        ..HlConfig::default()
+                        ..TrainerConfig::default()
                     },
                 )
             })
@@ -861,7 +867,7 @@ fn gamma_bias_rate_on_random_mazes() {
 
 #[test]
 fn the_leg_cap_grows_with_the_longest_corridor() {
-    let cfg = HlConfig::default();
+    let cfg = TrainerConfig::default();
     let m1 = maze_file("maze1.json");
     let w = World::new(&m1);
     // maze1's longest action is its 7.5 m outer corridor: at 1 cm/s that is 750 s.
@@ -1027,12 +1033,12 @@ mod props {
                 bytes[n..].copy_from_slice(&crc.to_le_bytes());
             }
             let Ok(table) = tabular::Table::from_bytes(&bytes) else { return Ok(()) };
-            let mut t2 = Trainer::new(t.world().clone(), t.goal(), t.starts().to_vec(), HlConfig::default(), 2)
+            let mut t2 = Trainer::new(t.world().clone(), t.goal(), t.starts().to_vec(), TrainerConfig::default(), 2)
                 .expect("trainer");
             if t2.load_knowledge(table).is_ok() {
                 let saved = t2.knowledge_table();
                 prop_assert!(saved.first_non_finite().is_none());
-                let mut t3 = Trainer::new(t.world().clone(), t.goal(), t.starts().to_vec(), HlConfig::default(), 3)
+                let mut t3 = Trainer::new(t.world().clone(), t.goal(), t.starts().to_vec(), TrainerConfig::default(), 3)
                     .expect("trainer");
                 let again = tabular::Table::from_bytes(&saved.to_bytes(tabular::Format::Dense)).expect("valid");
                 prop_assert!(t3.load_knowledge(again).is_ok());

@@ -21,7 +21,7 @@ use crate::lowlevel::LowLevel;
 use crate::oracle::Oracle;
 use crate::paths::{PathMemory, PathPolicy, best_policy, forward_policy, reverse_path};
 use crate::train::Trainer;
-use crate::world::{HlAction, World};
+use crate::world::{Action, World};
 
 /// How legs are planned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -47,7 +47,7 @@ pub struct TourConfig {
 
 impl TourConfig {
     /// Checks every field's range before a tour: the leg cap in (0, 86 400] s (at most
-    /// a simulated day, as [`crate::HlConfig::check`]'s caps) and 1 ..= 100 000
+    /// a simulated day, as [`crate::TrainerConfig::check`]'s caps) and 1 ..= 100 000
     /// decisions per leg. The error names the field, its range and the value.
     /// [`Tour::new`] calls it.
     pub fn check(&self) -> Result<(), bounds::RangeError> {
@@ -412,7 +412,7 @@ impl Tour {
             };
             return self.end_leg(ll, run, false, &why);
         };
-        if !self.cfg.invert && self.world.actions(s)[a] == HlAction::Invert {
+        if !self.cfg.invert && self.world.actions(s)[a] == Action::Invert {
             a = 1 - a;
         }
         let remaining = (self.cfg.leg_cap_s - run.result.time_s).max(0.0);

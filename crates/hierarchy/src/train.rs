@@ -15,14 +15,14 @@ use crate::dynamic::BlockedMemory;
 use crate::graph::ExperienceGraph;
 use crate::lowlevel::LowLevel;
 use crate::paths::{PathConfig, PathMemory};
-use crate::world::{HlAction, World};
+use crate::world::{Action, World};
 
 /// The `hl.format` metadata value of a saved high level.
 pub const KNOWLEDGE_FORMAT: &str = "hrlnav-high-level 1";
 
 /// Hyper-parameters of the high level (thesis defaults, §4.2.1); reports list them.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct HlConfig {
+pub struct TrainerConfig {
     /// Learning rate α = 0.3 (§2.1.3, kept in §4.2.1).
     pub alpha: f32,
     /// Discount γ = 0.99 (§2.1.3).
@@ -72,9 +72,9 @@ pub struct HlConfig {
     pub penalize_lost: bool,
 }
 
-impl Default for HlConfig {
-    fn default() -> HlConfig {
-        HlConfig {
+impl Default for TrainerConfig {
+    fn default() -> TrainerConfig {
+        TrainerConfig {
             alpha: 0.3,
             gamma: 0.99,
             epsilon: 0.3,
@@ -102,7 +102,7 @@ pub const MAX_EPISODES: usize = 100_000;
 /// −500 per hour, small enough that sums over 10⁵ episodes stay exact to a unit in `f32`.
 pub const MAX_VALUE: f32 = 1e6;
 
-impl HlConfig {
+impl TrainerConfig {
     /// Checks every field's range before training: α ∈ (0, 1], γ, ε and the blocked ε
     /// ∈ [0, 1], rewards and the initial Q value finite and within ±[`MAX_VALUE`], caps
     /// positive (at most a simulated day), 1 ..= 100 000 decisions per episode and at
@@ -190,7 +190,7 @@ struct Running {
 pub struct Trainer {
     world: World,
     goal: usize,
-    cfg: HlConfig,
+    cfg: TrainerConfig,
     q: Table,
     rng: Pcg32,
     starts: Vec<usize>,
@@ -212,7 +212,7 @@ impl Trainer {
         world: World,
         goal: usize,
         starts: Vec<usize>,
-        cfg: HlConfig,
+        cfg: TrainerConfig,
         seed: u64,
     ) -> Result<Trainer, HierError> {
         cfg.check()?;
@@ -263,11 +263,11 @@ impl Trainer {
         self.goal
     }
     /// The settings.
-    pub fn config(&self) -> &HlConfig {
+    pub fn config(&self) -> &TrainerConfig {
         &self.cfg
     }
     /// The settings, writable (e.g. ε = 0 for §4.4's adaptation runs).
-    pub fn config_mut(&mut self) -> &mut HlConfig {
+    pub fn config_mut(&mut self) -> &mut TrainerConfig {
         &mut self.cfg
     }
     /// The Q table (states × 2).
@@ -371,7 +371,7 @@ impl Trainer {
             Selection::EpsilonGreedy { epsilon: eps },
             &mut self.rng,
         );
-        if !self.cfg.invert && self.world.actions(s)[choice.action] == HlAction::Invert {
+        if !self.cfg.invert && self.world.actions(s)[choice.action] == Action::Invert {
             choice.action = 1 - choice.action;
         }
         if let Some(f) = run
@@ -698,7 +698,7 @@ pub fn greedy_run(
     goal: usize,
     ll: &mut dyn LowLevel,
     start: usize,
-    cfg: &HlConfig,
+    cfg: &TrainerConfig,
 ) -> GreedyRun {
     let st = world.state(start);
     let mut run = GreedyRun {
@@ -719,7 +719,7 @@ pub fn greedy_run(
     let mut prev: Option<(usize, usize)> = None;
     for _ in 0..cfg.max_decisions {
         let mut a = q.best_action(s);
-        if !cfg.invert && world.actions(s)[a] == HlAction::Invert {
+        if !cfg.invert && world.actions(s)[a] == Action::Invert {
             a = 1 - a;
         }
         if let Some(f) = prev.and_then(|(ps, pa)| world.after(ps, pa, s)) {

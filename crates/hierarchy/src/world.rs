@@ -2,8 +2,8 @@
 //! door (three per junction, the door's index is its state index), two per goal (one per
 //! facing, §4.3) and two per start pose that is not a goal (so that the robot may invert
 //! its direction before it leaves, Alg. 8). Every state has exactly two actions: a door's
-//! two exits in [`maze::DoorKind::exits`] order, or [`HlAction::Exit`]`(Forward)` and
-//! [`HlAction::Invert`] in a corridor.
+//! two exits in [`maze::DoorKind::exits`] order, or [`Action::Exit`]`(Forward)` and
+//! [`Action::Invert`] in a corridor.
 //!
 //! The world also holds the *true* transition of every state-action over the maze
 //! without blocks (the oracle's graph and the corridor-time model); the learner
@@ -28,7 +28,7 @@ pub enum StateKind {
 
 /// One high-level state.
 #[derive(Clone, Debug, PartialEq)]
-pub struct HlState {
+pub struct State {
     /// What it is.
     pub kind: StateKind,
     /// The robot's cell when it is in this state (a door's approach cell).
@@ -41,19 +41,19 @@ pub struct HlState {
 
 /// A high-level action.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum HlAction {
+pub enum Action {
     /// Leave through this exit (forward in a corridor) and drive to the next landmark.
     Exit(Exit),
     /// The atomic 180° turn (Eq. 4.4), in a corridor only.
     Invert,
 }
 
-impl HlAction {
+impl Action {
     /// `"forward"`, `"left"`, `"right"`, `"invert"`.
     pub fn name(self) -> &'static str {
         match self {
-            HlAction::Exit(e) => e.name(),
-            HlAction::Invert => "invert",
+            Action::Exit(e) => e.name(),
+            Action::Invert => "invert",
         }
     }
 }
@@ -80,8 +80,8 @@ pub const LOST_SLOWEST_M_PER_S: f32 = 0.01;
 #[derive(Clone, Debug)]
 pub struct World {
     maze: Maze,
-    states: Vec<HlState>,
-    actions: Vec<[HlAction; 2]>,
+    states: Vec<State>,
+    actions: Vec<[Action; 2]>,
     goal_states: Vec<[usize; 2]>,
     start_states: Vec<usize>,
     flip: Vec<Option<usize>>,
@@ -96,16 +96,16 @@ impl World {
         let mut states = Vec::new();
         let mut actions = Vec::new();
         for (i, d) in topo.doors().iter().enumerate() {
-            states.push(HlState {
+            states.push(State {
                 kind: StateKind::Door(i),
                 cell: d.approach,
                 heading: d.heading,
                 label: d.label.to_string(),
             });
             let [a, b] = topo.exits(i);
-            actions.push([HlAction::Exit(a), HlAction::Exit(b)]);
+            actions.push([Action::Exit(a), Action::Exit(b)]);
         }
-        let corridor = [HlAction::Exit(Exit::Forward), HlAction::Invert];
+        let corridor = [Action::Exit(Exit::Forward), Action::Invert];
         let axis = |c: Cell| {
             if maze.is_open(c.step(Heading::E)) || maze.is_open(c.step(Heading::W)) {
                 [Heading::E, Heading::W]
@@ -118,7 +118,7 @@ impl World {
         for (g, goal) in maze.goals.iter().enumerate() {
             let base = states.len();
             for h in axis(goal.cell) {
-                states.push(HlState {
+                states.push(State {
                     kind: StateKind::Goal(g),
                     cell: goal.cell,
                     heading: h,
@@ -142,7 +142,7 @@ impl World {
                     let base = states.len();
                     for h in [s.heading, s.heading.opposite()] {
                         let label = format!("start{}:{h}", i + 1);
-                        states.push(HlState {
+                        states.push(State {
                             kind: StateKind::Start(i),
                             cell: s.cell,
                             heading: h,
@@ -183,7 +183,7 @@ impl World {
         let topo = self.maze.topology();
         let st = &self.states[s];
         let edge = match (st.kind, self.actions[s][a]) {
-            (_, HlAction::Invert) => {
+            (_, Action::Invert) => {
                 return Some(Transition {
                     next: self.flip[s]?,
                     length_m: 0.0,
@@ -191,8 +191,8 @@ impl World {
                     dead_end: false,
                 });
             }
-            (StateKind::Door(d), HlAction::Exit(e)) => topo.follow(d, e).clone(),
-            (_, HlAction::Exit(_)) => topo.follow_from(st.cell, st.heading),
+            (StateKind::Door(d), Action::Exit(e)) => topo.follow(d, e).clone(),
+            (_, Action::Exit(_)) => topo.follow_from(st.cell, st.heading),
         };
         let mut cells = edge.cells.clone();
         let mut length_m = edge.length_m;
@@ -243,12 +243,12 @@ impl World {
     }
 
     /// All states, by index.
-    pub fn states(&self) -> &[HlState] {
+    pub fn states(&self) -> &[State] {
         &self.states
     }
 
     /// State `s`.
-    pub fn state(&self, s: usize) -> &HlState {
+    pub fn state(&self, s: usize) -> &State {
         &self.states[s]
     }
 
@@ -258,7 +258,7 @@ impl World {
     }
 
     /// The two actions of state `s`.
-    pub fn actions(&self, s: usize) -> [HlAction; 2] {
+    pub fn actions(&self, s: usize) -> [Action; 2] {
         self.actions[s]
     }
 
@@ -310,11 +310,11 @@ impl World {
         cap_s: f32,
     ) -> (Option<usize>, f32) {
         match self.actions(s)[a] {
-            HlAction::Invert => match ll.invert() {
+            Action::Invert => match ll.invert() {
                 Ok(t) => (self.flip(s), t),
                 Err(_) => (None, 0.0),
             },
-            HlAction::Exit(e) => {
+            Action::Exit(e) => {
                 let arr = ll.take(e, cap_s);
                 (arr.landmark.and_then(|l| self.state_of(l)), arr.time_s)
             }
@@ -330,7 +330,7 @@ impl World {
     /// The seconds after which one action that recognises no landmark counts as lost:
     /// `cfg.leg_cap_s`, or more on a maze whose longest action would take the robot
     /// longer at [`LOST_SLOWEST_M_PER_S`].
-    pub fn leg_cap_s(&self, cfg: &crate::HlConfig) -> f32 {
+    pub fn leg_cap_s(&self, cfg: &crate::TrainerConfig) -> f32 {
         cfg.leg_cap_s
             .max(self.longest_action_m() / LOST_SLOWEST_M_PER_S)
     }
@@ -362,13 +362,13 @@ impl World {
     /// γ = 1 and optimistic values the two facings' inverts could chase each other).
     /// The learner bootstraps on that action and the policies follow it.
     pub fn after(&self, s: usize, a: usize, n: usize) -> Option<usize> {
-        (self.actions(s).get(a) == Some(&HlAction::Invert))
-            .then(|| self.action_index(n, HlAction::Exit(Exit::Forward)))
+        (self.actions(s).get(a) == Some(&Action::Invert))
+            .then(|| self.action_index(n, Action::Exit(Exit::Forward)))
             .flatten()
     }
 
     /// The action index of `action` in state `s`.
-    pub fn action_index(&self, s: usize, action: HlAction) -> Option<usize> {
+    pub fn action_index(&self, s: usize, action: Action) -> Option<usize> {
         self.actions.get(s)?.iter().position(|&x| x == action)
     }
 
@@ -382,7 +382,7 @@ impl World {
         let (Some(st), Some(nx)) = (self.states.get(s), self.states.get(next)) else {
             return false;
         };
-        let Some(HlAction::Exit(exit)) = self.actions[s].get(a).copied() else {
+        let Some(Action::Exit(exit)) = self.actions[s].get(a).copied() else {
             return false;
         };
         match (st.kind, nx.kind) {
@@ -409,7 +409,7 @@ impl World {
     /// exits of the junction's doors that leave through the same side; in a corridor,
     /// `(s, a)` itself. A corridor found blocked from one door is blocked from them all.
     pub fn same_corridor(&self, s: usize, a: usize) -> Vec<(usize, usize)> {
-        let (StateKind::Door(_), HlAction::Exit(e)) = (self.states[s].kind, self.actions[s][a])
+        let (StateKind::Door(_), Action::Exit(e)) = (self.states[s].kind, self.actions[s][a])
         else {
             return vec![(s, a)];
         };
@@ -421,7 +421,7 @@ impl World {
                 continue;
             }
             for (k, act) in self.actions[x].iter().enumerate() {
-                if matches!(act, HlAction::Exit(e2) if e2.heading(st.heading) == side) {
+                if matches!(act, Action::Exit(e2) if e2.heading(st.heading) == side) {
                     out.push((x, k));
                 }
             }
@@ -436,11 +436,11 @@ impl World {
         let StateKind::Door(d) = self.states.get(s)?.kind else {
             return None;
         };
-        let HlAction::Exit(e) = self.actions[s][a] else {
+        let Action::Exit(e) = self.actions[s][a] else {
             return None;
         };
         let (d2, e2) = self.maze.topology().reverse(d, e)?;
-        Some((d2, self.action_index(d2, HlAction::Exit(e2))?))
+        Some((d2, self.action_index(d2, Action::Exit(e2))?))
     }
 }
 

@@ -19,8 +19,8 @@ mod walls;
 
 pub use noise::Gaussian;
 pub use robot::{
-    DiffDrive, KHEPERA_IR_COUNT, KHEPERA_SENSOR_ANGLES, KHEPERA_SENSOR_COUNT, KheperaConfig, Mount,
-    Platform, Pose, SimConfig, wrap_angle,
+    DiffDrive, EpuckConfig, KHEPERA_IR_COUNT, KHEPERA_SENSOR_ANGLES, KHEPERA_SENSOR_COUNT,
+    KheperaConfig, Mount, Platform, Pose, wrap_angle,
 };
 pub use sensor::{
     KHEPERA_IR_TABLE, KHEPERA_US_TABLE, LookupSensor, RangeSensor, SENSOR_ANGLES, SENSOR_COUNT,

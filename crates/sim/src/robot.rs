@@ -1,5 +1,5 @@
 //! The robots' constants, their pose, and the simulator configurations (thesis §3.1.1–3.1.2):
-//! the E-puck's [`SimConfig`] and the Khepera IV's [`KheperaConfig`] (Appendix B),
+//! the E-puck's [`EpuckConfig`] and the Khepera IV's [`KheperaConfig`] (Appendix B),
 //! both differential-drive disks ([`DiffDrive`]) that the one simulator drives through the
 //! [`Platform`] trait.
 
@@ -95,7 +95,7 @@ impl DiffDrive {
 
 /// Everything the simulator needs to know besides the maze and the seed.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct SimConfig {
+pub struct EpuckConfig {
     /// The robot.
     pub robot: DiffDrive,
     /// The six Sharp sensors (all alike).
@@ -122,11 +122,11 @@ pub struct SimConfig {
     pub slip_sigma: f32,
 }
 
-impl Default for SimConfig {
+impl Default for EpuckConfig {
     /// Thesis robot and sensors, 16 ms physics under a 64 ms control step, noise and
     /// slip on.
     fn default() -> Self {
-        SimConfig {
+        EpuckConfig {
             robot: DiffDrive::EPUCK,
             sensor: SharpSensor::default(),
             sensor_mount: DiffDrive::EPUCK.body_radius,
@@ -161,7 +161,7 @@ fn check_motion(p: &impl Platform) -> Result<(), bounds::RangeError> {
     Ok(())
 }
 
-impl SimConfig {
+impl EpuckConfig {
     /// Checks every field's range: a body, wheels and axle between 1 mm and 1 m, a wheel
     /// speed limit in (0, 100] rad/s, a physics step in (0, 0.1] s with 1 ..= 100
     /// sub-steps per control step and a travel per sub-step under the body radius (the
@@ -183,10 +183,10 @@ impl SimConfig {
 
     /// The default configuration with sensor noise and wheel slip switched off.
     pub fn noiseless() -> Self {
-        SimConfig {
+        EpuckConfig {
             voltage_noise: 0.0,
             slip_sigma: 0.0,
-            ..SimConfig::default()
+            ..EpuckConfig::default()
         }
     }
 }
@@ -215,7 +215,7 @@ impl Mount {
 }
 
 /// What the simulator needs of a robot configuration: the body, the physics step and slip,
-/// and a fixed set of range sensors. The E-puck ([`SimConfig`]) and the Khepera IV
+/// and a fixed set of range sensors. The E-puck ([`EpuckConfig`]) and the Khepera IV
 /// ([`KheperaConfig`]) implement it; [`crate::Sim`] is generic over it, so both robots go
 /// through one kinematics, one collision stop, one ray caster and one noise stream.
 pub trait Platform: Clone + core::fmt::Debug {
@@ -235,7 +235,7 @@ pub trait Platform: Clone + core::fmt::Debug {
     fn physics_dt(&self) -> f32;
     /// Physics sub-steps per control step.
     fn substeps(&self) -> u32;
-    /// Checks every field's range ([`SimConfig::check`], [`KheperaConfig::check`]);
+    /// Checks every field's range ([`EpuckConfig::check`], [`KheperaConfig::check`]);
     /// [`crate::Sim::new`] calls it, so no simulator runs on an unchecked configuration.
     fn check(&self) -> Result<(), bounds::RangeError>;
     /// Duration of one control step, seconds (`substeps × physics_dt`).
@@ -278,9 +278,9 @@ pub trait Platform: Clone + core::fmt::Debug {
     ) -> (f32, f32, f32);
 }
 
-impl Platform for SimConfig {
+impl Platform for EpuckConfig {
     fn check(&self) -> Result<(), bounds::RangeError> {
-        SimConfig::check(self)
+        EpuckConfig::check(self)
     }
     type Values = [f32; 6];
     type Points = [(f32, f32); 6];
@@ -425,7 +425,7 @@ impl Default for KheperaConfig {
 
 impl KheperaConfig {
     /// Checks every field's range: the body, wheels, speed limit and physics step as for
-    /// the E-puck ([`SimConfig::check`]), sensors mounted within [0, 1] m of the centre,
+    /// the E-puck ([`EpuckConfig::check`]), sensors mounted within [0, 1] m of the centre,
     /// the noise scale in [0, 10] and slip σ in [0, 1]. The error names the field, its
     /// range and the value.
     pub fn check(&self) -> Result<(), bounds::RangeError> {
@@ -540,8 +540,8 @@ mod tests {
 
     #[test]
     fn control_step_is_64_ms() {
-        assert!((SimConfig::default().control_dt() - 0.064).abs() < 1e-7);
-        let n = SimConfig::noiseless();
+        assert!((EpuckConfig::default().control_dt() - 0.064).abs() < 1e-7);
+        let n = EpuckConfig::noiseless();
         assert_eq!((n.voltage_noise, n.slip_sigma), (0.0, 0.0));
     }
 }

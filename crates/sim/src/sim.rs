@@ -14,7 +14,7 @@ use rand::SeedableRng;
 use rand_pcg::Pcg32;
 
 use crate::noise::Gaussian;
-use crate::robot::{Platform, Pose, SimConfig, wrap_angle};
+use crate::robot::{EpuckConfig, Platform, Pose, wrap_angle};
 use crate::walls::{Located, Walls};
 
 /// Bisection iterations that locate the contact point of a blocked sub-step move
@@ -72,7 +72,7 @@ pub struct StepOutcome {
 /// One simulated robot in one maze (see the module doc): `Sim` alone is the E-puck,
 /// `Sim<KheperaConfig>` the Khepera IV.
 #[derive(Clone, Debug)]
-pub struct Sim<C: Platform = SimConfig> {
+pub struct Sim<C: Platform = EpuckConfig> {
     config: C,
     walls: Walls,
     pose: Pose,

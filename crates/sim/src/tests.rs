@@ -24,7 +24,7 @@ fn maze(rows: &[&str]) -> maze::Maze {
     maze::Maze::from_rows("test", rows).expect("test maze is valid")
 }
 
-fn sim(rows: &[&str], config: SimConfig) -> (Sim, maze::Maze) {
+fn sim(rows: &[&str], config: EpuckConfig) -> (Sim, maze::Maze) {
     let m = maze(rows);
     (Sim::new(&m, config, 1).expect("a checked configuration"), m)
 }
@@ -49,7 +49,7 @@ const MOUNT: f32 = 0.0355;
 
 #[test]
 fn centred_robot_in_a_corridor_reads_half_width_sideways() {
-    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (mut s, m) = sim(CORRIDOR, EpuckConfig::noiseless());
     let (x, y) = centre(&m, 5, 1);
     // The rays start at the belt, 3.55 cm out from the centre.
     let side = 0.15 - MOUNT;
@@ -77,9 +77,9 @@ fn centred_robot_in_a_corridor_reads_half_width_sideways() {
 
 #[test]
 fn a_mount_at_the_centre_reads_from_the_centre() {
-    let cfg = SimConfig {
+    let cfg = EpuckConfig {
         sensor_mount: 0.0,
-        ..SimConfig::noiseless()
+        ..EpuckConfig::noiseless()
     };
     let (mut s, m) = sim(CORRIDOR, cfg);
     let (x, y) = centre(&m, 5, 1);
@@ -90,7 +90,7 @@ fn a_mount_at_the_centre_reads_from_the_centre() {
 
 #[test]
 fn readings_clip_to_4_and_30_cm() {
-    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (mut s, m) = sim(CORRIDOR, EpuckConfig::noiseless());
     let (x, y) = centre(&m, 5, 1);
     // The body touching the north wall: the left sensor sits on it and reads 4 cm.
     s.set_pose(Pose::new(x, y + 0.15 - 0.036, 0.0))
@@ -118,9 +118,9 @@ fn readings_clip_to_4_and_30_cm() {
 fn noisy_readings_scatter_around_the_truth() {
     let (mut s, m) = sim(
         CORRIDOR,
-        SimConfig {
+        EpuckConfig {
             slip_sigma: 0.0,
-            ..SimConfig::default()
+            ..EpuckConfig::default()
         },
     );
     let (x, y) = centre(&m, 5, 1);
@@ -143,7 +143,7 @@ fn noisy_readings_scatter_around_the_truth() {
 
 #[test]
 fn equal_wheel_speeds_go_straight_the_exact_distance() {
-    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (mut s, m) = sim(CORRIDOR, EpuckConfig::noiseless());
     let (x, y) = centre(&m, 2, 1);
     for (w, steps) in [(2.0f32, 50u32), (6.14, 20), (-1.0, 30)] {
         let theta = if w > 0.0 { 0.0 } else { PI };
@@ -163,7 +163,7 @@ fn equal_wheel_speeds_go_straight_the_exact_distance() {
 
 #[test]
 fn opposite_wheel_speeds_turn_in_place() {
-    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (mut s, m) = sim(CORRIDOR, EpuckConfig::noiseless());
     let (x, y) = centre(&m, 5, 1);
     s.set_pose(Pose::new(x, y, 0.0)).expect("free");
     let w = 0.0205 * (2.0 - -2.0) / 0.052; // r(ωR − ωL)/axle
@@ -184,7 +184,7 @@ fn opposite_wheel_speeds_turn_in_place() {
 fn unequal_speeds_follow_the_circle_exactly() {
     let (mut s, m) = sim(
         &["#####", "#...#", "#.#.#", "#...#", "#####"],
-        SimConfig::noiseless(),
+        EpuckConfig::noiseless(),
     );
     let (x, y) = centre(&m, 1, 2);
     s.set_pose(Pose::new(x, y, FRAC_PI_2)).expect("free");
@@ -209,7 +209,7 @@ fn unequal_speeds_follow_the_circle_exactly() {
 
 #[test]
 fn speeds_clamp_to_the_motor_limit() {
-    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (mut s, m) = sim(CORRIDOR, EpuckConfig::noiseless());
     let (x, y) = centre(&m, 2, 1);
     s.set_pose(Pose::new(x, y, 0.0)).expect("free");
     s.step(100.0, f32::INFINITY);
@@ -223,7 +223,7 @@ fn speeds_clamp_to_the_motor_limit() {
 
 #[test]
 fn driving_into_a_wall_stops_at_contact_and_counts() {
-    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (mut s, m) = sim(CORRIDOR, EpuckConfig::noiseless());
     let (x, y) = centre(&m, 8, 1);
     s.set_pose(Pose::new(x, y, 0.0)).expect("free");
     let wall_x = 10.0 * 0.3; // east end of cell (col 9)
@@ -254,7 +254,7 @@ fn driving_into_a_wall_stops_at_contact_and_counts() {
 
 #[test]
 fn supervisor_refuses_bad_poses() {
-    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (mut s, m) = sim(CORRIDOR, EpuckConfig::noiseless());
     let (x, y) = centre(&m, 5, 1);
     s.set_pose(Pose::new(x, y, 0.3)).expect("free");
     let before = s.pose();
@@ -281,7 +281,7 @@ fn supervisor_refuses_bad_poses() {
 
 #[test]
 fn run_for_turns_half_a_circle_by_eq_4_4() {
-    let (mut s, m) = sim(CORRIDOR, SimConfig::noiseless());
+    let (mut s, m) = sim(CORRIDOR, EpuckConfig::noiseless());
     let (x, y) = centre(&m, 5, 1);
     s.set_pose(Pose::new(x, y, 0.0)).expect("free");
     // Eq. 4.4: Δt = Δθ·axle / (r·2·ω).
@@ -301,7 +301,7 @@ fn run_for_turns_half_a_circle_by_eq_4_4() {
 #[test]
 fn set_maze_sees_a_new_block() {
     let m = maze(CORRIDOR);
-    let mut s = Sim::new(&m, SimConfig::noiseless(), 1).expect("a checked configuration");
+    let mut s = Sim::new(&m, EpuckConfig::noiseless(), 1).expect("a checked configuration");
     let (x, y) = centre(&m, 4, 1);
     s.set_pose(Pose::new(x, y, 0.0)).expect("free");
     assert!((s.readings()[0] - 0.30).abs() < 1e-6);
@@ -318,7 +318,7 @@ fn set_maze_sees_a_new_block() {
 }
 
 /// Drives `n` steps of random actions from the maze's start; returns the poses.
-fn trajectory(seed: u64, config: SimConfig, n: usize) -> Vec<Pose> {
+fn trajectory(seed: u64, config: EpuckConfig, n: usize) -> Vec<Pose> {
     let m = maze(LOOPS);
     let mut s = Sim::new(&m, config, seed).expect("a checked configuration");
     let (x, y) = centre(&m, 3, 1);
@@ -334,11 +334,11 @@ fn trajectory(seed: u64, config: SimConfig, n: usize) -> Vec<Pose> {
 
 #[test]
 fn same_seed_same_trajectory_different_seeds_differ() {
-    let cfg = SimConfig::default();
+    let cfg = EpuckConfig::default();
     assert_eq!(trajectory(5, cfg, 500), trajectory(5, cfg, 500));
     assert_ne!(trajectory(5, cfg, 500), trajectory(6, cfg, 500));
     // Without noise and slip the seed does not matter.
-    let quiet = SimConfig::noiseless();
+    let quiet = EpuckConfig::noiseless();
     assert_eq!(trajectory(5, quiet, 500), trajectory(6, quiet, 500));
 }
 
@@ -350,11 +350,17 @@ fn readings_depend_on_the_seed_only_through_noise() {
         s.step(2.0, 2.0);
         *s.readings()
     };
-    assert_eq!(read(1, SimConfig::default()), read(1, SimConfig::default()));
-    assert_ne!(read(1, SimConfig::default()), read(2, SimConfig::default()));
     assert_eq!(
-        read(1, SimConfig::noiseless()),
-        read(2, SimConfig::noiseless())
+        read(1, EpuckConfig::default()),
+        read(1, EpuckConfig::default())
+    );
+    assert_ne!(
+        read(1, EpuckConfig::default()),
+        read(2, EpuckConfig::default())
+    );
+    assert_eq!(
+        read(1, EpuckConfig::noiseless()),
+        read(2, EpuckConfig::noiseless())
     );
 }
 
@@ -362,7 +368,7 @@ fn readings_depend_on_the_seed_only_through_noise() {
 /// maze, noise and slip on.
 fn fingerprint(seed: u64) -> u64 {
     let m = maze(LOOPS);
-    let mut s = Sim::new(&m, SimConfig::default(), seed).expect("a checked configuration");
+    let mut s = Sim::new(&m, EpuckConfig::default(), seed).expect("a checked configuration");
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut h = 0xcbf2_9ce4_8422_2325u64;
     let mut eat = |v: f32| {
@@ -425,7 +431,7 @@ fn clearance(m: &maze::Maze, x: f32, y: f32) -> f32 {
 
 #[cfg(not(target_arch = "wasm32"))]
 mod property {
-    use super::{LOOPS, PI, Pcg32, Pose, Sim, SimConfig, clearance, maze};
+    use super::{EpuckConfig, LOOPS, PI, Pcg32, Pose, Sim, clearance, maze};
     use proptest::prelude::*;
     use rand::{Rng as _, SeedableRng as _};
 
@@ -437,7 +443,7 @@ mod property {
         #[test]
         fn the_body_never_overlaps_a_wall(seed in any::<u64>(), pick in any::<u64>()) {
             let m = maze(LOOPS);
-            let mut s = Sim::new(&m, SimConfig::default(), seed).expect("a checked configuration");
+            let mut s = Sim::new(&m, EpuckConfig::default(), seed).expect("a checked configuration");
             let mut rng = Pcg32::seed_from_u64(pick);
             let (w, h) = (m.cols() as f32 * m.cell_size, m.rows() as f32 * m.cell_size);
             let mut placed = false;
@@ -557,28 +563,28 @@ fn khepera_drives_with_its_own_geometry_and_stops_at_walls() {
 #[test]
 fn sim_configs_out_of_range_are_refused_naming_the_field() {
     #[track_caller]
-    fn check(c: SimConfig, expect: &str) {
+    fn check(c: EpuckConfig, expect: &str) {
         match c.check() {
             Ok(()) => assert_eq!(expect, "", "accepted"),
             Err(e) => assert!(e.to_string().starts_with(expect), "{e} vs {expect:?}"),
         }
     }
-    let d = SimConfig::default();
+    let d = EpuckConfig::default();
     check(d, "");
-    check(SimConfig::noiseless(), "");
+    check(EpuckConfig::noiseless(), "");
     check(
-        SimConfig {
+        EpuckConfig {
             physics_dt: f32::NAN,
             ..d
         },
         "physics_dt must be in (0, 0.1], got NaN",
     );
     check(
-        SimConfig { substeps: 0, ..d },
+        EpuckConfig { substeps: 0, ..d },
         "substeps must be in 1 ..= 100, got 0",
     );
     check(
-        SimConfig {
+        EpuckConfig {
             voltage_noise: -0.1,
             ..d
         },
@@ -586,7 +592,7 @@ fn sim_configs_out_of_range_are_refused_naming_the_field() {
     );
     // 50 rad/s × 20.5 mm × 50 ms = 51 mm per sub-step, more than the 35.5 mm radius.
     check(
-        SimConfig {
+        EpuckConfig {
             physics_dt: 0.05,
             robot: DiffDrive {
                 max_wheel_speed: 50.0,
@@ -601,17 +607,17 @@ fn sim_configs_out_of_range_are_refused_naming_the_field() {
 #[test]
 fn simulators_are_built_from_checked_configurations_only() {
     let m = maze(CORRIDOR);
-    let bad = SimConfig {
+    let bad = EpuckConfig {
         substeps: 0,
-        ..SimConfig::default()
+        ..EpuckConfig::default()
     };
     let Err(err) = Sim::new(&m, bad, 1) else {
         panic!("accepted")
     };
     assert_eq!(err.to_string(), "substeps must be in 1 ..= 100, got 0");
-    let bad = SimConfig {
+    let bad = EpuckConfig {
         slip_sigma: f32::NAN,
-        ..SimConfig::default()
+        ..EpuckConfig::default()
     };
     assert!(Sim::new(&m, bad, 1).is_err());
 

@@ -6,7 +6,7 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use sim::{Pose, Sim, SimConfig};
+use sim::{EpuckConfig, Pose, Sim};
 
 struct Counting;
 
@@ -50,7 +50,7 @@ fn stepping_allocates_nothing() {
         "###########",
     ];
     let m = maze::Maze::from_rows("loops", &rows).expect("valid maze");
-    let mut s = Sim::new(&m, SimConfig::default(), 3).expect("a checked configuration");
+    let mut s = Sim::new(&m, EpuckConfig::default(), 3).expect("a checked configuration");
     let (x, y) = m.cell_center(maze::Cell::new(3, 1));
     let before = allocations();
     let mut collisions = 0;

@@ -4,7 +4,7 @@
 #![cfg(target_arch = "wasm32")]
 
 use maze::Maze;
-use sim::{Pose, Sim, SimConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use wasm_bindgen_test::wasm_bindgen_test;
 
 /// A ring of corridor around a solid block, the robot starting east on the top corridor.
@@ -20,7 +20,7 @@ fn ring() -> Maze {
 /// Drives a fresh simulator with a fixed command sequence; returns every pose and reading.
 fn trajectory(seed: u64, steps: usize) -> Vec<(Pose, [f32; 6], bool)> {
     let maze = ring();
-    let mut sim = Sim::new(&maze, SimConfig::default(), seed).expect("a checked configuration");
+    let mut sim = Sim::new(&maze, EpuckConfig::default(), seed).expect("a checked configuration");
     (0..steps)
         .map(|i| {
             // Mostly forward, with a swerve every 20 steps so that walls get hit.
@@ -51,7 +51,7 @@ fn same_seed_same_trajectory() {
 
 #[wasm_bindgen_test]
 fn readings_clip_to_the_sensor_range() {
-    let cfg = SimConfig::default();
+    let cfg = EpuckConfig::default();
     let (lo, hi) = (cfg.sensor.min_range, cfg.sensor.max_range);
     assert_eq!((lo, hi), (0.04, 0.30), "the Sharp range is 4–30 cm");
     let mut saw_far = false;
@@ -70,7 +70,7 @@ fn readings_clip_to_the_sensor_range() {
 #[wasm_bindgen_test]
 fn the_body_stays_out_of_the_walls() {
     let maze = ring();
-    let mut sim = Sim::new(&maze, SimConfig::default(), 1).expect("a checked configuration");
+    let mut sim = Sim::new(&maze, EpuckConfig::default(), 1).expect("a checked configuration");
     let mut collided = false;
     for _ in 0..300 {
         collided |= sim.step(6.0, 6.0).collided;

@@ -4,7 +4,7 @@
 use maze::Maze;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
-use sim::{Sim, SimConfig};
+use sim::{EpuckConfig, Sim};
 use skills::eval::{LegsConfig, leg_specs};
 use skills::frame::{Frame, Local};
 use skills::{Driver, Skills};
@@ -21,7 +21,7 @@ fn main() {
         let spec = specs[i % specs.len()];
         let seed = 1 + i as u64;
         let mut rng = Pcg32::seed_from_u64(seed);
-        let mut sim = Sim::new(&maze, SimConfig::default(), seed ^ 0x2545_f491_4f6c_dd1d)
+        let mut sim = Sim::new(&maze, EpuckConfig::default(), seed ^ 0x2545_f491_4f6c_dd1d)
             .expect("the built-in configuration passes its check");
         let d = maze.topology().doors()[spec.door];
         let f = Frame::through(&maze, d.approach, d.heading);

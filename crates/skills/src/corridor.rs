@@ -9,7 +9,7 @@ use core::f32::consts::PI;
 use maze::Maze;
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
-use sim::{Pose, Sim, SimConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use tabular::{QLearning, RLearning, Sarsa, Selection, Table, select};
 
 use crate::SkillsError;
@@ -271,7 +271,7 @@ fn train_corridor_into(
     };
     let mut best: Option<(u64, f32, Table)> = None;
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x9e37_79b9_7f4a_7c15)
+    let mut sim = Sim::new(maze, EpuckConfig::default(), seed ^ 0x9e37_79b9_7f4a_7c15)
         .expect("the built-in configuration passes its check");
     let mut r_learn = RLearning {
         alpha: cfg.alpha,
@@ -298,7 +298,7 @@ fn train_corridor_into(
         let pose = sim.pose();
         let mut y = discretize::state(sim.readings());
         let loc = run.reward_local(pose);
-        let true_reward = crate::reward::eq_3_1(loc.x, loc.theta);
+        let true_reward = crate::reward::offset_heading_reward(loc.x, loc.theta);
         let mut reward = match cfg.reward {
             RewardSource::StateTable => rewards.get(y),
             RewardSource::Pose => true_reward,

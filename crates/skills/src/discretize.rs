@@ -124,7 +124,7 @@ mod tests {
     fn corridor_state(offset_m: f32) -> usize {
         let m = maze::Maze::from_rows("corridor", &["###########", "#.........#", "###########"])
             .expect("valid maze");
-        let mut sim = sim::Sim::new(&m, sim::SimConfig::noiseless(), 1)
+        let mut sim = sim::Sim::new(&m, sim::EpuckConfig::noiseless(), 1)
             .expect("the built-in configuration passes its check");
         let (x, y) = m.cell_center(maze::Cell::new(5, 1));
         sim.set_pose(sim::Pose::new(x, y + offset_m, 0.0))

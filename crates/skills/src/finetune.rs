@@ -20,7 +20,7 @@
 use maze::{Cell, CellClass, Exit, Heading, Maze};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
-use sim::{Platform, Sim, SimConfig, wrap_angle};
+use sim::{EpuckConfig, Platform, Sim, wrap_angle};
 use tabular::{Selection, Table, select};
 
 use crate::action::{Action, mirror_action};
@@ -28,7 +28,7 @@ use crate::discretize::{self, mirror_state};
 use crate::driver::{DriverConfig, Mode, Skill, Skills, Switch};
 use crate::eval::dead_end_approaches;
 use crate::frame::{Frame, Local};
-use crate::reward::eq_3_1;
+use crate::reward::offset_heading_reward;
 
 /// Fine-tuning settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -224,10 +224,10 @@ pub fn situations(mazes: &[Maze]) -> Vec<Situation> {
 fn dead_end_reward(l: Local, cell_size: f32) -> f32 {
     let from_wall = l.along + 1.5 * cell_size;
     if from_wall < crate::run::DEAD_END_REACH_M {
-        eq_3_1(l.x, l.theta)
+        offset_heading_reward(l.x, l.theta)
     } else {
         let (x, t) = crate::frame::fold(l.x, l.theta);
-        eq_3_1(x, t)
+        offset_heading_reward(x, t)
     }
 }
 
@@ -308,7 +308,7 @@ pub fn finetune(
         .iter()
         .enumerate()
         .map(|(i, m)| {
-            Sim::new(m, SimConfig::default(), seed ^ ((i as u64 + 1) * 0x9e37))
+            Sim::new(m, EpuckConfig::default(), seed ^ ((i as u64 + 1) * 0x9e37))
                 .expect("the built-in configuration passes its check")
         })
         .collect();
@@ -319,7 +319,7 @@ pub fn finetune(
         .touched_states()
         .map(|s| skills.forward.max(s))
         .fold(f32::INFINITY, f32::min);
-    let cap_steps = cfg.cap_s / SimConfig::default().control_dt();
+    let cap_steps = cfg.cap_s / EpuckConfig::default().control_dt();
     let worst_step = 200.0 + rho0.abs();
     let fail_value = if floor.is_finite() { floor } else { 0.0 } - worst_step * cap_steps;
 
@@ -449,7 +449,7 @@ pub fn finetune(
                 Some(k) => {
                     let (cell, h) = sit.route[k];
                     let l = Frame::through(maze, cell, h).local(p);
-                    let r = eq_3_1(l.x, l.theta);
+                    let r = offset_heading_reward(l.x, l.theta);
                     let done = k >= 2
                         && next.mode == Mode::Corridor
                         && wrap_angle(p.theta - h.angle()).abs() < 60f32.to_radians();

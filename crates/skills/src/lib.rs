@@ -39,7 +39,7 @@ pub use corridor::{
 };
 pub use discretize::STATES;
 pub use driver::{Driver, DriverConfig, Landmark, Leg, Mode, Skills};
-pub use reward::{RewardTable, RewardTableConfig, eq_3_1};
+pub use reward::{RewardTable, RewardTableConfig, offset_heading_reward};
 pub use run::StraightRun;
 
 /// Why a low-level operation failed.

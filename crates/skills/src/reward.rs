@@ -6,7 +6,7 @@
 use core::f32::consts::PI;
 
 use maze::Maze;
-use sim::{Pose, Sim, SimConfig};
+use sim::{EpuckConfig, Pose, Sim};
 
 use crate::discretize::{self, STATES};
 use crate::frame::{Frame, Local, fold};
@@ -16,7 +16,7 @@ use crate::frame::{Frame, Local, fold};
 /// Heading toward the centre (or centred) earns `−400(4x² + 0.02θ²) + 15`, heading
 /// away `−400(4x² + 0.03θ²) − 10`.
 #[inline]
-pub fn eq_3_1(x: f32, theta: f32) -> f32 {
+pub fn offset_heading_reward(x: f32, theta: f32) -> f32 {
     if (x >= 0.0 && theta >= 0.0) || (x <= 0.0 && theta <= 0.0) {
         -400.0 * (4.0 * x * x + 0.02 * theta * theta) + 15.0
     } else {
@@ -28,7 +28,7 @@ pub fn eq_3_1(x: f32, theta: f32) -> f32 {
 #[inline]
 pub fn corridor_reward(l: Local) -> f32 {
     let (x, t) = fold(l.x, l.theta);
-    eq_3_1(x, t)
+    offset_heading_reward(x, t)
 }
 
 /// How the reward table is filled (§3.4.1).
@@ -90,7 +90,7 @@ impl RewardTable {
         // The rows are a valid maze by construction; an error here is a bug in this file.
         let maze = Maze::from_rows("reward-sweep", &SWEEP_ROWS)
             .expect("the reward sweep corridor is a valid maze");
-        let mut sim = Sim::new(&maze, SimConfig::noiseless(), 0)
+        let mut sim = Sim::new(&maze, EpuckConfig::noiseless(), 0)
             .expect("the built-in configuration passes its check");
         let s = maze.cell_size;
         let (cx, cy) = maze.cell_center(maze::Cell::new(6, 1));
@@ -139,7 +139,7 @@ impl RewardTable {
                             skipped += 1;
                             continue;
                         }
-                        sum[st] += eq_3_1(l.x, l.theta) as f64;
+                        sum[st] += offset_heading_reward(l.x, l.theta) as f64;
                         count[st] += 1;
                     }
                 }
@@ -203,16 +203,19 @@ mod tests {
     use super::*;
 
     #[test]
-    fn eq_3_1_shape() {
+    fn offset_heading_reward_shape() {
         // Centred and aligned is the best reward.
-        assert_eq!(eq_3_1(0.0, 0.0), 15.0);
+        assert_eq!(offset_heading_reward(0.0, 0.0), 15.0);
         // Heading toward the centre beats heading away at the same offset.
-        assert!(eq_3_1(0.05, 0.2) > eq_3_1(0.05, -0.2));
-        assert!(eq_3_1(-0.05, -0.2) > eq_3_1(-0.05, 0.2));
+        assert!(offset_heading_reward(0.05, 0.2) > offset_heading_reward(0.05, -0.2));
+        assert!(offset_heading_reward(-0.05, -0.2) > offset_heading_reward(-0.05, 0.2));
         // The offset matters more than the heading.
-        assert!(eq_3_1(0.10, 0.0) < eq_3_1(0.0, 0.3));
+        assert!(offset_heading_reward(0.10, 0.0) < offset_heading_reward(0.0, 0.3));
         // Symmetric under (x, θ) → (−x, −θ).
-        assert_eq!(eq_3_1(0.03, -0.1), eq_3_1(-0.03, 0.1));
+        assert_eq!(
+            offset_heading_reward(0.03, -0.1),
+            offset_heading_reward(-0.03, 0.1)
+        );
     }
 
     #[test]

@@ -6,7 +6,7 @@ use maze::{Cell, CellClass, Heading, Maze};
 use sim::Pose;
 
 use crate::frame::{Frame, Local, fold};
-use crate::reward::eq_3_1;
+use crate::reward::offset_heading_reward;
 
 /// Within this distance of a dead-end wall (robot centre to wall, metres) the
 /// supervisor reward is taken in the dead-end's frame, pointing out of it, without the
@@ -111,6 +111,6 @@ impl StraightRun {
     #[inline]
     pub fn pose_reward(&self, pose: Pose) -> f32 {
         let l = self.reward_local(pose);
-        eq_3_1(l.x, l.theta)
+        offset_heading_reward(l.x, l.theta)
     }
 }

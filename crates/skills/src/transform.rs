@@ -9,7 +9,7 @@
 //! mirror symmetry (swap ±45°/±90° sensors and L/R actions).
 
 use maze::{Cell, Exit, Heading, Maze};
-use sim::{Pose, Sim, SimConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use tabular::Table;
 
 use crate::action::{ACTIONS, mirror_action};
@@ -188,9 +188,9 @@ fn sweep(sit: &Situation, corridor: &Table, cfg: &TransformConfig, votes: &mut V
     let Ok(straight) = Maze::from_rows("alg5-corridor", STRAIGHT_ROWS) else {
         return 0;
     };
-    let mut real = Sim::new(&maze, SimConfig::noiseless(), 0)
+    let mut real = Sim::new(&maze, EpuckConfig::noiseless(), 0)
         .expect("the built-in configuration passes its check");
-    let mut equiv = Sim::new(&straight, SimConfig::noiseless(), 0)
+    let mut equiv = Sim::new(&straight, EpuckConfig::noiseless(), 0)
         .expect("the built-in configuration passes its check");
     let s = maze.cell_size;
     let out = sit.exit.heading(sit.arrival);

@@ -17,7 +17,7 @@ pub use nav::Nav;
 use serde_json::{Value, json};
 
 use maze::Maze;
-use sim::SimConfig;
+use sim::EpuckConfig;
 
 use wasm_bindgen::prelude::*;
 
@@ -103,7 +103,7 @@ pub fn check_maze(source: &str, maze_json: &str) -> Result<JsValue, JsError> {
 /// from the mount, not from the centre.
 #[wasm_bindgen]
 pub fn robot_geometry() -> Vec<f32> {
-    let config = SimConfig::default();
+    let config = EpuckConfig::default();
     let mut v = sim::SENSOR_ANGLES.to_vec();
     v.push(config.robot.body_radius);
     v.push(config.sensor_mount);

@@ -18,7 +18,7 @@ use hierarchy::{
 };
 use maze::{Cell, Maze};
 use serde_json::{Value, json};
-use sim::{Pose, Sim, SimConfig};
+use sim::{EpuckConfig, Pose, Sim};
 use skills::Skills;
 use wasm_bindgen::prelude::*;
 
@@ -72,10 +72,10 @@ impl Nav {
     pub fn new(source: &str, maze_json: &str) -> Result<Nav, JsError> {
         let maze = Maze::from_json(source, maze_json.as_bytes()).map_err(err)?;
         let world = World::new(&maze);
-        let cfg = SimConfig {
+        let cfg = EpuckConfig {
             voltage_noise: 0.0,
             slip_sigma: 0.0,
-            ..SimConfig::default()
+            ..EpuckConfig::default()
         };
         let display = Sim::new(&maze, cfg, 1).map_err(err)?;
         let blocked = maze.blocked.clone();

@@ -139,7 +139,7 @@ fn nav_training_matches_the_core_trainer() {
         world.clone(),
         0,
         world.start_states().to_vec(),
-        hierarchy::HlConfig::default(),
+        hierarchy::TrainerConfig::default(),
         3,
     )
     .expect("trainer");
@@ -416,7 +416,7 @@ fn training_towards_a_goal_sees_the_blocked_cells() {
         world.clone(),
         g,
         world.start_states().to_vec(),
-        hierarchy::HlConfig::default(),
+        hierarchy::TrainerConfig::default(),
         1,
     )
     .expect("trainer");
@@ -492,7 +492,7 @@ fn drawn_rays_end_on_the_walls() {
     let geo = web::robot_geometry();
     assert_eq!(geo.len(), 8, "6 directions, the body radius, the mount");
     let (angles, mount) = (&geo[..6], geo[7]);
-    let config = sim::SimConfig::default();
+    let config = sim::EpuckConfig::default();
     let sim = sim::Sim::new(&m, config, 3).expect("the default configuration passes its check");
     let p = sim.pose();
     let mut checked = 0;

@@ -4,7 +4,7 @@
 
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
-use sim::{Gaussian, SharpSensor, SimConfig, eq_a6_cm, inverse_eq_a6_cm, measure};
+use sim::{EpuckConfig, Gaussian, SharpSensor, eq_a6_cm, inverse_eq_a6_cm, measure};
 
 use super::{Ctx, Item, Table};
 use crate::svg::{LineChart, Panel, Series, Svg};
@@ -28,7 +28,7 @@ fn band(v: &mut [f64]) -> (f64, f64) {
 /// Appendix A: Eq. A.6, its inverse and the noise band.
 pub fn sensor(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let sensor = SharpSensor::default();
-    let scale = SimConfig::default().voltage_noise;
+    let scale = EpuckConfig::default().voltage_noise;
     let mut gauss = Gaussian::new();
     let mut rng = Pcg32::seed_from_u64(ctx.seed);
     let (lo, hi) = (sensor.min_range * 100.0, sensor.max_range * 100.0);

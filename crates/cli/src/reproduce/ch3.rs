@@ -11,7 +11,7 @@ use maze::{Exit, Maze};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 use rayon::prelude::*;
-use sim::{Platform, Sim, SimConfig};
+use sim::{EpuckConfig, Platform, Sim};
 use skills::eval::{
     ConvergeConfig, DoorsConfig, TrialStats, converge, door_start, doors, doors_offering,
 };
@@ -103,7 +103,9 @@ pub fn reward(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let mut values = Vec::new();
     for &th in &thetas {
         for &x in &xs {
-            values.push(Some(skills::eq_3_1(x, th.to_radians()) as f64));
+            values.push(Some(
+                skills::offset_heading_reward(x, th.to_radians()) as f64
+            ));
         }
     }
     let mut map = HeatMap::new(
@@ -156,7 +158,7 @@ pub fn convergence(ctx: &Ctx) -> Result<Vec<Item>, String> {
     for (oi, &off) in cfg.offsets_m.iter().enumerate() {
         for (hi, &head) in cfg.headings.iter().enumerate() {
             // The trial's own seed and start (skills::eval::converge).
-            let mut sim = Sim::new(&corridor, SimConfig::default(), ctx.seed.wrapping_add(i))
+            let mut sim = Sim::new(&corridor, EpuckConfig::default(), ctx.seed.wrapping_add(i))
                 .expect("the built-in configuration passes its check");
             i += 1;
             sim.set_pose(run.frame.world(Local {
@@ -243,7 +245,7 @@ pub fn deviation(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let skills = ctx.skills()?;
     let corridor = ctx.maze("corridor")?;
     let run = StraightRun::longest(&corridor).ok_or("corridor.json has no straight run")?;
-    let mut sim = Sim::new(&corridor, SimConfig::default(), ctx.seed)
+    let mut sim = Sim::new(&corridor, EpuckConfig::default(), ctx.seed)
         .expect("the built-in configuration passes its check");
     sim.set_pose(run.frame.world(Local {
         x: 0.05,
@@ -341,7 +343,7 @@ pub fn corners(ctx: &Ctx) -> Result<Vec<Item>, String> {
             let mut collisions = 0;
             let mut trails = Vec::new();
             for lap in 0..laps {
-                let mut sim = Sim::new(&maze, SimConfig::default(), ctx.seed + 100 * lap as u64)
+                let mut sim = Sim::new(&maze, EpuckConfig::default(), ctx.seed + 100 * lap as u64)
                     .expect("the built-in configuration passes its check");
                 sim.set_pose(start).map_err(|e| e.to_string())?;
                 let mut driver = Driver::new(&skills, &maze);
@@ -485,7 +487,7 @@ fn door_trails(
             let mut rng = Pcg32::seed_from_u64(seed.wrapping_add(i as u64));
             let start = door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng)
                 .ok_or("no door start")?;
-            let mut sim = Sim::new(maze, SimConfig::default(), seed.wrapping_add(i as u64))
+            let mut sim = Sim::new(maze, EpuckConfig::default(), seed.wrapping_add(i as u64))
                 .expect("the built-in configuration passes its check");
             sim.set_pose(start).map_err(|e| e.to_string())?;
             let mut driver = Driver::new(skills, maze);
@@ -548,7 +550,7 @@ pub fn tmaze(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let world = hierarchy::World::new(&maze);
     let b = ctx.budget;
     // Fig. 3.16: one long run, a random exit at every door.
-    let mut sim = Sim::new(&maze, SimConfig::default(), ctx.seed)
+    let mut sim = Sim::new(&maze, EpuckConfig::default(), ctx.seed)
         .expect("the built-in configuration passes its check");
     sim.set_pose(start_pose(&maze, 0)?)
         .map_err(|e| e.to_string())?;

@@ -5,8 +5,8 @@
 
 use hierarchy::session;
 use hierarchy::{
-    DynamicConfig, HlConfig, LowLevel, Oracle, Planner, Preset, SimLowLevel, Task, Tour,
-    TourConfig, TourEvent, Trainer, World, run_dynamic,
+    DynamicConfig, LowLevel, Oracle, Planner, Preset, SimLowLevel, Task, Tour, TourConfig,
+    TourEvent, Trainer, TrainerConfig, World, run_dynamic,
 };
 use maze::Maze;
 use rayon::prelude::*;
@@ -25,7 +25,7 @@ fn low_level(ctx: &Ctx, maze: &Maze, seed: u64) -> Result<SimLowLevel, String> {
     SimLowLevel::new(
         maze,
         ctx.skills()?,
-        sim::SimConfig::default(),
+        sim::EpuckConfig::default(),
         skills::DriverConfig::default(),
         seed,
     )
@@ -83,7 +83,7 @@ fn single_goal(
                 world.clone(),
                 0,
                 world.start_states().to_vec(),
-                HlConfig::default(),
+                TrainerConfig::default(),
                 seed,
             )
             .map_err(|e| e.to_string())?;
@@ -277,9 +277,9 @@ fn one_tour(
         })
         .collect::<Result<_, _>>()?;
     let starts = session::tour_starts(&world, gym);
-    let cfg = HlConfig {
+    let cfg = TrainerConfig {
         invert,
-        ..HlConfig::default()
+        ..TrainerConfig::default()
     };
     let mut trainer =
         Trainer::new(world.clone(), gym, starts, cfg, ctx.seed).map_err(|e| e.to_string())?;

@@ -3,7 +3,7 @@
 
 use maze::Maze;
 use serde::Serialize;
-use sim::{Platform, Pose, Sim, SimConfig};
+use sim::{EpuckConfig, Platform, Pose, Sim};
 use tabular::Table;
 
 use crate::SkillsError;
@@ -145,7 +145,7 @@ pub fn converge(
     let mut i = 0;
     for &offset_m in &cfg.offsets_m {
         for &heading in &cfg.headings {
-            let mut sim = Sim::new(maze, SimConfig::default(), seed.wrapping_add(i))
+            let mut sim = Sim::new(maze, EpuckConfig::default(), seed.wrapping_add(i))
                 .expect("the built-in configuration passes its check");
             i += 1;
             let start = run.frame.world(Local {

@@ -6,7 +6,7 @@ use core::f32::consts::PI;
 use maze::{Cell, Exit, Heading, Maze};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
-use sim::{Platform, Sim, SimConfig, wrap_angle};
+use sim::{EpuckConfig, Platform, Sim, wrap_angle};
 
 use super::doors::DoorsConfig;
 use super::start::{StartLimits, random_start};
@@ -131,7 +131,7 @@ pub fn dead_end_trial(
     s: u64,
 ) -> Result<(Sim, Frame), SkillsError> {
     let mut rng = Pcg32::seed_from_u64(s);
-    let mut sim = Sim::new(maze, SimConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3)
+    let mut sim = Sim::new(maze, EpuckConfig::default(), s ^ 0x7a3d_1b4f_9e21_c5a3)
         .expect("the built-in configuration passes its check");
     let (c0, h0) = a.start();
     let limits = StartLimits {

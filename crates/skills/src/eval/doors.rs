@@ -5,7 +5,7 @@
 use maze::{Cell, Exit, Heading, Maze};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
-use sim::{Platform, Pose, Sim, SimConfig, wrap_angle};
+use sim::{EpuckConfig, Platform, Pose, Sim, wrap_angle};
 
 use super::start::{StartLimits, random_start};
 use super::stats::{Outcome, TrialStats};
@@ -127,7 +127,7 @@ pub fn door_trial(
     seed: u64,
 ) -> Result<(Outcome, f32), SkillsError> {
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d)
+    let mut sim = Sim::new(maze, EpuckConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d)
         .expect("the built-in configuration passes its check");
     let start =
         door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng).ok_or_else(|| {

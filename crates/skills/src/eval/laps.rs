@@ -11,7 +11,7 @@ use maze::{Exit, Maze, Place};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 use serde::Serialize;
-use sim::{Sim, SimConfig};
+use sim::{EpuckConfig, Sim};
 
 use super::doors::doors_offering;
 use super::legs::{LegSpec, judge_leg, leg_specs};
@@ -99,7 +99,7 @@ pub fn laps(
     let topo = maze.topology();
     let specs = leg_specs(maze);
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x6c8e_9cf5_7093_2bd5)
+    let mut sim = Sim::new(maze, EpuckConfig::default(), seed ^ 0x6c8e_9cf5_7093_2bd5)
         .expect("the built-in configuration passes its check");
     let mut driver = Driver::with_config(skills, maze, cfg.driver);
     let mut stats = LapStats::default();

@@ -5,7 +5,7 @@
 use maze::{Exit, Heading, Maze};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
-use sim::{Sim, SimConfig};
+use sim::{EpuckConfig, Sim};
 
 use super::start::{StartLimits, random_start};
 use super::stats::{Outcome, TrialStats};
@@ -138,7 +138,7 @@ pub fn leg_trial(
     seed: u64,
 ) -> Result<(Outcome, f32), SkillsError> {
     let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = Sim::new(maze, SimConfig::default(), seed ^ 0x2545_f491_4f6c_dd1d)
+    let mut sim = Sim::new(maze, EpuckConfig::default(), seed ^ 0x2545_f491_4f6c_dd1d)
         .expect("the built-in configuration passes its check");
     let no_door = || SkillsError::NoDoor {
         maze: maze.source().to_string(),
