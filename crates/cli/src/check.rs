@@ -24,15 +24,12 @@ fn place_name(m: &Maze, p: Place) -> (String, &'static str) {
     let t = m.topology();
     match p {
         Place::Door(d) => (
-            t.doors()
-                .get(d)
+            t.door_at(d)
                 .map_or_else(|| "?".into(), |d| d.label.to_string()),
             "door",
         ),
         Place::Goal(g, _) => (
-            m.goals
-                .get(g)
-                .map_or_else(|| "?".into(), |g| g.name.clone()),
+            m.goal(g).map_or_else(|| "?".into(), |g| g.name.clone()),
             "goal",
         ),
         Place::DeadEnd(_) => ("dead-end".into(), "dead_end"),
@@ -82,7 +79,7 @@ fn describe(path: &str, m: &Maze) -> (Value, String) {
         .collect();
     let mut graph = Vec::new();
     let mut text_graph = String::new();
-    for (i, d) in t.doors().iter().enumerate() {
+    for (i, d) in t.door_ids().zip(t.doors()) {
         for exit in t.exits(i) {
             let e = t.follow(i, exit);
             let (mut to, _) = place_name(m, e.to);

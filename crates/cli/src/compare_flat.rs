@@ -75,7 +75,7 @@ fn cost_json(
 fn hierarchical(
     common: &Common,
     maze: &maze::Maze,
-    goal: usize,
+    goal: maze::GoalId,
     budget: &Budget,
 ) -> Result<Value, String> {
     let world = World::new(maze);
@@ -136,7 +136,12 @@ fn hierarchical(
 }
 
 /// The flat learner until every start is within the target of its own optimum.
-fn flat(common: &Common, maze: &maze::Maze, goal: usize, budget: &Budget) -> Result<Value, String> {
+fn flat(
+    common: &Common,
+    maze: &maze::Maze,
+    goal: maze::GoalId,
+    budget: &Budget,
+) -> Result<Value, String> {
     let fw =
         FlatWorld::new(maze, goal, CorridorTimeConfig::default()).map_err(|e| e.to_string())?;
     let optimum: Vec<Option<f32>> = fw.starts().iter().map(|&s| fw.optimum(s)).collect();
@@ -183,7 +188,7 @@ fn flat(common: &Common, maze: &maze::Maze, goal: usize, budget: &Budget) -> Res
 pub fn compare(
     common: &Common,
     maze: &maze::Maze,
-    goal: usize,
+    goal: maze::GoalId,
     budget: &Budget,
 ) -> Result<Value, String> {
     let t0 = Instant::now();
@@ -279,7 +284,7 @@ pub struct GrowthArgs {
 pub fn growth(args: GrowthArgs) -> CmdResult {
     use rayon::prelude::*;
     crate::output::check_outputs(&[args.svg.as_deref()], &[])?;
-    let mut jobs: Vec<(maze::Maze, usize, u64)> = Vec::new();
+    let mut jobs: Vec<(maze::Maze, maze::GoalId, u64)> = Vec::new();
     for (file, goal) in [
         ("mazes/maze1.json", None),
         ("mazes/maze2.json", None),
@@ -295,7 +300,7 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
         for &s in &args.seeds {
             let (seed, m) = maze::random::generate_from(s, w, h, 3)
                 .ok_or_else(|| format!("no valid {w}x{h} maze from seed {s}"))?;
-            jobs.push((m, 0, seed));
+            jobs.push((m, maze::GoalId(0), seed));
         }
     }
     let rows: Vec<Result<Value, String>> = jobs

@@ -352,7 +352,7 @@ pub fn tour_figure(
                 .cloned()
                 .flatten()
                 .unwrap_or_else(|| route_points(world, &l.states));
-            let g = m.goal_index(&l.from).unwrap_or(i);
+            let g = m.goal_index(&l.from).map_or(i, |g| g.0);
             (
                 format!("{} → {} {:.0} s", l.from, l.to, l.time_s),
                 color(g),

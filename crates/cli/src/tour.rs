@@ -76,7 +76,7 @@ pub fn multi_goal_trainer(
     common: &Common,
     maze: &maze::Maze,
     world: &World,
-    train_goal: usize,
+    train_goal: maze::GoalId,
     episodes: usize,
     q: Option<&std::path::Path>,
     thesis_paths: bool,

@@ -145,7 +145,7 @@ pub fn low_level(
 }
 
 /// The goal index: `--goal NAME`, or the maze's only goal.
-pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<usize, String> {
+pub fn pick_goal(maze: &maze::Maze, name: Option<&str>) -> Result<maze::GoalId, String> {
     session::training_goal(maze, name).map_err(|e| match e {
         hierarchy::HierError::PickGoal { .. } => format!("{e}: --goal NAME"),
         e => e.to_string(),

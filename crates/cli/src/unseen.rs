@@ -109,7 +109,7 @@ fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<UnseenMazeReport, Strin
     let starts = world.start_states().to_vec();
     let mut trainer = Trainer::new(
         world.clone(),
-        0,
+        maze::GoalId(0),
         starts,
         common.config(Task::SingleGoal),
         seed,

@@ -20,7 +20,7 @@
 use std::cmp::Ordering;
 use std::collections::BinaryHeap;
 
-use maze::{Cell, CellClass, Heading, Maze};
+use maze::{Cell, CellClass, GoalId, Heading, Maze};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 
@@ -65,10 +65,10 @@ impl FlatWorld {
     /// The flat world of `maze` towards goal `goal`, timed by `timing`.
     pub fn new(
         maze: &Maze,
-        goal: usize,
+        goal: GoalId,
         timing: CorridorTimeConfig,
     ) -> Result<FlatWorld, HierError> {
-        let Some(g) = maze.goals.get(goal) else {
+        let Some(g) = maze.goal(goal) else {
             return Err(HierError::NoGoal {
                 index: goal,
                 goals: maze.goals.len(),
@@ -386,12 +386,13 @@ mod tests {
         // flat world allows it is never used by the oracle's routes on maze 1).
         for file in ["maze1.json", "maze2.json"] {
             let m = maze(file);
-            let fw = FlatWorld::new(&m, 0, CorridorTimeConfig::default()).expect("flat world");
+            let fw =
+                FlatWorld::new(&m, GoalId(0), CorridorTimeConfig::default()).expect("flat world");
             let w = World::new(&m);
             let mut ll = CorridorTimeModel::new(&m, CorridorTimeConfig::default());
             let oracle = Oracle::judge(&w, &mut ll as &mut dyn LowLevel);
             for (&hs, &fs) in w.start_states().iter().zip(fw.starts()) {
-                let o = oracle.time(&w, hs, 0).expect("oracle route");
+                let o = oracle.time(&w, hs, GoalId(0)).expect("oracle route");
                 let f = fw.optimum(fs).expect("flat route");
                 // The flat robot may invert anywhere in a corridor, the hierarchical one
                 // only at starts and goals: never slower, and on these mazes within a turn.
@@ -407,7 +408,7 @@ mod tests {
     #[test]
     fn flat_learner_learns_maze1_and_repeats_per_seed() {
         let m = maze("maze1.json");
-        let fw = FlatWorld::new(&m, 0, CorridorTimeConfig::default()).expect("flat world");
+        let fw = FlatWorld::new(&m, GoalId(0), CorridorTimeConfig::default()).expect("flat world");
         let run = |seed| {
             let mut l = FlatLearner::new(fw.clone(), TrainerConfig::default(), seed);
             let eps: Vec<FlatEpisode> = (0..3000).map(|_| l.run_episode()).collect();
@@ -428,7 +429,7 @@ mod tests {
     #[test]
     fn moves_respect_the_walls() {
         let m = maze("maze1.json");
-        let fw = FlatWorld::new(&m, 0, CorridorTimeConfig::default()).expect("flat world");
+        let fw = FlatWorld::new(&m, GoalId(0), CorridorTimeConfig::default()).expect("flat world");
         for s in 0..fw.len() {
             let (c, h) = fw.pose(s);
             assert_eq!(fw.state_of(c, h), Some(s));

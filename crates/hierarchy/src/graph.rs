@@ -7,6 +7,8 @@
 
 use std::collections::BTreeSet;
 
+use maze::GoalId;
+
 use crate::world::{Action, StateKind, World};
 
 /// One directed edge `(state, action) → next` with its time.
@@ -191,7 +193,7 @@ impl ExperienceGraph {
 
     /// A policy to goal `g`: per state, the first action of the shortest known route
     /// (`None` where no route is known), and the times-to-go.
-    pub fn plan(&self, world: &World, g: usize) -> (Vec<Option<usize>>, Vec<f32>) {
+    pub fn plan(&self, world: &World, g: GoalId) -> (Vec<Option<usize>>, Vec<f32>) {
         let edges = self.with_inverts(world);
         let targets = world.goal_states(g).map(|t| t.to_vec()).unwrap_or_default();
         let dist = time_to(world.len(), &edges, &targets, &self.blocked);

@@ -67,16 +67,16 @@ pub enum HierError {
         why: String,
     },
     /// Invert direction asked at a door (§4.2.3: corridors only).
-    #[error("invert direction is only possible in a corridor, not at door index {door}")]
+    #[error("invert direction is only possible in a corridor, not at door index {}", door.0)]
     InvertAtDoor {
-        /// The door index.
-        door: usize,
+        /// The door.
+        door: maze::DoorId,
     },
     /// A goal index that does not exist.
-    #[error("goal {index} does not exist (the maze has {goals} goals)")]
+    #[error("goal index {} does not exist (the maze has {goals} goals)", index.0)]
     NoGoal {
-        /// The index asked for.
-        index: usize,
+        /// The goal asked for.
+        index: maze::GoalId,
         /// How many there are.
         goals: usize,
     },
@@ -169,7 +169,7 @@ pub enum HierError {
 }
 
 /// The index of the goal named `name` in `maze`, or an error listing the names.
-pub fn goal_index(maze: &maze::Maze, name: &str) -> Result<usize, HierError> {
+pub fn goal_index(maze: &maze::Maze, name: &str) -> Result<maze::GoalId, HierError> {
     maze.goal_index(name).ok_or_else(|| HierError::UnknownGoal {
         maze: maze.name.clone(),
         name: name.to_string(),

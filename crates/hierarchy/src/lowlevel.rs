@@ -3,18 +3,18 @@
 //! the next landmark (a door or a goal) is recognised, and the high level sees only the
 //! landmark and the simulated seconds it took (the SMDP view of §4.2).
 
-use maze::{Cell, Exit, Heading};
+use maze::{Cell, DoorId, Exit, GoalId, Heading};
 
 use crate::HierError;
 
 /// A landmark recognised by the emulated vision (§4.1, §4.2.1, §4.3).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Landmark {
-    /// A door, by index into [`maze::Topology::doors`].
-    Door(usize),
-    /// A goal, by index into the maze's goals, and the heading the robot faces there
-    /// (a goal is two states, one per facing, §4.3).
-    Goal(usize, Heading),
+    /// A door.
+    Door(DoorId),
+    /// A goal, and the heading the robot faces there (a goal is two states, one per
+    /// facing, §4.3).
+    Goal(GoalId, Heading),
 }
 
 /// The outcome of one temporally extended action.
@@ -64,7 +64,7 @@ pub trait LowLevel {
     fn reset(&mut self, cell: Cell, heading: Heading) -> Result<(), HierError>;
     /// Puts the robot at a door, ready to take one of its exits (the oracle measures
     /// edges from there).
-    fn reset_at_door(&mut self, door: usize) -> Result<(), HierError>;
+    fn reset_at_door(&mut self, door: DoorId) -> Result<(), HierError>;
     /// Takes `exit` at the current door (or drives forward from a corridor, `exit` =
     /// [`Exit::Forward`]) until the next landmark, or until `cap_s` simulated seconds.
     fn take(&mut self, exit: Exit, cap_s: f32) -> Arrival;

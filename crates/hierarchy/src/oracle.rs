@@ -5,6 +5,7 @@
 
 use std::collections::BTreeSet;
 
+use maze::GoalId;
 use rayon::prelude::*;
 
 use crate::graph::{GraphEdge, best_action, time_to};
@@ -158,13 +159,13 @@ impl Oracle {
     }
 
     /// Shortest time from every state to goal `g` (`∞` if unreachable).
-    pub fn times_to(&self, world: &World, g: usize) -> Vec<f32> {
+    pub fn times_to(&self, world: &World, g: GoalId) -> Vec<f32> {
         let targets = world.goal_states(g).map(|t| t.to_vec()).unwrap_or_default();
         time_to(world.len(), &self.edges, &targets, &BTreeSet::new())
     }
 
     /// Shortest time from state `from` to goal `g`.
-    pub fn time(&self, world: &World, from: usize, g: usize) -> Option<f32> {
+    pub fn time(&self, world: &World, from: usize, g: GoalId) -> Option<f32> {
         self.times_to(world, g)
             .get(from)
             .copied()
@@ -172,7 +173,7 @@ impl Oracle {
     }
 
     /// The shortest route from `from` to goal `g` as state labels.
-    pub fn route(&self, world: &World, from: usize, g: usize) -> Vec<String> {
+    pub fn route(&self, world: &World, from: usize, g: GoalId) -> Vec<String> {
         let dist = self.times_to(world, g);
         let none = BTreeSet::new();
         let mut s = from;

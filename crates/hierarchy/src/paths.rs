@@ -13,6 +13,8 @@
 
 use std::collections::BTreeMap;
 
+use maze::GoalId;
+
 use crate::world::{Action, StateKind, World};
 
 /// How Alg. 6 decides that a new path is better than the memorised one.
@@ -57,9 +59,9 @@ pub struct PathStep {
 #[derive(Clone, Debug, PartialEq)]
 pub struct MemorisedPath {
     /// The goal it starts from.
-    pub from: usize,
+    pub from: GoalId,
     /// The goal it reaches.
-    pub to: usize,
+    pub to: GoalId,
     /// The decisions, in order.
     pub steps: Vec<PathStep>,
     /// The goal-facing state it arrived in.
@@ -77,9 +79,9 @@ impl MemorisedPath {
 #[derive(Clone, Debug, Default)]
 pub struct PathMemory {
     cfg: PathConfig,
-    paths: BTreeMap<(usize, usize), MemorisedPath>,
+    paths: BTreeMap<(GoalId, GoalId), MemorisedPath>,
     current: Vec<PathStep>,
-    from_goal: Option<usize>,
+    from_goal: Option<GoalId>,
 }
 
 impl PathMemory {
@@ -148,7 +150,7 @@ impl PathMemory {
     }
 
     /// The memorised path from goal `from` to goal `to`.
-    pub fn get(&self, from: usize, to: usize) -> Option<&MemorisedPath> {
+    pub fn get(&self, from: GoalId, to: GoalId) -> Option<&MemorisedPath> {
         self.paths.get(&(from, to))
     }
 
@@ -167,7 +169,7 @@ impl PathMemory {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PathPolicy {
     /// The goal it leads to.
-    pub target: usize,
+    pub target: GoalId,
     /// State → action index.
     pub actions: BTreeMap<usize, usize>,
     /// The memorised time of the path it comes from, s.
@@ -255,8 +257,8 @@ pub fn reverse_path(world: &World, path: &MemorisedPath, invert: bool) -> PathPo
 pub fn best_policy(
     world: &World,
     memory: &PathMemory,
-    from: usize,
-    to: usize,
+    from: GoalId,
+    to: GoalId,
     invert: bool,
 ) -> Option<PathPolicy> {
     let fwd = memory

@@ -161,7 +161,7 @@ pub fn train_report(
         .collect();
     TrainReport {
         maze: maze.name.clone(),
-        goal: maze.goals.get(trainer.goal()).map(|g| g.name.clone()),
+        goal: maze.goal(trainer.goal()).map(|g| g.name.clone()),
         low_level: ll.name(),
         states: world.len(),
         door_states: maze.topology().doors().len(),
@@ -257,7 +257,7 @@ pub struct TourRunReport {
 pub fn tour_report(trainer: &Trainer, report: &TourReport, ctx: &TourContext<'_>) -> TourRunReport {
     let world = trainer.world();
     let maze = world.maze();
-    let name = |g: usize| maze.goals.get(g).map_or(String::new(), |x| x.name.clone());
+    let name = |g: maze::GoalId| maze.goal(g).map_or(String::new(), |x| x.name.clone());
     let memorised_paths = trainer
         .paths()
         .paths()
@@ -363,8 +363,7 @@ pub fn dynamic_report(
     DynamicRunReport {
         maze: maze.name.clone(),
         goal: maze
-            .goals
-            .get(trainer.goal())
+            .goal(trainer.goal())
             .map_or(String::new(), |g| g.name.clone()),
         low_level: ll.name(),
         start: world.label(ctx.start).to_string(),

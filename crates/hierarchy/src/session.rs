@@ -5,7 +5,7 @@
 //! of a goal name and of a route. A front end parses its own input (flags, JS arguments)
 //! and calls these; it decides nothing of its own.
 
-use maze::Maze;
+use maze::{GoalId, Maze};
 use sim::EpuckConfig;
 use skills::{DriverConfig, Skills};
 
@@ -153,10 +153,10 @@ pub fn oracle(
 }
 
 /// The goal a training towards one goal learns: the one named, or the maze's only goal.
-pub fn training_goal(maze: &Maze, name: Option<&str>) -> Result<usize, HierError> {
+pub fn training_goal(maze: &Maze, name: Option<&str>) -> Result<GoalId, HierError> {
     match name {
         Some(n) => crate::goal_index(maze, n),
-        None if maze.goals.len() == 1 => Ok(0),
+        None if maze.goals.len() == 1 => Ok(GoalId(0)),
         None => Err(HierError::PickGoal {
             maze: maze.name.clone(),
             goals: maze.goals.len(),
@@ -167,33 +167,35 @@ pub fn training_goal(maze: &Maze, name: Option<&str>) -> Result<usize, HierError
 
 /// The goal a tour's training learns (Alg. 6): the one named, else `gym` if the maze has
 /// one (the thesis's maze 2), else the maze's last goal.
-pub fn tour_training_goal(maze: &Maze, name: Option<&str>) -> Result<usize, HierError> {
+pub fn tour_training_goal(maze: &Maze, name: Option<&str>) -> Result<GoalId, HierError> {
     match name {
         Some(n) => crate::goal_index(maze, n),
         None => Ok(maze
             .goal_index("gym")
-            .unwrap_or(maze.goals.len().saturating_sub(1))),
+            .unwrap_or(GoalId(maze.goals.len().saturating_sub(1)))),
     }
 }
 
 /// The starts of a tour's training (Alg. 6): both facings of every other goal, so that
 /// the memorised paths join the goals.
-pub fn tour_starts(world: &World, train_goal: usize) -> Vec<usize> {
-    (0..world.maze().goals.len())
+pub fn tour_starts(world: &World, train_goal: GoalId) -> Vec<usize> {
+    world
+        .maze()
+        .goal_ids()
         .filter(|&g| g != train_goal)
         .filter_map(|g| world.goal_states(g))
         .flatten()
         .collect()
 }
 
-/// The goal indices of a route of goal names: at least two goals, and never the same
+/// The goals of a route of goal names: at least two goals, and never the same
 /// goal twice in a row (that leg would have nothing to drive; refused rather than
 /// reported as a failed leg).
 pub fn route<'a>(
     maze: &Maze,
     names: impl IntoIterator<Item = &'a str>,
-) -> Result<Vec<usize>, HierError> {
-    let route: Vec<usize> = names
+) -> Result<Vec<GoalId>, HierError> {
+    let route: Vec<GoalId> = names
         .into_iter()
         .map(|n| crate::goal_index(maze, n.trim()))
         .collect::<Result<_, _>>()?;
@@ -201,7 +203,7 @@ pub fn route<'a>(
         return Err(HierError::ShortRoute);
     }
     if let Some(w) = route.windows(2).find(|w| w[0] == w[1]) {
-        let goal = maze.goals.get(w[0]).map_or("?", |g| g.name.as_str());
+        let goal = maze.goal(w[0]).map_or("?", |g| g.name.as_str());
         return Err(HierError::RepeatedGoal {
             goal: goal.to_string(),
         });

@@ -9,7 +9,7 @@
 //! junction while not at a door recognises that door first, at no cost, so a start or a
 //! goal next to a junction behaves as the topology says (forward leads to that door).
 
-use maze::{Cell, Exit, Heading, Maze};
+use maze::{Cell, DoorId, Exit, Heading, Maze};
 use sim::{EpuckConfig, Pose, Sim};
 use skills::{Driver, DriverConfig, Skills};
 
@@ -28,7 +28,7 @@ pub struct SimLowLevel {
     skills: Skills,
     sim: Sim,
     cfg: DriverConfig,
-    at_door: Option<usize>,
+    at_door: Option<DoorId>,
     collisions: u64,
     trail: Recorder,
     /// The seed the simulator was built with ([`LowLevel::fork`] derives its streams).
@@ -166,13 +166,13 @@ impl LowLevel for SimLowLevel {
         Ok(())
     }
 
-    fn reset_at_door(&mut self, door: usize) -> Result<(), HierError> {
+    fn reset_at_door(&mut self, door: DoorId) -> Result<(), HierError> {
         let d = *self
             .maze
             .topology()
             .doors()
-            .get(door)
-            .ok_or_else(|| HierError::LowLevel(format!("no door {door}")))?;
+            .get(door.0)
+            .ok_or_else(|| HierError::LowLevel(format!("no door index {}", door.0)))?;
         self.place(d.approach, d.heading, true)?;
         self.at_door = Some(door);
         Ok(())

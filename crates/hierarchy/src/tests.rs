@@ -2,7 +2,7 @@
 //! blocked detection, learning against the oracle, multi-goal paths and tours, the
 //! dynamic experiment and the memory and knowledge files.
 
-use maze::{Cell, Exit, Heading, Maze, Start};
+use maze::{Cell, Exit, GoalId, Heading, Maze, Start};
 
 use crate::dynamic::{BlockedMemory, DynamicConfig, run_dynamic};
 use crate::paths::{PathConfig, PathMemory, reverse_path};
@@ -25,7 +25,7 @@ fn topo(m: &Maze) -> CorridorTimeModel {
     CorridorTimeModel::new(m, CorridorTimeConfig::default())
 }
 
-fn trained(m: &Maze, goal: usize, starts: Vec<usize>, episodes: usize, seed: u64) -> Trainer {
+fn trained(m: &Maze, goal: GoalId, starts: Vec<usize>, episodes: usize, seed: u64) -> Trainer {
     let world = World::new(m);
     let mut ll = topo(m);
     let mut t = Trainer::new(world, goal, starts, TrainerConfig::default(), seed).expect("trainer");
@@ -246,8 +246,14 @@ fn check_learns(m: &Maze, episodes: usize, seed: u64) {
 fn check_learns_with(m: &Maze, episodes: usize, seed: u64, cfg: TrainerConfig) {
     let world = World::new(m);
     let mut ll = topo(m);
-    let mut t =
-        Trainer::new(world.clone(), 0, world.start_states().to_vec(), cfg, seed).expect("trainer");
+    let mut t = Trainer::new(
+        world.clone(),
+        GoalId(0),
+        world.start_states().to_vec(),
+        cfg,
+        seed,
+    )
+    .expect("trainer");
     for _ in 0..episodes {
         t.run_episode(&mut ll).expect("episode");
     }
@@ -270,7 +276,7 @@ fn check_learns_with(m: &Maze, episodes: usize, seed: u64, cfg: TrainerConfig) {
     assert!(bad.is_empty(), "{}: {bad:?}", m.name);
     for &s in t.starts() {
         let run = t.greedy(&mut ll, s);
-        let o = oracle.time(t.world(), s, 0).expect("oracle route");
+        let o = oracle.time(t.world(), s, GoalId(0)).expect("oracle route");
         assert!(
             run.reached,
             "{} seed {seed}: {} did not reach ({})",
@@ -283,7 +289,7 @@ fn check_learns_with(m: &Maze, episodes: usize, seed: u64, cfg: TrainerConfig) {
             run.start,
             run.time_s,
             run.path,
-            oracle.route(t.world(), s, 0),
+            oracle.route(t.world(), s, GoalId(0)),
             m.to_json()
         );
     }
@@ -349,7 +355,8 @@ fn episodes_hitting_the_cap_are_counted() {
         episode_cap_s: 20.0,
         ..TrainerConfig::default()
     };
-    let mut t = Trainer::new(w.clone(), 0, w.start_states().to_vec(), cfg, 1).expect("trainer");
+    let mut t =
+        Trainer::new(w.clone(), GoalId(0), w.start_states().to_vec(), cfg, 1).expect("trainer");
     let mut ll = topo(&m);
     for _ in 0..20 {
         let e = t.run_episode(&mut ll).expect("episode");
@@ -378,7 +385,7 @@ fn a_looping_greedy_policy_is_reported() {
     let run = greedy_run(
         &w,
         &q,
-        0,
+        GoalId(0),
         &mut ll,
         w.start_states()[0],
         &TrainerConfig::default(),
@@ -401,7 +408,7 @@ fn an_invert_is_followed_by_forward() {
         }
     }
     let start = w.start_states()[0];
-    let run = greedy_run(&w, &q, 0, &mut ll, start, &TrainerConfig::default());
+    let run = greedy_run(&w, &q, GoalId(0), &mut ll, start, &TrainerConfig::default());
     let flips = run
         .states
         .windows(2)
@@ -426,7 +433,7 @@ fn an_invert_is_followed_by_forward() {
         epsilon: 1.0,
         ..TrainerConfig::default()
     };
-    let mut t = Trainer::new(w.clone(), 0, vec![start], cfg, 3).expect("trainer");
+    let mut t = Trainer::new(w.clone(), GoalId(0), vec![start], cfg, 3).expect("trainer");
     for _ in 0..300 {
         t.run_episode(&mut ll).expect("episode");
     }
@@ -452,7 +459,8 @@ fn city_trainer(seed: u64) -> Trainer {
     let m = maze_file("city.json");
     let w = World::new(&m);
     let gym = m.goal_index("gym").expect("gym");
-    let starts: Vec<usize> = (0..m.goals.len())
+    let starts: Vec<usize> = m
+        .goal_ids()
         .filter(|&g| g != gym)
         .filter_map(|g| w.goal_states(g))
         .flatten()
@@ -599,7 +607,13 @@ fn a_tour_reports_a_block_and_remembers_it() {
 #[test]
 fn dynamic_detects_adapts_and_rediscovers() {
     let m = maze_file("maze2.json");
-    let mut t = trained(&m, 0, World::new(&m).start_states().to_vec(), 500, 1);
+    let mut t = trained(
+        &m,
+        GoalId(0),
+        World::new(&m).start_states().to_vec(),
+        500,
+        1,
+    );
     let mut ll = topo(&m);
     let start = t.starts()[1];
     let block = [Cell::new(13, 1)];
@@ -667,7 +681,7 @@ fn knowledge_table_round_trips() {
     let other = maze_file("maze2.json");
     let mut t3 = Trainer::new(
         World::new(&other),
-        0,
+        GoalId(0),
         World::new(&other).start_states().to_vec(),
         TrainerConfig::default(),
         1,
@@ -680,7 +694,10 @@ fn knowledge_table_round_trips() {
 fn a_knowledge_table_for_another_goal_is_refused_naming_both() {
     let t = city_trainer(2);
     let trained_for = t.world().maze().goals[t.goal()].name.clone();
-    let other = (0..t.world().maze().goals.len())
+    let other = t
+        .world()
+        .maze()
+        .goal_ids()
         .find(|&g| g != t.goal())
         .expect("city has several goals");
     let starts = t.world().start_states().to_vec();
@@ -710,7 +727,7 @@ fn hyper_parameters_out_of_range_are_refused_naming_the_field() {
         let m = maze_file("city.json");
         let w = World::new(&m);
         let starts = w.start_states().to_vec();
-        match Trainer::new(w, 0, starts, cfg, 1) {
+        match Trainer::new(w, GoalId(0), starts, cfg, 1) {
             Err(e) => assert_eq!(e.to_string(), expect),
             Ok(_) => panic!("accepted; expected {expect:?}"),
         }
@@ -768,17 +785,20 @@ fn a_memory_file_that_is_not_a_regular_file_is_refused() {
 fn path_memory_keeps_the_faster_path() {
     let m = maze_file("city.json");
     let w = World::new(&m);
-    let [h0, _] = w.goal_states(0).expect("home");
-    let [l0, _] = w.goal_states(1).expect("library");
+    let [h0, _] = w.goal_states(GoalId(0)).expect("home");
+    let [l0, _] = w.goal_states(GoalId(1)).expect("library");
     let mut mem = PathMemory::new(PathConfig::default());
     mem.begin(&w, h0);
     mem.observe(&w, h0, 0, 10.0, Some(5));
     mem.observe(&w, 5, 0, 10.0, Some(l0));
-    assert_eq!(mem.get(0, 1).map(|p| p.time_s()), Some(20.0));
+    assert_eq!(
+        mem.get(GoalId(0), GoalId(1)).map(|p| p.time_s()),
+        Some(20.0)
+    );
     mem.begin(&w, h0);
     mem.observe(&w, h0, 0, 30.0, Some(l0));
     assert_eq!(
-        mem.get(0, 1).map(|p| p.time_s()),
+        mem.get(GoalId(0), GoalId(1)).map(|p| p.time_s()),
         Some(20.0),
         "a slower path replaced a faster one"
     );
@@ -786,7 +806,7 @@ fn path_memory_keeps_the_faster_path() {
     mem.observe(&w, h0, 0, 5.0, Some(6));
     mem.observe(&w, 6, 1, 5.0, Some(6));
     mem.observe(&w, 6, 0, 5.0, Some(l0));
-    let p = mem.get(0, 1).expect("path");
+    let p = mem.get(GoalId(0), GoalId(1)).expect("path");
     assert_eq!(p.steps.len(), 2, "loop at state 6 not erased");
 }
 
@@ -913,7 +933,7 @@ fn oracle_decisions(m: &Maze) -> Vec<usize> {
     oracle.drop_inverts(&w);
     w.start_states()
         .iter()
-        .map(|&s| oracle.route(&w, s, 0).len() - 1)
+        .map(|&s| oracle.route(&w, s, GoalId(0)).len() - 1)
         .collect()
 }
 
@@ -1023,7 +1043,7 @@ mod props {
         fn mutated_q_tables_refuse_or_round_trip(
             edits in proptest::collection::vec((any::<u16>(), any::<u8>(), 0u8..3), 1..5),
         ) {
-            let t = trained(&maze_file("maze1.json"), 0, World::new(&maze_file("maze1.json")).start_states().to_vec(), 20, 1);
+            let t = trained(&maze_file("maze1.json"), GoalId(0), World::new(&maze_file("maze1.json")).start_states().to_vec(), 20, 1);
             let mut bytes = t.knowledge_table().to_bytes(tabular::Format::Dense);
             mutate(&mut bytes, &edits);
             // Re-seal so that the metadata parser, behind the checksum, is reached.
@@ -1050,8 +1070,8 @@ mod props {
 #[test]
 fn tour_and_dynamic_configs_out_of_range_are_refused_before_any_work() {
     let m = maze_file("city.json");
-    let t = trained(&m, 0, World::new(&m).start_states().to_vec(), 1, 1);
-    let route = vec![0, 1];
+    let t = trained(&m, GoalId(0), World::new(&m).start_states().to_vec(), 1, 1);
+    let route = vec![GoalId(0), GoalId(1)];
     let d = TourConfig::default();
     for (cfg, expect) in [
         (
@@ -1112,7 +1132,7 @@ fn tour_and_dynamic_configs_out_of_range_are_refused_before_any_work() {
     ] {
         let err = cfg.check().expect_err("refused").to_string();
         assert!(err.starts_with(field), "{err}");
-        let mut t = trained(&m, 0, World::new(&m).start_states().to_vec(), 1, 1);
+        let mut t = trained(&m, GoalId(0), World::new(&m).start_states().to_vec(), 1, 1);
         let mut ll = topo(&m);
         let start = t.starts()[0];
         let visits: f32 = t.knowledge_table().values().iter().sum();

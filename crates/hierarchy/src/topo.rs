@@ -11,7 +11,7 @@
 //! model's time (corner and turn penalties included), so a drawing replays what the
 //! high level was charged.
 
-use maze::{Cell, Exit, Heading, Maze, Place};
+use maze::{Cell, DoorId, Exit, Heading, Maze, Place};
 
 use crate::HierError;
 use crate::lowlevel::{Arrival, Landmark, LowLevel, TrailPoint};
@@ -43,7 +43,7 @@ impl Default for CorridorTimeConfig {
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Pos {
-    Door(usize),
+    Door(DoorId),
     Corridor(Cell, Heading),
 }
 
@@ -106,7 +106,7 @@ impl CorridorTimeModel {
                 .maze
                 .topology()
                 .doors()
-                .get(d)
+                .get(d.0)
                 .map_or(Cell::new(0, 0), |d| d.approach),
             Pos::Corridor(c, _) => c,
         }
@@ -127,7 +127,7 @@ impl CorridorTimeModel {
     /// that ends at a door is cut back to that cell, reached at the arrival time.
     fn finish(&mut self, first_point: usize, arrival: Arrival) -> Arrival {
         if let (Some(Landmark::Door(d)), Some(trail)) = (arrival.landmark, self.rec.trail.as_mut())
-            && let Some(door) = self.maze.topology().doors().get(d)
+            && let Some(door) = self.maze.topology().door_at(d)
         {
             let (ax, ay) = self.maze.cell_center(door.approach);
             let t_end = self.rec.clock_s + arrival.time_s;
@@ -328,9 +328,9 @@ impl LowLevel for CorridorTimeModel {
         Ok(())
     }
 
-    fn reset_at_door(&mut self, door: usize) -> Result<(), HierError> {
-        if door >= self.maze.topology().doors().len() {
-            return Err(HierError::LowLevel(format!("no door {door}")));
+    fn reset_at_door(&mut self, door: DoorId) -> Result<(), HierError> {
+        if self.maze.topology().door_at(door).is_none() {
+            return Err(HierError::LowLevel(format!("no door index {}", door.0)));
         }
         self.pos = Pos::Door(door);
         self.mark_jump();

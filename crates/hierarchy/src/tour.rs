@@ -12,6 +12,7 @@
 //! blocked-door memory it carries ([`Tour::blocked_memory`]), which the next training
 //! starts from.
 
+use maze::GoalId;
 use serde::Serialize;
 
 use crate::HierError;
@@ -113,7 +114,7 @@ enum LegPolicy {
 }
 
 struct LegRun {
-    to: usize,
+    to: GoalId,
     policy: LegPolicy,
     result: LegResult,
     decisions: usize,
@@ -163,7 +164,7 @@ pub struct Tour {
     graph: ExperienceGraph,
     oracle: Option<Oracle>,
     cfg: TourConfig,
-    route: Vec<usize>,
+    route: Vec<GoalId>,
     leg: usize,
     state: usize,
     started: bool,
@@ -174,11 +175,11 @@ pub struct Tour {
 }
 
 impl Tour {
-    /// A tour over `route` (goal indices) with what `trainer` learned (its paths, its
+    /// A tour over `route` with what `trainer` learned (its paths, its
     /// experience graph, its blocked-door memory); `oracle` (if given) judges each leg.
     pub fn new(
         trainer: &Trainer,
-        route: Vec<usize>,
+        route: Vec<GoalId>,
         cfg: TourConfig,
         oracle: Option<Oracle>,
     ) -> Result<Tour, HierError> {
@@ -244,7 +245,7 @@ impl Tour {
         &self.world
     }
 
-    fn put_at_goal(&mut self, ll: &mut dyn LowLevel, g: usize) -> Result<(), HierError> {
+    fn put_at_goal(&mut self, ll: &mut dyn LowLevel, g: GoalId) -> Result<(), HierError> {
         if let Some([s, _]) = self.world.goal_states(g) {
             self.world.place(ll, s)?;
             self.state = s;
@@ -253,7 +254,7 @@ impl Tour {
     }
 
     /// Every memorised path, forward or reversed, that leads to goal `to`.
-    fn other_paths(&self, to: usize) -> Vec<PathPolicy> {
+    fn other_paths(&self, to: GoalId) -> Vec<PathPolicy> {
         let mut out = Vec::new();
         for p in self.memory.paths() {
             if p.to == to {
@@ -269,11 +270,10 @@ impl Tour {
     fn begin_leg(&mut self) -> Option<LegRun> {
         let from = *self.route.get(self.leg)?;
         let to = *self.route.get(self.leg + 1)?;
-        let name = |g: usize| {
+        let name = |g: GoalId| {
             self.world
                 .maze()
-                .goals
-                .get(g)
+                .goal(g)
                 .map_or(String::new(), |x| x.name.clone())
         };
         let oracle_time_s = self

@@ -5,6 +5,7 @@
 //! (Fig. 4.4, 4.5), Alg. 6's path memory (§4.3), the experience graph (§5.2) and, when
 //! asked to, §4.4's blocked-path detection with per-state exploration.
 
+use maze::GoalId;
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
 use serde::Serialize;
@@ -189,7 +190,7 @@ struct Running {
 #[derive(Clone, Debug)]
 pub struct Trainer {
     world: World,
-    goal: usize,
+    goal: GoalId,
     cfg: TrainerConfig,
     q: Table,
     rng: Pcg32,
@@ -210,7 +211,7 @@ impl Trainer {
     /// zero Q table and a generator seeded with `seed`.
     pub fn new(
         world: World,
-        goal: usize,
+        goal: GoalId,
         starts: Vec<usize>,
         cfg: TrainerConfig,
         seed: u64,
@@ -259,7 +260,7 @@ impl Trainer {
         &self.world
     }
     /// The goal index trained for.
-    pub fn goal(&self) -> usize {
+    pub fn goal(&self) -> GoalId {
         self.goal
     }
     /// The settings.
@@ -511,8 +512,7 @@ impl Trainer {
             "hl.goal",
             self.world
                 .maze()
-                .goals
-                .get(self.goal)
+                .goal(self.goal)
                 .map_or(String::new(), |g| g.name.clone()),
         );
         let paths: Vec<String> = self
@@ -524,7 +524,7 @@ impl Trainer {
                     .iter()
                     .map(|x| format!("{},{},{}", x.state, x.action, x.time_s))
                     .collect();
-                format!("{}>{}>{}:{}", p.from, p.to, p.arrival, steps.join(";"))
+                format!("{}>{}>{}:{}", p.from.0, p.to.0, p.arrival, steps.join(";"))
             })
             .collect();
         t.set_meta("hl.paths", paths.join("|"));
@@ -562,8 +562,7 @@ impl Trainer {
         let goal = self
             .world
             .maze()
-            .goals
-            .get(self.goal)
+            .goal(self.goal)
             .map_or("", |g| g.name.as_str());
         match table.meta_value("hl.goal") {
             Some(found) if found == goal => {}
@@ -610,8 +609,8 @@ impl Trainer {
                 });
             }
             paths.insert(crate::paths::MemorisedPath {
-                from: idx(h[0])?,
-                to: idx(h[1])?,
+                from: GoalId(idx(h[0])?),
+                to: GoalId(idx(h[1])?),
                 arrival: idx(h[2])?,
                 steps: list,
             });
@@ -695,7 +694,7 @@ pub struct GreedyRun {
 pub fn greedy_run(
     world: &World,
     q: &Table,
-    goal: usize,
+    goal: GoalId,
     ll: &mut dyn LowLevel,
     start: usize,
     cfg: &TrainerConfig,

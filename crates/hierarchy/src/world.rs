@@ -11,17 +11,17 @@
 //! ([`World::is_blocked_return`]); the learner's own (§4.4) uses what it recognised and
 //! learned ([`World::returned_same_side`], [`crate::ExperienceGraph::knows_through`]).
 
-use maze::{Cell, Exit, Heading, Maze, Place};
+use maze::{Cell, DoorId, Exit, GoalId, Heading, Maze, Place};
 
 use crate::lowlevel::Landmark;
 
 /// What a high-level state stands for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum StateKind {
-    /// A door, by index into [`maze::Topology::doors`].
-    Door(usize),
-    /// A goal facing, by goal index.
-    Goal(usize),
+    /// A door.
+    Door(DoorId),
+    /// A goal facing.
+    Goal(GoalId),
     /// A start pose facing (a start that is not a goal), by start index.
     Start(usize),
 }
@@ -95,7 +95,8 @@ impl World {
         let topo = maze.topology();
         let mut states = Vec::new();
         let mut actions = Vec::new();
-        for (i, d) in topo.doors().iter().enumerate() {
+        // Door states come first, in door order: door `d` is state `d.0` (World::door_state).
+        for (i, d) in topo.door_ids().zip(topo.doors()) {
             states.push(State {
                 kind: StateKind::Door(i),
                 cell: d.approach,
@@ -115,7 +116,7 @@ impl World {
         };
         let mut flip = vec![None; states.len()];
         let mut goal_states = Vec::new();
-        for (g, goal) in maze.goals.iter().enumerate() {
+        for (g, goal) in maze.goal_ids().zip(&maze.goals) {
             let base = states.len();
             for h in axis(goal.cell) {
                 states.push(State {
@@ -265,23 +266,29 @@ impl World {
     /// The state of a recognised landmark (emulated vision, §4.1).
     pub fn state_of(&self, landmark: Landmark) -> Option<usize> {
         match landmark {
-            Landmark::Door(d) => (d < self.maze.topology().doors().len()).then_some(d),
+            Landmark::Door(d) => self.door_state(d),
             Landmark::Goal(g, h) => self
                 .goal_states
-                .get(g)?
+                .get(g.0)?
                 .iter()
                 .copied()
                 .find(|&s| self.states[s].heading == h),
         }
     }
 
+    /// The state of door `d`: door states come first, in the order of
+    /// [`maze::Topology::doors`].
+    pub fn door_state(&self, d: DoorId) -> Option<usize> {
+        (d.0 < self.maze.topology().doors().len()).then_some(d.0)
+    }
+
     /// The two facing states of goal `g`.
-    pub fn goal_states(&self, g: usize) -> Option<[usize; 2]> {
-        self.goal_states.get(g).copied()
+    pub fn goal_states(&self, g: GoalId) -> Option<[usize; 2]> {
+        self.goal_states.get(g.0).copied()
     }
 
     /// The goal a state is a facing of.
-    pub fn goal_of(&self, s: usize) -> Option<usize> {
+    pub fn goal_of(&self, s: usize) -> Option<GoalId> {
         match self.states.get(s)?.kind {
             StateKind::Goal(g) => Some(g),
             _ => None,
@@ -352,7 +359,7 @@ impl World {
     /// The junction cell of a door state.
     pub fn junction_of(&self, s: usize) -> Option<Cell> {
         match self.states.get(s)?.kind {
-            StateKind::Door(d) => Some(self.maze.topology().doors().get(d)?.junction),
+            StateKind::Door(d) => Some(self.maze.topology().door_at(d)?.junction),
             _ => None,
         }
     }
@@ -440,7 +447,8 @@ impl World {
             return None;
         };
         let (d2, e2) = self.maze.topology().reverse(d, e)?;
-        Some((d2, self.action_index(d2, Action::Exit(e2))?))
+        let s2 = self.door_state(d2)?;
+        Some((s2, self.action_index(s2, Action::Exit(e2))?))
     }
 }
 

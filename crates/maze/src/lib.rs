@@ -17,8 +17,10 @@ mod topology;
 pub use error::{MazeError, Rule};
 pub use file::{DEFAULT_CELL_SIZE_M, MAX_INPUT_BYTES};
 pub use geom::{Cell, Heading, Segment};
-pub use maze::{CellClass, Goal, MAX_SIDE, Maze, Start};
-pub use topology::{Door, DoorKind, DoorLabel, Edge, Exit, ParseDoorLabelError, Place, Topology};
+pub use maze::{CellClass, Goal, GoalId, MAX_SIDE, Maze, Start};
+pub use topology::{
+    Door, DoorId, DoorKind, DoorLabel, Edge, Exit, ParseDoorLabelError, Place, Topology,
+};
 
 #[cfg(test)]
 mod tests;

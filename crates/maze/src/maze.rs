@@ -27,6 +27,18 @@ pub enum CellClass {
     Junction,
 }
 
+/// A goal, by its index in [`Maze::goals`] (file order): the one way every crate names
+/// a goal (its name is for people and files).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct GoalId(pub usize);
+
+impl std::ops::Index<GoalId> for Vec<Goal> {
+    type Output = Goal;
+    fn index(&self, id: GoalId) -> &Goal {
+        &self[id.0]
+    }
+}
+
 /// A named goal location (§4.3).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Goal {
@@ -323,9 +335,19 @@ impl Maze {
         &self.topology
     }
 
-    /// The index of the goal named `name`.
-    pub fn goal_index(&self, name: &str) -> Option<usize> {
-        self.goals.iter().position(|g| g.name == name)
+    /// The goal named `name`.
+    pub fn goal_index(&self, name: &str) -> Option<GoalId> {
+        self.goals.iter().position(|g| g.name == name).map(GoalId)
+    }
+
+    /// Goal `id` (`None` for an id of another maze).
+    pub fn goal(&self, id: GoalId) -> Option<&Goal> {
+        self.goals.get(id.0)
+    }
+
+    /// Every goal's id, in file order.
+    pub fn goal_ids(&self) -> impl Iterator<Item = GoalId> + use<> {
+        (0..self.goals.len()).map(GoalId)
     }
 
     /// The rows of the grid as `#`/`.` strings (blocks not shown).

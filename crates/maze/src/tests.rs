@@ -365,7 +365,7 @@ fn door_labels_and_graph() {
         t.follow(door("fr1"), Exit::Left).to,
         Place::Door(door("fr1"))
     );
-    assert_eq!(t.follow(999, Exit::Left).cells, Vec::<Cell>::new());
+    assert_eq!(t.follow(DoorId(999), Exit::Left).cells, Vec::<Cell>::new());
     assert_eq!(
         t.door_approached(Cell::new(4, 2), Heading::N),
         Some(door("lr1"))
@@ -385,7 +385,7 @@ fn door_labels_and_graph() {
         Some((door("fl1"), Exit::Forward))
     );
     assert_eq!(t.reverse(door("fr1"), Exit::Left), None);
-    assert_eq!(t.goal_at(Cell::new(2, 4)), Some(0));
+    assert_eq!(t.goal_at(Cell::new(2, 4)), Some(GoalId(0)));
     assert_eq!(t.goal_at(Cell::new(3, 4)), None);
     // From a corridor cell: east along the top to junction 1's west door, 2 moves.
     let e = t.follow_from(Cell::new(2, 1), Heading::E);
@@ -519,7 +519,7 @@ fn editing_revalidates() {
             cell: Cell::new(6, 1),
         }])
         .expect("valid goal");
-    assert_eq!(g.topology().goal_at(Cell::new(6, 1)), Some(0));
+    assert_eq!(g.topology().goal_at(Cell::new(6, 1)), Some(GoalId(0)));
     assert!(
         m.with_starts(vec![Start {
             cell: Cell::new(6, 1),
@@ -665,6 +665,7 @@ fn invariants(m: &Maze) {
     let t = m.topology();
     assert_eq!(t.doors().len(), 3 * t.junctions().len());
     for (i, d) in t.doors().iter().enumerate() {
+        let i = DoorId(i);
         assert_eq!(t.door(d.label), Some(i));
         assert_eq!(t.door_approached(d.approach, d.heading), Some(i));
         assert_eq!(d.approach.step(d.heading), d.junction);
@@ -673,8 +674,8 @@ fn invariants(m: &Maze) {
             assert!(e.cells.len() >= 2);
             assert!((e.length_m - (e.cells.len() - 1) as f32 * m.cell_size).abs() < 1e-3);
             match e.to {
-                Place::Door(k) => assert!(k < t.doors().len()),
-                Place::Goal(g, _) => assert!(g < m.goals.len()),
+                Place::Door(k) => assert!(k.0 < t.doors().len()),
+                Place::Goal(g, _) => assert!(m.goal(g).is_some()),
                 Place::DeadEnd(c) => assert_eq!(m.class(c), CellClass::DeadEnd),
             }
             let (back, back_exit) = t.reverse(i, exit).expect("every offered exit reverses");

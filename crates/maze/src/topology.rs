@@ -12,7 +12,7 @@ use std::fmt;
 use std::str::FromStr;
 
 use crate::maze::{CellClass, Goal, Grid};
-use crate::{Cell, Heading};
+use crate::{Cell, GoalId, Heading};
 
 /// The kind of a door: the two exits it offers relative to the arrival heading (§4.4).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -53,6 +53,19 @@ impl DoorKind {
             DoorKind::Fl => 1,
             DoorKind::Lr => 2,
         }
+    }
+}
+
+/// A door, by its index in [`Topology::doors`]: the one way every crate names a door
+/// (its label is for people). A door id and a goal id ([`crate::GoalId`]) are different
+/// types so that one cannot be passed for the other.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct DoorId(pub usize);
+
+impl std::ops::Index<DoorId> for [Door] {
+    type Output = Door;
+    fn index(&self, id: DoorId) -> &Door {
+        &self[id.0]
     }
 }
 
@@ -143,10 +156,10 @@ pub struct Door {
 /// Where a walk along the corridors stops.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Place {
-    /// A door, by index into [`Topology::doors`].
-    Door(usize),
-    /// A goal, by index into the maze's goals, and the heading the robot faces there.
-    Goal(usize, Heading),
+    /// A door.
+    Door(DoorId),
+    /// A goal, and the heading the robot faces there.
+    Goal(GoalId, Heading),
     /// A dead-end cell.
     DeadEnd(Cell),
 }
@@ -244,7 +257,7 @@ impl Topology {
                 topo.walk(d.junction, b.heading(d.heading)),
             ]);
             stay.push(Edge {
-                to: Place::Door(i),
+                to: Place::Door(DoorId(i)),
                 length_m: 0.0,
                 cells: vec![d.junction],
             });
@@ -265,37 +278,49 @@ impl Topology {
         &self.doors
     }
 
-    /// The index of the door with this label.
-    pub fn door(&self, label: DoorLabel) -> Option<usize> {
-        self.doors.iter().position(|d| d.label == label)
+    /// Every door's id, in the order of [`Topology::doors`].
+    pub fn door_ids(&self) -> impl Iterator<Item = DoorId> + use<> {
+        (0..self.doors.len()).map(DoorId)
+    }
+
+    /// The door with this label.
+    pub fn door(&self, label: DoorLabel) -> Option<DoorId> {
+        self.doors.iter().position(|d| d.label == label).map(DoorId)
+    }
+
+    /// The door `id` (`None` for an id of another maze).
+    pub fn door_at(&self, id: DoorId) -> Option<&Door> {
+        self.doors.get(id.0)
     }
 
     /// The door reached when moving from `from` one step along `heading` into a junction.
-    pub fn door_approached(&self, from: Cell, heading: Heading) -> Option<usize> {
+    pub fn door_approached(&self, from: Cell, heading: Heading) -> Option<DoorId> {
         let junction = from.step(heading);
         let j = self
             .grid
             .index(junction)
             .and_then(|i| self.junction_of[i])? as usize;
-        (3 * j..3 * j + 3).find(|&d| self.doors.get(d).is_some_and(|d| d.approach == from))
+        (3 * j..3 * j + 3)
+            .find(|&d| self.doors.get(d).is_some_and(|d| d.approach == from))
+            .map(DoorId)
     }
 
     /// The two exits a door offers. A door index that does not exist offers
     /// `[Forward, Forward]`.
-    pub fn exits(&self, door: usize) -> [Exit; 2] {
+    pub fn exits(&self, door: DoorId) -> [Exit; 2] {
         self.doors
-            .get(door)
+            .get(door.0)
             .map_or([Exit::Forward, Exit::Forward], |d| d.label.kind.exits())
     }
 
     /// Where taking `exit` at `door` leads: the first door, goal or dead-end on the way.
     /// An exit the door does not offer (a wall) gives a zero-length edge back to the
     /// same door; a door index that does not exist gives an empty edge.
-    pub fn follow(&self, door: usize, exit: Exit) -> &Edge {
+    pub fn follow(&self, door: DoorId, exit: Exit) -> &Edge {
         let (Some(d), Some(pair), Some(stay)) = (
-            self.doors.get(door),
-            self.edges.get(door),
-            self.stay.get(door),
+            self.doors.get(door.0),
+            self.edges.get(door.0),
+            self.stay.get(door.0),
         ) else {
             return &NOWHERE;
         };
@@ -318,16 +343,16 @@ impl Topology {
     }
 
     /// The index of the goal at `c`.
-    pub fn goal_at(&self, c: Cell) -> Option<usize> {
-        self.goal_cells.iter().position(|&g| g == c)
+    pub fn goal_at(&self, c: Cell) -> Option<GoalId> {
+        self.goal_cells.iter().position(|&g| g == c).map(GoalId)
     }
 
     /// The reverse of taking `exit` at `door` (Alg. 7's `invertedStateAction`): the door
     /// met when arriving at the same junction through the side the robot left by, and
     /// the exit that leaves through the side it came from. E.g. `fl1` + left reverses
     /// to `lr1` + right. `None` if the exit is not offered.
-    pub fn reverse(&self, door: usize, exit: Exit) -> Option<(usize, Exit)> {
-        let d = self.doors.get(door)?;
+    pub fn reverse(&self, door: DoorId, exit: Exit) -> Option<(DoorId, Exit)> {
+        let d = self.doors.get(door.0)?;
         if !d.label.kind.exits().contains(&exit) {
             return None;
         }

@@ -20,7 +20,7 @@
 //! has left that cell.
 
 use core::f32::consts::{FRAC_PI_4, PI};
-use maze::{Cell, CellClass, Exit, Heading, Maze};
+use maze::{Cell, CellClass, DoorId, Exit, GoalId, Heading, Maze};
 use sim::{Pose, Sim};
 
 use crate::SkillsError;
@@ -34,10 +34,10 @@ pub use crate::tables::{Skill, Skills};
 /// A landmark recognised by emulated vision (§4.1).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Landmark {
-    /// A door, by index into the maze topology's doors.
-    Door(usize),
-    /// A goal, by index into the maze's goals, and the heading the robot faces.
-    Goal(usize, Heading),
+    /// A door.
+    Door(DoorId),
+    /// A goal, and the heading the robot faces there.
+    Goal(GoalId, Heading),
 }
 
 /// What one [`Driver::take`] did.
@@ -109,7 +109,7 @@ impl<'a> Driver<'a> {
 
     /// The door the robot is at: its cell is a door's approach cell and it heads
     /// (nearest compass heading) into the junction.
-    pub fn door_here(&self, pose: Pose) -> Option<usize> {
+    pub fn door_here(&self, pose: Pose) -> Option<DoorId> {
         let cell = self.maze.cell_at(pose.x, pose.y)?;
         self.maze
             .topology()

@@ -480,7 +480,7 @@ impl Nav {
 
 impl Nav {
     /// The goal indices of a comma-separated route of goal names.
-    fn route(&self, route: &str) -> Result<Vec<usize>, JsError> {
+    fn route(&self, route: &str) -> Result<Vec<maze::GoalId>, JsError> {
         session::route(&self.maze, route.split(',')).map_err(err)
     }
 }

@@ -137,7 +137,7 @@ fn nav_training_matches_the_core_trainer() {
     let mut ll = hierarchy::CorridorTimeModel::new(&m, hierarchy::CorridorTimeConfig::default());
     let mut t = hierarchy::Trainer::new(
         world.clone(),
-        0,
+        maze::GoalId(0),
         world.start_states().to_vec(),
         hierarchy::TrainerConfig::default(),
         3,

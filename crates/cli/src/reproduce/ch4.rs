@@ -43,7 +43,12 @@ fn judge_start(
     let mine: Vec<_> = runs.iter().filter(|(r, _)| r.start == label).collect();
     let reached = mine.iter().filter(|(r, _)| r.reached).count();
     let mean = mine.iter().map(|(r, _)| r.time_s).sum::<f32>() / mine.len().max(1) as f32;
-    (reached, mine.len(), mean, oracle.time(world, s, 0))
+    (
+        reached,
+        mine.len(),
+        mean,
+        oracle.time(world, s, maze::GoalId(0)),
+    )
 }
 
 /// `(starts whose every run reaches the goal, of those within 5 % of the oracle)`.
@@ -81,7 +86,7 @@ fn single_goal(
             let mut ll = low_level(ctx, &maze, seed)?;
             let mut trainer = Trainer::new(
                 world.clone(),
-                0,
+                maze::GoalId(0),
                 world.start_states().to_vec(),
                 TrainerConfig::default(),
                 seed,
@@ -269,7 +274,7 @@ fn one_tour(
 ) -> Result<hierarchy::TourReport, String> {
     let world = World::new(maze);
     let gym = maze.goal_index("gym").ok_or("city.json has no gym")?;
-    let route: Vec<usize> = ["home", "library", "gym", "restaurant", "home"]
+    let route: Vec<maze::GoalId> = ["home", "library", "gym", "restaurant", "home"]
         .iter()
         .map(|n| {
             maze.goal_index(n)
@@ -418,7 +423,7 @@ fn preset_scores(
             let mut ll = low_level(ctx, &maze, seed)?;
             let mut trainer = Trainer::new(
                 world.clone(),
-                0,
+                maze::GoalId(0),
                 world.start_states().to_vec(),
                 preset.config(Task::SingleGoal),
                 seed,
@@ -530,7 +535,7 @@ pub fn flat(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let mut ours = Vec::new();
     for name in ["maze1", "maze2"] {
         let maze = ctx.maze(name)?;
-        let v = crate::compare_flat::compare(&cli.common, &maze, 0, &cli.budget)?;
+        let v = crate::compare_flat::compare(&cli.common, &maze, maze::GoalId(0), &cli.budget)?;
         for learner in ["hierarchical", "flat"] {
             let x = &v[learner];
             let capped = if x["reached_target"] == serde_json::Value::Bool(true) {

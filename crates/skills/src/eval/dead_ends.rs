@@ -214,9 +214,9 @@ mod tests {
     use crate::eval::leg_specs;
 
     #[track_caller]
-    fn check_legs(rows: &[&str], expect: &[(usize, Exit, Landmark, bool)]) {
+    fn check_legs(rows: &[&str], expect: &[(maze::DoorId, Exit, Landmark, bool)]) {
         let maze = Maze::from_rows("legs-test", rows).expect("valid maze");
-        let got: Vec<(usize, Exit, Landmark, bool)> = leg_specs(&maze)
+        let got: Vec<(maze::DoorId, Exit, Landmark, bool)> = leg_specs(&maze)
             .iter()
             .map(|l| (l.door, l.exit, l.expect, l.dead_end))
             .collect();
@@ -238,7 +238,7 @@ mod tests {
         let maze = Maze::from_rows("legs-test", &tee).expect("valid maze");
         let topo = maze.topology();
         let door_from = |h: Heading| {
-            (0..topo.doors().len())
+            topo.door_ids()
                 .find(|&d| topo.doors()[d].heading == h)
                 .expect("door")
         };

@@ -2,7 +2,7 @@
 //! put at a random pose near the centre of a door's approach cell and takes one door
 //! action; [`crate::eval::laps`] is the thesis's continuous protocol.
 
-use maze::{Cell, Exit, Heading, Maze};
+use maze::{Cell, DoorId, Exit, Heading, Maze};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
 use sim::{EpuckConfig, Platform, Pose, Sim, wrap_angle};
@@ -41,9 +41,9 @@ impl Default for DoorsConfig {
 }
 
 /// The doors of `maze` that offer `exit`.
-pub fn doors_offering(maze: &Maze, exit: Exit) -> Vec<usize> {
+pub fn doors_offering(maze: &Maze, exit: Exit) -> Vec<DoorId> {
     let topo = maze.topology();
-    (0..topo.doors().len())
+    topo.door_ids()
         .filter(|&d| topo.exits(d).contains(&exit))
         .collect()
 }
@@ -51,9 +51,9 @@ pub fn doors_offering(maze: &Maze, exit: Exit) -> Vec<usize> {
 /// The route of a door action: the approach cell, the junction, then the exit
 /// corridor's cells up to (not including) the next corner, junction or dead-end, each
 /// with the heading of travel.
-pub fn door_route(maze: &Maze, door: usize, exit: Exit) -> Vec<(Cell, Heading)> {
+pub fn door_route(maze: &Maze, door: DoorId, exit: Exit) -> Vec<(Cell, Heading)> {
     let topo = maze.topology();
-    let Some(d) = topo.doors().get(door) else {
+    let Some(d) = topo.door_at(door) else {
         return Vec::new();
     };
     let out = exit.heading(d.heading);
@@ -100,12 +100,12 @@ pub fn doors(
 /// uniform within the limits, at the cell's centre.
 pub fn door_start(
     maze: &Maze,
-    door: usize,
+    door: DoorId,
     max_offset: f32,
     max_heading: f32,
     rng: &mut Pcg32,
 ) -> Option<Pose> {
-    let d = maze.topology().doors().get(door)?;
+    let d = maze.topology().door_at(door)?;
     let f = Frame::through(maze, d.approach, d.heading);
     let limits = StartLimits {
         max_offset_m: max_offset,
@@ -121,7 +121,7 @@ pub fn door_start(
 pub fn door_trial(
     skills: &Skills,
     maze: &Maze,
-    door: usize,
+    door: DoorId,
     exit: Exit,
     cfg: &DoorsConfig,
     seed: u64,

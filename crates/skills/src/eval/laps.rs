@@ -7,7 +7,7 @@
 //! or landmark, stall or time-out) is counted, and only then is the robot put back, at
 //! the approach of the door it should have reached.
 
-use maze::{Exit, Maze, Place};
+use maze::{DoorId, Exit, Maze, Place};
 use rand::{Rng, SeedableRng};
 use rand_pcg::Pcg32;
 use serde::Serialize;
@@ -103,7 +103,7 @@ pub fn laps(
         .expect("the built-in configuration passes its check");
     let mut driver = Driver::with_config(skills, maze, cfg.driver);
     let mut stats = LapStats::default();
-    let put_at = |sim: &mut Sim, door: usize, rng: &mut Pcg32| -> Result<(), SkillsError> {
+    let put_at = |sim: &mut Sim, door: DoorId, rng: &mut Pcg32| -> Result<(), SkillsError> {
         let d = &topo.doors()[door];
         let f = Frame::through(maze, d.approach, d.heading);
         sim.set_pose(random_start(&f, cfg.start, rng))?;

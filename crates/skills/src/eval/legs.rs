@@ -2,7 +2,7 @@
 //! not see — from a door through every corner and dead end to the next landmark, by
 //! [`Driver::take`].
 
-use maze::{Exit, Heading, Maze};
+use maze::{DoorId, Exit, Heading, Maze};
 use rand::SeedableRng;
 use rand_pcg::Pcg32;
 use sim::{EpuckConfig, Sim};
@@ -50,7 +50,7 @@ impl Default for LegsConfig {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LegSpec {
     /// The door the leg starts at.
-    pub door: usize,
+    pub door: DoorId,
     /// The exit commanded there.
     pub exit: Exit,
     /// The landmark the leg must end on.
@@ -68,7 +68,7 @@ pub fn leg_specs(maze: &Maze) -> Vec<LegSpec> {
     use maze::Place;
     let topo = maze.topology();
     let mut out = Vec::new();
-    for (door, d) in topo.doors().iter().enumerate() {
+    for (door, d) in topo.door_ids().zip(topo.doors()) {
         for exit in d.label.kind.exits() {
             let edge = topo.follow(door, exit);
             let mut length_m = edge.length_m;
@@ -144,7 +144,7 @@ pub fn leg_trial(
         maze: maze.source().to_string(),
         action: spec.exit.name(),
     };
-    let d = *maze.topology().doors().get(spec.door).ok_or_else(no_door)?;
+    let d = *maze.topology().door_at(spec.door).ok_or_else(no_door)?;
     let f = Frame::through(maze, d.approach, d.heading);
     // Approached from a one-cell dead-end (a stub next to the junction), nothing lies
     // behind the cell: the robot starts no further back than its centre.
