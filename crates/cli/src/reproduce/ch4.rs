@@ -21,6 +21,33 @@ fn train(trainer: &mut Trainer, ll: &mut dyn LowLevel, episodes: usize) -> Resul
 
 const SECTION: &str = "Chapter 4: the high level";
 
+/// A trainer towards the maze's first goal from every start, trained for `episodes` on
+/// the simulated robot of `seed` (and that low level, for the greedy runs that follow).
+fn trained_towards_first_goal(
+    ctx: &Ctx,
+    maze: &Maze,
+    world: &World,
+    seed: u64,
+    cfg: TrainerConfig,
+    paths: Option<hierarchy::paths::PathConfig>,
+    episodes: usize,
+) -> Result<(Trainer, SimLowLevel), String> {
+    let mut ll = low_level(ctx, maze, seed)?;
+    let mut trainer = Trainer::new(
+        world.clone(),
+        maze::GoalId(0),
+        world.start_states().to_vec(),
+        cfg,
+        seed,
+    )
+    .map_err(|e| e.to_string())?;
+    if let Some(p) = paths {
+        trainer.set_path_config(p);
+    }
+    train(&mut trainer, &mut ll, episodes)?;
+    Ok((trainer, ll))
+}
+
 fn low_level(ctx: &Ctx, maze: &Maze, seed: u64) -> Result<SimLowLevel, String> {
     SimLowLevel::new(
         maze,
@@ -83,17 +110,15 @@ fn single_goal(
     let trained: Vec<Result<(Trainer, SimLowLevel), String>> = seeds
         .par_iter()
         .map(|&seed| {
-            let mut ll = low_level(ctx, &maze, seed)?;
-            let mut trainer = Trainer::new(
-                world.clone(),
-                maze::GoalId(0),
-                world.start_states().to_vec(),
-                TrainerConfig::default(),
+            trained_towards_first_goal(
+                ctx,
+                &maze,
+                &world,
                 seed,
+                TrainerConfig::default(),
+                None,
+                episodes,
             )
-            .map_err(|e| e.to_string())?;
-            train(&mut trainer, &mut ll, episodes)?;
-            Ok((trainer, ll))
         })
         .collect();
     let mut trained = trained.into_iter().collect::<Result<Vec<_>, _>>()?;
@@ -420,17 +445,15 @@ fn preset_scores(
     seeds
         .par_iter()
         .map(|&seed| {
-            let mut ll = low_level(ctx, &maze, seed)?;
-            let mut trainer = Trainer::new(
-                world.clone(),
-                maze::GoalId(0),
-                world.start_states().to_vec(),
-                preset.config(Task::SingleGoal),
+            let (trainer, mut ll) = trained_towards_first_goal(
+                ctx,
+                &maze,
+                &world,
                 seed,
-            )
-            .map_err(|e| e.to_string())?;
-            trainer.set_path_config(preset.path_config());
-            train(&mut trainer, &mut ll, episodes)?;
+                preset.config(Task::SingleGoal),
+                Some(preset.path_config()),
+                episodes,
+            )?;
             let runs = greedy_runs(&trainer, &mut ll, ctx.budget.greedy_runs);
             Ok((seed, score(&world, &oracle, &trainer, &runs)))
         })
