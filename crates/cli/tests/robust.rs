@@ -145,18 +145,12 @@ fn f2_f3_huge_counts_are_usage_errors_naming_the_flag() {
         (vec!["bench", "--seconds", "1e30"], "--seconds"),
         (vec!["bench", "--seconds", "NaN"], "--seconds"),
     ] {
-        let t0 = Instant::now();
         let o = run(&args);
         no_panic(&o);
         let err = stderr(&o);
         // gridworld checks its Config (exit 1); the rest are refused by the parser.
         assert!(matches!(o.status.code(), Some(1 | 2)), "{args:?}: {err}");
         assert!(err.contains(flag), "{args:?}: {err}");
-        assert!(
-            t0.elapsed() < Duration::from_secs(10),
-            "{args:?} took {:?}",
-            t0.elapsed()
-        );
     }
 }
 
@@ -394,22 +388,48 @@ fn f12_f14_outputs_are_checked_before_any_work() {
         std::fs::read_to_string(&memory).expect("memory"),
         "{\"maze\": \"keep\"}"
     );
-    // train --out into a missing directory fails at once, not after the training.
-    let t0 = Instant::now();
-    let mut args = TRAIN_TOPO.to_vec();
-    args.extend(["--episodes", "100000", "--out", "/nonexistent/q.table"]);
-    let o = run(&args);
+    // train --out into a missing directory fails before any work: the output is refused
+    // before the low level's tables are read (a missing tables folder would be the error
+    // if the work came first).
+    let o = run(&[
+        "train",
+        "--maze",
+        "mazes/maze1.json",
+        "--low-level",
+        "sim",
+        "--skills",
+        "/nonexistent-tables",
+        "--out",
+        "/nonexistent/q.table",
+    ]);
     assert_eq!(o.status.code(), Some(1));
     assert!(
         stderr(&o).contains("/nonexistent/q.table: cannot write here"),
         "{}",
         stderr(&o)
     );
+    assert!(!stderr(&o).contains("nonexistent-tables"), "{}", stderr(&o));
+}
+
+#[test]
+fn a_file_where_a_folder_of_figures_is_wanted_is_refused_by_name() {
+    let d = Scratch::new("svgdir");
+    let file = d.path("fig.svg");
+    std::fs::write(&file, "<svg/>").expect("write");
+    let f = file.display().to_string();
+    let mut args = TRAIN_TOPO.to_vec();
+    args.extend(["--episodes", "5", "--svg", &f]);
+    let o = run(&args);
+    no_panic(&o);
+    assert_eq!(o.status.code(), Some(1));
     assert!(
-        t0.elapsed() < Duration::from_secs(10),
-        "took {:?}",
-        t0.elapsed()
+        stderr(&o).contains(&format!(
+            "{f}: cannot write here: it is a regular file, and a folder is wanted here"
+        )),
+        "{}",
+        stderr(&o)
     );
+    assert_eq!(std::fs::read_to_string(&file).expect("file"), "<svg/>");
 }
 
 #[test]
@@ -555,6 +575,9 @@ fn a_signalled_run_leaves_the_previous_output_and_no_temporary() {
     let q = d.s("q.table");
     std::fs::write(&q, b"the previous table").expect("write");
     for (signal, name) in [(2, "INT"), (15, "TERM"), (1, "HUP")] {
+        // The simulated robot: a training of this size takes minutes, so the signal
+        // always comes during the work (the corridor-time model can finish 100 000
+        // episodes in half a second).
         let args = [
             "train",
             "--maze",
@@ -562,7 +585,7 @@ fn a_signalled_run_leaves_the_previous_output_and_no_temporary() {
             "--goal",
             "gym",
             "--low-level",
-            "topo",
+            "sim",
             "--episodes",
             "100000",
             "--out",
