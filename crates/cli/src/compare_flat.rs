@@ -75,7 +75,7 @@ fn cost_json(
 fn hierarchical(
     common: &Common,
     maze: &maze::Maze,
-    goal: usize,
+    goal: maze::GoalId,
     budget: &Budget,
 ) -> Result<Value, String> {
     let world = World::new(maze);
@@ -136,7 +136,12 @@ fn hierarchical(
 }
 
 /// The flat learner until every start is within the target of its own optimum.
-fn flat(common: &Common, maze: &maze::Maze, goal: usize, budget: &Budget) -> Result<Value, String> {
+fn flat(
+    common: &Common,
+    maze: &maze::Maze,
+    goal: maze::GoalId,
+    budget: &Budget,
+) -> Result<Value, String> {
     let fw =
         FlatWorld::new(maze, goal, CorridorTimeConfig::default()).map_err(|e| e.to_string())?;
     let optimum: Vec<Option<f32>> = fw.starts().iter().map(|&s| fw.optimum(s)).collect();
@@ -183,7 +188,7 @@ fn flat(common: &Common, maze: &maze::Maze, goal: usize, budget: &Budget) -> Res
 pub fn compare(
     common: &Common,
     maze: &maze::Maze,
-    goal: usize,
+    goal: maze::GoalId,
     budget: &Budget,
 ) -> Result<Value, String> {
     let t0 = Instant::now();
@@ -258,8 +263,9 @@ pub fn run(args: Args) -> CmdResult {
 pub struct GrowthArgs {
     /// Random mazes as lattice sizes `WxH` (comma-separated; see `hrlnav generate`),
     /// besides maze 1, maze 2 and the city.
-    #[arg(long, value_delimiter = ',', default_value = "4x3,5x4,8x7,11x9,15x13")]
-    nodes: Vec<String>,
+    #[arg(long, value_delimiter = ',', default_value = "4x3,5x4,8x7,11x9,15x13",
+          value_parser = maze::random::parse_nodes)]
+    nodes: Vec<(i32, i32)>,
     /// Seeds of the random mazes (each maze is `maze::random`'s first valid draw from
     /// that seed on) and of both learners.
     #[arg(long, value_delimiter = ',', default_value = "1,2,3")]
@@ -278,7 +284,7 @@ pub struct GrowthArgs {
 pub fn growth(args: GrowthArgs) -> CmdResult {
     use rayon::prelude::*;
     crate::output::check_outputs(&[args.svg.as_deref()], &[])?;
-    let mut jobs: Vec<(maze::Maze, usize, u64)> = Vec::new();
+    let mut jobs: Vec<(maze::Maze, maze::GoalId, u64)> = Vec::new();
     for (file, goal) in [
         ("mazes/maze1.json", None),
         ("mazes/maze2.json", None),
@@ -290,21 +296,11 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
             jobs.push((m.clone(), g, s));
         }
     }
-    for spec in &args.nodes {
-        let (w, h) = spec
-            .split_once(['x', 'X'])
-            .and_then(|(w, h)| Some((w.trim().parse::<i32>().ok()?, h.trim().parse::<i32>().ok()?)))
-            .filter(|(w, h)| maze::random::NODES.contains(w) && maze::random::NODES.contains(h))
-            .ok_or_else(|| {
-                format!(
-                    "--nodes {spec}: expected WxH, each in {:?}",
-                    maze::random::NODES
-                )
-            })?;
+    for &(w, h) in &args.nodes {
         for &s in &args.seeds {
             let (seed, m) = maze::random::generate_from(s, w, h, 3)
                 .ok_or_else(|| format!("no valid {w}x{h} maze from seed {s}"))?;
-            jobs.push((m, 0, seed));
+            jobs.push((m, maze::GoalId(0), seed));
         }
     }
     let rows: Vec<Result<Value, String>> = jobs

@@ -246,7 +246,7 @@ pub fn train_figures(
     runs: &[TrailedRun],
     low_level: &str,
 ) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    files::create_dir(dir).map_err(|e| e.to_string())?;
     let world = trainer.world();
     let m = world.maze();
     let tag = format!("{} — low level: {low_level}", m.name);
@@ -352,7 +352,7 @@ pub fn tour_figure(
                 .cloned()
                 .flatten()
                 .unwrap_or_else(|| route_points(world, &l.states));
-            let g = m.goal_index(&l.from).unwrap_or(i);
+            let g = m.goal_index(&l.from).map_or(i, |g| g.0);
             (
                 format!("{} → {} {:.0} s", l.from, l.to, l.time_s),
                 color(g),

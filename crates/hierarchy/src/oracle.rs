@@ -13,6 +13,7 @@
 
 use std::collections::BTreeSet;
 
+use maze::GoalId;
 use rayon::prelude::*;
 
 use crate::graph::{GraphEdge, best_action, time_to};
@@ -189,7 +190,7 @@ impl Oracle {
     /// The spread (s) of the oracle's time from `from` to goal `g`: the square root of the
     /// summed variances of the edges of its route ([`Oracle::route`]), the drives of
     /// different edges taken as independent; `None` when the oracle knows no route.
-    pub fn time_sd(&self, world: &World, from: usize, g: usize) -> Option<f32> {
+    pub fn time_sd(&self, world: &World, from: usize, g: GoalId) -> Option<f32> {
         self.time(world, from, g)?;
         let var: f32 = self
             .route_edges(world, from, g)
@@ -201,13 +202,13 @@ impl Oracle {
     }
 
     /// Shortest time from every state to goal `g` (`∞` if unreachable).
-    pub fn times_to(&self, world: &World, g: usize) -> Vec<f32> {
+    pub fn times_to(&self, world: &World, g: GoalId) -> Vec<f32> {
         let targets = world.goal_states(g).map(|t| t.to_vec()).unwrap_or_default();
         time_to(world.len(), &self.edges, &targets, &BTreeSet::new())
     }
 
     /// Shortest time from state `from` to goal `g`.
-    pub fn time(&self, world: &World, from: usize, g: usize) -> Option<f32> {
+    pub fn time(&self, world: &World, from: usize, g: GoalId) -> Option<f32> {
         self.times_to(world, g)
             .get(from)
             .copied()
@@ -215,7 +216,7 @@ impl Oracle {
     }
 
     /// The shortest route from `from` to goal `g` as state labels.
-    pub fn route(&self, world: &World, from: usize, g: usize) -> Vec<String> {
+    pub fn route(&self, world: &World, from: usize, g: GoalId) -> Vec<String> {
         let mut out = vec![world.label(from).to_string()];
         for (s, a) in self.route_edges(world, from, g) {
             if let Some(e) = self.edges[s][a] {
@@ -226,7 +227,7 @@ impl Oracle {
     }
 
     /// The state-actions of the shortest route from `from` to goal `g`, in order.
-    fn route_edges(&self, world: &World, from: usize, g: usize) -> Vec<(usize, usize)> {
+    fn route_edges(&self, world: &World, from: usize, g: GoalId) -> Vec<(usize, usize)> {
         let dist = self.times_to(world, g);
         let none = BTreeSet::new();
         let mut s = from;

@@ -16,8 +16,8 @@ use crate::transform::mirror_table;
 /// The thesis turns round in dead ends with the forward table (its reward table covers
 /// dead-end poses, §3.4.1). Here the turnaround has a table of its own, a copy of the
 /// forward table fine-tuned in dead ends only: learning the turnaround in the forward
-/// table's rows changed rows that corridor following and doors share, and dead ends
-/// next to a junction failed 218 times in 500 (measured, see the README).
+/// table's rows changed rows that corridor following and doors share, and the doors
+/// next to a dead end failed where they had not.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Skills {
     /// Corridors and the forward action at doors.
@@ -174,12 +174,12 @@ impl Skills {
             path: path.display().to_string(),
             source,
         };
-        std::fs::create_dir_all(dir).map_err(|e| {
+        files::create_dir(dir).map_err(|e| {
             err(
                 dir,
                 tabular::TableError::Io {
                     path: dir.display().to_string(),
-                    message: e.to_string(),
+                    message: e.reason(),
                 },
             )
         })?;

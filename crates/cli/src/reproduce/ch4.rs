@@ -21,6 +21,33 @@ fn train(trainer: &mut Trainer, ll: &mut dyn LowLevel, episodes: usize) -> Resul
 
 const SECTION: &str = "Chapter 4: the high level";
 
+/// A trainer towards the maze's first goal from every start, trained for `episodes` on
+/// the simulated robot of `seed` (and that low level, for the greedy runs that follow).
+fn trained_towards_first_goal(
+    ctx: &Ctx,
+    maze: &Maze,
+    world: &World,
+    seed: u64,
+    cfg: TrainerConfig,
+    paths: Option<hierarchy::paths::PathConfig>,
+    episodes: usize,
+) -> Result<(Trainer, SimLowLevel), String> {
+    let mut ll = low_level(ctx, maze, seed)?;
+    let mut trainer = Trainer::new(
+        world.clone(),
+        maze::GoalId(0),
+        world.start_states().to_vec(),
+        cfg,
+        seed,
+    )
+    .map_err(|e| e.to_string())?;
+    if let Some(p) = paths {
+        trainer.set_path_config(p);
+    }
+    train(&mut trainer, &mut ll, episodes)?;
+    Ok((trainer, ll))
+}
+
 fn low_level(ctx: &Ctx, maze: &Maze, seed: u64) -> Result<SimLowLevel, String> {
     SimLowLevel::new(
         maze,
@@ -43,7 +70,12 @@ fn judge_start(
     let mine: Vec<_> = runs.iter().filter(|(r, _)| r.start == label).collect();
     let reached = mine.iter().filter(|(r, _)| r.reached).count();
     let mean = mine.iter().map(|(r, _)| r.time_s).sum::<f32>() / mine.len().max(1) as f32;
-    (reached, mine.len(), mean, oracle.time(world, s, 0))
+    (
+        reached,
+        mine.len(),
+        mean,
+        oracle.time(world, s, maze::GoalId(0)),
+    )
 }
 
 /// `(starts whose every run reaches the goal, of those within 5 % of the oracle)`.
@@ -78,17 +110,15 @@ fn single_goal(
     let trained: Vec<Result<(Trainer, SimLowLevel), String>> = seeds
         .par_iter()
         .map(|&seed| {
-            let mut ll = low_level(ctx, &maze, seed)?;
-            let mut trainer = Trainer::new(
-                world.clone(),
-                0,
-                world.start_states().to_vec(),
-                TrainerConfig::default(),
+            trained_towards_first_goal(
+                ctx,
+                &maze,
+                &world,
                 seed,
+                TrainerConfig::default(),
+                None,
+                episodes,
             )
-            .map_err(|e| e.to_string())?;
-            train(&mut trainer, &mut ll, episodes)?;
-            Ok((trainer, ll))
         })
         .collect();
     let mut trained = trained.into_iter().collect::<Result<Vec<_>, _>>()?;
@@ -269,7 +299,7 @@ fn one_tour(
 ) -> Result<hierarchy::TourReport, String> {
     let world = World::new(maze);
     let gym = maze.goal_index("gym").ok_or("city.json has no gym")?;
-    let route: Vec<usize> = ["home", "library", "gym", "restaurant", "home"]
+    let route: Vec<maze::GoalId> = ["home", "library", "gym", "restaurant", "home"]
         .iter()
         .map(|n| {
             maze.goal_index(n)
@@ -415,17 +445,15 @@ fn preset_scores(
     seeds
         .par_iter()
         .map(|&seed| {
-            let mut ll = low_level(ctx, &maze, seed)?;
-            let mut trainer = Trainer::new(
-                world.clone(),
-                0,
-                world.start_states().to_vec(),
-                preset.config(Task::SingleGoal),
+            let (trainer, mut ll) = trained_towards_first_goal(
+                ctx,
+                &maze,
+                &world,
                 seed,
-            )
-            .map_err(|e| e.to_string())?;
-            trainer.set_path_config(preset.path_config());
-            train(&mut trainer, &mut ll, episodes)?;
+                preset.config(Task::SingleGoal),
+                Some(preset.path_config()),
+                episodes,
+            )?;
             let runs = greedy_runs(&trainer, &mut ll, ctx.budget.greedy_runs);
             Ok((seed, score(&world, &oracle, &trainer, &runs)))
         })
@@ -530,7 +558,7 @@ pub fn flat(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let mut ours = Vec::new();
     for name in ["maze1", "maze2"] {
         let maze = ctx.maze(name)?;
-        let v = crate::compare_flat::compare(&cli.common, &maze, 0, &cli.budget)?;
+        let v = crate::compare_flat::compare(&cli.common, &maze, maze::GoalId(0), &cli.budget)?;
         for learner in ["hierarchical", "flat"] {
             let x = &v[learner];
             let capped = if x["reached_target"] == serde_json::Value::Bool(true) {
