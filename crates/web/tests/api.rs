@@ -181,11 +181,8 @@ fn nav_training_matches_the_core_trainer() {
     );
 }
 
-#[wasm_bindgen_test]
-fn nav_tours_city_and_refuses_bad_blocks() {
-    let mut nav = web::Nav::new("mazes/city.json", CITY)
-        .map_err(|e| message(e.into()))
-        .expect("city");
+/// Trains `nav` for a tour (Alg. 6, the corridor-time model, 600 episodes, seed 1).
+fn train_for_a_tour(nav: &mut web::Nav) {
     nav.train_begin("", 600, 1, true, "topo", "ours")
         .map_err(|e| message(e.into()))
         .expect("train_begin");
@@ -194,6 +191,20 @@ fn nav_tours_city_and_refuses_bad_blocks() {
             .map_err(|e| message(e.into()))
             .expect("train_run");
     }
+}
+
+/// The city with a tour's training done.
+fn city_trained_for_a_tour() -> web::Nav {
+    let mut nav = web::Nav::new("mazes/city.json", CITY)
+        .map_err(|e| message(e.into()))
+        .expect("city");
+    train_for_a_tour(&mut nav);
+    nav
+}
+
+#[wasm_bindgen_test]
+fn nav_tours_city_and_refuses_bad_blocks() {
+    let mut nav = city_trained_for_a_tour();
     nav.tour_begin("home,library,gym,restaurant,home", "memorised")
         .map_err(|e| message(e.into()))
         .expect("tour");
@@ -303,17 +314,7 @@ fn gridview_learns_grid_a() {
 /// The corridor-time model's trail of a decision that meets a block goes up to it and back.
 #[wasm_bindgen_test]
 fn a_blocked_decision_drives_up_to_the_block_and_back() {
-    let mut nav = web::Nav::new("mazes/city.json", CITY)
-        .map_err(|e| message(e.into()))
-        .expect("city");
-    nav.train_begin("", 600, 1, true, "topo", "ours")
-        .map_err(|e| message(e.into()))
-        .expect("train_begin");
-    while !nav.train_done() {
-        nav.train_run(1000)
-            .map_err(|e| message(e.into()))
-            .expect("train_run");
-    }
+    let mut nav = city_trained_for_a_tour();
     nav.set_blocked(&[1, 5])
         .map_err(|e| message(e.into()))
         .expect("(1, 5) is a corridor cell");
@@ -383,14 +384,7 @@ fn a_block_placed_during_a_decision_redrives_it() {
         .map_err(|e| message(e.into()))
         .expect("city");
     assert!(nav.tour_redrive(0.0).is_err(), "a re-drive with no tour");
-    nav.train_begin("", 600, 1, true, "topo", "ours")
-        .map_err(|e| message(e.into()))
-        .expect("train_begin");
-    while !nav.train_done() {
-        nav.train_run(1000)
-            .map_err(|e| message(e.into()))
-            .expect("train_run");
-    }
+    train_for_a_tour(&mut nav);
     nav.tour_begin("home,library", "memorised")
         .map_err(|e| message(e.into()))
         .expect("tour");
