@@ -7,7 +7,7 @@
 use std::fmt::Write;
 use std::path::Path;
 
-use hierarchy::{GreedyRun, Trainer, World};
+use hierarchy::{GreedyRun, StateId, Trainer, World};
 
 use crate::svg::{LineChart, PALETTE, Panel, Rect, Series, Svg, escape, moving_average};
 
@@ -216,7 +216,7 @@ impl Panel for MazePanel<'_> {
 }
 
 /// The corridor centre lines of a route of states (the topology's view of a run).
-pub fn route_points(world: &World, states: &[usize]) -> Vec<(f32, f32)> {
+pub fn route_points(world: &World, states: &[StateId]) -> Vec<(f32, f32)> {
     let m = world.maze();
     let mut pts = Vec::new();
     if let Some(&s0) = states.first() {

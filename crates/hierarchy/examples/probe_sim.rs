@@ -17,7 +17,7 @@ fn main() {
     )
     .expect("the default configuration passes its check");
     let (mut ok, mut bad) = (0, 0);
-    for s in 0..world.len() {
+    for s in world.state_ids() {
         for a in 0..2 {
             let Some(t) = world.truth(s, a) else { continue };
             world.place(&mut ll, s).expect("place");

@@ -22,7 +22,7 @@ use tabular::Table;
 use crate::HierError;
 use crate::lowlevel::LowLevel;
 use crate::train::{GreedyRun, Trainer};
-use crate::world::World;
+use crate::world::{StateId, World};
 
 /// The blocked-door memory: state-actions found blocked and not yet seen open and
 /// preferred again, each with the states the robot came through on the way to it
@@ -38,12 +38,12 @@ pub struct BlockedMemory {
 #[derive(Clone, Debug, PartialEq)]
 pub struct BlockedDoor {
     /// The state whose action ran into the block.
-    pub state: usize,
+    pub state: StateId,
     /// That action's index.
     pub action: usize,
     /// The decisions `(state, action)` taken before it in the episode that found the
     /// block, loops erased: the old route to it.
-    pub via: Vec<(usize, usize)>,
+    pub via: Vec<(StateId, usize)>,
     /// Whether its corridor has been driven through open since.
     pub open_seen: bool,
 }
@@ -77,9 +77,9 @@ const FORMAT: &str = "hrlnav-blocked-memory";
 impl BlockedMemory {
     /// Adds `(s, a)` reached through the decisions `via` (an entry already there keeps
     /// its way). Loops are erased from the way.
-    pub fn insert(&mut self, _world: &World, s: usize, a: usize, via: &[(usize, usize)]) {
+    pub fn insert(&mut self, _world: &World, s: StateId, a: usize, via: &[(StateId, usize)]) {
         if !self.contains(s, a) {
-            let mut v: Vec<(usize, usize)> = Vec::new();
+            let mut v: Vec<(StateId, usize)> = Vec::new();
             for &(x, b) in via {
                 if let Some(p) = v.iter().position(|&(y, _)| y == x) {
                     v.truncate(p);
@@ -99,20 +99,20 @@ impl BlockedMemory {
     }
 
     /// Whether exploration is kept at state `s` (a blocked state or one on its way).
-    pub fn contains_state(&self, s: usize) -> bool {
+    pub fn contains_state(&self, s: StateId) -> bool {
         self.entries
             .iter()
             .any(|e| e.state == s || e.via.iter().any(|&(x, _)| x == s))
     }
 
     /// Whether `(s, a)` is in memory.
-    pub fn contains(&self, s: usize, a: usize) -> bool {
+    pub fn contains(&self, s: StateId, a: usize) -> bool {
         self.entries.iter().any(|e| (e.state, e.action) == (s, a))
     }
 
     /// `(s, a)` was driven through: its corridor is open again (the entries of that
     /// corridor are marked; [`BlockedMemory::prune`] forgets them once preferred again).
-    pub fn reopened(&mut self, world: &World, q: &Table, s: usize, a: usize) {
+    pub fn reopened(&mut self, world: &World, q: &Table, s: StateId, a: usize) {
         let corridor = world.same_corridor(s, a);
         for e in &mut self.entries {
             if corridor.contains(&(e.state, e.action)) {
@@ -125,13 +125,13 @@ impl BlockedMemory {
     /// Forgets the corridors seen open again whose old route (and the action into
     /// them) is the greedy choice again — all entries of such a corridor at once.
     pub fn prune(&mut self, world: &World, q: &Table) {
-        let done: Vec<(usize, usize)> = self
+        let done: Vec<(StateId, usize)> = self
             .entries
             .iter()
             .filter(|e| {
                 e.open_seen
-                    && q.best_action(e.state) == e.action
-                    && e.via.iter().all(|&(x, b)| q.best_action(x) == b)
+                    && q.best_action(e.state.0) == e.action
+                    && e.via.iter().all(|&(x, b)| q.best_action(x.0) == b)
             })
             .map(|e| (e.state, e.action))
             .collect();
@@ -203,9 +203,10 @@ impl BlockedMemory {
                 .states()
                 .iter()
                 .position(|x| x.label == label)
+                .map(StateId)
                 .ok_or_else(|| bad(format!("no state {label:?} in this maze")))
         };
-        let act = |s: usize, name: &str| {
+        let act = |s: StateId, name: &str| {
             world
                 .actions(s)
                 .iter()
@@ -343,14 +344,14 @@ pub struct DynamicReport {
 
 /// Whether a route ran into a block somewhere (came back to a junction it had just left
 /// where the true corridor goes on): the evaluation's test, with the map.
-pub fn hits_block(world: &World, states: &[usize]) -> bool {
+pub fn hits_block(world: &World, states: &[StateId]) -> bool {
     states
         .windows(2)
         .any(|w| (0..2).any(|a| world.is_blocked_return(w[0], a, w[1])))
 }
 
 /// Whether any corridor driven on the route `states` passes through one of `block`.
-pub fn route_crosses(world: &World, states: &[usize], block: &[Cell]) -> bool {
+pub fn route_crosses(world: &World, states: &[StateId], block: &[Cell]) -> bool {
     states.windows(2).any(|w| {
         (0..2).any(|a| {
             world
@@ -368,7 +369,7 @@ pub fn route_crosses(world: &World, states: &[usize], block: &[Cell]) -> bool {
 pub fn run_dynamic(
     trainer: &mut Trainer,
     ll: &mut dyn LowLevel,
-    start: usize,
+    start: StateId,
     block: &[Cell],
     cfg: &DynamicConfig,
 ) -> Result<DynamicReport, HierError> {

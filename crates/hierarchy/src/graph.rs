@@ -9,32 +9,32 @@ use std::collections::BTreeSet;
 
 use maze::GoalId;
 
-use crate::world::{Action, StateKind, World};
+use crate::world::{Action, StateId, StateKind, World};
 
 /// One directed edge `(state, action) → next` with its time.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GraphEdge {
     /// The state reached.
-    pub next: usize,
+    pub next: StateId,
     /// Mean simulated seconds.
     pub time_s: f32,
     /// How often it was driven (0: inferred by reversal only).
     pub count: u32,
 }
 
-/// Seconds to reach any of `targets` from every state, over `edges[s][a]`; `∞` where no
-/// route exists. Small graphs: O(n²) without a heap.
+/// Seconds to reach any of `targets` from every state (indexed by [`StateId`]`.0`), over
+/// `edges[s][a]`; `∞` where no route exists. Small graphs: O(n²) without a heap.
 pub fn time_to(
     n: usize,
     edges: &[[Option<GraphEdge>; 2]],
-    targets: &[usize],
-    blocked: &BTreeSet<(usize, usize)>,
+    targets: &[StateId],
+    blocked: &BTreeSet<(StateId, usize)>,
 ) -> Vec<f32> {
     let mut dist = vec![f32::INFINITY; n];
     let mut done = vec![false; n];
     for &t in targets {
-        if t < n {
-            dist[t] = 0.0;
+        if t.0 < n {
+            dist[t.0] = 0.0;
         }
     }
     // Reverse adjacency is implicit: relax every edge into the settled state.
@@ -48,13 +48,13 @@ pub fn time_to(
         let Some(u) = best else { break };
         done[u] = true;
         for (s, row) in edges.iter().enumerate().take(n) {
-            if targets.contains(&s) {
+            if targets.contains(&StateId(s)) {
                 continue;
             }
             for (a, e) in row.iter().enumerate() {
                 if let Some(e) = e
-                    && e.next == u
-                    && !blocked.contains(&(s, a))
+                    && e.next.0 == u
+                    && !blocked.contains(&(StateId(s), a))
                 {
                     let d = dist[u] + e.time_s;
                     if d < dist[s] {
@@ -71,16 +71,16 @@ pub fn time_to(
 pub fn best_action(
     edges: &[[Option<GraphEdge>; 2]],
     dist: &[f32],
-    s: usize,
-    blocked: &BTreeSet<(usize, usize)>,
+    s: StateId,
+    blocked: &BTreeSet<(StateId, usize)>,
 ) -> Option<usize> {
     let mut best: Option<(usize, f32)> = None;
-    for (a, e) in edges.get(s)?.iter().enumerate() {
+    for (a, e) in edges.get(s.0)?.iter().enumerate() {
         if let Some(e) = e {
             if blocked.contains(&(s, a)) {
                 continue;
             }
-            let d = e.time_s + dist.get(e.next).copied().unwrap_or(f32::INFINITY);
+            let d = e.time_s + dist.get(e.next.0).copied().unwrap_or(f32::INFINITY);
             if d.is_finite() && best.is_none_or(|(_, b)| d < b) {
                 best = Some((a, d));
             }
@@ -96,7 +96,7 @@ pub struct ExperienceGraph {
     invert_s: f32,
     inverts: u32,
     /// Edges found blocked (§4.4), left out of plans.
-    pub blocked: BTreeSet<(usize, usize)>,
+    pub blocked: BTreeSet<(StateId, usize)>,
 }
 
 impl ExperienceGraph {
@@ -111,20 +111,20 @@ impl ExperienceGraph {
         }
     }
 
-    /// The edges, per state and action.
+    /// The edges, per state (indexed by [`StateId`]`.0`) and action.
     pub fn edges(&self) -> &[[Option<GraphEdge>; 2]] {
         &self.edges
     }
 
     /// Sets an edge as is (loading a saved graph).
-    pub fn set_edge(&mut self, s: usize, a: usize, edge: GraphEdge) {
-        if let Some(slot) = self.edges.get_mut(s).and_then(|r| r.get_mut(a)) {
+    pub fn set_edge(&mut self, s: StateId, a: usize, edge: GraphEdge) {
+        if let Some(slot) = self.edges.get_mut(s.0).and_then(|r| r.get_mut(a)) {
             *slot = Some(edge);
         }
     }
 
     /// Records a driven transition and infers its reverse.
-    pub fn observe(&mut self, world: &World, s: usize, a: usize, next: usize, time_s: f32) {
+    pub fn observe(&mut self, world: &World, s: StateId, a: usize, next: StateId, time_s: f32) {
         if world.actions(s)[a] == Action::Invert {
             self.inverts += 1;
             self.invert_s += (time_s - self.invert_s) / self.inverts as f32;
@@ -137,8 +137,8 @@ impl ExperienceGraph {
         }
     }
 
-    fn record(&mut self, s: usize, a: usize, next: usize, time_s: f32, driven: bool) {
-        let Some(slot) = self.edges.get_mut(s).and_then(|r| r.get_mut(a)) else {
+    fn record(&mut self, s: StateId, a: usize, next: StateId, time_s: f32, driven: bool) {
+        let Some(slot) = self.edges.get_mut(s.0).and_then(|r| r.get_mut(a)) else {
             return;
         };
         match slot {
@@ -164,10 +164,10 @@ impl ExperienceGraph {
     /// that did not turn round ([`World::returned_same_side`]). A drive into such a
     /// corridor that comes back the same side has met a block (§4.4); one into a
     /// corridor never driven through, or one known to return, is taken for a dead end.
-    pub fn knows_through(&self, world: &World, s: usize, a: usize) -> bool {
+    pub fn knows_through(&self, world: &World, s: StateId, a: usize) -> bool {
         world.same_corridor(s, a).into_iter().any(|(x, b)| {
             self.edges
-                .get(x)
+                .get(x.0)
                 .and_then(|r| r.get(b))
                 .and_then(|e| e.as_ref())
                 .is_some_and(|e| !world.returned_same_side(x, b, e.next))
@@ -177,7 +177,7 @@ impl ExperienceGraph {
     /// Adds the invert edges of every corridor state not yet driven, at the estimate.
     fn with_inverts(&self, world: &World) -> Vec<[Option<GraphEdge>; 2]> {
         let mut edges = self.edges.clone();
-        for (s, row) in edges.iter_mut().enumerate() {
+        for (s, row) in world.state_ids().zip(edges.iter_mut()) {
             if let (Some(a), Some(f)) = (world.action_index(s, Action::Invert), world.flip(s))
                 && row[a].is_none()
             {
@@ -197,7 +197,8 @@ impl ExperienceGraph {
         let edges = self.with_inverts(world);
         let targets = world.goal_states(g).map(|t| t.to_vec()).unwrap_or_default();
         let dist = time_to(world.len(), &edges, &targets, &self.blocked);
-        let policy = (0..world.len())
+        let policy = world
+            .state_ids()
             .map(|s| best_action(&edges, &dist, s, &self.blocked))
             .collect();
         (policy, dist)
@@ -206,7 +207,12 @@ impl ExperienceGraph {
 
 /// The state-actions that drive back along the corridor `(s, a) → next`, and where they
 /// arrive. Returns to the same place (dead-ends, blocks) have no reverse.
-pub fn reverse_edges(world: &World, s: usize, a: usize, next: usize) -> Vec<(usize, usize, usize)> {
+pub fn reverse_edges(
+    world: &World,
+    s: StateId,
+    a: usize,
+    next: StateId,
+) -> Vec<(StateId, usize, StateId)> {
     let mut out = Vec::new();
     let st = world.state(s);
     let nx = world.state(next);
@@ -230,7 +236,7 @@ pub fn reverse_edges(world: &World, s: usize, a: usize, next: usize) -> Vec<(usi
         StateKind::Door(_) => {
             let leave = nx.heading.opposite();
             let j = world.junction_of(next);
-            for (x, xs) in world.states().iter().enumerate() {
+            for (x, xs) in world.state_ids().zip(world.states()) {
                 if !matches!(xs.kind, StateKind::Door(_)) || world.junction_of(x) != j {
                     continue;
                 }

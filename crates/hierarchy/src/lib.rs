@@ -49,7 +49,7 @@ pub use tour::{Decision, LegResult, Planner, Tour, TourConfig, TourEvent, TourRe
 pub use train::{
     EpisodeStats, GreedyRun, MAX_EPISODES, StepInfo, Trainer, TrainerConfig, greedy_run,
 };
-pub use world::{Action, LOST_SLOWEST_M_PER_S, State, StateKind, Transition, World};
+pub use world::{Action, LOST_SLOWEST_M_PER_S, State, StateId, StateKind, Transition, World};
 
 use maze::{Cell, Heading};
 

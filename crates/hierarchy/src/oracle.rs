@@ -18,7 +18,7 @@ use rayon::prelude::*;
 
 use crate::graph::{GraphEdge, best_action, time_to};
 use crate::lowlevel::LowLevel;
-use crate::world::{Action, World};
+use crate::world::{Action, StateId, World};
 
 /// Measured true graph and shortest times (see the module docs).
 #[derive(Clone, Debug)]
@@ -120,7 +120,7 @@ impl Oracle {
     fn measure_once(world: &World, ll: &mut dyn LowLevel, cap_s: f32) -> Oracle {
         let mut edges: Vec<[Option<GraphEdge>; 2]> = vec![[None, None]; world.len()];
         let mut mismatches = 0;
-        for (s, row) in edges.iter_mut().enumerate() {
+        for (s, row) in world.state_ids().zip(edges.iter_mut()) {
             for (a, slot) in row.iter_mut().enumerate() {
                 let Some(truth) = world.truth(s, a) else {
                     continue;
@@ -165,7 +165,7 @@ impl Oracle {
     /// Forgets the invert-direction edges: the oracle of a robot without that action
     /// (§4.2's, Alg. 7).
     pub fn drop_inverts(&mut self, world: &World) {
-        for (s, row) in self.edges.iter_mut().enumerate() {
+        for (s, row) in world.state_ids().zip(self.edges.iter_mut()) {
             for (a, e) in row.iter_mut().enumerate() {
                 if world.actions(s)[a] == Action::Invert {
                     *e = None;
@@ -182,15 +182,15 @@ impl Oracle {
     /// The sample standard deviation (s) of the drives averaged into edge `(s, a)`
     /// (their number is the edge's [`GraphEdge::count`]); 0 for one drive, `None` for no
     /// edge.
-    pub fn edge_sd(&self, s: usize, a: usize) -> Option<f32> {
-        self.edges.get(s)?.get(a)?.as_ref()?;
-        self.sd.get(s)?.get(a).copied()
+    pub fn edge_sd(&self, s: StateId, a: usize) -> Option<f32> {
+        self.edges.get(s.0)?.get(a)?.as_ref()?;
+        self.sd.get(s.0)?.get(a).copied()
     }
 
     /// The spread (s) of the oracle's time from `from` to goal `g`: the square root of the
     /// summed variances of the edges of its route ([`Oracle::route`]), the drives of
     /// different edges taken as independent; `None` when the oracle knows no route.
-    pub fn time_sd(&self, world: &World, from: usize, g: GoalId) -> Option<f32> {
+    pub fn time_sd(&self, world: &World, from: StateId, g: GoalId) -> Option<f32> {
         self.time(world, from, g)?;
         let var: f32 = self
             .route_edges(world, from, g)
@@ -208,15 +208,15 @@ impl Oracle {
     }
 
     /// Shortest time from state `from` to goal `g`.
-    pub fn time(&self, world: &World, from: usize, g: GoalId) -> Option<f32> {
+    pub fn time(&self, world: &World, from: StateId, g: GoalId) -> Option<f32> {
         self.times_to(world, g)
-            .get(from)
+            .get(from.0)
             .copied()
             .filter(|t| t.is_finite())
     }
 
     /// The shortest route from `from` to goal `g` as state labels.
-    pub fn route(&self, world: &World, from: usize, g: GoalId) -> Vec<String> {
+    pub fn route(&self, world: &World, from: StateId, g: GoalId) -> Vec<String> {
         let mut out = vec![world.label(from).to_string()];
         for (s, a) in self.route_edges(world, from, g) {
             if let Some(e) = self.edges[s][a] {
@@ -227,13 +227,13 @@ impl Oracle {
     }
 
     /// The state-actions of the shortest route from `from` to goal `g`, in order.
-    fn route_edges(&self, world: &World, from: usize, g: GoalId) -> Vec<(usize, usize)> {
+    fn route_edges(&self, world: &World, from: StateId, g: GoalId) -> Vec<(StateId, usize)> {
         let dist = self.times_to(world, g);
         let none = BTreeSet::new();
         let mut s = from;
         let mut out = Vec::new();
         for _ in 0..world.len() {
-            if world.goal_of(s) == Some(g) && s != from || dist.get(s) == Some(&0.0) {
+            if world.goal_of(s) == Some(g) && s != from || dist.get(s.0) == Some(&0.0) {
                 break;
             }
             let Some(a) = best_action(&self.edges, &dist, s, &none) else {

@@ -15,7 +15,7 @@ use std::collections::BTreeMap;
 
 use maze::GoalId;
 
-use crate::world::{Action, StateKind, World};
+use crate::world::{Action, StateId, StateKind, World};
 
 /// How Alg. 6 decides that a new path is better than the memorised one.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -48,7 +48,7 @@ impl Default for PathConfig {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathStep {
     /// The state the decision was taken in.
-    pub state: usize,
+    pub state: StateId,
     /// The action index taken.
     pub action: usize,
     /// Simulated seconds until the next state.
@@ -65,7 +65,7 @@ pub struct MemorisedPath {
     /// The decisions, in order.
     pub steps: Vec<PathStep>,
     /// The goal-facing state it arrived in.
-    pub arrival: usize,
+    pub arrival: StateId,
 }
 
 impl MemorisedPath {
@@ -94,7 +94,7 @@ impl PathMemory {
     }
 
     /// A new episode starts in `state` (Alg. 6 line 16: clear `statesList`).
-    pub fn begin(&mut self, world: &World, state: usize) {
+    pub fn begin(&mut self, world: &World, state: StateId) {
         self.current.clear();
         self.from_goal = world.goal_of(state);
     }
@@ -104,10 +104,10 @@ impl PathMemory {
     pub fn observe(
         &mut self,
         world: &World,
-        state: usize,
+        state: StateId,
         action: usize,
         time_s: f32,
-        next: Option<usize>,
+        next: Option<StateId>,
     ) {
         let Some(next) = next else {
             self.current.clear();
@@ -171,20 +171,20 @@ pub struct PathPolicy {
     /// The goal it leads to.
     pub target: GoalId,
     /// State → action index.
-    pub actions: BTreeMap<usize, usize>,
+    pub actions: BTreeMap<StateId, usize>,
     /// The memorised time of the path it comes from, s.
     pub estimate_s: f32,
     /// Whether it is a reversed path (Alg. 7/8).
     pub reversed: bool,
 }
 
-fn forward_index(world: &World, s: usize) -> usize {
+fn forward_index(world: &World, s: StateId) -> usize {
     world
         .action_index(s, Action::Exit(maze::Exit::Forward))
         .unwrap_or(0)
 }
 
-fn invert_index(world: &World, s: usize) -> usize {
+fn invert_index(world: &World, s: StateId) -> usize {
     world.action_index(s, Action::Invert).unwrap_or(1)
 }
 

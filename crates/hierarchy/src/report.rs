@@ -22,6 +22,7 @@ use crate::oracle::Oracle;
 use crate::preset::Preset;
 use crate::tour::{LegResult, Planner, TourReport};
 use crate::train::{GreedyRun, Trainer, TrainerConfig};
+use crate::world::StateId;
 
 /// One greedy run judged against the oracle (a row of [`TrainReport::greedy`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -54,7 +55,7 @@ pub fn greedy_row(
     trainer: &Trainer,
     ll: &mut dyn LowLevel,
     oracle: &Oracle,
-    start: usize,
+    start: StateId,
 ) -> (GreedyRun, GreedyRow) {
     let world = trainer.world();
     let goal = trainer.goal();
@@ -151,14 +152,13 @@ pub fn train_report(
         .map(|(st, &v)| (st.label.clone(), v))
         .collect();
     let q = world
-        .states()
-        .iter()
-        .enumerate()
+        .state_ids()
+        .zip(world.states())
         .map(|(i, st)| {
             let [a, b] = world.actions(i);
             let values = BTreeMap::from([
-                (a.name(), trainer.q().get(i, 0)),
-                (b.name(), trainer.q().get(i, 1)),
+                (a.name(), trainer.q().get(i.0, 0)),
+                (b.name(), trainer.q().get(i.0, 1)),
             ]);
             (st.label.clone(), values)
         })
@@ -343,7 +343,7 @@ pub struct DynamicRunReport {
 #[derive(Clone, Debug)]
 pub struct DynamicContext<'a> {
     /// The start state.
-    pub start: usize,
+    pub start: StateId,
     /// The blocked cells.
     pub block: &'a [Cell],
     /// Training episodes before the block.

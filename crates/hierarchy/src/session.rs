@@ -16,7 +16,7 @@ use crate::preset::Preset;
 use crate::sim_ll::SimLowLevel;
 use crate::topo::{CorridorTimeConfig, CorridorTimeModel};
 use crate::tour::Planner;
-use crate::world::World;
+use crate::world::{StateId, World};
 
 /// Which low level drives the high-level actions.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -178,7 +178,7 @@ pub fn tour_training_goal(maze: &Maze, name: Option<&str>) -> Result<GoalId, Hie
 
 /// The starts of a tour's training (Alg. 6): both facings of every other goal, so that
 /// the memorised paths join the goals.
-pub fn tour_starts(world: &World, train_goal: GoalId) -> Vec<usize> {
+pub fn tour_starts(world: &World, train_goal: GoalId) -> Vec<StateId> {
     world
         .maze()
         .goal_ids()

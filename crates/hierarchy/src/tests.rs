@@ -7,8 +7,8 @@ use maze::{Cell, Exit, GoalId, Heading, Maze, Start};
 use crate::dynamic::{BlockedMemory, DynamicConfig, run_dynamic};
 use crate::paths::{PathConfig, PathMemory, reverse_path};
 use crate::{
-    Action, CorridorTimeConfig, CorridorTimeModel, LowLevel, Oracle, Planner, Tour, TourConfig,
-    TourEvent, Trainer, TrainerConfig, World, greedy_run,
+    Action, CorridorTimeConfig, CorridorTimeModel, LowLevel, Oracle, Planner, StateId, Tour,
+    TourConfig, TourEvent, Trainer, TrainerConfig, World, greedy_run,
 };
 
 fn maze_file(name: &str) -> Maze {
@@ -25,7 +25,7 @@ fn topo(m: &Maze) -> CorridorTimeModel {
     CorridorTimeModel::new(m, CorridorTimeConfig::default())
 }
 
-fn trained(m: &Maze, goal: GoalId, starts: Vec<usize>, episodes: usize, seed: u64) -> Trainer {
+fn trained(m: &Maze, goal: GoalId, starts: Vec<StateId>, episodes: usize, seed: u64) -> Trainer {
     let world = World::new(m);
     let mut ll = topo(m);
     let mut t = Trainer::new(world, goal, starts, TrainerConfig::default(), seed).expect("trainer");
@@ -41,7 +41,7 @@ fn check_counts(file: &str, doors: usize, states: usize) {
     let w = World::new(&m);
     assert_eq!(m.topology().doors().len(), doors, "{file} doors");
     assert_eq!(w.len(), states, "{file} states");
-    for (s, st) in w.states().iter().enumerate() {
+    for (s, st) in w.state_ids().zip(w.states()) {
         assert_eq!(
             w.states().iter().filter(|x| x.label == st.label).count(),
             1,
@@ -67,11 +67,11 @@ fn state_space_counts() {
 fn reverse_is_an_involution_and_mirrors_the_thesis_example() {
     let m = maze_file("maze2.json");
     let w = World::new(&m);
-    for s in 0..m.topology().doors().len() {
+    for s in (0..m.topology().doors().len()).map(StateId) {
         for a in 0..2 {
             let (s2, a2) = w.reverse(s, a).expect("door reverse");
             assert_eq!(w.reverse(s2, a2), Some((s, a)), "{}", w.label(s));
-            let name = |s: usize, a: usize| format!("{}+{}", w.label(s), w.actions(s)[a].name());
+            let name = |s: StateId, a: usize| format!("{}+{}", w.label(s), w.actions(s)[a].name());
             // §4.3: fl + left reverses to lr + right.
             if w.label(s).starts_with("fl") && w.actions(s)[a] == Action::Exit(maze::Exit::Left) {
                 assert!(
@@ -90,7 +90,7 @@ fn the_corridor_time_model_drives_the_true_topology() {
         let m = maze_file(file);
         let w = World::new(&m);
         let mut ll = topo(&m);
-        for s in 0..w.len() {
+        for s in w.state_ids() {
             for a in 0..2 {
                 let Some(t) = w.truth(s, a) else { continue };
                 w.place(&mut ll, s).expect("reset");
@@ -134,7 +134,7 @@ fn the_corridor_time_model_records_its_timed_trail() {
     let mut ll = topo(&m);
     ll.record_trail(true);
     let mut n_checked = 0;
-    for s in 0..w.len() {
+    for s in w.state_ids() {
         for a in 0..2 {
             let Some(t) = w.truth(s, a) else { continue };
             w.place(&mut ll, s).expect("reset");
@@ -178,7 +178,7 @@ fn a_block_sends_the_robot_back_and_is_detected() {
     let m = maze_file("maze2.json");
     let w = World::new(&m);
     let mut n_checked = 0;
-    for s in 0..m.topology().doors().len() {
+    for s in (0..m.topology().doors().len()).map(StateId) {
         for a in 0..2 {
             let Some(t) = w.truth(s, a) else { continue };
             // Block the middle straight cell of the corridor, if it has one.
@@ -260,7 +260,8 @@ fn check_learns_with(m: &Maze, episodes: usize, seed: u64, cfg: TrainerConfig) {
     let mut ll = topo(m);
     let oracle = Oracle::measure(t.world(), &mut ll, 1e4);
     let w = t.world();
-    let bad: Vec<String> = (0..w.len())
+    let bad: Vec<String> = w
+        .state_ids()
         .flat_map(|s| (0..2).map(move |a| (s, a)))
         .filter(|&(s, a)| w.truth(s, a).map(|x| x.next) != oracle.edges()[s][a].map(|e| e.next))
         .map(|(s, a)| {
@@ -377,10 +378,10 @@ fn a_looping_greedy_policy_is_reported() {
     // Every state prefers an action that does not lead to the goal: the deterministic
     // corridor-time model can only go round in circles.
     let mut q = tabular::Table::new(w.len(), 2);
-    for s in 0..w.len() {
+    for s in w.state_ids() {
         let avoid = (0..2).find(|&a| w.truth(s, a).is_some_and(|t| w.goal_of(t.next).is_none()));
         let a = avoid.unwrap_or(0);
-        q.set(s, a, 1.0);
+        q.set(s.0, a, 1.0);
     }
     let run = greedy_run(
         &w,
@@ -402,9 +403,9 @@ fn an_invert_is_followed_by_forward() {
     // Invert preferred everywhere: the robot inverts once, then must drive on (a second
     // invert would only undo the first), and training bootstraps accordingly.
     let mut q = tabular::Table::new(w.len(), 2);
-    for s in 0..w.len() {
+    for s in w.state_ids() {
         if let Some(a) = w.action_index(s, Action::Invert) {
-            q.set(s, a, 1.0);
+            q.set(s.0, a, 1.0);
         }
     }
     let start = w.start_states()[0];
@@ -448,7 +449,7 @@ fn an_invert_is_followed_by_forward() {
         .expect("forward");
     // Q(start, invert) backs up the other facing's forward value minus the turn's cost
     // (Eq. 4.1 for the 2 s or so of an in-place half turn: about −0.3).
-    let gap = t.q().get(start, inv) - t.q().get(w.flip(start).expect("two facings"), fwd);
+    let gap = t.q().get(start.0, inv) - t.q().get(w.flip(start).expect("two facings").0, fwd);
     assert!(
         gap < 0.0 && gap > -1.0,
         "Q(invert) − Q(other facing, forward) = {gap}"
@@ -459,7 +460,7 @@ fn city_trainer(seed: u64) -> Trainer {
     let m = maze_file("city.json");
     let w = World::new(&m);
     let gym = m.goal_index("gym").expect("gym");
-    let starts: Vec<usize> = m
+    let starts: Vec<StateId> = m
         .goal_ids()
         .filter(|&g| g != gym)
         .filter_map(|g| w.goal_states(g))
@@ -632,7 +633,12 @@ fn memory_file_round_trips_and_names_bad_labels() {
     let m = maze_file("maze2.json");
     let w = World::new(&m);
     let mut mem = BlockedMemory::default();
-    mem.insert(&w, 7, 1, &[(w.start_states()[0], 0), (3, 1), (3, 0)]);
+    mem.insert(
+        &w,
+        StateId(7),
+        1,
+        &[(w.start_states()[0], 0), (StateId(3), 1), (StateId(3), 0)],
+    );
     let text = mem.to_json(&w);
     let back = BlockedMemory::from_json(&w, "mem.json", &text).expect("round trip");
     assert_eq!(back, mem);
@@ -641,7 +647,7 @@ fn memory_file_round_trips_and_names_bad_labels() {
         2,
         "loop through state 3 not erased"
     );
-    let bad = text.replace(&format!("\"{}\"", w.label(7)), "\"fr99\"");
+    let bad = text.replace(&format!("\"{}\"", w.label(StateId(7))), "\"fr99\"");
     let err = BlockedMemory::from_json(&w, "mem.json", &bad)
         .expect_err("unknown label")
         .to_string();
@@ -789,8 +795,8 @@ fn path_memory_keeps_the_faster_path() {
     let [l0, _] = w.goal_states(GoalId(1)).expect("library");
     let mut mem = PathMemory::new(PathConfig::default());
     mem.begin(&w, h0);
-    mem.observe(&w, h0, 0, 10.0, Some(5));
-    mem.observe(&w, 5, 0, 10.0, Some(l0));
+    mem.observe(&w, h0, 0, 10.0, Some(StateId(5)));
+    mem.observe(&w, StateId(5), 0, 10.0, Some(l0));
     assert_eq!(
         mem.get(GoalId(0), GoalId(1)).map(|p| p.time_s()),
         Some(20.0)
@@ -803,9 +809,9 @@ fn path_memory_keeps_the_faster_path() {
         "a slower path replaced a faster one"
     );
     mem.begin(&w, h0);
-    mem.observe(&w, h0, 0, 5.0, Some(6));
-    mem.observe(&w, 6, 1, 5.0, Some(6));
-    mem.observe(&w, 6, 0, 5.0, Some(l0));
+    mem.observe(&w, h0, 0, 5.0, Some(StateId(6)));
+    mem.observe(&w, StateId(6), 1, 5.0, Some(StateId(6)));
+    mem.observe(&w, StateId(6), 0, 5.0, Some(l0));
     let p = mem.get(GoalId(0), GoalId(1)).expect("path");
     assert_eq!(p.steps.len(), 2, "loop at state 6 not erased");
 }
@@ -959,7 +965,7 @@ fn a_block_is_told_from_a_dead_end_by_experience_not_by_the_map() {
     let w = World::new(&m);
     let mut g = crate::ExperienceGraph::new(&w, 1.3);
     let (mut through, mut dead) = (None, None);
-    for s in 0..w.len() {
+    for s in w.state_ids() {
         for a in 0..2 {
             match w.truth(s, a) {
                 Some(t) if t.dead_end && w.returned_same_side(s, a, t.next) => {
@@ -1023,7 +1029,7 @@ mod props {
             let m = maze_file("maze2.json");
             let w = World::new(&m);
             let mut mem = BlockedMemory::default();
-            mem.insert(&w, 7, 1, &[(w.start_states()[0], 0), (3, 1)]);
+            mem.insert(&w, StateId(7), 1, &[(w.start_states()[0], 0), (StateId(3), 1)]);
             let mut bytes = mem.to_json(&w).into_bytes();
             mutate(&mut bytes, &edits);
             let text = String::from_utf8_lossy(&bytes);
@@ -1355,7 +1361,7 @@ fn the_oracle_keeps_the_spread_of_its_drives() {
     let mut ll = topo(&m);
     let o = Oracle::judge(&w, &mut ll);
     let mut edges = 0;
-    for s in 0..w.len() {
+    for s in w.state_ids() {
         for a in 0..2 {
             if let Some(e) = o.edges()[s][a] {
                 assert_eq!(e.count, 1);
@@ -1383,7 +1389,7 @@ fn the_oracle_keeps_the_spread_of_its_drives() {
     .expect("sim");
     let o = Oracle::judge(&w, &mut sim);
     let mut spread = 0;
-    for s in 0..w.len() {
+    for s in w.state_ids() {
         for a in 0..2 {
             let (Some(e), Some(sd)) = (o.edges()[s][a], o.edge_sd(s, a)) else {
                 continue;

@@ -22,7 +22,7 @@ use crate::lowlevel::{BlockChange, Checkpoint, LowLevel};
 use crate::oracle::Oracle;
 use crate::paths::{PathMemory, PathPolicy, best_policy, forward_policy, reverse_path};
 use crate::train::Trainer;
-use crate::world::{Action, World};
+use crate::world::{Action, StateId, World};
 
 /// How legs are planned.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -90,7 +90,7 @@ pub struct LegResult {
     pub path: Vec<String>,
     /// The states passed (indices into the world).
     #[serde(skip)]
-    pub states: Vec<usize>,
+    pub states: Vec<StateId>,
     /// `"memorised"`, `"memorised-reversed"`, `"graph"`, or `"none"`.
     pub plan: String,
     /// Blocked corridors detected on the leg.
@@ -130,18 +130,18 @@ struct LegRun {
     seen: Vec<u8>,
     /// The decisions `(state, action)` of the leg so far that drove where the map says or
     /// into a block: the way to a blocked door the memory keeps.
-    trace: Vec<(usize, usize)>,
+    trace: Vec<(StateId, usize)>,
 }
 
 /// One decision of a tour: where the robot was, what it did, where it arrived.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Decision {
     /// The state it decided in.
-    pub from: usize,
+    pub from: StateId,
     /// The action index taken in `from`.
     pub action: usize,
     /// The state it arrived in (`None`: lost or out of time between landmarks).
-    pub to: Option<usize>,
+    pub to: Option<StateId>,
     /// Whether the robot took the arrival for §4.4's blocked return (back where it left,
     /// from a corridor its experience graph knows leads on).
     pub blocked: bool,
@@ -156,7 +156,7 @@ pub enum TourEvent {
     /// graph, the door entered the blocked-door memory, and the leg, replanned, goes on.
     Blocked {
         /// The state the blocked action was taken in.
-        state: usize,
+        state: StateId,
         /// The blocked action's index.
         action: usize,
     },
@@ -171,7 +171,7 @@ pub enum TourEvent {
 /// the decision was driven with.
 struct Undo {
     started: bool,
-    state: usize,
+    state: StateId,
     current: Option<LegRun>,
     leg: usize,
     legs: Vec<LegResult>,
@@ -190,7 +190,7 @@ pub struct Tour {
     cfg: TourConfig,
     route: Vec<GoalId>,
     leg: usize,
-    state: usize,
+    state: StateId,
     started: bool,
     current: Option<LegRun>,
     legs: Vec<LegResult>,
@@ -221,7 +221,7 @@ impl Tour {
         let state = route
             .first()
             .and_then(|&g| world.goal_states(g))
-            .map_or(0, |s| s[0]);
+            .map_or(StateId(0), |s| s[0]);
         Ok(Tour {
             memory: trainer.paths().clone(),
             graph: trainer.graph().clone(),
@@ -262,7 +262,7 @@ impl Tour {
     }
 
     /// The state the robot is in.
-    pub fn state(&self) -> usize {
+    pub fn state(&self) -> StateId {
         self.state
     }
 
@@ -514,7 +514,7 @@ impl Tour {
                 .graph
                 .plan(&self.world, run.to)
                 .0
-                .get(s)
+                .get(s.0)
                 .copied()
                 .flatten(),
         };

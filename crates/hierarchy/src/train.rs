@@ -16,7 +16,7 @@ use crate::dynamic::BlockedMemory;
 use crate::graph::ExperienceGraph;
 use crate::lowlevel::LowLevel;
 use crate::paths::{PathConfig, PathMemory};
-use crate::world::{Action, World};
+use crate::world::{Action, StateId, World};
 
 /// The `hl.format` metadata value of a saved high level.
 pub const KNOWLEDGE_FORMAT: &str = "hrlnav-high-level 1";
@@ -160,13 +160,13 @@ pub struct EpisodeStats {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StepInfo {
     /// The state.
-    pub state: usize,
+    pub state: StateId,
     /// The action index.
     pub action: usize,
     /// Whether it was an exploratory choice.
     pub exploratory: bool,
     /// The state reached (`None`: lost or out of time).
-    pub next: Option<usize>,
+    pub next: Option<StateId>,
     /// Simulated seconds it took.
     pub time_s: f32,
     /// Eq. 4.1's reward.
@@ -177,13 +177,13 @@ pub struct StepInfo {
 
 #[derive(Clone, Debug)]
 struct Running {
-    start: usize,
-    state: usize,
+    start: StateId,
+    state: StateId,
     steps: usize,
     reward_sum: f32,
     time_s: f32,
     detections: usize,
-    trace: Vec<(usize, usize)>,
+    trace: Vec<(StateId, usize)>,
 }
 
 /// The high-level learner for one goal (see the module docs).
@@ -194,7 +194,7 @@ pub struct Trainer {
     cfg: TrainerConfig,
     q: Table,
     rng: Pcg32,
-    starts: Vec<usize>,
+    starts: Vec<StateId>,
     visits: Vec<u64>,
     episodes: Vec<EpisodeStats>,
     paths: PathMemory,
@@ -212,7 +212,7 @@ impl Trainer {
     pub fn new(
         world: World,
         goal: GoalId,
-        starts: Vec<usize>,
+        starts: Vec<StateId>,
         cfg: TrainerConfig,
         seed: u64,
     ) -> Result<Trainer, HierError> {
@@ -223,9 +223,9 @@ impl Trainer {
                 goals: world.maze().goals.len(),
             });
         }
-        let starts: Vec<usize> = starts
+        let starts: Vec<StateId> = starts
             .into_iter()
-            .filter(|&s| s < world.len() && world.goal_of(s) != Some(goal))
+            .filter(|&s| s.0 < world.len() && world.goal_of(s) != Some(goal))
             .collect();
         if starts.is_empty() {
             return Err(HierError::NoStarts {
@@ -288,7 +288,7 @@ impl Trainer {
         Ok(())
     }
     /// The start states episodes are drawn from.
-    pub fn starts(&self) -> &[usize] {
+    pub fn starts(&self) -> &[StateId] {
         &self.starts
     }
     /// Visits per state (Fig. 4.3).
@@ -317,7 +317,7 @@ impl Trainer {
     }
 
     /// Starts an episode at a start drawn uniformly from [`Trainer::starts`] (a supervisor reset).
-    pub fn begin_episode(&mut self, ll: &mut dyn LowLevel) -> Result<usize, HierError> {
+    pub fn begin_episode(&mut self, ll: &mut dyn LowLevel) -> Result<StateId, HierError> {
         use rand::Rng;
         // Drawn as u32: a usize range samples differently on 32-bit wasm than on 64-bit hosts.
         let start = self.starts[self.rng.random_range(0..self.starts.len() as u32) as usize];
@@ -326,7 +326,7 @@ impl Trainer {
     }
 
     /// Starts an episode at state `start`.
-    pub fn begin_at(&mut self, ll: &mut dyn LowLevel, start: usize) -> Result<(), HierError> {
+    pub fn begin_at(&mut self, ll: &mut dyn LowLevel, start: StateId) -> Result<(), HierError> {
         self.world.place(ll, start)?;
         self.visits[start] += 1;
         self.paths.begin(&self.world, start);
@@ -342,7 +342,7 @@ impl Trainer {
         Ok(())
     }
 
-    fn epsilon_at(&self, s: usize) -> f32 {
+    fn epsilon_at(&self, s: StateId) -> f32 {
         if self.blocked.contains_state(s) {
             self.cfg.epsilon.max(self.cfg.blocked_epsilon)
         } else {
@@ -368,7 +368,7 @@ impl Trainer {
         let eps = self.epsilon_at(s);
         let mut choice = select(
             &self.q,
-            s,
+            s.0,
             Selection::EpsilonGreedy { epsilon: eps },
             &mut self.rng,
         );
@@ -400,15 +400,15 @@ impl Trainer {
             // No landmark within the leg cap: the robot is lost or stuck. The decision
             // is charged its time and ends there (a terminal backup), so that actions
             // the low level cannot carry out lose value.
-            learner.update(&mut self.q, s, a, reward, None);
+            learner.update(&mut self.q, s.0, a, reward, None);
         }
         if let Some(n) = next {
             self.visits[n] += 1;
             let next_value = (!at_goal).then(|| match self.world.after(s, a, n) {
-                Some(f) => self.q.get(n, f),
-                None => self.q.max(n),
+                Some(f) => self.q.get(n.0, f),
+                None => self.q.max(n.0),
             });
-            learner.update_to(&mut self.q, s, a, reward, next_value);
+            learner.update_to(&mut self.q, s.0, a, reward, next_value);
             // §4.4 from what the robot recognised: back at the junction (or goal) it left,
             // through the side it left by, from a corridor its own experience says leads on.
             blocked = self.detect_blocks
@@ -428,10 +428,10 @@ impl Trainer {
                 };
                 for (x, b) in siblings {
                     for _ in 0..self.cfg.block_replays {
-                        if self.q.best_action(x) != b {
+                        if self.q.best_action(x.0) != b {
                             break;
                         }
-                        learner.update(&mut self.q, x, b, reward, Some(n));
+                        learner.update(&mut self.q, x.0, b, reward, Some(n.0));
                     }
                 }
                 for sa in self.world.same_corridor(s, a) {
@@ -522,9 +522,15 @@ impl Trainer {
                 let steps: Vec<String> = p
                     .steps
                     .iter()
-                    .map(|x| format!("{},{},{}", x.state, x.action, x.time_s))
+                    .map(|x| format!("{},{},{}", x.state.0, x.action, x.time_s))
                     .collect();
-                format!("{}>{}>{}:{}", p.from.0, p.to.0, p.arrival, steps.join(";"))
+                format!(
+                    "{}>{}>{}:{}",
+                    p.from.0,
+                    p.to.0,
+                    p.arrival.0,
+                    steps.join(";")
+                )
             })
             .collect();
         t.set_meta("hl.paths", paths.join("|"));
@@ -532,7 +538,7 @@ impl Trainer {
         for (s, row) in self.graph.edges().iter().enumerate() {
             for (a, e) in row.iter().enumerate() {
                 if let Some(e) = e {
-                    edges.push(format!("{s},{a},{},{},{}", e.next, e.time_s, e.count));
+                    edges.push(format!("{s},{a},{},{},{}", e.next.0, e.time_s, e.count));
                 }
             }
         }
@@ -542,8 +548,8 @@ impl Trainer {
             .entries()
             .iter()
             .map(|e| {
-                let via: Vec<String> = e.via.iter().map(|(x, b)| format!("{x}/{b}")).collect();
-                format!("{},{},{}", e.state, e.action, via.join(" "))
+                let via: Vec<String> = e.via.iter().map(|(x, b)| format!("{}/{b}", x.0)).collect();
+                format!("{},{},{}", e.state.0, e.action, via.join(" "))
             })
             .collect();
         t.set_meta("hl.blocked", blocked.join(";"));
@@ -584,6 +590,7 @@ impl Trainer {
                 .filter(|&i| i < n.max(2))
                 .ok_or_else(|| bad("bad index in the metadata"))
         };
+        let state = |x: &str| idx(x).map(StateId);
         let mut paths = PathMemory::new(PathConfig::default());
         for p in table
             .meta_value("hl.paths")
@@ -603,7 +610,7 @@ impl Trainer {
                     return Err(bad("bad path step"));
                 }
                 list.push(crate::paths::PathStep {
-                    state: idx(f[0])?,
+                    state: state(f[0])?,
                     action: idx(f[1])? & 1,
                     time_s: num(f[2])?,
                 });
@@ -611,7 +618,7 @@ impl Trainer {
             paths.insert(crate::paths::MemorisedPath {
                 from: GoalId(idx(h[0])?),
                 to: GoalId(idx(h[1])?),
-                arrival: idx(h[2])?,
+                arrival: state(h[2])?,
                 steps: list,
             });
         }
@@ -628,10 +635,10 @@ impl Trainer {
             }
             let count = f[4].parse::<u32>().map_err(|_| bad("bad count"))?;
             graph.set_edge(
-                idx(f[0])?,
+                state(f[0])?,
                 idx(f[1])? & 1,
                 crate::graph::GraphEdge {
-                    next: idx(f[2])?,
+                    next: state(f[2])?,
                     time_s: num(f[3])?,
                     count,
                 },
@@ -653,10 +660,10 @@ impl Trainer {
                 .filter(|x| !x.is_empty())
                 .map(|x| {
                     let (v, b) = x.split_once('/').ok_or_else(|| bad("bad blocked way"))?;
-                    Ok((idx(v)?, idx(b)? & 1))
+                    Ok((state(v)?, idx(b)? & 1))
                 })
                 .collect::<Result<Vec<_>, HierError>>()?;
-            blocked.insert(&self.world, idx(f[0])?, idx(f[1])? & 1, &via);
+            blocked.insert(&self.world, state(f[0])?, idx(f[1])? & 1, &via);
         }
         self.set_q(table)?;
         self.paths = paths;
@@ -666,7 +673,7 @@ impl Trainer {
     }
 
     /// The greedy policy from `start`, driven with `ll` (no learning, no exploration).
-    pub fn greedy(&self, ll: &mut dyn LowLevel, start: usize) -> GreedyRun {
+    pub fn greedy(&self, ll: &mut dyn LowLevel, start: StateId) -> GreedyRun {
         greedy_run(&self.world, &self.q, self.goal, ll, start, &self.cfg)
     }
 }
@@ -684,7 +691,7 @@ pub struct GreedyRun {
     pub path: Vec<String>,
     /// The state indices passed.
     #[serde(skip)]
-    pub states: Vec<usize>,
+    pub states: Vec<StateId>,
     /// Why it stopped short: `"loop"`, `"cap"`, `"lost"`; empty when reached.
     pub failure: String,
 }
@@ -696,7 +703,7 @@ pub fn greedy_run(
     q: &Table,
     goal: GoalId,
     ll: &mut dyn LowLevel,
-    start: usize,
+    start: StateId,
     cfg: &TrainerConfig,
 ) -> GreedyRun {
     let st = world.state(start);
@@ -715,9 +722,9 @@ pub fn greedy_run(
     let mut seen = vec![0u8; world.len()];
     let mut s = start;
     seen[s] = 1;
-    let mut prev: Option<(usize, usize)> = None;
+    let mut prev: Option<(StateId, usize)> = None;
     for _ in 0..cfg.max_decisions {
-        let mut a = q.best_action(s);
+        let mut a = q.best_action(s.0);
         if !cfg.invert && world.actions(s)[a] == Action::Invert {
             a = 1 - a;
         }

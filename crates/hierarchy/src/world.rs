@@ -12,8 +12,44 @@
 //! learned ([`World::returned_same_side`], [`crate::ExperienceGraph::knows_through`]).
 
 use maze::{Cell, DoorId, Exit, GoalId, Heading, Maze, Place};
+use serde::Serialize;
 
 use crate::lowlevel::Landmark;
+
+/// A high-level state: its index in [`World::states`] (door states first, so door `d` is
+/// state `d.0`). A type of its own so that a state cannot be passed where an action slot
+/// (0 or 1, a plain `usize`), a door, a goal or a start is meant; serialised as the bare
+/// index.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
+#[serde(transparent)]
+pub struct StateId(pub usize);
+
+// Per-state tables (edges, distances, visit counts) are indexed by state id.
+impl<T> std::ops::Index<StateId> for [T] {
+    type Output = T;
+    fn index(&self, s: StateId) -> &T {
+        &self[s.0]
+    }
+}
+
+impl<T> std::ops::IndexMut<StateId> for [T] {
+    fn index_mut(&mut self, s: StateId) -> &mut T {
+        &mut self[s.0]
+    }
+}
+
+impl<T> std::ops::Index<StateId> for Vec<T> {
+    type Output = T;
+    fn index(&self, s: StateId) -> &T {
+        &self[s.0]
+    }
+}
+
+impl<T> std::ops::IndexMut<StateId> for Vec<T> {
+    fn index_mut(&mut self, s: StateId) -> &mut T {
+        &mut self[s.0]
+    }
+}
 
 /// What a high-level state stands for.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -62,7 +98,7 @@ impl Action {
 #[derive(Clone, Debug, PartialEq)]
 pub struct Transition {
     /// The state reached.
-    pub next: usize,
+    pub next: StateId,
     /// Corridor metres driven (0 for an invert).
     pub length_m: f32,
     /// The cells driven through, first to last (for drawing and the corridor-time model).
@@ -82,9 +118,9 @@ pub struct World {
     maze: Maze,
     states: Vec<State>,
     actions: Vec<[Action; 2]>,
-    goal_states: Vec<[usize; 2]>,
-    start_states: Vec<usize>,
-    flip: Vec<Option<usize>>,
+    goal_states: Vec<[StateId; 2]>,
+    start_states: Vec<StateId>,
+    flip: Vec<Option<StateId>>,
     truth: Vec<[Option<Transition>; 2]>,
     longest_m: f32,
 }
@@ -127,8 +163,8 @@ impl World {
                 });
                 actions.push(corridor);
             }
-            flip.extend([Some(base + 1), Some(base)]);
-            goal_states.push([base, base + 1]);
+            flip.extend([Some(StateId(base + 1)), Some(StateId(base))]);
+            goal_states.push([StateId(base), StateId(base + 1)]);
         }
         let mut start_states = Vec::new();
         for (i, s) in maze.starts.iter().enumerate() {
@@ -138,7 +174,7 @@ impl World {
                     && matches!(x.kind, StateKind::Goal(_) | StateKind::Start(_))
             });
             let index = match found {
-                Some(k) => k,
+                Some(k) => StateId(k),
                 None => {
                     let base = states.len();
                     for h in [s.heading, s.heading.opposite()] {
@@ -151,8 +187,8 @@ impl World {
                         });
                         actions.push(corridor);
                     }
-                    flip.extend([Some(base + 1), Some(base)]);
-                    base
+                    flip.extend([Some(StateId(base + 1)), Some(StateId(base))]);
+                    StateId(base)
                 }
             };
             start_states.push(index);
@@ -167,7 +203,8 @@ impl World {
             truth: Vec::new(),
             longest_m: 0.0,
         };
-        world.truth = (0..world.states.len())
+        world.truth = world
+            .state_ids()
             .map(|s| [0, 1].map(|a| world.compute_truth(s, a)))
             .collect();
         world.longest_m = world
@@ -180,13 +217,13 @@ impl World {
         world
     }
 
-    fn compute_truth(&self, s: usize, a: usize) -> Option<Transition> {
+    fn compute_truth(&self, s: StateId, a: usize) -> Option<Transition> {
         let topo = self.maze.topology();
-        let st = &self.states[s];
-        let edge = match (st.kind, self.actions[s][a]) {
+        let st = self.state(s);
+        let edge = match (st.kind, self.actions(s)[a]) {
             (_, Action::Invert) => {
                 return Some(Transition {
-                    next: self.flip[s]?,
+                    next: self.flip(s)?,
                     length_m: 0.0,
                     cells: vec![st.cell],
                     dead_end: false,
@@ -248,23 +285,28 @@ impl World {
         &self.states
     }
 
-    /// State `s`.
-    pub fn state(&self, s: usize) -> &State {
-        &self.states[s]
+    /// Every state id, in index order.
+    pub fn state_ids(&self) -> impl Iterator<Item = StateId> + use<> {
+        (0..self.states.len()).map(StateId)
+    }
+
+    /// State `s` (a [`StateId`] of this world).
+    pub fn state(&self, s: StateId) -> &State {
+        &self.states[s.0]
     }
 
     /// The label of state `s` (`fr4`, `home:E`).
-    pub fn label(&self, s: usize) -> &str {
-        &self.states[s].label
+    pub fn label(&self, s: StateId) -> &str {
+        &self.state(s).label
     }
 
     /// The two actions of state `s`.
-    pub fn actions(&self, s: usize) -> [Action; 2] {
-        self.actions[s]
+    pub fn actions(&self, s: StateId) -> [Action; 2] {
+        self.actions[s.0]
     }
 
     /// The state of a recognised landmark (emulated vision, §4.1).
-    pub fn state_of(&self, landmark: Landmark) -> Option<usize> {
+    pub fn state_of(&self, landmark: Landmark) -> Option<StateId> {
         match landmark {
             Landmark::Door(d) => self.door_state(d),
             Landmark::Goal(g, h) => self
@@ -272,37 +314,37 @@ impl World {
                 .get(g.0)?
                 .iter()
                 .copied()
-                .find(|&s| self.states[s].heading == h),
+                .find(|&s| self.state(s).heading == h),
         }
     }
 
     /// The state of door `d`: door states come first, in the order of
     /// [`maze::Topology::doors`].
-    pub fn door_state(&self, d: DoorId) -> Option<usize> {
-        (d.0 < self.maze.topology().doors().len()).then_some(d.0)
+    pub fn door_state(&self, d: DoorId) -> Option<StateId> {
+        (d.0 < self.maze.topology().doors().len()).then_some(StateId(d.0))
     }
 
     /// The two facing states of goal `g`.
-    pub fn goal_states(&self, g: GoalId) -> Option<[usize; 2]> {
+    pub fn goal_states(&self, g: GoalId) -> Option<[StateId; 2]> {
         self.goal_states.get(g.0).copied()
     }
 
     /// The goal a state is a facing of.
-    pub fn goal_of(&self, s: usize) -> Option<GoalId> {
-        match self.states.get(s)?.kind {
+    pub fn goal_of(&self, s: StateId) -> Option<GoalId> {
+        match self.states.get(s.0)?.kind {
             StateKind::Goal(g) => Some(g),
             _ => None,
         }
     }
 
     /// The state of each maze start pose (a goal facing if the start lies on a goal).
-    pub fn start_states(&self) -> &[usize] {
+    pub fn start_states(&self) -> &[StateId] {
         &self.start_states
     }
 
     /// The same place facing the other way (corridor states only).
-    pub fn flip(&self, s: usize) -> Option<usize> {
-        self.flip.get(s).copied().flatten()
+    pub fn flip(&self, s: StateId) -> Option<StateId> {
+        self.flip.get(s.0).copied().flatten()
     }
 
     /// Runs action `a` of state `s` on the low level — an exit driven to the next
@@ -312,10 +354,10 @@ impl World {
     pub fn execute(
         &self,
         ll: &mut dyn crate::LowLevel,
-        s: usize,
+        s: StateId,
         a: usize,
         cap_s: f32,
-    ) -> (Option<usize>, f32) {
+    ) -> (Option<StateId>, f32) {
         self.execute_changing(ll, s, a, cap_s, &[])
     }
 
@@ -324,11 +366,11 @@ impl World {
     pub fn execute_changing(
         &self,
         ll: &mut dyn crate::LowLevel,
-        s: usize,
+        s: StateId,
         a: usize,
         cap_s: f32,
         changes: &[crate::BlockChange],
-    ) -> (Option<usize>, f32) {
+    ) -> (Option<StateId>, f32) {
         match self.actions(s)[a] {
             Action::Invert => {
                 if let Some(last) = changes.last() {
@@ -365,13 +407,13 @@ impl World {
     }
 
     /// The true outcome of action `a` in state `s` over the maze without blocks.
-    pub fn truth(&self, s: usize, a: usize) -> Option<&Transition> {
-        self.truth.get(s)?.get(a)?.as_ref()
+    pub fn truth(&self, s: StateId, a: usize) -> Option<&Transition> {
+        self.truth.get(s.0)?.get(a)?.as_ref()
     }
 
     /// Puts the robot of `ll` in state `s` (supervisor reset).
-    pub fn place(&self, ll: &mut dyn crate::LowLevel, s: usize) -> Result<(), crate::HierError> {
-        let st = &self.states[s];
+    pub fn place(&self, ll: &mut dyn crate::LowLevel, s: StateId) -> Result<(), crate::HierError> {
+        let st = self.state(s);
         match st.kind {
             StateKind::Door(d) => ll.reset_at_door(d),
             _ => ll.reset(st.cell, st.heading),
@@ -379,8 +421,8 @@ impl World {
     }
 
     /// The junction cell of a door state.
-    pub fn junction_of(&self, s: usize) -> Option<Cell> {
-        match self.states.get(s)?.kind {
+    pub fn junction_of(&self, s: StateId) -> Option<Cell> {
+        match self.states.get(s.0)?.kind {
             StateKind::Door(d) => Some(self.maze.topology().door_at(d)?.junction),
             _ => None,
         }
@@ -390,15 +432,15 @@ impl World {
     /// after an invert, forward (a second invert would only undo the first, and with
     /// γ = 1 and optimistic values the two facings' inverts could chase each other).
     /// The learner bootstraps on that action and the policies follow it.
-    pub fn after(&self, s: usize, a: usize, n: usize) -> Option<usize> {
+    pub fn after(&self, s: StateId, a: usize, n: StateId) -> Option<usize> {
         (self.actions(s).get(a) == Some(&Action::Invert))
             .then(|| self.action_index(n, Action::Exit(Exit::Forward)))
             .flatten()
     }
 
     /// The action index of `action` in state `s`.
-    pub fn action_index(&self, s: usize, action: Action) -> Option<usize> {
-        self.actions.get(s)?.iter().position(|&x| x == action)
+    pub fn action_index(&self, s: StateId, action: Action) -> Option<usize> {
+        self.actions.get(s.0)?.iter().position(|&x| x == action)
     }
 
     /// What the robot recognises of a turned-round drive: having taken action `a` in
@@ -407,11 +449,11 @@ impl World {
     /// start it left facing the other way. A corridor cannot lead back to the side it
     /// left by, so the robot turned round in it: at a dead end, or at a block. Uses no
     /// map, only the two landmarks and the action.
-    pub fn returned_same_side(&self, s: usize, a: usize, next: usize) -> bool {
-        let (Some(st), Some(nx)) = (self.states.get(s), self.states.get(next)) else {
+    pub fn returned_same_side(&self, s: StateId, a: usize, next: StateId) -> bool {
+        let (Some(st), Some(nx)) = (self.states.get(s.0), self.states.get(next.0)) else {
             return false;
         };
-        let Some(Action::Exit(exit)) = self.actions[s].get(a).copied() else {
+        let Some(Action::Exit(exit)) = self.actions[s.0].get(a).copied() else {
             return false;
         };
         match (st.kind, nx.kind) {
@@ -430,26 +472,25 @@ impl World {
     /// [`World::returned_same_side`] drive where the true corridor is no dead end. The
     /// learner never calls it (its test is [`crate::ExperienceGraph::knows_through`]);
     /// reports and pictures judge routes with it.
-    pub fn is_blocked_return(&self, s: usize, a: usize, next: usize) -> bool {
+    pub fn is_blocked_return(&self, s: StateId, a: usize, next: StateId) -> bool {
         self.returned_same_side(s, a, next) && self.truth(s, a).is_none_or(|t| t.next != next)
     }
 
     /// Every state-action that leaves into the same corridor as `(s, a)`: at a door, the
     /// exits of the junction's doors that leave through the same side; in a corridor,
     /// `(s, a)` itself. A corridor found blocked from one door is blocked from them all.
-    pub fn same_corridor(&self, s: usize, a: usize) -> Vec<(usize, usize)> {
-        let (StateKind::Door(_), Action::Exit(e)) = (self.states[s].kind, self.actions[s][a])
-        else {
+    pub fn same_corridor(&self, s: StateId, a: usize) -> Vec<(StateId, usize)> {
+        let (StateKind::Door(_), Action::Exit(e)) = (self.state(s).kind, self.actions(s)[a]) else {
             return vec![(s, a)];
         };
-        let side = e.heading(self.states[s].heading);
+        let side = e.heading(self.state(s).heading);
         let j = self.junction_of(s);
         let mut out = Vec::new();
-        for (x, st) in self.states.iter().enumerate() {
+        for (x, st) in self.state_ids().zip(&self.states) {
             if !matches!(st.kind, StateKind::Door(_)) || self.junction_of(x) != j {
                 continue;
             }
-            for (k, act) in self.actions[x].iter().enumerate() {
+            for (k, act) in self.actions(x).iter().enumerate() {
                 if matches!(act, Action::Exit(e2) if e2.heading(st.heading) == side) {
                     out.push((x, k));
                 }
@@ -461,11 +502,11 @@ impl World {
     /// The door state and action that reverse door state `s`'s action `a` (Alg. 7's
     /// `invertedStateAction`): arriving through the side left by, leaving through the
     /// side arrived from.
-    pub fn reverse(&self, s: usize, a: usize) -> Option<(usize, usize)> {
-        let StateKind::Door(d) = self.states.get(s)?.kind else {
+    pub fn reverse(&self, s: StateId, a: usize) -> Option<(StateId, usize)> {
+        let StateKind::Door(d) = self.states.get(s.0)?.kind else {
             return None;
         };
-        let Action::Exit(e) = self.actions[s][a] else {
+        let Action::Exit(e) = self.actions[s.0][a] else {
             return None;
         };
         let (d2, e2) = self.maze.topology().reverse(d, e)?;

@@ -14,7 +14,8 @@
 use hierarchy::report::{TourContext, tour_report, train_report};
 use hierarchy::session::{self, LowLevelKind};
 use hierarchy::{
-    BlockedMemory, LowLevel, Planner, Preset, Task, Tour, TourConfig, TourEvent, Trainer, World,
+    BlockedMemory, LowLevel, Planner, Preset, StateId, Task, Tour, TourConfig, TourEvent, Trainer,
+    World,
 };
 use maze::{Cell, Maze};
 use serde_json::{Value, json};
@@ -120,9 +121,8 @@ impl Nav {
     pub fn states(&self) -> Result<JsValue, JsError> {
         let v: Vec<Value> = self
             .world
-            .states()
-            .iter()
-            .enumerate()
+            .state_ids()
+            .zip(self.world.states())
             .map(|(i, s)| {
                 let door = matches!(s.kind, hierarchy::StateKind::Door(_));
                 let actions = self.world.actions(i).map(|a| a.name());
@@ -492,7 +492,7 @@ impl Nav {
 impl Nav {
     /// The object of a tour decision taken in state `s` that ended in `event` (see
     /// [`Nav::tour_step`]), with the trail the low level recorded (taken).
-    fn decision_js(&mut self, s: usize, event: &TourEvent) -> Result<JsValue, JsError> {
+    fn decision_js(&mut self, s: StateId, event: &TourEvent) -> Result<JsValue, JsError> {
         let Some(run) = self.tour.as_mut() else {
             return Err(JsError::new("no tour under way"));
         };

@@ -169,7 +169,11 @@ fn nav_training_matches_the_core_trainer() {
     assert_eq!(nav.q_values(), t.q().values().to_vec());
     let states = json(&returned(nav.states()));
     for (i, st) in states.as_array().into_iter().flatten().enumerate() {
-        let names: Vec<&str> = world.actions(i).iter().map(|a| a.name()).collect();
+        let names: Vec<&str> = world
+            .actions(hierarchy::StateId(i))
+            .iter()
+            .map(|a| a.name())
+            .collect();
         assert_eq!(st["actions"], serde_json::json!(names), "state {i}");
     }
     assert!(

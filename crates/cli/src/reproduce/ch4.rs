@@ -5,7 +5,7 @@
 
 use hierarchy::session;
 use hierarchy::{
-    DynamicConfig, LowLevel, Oracle, Planner, Preset, SimLowLevel, Task, Tour, TourConfig,
+    DynamicConfig, LowLevel, Oracle, Planner, Preset, SimLowLevel, StateId, Task, Tour, TourConfig,
     TourEvent, Trainer, TrainerConfig, World, run_dynamic,
 };
 use maze::Maze;
@@ -64,7 +64,7 @@ fn judge_start(
     world: &World,
     oracle: &Oracle,
     runs: &[TrailedRun],
-    s: usize,
+    s: StateId,
 ) -> (usize, usize, f32, Option<f32>) {
     let label = world.label(s);
     let mine: Vec<_> = runs.iter().filter(|(r, _)| r.start == label).collect();
