@@ -10,6 +10,11 @@ ENSURE := scripts/ensure.sh
 PORT ?= 8000
 # Crates whose tests also run as wasm under node (`wasm-pack test --node`).
 WASM_TEST_CRATES := maze sim tabular web
+# Crates whose code also compiles for wasm32 with all their targets: clippy checks them for
+# that target too, since their wasm-only tests (`#[cfg(target_arch = "wasm32")]`) are not
+# seen by the native pass. (hierarchy and localise are left out: a dev-dependency of theirs
+# pulls getrandom without its wasm backend.)
+WASM_LINT_CRATES := maze sim tabular web files gridworld skills bounds
 LOGS := target/ci
 
 .PHONY: demo serve wasm lint bench test test-scripts test-native test-wasm test-e2e tools summary help tables reproduce fresh-check
@@ -50,12 +55,14 @@ tools:
 ## format; clippy's lints are the workspace's [workspace.lints]; rustdoc catches broken
 ## intra-doc links; cargo-machete finds declared dependencies no source uses.
 lint:
-	@$(ENSURE) cargo-machete
+	@$(ENSURE) wasm-target cargo-machete
 	@mkdir -p $(LOGS)
 	@rc=0; \
 	  echo "== cargo fmt --all --check"; cargo fmt --all --check || rc=$$?; \
 	  echo "== cargo clippy --workspace --all-targets --all-features -- -D warnings"; \
 	  cargo clippy --workspace --all-targets --all-features -- -D warnings || rc=$$?; \
+	  echo "== cargo clippy --target wasm32-unknown-unknown $(addprefix -p ,$(WASM_LINT_CRATES)) --all-targets -- -D warnings"; \
+	  cargo clippy --target wasm32-unknown-unknown $(addprefix -p ,$(WASM_LINT_CRATES)) --all-targets --all-features -- -D warnings || rc=$$?; \
 	  echo "== cargo doc --workspace --no-deps (warnings are errors)"; \
 	  RUSTDOCFLAGS=-Dwarnings cargo doc --workspace --no-deps --quiet || rc=$$?; \
 	  echo "== cargo machete"; cargo machete || rc=$$?; \
@@ -83,10 +90,12 @@ test: tools
 	  $(MAKE) --no-print-directory summary; \
 	  if [ $$rc != 0 ]; then echo "make test: FAILED (see above)"; fi; exit $$rc
 
-## test-scripts: the install script's fallback, against a stub cargo (no network).
+## test-scripts: the install script's fallback, against a stub cargo (no network), and the
+## splice of generated tables into the docs.
 test-scripts:
 	@mkdir -p $(LOGS)
-	bash scripts/test-ensure.sh 2>&1 | tee $(LOGS)/scripts-test.log
+	{ rc=0; bash scripts/test-ensure.sh || rc=$$?; bash scripts/test-splice.sh || rc=$$?; exit $$rc; } 2>&1 \
+	  | tee $(LOGS)/scripts-test.log
 
 test-native:
 	@mkdir -p $(LOGS)
@@ -112,8 +121,8 @@ summary:
 	@echo "== summary: make lint"
 	@grep -E '^make lint: FAILED' $(LOGS)/lint.log || \
 	  { [ -s $(LOGS)/lint.log ] && echo "lint: clean"; } || echo "(no lint results)"
-	@echo "== summary: scripts/test-ensure.sh"
-	@grep -E '^[0-9]+ passed, [0-9]+ failed' $(LOGS)/scripts-test.log || echo "(no install-script results)"
+	@echo "== summary: scripts/test-ensure.sh, scripts/test-splice.sh"
+	@grep -E '^(# splice: )?[0-9]+ passed, [0-9]+ failed' $(LOGS)/scripts-test.log || echo "(no script-test results)"
 	@echo "== summary: cargo test --workspace"
 	@grep -E '^test result:' $(LOGS)/cargo-test.log || echo "(no cargo test results)"
 	@echo "== summary: wasm-pack test --node ($(WASM_TEST_CRATES))"
