@@ -80,9 +80,11 @@ pub struct Budget {
     pub hl_seeds: u64,
     /// Appendix B: rows the wander collects (§B.1.1: 59 000).
     pub localise_rows: usize,
-    /// Appendix B: training epochs at most (Fig. B.4: 1 500).
+    /// Appendix B: training epochs (Fig. B.4: 1 500). A count, not a clock, bounds the
+    /// training, so that one seed gives one report.
     pub localise_epochs: usize,
-    /// Appendix B: training wall-clock limit, seconds.
+    /// Appendix B: a wall-clock guard on that training, seconds, far above what the epochs
+    /// take on an idle machine; the item says so when it stopped the training.
     pub localise_limit_s: f64,
     /// Table 3.4's seed study: seeds of the default recipe.
     pub default_seeds: u64,
@@ -105,7 +107,7 @@ pub struct Budget {
 
 impl Budget {
     /// The full report: the thesis's budgets, except where the 20-minute run needs less,
-    /// each said in its item: Appendix B's training (a wall-clock limit), the drawn
+    /// each said in its item: Appendix B's training (20 epochs), the drawn
     /// subsets of trials, and Table 3.4's seed study (four default and five thesis-recipe
     /// seeds, the thesis recipe's corridor at 20 M steps, about 2 % of §3.5's 17 500 h,
     /// 100 door actions per action and protocol).
@@ -124,8 +126,8 @@ impl Budget {
             greedy_runs: 10,
             hl_seeds: 3,
             localise_rows: 60_000,
-            localise_epochs: 1_500,
-            localise_limit_s: 180.0,
+            localise_epochs: 20,
+            localise_limit_s: 900.0,
             default_seeds: 4,
             thesis_seeds: 5,
             thesis_steps: 20_000_000,
@@ -154,7 +156,7 @@ impl Budget {
             hl_seeds: 2,
             localise_rows: 1_500,
             localise_epochs: 3,
-            localise_limit_s: 10.0,
+            localise_limit_s: 120.0,
             default_seeds: 1,
             thesis_seeds: 1,
             thesis_steps: 200_000,

@@ -53,6 +53,11 @@ pub struct Args {
     /// thesis preset's choice; default of `--preset ours`: less time, loops erased).
     #[arg(long)]
     thesis_paths: bool,
+    /// End a leg whose robot left its memorised path (§4.3 does not say what it does
+    /// there); default: replan the rest of the leg on the experience graph, beyond the
+    /// thesis.
+    #[arg(long)]
+    off_path_stop: bool,
     /// Write the superposed leg trajectories here (Fig. 4.7).
     #[arg(long)]
     svg: Option<PathBuf>,
@@ -121,6 +126,7 @@ pub fn run(args: Args) -> CmdResult {
     // trainer's configuration below.
     let tour_cfg = TourConfig {
         planner,
+        replan_off_path: !args.off_path_stop,
         ..TourConfig::default()
     };
     tour_cfg.check().map_err(|e| e.to_string())?;

@@ -174,6 +174,17 @@ impl ExperienceGraph {
         })
     }
 
+    /// The edges without any invert edge.
+    fn without_inverts(&self, world: &World) -> Vec<[Option<GraphEdge>; 2]> {
+        let mut edges = self.edges.clone();
+        for (s, row) in world.state_ids().zip(edges.iter_mut()) {
+            if let Some(a) = world.action_index(s, Action::Invert) {
+                row[a] = None;
+            }
+        }
+        edges
+    }
+
     /// Adds the invert edges of every corridor state not yet driven, at the estimate.
     fn with_inverts(&self, world: &World) -> Vec<[Option<GraphEdge>; 2]> {
         let mut edges = self.edges.clone();
@@ -192,9 +203,15 @@ impl ExperienceGraph {
     }
 
     /// A policy to goal `g`: per state, the first action of the shortest known route
-    /// (`None` where no route is known), and the times-to-go.
-    pub fn plan(&self, world: &World, g: GoalId) -> (Vec<Option<usize>>, Vec<f32>) {
-        let edges = self.with_inverts(world);
+    /// (`None` where no route is known), and the times-to-go. `invert`: whether routes
+    /// may use the invert action (its estimated edges added where none was driven);
+    /// without it no invert edge is used.
+    pub fn plan(&self, world: &World, g: GoalId, invert: bool) -> (Vec<Option<usize>>, Vec<f32>) {
+        let edges = if invert {
+            self.with_inverts(world)
+        } else {
+            self.without_inverts(world)
+        };
         let targets = world.goal_states(g).map(|t| t.to_vec()).unwrap_or_default();
         let dist = time_to(world.len(), &edges, &targets, &self.blocked);
         let policy = world

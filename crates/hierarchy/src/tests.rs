@@ -490,6 +490,70 @@ fn city_tour(t: &Trainer, planner: Planner, block: &[Cell]) -> crate::TourReport
     tour.run(&mut ll).expect("tour runs")
 }
 
+/// Without the invert action a reversed path (Alg. 7) starts by driving forward, away from
+/// the path; the tour replans such a leg on the experience graph and reaches its goal by a
+/// longer way, or, with `replan_off_path` off, ends the leg and says where it left the path.
+#[test]
+fn a_tour_without_invert_replans_where_it_leaves_its_path() {
+    let m = maze_file("city.json");
+    let w = World::new(&m);
+    let gym = m.goal_index("gym").expect("gym");
+    let starts: Vec<StateId> = m
+        .goal_ids()
+        .filter(|&g| g != gym)
+        .filter_map(|g| w.goal_states(g))
+        .flatten()
+        .collect();
+    let cfg = TrainerConfig {
+        invert: false,
+        ..TrainerConfig::default()
+    };
+    let mut ll = topo(&m);
+    let mut t = Trainer::new(w, gym, starts, cfg, 1).expect("trainer");
+    for _ in 0..600 {
+        t.run_episode(&mut ll).expect("episode");
+    }
+    let route = ["home", "library", "gym", "restaurant", "home"]
+        .map(|n| m.goal_index(n).expect("goal"))
+        .to_vec();
+    let tour = |replan_off_path: bool| {
+        let mut ll = topo(&m);
+        let cfg = TourConfig {
+            invert: false,
+            replan_off_path,
+            ..TourConfig::default()
+        };
+        let mut tour = Tour::new(&t, route.clone(), cfg, None).expect("tour");
+        tour.run(&mut ll).expect("tour runs")
+    };
+    let stopped = tour(false);
+    let off: Vec<_> = stopped
+        .legs
+        .iter()
+        .filter(|l| l.note.contains("off the memorised path at"))
+        .collect();
+    assert!(!off.is_empty(), "no leg left its path: {:?}", stopped.legs);
+    assert!(off.iter().all(|l| !l.reached));
+    let replanned = tour(true);
+    assert!(replanned.all_reached, "{:?}", replanned.legs);
+    // Up to the first leg that left its path both tours drive the same; that leg is
+    // replanned (after it the robot starts elsewhere: a given-up leg ends with a
+    // supervisor reset at its goal).
+    let first = stopped
+        .legs
+        .iter()
+        .position(|l| l.note.contains("off the memorised path at"))
+        .expect("one leg left its path");
+    assert_eq!(stopped.legs[..first], replanned.legs[..first]);
+    assert!(
+        replanned.legs[first]
+            .note
+            .contains("replanned on the experience graph"),
+        "{:?}",
+        replanned.legs[first]
+    );
+}
+
 #[test]
 fn memorised_paths_reverse_into_working_paths() {
     let t = city_trainer(3);

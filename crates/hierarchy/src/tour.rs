@@ -40,6 +40,13 @@ pub struct TourConfig {
     pub planner: Planner,
     /// Whether the invert-direction action is available (Alg. 8 rather than Alg. 7).
     pub invert: bool,
+    /// Beyond the thesis: a robot that leaves its memorised path (no memorised path knows
+    /// the state it is in) replans the rest of the leg on the experience graph instead of
+    /// giving the leg up. §4.3 does not say what the robot does there; without the invert
+    /// action it happens at the first door of every reversed path that starts facing away
+    /// (Alg. 7 drives forward from the goal), and Fig. 4.7a shows those legs reached by
+    /// longer ways. `false`: the leg ends there, reported.
+    pub replan_off_path: bool,
     /// A leg is given up after this many simulated seconds.
     pub leg_cap_s: f32,
     /// … or this many decisions.
@@ -63,6 +70,7 @@ impl Default for TourConfig {
         TourConfig {
             planner: Planner::Memorised,
             invert: true,
+            replan_off_path: true,
             leg_cap_s: 1800.0,
             max_decisions: 200,
         }
@@ -277,6 +285,13 @@ impl Tour {
             self.state = s;
         }
         Ok(())
+    }
+
+    /// The first action of the shortest route the experience graph knows from `s` to
+    /// goal `to`, with the inverts only when the tour has that action.
+    fn graph_action(&self, s: StateId, to: GoalId) -> Option<usize> {
+        let (policy, _) = self.graph.plan(&self.world, to, self.cfg.invert);
+        policy.get(s.0).copied().flatten()
     }
 
     /// Every memorised path, forward or reversed, that leads to goal `to`.
@@ -498,25 +513,31 @@ impl Tour {
                         .other_paths(run.to)
                         .into_iter()
                         .find_map(|q| q.actions.get(&s).copied());
-                    if other.is_some() && !run.result.note.contains("another memorised path") {
+                    let graph = if other.is_none() && self.cfg.replan_off_path {
+                        self.graph_action(s, run.to)
+                    } else {
+                        None
+                    };
+                    let note = if other.is_some() {
+                        "continued on another memorised path at"
+                    } else if graph.is_some() {
+                        run.policy = LegPolicy::Graph;
+                        "off the memorised path, replanned on the experience graph at"
+                    } else {
+                        ""
+                    };
+                    if !note.is_empty() && !run.result.note.contains(note) {
                         if !run.result.note.is_empty() {
                             run.result.note.push_str("; ");
                         }
-                        run.result.note.push_str(&format!(
-                            "continued on another memorised path at {}",
-                            self.world.label(s)
-                        ));
+                        run.result
+                            .note
+                            .push_str(&format!("{note} {}", self.world.label(s)));
                     }
-                    other
+                    other.or(graph)
                 }
             },
-            LegPolicy::Graph => self
-                .graph
-                .plan(&self.world, run.to)
-                .0
-                .get(s.0)
-                .copied()
-                .flatten(),
+            LegPolicy::Graph => self.graph_action(s, run.to),
         };
         let Some(mut a) = a else {
             let why = match run.policy {

@@ -137,7 +137,7 @@ pub fn sensor(ctx: &Ctx) -> Result<Vec<Item>, String> {
     Ok(vec![it])
 }
 
-/// Appendix B: collect, train (a short wall-clock budget), evaluate.
+/// Appendix B: collect, train (a fixed, short epoch budget), evaluate.
 #[cfg(feature = "localise")]
 pub fn localise(ctx: &Ctx) -> Result<Vec<Item>, String> {
     use localise::{Arena, Encoding, Knn, MeanPose, TrainConfig, WanderConfig};
@@ -213,9 +213,17 @@ pub fn localise(ctx: &Ctx) -> Result<Vec<Item>, String> {
         ev.knn.position_mean_cm,
         ev.mean_pose.position_mean_cm
     );
+    let guard = if report.stopped_by == "time limit" {
+        format!(
+            " The {:.0} s guard stopped this training before its epochs were done, so this run is not the seed's deterministic one.",
+            b.localise_limit_s
+        )
+    } else {
+        String::new()
+    };
     it.differs = format!(
-        "A shorter budget than the thesis's: {} rows and at most {:.0} s of training (the thesis: 59 000 rows, 1 500 epochs); and errors in cm and degrees, where the thesis reports a classification 'accuracy' a regression does not define.",
-        b.localise_rows, b.localise_limit_s
+        "A shorter budget than the thesis's: {} rows and {} epochs of training (the thesis: 59 000 rows, 1 500 epochs); and errors in cm and degrees, where the thesis reports a classification 'accuracy' a regression does not define.{guard}",
+        b.localise_rows, b.localise_epochs
     );
     it.command = format!(
         "`{}` (built with `--features localise`; the full-size run: `hrlnav localise collect`, `train`, `eval`, README)",

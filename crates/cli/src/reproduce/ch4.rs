@@ -408,7 +408,7 @@ pub fn tour(ctx: &Ctx) -> Result<Vec<Item>, String> {
         total(&b),
         b.all_reached
     );
-    it.differs = "The thesis gives no times; ours are simulated seconds beside the oracle's, each variant trained anew with its own action set.".into();
+    it.differs = "The thesis gives no times; ours are simulated seconds beside the oracle's, each variant trained anew with its own action set. Without the invert action a reversed path (Alg. 7) starts by driving forward, away from the path; §4.3 does not say what the robot does once off its path, and ours replans the rest of such a leg on its experience graph (beyond the thesis; `hrlnav tour --off-path-stop` ends the leg instead), which is how its legs take the longer ways Fig. 4.7a shows.".into();
     it.command = format!(
         "`{}` (the same runs: `hrlnav tour --maze mazes/city.json --route home,library,gym,restaurant,home --episodes {} [--no-invert] --svg FILE`)",
         ctx.command("ch4-tour"),
