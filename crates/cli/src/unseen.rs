@@ -7,7 +7,8 @@
 
 use std::time::Instant;
 
-use hierarchy::report::{UnseenMazeReport, UnseenReport, unseen_maze_report};
+use hierarchy::dynamic::{DynamicConfig, block_for_route, run_dynamic};
+use hierarchy::report::{UnseenDynamic, UnseenMazeReport, UnseenReport, unseen_maze_report};
 use hierarchy::{Task, Trainer, World};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -31,6 +32,11 @@ pub struct Args {
     /// Training episodes per door (at least 300 in all, the thesis's maze-1 count). At most 10 000.
     #[arg(long, default_value_t = 15, value_parser = crate::limits::count(1, 10_000))]
     episodes_per_door: usize,
+    /// Then run §4.4 on each maze, as `hrlnav dynamic` does: a block on the first start's
+    /// greedy route whose route has a straight corridor cell away from the junctions
+    /// (`hierarchy::dynamic::block_for_route`), detected, driven around, reopened.
+    #[arg(long)]
+    dynamic: bool,
     /// The learner's and the low level's flags, as for `hrlnav train` (each maze's
     /// seed replaces `--seed`).
     #[command(flatten)]
@@ -66,16 +72,34 @@ pub fn run(args: Args) -> CmdResult {
     let rows: Vec<UnseenMazeReport> = rows.into_iter().collect::<Result<_, _>>()?;
     let reached = rows.iter().filter(|r| r.all_reached).count();
     let within = rows.iter().filter(|r| r.all_within_5pct).count();
+    let dynamic_passed = args.dynamic.then(|| {
+        rows.iter()
+            .filter(|r| r.dynamic.as_ref().is_some_and(UnseenDynamic::passed))
+            .count()
+    });
     let mut text = String::new();
     for r in &rows {
+        let dynamic = r.dynamic.as_ref().map_or(String::new(), |d| match d.block {
+            Some([c, row]) => format!(
+                "  §4.4 from {} block {c},{row}: detected {} reached {} rediscovered {}",
+                d.start, d.detected, d.reached, d.rediscovered
+            ),
+            None => "  §4.4: no block cell on any start's route".into(),
+        });
         text.push_str(&format!(
-            "  {:<18} {:>3} doors {:>4} episodes  reached {:<5} within 5 % {:<5} worst ratio {}\n",
+            "  {:<18} {:>3} doors {:>4} episodes  reached {:<5} within 5 % {:<5} worst ratio {}{dynamic}\n",
             r.maze,
             r.doors,
             r.episodes,
             r.all_reached,
             r.all_within_5pct,
             r.worst_ratio.map_or("-".into(), |x| format!("{x:.3}"))
+        ));
+    }
+    if let Some(n) = dynamic_passed {
+        text.push_str(&format!(
+            "§4.4 passed (block detected, goal reached around it, route rediscovered) on {n} of {} mazes\n",
+            rows.len()
         ));
     }
     let wall_s = t0.elapsed().as_secs_f64();
@@ -90,6 +114,7 @@ pub fn run(args: Args) -> CmdResult {
         mazes: rows.len(),
         all_reached: reached,
         all_within_5pct: within,
+        dynamic_passed,
         wall_s,
         results: rows,
     };
@@ -117,11 +142,32 @@ fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<UnseenMazeReport, Strin
     .map_err(|e| e.to_string())?;
     let wall_s = train(&mut trainer, ll.as_mut(), episodes)?;
     let oracle = oracle(&common, trainer.config(), m, &world)?;
-    Ok(unseen_maze_report(
-        &trainer,
-        ll.as_mut(),
-        &oracle,
-        seed,
-        wall_s,
-    ))
+    let mut row = unseen_maze_report(&trainer, ll.as_mut(), &oracle, seed, wall_s);
+    if args.dynamic {
+        let goal = trainer.goal();
+        let starts = trainer.starts().to_vec();
+        let found = starts.iter().find_map(|&s| {
+            let route = trainer.greedy(ll.as_mut(), s);
+            let block = route
+                .reached
+                .then(|| block_for_route(&world, &route.states, goal))
+                .flatten();
+            block.map(|c| (s, c))
+        });
+        row.dynamic = Some(match found {
+            Some((start, cell)) => {
+                let r = run_dynamic(
+                    &mut trainer,
+                    ll.as_mut(),
+                    start,
+                    &[cell],
+                    &DynamicConfig::default(),
+                )
+                .map_err(|e| e.to_string())?;
+                UnseenDynamic::new(&world, start, Some(cell), Some(&r))
+            }
+            None => UnseenDynamic::new(&world, starts[0], None, None),
+        });
+    }
+    Ok(row)
 }

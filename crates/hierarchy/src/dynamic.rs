@@ -15,7 +15,7 @@
 
 use std::path::Path;
 
-use maze::Cell;
+use maze::{Cell, GoalId};
 use serde::Serialize;
 use tabular::Table;
 
@@ -359,6 +359,74 @@ pub fn route_crosses(world: &World, states: &[StateId], block: &[Cell]) -> bool 
                 .is_some_and(|t| t.next == w[1] && t.cells.iter().any(|c| block.contains(c)))
         })
     })
+}
+
+/// A cell to block on the route `states` from `start` to goal `goal`, as §4.4's experiment
+/// needs one on a maze nobody chose a block for: a straight corridor cell of the route
+/// that is no goal or start and touches no junction (a block right beside a junction
+/// leaves a one-cell dead end, the low level's weakest turnaround), such that the goal
+/// stays reachable from the start around it. The corridor out of a start pose is left
+/// out: a start is no landmark, so a robot turned round there meets no place it left and
+/// cannot tell a block (§4.4 detects one at the junction it last went through). Of the
+/// route's other corridors the longest with such cells is taken, and its middle
+/// candidate; `None` when the route has none.
+pub fn block_for_route(world: &World, states: &[StateId], goal: GoalId) -> Option<Cell> {
+    let m = world.maze();
+    let from = world.state(*states.first()?).cell;
+    let to = m.goal(goal)?.cell;
+    let named =
+        |c: Cell| m.goals.iter().any(|g| g.cell == c) || m.starts.iter().any(|s| s.cell == c);
+    let beside_junction = |c: Cell| {
+        maze::Heading::ALL
+            .into_iter()
+            .any(|h| m.class(c.step(h)) == maze::CellClass::Junction)
+    };
+    let mut best: Option<Vec<Cell>> = None;
+    for w in states.windows(2) {
+        if matches!(world.state(w[0]).kind, crate::StateKind::Start(_)) {
+            continue;
+        }
+        let Some(t) = (0..2)
+            .filter_map(|a| world.truth(w[0], a))
+            .find(|t| t.next == w[1])
+        else {
+            continue;
+        };
+        let candidates: Vec<Cell> = t
+            .cells
+            .iter()
+            .copied()
+            .filter(|&c| {
+                m.class(c) == maze::CellClass::Corridor
+                    && !named(c)
+                    && !beside_junction(c)
+                    && reachable_around(m, from, to, c)
+            })
+            .collect();
+        if candidates.len() > best.as_ref().map_or(0, Vec::len) {
+            best = Some(candidates);
+        }
+    }
+    let best = best?;
+    best.get(best.len() / 2).copied()
+}
+
+/// Whether `to` is reachable from `from` over the open cells of `m` with `block` closed.
+fn reachable_around(m: &maze::Maze, from: Cell, to: Cell, block: Cell) -> bool {
+    let mut seen = std::collections::BTreeSet::from([from]);
+    let mut todo = vec![from];
+    while let Some(c) = todo.pop() {
+        if c == to {
+            return true;
+        }
+        for h in maze::Heading::ALL {
+            let n = c.step(h);
+            if n != block && m.is_open(n) && seen.insert(n) {
+                todo.push(n);
+            }
+        }
+    }
+    false
 }
 
 /// §4.4: greedy route from `start`, then `block` placed and episodes from `start`

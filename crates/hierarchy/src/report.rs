@@ -411,6 +411,49 @@ pub struct UnseenMazeReport {
     pub worst_ratio: Option<f64>,
     /// The greedy run from every start.
     pub greedy: Vec<GreedyRow>,
+    /// §4.4 on this maze (`hrlnav unseen --dynamic`), after the judging above.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dynamic: Option<UnseenDynamic>,
+}
+
+/// §4.4's experiment on a random maze: a block chosen on a start's greedy route
+/// ([`crate::dynamic::block_for_route`]), detected from what the robot recognised, the goal
+/// reached around it, and the route rediscovered once it is gone.
+#[derive(Clone, Debug, Serialize)]
+pub struct UnseenDynamic {
+    /// The start state's label (the first start whose greedy route has a block cell).
+    pub start: String,
+    /// The blocked cell, `[col, row]`; `None` when no start's route had one (nothing run).
+    pub block: Option<[i32; 2]>,
+    /// Whether the robot detected the block (§4.4).
+    pub detected: bool,
+    /// Whether it reached the goal with the block in place.
+    pub reached: bool,
+    /// Whether, the block removed, the greedy route was as fast as before again.
+    pub rediscovered: bool,
+}
+
+impl UnseenDynamic {
+    /// The row of a run on `world` from `start` with `block` (`None`: no block found).
+    pub fn new(
+        world: &crate::World,
+        start: StateId,
+        block: Option<Cell>,
+        report: Option<&DynamicReport>,
+    ) -> UnseenDynamic {
+        UnseenDynamic {
+            start: world.label(start).to_string(),
+            block: block.map(|c| [c.col, c.row]),
+            detected: report.is_some_and(|r| r.blocked.detected),
+            reached: report.is_some_and(|r| r.blocked.reached),
+            rediscovered: report.is_some_and(|r| r.reopened.rediscovered),
+        }
+    }
+
+    /// Detected, reached and rediscovered: §4.4 passed on this maze.
+    pub fn passed(&self) -> bool {
+        self.detected && self.reached && self.rediscovered
+    }
 }
 
 /// Judges the greedy runs of `trainer` (trained with `seed` for its episodes in
@@ -446,6 +489,7 @@ pub fn unseen_maze_report(
         all_within_5pct: all_within,
         worst_ratio: worst,
         greedy,
+        dynamic: None,
     }
 }
 
@@ -462,6 +506,10 @@ pub struct UnseenReport {
     pub all_reached: usize,
     /// Mazes where every start was within 5 % of the oracle.
     pub all_within_5pct: usize,
+    /// With `--dynamic`: mazes where §4.4 passed (block detected, goal reached around it,
+    /// route rediscovered).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dynamic_passed: Option<usize>,
     /// Wall-clock seconds of the whole run.
     pub wall_s: f64,
     /// One row per maze.

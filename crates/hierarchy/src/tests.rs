@@ -692,6 +692,54 @@ fn dynamic_detects_adapts_and_rediscovers() {
     assert!((r.reopened.greedy.time_s - r.before.time_s).abs() < 0.5);
 }
 
+/// The block §4.4 is run with on a maze nobody chose one for: a straight corridor cell of
+/// the greedy route, away from junctions, starts and goals, with a way around it; and the
+/// experiment passes with it on the corridor-time model.
+#[test]
+fn a_block_chosen_on_the_route_is_detected_and_driven_around() {
+    let m = maze_file("maze2.json");
+    let starts = World::new(&m).start_states().to_vec();
+    let learned = trained(&m, GoalId(0), starts.clone(), 500, 1);
+    let mut ll = topo(&m);
+    let mut chosen = 0;
+    for &s in &starts {
+        // Each start's experiment from the same learned knowledge.
+        let mut t = learned.clone();
+        let route = t.greedy(&mut ll, s);
+        assert!(route.reached, "{}", t.world().label(s));
+        let Some(c) = crate::dynamic::block_for_route(t.world(), &route.states, GoalId(0)) else {
+            continue;
+        };
+        chosen += 1;
+        assert_eq!(m.class(c), maze::CellClass::Corridor, "{c}");
+        assert!(
+            Heading::ALL
+                .iter()
+                .all(|&h| m.class(c.step(h)) != maze::CellClass::Junction),
+            "{c} is beside a junction"
+        );
+        assert!(m.goals.iter().all(|g| g.cell != c) && m.starts.iter().all(|x| x.cell != c));
+        assert!(crate::dynamic::route_crosses(
+            t.world(),
+            &route.states,
+            &[c]
+        ));
+        let r = run_dynamic(&mut t, &mut ll, s, &[c], &DynamicConfig::default()).expect("dynamic");
+        assert!(
+            r.blocked.detected && r.blocked.reached && r.reopened.rediscovered,
+            "{} block {c}: {:?} {:?}",
+            t.world().label(s),
+            r.blocked,
+            r.reopened
+        );
+    }
+    assert!(
+        chosen >= 2,
+        "a block was found on {chosen} of {} routes",
+        starts.len()
+    );
+}
+
 #[test]
 fn memory_file_round_trips_and_names_bad_labels() {
     let m = maze_file("maze2.json");
