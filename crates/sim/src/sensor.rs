@@ -70,8 +70,8 @@ pub fn eq_a6_cm(voltage: f32) -> f32 {
 /// inverse lands inside that piece's own voltage interval, which makes
 /// `eq_a6_cm(inverse_eq_a6_cm(d)) == d` up to `f32` rounding for every positive `d`.
 /// Each piece's inverse falls with the distance, so that choice is made by comparing the
-/// distance with the ones where the pieces reach their interval's ends ([`D3_MAX`],
-/// [`D2_MIN`], [`D2_MAX`]), and one piece is evaluated.
+/// distance with the ones where the pieces reach their interval's ends, and one piece is
+/// evaluated.
 pub fn inverse_eq_a6_cm(distance_cm: f32) -> f32 {
     let (num, off, k) = if distance_cm < D3_MAX {
         P3
