@@ -113,6 +113,9 @@ impl BlockedMemory {
     /// `(s, a)` was driven through: its corridor is open again (the entries of that
     /// corridor are marked; [`BlockedMemory::prune`] forgets them once preferred again).
     pub fn reopened(&mut self, world: &World, q: &Table, s: StateId, a: usize) {
+        if self.entries.is_empty() {
+            return;
+        }
         let corridor = world.same_corridor(s, a);
         for e in &mut self.entries {
             if corridor.contains(&(e.state, e.action)) {

@@ -165,7 +165,7 @@ impl ExperienceGraph {
     /// corridor that comes back the same side has met a block (§4.4); one into a
     /// corridor never driven through, or one known to return, is taken for a dead end.
     pub fn knows_through(&self, world: &World, s: StateId, a: usize) -> bool {
-        world.same_corridor(s, a).into_iter().any(|(x, b)| {
+        world.same_corridor(s, a).iter().any(|&(x, b)| {
             self.edges
                 .get(x.0)
                 .and_then(|r| r.get(b))
@@ -251,20 +251,7 @@ pub fn reverse_edges(
     // the robot arrived by; at a goal, the opposite facing going forward.
     match nx.kind {
         StateKind::Door(_) => {
-            let leave = nx.heading.opposite();
-            let j = world.junction_of(next);
-            for (x, xs) in world.state_ids().zip(world.states()) {
-                if !matches!(xs.kind, StateKind::Door(_)) || world.junction_of(x) != j {
-                    continue;
-                }
-                for (k, act) in world.actions(x).iter().enumerate() {
-                    if let Action::Exit(e) = act
-                        && e.heading(xs.heading) == leave
-                    {
-                        out.push((x, k, arrive));
-                    }
-                }
-            }
+            out.extend(world.exits_back(next).iter().map(|&(x, k)| (x, k, arrive)));
         }
         StateKind::Goal(_) => {
             if let (Some(f), Some(k)) = (

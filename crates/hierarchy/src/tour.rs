@@ -583,7 +583,7 @@ impl Tour {
         run.trace.push((s, a));
         if blocked {
             run.result.blocked_detections += 1;
-            for sa in self.world.same_corridor(s, a) {
+            for &sa in self.world.same_corridor(s, a) {
                 self.graph.blocked.insert(sa);
             }
             if !matches!(run.policy, LegPolicy::Graph) {

@@ -421,12 +421,13 @@ impl Trainer {
                 // With `block_siblings`, the other doors of the junction whose exit
                 // enters the same corridor get the same sample (they would come back to
                 // the same door after the same round trip).
+                let one = [(s, a)];
                 let siblings = if self.cfg.block_siblings {
                     self.world.same_corridor(s, a)
                 } else {
-                    vec![(s, a)]
+                    &one
                 };
-                for (x, b) in siblings {
+                for &(x, b) in siblings {
                     for _ in 0..self.cfg.block_replays {
                         if self.q.best_action(x.0) != b {
                             break;
@@ -434,17 +435,16 @@ impl Trainer {
                         learner.update(&mut self.q, x.0, b, reward, Some(n.0));
                     }
                 }
-                for sa in self.world.same_corridor(s, a) {
+                for &sa in self.world.same_corridor(s, a) {
                     self.graph.blocked.insert(sa);
                 }
             } else {
                 self.graph.observe(&self.world, s, a, n, dt);
                 if !self.world.returned_same_side(s, a, n) {
                     // Driven through: the corridor is open again (§4.4's re-check).
-                    // (Nothing to reopen when nothing is blocked: skips an O(states) scan.)
                     if !self.graph.blocked.is_empty() {
                         for sa in self.world.same_corridor(s, a) {
-                            self.graph.blocked.remove(&sa);
+                            self.graph.blocked.remove(sa);
                         }
                     }
                     self.blocked.reopened(&self.world, &self.q, s, a);

@@ -122,6 +122,11 @@ pub struct World {
     start_states: Vec<StateId>,
     flip: Vec<Option<StateId>>,
     truth: Vec<[Option<Transition>; 2]>,
+    /// [`World::same_corridor`] of every state-action, computed once: the learner asks
+    /// it at every decision.
+    corridor: Vec<[Vec<(StateId, usize)>; 2]>,
+    /// [`World::exits_back`] of every state.
+    back: Vec<Vec<(StateId, usize)>>,
     longest_m: f32,
 }
 
@@ -201,11 +206,21 @@ impl World {
             start_states,
             flip,
             truth: Vec::new(),
+            corridor: Vec::new(),
+            back: Vec::new(),
             longest_m: 0.0,
         };
         world.truth = world
             .state_ids()
             .map(|s| [0, 1].map(|a| world.compute_truth(s, a)))
+            .collect();
+        world.corridor = world
+            .state_ids()
+            .map(|s| [0, 1].map(|a| world.compute_same_corridor(s, a)))
+            .collect();
+        world.back = world
+            .state_ids()
+            .map(|s| world.compute_exits_back(s))
             .collect();
         world.longest_m = world
             .truth
@@ -479,7 +494,42 @@ impl World {
     /// Every state-action that leaves into the same corridor as `(s, a)`: at a door, the
     /// exits of the junction's doors that leave through the same side; in a corridor,
     /// `(s, a)` itself. A corridor found blocked from one door is blocked from them all.
-    pub fn same_corridor(&self, s: StateId, a: usize) -> Vec<(StateId, usize)> {
+    pub fn same_corridor(&self, s: StateId, a: usize) -> &[(StateId, usize)] {
+        self.corridor
+            .get(s.0)
+            .and_then(|r| r.get(a))
+            .map_or(&[], Vec::as_slice)
+    }
+
+    /// At door state `s`, every exit of its junction's doors that leaves through the side
+    /// the robot arrived by (the drives back along the corridor it came from); empty for
+    /// other states.
+    pub fn exits_back(&self, s: StateId) -> &[(StateId, usize)] {
+        self.back.get(s.0).map_or(&[], Vec::as_slice)
+    }
+
+    fn compute_exits_back(&self, s: StateId) -> Vec<(StateId, usize)> {
+        let st = self.state(s);
+        if !matches!(st.kind, StateKind::Door(_)) {
+            return Vec::new();
+        }
+        let leave = st.heading.opposite();
+        let j = self.junction_of(s);
+        let mut out = Vec::new();
+        for (x, xs) in self.state_ids().zip(&self.states) {
+            if !matches!(xs.kind, StateKind::Door(_)) || self.junction_of(x) != j {
+                continue;
+            }
+            for (k, act) in self.actions(x).iter().enumerate() {
+                if matches!(act, Action::Exit(e) if e.heading(xs.heading) == leave) {
+                    out.push((x, k));
+                }
+            }
+        }
+        out
+    }
+
+    fn compute_same_corridor(&self, s: StateId, a: usize) -> Vec<(StateId, usize)> {
         let (StateKind::Door(_), Action::Exit(e)) = (self.state(s).kind, self.actions(s)[a]) else {
             return vec![(s, a)];
         };
