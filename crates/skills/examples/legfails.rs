@@ -40,8 +40,13 @@ fn main() {
             .ok()
             .and_then(|v| v.parse::<usize>().ok())
             == Some(i);
+        // `LEG_UNTIL=s`: trace the first s simulated seconds (60 unless given).
+        let trace_until: f64 = std::env::var("LEG_UNTIL")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(60.0);
         while (sim.time_s() as f32) < cap {
-            if verbose && sim.time_s() < 60.0 {
+            if verbose && sim.time_s() < trace_until {
                 let lv = skills::discretize::levels(sim.readings());
                 let p = sim.pose();
                 println!(

@@ -42,13 +42,12 @@ pub struct DriverConfig {
     /// `dead_end_hold` steps) hands over to the turnaround. The door skill otherwise runs
     /// until it has seen the junction (a side open for `junction_hold` steps) and then a
     /// corridor; a door action into a one-cell stub turns into the stub before a side has
-    /// been open that long and never saw the junction, so the door table, never trained
-    /// facing a dead-end wall, stalled there (`docs/low-level.md`, "Where the shipped
-    /// tables fail"). Beyond the thesis, whose door skills have no stubs to meet. Off by
-    /// default: the teleported door trials judge a door into a one-cell stub by its
-    /// ending in corridor mode in the stub, which the hand-over prevents, and with the
-    /// hand-over on in training and evaluation the stub turnarounds did not improve
-    /// (`docs/low-level.md`).
+    /// been open that long and never sees the junction, and the door table, never trained
+    /// facing a dead-end wall, stalls there. Beyond the thesis, whose door skills meet no
+    /// stubs. A door trial into a one-cell stub ends when the turnaround has taken over
+    /// in the stub ([`crate::eval::door_trial`]). Off by default: with it on in training
+    /// and evaluation the turnarounds of the seed study failed more often, not less
+    /// (`docs/low-level.md`, "Where the default still fails").
     pub door_dead_end: bool,
 }
 

@@ -116,8 +116,12 @@ pub fn door_start(
 }
 
 /// One door trial (see [`DoorsConfig`]): success once the robot is back in corridor
-/// mode in the exit's corridor heading away from the junction (within 60°); wrong way
-/// when it leaves the route. Returns the outcome and the seconds taken.
+/// mode in the exit's corridor heading away from the junction (within 60°), or, for an
+/// exit into a dead end, once the turnaround has taken over in the dead-end cell (a door
+/// action into a one-cell stub hands over to it there, [`DriverConfig::door_dead_end`]:
+/// the door action has brought the robot into its exit, and turning round is the next
+/// leg's part, judged by the dead-end trials); wrong way when it leaves the route.
+/// Returns the outcome and the seconds taken.
 pub fn door_trial(
     skills: &Skills,
     maze: &Maze,
@@ -154,6 +158,10 @@ pub fn door_trial(
         let Some(k) = route.iter().position(|&(c, _)| c == cell) else {
             return Ok((Outcome::WrongWay, sim.time_s() as f32));
         };
+        let in_dead_end = maze.class(cell) == maze::CellClass::DeadEnd;
+        if k >= 2 && in_dead_end && driver.mode() == Mode::DeadEnd {
+            return Ok((Outcome::Success, sim.time_s() as f32));
+        }
         if k >= 2 && driver.mode() == Mode::Corridor {
             let h = route[k].1;
             if wrap_angle(p.theta - h.angle()).abs() < 60f32.to_radians() {
