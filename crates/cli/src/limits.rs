@@ -36,8 +36,8 @@ pub fn seconds(hi: f64) -> ValueParser {
 pub const EPISODES: u64 = hierarchy::MAX_EPISODES as u64;
 /// Random mazes in one run (`unseen --mazes`, `skills eval --random`): 1000.
 pub const MAZES: u64 = 1000;
-/// Trials per door, leg or dead end (`skills eval --laps`): [`skills::pipeline::MAX_LAPS`].
-pub const LAPS: u64 = skills::pipeline::MAX_LAPS as u64;
+/// Trials per door, leg or dead end (`skills eval --per-action`): [`skills::pipeline::MAX_TRIALS`].
+pub const TRIALS: u64 = skills::pipeline::MAX_TRIALS as u64;
 /// Restarts of a training phase: [`skills::pipeline::MAX_RESTARTS`].
 pub const RESTARTS: u64 = skills::pipeline::MAX_RESTARTS as u64;
 /// Control steps of one learning phase: [`skills::corridor::MAX_STEPS`].

@@ -96,7 +96,7 @@ pub struct Budget {
     /// Table 3.4's seed study: every phase of the default recipe runs 1/this of its steps.
     pub study_step_divisor: u64,
     /// Table 3.4's seed study: door actions per action and protocol.
-    pub study_laps: usize,
+    pub study_per_action: usize,
     /// The low level under the hierarchical learner of `compare-flat` (`sim` or `topo`).
     pub compare_low_level: &'static str,
     /// `growth`'s random lattices (`hrlnav growth --nodes`).
@@ -132,7 +132,7 @@ impl Budget {
             thesis_seeds: 5,
             thesis_steps: 20_000_000,
             study_step_divisor: 1,
-            study_laps: 100,
+            study_per_action: 100,
             compare_low_level: "sim",
             growth_nodes: "4x3,5x4,8x7,11x9,15x13",
             growth_seeds: "1,2,3",
@@ -161,7 +161,7 @@ impl Budget {
             thesis_seeds: 1,
             thesis_steps: 200_000,
             study_step_divisor: 100,
-            study_laps: 4,
+            study_per_action: 4,
             compare_low_level: "topo",
             growth_nodes: "4x3",
             growth_seeds: "1",

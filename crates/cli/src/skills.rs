@@ -118,8 +118,8 @@ struct TrainOpts {
     deadend_epsilon: Option<f32>,
     /// Dead-end turnaround trials per maze at each validation checkpoint of phase 2
     /// [default: 30].
-    #[arg(long, value_parser = crate::limits::count(1, crate::limits::LAPS))]
-    deadend_validation_laps: Option<usize>,
+    #[arg(long, value_parser = crate::limits::count(1, crate::limits::TRIALS))]
+    deadend_validation_trials: Option<usize>,
     /// Mazes for the dead-end fine-tuning, comma-separated (the defaults are training
     /// mazes no evaluation uses, `mazes/training/`).
     #[arg(
@@ -168,9 +168,10 @@ struct EvalArgs {
     /// Corridor maze for the convergence trials.
     #[arg(long, default_value = "mazes/corridor.json")]
     corridor: PathBuf,
-    /// Trials per door action (and at least this many legs and dead-end turnarounds), per maze.
-    #[arg(long, default_value_t = 100, value_parser = crate::limits::count(1, crate::limits::LAPS))]
-    laps: usize,
+    /// Door actions per action and maze — trials, laps, or each for `both` — and at least
+    /// this many legs and dead-end turnarounds, per maze.
+    #[arg(long, alias = "laps", default_value_t = 100, value_parser = crate::limits::count(1, crate::limits::TRIALS))]
+    per_action: usize,
     /// Door-action protocol: `trials` (teleported near the centre of the approach cell),
     /// `laps` (§3.5: placed once, driving on from door to door, put back only after a
     /// failure) or `both`.
@@ -196,9 +197,9 @@ struct CompareArgs {
     /// Maze for the door trials.
     #[arg(long, default_value = "mazes/lowlevel.json")]
     maze: PathBuf,
-    /// Trials per door action.
-    #[arg(long, default_value_t = 100, value_parser = crate::limits::count(1, crate::limits::LAPS))]
-    laps: usize,
+    /// Door actions per action (trials and laps).
+    #[arg(long, alias = "laps", default_value_t = 100, value_parser = crate::limits::count(1, crate::limits::TRIALS))]
+    per_action: usize,
     #[command(flatten)]
     opts: TrainOpts,
 }
@@ -214,8 +215,8 @@ struct StudyArgs {
     ablations: bool,
     /// Door actions per action and maze (both protocols); legs and turnarounds at least
     /// as many.
-    #[arg(long, default_value_t = 500, value_parser = crate::limits::count(1, crate::limits::LAPS))]
-    laps: usize,
+    #[arg(long, alias = "laps", default_value_t = 500, value_parser = crate::limits::count(1, crate::limits::TRIALS))]
+    per_action: usize,
     /// Random evaluation mazes (`maze::random`, 5×4 lattice nodes, seeds no training uses).
     #[arg(long, default_value_t = 20, value_parser = crate::limits::count(0, crate::limits::MAZES))]
     random: usize,
@@ -302,7 +303,10 @@ impl TrainOpts {
             (&mut c.corridor_restarts, self.corridor_restarts),
             (&mut c.finetune_restarts, self.finetune_restarts),
             (&mut c.deadend_restarts, self.deadend_restarts),
-            (&mut c.deadend_validation_laps, self.deadend_validation_laps),
+            (
+                &mut c.deadend_validation_trials,
+                self.deadend_validation_trials,
+            ),
             (&mut c.restarts, self.restarts),
         ] {
             if let Some(v) = v {
@@ -579,7 +583,7 @@ fn eval(a: EvalArgs) -> CmdResult {
         vec![load(&a.maze)?]
     };
     let cfg = EvalConfig {
-        laps: a.laps,
+        per_action: a.per_action,
         protocol: protocol(&a.protocol)?,
         seed: a.seed,
     };
@@ -609,7 +613,7 @@ fn compare(a: CompareArgs) -> CmdResult {
     };
     let learners = [Learner::R, Learner::Q { gamma }, Learner::Sarsa { gamma }];
     let cfg = EvalConfig {
-        laps: a.laps,
+        per_action: a.per_action,
         protocol: Protocol::Both,
         seed: a.seed,
     };
@@ -710,7 +714,7 @@ fn parse_groups(s: &str) -> Result<Vec<MazeGroup>, String> {
 fn study_text(r: &StudyReport) -> String {
     let mut t = format!(
         "recipe {} ({} door actions per action and maze, both protocols)\nseed  train s  converged  worst door %  legs failed %  dead ends failed %  collisions\n",
-        r.recipe, r.laps
+        r.recipe, r.per_action
     );
     for s in &r.seeds {
         t += &format!(
@@ -774,7 +778,7 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
             mazes.pipeline(),
             &groups,
             &seeds,
-            a.laps,
+            a.per_action,
             &|_| bar.inc(1),
         )
         .map_err(|e| e.to_string())?;

@@ -125,7 +125,7 @@ fn f2_f3_huge_counts_are_usage_errors_naming_the_flag() {
             "--corridor-restarts",
         ),
         (vec!["skills", "train", "--steps", &max], "--steps"),
-        (vec!["skills", "eval", "--laps", &max], "--laps"),
+        (vec!["skills", "eval", "--per-action", &max], "--per-action"),
         (
             vec!["train", "--maze", "mazes/maze1.json", "--episodes", &max],
             "--episodes",

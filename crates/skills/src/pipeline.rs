@@ -86,7 +86,7 @@ pub struct PipelineConfig {
     /// ε at the start of phase 2, decaying to 0.
     pub deadend_epsilon: f32,
     /// Turnaround trials per maze at each validation checkpoint of phase 2.
-    pub deadend_validation_laps: usize,
+    pub deadend_validation_trials: usize,
     /// Independent whole trainings (corridor to phase 2); the best on
     /// [`training_score`] is kept. One run's outcome depends much on its seed, and more
     /// runs rescue a bad seed; the default stays 1 because the score does not see
@@ -113,7 +113,7 @@ impl Default for PipelineConfig {
             deadend_restarts: 4,
             deadend_alpha: 0.2,
             deadend_epsilon: 0.3,
-            deadend_validation_laps: 30,
+            deadend_validation_trials: 30,
             restarts: 1,
         }
     }
@@ -124,13 +124,13 @@ impl Default for PipelineConfig {
 pub const MAX_RESTARTS: usize = 64;
 
 /// The most turnaround trials per validation checkpoint: 10 000.
-pub const MAX_LAPS: usize = 10_000;
+pub const MAX_TRIALS: usize = 10_000;
 
 impl PipelineConfig {
     /// Checks every field's range before training: the corridor run's
     /// ([`CorridorConfig::check`]), phase steps at most [`crate::corridor::MAX_STEPS`],
     /// restarts 1 ..= [`MAX_RESTARTS`], phase 2's α ∈ (0, 1] and ε ∈ [0, 1], at most
-    /// [`MAX_LAPS`] validation laps. The error names the field, its range and the value.
+    /// [`MAX_TRIALS`] validation trials. The error names the field, its range and the value.
     pub fn check(&self) -> Result<(), bounds::RangeError> {
         use crate::corridor::MAX_STEPS;
         let restarts = |name, n: usize| bounds::count(name, n as u64, 1, MAX_RESTARTS as u64);
@@ -143,10 +143,10 @@ impl PipelineConfig {
         bounds::rate("deadend_alpha", self.deadend_alpha)?;
         bounds::unit("deadend_epsilon", self.deadend_epsilon)?;
         bounds::count(
-            "deadend_validation_laps",
-            self.deadend_validation_laps as u64,
+            "deadend_validation_trials",
+            self.deadend_validation_trials as u64,
             1,
-            MAX_LAPS as u64,
+            MAX_TRIALS as u64,
         )?;
         restarts("restarts", self.restarts)?;
         Ok(())
@@ -364,17 +364,17 @@ pub fn train_pipeline(
     };
     let chosen = best_index(&scores);
     let mut best = runs.swap_remove(chosen);
-    best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "trials_per_action": TRAINING_SCORE_LAPS});
+    best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "trials_per_action": TRAINING_SCORE_TRIALS});
     best.report["seed"] = json!(seed);
     Ok(best)
 }
 
 /// Trials per door action, leg and dead end in each training maze for [`training_score`].
-pub const TRAINING_SCORE_LAPS: usize = 100;
+pub const TRAINING_SCORE_TRIALS: usize = 100;
 
 /// How well a set of tables does in the mazes it was trained in (fine-tuning and
 /// dead-end mazes, each once): successful door trials, whole legs and turnarounds,
-/// [`TRAINING_SCORE_LAPS`] of each, with the full driver (turnaround skill on), plus the
+/// [`TRAINING_SCORE_TRIALS`] of each, with the full driver (turnaround skill on), plus the
 /// corridor's convergence trials weighted as one door trial per door action and maze.
 /// Never an evaluation maze: this chooses between whole trainings.
 pub fn training_score(s: &Skills, mazes: PipelineMazes<'_>, seed: u64) -> f32 {
@@ -389,7 +389,7 @@ pub fn training_score(s: &Skills, mazes: PipelineMazes<'_>, seed: u64) -> f32 {
         s,
         &ms,
         mazes.corridor,
-        TRAINING_SCORE_LAPS,
+        TRAINING_SCORE_TRIALS,
         seed,
         DriverConfig::default(),
     )
@@ -496,16 +496,16 @@ fn train_once(
             ..FinetuneConfig::default()
         };
         let vseed = seed.wrapping_mul(15_485_863).wrapping_add(11);
-        // Successful turnarounds plus the convergence trials, weighted as `laps` trials.
-        let score = |t: &Skills, laps: usize, vs: u64| -> f32 {
+        // Successful turnarounds plus the convergence trials, weighted as `trials` trials.
+        let score = |t: &Skills, trials: usize, vs: u64| -> f32 {
             let turns: usize = ms
                 .iter()
-                .filter_map(|m| dead_ends(t, m, &DoorsConfig::default(), 0..laps, vs).ok())
+                .filter_map(|m| dead_ends(t, m, &DoorsConfig::default(), 0..trials, vs).ok())
                 .map(|t| t.trials - t.fails)
                 .sum();
             let conv = converge(&t.forward, corridor, &ConvergeConfig::default(), vs)
                 .map_or(0, |r| r.converged());
-            turns as f32 + conv as f32 * laps as f32 / 48.0
+            turns as f32 + conv as f32 * trials as f32 / 48.0
         };
         let (best, mut report) = best_restart(
             &skills,
@@ -519,7 +519,7 @@ fn train_once(
                     run.rho_median,
                     seed.wrapping_add(40 + r),
                     &mut |_| {},
-                    &|t| score(t, cfg.deadend_validation_laps, vseed),
+                    &|t| score(t, cfg.deadend_validation_trials, vseed),
                 )
             },
             &|s| score(s, 100, vseed.wrapping_add(1)),
@@ -577,12 +577,12 @@ pub fn validation_score(
     s: &Skills,
     mazes: &[Maze],
     corridor: &Maze,
-    laps: usize,
+    trials: usize,
     seed: u64,
     driver: DriverConfig,
 ) -> f32 {
-    let doors = doors_score(s, mazes, laps, seed, driver);
-    let legs = legs_score(s, mazes, laps, seed, driver);
+    let doors = doors_score(s, mazes, trials, seed, driver);
+    let legs = legs_score(s, mazes, trials, seed, driver);
     let turns: usize = mazes
         .iter()
         .filter_map(|m| {
@@ -593,7 +593,7 @@ pub fn validation_score(
                     driver,
                     ..DoorsConfig::default()
                 },
-                0..laps,
+                0..trials,
                 seed,
             )
             .ok()
@@ -602,7 +602,7 @@ pub fn validation_score(
         .sum();
     let conv = converge(&s.forward, corridor, &ConvergeConfig::default(), seed)
         .map_or(0, |r| r.converged());
-    doors + legs + turns as f32 + (conv * 3 * mazes.len()) as f32 * laps as f32 / 48.0
+    doors + legs + turns as f32 + (conv * 3 * mazes.len()) as f32 * trials as f32 / 48.0
 }
 
 /// Independent fine-tuning restarts from `initial`, in parallel: restart `r` runs

@@ -102,7 +102,7 @@ pub struct StudyReport {
     /// The recipe's name.
     pub recipe: String,
     /// Door actions per action and maze, legs and turnarounds at least as many.
-    pub laps: usize,
+    pub per_action: usize,
     /// Every seed.
     pub seeds: Vec<SeedFigures>,
     /// Mean and worst.
@@ -110,7 +110,7 @@ pub struct StudyReport {
 }
 
 /// Trains `cfg` from each of `seeds` in the training mazes and evaluates every training on
-/// `groups` (convergence in `mazes.corridor`) with both protocols, `laps` door actions
+/// `groups` (convergence in `mazes.corridor`) with both protocols, `per_action` door actions
 /// each. `progress` is called with a seed when it is done.
 ///
 /// # Errors
@@ -121,7 +121,7 @@ pub fn study(
     mazes: PipelineMazes<'_>,
     groups: &[MazeGroup],
     seeds: &[u64],
-    laps: usize,
+    per_action: usize,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<StudyReport, SkillsError> {
     let rows: Vec<SeedFigures> = seeds
@@ -131,7 +131,7 @@ pub fn study(
             let trained = train_pipeline(mazes, cfg, seed, &|_| {})?;
             let train_seconds = t0.elapsed().as_secs_f32();
             let ecfg = EvalConfig {
-                laps,
+                per_action,
                 protocol: Protocol::Both,
                 seed,
             };
@@ -157,7 +157,7 @@ pub fn study(
     };
     Ok(StudyReport {
         recipe: recipe.to_string(),
-        laps,
+        per_action,
         seeds: rows,
         summary,
     })

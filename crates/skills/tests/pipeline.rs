@@ -33,7 +33,7 @@ fn restarts_keep_the_best_training_score_and_repeat_bit_for_bit() {
         finetune_restarts: 1,
         deadend_steps: 4_000,
         deadend_restarts: 1,
-        deadend_validation_laps: 2,
+        deadend_validation_trials: 2,
         restarts: 2,
         ..d
     };

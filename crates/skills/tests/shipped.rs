@@ -36,7 +36,7 @@ fn shipped_tables_converge_and_take_doors() {
     );
     let maze = Maze::load(&root().join("mazes/lowlevel.json")).expect("low-level maze");
     let cfg = DoorsConfig {
-        laps: 20,
+        trials: 20,
         ..DoorsConfig::default()
     };
     for exit in [Exit::Forward, Exit::Left, Exit::Right] {

@@ -433,20 +433,20 @@ pub fn corners(ctx: &Ctx) -> Result<Vec<Item>, String> {
     Ok(vec![it])
 }
 
-/// Door statistics of `exit` over `laps` trials, split over rayon's threads.
+/// Door statistics of `exit` over `trials` trials, split over rayon's threads.
 fn door_stats(
     skills: &Skills,
     maze: &Maze,
     exit: Exit,
-    laps: usize,
+    trials: usize,
     seed: u64,
 ) -> Result<TrialStats, String> {
     let cfg = DoorsConfig {
-        laps,
+        trials,
         ..DoorsConfig::default()
     };
-    let chunk = laps.div_ceil(8).max(1);
-    let parts: Vec<Result<TrialStats, String>> = (0..laps.div_ceil(chunk))
+    let chunk = trials.div_ceil(8).max(1);
+    let parts: Vec<Result<TrialStats, String>> = (0..trials.div_ceil(chunk))
         .into_par_iter()
         .map(|k| {
             doors(
@@ -454,7 +454,7 @@ fn door_stats(
                 maze,
                 exit,
                 &cfg,
-                k * chunk..((k + 1) * chunk).min(laps),
+                k * chunk..((k + 1) * chunk).min(trials),
                 seed,
             )
             .map_err(|e| e.to_string())
@@ -628,7 +628,7 @@ pub fn tmaze(ctx: &Ctx) -> Result<Vec<Item>, String> {
         + ".";
     i17.differs = "The thesis gives no count; ours are the door trials of Table 3.4 (random start ±3 cm, ±10° in the approach cell, success = back in corridor mode in the exit corridor) in the T-maze.".into();
     i17.command = format!(
-        "`{}` (the trials alone: `hrlnav skills eval --tables web/tables --maze mazes/tmaze.json --laps {}`)",
+        "`{}` (the trials alone: `hrlnav skills eval --tables web/tables --maze mazes/tmaze.json --per-action {}`)",
         ctx.command("ch3-fig-3.16"),
         b.door_laps
     );
@@ -712,7 +712,7 @@ pub fn lowlevel_doors(ctx: &Ctx) -> Result<Vec<Item>, String> {
     );
     it.differs = "Ours are door trials (a random start in the door's approach cell, judged when back in corridor mode in the exit corridor), not the thesis's laps of the maze; and the tables are SARSA-trained and fine-tuned, beyond the thesis's R-learning and pure transform.".into();
     it.command = format!(
-        "`{}` (the trials alone: `hrlnav skills eval --tables web/tables --laps {}`)",
+        "`{}` (the trials alone: `hrlnav skills eval --tables web/tables --per-action {}`)",
         ctx.command("ch3-fig-3.19"),
         b.door_laps
     );

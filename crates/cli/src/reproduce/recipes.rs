@@ -85,8 +85,16 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let default_cfg = default_recipe(b.study_step_divisor);
     let thesis_cfg = thesis_recipe(b.thesis_steps);
     let run = |name: &str, cfg: &PipelineConfig, n: u64| {
-        study(name, cfg, mazes, &groups, &seeds(n), b.study_laps, &|_| {})
-            .map_err(|e| format!("{name}: {e}"))
+        study(
+            name,
+            cfg,
+            mazes,
+            &groups,
+            &seeds(n),
+            b.study_per_action,
+            &|_| {},
+        )
+        .map_err(|e| format!("{name}: {e}"))
     };
     let default = run("default", &default_cfg, b.default_seeds)?;
     let thesis = run("thesis", &thesis_cfg, b.thesis_seeds)?;
@@ -115,8 +123,8 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
     };
     for (label, r) in [("default", &default), ("thesis recipe", &thesis)] {
         for (protocol, laps) in [
-            (format!("laps, {} per action", b.study_laps), true),
-            (format!("trials, {} per action", b.study_laps), false),
+            (format!("laps, {} per action", b.study_per_action), true),
+            (format!("trials, {} per action", b.study_per_action), false),
         ] {
             let s = spread(r, laps);
             let mut row = vec![format!("{label} ({})", seed_range(r)), protocol];
@@ -161,7 +169,7 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
     );
     it.differs = format!(
         "The thesis reports one training; ours are fresh trainings from seeds with mean and worst, {} door actions per action and protocol instead of 500, and the thesis recipe's corridor ran {} steps, {fraction:.2} % of §3.5's 17 500 h ({} steps), to fit the report's time{}.",
-        b.study_laps,
+        b.study_per_action,
         b.thesis_steps,
         THESIS_STEPS,
         if b.study_step_divisor > 1 {
@@ -174,15 +182,15 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
         }
     );
     it.command = format!(
-        "`{}` (the same studies: `hrlnav skills study --seeds {}-{} --laps {} --groups lowlevel=mazes/lowlevel.json` and `hrlnav skills study --recipe thesis --steps {} --seeds {}-{} --laps {} --groups lowlevel=mazes/lowlevel.json`)",
+        "`{}` (the same studies: `hrlnav skills study --seeds {}-{} --per-action {} --groups lowlevel=mazes/lowlevel.json` and `hrlnav skills study --recipe thesis --steps {} --seeds {}-{} --per-action {} --groups lowlevel=mazes/lowlevel.json`)",
         ctx.command("ch3-table-3.4"),
         ctx.seed,
         ctx.seed + b.default_seeds.max(1) - 1,
-        b.study_laps,
+        b.study_per_action,
         b.thesis_steps,
         ctx.seed,
         ctx.seed + b.thesis_seeds.max(1) - 1,
-        b.study_laps,
+        b.study_per_action,
     );
     let mut per_seed = Table::new(&[
         "recipe, seed",

@@ -17,7 +17,7 @@ use crate::frame::Frame;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DoorsConfig {
     /// Trials per action.
-    pub laps: usize,
+    pub trials: usize,
     /// Largest |lateral offset| of the start, metres (±3 cm).
     pub max_offset_m: f32,
     /// Largest |heading error| of the start, radians (±10°).
@@ -31,7 +31,7 @@ pub struct DoorsConfig {
 impl Default for DoorsConfig {
     fn default() -> Self {
         DoorsConfig {
-            laps: 500,
+            trials: 500,
             max_offset_m: 0.03,
             max_heading: 10f32.to_radians(),
             cap_s: 60.0,
@@ -173,23 +173,23 @@ pub fn door_trial(
 }
 
 /// A validation score for fine-tuning checkpoints: successful door trials (all three
-/// actions, `laps` each) in the given training mazes, seeds of its own.
+/// actions, `trials` each) in the given training mazes, seeds of its own.
 pub fn doors_score(
     skills: &Skills,
     mazes: &[Maze],
-    laps: usize,
+    trials: usize,
     seed: u64,
     driver: DriverConfig,
 ) -> f32 {
     let cfg = DoorsConfig {
-        laps,
+        trials,
         driver,
         ..DoorsConfig::default()
     };
     let mut ok = 0usize;
     for m in mazes {
         for e in [Exit::Forward, Exit::Left, Exit::Right] {
-            if let Ok(s) = doors(skills, m, e, &cfg, 0..laps, seed) {
+            if let Ok(s) = doors(skills, m, e, &cfg, 0..trials, seed) {
                 ok += s.successes();
             }
         }

@@ -179,12 +179,12 @@ pub fn judge_leg(leg: &Leg, expect: Landmark) -> Outcome {
     }
 }
 
-/// A validation score from the leg trials: successful legs over `mazes`, `laps`
+/// A validation score from the leg trials: successful legs over `mazes`, `trials`
 /// trials each (at least every leg once), seeds of its own.
 pub fn legs_score(
     skills: &Skills,
     mazes: &[Maze],
-    laps: usize,
+    trials: usize,
     seed: u64,
     driver: DriverConfig,
 ) -> f32 {
@@ -194,7 +194,7 @@ pub fn legs_score(
     };
     let mut ok = 0usize;
     for m in mazes {
-        let n = laps.max(leg_specs(m).len());
+        let n = trials.max(leg_specs(m).len());
         if let Ok(s) = legs(skills, m, &cfg, 0..n, seed) {
             ok += s.successes();
         }

@@ -58,7 +58,7 @@ impl Protocol {
 pub struct EvalConfig {
     /// Door actions per action and maze (each protocol), and at least this many legs and
     /// dead-end turnarounds per maze.
-    pub laps: usize,
+    pub per_action: usize,
     /// The door-action protocol(s).
     pub protocol: Protocol,
     /// Seed of every trial (trial `i` of a family: `seed + i`).
@@ -157,7 +157,7 @@ pub struct EvalReport {
     /// The mazes' sources.
     pub mazes: Vec<String>,
     /// Door actions per action and maze.
-    pub laps: usize,
+    pub per_action: usize,
     /// The seed.
     pub seed: u64,
     /// The protocol(s) run.
@@ -220,7 +220,7 @@ pub fn evaluate(
     mazes: &[Maze],
     cfg: &EvalConfig,
 ) -> Result<EvalReport, SkillsError> {
-    let n = cfg.laps;
+    let n = cfg.per_action;
     let chunk = n.div_ceil(4).max(1);
     let mut jobs = vec![Job::Conv];
     for (m, maze) in mazes.iter().enumerate() {
@@ -242,7 +242,7 @@ pub fn evaluate(
         }
     }
     let dcfg = DoorsConfig {
-        laps: n,
+        trials: n,
         ..DoorsConfig::default()
     };
     let lcfg = LegsConfig::default();
@@ -303,7 +303,7 @@ pub fn evaluate(
         + turn_stats.collisions as u64;
     Ok(EvalReport {
         mazes: mazes.iter().map(|m| m.source().to_string()).collect(),
-        laps: n,
+        per_action: n,
         seed,
         protocol: cfg.protocol,
         converge: conv,
