@@ -711,35 +711,38 @@ fn parse_groups(s: &str) -> Result<Vec<MazeGroup>, String> {
         .collect()
 }
 
+/// The study as the markdown table docs/low-level.md shows (spliced in by
+/// `scripts/splice.sh`), one row per seed, then the mean and the worst.
 fn study_text(r: &StudyReport) -> String {
     let mut t = format!(
-        "recipe {} ({} door actions per action and maze, both protocols)\nseed  train s  converged  worst door %  legs failed %  dead ends failed %  collisions\n",
+        "Recipe `{}`, {} door actions per action and maze, both protocols.\n\n\
+         | seed | converged | worst door fail | legs failed | turnarounds failed | collisions | training s |\n\
+         |---|---|---|---|---|---|---|\n",
         r.recipe, r.per_action
     );
     for s in &r.seeds {
         t += &format!(
-            "{:>4}  {:>7.0}  {:>6}/48  {:>12.2}  {:>13.2}  {:>18.2}  {:>10}\n",
+            "| {} | {}/48 | {:.1} % | {:.1} % | {:.1} % | {} | {:.0} |\n",
             s.seed,
-            s.train_seconds,
             s.converged,
             s.worst_door_rate * 100.0,
             s.legs_fail_rate * 100.0,
             s.dead_end_fail_rate * 100.0,
-            s.collisions
+            s.collisions,
+            s.train_seconds,
         );
     }
     let m = &r.summary;
     for (name, pick) in [("mean", 0), ("worst", 1)] {
         let v = |s: skills::study::Spread| if pick == 0 { s.mean } else { s.worst };
         t += &format!(
-            "{:>5} {:>7.0}  {:>6.1}/48  {:>12.2}  {:>13.2}  {:>18.2}  {:>10.1}\n",
-            name,
-            v(m.train_seconds),
+            "| {name} | {:.1}/48 | {:.1} % | {:.1} % | {:.1} % | {:.0} | {:.0} |\n",
             v(m.converged),
             v(m.worst_door_rate) * 100.0,
             v(m.legs_fail_rate) * 100.0,
             v(m.dead_end_fail_rate) * 100.0,
-            v(m.collisions)
+            v(m.collisions),
+            v(m.train_seconds),
         );
     }
     t
@@ -782,6 +785,9 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
             &|_| bar.inc(1),
         )
         .map_err(|e| e.to_string())?;
+        if !text.is_empty() {
+            text.push('\n');
+        }
         text += &study_text(&r);
         reports.push(r);
     }
