@@ -69,32 +69,18 @@ pub fn eq_a6_cm(voltage: f32) -> f32 {
 /// a distance can have two voltages. The piece chosen is the highest-voltage one whose
 /// inverse lands inside that piece's own voltage interval, which makes
 /// `eq_a6_cm(inverse_eq_a6_cm(d)) == d` up to `f32` rounding for every positive `d`.
-/// Each piece's inverse falls with the distance, so that choice is made by comparing the
-/// distance with the ones where the pieces reach their interval's ends, and one piece is
-/// evaluated.
 pub fn inverse_eq_a6_cm(distance_cm: f32) -> f32 {
-    let (num, off, k) = if distance_cm < D3_MAX {
-        P3
-    } else if (D2_MIN..D2_MAX).contains(&distance_cm) {
-        P2
-    } else {
-        P1
-    };
-    num / (distance_cm + k) - off
+    let inv = |(num, off, k): (f32, f32, f32)| num / (distance_cm + k) - off;
+    let v3 = inv(P3);
+    if v3 > V2_MAX {
+        return v3;
+    }
+    let v2 = inv(P2);
+    if v2 > V1_MAX && v2 <= V2_MAX {
+        return v2;
+    }
+    inv(P1)
 }
-
-/// A piece's distance at `voltage` (Eq. A.6 itself, without the piece choice).
-const fn piece_cm((num, off, k): (f32, f32, f32), voltage: f32) -> f32 {
-    num / (voltage + off) - k
-}
-
-/// Below this distance (cm) the third piece's voltage is above [`V2_MAX`], inside its
-/// own interval.
-const D3_MAX: f32 = piece_cm(P3, V2_MAX);
-/// From this distance (cm) on the second piece's voltage is at most [`V2_MAX`].
-const D2_MIN: f32 = piece_cm(P2, V2_MAX);
-/// Below this distance (cm) the second piece's voltage is above [`V1_MAX`].
-const D2_MAX: f32 = piece_cm(P2, V1_MAX);
 
 /// The Sharp sensor's range (§3.1.2: "able to measure between 4 and 30 cm").
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -155,6 +141,11 @@ pub trait RangeSensor {
     /// Is the echo lost at this incidence (cosine between ray and wall normal)? Only a
     /// sonar loses echoes; it then reports its maximum range.
     fn lost(&self, _incidence: f32) -> bool {
+        false
+    }
+    /// Does [`RangeSensor::lost`] need the incidence (a ray cast that also finds the
+    /// wall normal)?
+    fn needs_incidence(&self) -> bool {
         false
     }
 }
@@ -291,6 +282,9 @@ impl RangeSensor for LookupSensor {
     fn lost(&self, incidence: f32) -> bool {
         self.max_incidence.is_some_and(|c| incidence < c)
     }
+    fn needs_incidence(&self) -> bool {
+        self.max_incidence.is_some()
+    }
 }
 
 #[cfg(test)]
@@ -328,40 +322,6 @@ mod tests {
         // Near pieces: 4 cm needs a high voltage (third piece), 30 cm a low one (first).
         assert!(inverse_eq_a6_cm(4.0) > V2_MAX);
         assert!(inverse_eq_a6_cm(30.0) <= V1_MAX);
-    }
-
-    /// The piece chosen by distance is the one the rule names: the highest-voltage piece
-    /// whose inverse lies inside its own voltage interval, found here by evaluating all
-    /// three and comparing voltages (every 0.1 mm from 1 to 40 cm; within 1e-4 cm of a
-    /// switching distance either side is right to rounding and both are accepted).
-    #[test]
-    fn inverse_picks_the_piece_the_voltage_rule_names() {
-        let by_voltage = |d: f32| {
-            let inv = |(num, off, k): (f32, f32, f32)| num / (d + k) - off;
-            let (v3, v2) = (inv(P3), inv(P2));
-            if v3 > V2_MAX {
-                v3
-            } else if v2 > V1_MAX && v2 <= V2_MAX {
-                v2
-            } else {
-                inv(P1)
-            }
-        };
-        let mut switched = 0;
-        for i in 0..=390_000 {
-            let d = 1.0 + i as f32 * 1e-4;
-            let (got, want) = (inverse_eq_a6_cm(d), by_voltage(d));
-            if got != want {
-                assert!(
-                    [D3_MAX, D2_MIN, D2_MAX]
-                        .iter()
-                        .any(|t| (d - t).abs() < 1e-4),
-                    "{d} cm: {got} V, the rule gives {want} V"
-                );
-                switched += 1;
-            }
-        }
-        assert!(switched <= 6, "{switched} distances disagree");
     }
 
     #[test]
