@@ -12,7 +12,9 @@
 //! * [`eval`]: the evaluation of §3.5 (convergence, Fig. 3.11; door fail rates,
 //!   Table 3.4);
 //! * [`finetune`]: R-learning of the transformed tables at corners, doors and dead ends;
-//! * [`pipeline`]: all of the above in order, from a seed to the four shipped tables.
+//! * [`pipeline`]: all of the above in order, from a seed to the four shipped tables;
+//! * [`view`]: one skill driven a step at a time with its IR state and action, for the
+//!   page's low-level view.
 //!
 //! Invariant: the policy sees only discretized sensor readings; the supervisor pose is
 //! used for reward tables, resets, landmark recognition and evaluation only.
@@ -32,6 +34,7 @@ pub mod study;
 pub mod switch;
 pub mod tables;
 pub mod transform;
+pub mod view;
 
 pub use action::{ACTIONS, Action};
 pub use corridor::{
