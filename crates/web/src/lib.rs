@@ -2,17 +2,20 @@
 //! `crates/web`). It translates, nothing more: [`check_maze`] runs the maze crate's
 //! validator and returns the maze as the page draws it (or the error with its rule and
 //! cell); [`Nav`] wraps the high level (training in slices, the CLI's reports, tours
-//! one decision at a time with the robot's trail, dynamic obstacles); [`GridView`] the
-//! §2.1.3 GridWorld experiment.
+//! one decision at a time with the robot's trail, dynamic obstacles); [`SkillsView`] the
+//! low level of ch. 3 (one skill driving step by step with its IR state and action, the
+//! Fig. 3.11 starts); [`GridView`] the §2.1.3 GridWorld experiment.
 //! Every number comes from the core, every core error becomes a JS exception (or an
 //! `{ok: false, error}` object) carrying the core's message, and nothing panics across
 //! the boundary.
 
 mod grid;
 mod nav;
+mod skills_view;
 
 pub use grid::GridView;
 pub use nav::Nav;
+pub use skills_view::{MAX_STEPS_PER_CALL, SkillsView};
 
 use serde_json::{Value, json};
 
