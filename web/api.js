@@ -111,6 +111,10 @@ export function installApi(ready) {
       app.staticDirty = true;
     },
     gridworld: () => app.gw?.state() ?? null,
+    /** The low-level view: skill, maze, the run's steps, decision and sensing, the trails, the Fig. 3.11 batch. */
+    lowlevel: () => app.ll?.state() ?? null,
+    /** The page coordinates of the centre of cell (col, row) of the low-level view's maze. */
+    lowlevelCellClient: (col, row) => app.ll?.cellClient(col, row) ?? null,
     /** The page (client) coordinates of the centre of maze cell (col, row), for scripted clicks. */
     cellClient,
   };

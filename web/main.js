@@ -5,7 +5,7 @@
 // `window.hrlnav` (api.js). What each part does lives in its module: state.js (the state),
 // wasm.js (the wasm client), mazes.js (the maze in use), training.js, playback.js and
 // tour.js (tours), render.js and frames.js (drawing), panels.js (text and charts),
-// controls.js (inputs), gridworld.js (§2.1.3).
+// controls.js (inputs), gridworld.js (§2.1.3), lowlevel.js (ch. 3's skills).
 
 import { app, SHIPPED } from './state.js';
 import { loadWasm, fetchText, loadTables, robotGeometry } from './wasm.js';
@@ -14,6 +14,7 @@ import { loadMazeText } from './mazes.js';
 import { wireControls } from './controls.js';
 import { startFrames } from './frames.js';
 import { setupGridWorld } from './gridworld.js';
+import { setupLowLevel } from './lowlevel.js';
 import { installApi, state } from './api.js';
 
 /** The maze named in the address (`?maze=`), default city. */
@@ -42,6 +43,11 @@ async function main() {
     app.gw = setupGridWorld(pkg, memory);
   } catch (e) {
     $('gw-error').textContent = `GridWorld unavailable: ${e.message ?? e}`;
+  }
+  try {
+    app.ll = setupLowLevel(pkg, tables, { angles: app.angles, radius: app.radius, mount: app.mount });
+  } catch (e) {
+    $('ll-error').textContent = `The low-level view is unavailable: ${e.message ?? e}`;
   }
   return state();
 }

@@ -110,4 +110,6 @@ export const app = {
 
   /** The GridWorld view's handle (gridworld.js), or null when it failed to start. */
   gw: null,
+  /** The low-level view's handle (lowlevel.js), or null when it failed to start. */
+  ll: null,
 };

@@ -1069,3 +1069,85 @@ test('the GridWorld can be watched: a Step moves once, values shade the cells', 
   noProblems(problems);
   await page.close();
 });
+
+const lowlevel = (page) => page.evaluate(() => window.hrlnav.lowlevel());
+
+/** Pixels of canvas `id` in a saturated colour (trails, rays, the robot; not the white floor,
+ *  the grey walls or the black labels). */
+const colouredPixels = (page, id) => page.evaluate((id) => {
+  const c = document.getElementById(id);
+  const { data } = c.getContext('2d').getImageData(0, 0, c.width, c.height);
+  let n = 0;
+  for (let i = 0; i < data.length; i += 4) {
+    if (Math.max(data[i], data[i + 1], data[i + 2]) - Math.min(data[i], data[i + 1], data[i + 2]) > 60) n++;
+  }
+  return n;
+}, id);
+
+test('the low-level view: the 48 corridor starts of Fig. 3.11 are driven and superposed, with the IR state and the action', async () => {
+  const { page, problems } = await open();
+  assert.ok((await ready(page)).ok);
+  await page.waitForFunction(() => window.hrlnav.lowlevel()?.maze === 'corridor' && window.hrlnav.lowlevel().placed, null, { timeout: 60_000 });
+  await page.locator('#lowlevel').scrollIntoViewIfNeeded();
+  let s = await lowlevel(page);
+  assert.equal(s.skill, 'corridor');
+  assert.equal(s.error, null);
+  assert.equal(s.steps, 0);
+  // Step: one control step, its IR state and action in the readout.
+  await page.click('#ll-step');
+  s = await lowlevel(page);
+  assert.equal(s.steps, 1, 'Step did not drive exactly one control step');
+  const actions = ['F', 'LL', 'LR', 'ML', 'MR', 'L', 'R', 'HL', 'HR'];
+  assert.ok(actions.includes(s.decision?.action_name), `no Table 3.3 action: ${JSON.stringify(s.decision)}`);
+  assert.match(s.readout, /IR state it chose on \d{6} /);
+  assert.match(s.readout, /action (F|LL|LR|ML|MR|L|R|HL|HR) \(wheels -?\d\.\d, -?\d\.\d rad\/s\) · forward table · mode corridor/);
+
+  // The Fig. 3.11 starts, 120 control steps (7.7 s) each, 64 steps a frame.
+  await page.fill('#ll-per-start', '120');
+  await page.selectOption('#ll-speed', '64');
+  await page.click('#ll-starts');
+  await page.waitForFunction(() => window.hrlnav.lowlevel().batch?.k >= 8, null, { timeout: 120_000 });
+  if ((await lowlevel(page)).playing) await page.click('#ll-play'); // pause (unless all 48 are done)
+  s = await lowlevel(page);
+  assert.equal(s.playing, false);
+  const drawn = s.trails.filter((t) => t.start !== null && t.points > 120);
+  assert.ok(new Set(drawn.map((t) => t.start)).size >= 8, `trails of fewer than 8 starts: ${JSON.stringify(s.trails)}`);
+  assert.equal(s.batch.n, 48);
+  assert.equal(s.decision.levels.length, 6);
+  assert.ok(s.decision.levels.every((l) => l >= 1 && l <= 6), `levels ${s.decision.levels}`);
+  assert.equal(s.robot.levels.length, 6);
+  assert.equal(await page.locator('#ll-readout .ll-level').count(), 6, 'the readout does not show six IR levels');
+  await page.locator('#lowlevel').screenshot({ path: path.join(SHOTS, 'lowlevel-fig-3-11.png') });
+  // The trails are on the canvas: Clear (which keeps the robot) takes their colour away.
+  const drawnPx = await colouredPixels(page, 'll-canvas');
+  await page.click('#ll-clear');
+  const clearedPx = await colouredPixels(page, 'll-canvas');
+  console.log(`# low-level view: ${drawnPx} coloured pixels with the trails, ${clearedPx} once cleared`);
+  assert.ok(drawnPx - clearedPx > 200, `the trails are not on the canvas: ${drawnPx} coloured pixels with them, ${clearedPx} without`);
+  assert.equal((await lowlevel(page)).trails.length, 1);
+
+  // Click to place (heading from the field), and a click on a wall refused with its reason.
+  await page.fill('#ll-heading', '180');
+  let p = await page.evaluate(() => window.hrlnav.lowlevelCellClient(3, 1));
+  await page.mouse.click(p.x, p.y);
+  s = await lowlevel(page);
+  assert.equal(s.steps, 0);
+  assert.equal(s.batch, null);
+  assert.ok(Math.abs(s.robot.pose[0] - 1.05) < 0.01 && Math.abs(s.robot.pose[1] - 0.45) < 0.01, `placed at ${s.robot.pose}`);
+  assert.ok(Math.abs(Math.cos(s.robot.pose[2]) + 1) < 1e-3, `heading ${s.robot.pose[2]}`);
+  p = await page.evaluate(() => window.hrlnav.lowlevelCellClient(0, 0));
+  await page.mouse.click(p.x, p.y);
+  s = await lowlevel(page);
+  assert.match(s.error ?? '', /not inside an open cell/);
+  assert.ok(Math.abs(s.robot.pose[0] - 1.05) < 0.01, 'a refused placement moved the robot');
+
+  // A door skill opens the T-junction and takes its table at the door.
+  await page.selectOption('#ll-skill', 'door-left');
+  await page.waitForFunction(() => window.hrlnav.lowlevel().maze === 'tmaze' && window.hrlnav.lowlevel().placed, null, { timeout: 60_000 });
+  await page.click('#ll-play');
+  await page.waitForFunction(() => window.hrlnav.lowlevel().decision?.table === 'left', null, { timeout: 120_000 });
+  s = await lowlevel(page);
+  assert.equal(s.decision.mode, 'door left');
+  noProblems(problems);
+  await page.close();
+});
