@@ -84,7 +84,13 @@ fn a_placed_robot_steps_with_six_ir_levels_and_a_table_3_3_action() {
     let action = skills::Action::from_index(a);
     assert_eq!(d["action_name"], action.name());
     let (l, rw) = action.wheel_speeds();
-    assert_eq!(d["wheels"], serde_json::json!([l, rw]));
+    let wheels: Vec<f64> = d["wheels"]
+        .as_array()
+        .expect("wheel speeds")
+        .iter()
+        .filter_map(serde_json::Value::as_f64)
+        .collect();
+    assert_eq!(wheels, [f64::from(l), f64::from(rw)]);
     assert_eq!(
         (d["table"].as_str(), d["mode"].as_str()),
         (Some("forward"), Some("corridor"))
