@@ -456,16 +456,22 @@ fn an_invert_is_followed_by_forward() {
     );
 }
 
-fn city_trainer(seed: u64) -> Trainer {
-    let m = maze_file("city.json");
-    let w = World::new(&m);
+/// The city's tour training: towards the gym from both facings of every other goal.
+fn city_starts(m: &Maze) -> (GoalId, Vec<StateId>) {
+    let w = World::new(m);
     let gym = m.goal_index("gym").expect("gym");
-    let starts: Vec<StateId> = m
+    let starts = m
         .goal_ids()
         .filter(|&g| g != gym)
         .filter_map(|g| w.goal_states(g))
         .flatten()
         .collect();
+    (gym, starts)
+}
+
+fn city_trainer(seed: u64) -> Trainer {
+    let m = maze_file("city.json");
+    let (gym, starts) = city_starts(&m);
     trained(&m, gym, starts, 600, seed)
 }
 
@@ -497,13 +503,7 @@ fn city_tour(t: &Trainer, planner: Planner, block: &[Cell]) -> crate::TourReport
 fn a_tour_without_invert_replans_where_it_leaves_its_path() {
     let m = maze_file("city.json");
     let w = World::new(&m);
-    let gym = m.goal_index("gym").expect("gym");
-    let starts: Vec<StateId> = m
-        .goal_ids()
-        .filter(|&g| g != gym)
-        .filter_map(|g| w.goal_states(g))
-        .flatten()
-        .collect();
+    let (gym, starts) = city_starts(&m);
     let cfg = TrainerConfig {
         invert: false,
         ..TrainerConfig::default()

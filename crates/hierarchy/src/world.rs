@@ -513,27 +513,18 @@ impl World {
         if !matches!(st.kind, StateKind::Door(_)) {
             return Vec::new();
         }
-        let leave = st.heading.opposite();
-        let j = self.junction_of(s);
-        let mut out = Vec::new();
-        for (x, xs) in self.state_ids().zip(&self.states) {
-            if !matches!(xs.kind, StateKind::Door(_)) || self.junction_of(x) != j {
-                continue;
-            }
-            for (k, act) in self.actions(x).iter().enumerate() {
-                if matches!(act, Action::Exit(e) if e.heading(xs.heading) == leave) {
-                    out.push((x, k));
-                }
-            }
-        }
-        out
+        self.exits_through(s, st.heading.opposite())
     }
 
     fn compute_same_corridor(&self, s: StateId, a: usize) -> Vec<(StateId, usize)> {
         let (StateKind::Door(_), Action::Exit(e)) = (self.state(s).kind, self.actions(s)[a]) else {
             return vec![(s, a)];
         };
-        let side = e.heading(self.state(s).heading);
+        self.exits_through(s, e.heading(self.state(s).heading))
+    }
+
+    /// Every exit of the doors of door state `s`'s junction that leaves through `side`.
+    fn exits_through(&self, s: StateId, side: Heading) -> Vec<(StateId, usize)> {
         let j = self.junction_of(s);
         let mut out = Vec::new();
         for (x, st) in self.state_ids().zip(&self.states) {
@@ -541,7 +532,7 @@ impl World {
                 continue;
             }
             for (k, act) in self.actions(x).iter().enumerate() {
-                if matches!(act, Action::Exit(e2) if e2.heading(st.heading) == side) {
+                if matches!(act, Action::Exit(e) if e.heading(st.heading) == side) {
                     out.push((x, k));
                 }
             }

@@ -103,32 +103,7 @@ pub enum ViewError {
     Skills(#[from] SkillsError),
 }
 
-/// The 48 start poses of Fig. 3.11 (6 offsets × 8 headings of `cfg`, offset-major, the
-/// order of [`crate::eval::converge`]'s trials): in `maze`'s longest straight
-/// run, `cfg.start_from_wall_m` from the wall at its start, heading along it. Refused
-/// where `converge` refuses (no straight corridor, or one too short for the trial).
-pub fn converge_starts(maze: &Maze, cfg: &ConvergeConfig) -> Result<Vec<Pose>, SkillsError> {
-    let run = StraightRun::longest(maze)
-        .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
-    let needed = cfg.start_from_wall_m + cfg.within_m + cfg.hold_m + 0.35;
-    if run.length_m() < needed {
-        return Err(SkillsError::CorridorTooShort {
-            maze: maze.source().to_string(),
-            length_m: run.length_m(),
-            needed_m: needed,
-        });
-    }
-    let along = run.start_wall() + cfg.start_from_wall_m;
-    Ok(cfg
-        .offsets_m
-        .iter()
-        .flat_map(|&x| {
-            cfg.headings
-                .iter()
-                .map(move |&theta| run.frame.world(Local { x, along, theta }))
-        })
-        .collect())
-}
+pub use crate::eval::converge_starts;
 
 /// Where the view puts the robot for `skill` until the visitor places it: on the centre of
 /// a cell, heading along the corridor towards the first place (row-major) where the skill

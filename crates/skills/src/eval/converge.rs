@@ -131,6 +131,26 @@ pub fn converge(
     cfg: &ConvergeConfig,
     seed: u64,
 ) -> Result<ConvergeReport, SkillsError> {
+    let run = trial_run(maze, cfg)?;
+    let mut trials = Vec::new();
+    let mut i = 0;
+    for &offset_m in &cfg.offsets_m {
+        for &heading in &cfg.headings {
+            let mut sim = Sim::new(maze, EpuckConfig::default(), seed.wrapping_add(i))
+                .expect("the built-in configuration passes its check");
+            i += 1;
+            sim.set_pose(start_pose(&run, cfg, offset_m, heading))?;
+            trials.push(converge_trial(
+                forward, &run, &mut sim, cfg, offset_m, heading,
+            ));
+        }
+    }
+    Ok(ConvergeReport { trials })
+}
+
+/// The straight run the trials drive in: `maze`'s longest, refused when it has none or
+/// one too short for a trial.
+fn trial_run(maze: &Maze, cfg: &ConvergeConfig) -> Result<StraightRun, SkillsError> {
     let run = StraightRun::longest(maze)
         .ok_or_else(|| SkillsError::NoCorridor(maze.source().to_string()))?;
     let needed = cfg.start_from_wall_m + cfg.within_m + cfg.hold_m + 0.35;
@@ -141,25 +161,33 @@ pub fn converge(
             needed_m: needed,
         });
     }
-    let mut trials = Vec::new();
-    let mut i = 0;
-    for &offset_m in &cfg.offsets_m {
-        for &heading in &cfg.headings {
-            let mut sim = Sim::new(maze, EpuckConfig::default(), seed.wrapping_add(i))
-                .expect("the built-in configuration passes its check");
-            i += 1;
-            let start = run.frame.world(Local {
-                x: offset_m,
-                along: run.start_wall() + cfg.start_from_wall_m,
-                theta: heading,
-            });
-            sim.set_pose(start)?;
-            trials.push(converge_trial(
-                forward, &run, &mut sim, cfg, offset_m, heading,
-            ));
-        }
-    }
-    Ok(ConvergeReport { trials })
+    Ok(run)
+}
+
+/// A trial's start: `offset_m` off the centre line, `cfg.start_from_wall_m` from the
+/// run's starting wall, `heading` off the run's direction.
+fn start_pose(run: &StraightRun, cfg: &ConvergeConfig, offset_m: f32, heading: f32) -> Pose {
+    run.frame.world(Local {
+        x: offset_m,
+        along: run.start_wall() + cfg.start_from_wall_m,
+        theta: heading,
+    })
+}
+
+/// The 48 start poses of Fig. 3.11 (6 offsets × 8 headings of `cfg`, offset-major, the
+/// order of [`converge`]'s trials), refused where [`converge`] refuses.
+pub fn converge_starts(maze: &Maze, cfg: &ConvergeConfig) -> Result<Vec<Pose>, SkillsError> {
+    let run = trial_run(maze, cfg)?;
+    let run = &run;
+    Ok(cfg
+        .offsets_m
+        .iter()
+        .flat_map(|&x| {
+            cfg.headings
+                .iter()
+                .map(move |&h| start_pose(run, cfg, x, h))
+        })
+        .collect())
 }
 
 fn converge_trial(

@@ -22,7 +22,9 @@ mod report;
 mod start;
 mod stats;
 
-pub use converge::{ConvergeConfig, ConvergeReport, ConvergeTrial, converge, converge_score};
+pub use converge::{
+    ConvergeConfig, ConvergeReport, ConvergeTrial, converge, converge_score, converge_starts,
+};
 pub use dead_ends::{
     DeadEndApproach, dead_end_approach, dead_end_approaches, dead_end_cells, dead_end_trial,
     dead_ends,
