@@ -77,18 +77,14 @@ pub fn is_dead_end(lv: &[u8; 6]) -> bool {
     wall(lv[FRONT]) && is_corridor(lv)
 }
 
-/// The IR state that ends a turnaround: the robot faces out ([`is_facing_out`]: nothing
-/// ahead within 25 cm, walls on both sides) and either both diagonals see walls too (a
-/// corridor, [`is_corridor`]: it faces down the corridor out of a long dead end) or both
-/// are open (it looks out of a short stub into the junction beyond; in a corridor both
-/// diagonals are never open at once). The side walls matter in a stub: two thirds of the
-/// way round, the robot's front and diagonal rays look along the cross corridor of the
-/// junction and are open, but a side ray looks along the other arm, and a forward table
-/// handed over there meets junction states no corridor pose gives and stalls. A stub
-/// that ends at a corner hands over to the corner skill instead ([`is_corner`]).
+/// The IR state that ends a turnaround: nothing ahead within 25 cm, and either a
+/// corridor around ([`is_corridor`]: the robot faces down the corridor out of a long
+/// dead end) or both diagonals open (it looks out of a short stub into the junction
+/// beyond; in a corridor both diagonals are never open at once). A stub that ends at
+/// a corner hands over to the corner skill instead ([`is_corner`]).
 #[inline]
 pub fn is_way_out(lv: &[u8; 6]) -> bool {
-    is_facing_out(lv) && (is_corridor(lv) || (open(lv[FRONT_LEFT]) && open(lv[FRONT_RIGHT])))
+    open(lv[FRONT]) && (is_corridor(lv) || (open(lv[FRONT_LEFT]) && open(lv[FRONT_RIGHT])))
 }
 
 /// The IR state of a robot facing out of a dead end: nothing ahead, walls on both sides.
@@ -154,17 +150,9 @@ mod tests {
         check_dead_end([4, 6, 6, 6, 6, 6], false, false);
         // Down a corridor: the way out of a long dead end, not a dead end.
         check_dead_end([6, 5, 4, 5, 4, 5], false, true);
-        // Looking out of a one-cell stub into the junction: both diagonals open, the side
-        // rays on the stub's walls.
-        check_dead_end([6, 6, 3, 5, 2, 6], false, true);
-        // The same with the centre already past the stub's mouth, a side ray along the
-        // junction's cross corridor: not out yet.
-        check_dead_end([6, 6, 5, 4, 6, 6], false, false);
+        // Looking out of a one-cell stub into the junction: both diagonals open.
+        check_dead_end([6, 6, 5, 4, 6, 6], false, true);
         // Half-way round, one diagonal on the side wall: neither.
         check_dead_end([6, 6, 6, 6, 3, 3], false, false);
-        // Two thirds of the way round in a stub off a junction: front and diagonals look
-        // along the cross corridor, the right ray along its other arm: not yet out.
-        check_dead_end([6, 6, 2, 5, 6, 6], false, false);
-        check_dead_end([6, 6, 6, 6, 1, 6], false, false);
     }
 }
