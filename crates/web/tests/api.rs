@@ -3,17 +3,14 @@
 //! and a refused maze becoming a JS exception carrying the maze crate's message.
 #![cfg(target_arch = "wasm32")]
 
-use wasm_bindgen::{JsCast, JsValue};
+mod common;
+
+use common::{json, message};
+
+use wasm_bindgen::JsValue;
 use wasm_bindgen_test::wasm_bindgen_test;
 
 const MAZE1: &str = include_str!("../../../mazes/maze1.json");
-
-/// The `message` of a thrown JS `Error`.
-fn message(v: JsValue) -> String {
-    v.dyn_into::<js_sys::Error>()
-        .map(|e| String::from(e.message()))
-        .unwrap_or_else(|v| format!("{v:?}"))
-}
 
 #[track_caller]
 fn check_refused(text: &str, wanted: &[&str]) {
@@ -39,16 +36,6 @@ fn refused_mazes_throw_the_core_message() {
 }
 
 const CITY: &str = include_str!("../../../mazes/city.json");
-
-/// A value the binding returned, as JSON: through `JSON.stringify`, the text a page
-/// script would print.
-fn json(v: &JsValue) -> serde_json::Value {
-    let text = js_sys::JSON::stringify(v)
-        .ok()
-        .and_then(|t| t.as_string())
-        .expect("the binding returns plain JS values");
-    serde_json::from_str(&text).expect("JSON.stringify gives JSON")
-}
 
 /// The value of a binding call that must not throw.
 #[track_caller]

@@ -5,7 +5,10 @@
 //! the core's message.
 #![cfg(target_arch = "wasm32")]
 
-use wasm_bindgen::{JsCast, JsValue};
+mod common;
+
+use common::{json, message};
+
 use wasm_bindgen_test::wasm_bindgen_test;
 
 const CORRIDOR: &str = include_str!("../../../mazes/corridor.json");
@@ -14,22 +17,6 @@ const FORWARD: &[u8] = include_bytes!("../../../web/tables/forward.table");
 const LEFT: &[u8] = include_bytes!("../../../web/tables/left.table");
 const RIGHT: &[u8] = include_bytes!("../../../web/tables/right.table");
 const TURNAROUND: &[u8] = include_bytes!("../../../web/tables/turnaround.table");
-
-/// The `message` of a thrown JS `Error`.
-fn message(v: JsValue) -> String {
-    v.dyn_into::<js_sys::Error>()
-        .map(|e| String::from(e.message()))
-        .unwrap_or_else(|v| format!("{v:?}"))
-}
-
-/// A value the binding returned, as JSON (through `JSON.stringify`, as a page would see it).
-fn json(v: &JsValue) -> serde_json::Value {
-    let text = js_sys::JSON::stringify(v)
-        .ok()
-        .and_then(|t| t.as_string())
-        .expect("the binding returns plain JS values");
-    serde_json::from_str(&text).expect("JSON.stringify gives JSON")
-}
 
 #[track_caller]
 fn ok<T>(r: Result<T, wasm_bindgen::JsError>) -> T {
