@@ -194,26 +194,32 @@ test('the page trains maze2 like the native CLI: same runs with either low level
   assert.ok((await ready(page)).ok);
   const cli = nativeCli();
   assert.ok(cli, 'no native hrlnav binary to compare with');
-  // The corridor-time model: 500 episodes (the thesis's maze 2), best of 7 on both sides.
-  const runs = [];
-  for (let i = 0; i < 7; i++) runs.push(await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'topo' })));
-  const r = runs[runs.length - 1];
-  const best = Math.min(...runs.map((x) => x.train_wall_s));
-  const nat = [];
-  for (let i = 0; i < 7; i++) nat.push(cliTrain(cli, ['--episodes', '500', '--seed', '7', '--low-level', 'topo']));
-  const n = nat[0];
-  const nbest = Math.min(...nat.map((x) => x.train_wall_s));
-  // The same work on both sides (seed 7, 500 episodes; the runs are equal, asserted
-  // below): the ratio of training times is the ratio of training rates.
-  console.log(`# benchmark: topo, maze2, 500 episodes: page ${(best * 1000).toFixed(2)} ms, native ${(nbest * 1000).toFixed(2)} ms ` +
-    `(best of 7): the page at ${(nbest / best * 100).toFixed(0)} % of native speed (target ≥ 80 %)`);
+  // The corridor-time model: the thesis's 500 episodes of maze 2 give the same run on both
+  // sides (asserted below). Its speed is measured on 5 000 episodes, best of 5 on both
+  // sides: 500 take under a millisecond, which the page's timer (performance.now(),
+  // coarsened to 0.1 ms in a page that is not cross-origin isolated) cannot resolve.
+  const r = await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'topo' }));
+  const n = cliTrain(cli, ['--episodes', '500', '--seed', '7', '--low-level', 'topo']);
+  const long = ['--episodes', '5000', '--seed', '7', '--low-level', 'topo'];
+  const pageS = [];
+  const nativeS = [];
+  for (let i = 0; i < 5; i++) {
+    pageS.push((await page.evaluate(() => window.hrlnav.train({ episodes: 5000, seed: 7, lowLevel: 'topo' }))).train_wall_s);
+    nativeS.push(cliTrain(cli, long).train_wall_s);
+  }
+  const best = Math.min(...pageS);
+  const nbest = Math.min(...nativeS);
+  // The same work on both sides (seed 7, the same episodes): the ratio of training times
+  // is the ratio of training rates.
+  console.log(`# benchmark: topo, maze2, 5000 episodes: page ${(best * 1000).toFixed(1)} ms, native ${(nbest * 1000).toFixed(1)} ms ` +
+    `(best of 5): the page at ${(nbest / best * 100).toFixed(0)} % of native speed (target ≥ 80 %)`);
   assert.equal(r.episodes, 500);
   assert.ok(r.greedy.every((g) => g.reached), 'a greedy run failed in the page');
   assert.deepEqual(r.greedy.map((g) => g.path), n.greedy.map((g) => g.path), 'greedy paths differ from the CLI');
   assert.deepEqual(r.steps_per_episode, n.steps_per_episode, 'per-episode steps differ from the CLI');
   assert.deepEqual(Object.keys(r).sort(), Object.keys(n).sort(), 'the report fields differ from the CLI');
-  // The bar is 40 % (measured ~60 % on a quiet machine); the test guards against a
-  // gross regression (a debug build, a copy per decision) without flaking under load.
+  // A loose bar: it guards against a gross regression (a debug build, a copy per
+  // decision) without flaking under the shared machine's load; the figure is printed.
   assert.ok(nbest / best > 0.25, `the page trains at ${(nbest / best * 100).toFixed(0)} % of native speed`);
 
   // The simulated E-puck (the CLI's default low level): the same physics, noise and
