@@ -7,6 +7,23 @@
 
 /** Colour of an IR level 1 (closest, 4–6 cm) … 6 (≥ 25 cm). */
 export const LEVEL_COLOURS = ['#d7191c', '#f07c28', '#e8c21a', '#8cc63f', '#2c9f5a', '#5b8fd6'];
+/**
+ * Fills `el` with the legend of the six IR levels in the colours the rays are drawn in:
+ * a swatch and the level's distance band per level, the bands from `edgesM` (the five
+ * Table 3.2 edges in metres, `level_edges()` of the wasm package).
+ */
+export function levelLegend(el, edgesM) {
+  const cm = edgesM.map((m) => Math.round(m * 100));
+  const bands = cm.map((c, i) => (i === 0 ? `< ${c} cm` : `${cm[i - 1]}–${c}`));
+  bands.push(`≥ ${cm[cm.length - 1]} cm`);
+  el.replaceChildren();
+  bands.forEach((t, i) => {
+    const s = document.createElement('span');
+    s.className = 'swatch';
+    s.style.background = LEVEL_COLOURS[i];
+    el.append(s, `${i + 1}: ${t} `);
+  });
+}
 /** One colour per tour leg. */
 export const LEG_COLOURS = ['#1f77b4', '#d62728', '#2ca02c', '#9467bd', '#ff7f0e', '#17becf', '#8c564b', '#e377c2'];
 

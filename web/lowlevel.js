@@ -6,7 +6,7 @@
 // starts for each skill); this module keeps the trails, draws them with draw.js's maze
 // renderer and shows the IR state and the chosen action of the last step.
 
-import { fitCanvas, makeView, drawMaze, drawTrails, drawRobot, LEVEL_COLOURS, LEG_COLOURS } from './draw.js';
+import { fitCanvas, makeView, drawMaze, drawTrails, drawRobot, levelLegend, LEVEL_COLOURS, LEG_COLOURS } from './draw.js';
 import { fetchText } from './wasm.js';
 
 const $ = (id) => document.getElementById(id);
@@ -275,14 +275,7 @@ export function setupLowLevel(pkg, tables, robot) {
     requestAnimationFrame(frame);
   }
 
-  // The legend of the IR levels, in the colours the rays are drawn in (draw.js).
-  const legend = $('ll-legend');
-  ['< 6 cm', '6–10', '10–15', '15–20', '20–25', '≥ 25 cm'].forEach((t, i) => {
-    const s = document.createElement('span');
-    s.className = 'swatch';
-    s.style.background = LEVEL_COLOURS[i];
-    legend.append(s, `${i + 1}: ${t} `);
-  });
+  levelLegend($('ll-legend'), Array.from(pkg.level_edges()));
 
   $('ll-skill').addEventListener('change', () => {
     const skill = $('ll-skill').value;

@@ -13,6 +13,7 @@ import { $, showStatus, showTables, fillMazePicker, syncControls } from './panel
 import { loadMazeText } from './mazes.js';
 import { wireControls } from './controls.js';
 import { startFrames } from './frames.js';
+import { levelLegend } from './draw.js';
 import { setupGridWorld } from './gridworld.js';
 import { setupLowLevel } from './lowlevel.js';
 import { installApi, state } from './api.js';
@@ -32,6 +33,7 @@ async function main() {
   Object.assign(app, robotGeometry(pkg));
   app.tables = tables;
   showTables();
+  levelLegend($('ir-legend'), Array.from(pkg.level_edges()));
   fillMazePicker(SHIPPED.includes(name) ? `file:${name}` : undefined);
   const res = loadMazeText(`mazes/${name}.json`, text);
   if (!res.ok) throw new Error(`the maze was refused: ${res.error}`);

@@ -1099,6 +1099,14 @@ test('the low-level view: the 48 corridor starts of Fig. 3.11 are driven and sup
   assert.equal(s.skill, 'corridor');
   assert.equal(s.error, null);
   assert.equal(s.steps, 0);
+  // Both IR legends (the view's and the readers' notes) show Table 3.2's six bands.
+  for (const id of ['#ll-legend', '#ir-legend']) {
+    assert.equal(await page.locator(`${id} .swatch`).count(), 6, `${id}: not six level swatches`);
+    const text = await page.locator(id).textContent();
+    for (const band of ['1: < 6 cm', '2: 6–10', '3: 10–15', '4: 15–20', '5: 20–25', '6: ≥ 25 cm']) {
+      assert.ok(text.includes(band), `${id} lacks "${band}": ${text}`);
+    }
+  }
   // Step: one control step, its IR state and action in the readout.
   await page.click('#ll-step');
   s = await lowlevel(page);
@@ -1151,9 +1159,13 @@ test('the low-level view: the 48 corridor starts of Fig. 3.11 are driven and sup
   await page.selectOption('#ll-skill', 'door-left');
   await page.waitForFunction(() => window.hrlnav.lowlevel().maze === 'tmaze' && window.hrlnav.lowlevel().placed, null, { timeout: 60_000 });
   await page.click('#ll-play');
-  await page.waitForFunction(() => window.hrlnav.lowlevel().decision?.table === 'left', null, { timeout: 120_000 });
-  s = await lowlevel(page);
-  assert.equal(s.decision.mode, 'door left');
+  // The decision is read in the same snapshot that shows the left table: the view goes on
+  // driving between two reads.
+  const decision = await (await page.waitForFunction(() => {
+    const d = window.hrlnav.lowlevel().decision;
+    return d?.table === 'left' ? d : null;
+  }, null, { timeout: 120_000 })).jsonValue();
+  assert.equal(decision.mode, 'door left');
   noProblems(problems);
   await page.close();
 });

@@ -100,6 +100,14 @@ pub fn check_maze(source: &str, maze_json: &str) -> Result<JsValue, JsError> {
     to_js(&v)
 }
 
+/// The five distances (m) between the six IR levels of Table 3.2, nearest first: level 1
+/// reads closer than the first, level 6 at least the last. The page's legends are drawn
+/// from them.
+#[wasm_bindgen]
+pub fn level_edges() -> Vec<f32> {
+    skills::discretize::LEVEL_EDGES_M.to_vec()
+}
+
 /// The six sensor directions relative to the heading (radians, sensor index order), the
 /// body radius (m) and the distance from the body centre to each sensor's mount on the belt
 /// (m), for drawing: 8 numbers. A reading is the distance beyond the mount, so a ray is drawn
