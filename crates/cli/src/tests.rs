@@ -176,8 +176,8 @@ fn unseen_report_keeps_its_fields() {
     check_keys(
         &v["results"][0],
         "unseen.results[0]",
-        "maze seed doors episodes wall_s capped_episodes all_reached all_within_5pct \
-         worst_ratio greedy",
+        "maze seed learner_seed doors episodes wall_s capped_episodes all_reached \
+         all_within_5pct worst_ratio greedy",
     );
     check_keys(
         &v["results"][0]["greedy"][0],
@@ -185,6 +185,35 @@ fn unseen_report_keeps_its_fields() {
         GREEDY_ROW,
     );
     assert_eq!(v["nodes"], serde_json::json!([5, 4]));
+}
+
+#[test]
+fn unseen_first_maze_keeps_the_mazes_across_learner_seeds() {
+    // Without --first-maze a seed draws its own mazes; with it two learner seeds meet the
+    // same mazes, each named with the seed it was drawn with and the learner's.
+    let run = |extra: &[&str]| {
+        let mut args = vec!["unseen", "--mazes", "2", "--low-level", "topo"];
+        args.extend_from_slice(extra);
+        let v = report(&args);
+        v["results"]
+            .as_array()
+            .map(|rows| {
+                rows.iter()
+                    .map(|r| (r["seed"].clone(), r["learner_seed"].clone()))
+                    .collect::<Vec<_>>()
+            })
+            .unwrap_or_default()
+    };
+    let a = run(&["--first-maze", "4", "--seed", "1"]);
+    let b = run(&["--first-maze", "4", "--seed", "2"]);
+    assert_eq!(a.len(), 2, "{a:?}");
+    let mazes = |r: &[(serde_json::Value, serde_json::Value)]| {
+        r.iter().map(|x| x.0.clone()).collect::<Vec<_>>()
+    };
+    assert_eq!(mazes(&a), mazes(&b), "the learner seed changed the mazes");
+    assert!(a.iter().all(|x| x.1 == 1) && b.iter().all(|x| x.1 == 2), "{a:?} {b:?}");
+    let c = run(&["--seed", "7"]);
+    assert!(c.iter().all(|x| x.0 == x.1 && x.0.as_u64() >= Some(7)), "{c:?}");
 }
 
 const DIFFICULTY: &str = "free_cells mean_distance longest_path dead_ends loops";

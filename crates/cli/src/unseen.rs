@@ -19,8 +19,8 @@ use crate::train::{Common, low_level, oracle, train};
 /// Arguments of `hrlnav unseen`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// How many random mazes (their seeds are `--seed`, `--seed + 1`, …; a seed whose
-    /// draw is unusable is skipped for the next). At most 1000.
+    /// How many random mazes (their seeds are `--first-maze`, or `--seed`, then the next
+    /// ones; a seed whose draw is unusable is skipped for the next). At most 1000.
     #[arg(long, default_value_t = 20, value_parser = crate::limits::count(1, crate::limits::MAZES))]
     mazes: usize,
     /// Lattice nodes per maze, `WxH` (see `hrlnav generate`).
@@ -37,8 +37,13 @@ pub struct Args {
     /// (`hierarchy::dynamic::block_for_route`), detected, driven around, reopened.
     #[arg(long)]
     dynamic: bool,
-    /// The learner's and the low level's flags, as for `hrlnav train` (each maze's
-    /// seed replaces `--seed`).
+    /// The first maze's seed, so that several learner seeds (`--seed`) meet the same
+    /// mazes. Left out, the mazes are drawn from `--seed` on and each maze trains with its
+    /// own seed.
+    #[arg(long)]
+    first_maze: Option<u64>,
+    /// The learner's and the low level's flags, as for `hrlnav train` (without
+    /// `--first-maze`, each maze's seed replaces `--seed`).
     #[command(flatten)]
     common: Common,
 }
@@ -47,7 +52,7 @@ pub struct Args {
 pub fn run(args: Args) -> CmdResult {
     let (w, h) = maze::random::parse_nodes(&args.nodes).map_err(|e| format!("--nodes {e}"))?;
     let mut mazes = Vec::with_capacity(args.mazes);
-    let mut seed = args.common.seed;
+    let mut seed = args.first_maze.unwrap_or(args.common.seed);
     while mazes.len() < args.mazes {
         let (s, m) = maze::random::generate_from(seed, w, h, args.pitch)
             .ok_or_else(|| format!("no valid {w}x{h} maze from seed {seed}"))?;
@@ -121,8 +126,13 @@ pub fn run(args: Args) -> CmdResult {
     Report::new(&report, text)
 }
 
-/// Trains and judges one random maze; its row of the report.
-fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<UnseenMazeReport, String> {
+/// Trains and judges the random maze of seed `maze_seed`; its row of the report.
+fn one(args: &Args, maze_seed: u64, m: &maze::Maze) -> Result<UnseenMazeReport, String> {
+    let seed = if args.first_maze.is_some() {
+        args.common.seed
+    } else {
+        maze_seed
+    };
     let common = Common {
         seed,
         ..args.common.clone()
@@ -142,7 +152,7 @@ fn one(args: &Args, seed: u64, m: &maze::Maze) -> Result<UnseenMazeReport, Strin
     .map_err(|e| e.to_string())?;
     let wall_s = train(&mut trainer, ll.as_mut(), episodes)?;
     let oracle = oracle(&common, trainer.config(), m, &world)?;
-    let mut row = unseen_maze_report(&trainer, ll.as_mut(), &oracle, seed, wall_s);
+    let mut row = unseen_maze_report(&trainer, ll.as_mut(), &oracle, maze_seed, seed, wall_s);
     if args.dynamic {
         let goal = trainer.goal();
         let starts = trainer.starts().to_vec();

@@ -393,8 +393,10 @@ pub fn dynamic_report(
 pub struct UnseenMazeReport {
     /// The maze's name.
     pub maze: String,
-    /// The seed it was drawn and trained with.
+    /// The seed it was drawn with.
     pub seed: u64,
+    /// The seed the learner and the low level were seeded with.
+    pub learner_seed: u64,
     /// Its doors.
     pub doors: usize,
     /// Training episodes.
@@ -456,13 +458,14 @@ impl UnseenDynamic {
     }
 }
 
-/// Judges the greedy runs of `trainer` (trained with `seed` for its episodes in
-/// `wall_s` seconds) from every start against `oracle`.
+/// Judges the greedy runs of `trainer` from every start against `oracle`: the maze drawn
+/// with `seed`, the learner seeded with `learner_seed`, trained in `wall_s` seconds.
 pub fn unseen_maze_report(
     trainer: &Trainer,
     ll: &mut dyn LowLevel,
     oracle: &Oracle,
     seed: u64,
+    learner_seed: u64,
     wall_s: f64,
 ) -> UnseenMazeReport {
     let maze = trainer.world().maze();
@@ -481,6 +484,7 @@ pub fn unseen_maze_report(
     UnseenMazeReport {
         maze: maze.name.clone(),
         seed,
+        learner_seed,
         doors: maze.topology().doors().len(),
         episodes: trainer.episodes().len(),
         wall_s,
