@@ -16,6 +16,13 @@ BIN="$ROOT/target/release/hrlnav"
 OUT="$ROOT/target/presets/$LOW"
 [ -x "$BIN" ] || { echo "presets.sh: build first: cargo build --release -p cli" >&2; exit 1; }
 mkdir -p "$OUT"
+# A run's JSON is kept (so that an interrupted run resumes) only while the binary and the
+# tables it was made with are the same: any rebuild or retraining starts afresh.
+STAMP="$(cat "$BIN" web/tables/*.json | sha256sum | cut -d' ' -f1)"
+if [ "$(cat "$OUT/stamp" 2>/dev/null)" != "$STAMP" ]; then
+  rm -f "$OUT"/*.json "$OUT"/*.json.tmp
+  echo "$STAMP" > "$OUT/stamp"
+fi
 
 run() { # name preset seed args...
   local name=$1 preset=$2 seed=$3; shift 3

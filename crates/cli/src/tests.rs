@@ -66,7 +66,7 @@ fn train_report_keeps_its_fields() {
         "train",
         "maze goal low_level states door_states state_labels episodes steps_per_episode \
          reward_per_episode time_per_episode_s start_per_episode visits q capped_episodes \
-         greedy all_within_5pct_of_oracle oracle_mismatches train_wall_s preset config",
+         greedy all_within_5pct_of_oracle oracle_mismatches oracle_outliers train_wall_s preset config",
     );
     check_keys(&v["config"], "train.config", CONFIG);
     check_keys(&v["greedy"][0], "train.greedy[0]", GREEDY_ROW);
@@ -211,9 +211,15 @@ fn unseen_first_maze_keeps_the_mazes_across_learner_seeds() {
         r.iter().map(|x| x.0.clone()).collect::<Vec<_>>()
     };
     assert_eq!(mazes(&a), mazes(&b), "the learner seed changed the mazes");
-    assert!(a.iter().all(|x| x.1 == 1) && b.iter().all(|x| x.1 == 2), "{a:?} {b:?}");
+    assert!(
+        a.iter().all(|x| x.1 == 1) && b.iter().all(|x| x.1 == 2),
+        "{a:?} {b:?}"
+    );
     let c = run(&["--seed", "7"]);
-    assert!(c.iter().all(|x| x.0 == x.1 && x.0.as_u64() >= Some(7)), "{c:?}");
+    assert!(
+        c.iter().all(|x| x.0 == x.1 && x.0.as_u64() >= Some(7)),
+        "{c:?}"
+    );
 }
 
 const DIFFICULTY: &str = "free_cells mean_distance longest_path dead_ends loops";

@@ -4,12 +4,12 @@
 //! learner, never to drive it.
 //!
 //! With a noisy low level each edge is driven several times ([`Oracle::judge`]); the
-//! oracle keeps the mean (its edge time) and the spread of those drives: per edge the
-//! sample standard deviation ([`Oracle::edge_sd`], 0 for a single drive) and the count
-//! ([`GraphEdge::count`]); per route the square root of the summed variances of its
-//! edges ([`Oracle::time_sd`]), the spread of one drive of the whole route if its edges
-//! vary independently. A time within that spread of the oracle's is what the noise alone
-//! can make of the same route.
+//! oracle keeps the mean (its edge time) and the spread of those drives, stalls left
+//! out ([`STALL_FACTOR`]): per edge the sample standard deviation ([`Oracle::edge_sd`],
+//! 0 for a single drive) and the count ([`GraphEdge::count`]); per route the square root
+//! of the summed variances of its edges ([`Oracle::time_sd`]), the spread of one drive
+//! of the whole route if its edges vary independently. A time within that spread of the
+//! oracle's is what the noise alone can make of the same route.
 
 use std::collections::BTreeSet;
 
@@ -28,7 +28,16 @@ pub struct Oracle {
     sd: Vec<[f32; 2]>,
     /// Drives that did not end where the topology says (blocks, failures), summed over repeats.
     pub mismatches: usize,
+    /// Drives left out of an edge's mean as stalls ([`STALL_FACTOR`]), summed over edges.
+    pub outliers: usize,
 }
+
+/// A drive of an edge that takes more than this many times the median of the edge's
+/// drives is a stall, left out of the edge's mean and spread. The drives of one edge
+/// spread by a few per cent (sensor noise, wheel slip); a drive in which the skills
+/// stalled and recovered takes several times as long and, averaged in, would make the
+/// oracle route around an edge the robot drives at the median's time nearly always.
+pub const STALL_FACTOR: f32 = 2.0;
 
 /// Simulated seconds after which the oracle gives up on one drive of an edge.
 pub const ORACLE_CAP_S: f32 = 600.0;
@@ -83,6 +92,7 @@ impl Oracle {
     /// drives that ended at the most frequent landmark, and their sample standard
     /// deviation.
     fn combine(world: &World, runs: &[Oracle]) -> Oracle {
+        let mut outliers = 0;
         let mut edges: Vec<[Option<GraphEdge>; 2]> = vec![[None, None]; world.len()];
         let mut sd = vec![[0.0f32; 2]; world.len()];
         for (s, (row, sd_row)) in edges.iter_mut().zip(sd.iter_mut()).enumerate() {
@@ -100,6 +110,9 @@ impl Oracle {
                     .filter(|e| e.next == next)
                     .map(|e| e.time_s)
                     .collect();
+                let kept = without_stalls(&same);
+                outliers += same.len() - kept.len();
+                let same = kept;
                 let time_s = same.iter().sum::<f32>() / same.len() as f32;
                 *sd_slot = sample_sd(&same, time_s);
                 *slot = Some(GraphEdge {
@@ -114,6 +127,7 @@ impl Oracle {
             edges,
             sd,
             mismatches,
+            outliers,
         }
     }
 
@@ -159,6 +173,7 @@ impl Oracle {
             sd: vec![[0.0; 2]; edges.len()],
             edges,
             mismatches,
+            outliers: 0,
         }
     }
 
@@ -247,6 +262,21 @@ impl Oracle {
     }
 }
 
+/// The drives of `times` that are no stall: at most [`STALL_FACTOR`] × their median (the
+/// upper median of an even count). Never empty for a non-empty `times`.
+fn without_stalls(times: &[f32]) -> Vec<f32> {
+    let mut sorted = times.to_vec();
+    sorted.sort_by(f32::total_cmp);
+    let Some(&median) = sorted.get(sorted.len() / 2) else {
+        return Vec::new();
+    };
+    times
+        .iter()
+        .copied()
+        .filter(|&t| t <= STALL_FACTOR * median)
+        .collect()
+}
+
 /// The sample standard deviation of `xs` around their mean `mean` (`n − 1` in the
 /// denominator: the spread of one drive estimated from a few); 0 for fewer than two.
 fn sample_sd(xs: &[f32], mean: f32) -> f32 {
@@ -259,7 +289,19 @@ fn sample_sd(xs: &[f32], mean: f32) -> f32 {
 
 #[cfg(test)]
 mod tests {
-    use super::sample_sd;
+    use super::{STALL_FACTOR, sample_sd, without_stalls};
+
+    #[test]
+    fn a_stalled_drive_is_left_out_of_the_edge() {
+        // Four drives near 55 s and one that stalled for minutes: the stall goes, the
+        // four stay; drives within the factor of the median all stay.
+        let kept = without_stalls(&[55.0, 54.0, 530.0, 56.0, 55.5]);
+        assert_eq!(kept, vec![55.0, 54.0, 56.0, 55.5]);
+        let near = [10.0, 10.0 * STALL_FACTOR, 12.0];
+        assert_eq!(without_stalls(&near), near.to_vec());
+        assert_eq!(without_stalls(&[7.0]), vec![7.0]);
+        assert!(without_stalls(&[]).is_empty());
+    }
 
     #[test]
     fn the_sample_sd_divides_by_n_minus_one() {

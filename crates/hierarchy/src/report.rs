@@ -117,6 +117,9 @@ pub struct TrainReport {
     pub all_within_5pct_of_oracle: bool,
     /// Drives of the oracle's measurement that ended elsewhere than the map says.
     pub oracle_mismatches: usize,
+    /// Drives of the oracle's measurement left out of their edge as stalls
+    /// ([`crate::oracle::STALL_FACTOR`]).
+    pub oracle_outliers: usize,
     /// Wall-clock seconds of the training.
     pub train_wall_s: f64,
     /// The preset the hyper-parameters started from (flags may override its settings;
@@ -181,6 +184,7 @@ pub fn train_report(
         all_within_5pct_of_oracle: greedy.iter().all(|r| r.within_5pct == Some(true)),
         greedy,
         oracle_mismatches: oracle.mismatches,
+        oracle_outliers: oracle.outliers,
         train_wall_s: wall_s,
         preset,
         config: *trainer.config(),
