@@ -7,9 +7,10 @@
 //! of training to get there, and the final worst ratio.
 //!
 //! The hierarchical learner is [`hierarchy::Trainer`] on the chosen low level, judged
-//! against the oracle; the flat one is [`hierarchy::flat::FlatLearner`] on the
-//! corridor-time model at cell scale, judged against its own Dijkstra optimum (and,
-//! for reference, against the hierarchical oracle).
+//! against the oracle; the flat one is [`hierarchy::flat::FlatLearner`] on the same low
+//! level — the corridor-time model at cell scale ([`FlatWorld`]), judged against its own
+//! Dijkstra optimum, or the simulated E-puck ([`SimFlat`]), judged against the
+//! hierarchical oracle's time (or a faster flat route's, see [`flat`]).
 //!
 //! `hrlnav growth` runs the comparison over mazes of growing size and writes the table
 //! and the log-log plot of cost against junctions.
@@ -17,12 +18,15 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use hierarchy::flat::{FlatLearner, FlatWorld};
+use hierarchy::flat::{FlatDrive, FlatDynamics, FlatLearner, FlatWorld};
+use hierarchy::flat_sim::SimFlat;
 use hierarchy::{CorridorTimeConfig, Task, Trainer, World};
 use serde_json::{Value, json};
+use sim::EpuckConfig;
+use skills::DriverConfig;
 
 use crate::output::{CmdResult, Report};
-use crate::train::{Common, LowLevelKind, load_maze, low_level, oracle, pick_goal};
+use crate::train::{Common, LowLevelKind, load_maze, low_level, oracle, pick_goal, skills_for};
 
 /// The stopping rule shared by `compare-flat` and `growth`.
 #[derive(clap::Args, Clone, Debug)]
@@ -71,13 +75,39 @@ fn cost_json(
     })
 }
 
-/// The hierarchical learner until every start is within the target of the oracle.
+/// The oracle's time of each flat start (the hierarchical start state of the same pose;
+/// `None` where there is none or the oracle has no route).
+type StartTimes = Vec<Option<f32>>;
+
+/// The oracle's time of every start of `fw`, from the hierarchical `world`.
+fn oracle_of_flat_starts(
+    fw: &FlatWorld,
+    world: &World,
+    oracle: &hierarchy::Oracle,
+    goal: maze::GoalId,
+) -> StartTimes {
+    fw.starts()
+        .iter()
+        .map(|&fs| {
+            let (c, h) = fw.pose(fs);
+            let hs = world.start_states().iter().copied().find(|&s| {
+                let st = world.state(s);
+                st.cell == c && st.heading == h
+            })?;
+            oracle.time(world, hs, goal)
+        })
+        .collect()
+}
+
+/// The hierarchical learner until every start is within the target of the oracle; its
+/// report and the oracle's time of every flat start.
 fn hierarchical(
     common: &Common,
     maze: &maze::Maze,
     goal: maze::GoalId,
     budget: &Budget,
-) -> Result<Value, String> {
+    fw: &FlatWorld,
+) -> Result<(Value, StartTimes), String> {
     let world = World::new(maze);
     let mut ll = low_level(common, maze, common.seed)?;
     let mut trainer = Trainer::new(
@@ -90,6 +120,7 @@ fn hierarchical(
     .map_err(|e| e.to_string())?;
     trainer.set_path_config(common.preset().path_config());
     let oracle = oracle(common, trainer.config(), maze, &world)?;
+    let flat_targets = oracle_of_flat_starts(fw, &world, &oracle, goal);
     let optimum: Vec<Option<f32>> = trainer
         .starts()
         .iter()
@@ -110,6 +141,7 @@ fn hierarchical(
     let (mut wall, mut decisions, mut sim_s) = (0.0f64, 0u64, 0.0f64);
     let mut last = None;
     let mut episodes = 0;
+    let mut reached = false;
     while episodes < budget.max_episodes {
         let t0 = Instant::now();
         for _ in 0..budget.check_every.max(1) {
@@ -123,64 +155,158 @@ fn hierarchical(
         wall += t0.elapsed().as_secs_f64();
         last = worst(&trainer, ll.as_mut());
         if last.is_some_and(|w| w <= 1.0 + f64::from(budget.within)) {
-            let mut v = cost_json(episodes, decisions, sim_s, wall, true, last);
-            v["states"] = json!(world.len());
-            v["low_level"] = json!(ll.name());
-            return Ok(v);
+            reached = true;
+            break;
         }
     }
-    let mut v = cost_json(episodes, decisions, sim_s, wall, false, last);
+    let mut v = cost_json(episodes, decisions, sim_s, wall, reached, last);
     v["states"] = json!(world.len());
     v["low_level"] = json!(ll.name());
-    Ok(v)
+    v["oracle_s"] = json!(optimum);
+    Ok((v, flat_targets))
 }
 
-/// The flat learner until every start is within the target of its own optimum.
-fn flat(
-    common: &Common,
-    maze: &maze::Maze,
-    goal: maze::GoalId,
+/// Drives the flat learner until every start's greedy time is within the target of
+/// `target` (per start), or the episode cap.
+fn flat_training<D: FlatDynamics>(
+    learner: &mut FlatLearner<D>,
+    target: &[Option<f32>],
     budget: &Budget,
 ) -> Result<Value, String> {
-    let fw =
-        FlatWorld::new(maze, goal, CorridorTimeConfig::default()).map_err(|e| e.to_string())?;
-    let optimum: Vec<Option<f32>> = fw.starts().iter().map(|&s| fw.optimum(s)).collect();
-    let mut learner = FlatLearner::new(fw.clone(), common.config(Task::SingleGoal), common.seed);
-    let worst = |l: &FlatLearner| -> Option<f64> {
+    let starts = learner.world().starts().to_vec();
+    let worst = |l: &mut FlatLearner<D>| -> Result<Option<f64>, String> {
         let mut worst = 0.0f64;
-        for (&s, o) in l.world().starts().iter().zip(&optimum) {
-            let run = l.greedy(s);
-            let o = (*o)?;
+        for (&s, o) in starts.iter().zip(target) {
+            let run = l.greedy(s).map_err(|e| e.to_string())?;
+            let Some(o) = *o else { return Ok(None) };
             if !run.reached {
-                return None;
+                return Ok(None);
             }
             worst = worst.max(f64::from(run.time_s / o));
         }
-        Some(worst)
+        Ok(Some(worst))
     };
     let (mut wall, mut decisions, mut sim_s) = (0.0f64, 0u64, 0.0f64);
+    let (mut lost, mut wrong, mut collided, mut lost_episodes) = (0u64, 0u64, 0u64, 0usize);
     let mut last = None;
     let mut episodes = 0;
     let mut reached = false;
     while episodes < budget.max_flat_episodes {
         let t0 = Instant::now();
         for _ in 0..budget.check_every.max(1) {
-            let e = learner.run_episode();
+            let e = learner.run_episode().map_err(|e| e.to_string())?;
             decisions += e.decisions as u64;
             sim_s += f64::from(e.time_s);
+            lost += e.lost as u64;
+            lost_episodes += usize::from(e.lost > 0);
+            wrong += e.wrong as u64;
+            collided += e.collided as u64;
             episodes += 1;
         }
         wall += t0.elapsed().as_secs_f64();
-        last = worst(&learner);
+        last = worst(learner)?;
         if last.is_some_and(|w| w <= 1.0 + f64::from(budget.within)) {
             reached = true;
             break;
         }
     }
     let mut v = cost_json(episodes, decisions, sim_s, wall, reached, last);
-    v["states"] = json!(fw.len());
-    v["low_level"] = json!("topo-cells");
-    v["optimum_s"] = json!(optimum);
+    let rate = |n: u64| n as f64 / decisions.max(1) as f64;
+    v["states"] = json!(learner.world().len());
+    v["low_level"] = json!(learner.dynamics().name());
+    v["failures"] = json!({
+        "lost_actions": lost, "lost_rate": rate(lost), "lost_episodes": lost_episodes,
+        "wrong_cell_actions": wrong, "wrong_cell_rate": rate(wrong),
+        "collided_actions": collided, "collided_rate": rate(collided),
+    });
+    Ok(v)
+}
+
+/// Flat optimum routes driven on the simulator, a mean over this many drives per start.
+const FLAT_ROUTE_DRIVES: usize = 5;
+
+/// The flat learner until every start is within the target. On the corridor-time model
+/// the target is the flat world's own optimum (Dijkstra on the same clock as the oracle,
+/// never slower than the oracle's route). On the simulator it is the hierarchical
+/// oracle's time (the mean of its drives), or, at a start where the flat action set has a
+/// faster route on the corridor-time model (an invert the hierarchy does not offer), the
+/// better of that and the flat optimum's route driven on the simulator (the mean of
+/// [`FLAT_ROUTE_DRIVES`] drives).
+fn flat(
+    common: &Common,
+    maze: &maze::Maze,
+    goal: maze::GoalId,
+    budget: &Budget,
+    fw: &FlatWorld,
+    oracle_s: &[Option<f32>],
+) -> Result<Value, String> {
+    let cfg = common.config(Task::SingleGoal);
+    let own: Vec<Option<f32>> = fw.starts().iter().map(|&s| fw.optimum(s)).collect();
+    let mut v = match common.low_level {
+        LowLevelKind::Topo => {
+            let mut learner = FlatLearner::new(fw.clone(), cfg, common.seed);
+            let mut v = flat_training(&mut learner, &own, budget)?;
+            v["target"] = json!("flat optimum");
+            v["target_s"] = json!(own);
+            v
+        }
+        LowLevelKind::Sim => {
+            let skills = skills_for(common)?.ok_or("no skills for --low-level sim")?;
+            let make = |seed| {
+                SimFlat::new(
+                    maze,
+                    goal,
+                    skills.clone(),
+                    EpuckConfig::default(),
+                    DriverConfig::default(),
+                    seed,
+                )
+                .map_err(|e| e.to_string())
+            };
+            // Where the flat action set is faster on the corridor-time model, its route.
+            let topo_world = World::new(maze);
+            let mut topo_cfg = common.clone();
+            topo_cfg.low_level = LowLevelKind::Topo;
+            let topo_oracle = oracle(&topo_cfg, &cfg, maze, &topo_world)?;
+            let topo_oracle = oracle_of_flat_starts(fw, &topo_world, &topo_oracle, goal);
+            let policy = fw.optimum_policy();
+            let mut route_sim = make(hierarchy::session::oracle_seed(common.seed))?;
+            let mut target = Vec::new();
+            let mut kinds = Vec::new();
+            for (i, &s) in fw.starts().iter().enumerate() {
+                let faster = matches!((own[i], topo_oracle[i]), (Some(f), Some(o)) if f < o - 1e-3);
+                let mut best = oracle_s[i];
+                let mut kind = "oracle";
+                if faster {
+                    let mut sum = 0.0f32;
+                    let mut all = true;
+                    for _ in 0..FLAT_ROUTE_DRIVES {
+                        let run = route_sim
+                            .drive(s, &mut |x| policy.get(x).copied().flatten())
+                            .map_err(|e| e.to_string())?;
+                        all &= run.reached;
+                        sum += run.time_s;
+                    }
+                    let mean = sum / FLAT_ROUTE_DRIVES as f32;
+                    if all && best.is_none_or(|o| mean < o) {
+                        best = Some(mean);
+                        kind = "flat optimum route";
+                    }
+                }
+                target.push(best);
+                kinds.push(json!({ "target": kind, "faster_on_topo": faster }));
+            }
+            let mut learner = FlatLearner::new(make(common.seed)?, cfg, common.seed);
+            let mut v = flat_training(&mut learner, &target, budget)?;
+            v["target"] = json!(kinds);
+            // Training and the greedy checks together.
+            v["control_steps"] = json!(learner.dynamics().sim().steps());
+            v["sim_time_s"] = json!(learner.dynamics().sim().time_s());
+            v["target_s"] = json!(target);
+            v
+        }
+    };
+    v["flat_optimum_topo_s"] = json!(own);
     Ok(v)
 }
 
@@ -192,14 +318,17 @@ pub fn compare(
     budget: &Budget,
 ) -> Result<Value, String> {
     let t0 = Instant::now();
-    let h = hierarchical(common, maze, goal, budget)?;
-    let f = flat(common, maze, goal, budget)?;
+    let fw =
+        FlatWorld::new(maze, goal, CorridorTimeConfig::default()).map_err(|e| e.to_string())?;
+    let (h, oracle_s) = hierarchical(common, maze, goal, budget, &fw)?;
+    let f = flat(common, maze, goal, budget, &fw, &oracle_s)?;
     Ok(json!({
         "maze": maze.name, "goal": maze.goals[goal].name, "seed": common.seed,
         "junctions": maze.topology().junctions().len(),
         "open_cells": maze.cells().filter(|&c| maze.is_open(c)).count(),
         "preset": common.preset().name(), "within": budget.within,
         "check_every": budget.check_every,
+        "low_level": format!("{:?}", common.low_level).to_lowercase(),
         "hierarchical": h, "flat": f, "wall_s": t0.elapsed().as_secs_f64(),
     }))
 }
@@ -247,10 +376,7 @@ pub fn run(args: Args) -> CmdResult {
     } else {
         "the corridor-time model"
     };
-    let text = format!(
-        "{}  (hierarchical on {low}; flat on the corridor-time model at cell scale)\n",
-        line(&json).trim_end()
-    );
+    let text = format!("{}  (both learners on {low})\n", line(&json).trim_end());
     Ok(Report {
         json,
         text,
@@ -273,6 +399,10 @@ pub struct GrowthArgs {
     /// Write the log-log plot of cost against junctions here.
     #[arg(long)]
     svg: Option<PathBuf>,
+    /// With `--low-level sim`: mazes with more junctions than this run on the
+    /// corridor-time model instead (each row names its low level).
+    #[arg(long)]
+    sim_up_to: Option<usize>,
     #[command(flatten)]
     common: Common,
     #[command(flatten)]
@@ -306,8 +436,14 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
     let rows: Vec<Result<Value, String>> = jobs
         .par_iter()
         .map(|(m, g, s)| {
+            let junctions = m.topology().junctions().len();
+            let low_level = match (args.common.low_level, args.sim_up_to) {
+                (LowLevelKind::Sim, Some(n)) if junctions > n => LowLevelKind::Topo,
+                (k, _) => k,
+            };
             let common = Common {
                 seed: *s,
+                low_level,
                 ..args.common.clone()
             };
             compare(&common, m, *g, &args.budget)
@@ -315,7 +451,7 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
         .collect();
     let rows: Vec<Value> = rows.into_iter().collect::<Result<_, _>>()?;
     let mut text = String::from(
-        "| maze | junctions | seed | hierarchical: episodes | decisions | simulated h | wall s | flat: episodes | decisions | simulated h | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|\n",
+        "| maze | junctions | seed | low level | hierarchical: episodes | decisions | simulated h | wall s | flat: episodes | decisions | simulated h | wall s |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n",
     );
     for r in &rows {
         let p = |k: &str| {
@@ -334,10 +470,11 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
             )
         };
         text.push_str(&format!(
-            "| {} | {} | {} | {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} |\n",
             r["maze"].as_str().unwrap_or(""),
             r["junctions"],
             r["seed"],
+            r["low_level"].as_str().unwrap_or(""),
             p("hierarchical"),
             p("flat")
         ));
@@ -348,6 +485,7 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
     Ok(Report {
         json: json!({
             "low_level": format!("{:?}", args.common.low_level).to_lowercase(),
+            "sim_up_to": args.sim_up_to,
             "preset": args.common.preset().name(), "within": args.budget.within, "rows": rows,
         }),
         text,

@@ -124,7 +124,7 @@ pub fn load_maze(path: &Path) -> Result<maze::Maze, String> {
 }
 
 /// The low-level tables when the simulated robot is asked for (none for the model).
-fn skills_for(common: &Common) -> Result<Option<skills::Skills>, String> {
+pub fn skills_for(common: &Common) -> Result<Option<skills::Skills>, String> {
     match common.low_level {
         LowLevelKind::Topo => Ok(None),
         LowLevelKind::Sim => skills::Skills::load(&common.skills)

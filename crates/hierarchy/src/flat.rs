@@ -222,8 +222,102 @@ impl FlatWorld {
     }
 }
 
-/// What one flat episode did.
+/// What one flat action did ([`FlatRun::step`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FlatStep {
+    /// The state reached; `None` when the action ended nowhere (the robot stalled or ran
+    /// out of time, or the low level refused the action): the episode ends there.
+    pub to: Option<usize>,
+    /// Seconds the action took.
+    pub time_s: f32,
+    /// The state reached is not the one the action leads to in the [`FlatWorld`] (the
+    /// robot took another way); the learner goes on from where the robot is.
+    pub wrong: bool,
+    /// The robot touched a wall during the action.
+    pub collided: bool,
+}
+
+/// One episode of a [`FlatDynamics`]: the robot placed at a start, driven action after
+/// action.
+pub trait FlatRun {
+    /// The action this low level has already committed to at state `s` (a door skill
+    /// started one cell early, see [`crate::flat_sim`]); the learner takes it there.
+    /// Taken once: a second call for the same arrival returns `None`.
+    fn forced(&mut self, s: usize) -> Option<usize>;
+    /// Takes action `a` at state `s`. `plan` gives the decision at a later state that
+    /// the low level needs before the robot gets there (the junction's exit, chosen when
+    /// the robot enters the junction's approach cell): the learner's choice there,
+    /// returned by [`FlatRun::forced`] on arrival.
+    fn step(
+        &mut self,
+        s: usize,
+        a: usize,
+        plan: &mut dyn FnMut(usize) -> Option<usize>,
+    ) -> FlatStep;
+}
+
+/// What a flat learner runs on: the state graph ([`FlatWorld`]: states, the actions
+/// each allows, goal, starts) and a low level that carries the actions out — the
+/// corridor-time model at cell scale ([`FlatWorld`] itself) or the simulated E-puck
+/// ([`crate::flat_sim::SimFlat`]).
+pub trait FlatDynamics {
+    /// One episode's driving state.
+    type Run<'r>: FlatRun
+    where
+        Self: 'r;
+    /// The state graph: what the learner may choose at each state.
+    fn graph(&self) -> &FlatWorld;
+    /// Puts the robot at start state `start` (a supervisor reset) for a new episode.
+    fn begin(&mut self, start: usize) -> Result<Self::Run<'_>, HierError>;
+    /// A short name for reports (`"topo-cells"`, `"sim"`).
+    fn name(&self) -> &'static str;
+}
+
+/// The corridor-time model's episode: the world's own moves.
+pub struct TopoRun<'r>(&'r FlatWorld);
+
+impl FlatRun for TopoRun<'_> {
+    fn forced(&mut self, _s: usize) -> Option<usize> {
+        None
+    }
+
+    fn step(
+        &mut self,
+        s: usize,
+        a: usize,
+        _plan: &mut dyn FnMut(usize) -> Option<usize>,
+    ) -> FlatStep {
+        let m = self.0.step(s, a);
+        FlatStep {
+            to: m.map(|(n, _)| n),
+            time_s: m.map_or(0.0, |(_, t)| t),
+            wrong: false,
+            collided: false,
+        }
+    }
+}
+
+impl FlatDynamics for FlatWorld {
+    type Run<'r> = TopoRun<'r>;
+
+    fn graph(&self) -> &FlatWorld {
+        self
+    }
+
+    fn begin(&mut self, start: usize) -> Result<TopoRun<'_>, HierError> {
+        if start >= self.len() {
+            return Err(HierError::LowLevel(format!("no flat state {start}")));
+        }
+        Ok(TopoRun(self))
+    }
+
+    fn name(&self) -> &'static str {
+        "topo-cells"
+    }
+}
+
+/// What one flat episode did.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct FlatEpisode {
     /// Decisions taken.
     pub decisions: usize,
@@ -231,6 +325,13 @@ pub struct FlatEpisode {
     pub time_s: f32,
     /// Whether the goal was reached.
     pub reached: bool,
+    /// Actions that ended nowhere (stall, time-out, refused): at most one, it ends the
+    /// episode.
+    pub lost: usize,
+    /// Actions that reached another state than the flat world's.
+    pub wrong: usize,
+    /// Actions during which the robot touched a wall.
+    pub collided: usize,
 }
 
 /// A greedy run of the flat policy.
@@ -244,10 +345,12 @@ pub struct FlatGreedy {
     pub decisions: usize,
 }
 
-/// The flat Q-learner (see the module docs).
+/// The flat Q-learner (see the module docs), on a [`FlatDynamics`].
 #[derive(Clone, Debug)]
-pub struct FlatLearner {
-    world: FlatWorld,
+pub struct FlatLearner<D: FlatDynamics = FlatWorld> {
+    dynamics: D,
+    /// The dynamics' state graph, kept beside it: an episode borrows the dynamics.
+    graph: FlatWorld,
     cfg: TrainerConfig,
     q: Vec<[f32; ACTIONS]>,
     rng: Pcg32,
@@ -255,112 +358,209 @@ pub struct FlatLearner {
     pub max_decisions: usize,
 }
 
-impl FlatLearner {
-    /// A learner over `world` with `cfg`'s α, γ, ε, initial Q and Eq. 4.1 reward; its
+/// The allowed action of `s` with the highest Q value (the first of equals).
+fn best_of(graph: &FlatWorld, q: &[[f32; ACTIONS]], s: usize) -> Option<(usize, f32)> {
+    let mut best: Option<(usize, f32)> = None;
+    for a in 0..ACTIONS {
+        if graph.step(s, a).is_some() && best.is_none_or(|(_, v)| q[s][a] > v) {
+            best = Some((a, q[s][a]));
+        }
+    }
+    best
+}
+
+/// ε-greedy over the allowed actions of `s`.
+fn choose_of(
+    graph: &FlatWorld,
+    q: &[[f32; ACTIONS]],
+    epsilon: f32,
+    rng: &mut Pcg32,
+    s: usize,
+) -> Option<usize> {
+    if rng.random::<f32>() < epsilon {
+        let allowed = (0..ACTIONS).filter(|&a| graph.step(s, a).is_some()).count() as u32;
+        if allowed == 0 {
+            return None;
+        }
+        // Drawn as u32: one seed, one run on 32- and 64-bit targets.
+        let k = rng.random_range(0..allowed) as usize;
+        (0..ACTIONS).filter(|&a| graph.step(s, a).is_some()).nth(k)
+    } else {
+        best_of(graph, q, s).map(|(a, _)| a)
+    }
+}
+
+impl<D: FlatDynamics> FlatLearner<D> {
+    /// A learner over `dynamics` with `cfg`'s α, γ, ε, initial Q and Eq. 4.1 reward; its
     /// generator seeded with `seed`. An episode is capped at `cfg.episode_cap_s` and at
     /// ten decisions per state (enough to cross any maze several times).
-    pub fn new(world: FlatWorld, cfg: TrainerConfig, seed: u64) -> FlatLearner {
-        let n = world.len();
+    pub fn new(dynamics: D, cfg: TrainerConfig, seed: u64) -> FlatLearner<D> {
+        let graph = dynamics.graph().clone();
+        let n = graph.len();
         FlatLearner {
             q: vec![[cfg.q_init; ACTIONS]; n],
             rng: Pcg32::seed_from_u64(seed),
             max_decisions: 10 * n,
-            world,
+            dynamics,
+            graph,
             cfg,
         }
     }
 
-    /// The state space.
+    /// The state graph.
     pub fn world(&self) -> &FlatWorld {
-        &self.world
+        &self.graph
     }
 
-    fn best(&self, s: usize) -> Option<(usize, f32)> {
-        let mut best: Option<(usize, f32)> = None;
-        for a in 0..ACTIONS {
-            if self.world.step(s, a).is_some() && best.is_none_or(|(_, v)| self.q[s][a] > v) {
-                best = Some((a, self.q[s][a]));
-            }
-        }
-        best
+    /// The low level the actions run on.
+    pub fn dynamics(&self) -> &D {
+        &self.dynamics
     }
 
-    fn choose(&mut self, s: usize) -> Option<usize> {
-        if self.rng.random::<f32>() < self.cfg.epsilon {
-            let allowed = (0..ACTIONS)
-                .filter(|&a| self.world.step(s, a).is_some())
-                .count() as u32;
-            if allowed == 0 {
-                return None;
-            }
-            // Drawn as u32: one seed, one run on 32- and 64-bit targets.
-            let k = self.rng.random_range(0..allowed) as usize;
-            (0..ACTIONS)
-                .filter(|&a| self.world.step(s, a).is_some())
-                .nth(k)
-        } else {
-            self.best(s).map(|(a, _)| a)
-        }
-    }
-
-    /// One episode from a start drawn uniformly from the world's starts.
-    pub fn run_episode(&mut self) -> FlatEpisode {
-        let starts = self.world.starts.len() as u32;
-        let mut s = self.world.starts[self.rng.random_range(0..starts) as usize];
-        let mut ep = FlatEpisode {
-            decisions: 0,
-            time_s: 0.0,
-            reached: false,
-        };
-        while ep.decisions < self.max_decisions && ep.time_s < self.cfg.episode_cap_s {
-            let Some(a) = self.choose(s) else { break };
-            let Some((n, dt)) = self.world.step(s, a) else {
+    /// One episode from a start drawn uniformly from the world's starts. A failed
+    /// action (the robot stalled or ran out of time) ends it, as a lost leg ends the
+    /// hierarchical learner's, with no update.
+    pub fn run_episode(&mut self) -> Result<FlatEpisode, HierError> {
+        let FlatLearner {
+            dynamics,
+            graph,
+            cfg,
+            q,
+            rng,
+            max_decisions,
+        } = self;
+        let starts = graph.starts.len() as u32;
+        let mut s = graph.starts[rng.random_range(0..starts) as usize];
+        let mut run = dynamics.begin(s)?;
+        let mut ep = FlatEpisode::default();
+        while ep.decisions < *max_decisions && ep.time_s < cfg.episode_cap_s {
+            let a = match run.forced(s) {
+                Some(a) => a,
+                None => match choose_of(graph, q, cfg.epsilon, rng, s) {
+                    Some(a) => a,
+                    None => break,
+                },
+            };
+            let out = run.step(s, a, &mut |j| choose_of(graph, q, cfg.epsilon, rng, j));
+            ep.decisions += 1;
+            ep.time_s += out.time_s;
+            ep.wrong += usize::from(out.wrong);
+            ep.collided += usize::from(out.collided);
+            let Some(n) = out.to else {
+                ep.lost += 1;
                 break;
             };
-            ep.decisions += 1;
-            ep.time_s += dt;
-            let at_goal = self.world.is_goal(n);
-            let r = self.cfg.reward(dt, at_goal);
+            let at_goal = graph.is_goal(n);
+            let r = cfg.reward(out.time_s, at_goal);
             let target = if at_goal {
                 r
             } else {
-                r + self.cfg.gamma * self.best(n).map_or(0.0, |(_, v)| v)
+                r + cfg.gamma * best_of(graph, q, n).map_or(0.0, |(_, v)| v)
             };
-            let q = &mut self.q[s][a];
-            *q += self.cfg.alpha * (target - *q);
+            let qa = &mut q[s][a];
+            *qa += cfg.alpha * (target - *qa);
             if at_goal {
                 ep.reached = true;
                 break;
             }
             s = n;
         }
-        ep
+        Ok(ep)
     }
 
     /// The greedy policy from `start` (no learning, no exploration); a state seen twice
     /// is a loop (the policy is deterministic), reported as not reached.
-    pub fn greedy(&self, start: usize) -> FlatGreedy {
-        let mut seen = vec![false; self.world.len()];
-        let mut run = FlatGreedy {
+    pub fn greedy(&mut self, start: usize) -> Result<FlatGreedy, HierError> {
+        let (graph, q) = (&self.graph, &self.q);
+        self.dynamics
+            .drive(start, &mut |s| best_of(graph, q, s).map(|(a, _)| a))
+    }
+}
+
+/// Driving a fixed policy (a greedy one, or the flat optimum's route).
+pub trait FlatDrive {
+    /// Drives `policy` from `start` until the goal, a state seen twice (a loop: not
+    /// reached), a state without an action or a failed action (not reached).
+    fn drive(
+        &mut self,
+        start: usize,
+        policy: &mut dyn FnMut(usize) -> Option<usize>,
+    ) -> Result<FlatGreedy, HierError>;
+}
+
+impl<D: FlatDynamics> FlatDrive for D {
+    fn drive(
+        &mut self,
+        start: usize,
+        policy: &mut dyn FnMut(usize) -> Option<usize>,
+    ) -> Result<FlatGreedy, HierError> {
+        let len = self.graph().len();
+        let goal: Vec<bool> = (0..len).map(|s| self.graph().is_goal(s)).collect();
+        let mut seen = vec![false; len];
+        let mut out = FlatGreedy {
             reached: false,
             time_s: 0.0,
             decisions: 0,
         };
+        let mut run = self.begin(start)?;
         let mut s = start;
         while !seen[s] {
             seen[s] = true;
-            let Some((n, dt)) = self.best(s).and_then(|(a, _)| self.world.step(s, a)) else {
-                return run;
+            let a = match run.forced(s) {
+                Some(a) => a,
+                None => match policy(s) {
+                    Some(a) => a,
+                    None => return Ok(out),
+                },
             };
-            run.decisions += 1;
-            run.time_s += dt;
-            if self.world.is_goal(n) {
-                run.reached = true;
-                return run;
+            let step = run.step(s, a, policy);
+            out.decisions += 1;
+            out.time_s += step.time_s;
+            let Some(n) = step.to else { return Ok(out) };
+            if goal[n] {
+                out.reached = true;
+                return Ok(out);
             }
             s = n;
         }
-        run
+        Ok(out)
+    }
+}
+
+impl FlatWorld {
+    /// The policy of this world's optimum (Dijkstra on its clock): at each state the
+    /// allowed action whose time plus the optimum from where it leads is least; `None`
+    /// where the goal cannot be reached. One Dijkstra per state: for mazes of some
+    /// hundred cells.
+    pub fn optimum_policy(&self) -> Vec<Option<usize>> {
+        let to_goal: Vec<Option<f32>> = (0..self.len())
+            .map(|s| {
+                if self.is_goal(s) {
+                    Some(0.0)
+                } else {
+                    self.optimum(s)
+                }
+            })
+            .collect();
+        (0..self.len())
+            .map(|s| {
+                (0..ACTIONS)
+                    .filter_map(|a| {
+                        let (n, t) = self.step(s, a)?;
+                        Some((a, t + to_goal[n]?))
+                    })
+                    .min_by(|x, y| x.1.total_cmp(&y.1))
+                    .map(|(a, _)| a)
+            })
+            .collect()
+    }
+
+    /// Takes move `a` away from state `s` (a move this world's cell model allows but
+    /// another low level cannot carry out).
+    pub(crate) fn forbid(&mut self, s: usize, a: usize) {
+        if let Some(m) = self.moves.get_mut(s).and_then(|m| m.get_mut(a)) {
+            *m = None;
+        }
     }
 }
 
@@ -411,13 +611,15 @@ mod tests {
         let fw = FlatWorld::new(&m, GoalId(0), CorridorTimeConfig::default()).expect("flat world");
         let run = |seed| {
             let mut l = FlatLearner::new(fw.clone(), TrainerConfig::default(), seed);
-            let eps: Vec<FlatEpisode> = (0..3000).map(|_| l.run_episode()).collect();
+            let eps: Vec<FlatEpisode> = (0..3000)
+                .map(|_| l.run_episode().expect("episode"))
+                .collect();
             (l, eps)
         };
-        let (l, eps) = run(3);
+        let (mut l, eps) = run(3);
         assert_eq!(eps, run(3).1, "one seed, one run");
         for &s in fw.starts() {
-            let g = l.greedy(s);
+            let g = l.greedy(s).expect("greedy");
             let o = fw.optimum(s).expect("route");
             assert!(
                 g.reached && g.time_s <= o * 1.05,

@@ -25,6 +25,7 @@
 
 pub mod dynamic;
 pub mod flat;
+pub mod flat_sim;
 pub mod graph;
 mod lowlevel;
 pub mod oracle;
