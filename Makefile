@@ -17,7 +17,7 @@ WASM_TEST_CRATES := maze sim tabular web
 WASM_LINT_CRATES := maze sim tabular web files gridworld skills bounds
 LOGS := target/ci
 
-.PHONY: demo serve wasm lint bench test test-scripts test-native test-wasm test-e2e tools summary help tables reproduce fresh-check
+.PHONY: demo serve wasm lint bench test test-scripts test-native test-wasm test-e2e tools summary help tables reproduce thesis-study fresh-check
 
 help:
 	@echo "make demo   build the wasm package and serve the page on http://127.0.0.1:$(PORT)/"
@@ -26,6 +26,7 @@ help:
 	@echo "parts: make wasm | serve | lint | test-scripts | test-native | test-wasm | test-e2e | tools"
 	@echo "make bench   speed of hrlnav train on maze 2 (wall, CPU, steps/s; figures, not a test)"
 	@echo "make reproduce   regenerate docs/reproduction (the thesis's figures and tables beside ours)"
+	@echo "make thesis-study  the thesis recipe at its full budget, seeds 1-5 (about an hour), for make reproduce"
 	@echo "make fresh-check   install every tool into an empty temporary root and build (minutes; not in CI)"
 
 ## demo: install what is missing, build web/pkg, serve the page until Ctrl-C.
@@ -146,10 +147,21 @@ tables:
 ## reproduce: the reproduction report, docs/reproduction/README.md and its SVG figures,
 ## regenerated from seeds (every thesis figure and table the project reproduces; at most
 ## 20 minutes on two cores, a progress line per item). QUICK=1 runs the small budgets.
+## Table 3.4's thesis recipe comes from docs/reproduction/thesis-study.json where it exists
+## (`make thesis-study`), else it is trained on the report's cut corridor budget.
 QUICK ?=
+THESIS_STUDY = docs/reproduction/thesis-study.json
 reproduce:
 	cargo build --release -p cli --features localise
-	target/release/hrlnav reproduce --out docs/reproduction $(if $(QUICK),--quick)
+	target/release/hrlnav reproduce --out docs/reproduction $(if $(QUICK),--quick,$(if $(wildcard $(THESIS_STUDY)),--thesis-study $(THESIS_STUDY)))
+
+## thesis-study: the thesis recipe (§3.3–3.5 as written, the full 17 500 simulated hours of
+## corridor training) trained from seeds 1–5 and evaluated by both protocols in the
+## low-level maze, 500 door actions each: about an hour on two cores.
+thesis-study:
+	cargo build --release -p cli
+	target/release/hrlnav skills study --recipe thesis --seeds 1-5 --per-action 500 --random 0 --groups lowlevel=mazes/lowlevel.json --json > $(THESIS_STUDY).tmp
+	mv $(THESIS_STUDY).tmp $(THESIS_STUDY)
 
 ## fresh-check: the fresh-machine path for real, for whoever changes scripts/ensure.sh. A clone
 ## of HEAD in a temporary folder, with an empty CARGO_HOME (registry included), an empty

@@ -479,6 +479,23 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
             p("flat")
         ));
     }
+    let slope = |learner: &str, key: &str| growth_exponent(&rows, learner, key);
+    let fit = json!({
+        "hierarchical": {"sim_hours": slope("hierarchical", "sim_hours"), "decisions": slope("hierarchical", "decisions")},
+        "flat": {"sim_hours": slope("flat", "sim_hours"), "decisions": slope("flat", "decisions")},
+    });
+    let e = |learner: &str, key: &str| {
+        fit[learner][key]
+            .as_f64()
+            .map_or("?".into(), |x| format!("{x:.2}"))
+    };
+    text.push_str(&format!(
+        "\nFitted on log scales over these rows (least squares of log cost on log junctions): simulated hours grow as junctions^{} (hierarchical) and junctions^{} (flat), decisions as junctions^{} and junctions^{}.\n",
+        e("hierarchical", "sim_hours"),
+        e("flat", "sim_hours"),
+        e("hierarchical", "decisions"),
+        e("flat", "decisions"),
+    ));
     if let Some(path) = &args.svg {
         crate::output::write_file(path, growth_svg(&rows).as_bytes())?;
     }
@@ -487,10 +504,32 @@ pub fn growth(args: GrowthArgs) -> CmdResult {
             "low_level": format!("{:?}", args.common.low_level).to_lowercase(),
             "sim_up_to": args.sim_up_to,
             "preset": args.common.preset().name(), "within": args.budget.within, "rows": rows,
+            "fit": fit,
         }),
         text,
         status: 0,
     })
+}
+
+/// The exponent `k` of cost ∝ junctions^k: the least-squares slope of ln(cost) on
+/// ln(junctions) over the rows where both are positive; `None` with fewer than two
+/// distinct junction counts.
+fn growth_exponent(rows: &[Value], learner: &str, key: &str) -> Option<f64> {
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter_map(|r| {
+            let x = r["junctions"].as_f64()?;
+            let y = r[learner][key].as_f64()?;
+            (x > 0.0 && y > 0.0).then(|| (x.ln(), y.ln()))
+        })
+        .collect();
+    let n = pts.len() as f64;
+    let (mx, my) = pts
+        .iter()
+        .fold((0.0, 0.0), |(a, b), p| (a + p.0 / n, b + p.1 / n));
+    let sxx: f64 = pts.iter().map(|p| (p.0 - mx).powi(2)).sum();
+    let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+    (sxx > 1e-12).then(|| sxy / sxx)
 }
 
 /// A log-log scatter of one cost against junctions, both learners (a capped run drawn
@@ -639,4 +678,27 @@ fn growth_svg(rows: &[Value]) -> String {
         rows,
     };
     crate::svg::Svg::grid(None, &[&hours, &decisions], 2, 480.0, 380.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn growth_exponent_recovers_a_power_law() {
+        // hierarchical ∝ 3·j², flat ∝ j^0.5; one row without junctions is left out.
+        let rows: Vec<Value> = [0.0, 2.0, 5.0, 40.0, 100.0]
+            .iter()
+            .map(|&j: &f64| {
+                json!({"junctions": j,
+                       "hierarchical": {"decisions": 3.0 * j * j},
+                       "flat": {"decisions": j.sqrt()}})
+            })
+            .collect();
+        let k = growth_exponent(&rows, "hierarchical", "decisions").unwrap();
+        assert!((k - 2.0).abs() < 1e-9, "{k}");
+        let k = growth_exponent(&rows, "flat", "decisions").unwrap();
+        assert!((k - 0.5).abs() < 1e-9, "{k}");
+        assert_eq!(growth_exponent(&rows[..2], "flat", "decisions"), None);
+    }
 }

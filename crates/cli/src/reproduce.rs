@@ -48,6 +48,12 @@ pub struct Args {
     /// `ch2,fig-3.11`; the report then holds those alone.
     #[arg(long, value_delimiter = ',')]
     only: Vec<String>,
+    /// A thesis-recipe seed study saved by `hrlnav skills study --recipe thesis --groups
+    /// lowlevel=mazes/lowlevel.json --json` (`make thesis-study`: §3.5's full 17 500
+    /// simulated hours, longer than this report's 20 minutes): Table 3.4 shows it instead
+    /// of training the thesis recipe on the report's cut budget.
+    #[arg(long)]
+    thesis_study: Option<PathBuf>,
 }
 
 /// The compute given to each item; [`Budget::full`] is the thesis's where it names one.
@@ -97,7 +103,7 @@ pub struct Budget {
     pub study_step_divisor: u64,
     /// Table 3.4's seed study: door actions per action and protocol.
     pub study_per_action: usize,
-    /// The low level under the hierarchical learner of `compare-flat` (`sim` or `topo`).
+    /// The low level of both learners in `compare-flat` and `growth` (`sim` or `topo`).
     pub compare_low_level: &'static str,
     /// `growth`'s random lattices (`hrlnav growth --nodes`).
     pub growth_nodes: &'static str,
@@ -272,6 +278,8 @@ pub struct Ctx {
     pub quick: bool,
     /// The seed.
     pub seed: u64,
+    /// `--thesis-study`.
+    pub thesis_study: Option<PathBuf>,
 }
 
 impl Ctx {
@@ -303,8 +311,14 @@ impl Ctx {
     /// `hrlnav reproduce` as this run was called, restricted to one group.
     pub fn command(&self, group: &str) -> String {
         format!(
-            "hrlnav reproduce --out DIR{} --only {group}",
-            if self.quick { " --quick" } else { "" }
+            "hrlnav reproduce --out DIR{}{} --only {group}",
+            if self.quick { " --quick" } else { "" },
+            self.thesis_study
+                .as_ref()
+                .map_or(String::new(), |p| format!(
+                    " --thesis-study {}",
+                    p.display()
+                ))
         )
     }
 }
@@ -355,6 +369,7 @@ pub fn run(args: Args) -> CmdResult {
         },
         quick,
         seed: args.seed,
+        thesis_study: args.thesis_study.clone(),
     };
     files::create_dir(&ctx.out).map_err(|e| e.to_string())?;
     let chosen: Vec<(&str, Group)> = groups()

@@ -257,3 +257,100 @@ fn quick_report_produces_every_item() {
     assert_eq!(rows("table-flat"), 4);
     let _ = std::fs::remove_dir_all(&out);
 }
+
+/// `--thesis-study FILE`: a thesis-recipe study saved by `hrlnav skills study --json`
+/// stands in for the report's own thesis-recipe training in Table 3.4 (its seeds, its
+/// corridor steps, the file named); a file that is no such study is refused, naming it.
+#[test]
+fn a_saved_thesis_study_stands_in_for_the_trained_one() {
+    let dir = std::env::temp_dir().join(format!("hrlnav-thesis-study-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let hrlnav = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_hrlnav"))
+            .current_dir(root())
+            .args(args)
+            .output()
+            .expect("hrlnav runs")
+    };
+    let study = hrlnav(&[
+        "--json",
+        "skills",
+        "study",
+        "--recipe",
+        "thesis",
+        "--steps",
+        "30000",
+        "--seeds",
+        "7-8",
+        "--per-action",
+        "2",
+        "--random",
+        "0",
+        "--groups",
+        "lowlevel=mazes/lowlevel.json",
+    ]);
+    assert!(
+        study.status.success(),
+        "{}",
+        String::from_utf8_lossy(&study.stderr)
+    );
+    let saved = dir.join("thesis.json");
+    std::fs::write(&saved, &study.stdout).expect("write the study");
+    let saved_s = saved.to_string_lossy().to_string();
+    let out = dir.join("report");
+    let out_s = out.to_string_lossy().to_string();
+    let run = hrlnav(&[
+        "--json",
+        "reproduce",
+        "--quick",
+        "--only",
+        "ch3-table-3.4",
+        "--out",
+        &out_s,
+        "--thesis-study",
+        &saved_s,
+    ]);
+    assert!(
+        run.status.success(),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
+    let json: serde_json::Value = serde_json::from_slice(&run.stdout).expect("JSON");
+    let item = &json["items"][0];
+    assert_eq!(item["id"], "table-3.4-recipes");
+    let differs = item["differs"].as_str().unwrap_or("");
+    assert!(
+        differs.contains(&saved_s) && differs.contains("30000 steps"),
+        "{differs}"
+    );
+    let rows = item["tables"][0]["rows"].as_array().expect("rows");
+    let labels: Vec<&str> = rows.iter().filter_map(|r| r[0].as_str()).collect();
+    assert!(labels.contains(&"thesis recipe (7–8)"), "{labels:?}");
+    assert!(labels.contains(&"default (1)"), "{labels:?}");
+
+    // Another recipe's study, and a file that is no study, are refused by name.
+    let mut other: serde_json::Value = serde_json::from_slice(&study.stdout).expect("JSON");
+    other["recipe"] = "default".into();
+    let wrong = dir.join("default.json");
+    std::fs::write(&wrong, other.to_string()).expect("write");
+    let broken = dir.join("broken.json");
+    std::fs::write(&broken, "{\"recipe\": ").expect("write");
+    for (file, says) in [(&wrong, "not `thesis`"), (&broken, "not one study")] {
+        let f = file.to_string_lossy().to_string();
+        let run = hrlnav(&[
+            "reproduce",
+            "--quick",
+            "--only",
+            "ch3-table-3.4",
+            "--out",
+            &out_s,
+            "--thesis-study",
+            &f,
+        ]);
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success(), "{f} accepted");
+        assert!(err.contains(&f) && err.contains(says), "{err}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -7,7 +7,7 @@ use std::time::Instant;
 
 use maze::Maze;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use crate::SkillsError;
 use crate::eval::{EvalConfig, EvalReport, Protocol, evaluate};
@@ -34,7 +34,7 @@ pub struct MazeGroup {
 }
 
 /// The figures of one seed.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct SeedFigures {
     /// The seed.
     pub seed: u64,
@@ -55,7 +55,7 @@ pub struct SeedFigures {
 }
 
 /// Mean and worst of one figure over the seeds.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Spread {
     /// The mean over the seeds.
     pub mean: f64,
@@ -80,7 +80,7 @@ impl Spread {
 }
 
 /// Mean and worst over the seeds.
-#[derive(Clone, Copy, Debug, Serialize)]
+#[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct StudySummary {
     /// Converged trials of 48.
     pub converged: Spread,
@@ -97,12 +97,16 @@ pub struct StudySummary {
 }
 
 /// A whole study.
-#[derive(Clone, Debug, Serialize)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct StudyReport {
     /// The recipe's name.
     pub recipe: String,
     /// Door actions per action and maze, legs and turnarounds at least as many.
     pub per_action: usize,
+    /// Corridor training steps of 64 ms per seed (absent in a report saved before it was
+    /// recorded).
+    #[serde(default)]
+    pub corridor_steps: Option<u64>,
     /// Every seed.
     pub seeds: Vec<SeedFigures>,
     /// Mean and worst.
@@ -158,6 +162,7 @@ pub fn study(
     Ok(StudyReport {
         recipe: recipe.to_string(),
         per_action,
+        corridor_steps: Some(cfg.corridor.steps),
         seeds: rows,
         summary,
     })

@@ -529,8 +529,8 @@ struct CompareCli {
 }
 
 /// Flat against hierarchical (beyond the thesis, §5.2): `compare-flat` on maze 1 and
-/// maze 2 with the simulated E-puck under the hierarchical learner, and `growth` (both
-/// on the corridor-time model) over mazes of growing size with its log-log plot.
+/// maze 2, and `growth` over mazes of growing size with its log-log plot, both learners
+/// on the budget's low level.
 pub fn flat(ctx: &Ctx) -> Result<Vec<Item>, String> {
     use clap::Parser as _;
     let b = ctx.budget;
@@ -594,7 +594,7 @@ pub fn flat(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let g = GrowthCli::try_parse_from([
         "growth",
         "--low-level",
-        "topo",
+        b.compare_low_level,
         "--nodes",
         b.growth_nodes,
         "--seeds",
@@ -608,7 +608,7 @@ pub fn flat(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let report = crate::compare_flat::growth(g.args)?;
     let rows = report.json["rows"].as_array().cloned().unwrap_or_default();
     let mut growth = Table::new(&[
-        "maze (growth, corridor-time model)",
+        "maze (growth)",
         "junctions",
         "seed",
         "hierarchical decisions",
@@ -644,10 +644,15 @@ pub fn flat(ctx: &Ctx) -> Result<Vec<Item>, String> {
             })
             .count()
     );
-    it.differs = "Not in the thesis; the flat learner acts at every cell on the corridor-time model (it has no simulated-E-puck version), so its simulated hours are not the E-puck's.".into();
+    it.differs = format!(
+        "Not in the thesis. Both learners drive the same low level, `{}` (on `sim` the flat learner's every cell runs the learned skills on the simulated E-puck, `hierarchy::flat_sim`). {}",
+        b.compare_low_level,
+        report.text.lines().last().unwrap_or_default()
+    );
     it.command = format!(
-        "`{}` (the same runs: `hrlnav compare-flat --maze mazes/maze1.json --low-level {}` and `hrlnav growth --low-level topo --nodes {} --seeds {} --svg FILE`)",
+        "`{}` (the same runs: `hrlnav compare-flat --maze mazes/maze1.json --low-level {}` and `hrlnav growth --low-level {} --nodes {} --seeds {} --svg FILE`)",
         ctx.command("ch4-flat"),
+        b.compare_low_level,
         b.compare_low_level,
         b.growth_nodes,
         b.growth_seeds

@@ -2,7 +2,8 @@
 //! laps) for the two training recipes, each trained anew from several seeds by
 //! `skills::study` and evaluated in the low-level maze of Fig. 3.18: the default recipe
 //! (`make tables`) and the thesis's own (`--recipe thesis`) at a cut corridor budget,
-//! the fraction of §3.5's 17 500 simulated hours said in the item.
+//! the fraction of §3.5's 17 500 simulated hours said in the item, or at the full budget
+//! from a study saved beforehand (`hrlnav reproduce --thesis-study FILE`).
 
 use maze::Exit;
 use skills::eval::{DoorFigures, EvalReport};
@@ -61,6 +62,33 @@ fn spread(r: &StudyReport, laps: bool) -> [(f64, f64); 3] {
     out
 }
 
+/// A thesis-recipe study saved as `hrlnav skills study --recipe thesis --json` prints it,
+/// evaluated in the low-level maze first.
+fn saved_thesis_study(path: &std::path::Path) -> Result<StudyReport, String> {
+    let at = path.display();
+    let text = std::fs::read_to_string(path).map_err(|e| format!("--thesis-study {at}: {e}"))?;
+    let r: StudyReport = serde_json::from_str(&text).map_err(|e| {
+        format!("--thesis-study {at}: not one study saved by `hrlnav skills study --json`: {e}")
+    })?;
+    if r.recipe != "thesis" {
+        return Err(format!(
+            "--thesis-study {at}: a study of recipe `{}`, not `thesis`",
+            r.recipe
+        ));
+    }
+    if r.corridor_steps.is_none() {
+        return Err(format!(
+            "--thesis-study {at}: the study does not record its corridor steps"
+        ));
+    }
+    match r.seeds.first().and_then(|s| s.groups.first()) {
+        Some((name, _)) if name == "lowlevel" => Ok(r),
+        _ => Err(format!(
+            "--thesis-study {at}: its first evaluation group must be `lowlevel` (--groups lowlevel=mazes/lowlevel.json)"
+        )),
+    }
+}
+
 /// Table 3.4 for the default and the thesis recipe, both protocols, mean and worst over
 /// the seeds.
 pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
@@ -97,7 +125,11 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
         .map_err(|e| format!("{name}: {e}"))
     };
     let default = run("default", &default_cfg, b.default_seeds)?;
-    let thesis = run("thesis", &thesis_cfg, b.thesis_seeds)?;
+    let thesis = match &ctx.thesis_study {
+        Some(path) => saved_thesis_study(path)?,
+        None => run("thesis", &thesis_cfg, b.thesis_seeds)?,
+    };
+    let thesis_steps = thesis.corridor_steps.unwrap_or(b.thesis_steps);
 
     let mut table = Table::new(&[
         "recipe (seeds)",
@@ -123,8 +155,8 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
     };
     for (label, r) in [("default", &default), ("thesis recipe", &thesis)] {
         for (protocol, laps) in [
-            (format!("laps, {} per action", b.study_per_action), true),
-            (format!("trials, {} per action", b.study_per_action), false),
+            (format!("laps, {} per action", r.per_action), true),
+            (format!("trials, {} per action", r.per_action), false),
         ] {
             let s = spread(r, laps);
             let mut row = vec![format!("{label} ({})", seed_range(r)), protocol];
@@ -134,8 +166,8 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
     }
     let (dl, dt) = (spread(&default, true), spread(&default, false));
     let (tl, tt) = (spread(&thesis, true), spread(&thesis, false));
-    let fraction = b.thesis_steps as f64 / THESIS_STEPS as f64 * 100.0;
-    let hours = b.thesis_steps as f64 * 0.064 / 3600.0;
+    let fraction = thesis_steps as f64 / THESIS_STEPS as f64 * 100.0;
+    let hours = thesis_steps as f64 * 0.064 / 3600.0;
     let mut it = Item::new(
         "table-3.4-recipes",
         SECTION,
@@ -167,11 +199,23 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
         tt[1].1,
         tt[2].1,
     );
+    let thesis_budget = if thesis_steps >= THESIS_STEPS {
+        format!("the thesis recipe's corridor ran §3.5's full {thesis_steps} steps")
+    } else {
+        format!(
+            "the thesis recipe's corridor ran {thesis_steps} steps, {fraction:.2} % of §3.5's 17 500 h ({THESIS_STEPS} steps), to fit the report's time"
+        )
+    };
+    let thesis_source = ctx.thesis_study.as_ref().map_or(String::new(), |p| {
+        format!(
+            "; the thesis recipe's seeds come from the saved study `{}` ({} door actions per action and protocol; `make thesis-study`)",
+            p.display(),
+            thesis.per_action
+        )
+    });
     it.differs = format!(
-        "The thesis reports one training; ours are fresh trainings from seeds with mean and worst, {} door actions per action and protocol instead of 500, and the thesis recipe's corridor ran {} steps, {fraction:.2} % of §3.5's 17 500 h ({} steps), to fit the report's time{}.",
+        "The thesis reports one training; ours are fresh trainings from seeds with mean and worst, {} door actions per action and protocol instead of 500, and {thesis_budget}{thesis_source}{}.",
         b.study_per_action,
-        b.thesis_steps,
-        THESIS_STEPS,
         if b.study_step_divisor > 1 {
             format!(
                 "; the default recipe ran 1/{} of its steps in every phase",
@@ -181,15 +225,26 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
             String::new()
         }
     );
+    let thesis_cmd = if ctx.thesis_study.is_some() {
+        format!(
+            "`hrlnav skills study --recipe thesis --seeds {} --per-action {} --random 0 --groups lowlevel=mazes/lowlevel.json --json`",
+            seed_range(&thesis).replace('–', "-"),
+            thesis.per_action
+        )
+    } else {
+        format!(
+            "`hrlnav skills study --recipe thesis --steps {} --seeds {}-{} --per-action {} --groups lowlevel=mazes/lowlevel.json`",
+            b.thesis_steps,
+            ctx.seed,
+            ctx.seed + b.thesis_seeds.max(1) - 1,
+            b.study_per_action,
+        )
+    };
     it.command = format!(
-        "`{}` (the same studies: `hrlnav skills study --seeds {}-{} --per-action {} --groups lowlevel=mazes/lowlevel.json` and `hrlnav skills study --recipe thesis --steps {} --seeds {}-{} --per-action {} --groups lowlevel=mazes/lowlevel.json`)",
+        "`{}` (the same studies: `hrlnav skills study --seeds {}-{} --per-action {} --groups lowlevel=mazes/lowlevel.json` and {thesis_cmd})",
         ctx.command("ch3-table-3.4"),
         ctx.seed,
         ctx.seed + b.default_seeds.max(1) - 1,
-        b.study_per_action,
-        b.thesis_steps,
-        ctx.seed,
-        ctx.seed + b.thesis_seeds.max(1) - 1,
         b.study_per_action,
     );
     let mut per_seed = Table::new(&[

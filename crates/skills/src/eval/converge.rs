@@ -2,7 +2,7 @@
 //! offsets × 8 headings.
 
 use maze::Maze;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use sim::{EpuckConfig, Platform, Pose, Sim};
 use tabular::Table;
 
@@ -51,7 +51,7 @@ impl Default for ConvergeConfig {
 }
 
 /// One convergence trial.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ConvergeTrial {
     /// Start offset, metres.
     pub offset_m: f32,
@@ -63,7 +63,8 @@ pub struct ConvergeTrial {
     pub travel_m: Option<f32>,
     /// The path length of the robot centre up to the same moment, metres.
     pub path_m: Option<f32>,
-    /// Mean |offset| over the hold stretch after convergence, metres.
+    /// Mean |offset| over the hold stretch after convergence, metres (NaN without any).
+    #[serde(deserialize_with = "super::stats::nan_if_null")]
     pub mean_abs_offset_m: f32,
     /// Collisions during the trial.
     pub collisions: u64,

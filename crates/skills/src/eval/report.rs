@@ -4,7 +4,7 @@
 
 use maze::{Exit, Maze};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::converge::{ConvergeConfig, ConvergeReport, ConvergeTrial, converge};
 use super::dead_ends::{dead_end_cells, dead_ends};
@@ -16,7 +16,7 @@ use crate::SkillsError;
 use crate::driver::Skills;
 
 /// Which door-action protocol(s) to run.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Protocol {
     /// Teleported trials near the centre of a door's approach cell.
@@ -66,7 +66,7 @@ pub struct EvalConfig {
 }
 
 /// The `"converge"` figures.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct ConvergeSummary {
     /// Trials run (48).
     pub trials: usize,
@@ -76,7 +76,8 @@ pub struct ConvergeSummary {
     pub max_travel_m: f32,
     /// Largest path length to convergence, metres.
     pub max_path_m: f32,
-    /// Mean |offset| after convergence, metres.
+    /// Mean |offset| after convergence, metres (NaN without any).
+    #[serde(deserialize_with = "super::stats::nan_if_null")]
     pub mean_abs_offset_m: f32,
     /// Collisions over all trials.
     pub collisions: u64,
@@ -104,7 +105,7 @@ impl From<&ConvergeReport> for ConvergeSummary {
 }
 
 /// One statistic per door action.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct DoorFigures {
     /// The forward action.
     pub forward: TrialStats,
@@ -141,7 +142,7 @@ impl DoorFigures {
 }
 
 /// The laps protocol's figures: per action, and the transfers and resets of all three.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct LapFigures {
     /// The door actions under evaluation.
     pub doors: DoorFigures,
@@ -152,7 +153,7 @@ pub struct LapFigures {
 }
 
 /// Everything one evaluation measured.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct EvalReport {
     /// The mazes' sources.
     pub mazes: Vec<String>,

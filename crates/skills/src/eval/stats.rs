@@ -1,10 +1,17 @@
 //! The one statistic every trial family reports: trials, failures by cause, and the mean
 //! time of the successful trials.
 
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
+
+/// Reads back a float that may be NaN ("no value": no trial converged). JSON has no NaN,
+/// and serde_json writes one as `null`; this reads that `null` as NaN again, so a saved
+/// report deserializes to what was saved.
+pub fn nan_if_null<'de, D: Deserializer<'de>>(d: D) -> Result<f32, D::Error> {
+    Ok(Option::<f32>::deserialize(d)?.unwrap_or(f32::NAN))
+}
 
 /// How one trial ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// The task was done without collision.
@@ -19,7 +26,7 @@ pub enum Outcome {
 }
 
 /// Trials of one family (door actions, legs, turnarounds, laps) and their failures.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize)]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
 pub struct TrialStats {
     /// Trials run.
     pub trials: usize,
