@@ -300,17 +300,24 @@ fn a_saved_thesis_study_stands_in_for_the_trained_one() {
     let saved_s = saved.to_string_lossy().to_string();
     let out = dir.join("report");
     let out_s = out.to_string_lossy().to_string();
-    let run = hrlnav(&[
-        "--json",
-        "reproduce",
-        "--quick",
-        "--only",
-        "ch3-table-3.4",
-        "--out",
-        &out_s,
-        "--thesis-study",
-        &saved_s,
-    ]);
+    // Table 3.4 alone, on the quick budget, with `study` as the thesis recipe's study.
+    let table34 = |study: &str, json: bool| {
+        let mut args = vec![
+            "reproduce",
+            "--quick",
+            "--only",
+            "ch3-table-3.4",
+            "--out",
+            &out_s,
+            "--thesis-study",
+            study,
+        ];
+        if json {
+            args.insert(0, "--json");
+        }
+        hrlnav(&args)
+    };
+    let run = table34(&saved_s, true);
     assert!(
         run.status.success(),
         "{}",
@@ -338,16 +345,7 @@ fn a_saved_thesis_study_stands_in_for_the_trained_one() {
     std::fs::write(&broken, "{\"recipe\": ").expect("write");
     for (file, says) in [(&wrong, "not `thesis`"), (&broken, "not one study")] {
         let f = file.to_string_lossy().to_string();
-        let run = hrlnav(&[
-            "reproduce",
-            "--quick",
-            "--only",
-            "ch3-table-3.4",
-            "--out",
-            &out_s,
-            "--thesis-study",
-            &f,
-        ]);
+        let run = table34(&f, false);
         let err = String::from_utf8_lossy(&run.stderr);
         assert!(!run.status.success(), "{f} accepted");
         assert!(err.contains(&f) && err.contains(says), "{err}");

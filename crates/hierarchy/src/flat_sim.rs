@@ -36,7 +36,7 @@
 //!   [`crate::LowLevel::reset`] puts the hierarchical learner's robot.
 
 use maze::{Cell, CellClass, DoorId, Exit, GoalId, Heading, Maze};
-use sim::{EpuckConfig, Pose, Sim};
+use sim::{EpuckConfig, Sim};
 use skills::{Driver, DriverConfig, Skills, driver::compass};
 
 use crate::HierError;
@@ -247,13 +247,7 @@ impl FlatDynamics for SimFlat {
         }
         let (cell, heading) = self.graph.pose(start);
         let (x, y) = self.maze.cell_center(cell);
-        self.sim
-            .set_pose(Pose::new(x, y, heading.angle()))
-            .map_err(|e| HierError::Pose {
-                cell,
-                heading,
-                why: e.to_string(),
-            })?;
+        crate::sim_ll::set_pose(&mut self.sim, cell, heading, x, y)?;
         let SimFlat {
             maze,
             skills,

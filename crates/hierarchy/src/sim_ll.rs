@@ -137,13 +137,7 @@ impl SimLowLevel {
             cx - back * libm::cosf(heading.angle()),
             cy - back * libm::sinf(heading.angle()),
         );
-        self.sim
-            .set_pose(Pose::new(x, y, heading.angle()))
-            .map_err(|e| HierError::Pose {
-                cell,
-                heading,
-                why: e.to_string(),
-            })?;
+        set_pose(&mut self.sim, cell, heading, x, y)?;
         self.trail.jump(&self.sim, x, y);
         Ok(())
     }
@@ -159,6 +153,23 @@ struct SimState {
 
 /// Whether the body of the robot of `sim` reaches into any of `cells` of `maze`: a block
 /// placed there now would close over it.
+/// Puts the robot at `(x, y)` facing `heading` (a start of `cell`); a pose the simulator
+/// refuses (inside a wall) is an error naming the cell and heading.
+pub(crate) fn set_pose(
+    sim: &mut Sim,
+    cell: Cell,
+    heading: Heading,
+    x: f32,
+    y: f32,
+) -> Result<(), HierError> {
+    sim.set_pose(Pose::new(x, y, heading.angle()))
+        .map_err(|e| HierError::Pose {
+            cell,
+            heading,
+            why: e.to_string(),
+        })
+}
+
 fn touches(maze: &Maze, sim: &Sim, cells: &[Cell]) -> bool {
     let p = sim.pose();
     let s = maze.cell_size;

@@ -276,7 +276,51 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
             ]);
         }
     }
+    // Why a recipe falls short: its failed door actions by cause, over all its seeds.
+    let mut causes = Table::new(&[
+        "recipe (seeds), protocol",
+        "door actions failed",
+        "time-outs (stalls)",
+        "wrong exit or landmark",
+        "collisions",
+    ]);
+    let mut thesis_laps = [0.0; 3];
+    for (label, r) in [("default", &default), ("thesis recipe", &thesis)] {
+        for (protocol, laps) in [("laps", true), ("trials", false)] {
+            let (mut n, mut fails, mut t, mut w, mut c) = (0, 0, 0, 0, 0);
+            for d in r
+                .seeds
+                .iter()
+                .filter_map(|s| s.groups.first())
+                .filter_map(|(_, g)| figures(g, laps))
+            {
+                for a in d.all() {
+                    n += a.trials;
+                    fails += a.fails;
+                    t += a.timeouts;
+                    w += a.wrong_way;
+                    c += a.collisions;
+                }
+            }
+            let pc = |k: usize| format!("{k} ({:.0} %)", k as f64 * 100.0 / fails.max(1) as f64);
+            if label == "thesis recipe" && laps {
+                thesis_laps = [t, w, c].map(|k| k as f64 * 100.0 / fails.max(1) as f64);
+            }
+            causes.row(vec![
+                format!("{label} ({}), {protocol}", seed_range(r)),
+                format!("{fails} of {n}"),
+                pc(t),
+                pc(w),
+                pc(c),
+            ]);
+        }
+    }
+    it.ours += &format!(
+        " Of the thesis recipe's failed laps, {:.0} % are time-outs (a stall), {:.0} % a wrong exit or landmark, {:.0} % collisions.",
+        thesis_laps[0], thesis_laps[1], thesis_laps[2]
+    );
     it.tables.push(table);
     it.tables.push(per_seed);
+    it.tables.push(causes);
     Ok(vec![it])
 }
