@@ -361,9 +361,9 @@ pub struct FlatLearner<D: FlatDynamics = FlatWorld> {
 /// The allowed action of `s` with the highest Q value (the first of equals).
 fn best_of(graph: &FlatWorld, q: &[[f32; ACTIONS]], s: usize) -> Option<(usize, f32)> {
     let mut best: Option<(usize, f32)> = None;
-    for a in 0..ACTIONS {
-        if graph.step(s, a).is_some() && best.is_none_or(|(_, v)| q[s][a] > v) {
-            best = Some((a, q[s][a]));
+    for (a, &qa) in q[s].iter().enumerate() {
+        if graph.step(s, a).is_some() && best.is_none_or(|(_, v)| qa > v) {
+            best = Some((a, qa));
         }
     }
     best
