@@ -695,9 +695,9 @@ mod tests {
                        "flat": {"decisions": j.sqrt()}})
             })
             .collect();
-        let k = growth_exponent(&rows, "hierarchical", "decisions").unwrap();
+        let k = growth_exponent(&rows, "hierarchical", "decisions").expect("two junction counts");
         assert!((k - 2.0).abs() < 1e-9, "{k}");
-        let k = growth_exponent(&rows, "flat", "decisions").unwrap();
+        let k = growth_exponent(&rows, "flat", "decisions").expect("two junction counts");
         assert!((k - 0.5).abs() < 1e-9, "{k}");
         assert_eq!(growth_exponent(&rows[..2], "flat", "decisions"), None);
     }
