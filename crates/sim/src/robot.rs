@@ -312,6 +312,7 @@ impl Platform for EpuckConfig {
     fn max_range(&self, _: usize) -> f32 {
         self.sensor.max_range
     }
+    #[inline]
     fn measure(
         &self,
         _: usize,

@@ -69,17 +69,99 @@ pub fn eq_a6_cm(voltage: f32) -> f32 {
 /// a distance can have two voltages. The piece chosen is the highest-voltage one whose
 /// inverse lands inside that piece's own voltage interval, which makes
 /// `eq_a6_cm(inverse_eq_a6_cm(d)) == d` up to `f32` rounding for every positive `d`.
+///
+/// For a distance of at least 0 the choice is made by comparing it with the distances
+/// where that rule switches pieces ([`PieceSwitches`]) and only the chosen piece is
+/// evaluated: one division instead of up to three, the same voltage bit for bit.
 pub fn inverse_eq_a6_cm(distance_cm: f32) -> f32 {
-    let inv = |(num, off, k): (f32, f32, f32)| num / (distance_cm + k) - off;
-    let v3 = inv(P3);
+    let piece = if distance_cm >= 0.0 && distance_cm.is_finite() {
+        SWITCHES.piece(distance_cm)
+    } else {
+        inverse_piece_by_voltage(distance_cm).0
+    };
+    piece_inverse(piece, distance_cm)
+}
+
+/// One piece's inverse: its voltage at `distance_cm`.
+#[inline]
+const fn piece_inverse((num, off, k): (f32, f32, f32), distance_cm: f32) -> f32 {
+    num / (distance_cm + k) - off
+}
+
+/// The rule of [`inverse_eq_a6_cm`] applied by evaluating the pieces' voltages (third,
+/// then second, then first): the piece and its voltage. Defines the choice; the fast
+/// path must agree with it.
+const fn inverse_piece_by_voltage(distance_cm: f32) -> ((f32, f32, f32), f32) {
+    let v3 = piece_inverse(P3, distance_cm);
     if v3 > V2_MAX {
-        return v3;
+        return (P3, v3);
     }
-    let v2 = inv(P2);
+    let v2 = piece_inverse(P2, distance_cm);
     if v2 > V1_MAX && v2 <= V2_MAX {
-        return v2;
+        return (P2, v2);
     }
-    inv(P1)
+    (P1, piece_inverse(P1, distance_cm))
+}
+
+/// The distances (cm) at which [`inverse_piece_by_voltage`] switches pieces, for
+/// distances of at least 0. Each piece's inverse, `num / (d + k) − off` with `k > 0`,
+/// never rises with `d` in `f32` arithmetic (addition, division by a positive number and
+/// subtraction all round monotonically), so each voltage test of the rule holds on one
+/// side of a single distance, found here by bisection over the ordered bit patterns of
+/// non-negative floats: the piece chosen by comparing `d` with these is the rule's piece
+/// for every such `d`, not only up to rounding.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PieceSwitches {
+    /// The smallest `d` whose third-piece voltage is at most [`V2_MAX`] (below: piece 3).
+    third_ends: f32,
+    /// The smallest `d` whose second-piece voltage is at most [`V2_MAX`].
+    second_starts: f32,
+    /// The smallest `d` whose second-piece voltage is at most [`V1_MAX`].
+    second_ends: f32,
+}
+
+/// [`PieceSwitches`] of Eq. A.6, computed at compile time.
+const SWITCHES: PieceSwitches = PieceSwitches {
+    third_ends: first_at_most(P3, V2_MAX),
+    second_starts: first_at_most(P2, V2_MAX),
+    second_ends: first_at_most(P2, V1_MAX),
+};
+
+impl PieceSwitches {
+    /// The piece [`inverse_piece_by_voltage`] picks at `d >= 0`.
+    #[inline]
+    fn piece(&self, d: f32) -> (f32, f32, f32) {
+        if d < self.third_ends {
+            P3
+        } else if d >= self.second_starts && d < self.second_ends {
+            P2
+        } else {
+            P1
+        }
+    }
+}
+
+/// The smallest non-negative `f32` `d` with `piece_inverse(piece, d) <= voltage`
+/// (`f32::MAX` if none below it is), by bisection: the test is monotone in `d`
+/// (see [`PieceSwitches`]).
+const fn first_at_most(piece: (f32, f32, f32), voltage: f32) -> f32 {
+    const fn at_most(piece: (f32, f32, f32), voltage: f32, bits: u32) -> bool {
+        piece_inverse(piece, f32::from_bits(bits)) <= voltage
+    }
+    let (mut lo, mut hi) = (0u32, f32::MAX.to_bits());
+    if at_most(piece, voltage, lo) {
+        return 0.0;
+    }
+    // Invariant: !at_most(lo), and at_most(hi) or hi is f32::MAX.
+    while hi - lo > 1 {
+        let mid = lo + (hi - lo) / 2;
+        if at_most(piece, voltage, mid) {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+    }
+    f32::from_bits(hi)
 }
 
 /// The Sharp sensor's range (§3.1.2: "able to measure between 4 and 30 cm").
@@ -172,6 +254,7 @@ impl RangeSensor for SharpSensor {
 /// distance, take the signal (at the maximum range if the echo is lost), add
 /// `N(0, (scale · noise_fraction · signal)²)` unless that σ factor is 0 (then no draw is
 /// made), read. Returns `(clipped true distance, noisy signal, reading)`.
+#[inline]
 pub fn measure<S: RangeSensor + ?Sized>(
     sensor: &S,
     scale: f32,
@@ -322,6 +405,41 @@ mod tests {
         // Near pieces: 4 cm needs a high voltage (third piece), 30 cm a low one (first).
         assert!(inverse_eq_a6_cm(4.0) > V2_MAX);
         assert!(inverse_eq_a6_cm(30.0) <= V1_MAX);
+    }
+
+    /// The one-piece inverse gives the voltage rule's result bit for bit: for every `f32`
+    /// in the sensor's 4–30 cm (each distance the simulator converts), and every 101st bit
+    /// pattern from 0 to 10⁴ cm, both overlaps and all three switches included.
+    #[test]
+    fn one_piece_inverse_is_the_voltage_rule_bit_for_bit() {
+        let same = |d: f32| {
+            let (fast, rule) = (inverse_eq_a6_cm(d), inverse_piece_by_voltage(d).1);
+            assert_eq!(
+                fast.to_bits(),
+                rule.to_bits(),
+                "{d} cm: {fast} V, the rule {rule} V"
+            );
+        };
+        for bits in 4.0f32.to_bits()..=30.0f32.to_bits() {
+            same(f32::from_bits(bits));
+        }
+        for bits in (0..=1e4f32.to_bits()).step_by(101) {
+            same(f32::from_bits(bits));
+        }
+        for t in [
+            SWITCHES.third_ends,
+            SWITCHES.second_starts,
+            SWITCHES.second_ends,
+        ] {
+            assert!(
+                (24.0..28.0).contains(&t),
+                "a switch at {t} cm, outside the overlaps"
+            );
+        }
+        for d in [-1.0, -0.0, f32::INFINITY, f32::NAN] {
+            let (fast, rule) = (inverse_eq_a6_cm(d), inverse_piece_by_voltage(d).1);
+            assert!(fast.to_bits() == rule.to_bits() || (fast.is_nan() && rule.is_nan()));
+        }
     }
 
     #[test]

@@ -43,6 +43,17 @@ pub struct Walls {
     yb: Vec<f32>,
 }
 
+/// What [`Walls::crossing`] decided about a ray and a wall.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Crossing {
+    /// parry would report a hit at this distance.
+    Hit(f32),
+    /// parry would report no hit.
+    Miss,
+    /// Near-parallel or degenerate: parry itself must decide.
+    AskParry,
+}
+
 /// Where [`Walls::locate`] found a point: the open cell (row-major index) or none, and
 /// the box `[x0, x1) × [y0, y1)` of coordinates the same lookup maps to the same answer
 /// (empty when there is no cell: such points are always looked up again).
@@ -359,12 +370,18 @@ impl Walls {
     #[inline]
     pub(crate) fn cast(segs: &[Segment], origin: Vector, dir: Vector, max: f32) -> f32 {
         let ray = Ray::new(origin, dir);
+        let dir2 = dir.length_squared();
         let mut best = max;
         for s in segs {
             if Walls::surely_missed(s, origin, dir, best) {
                 continue;
             }
-            if let Some(t) = s.cast_local_ray(&ray, best, true)
+            let hit = match Walls::crossing(s, origin, dir, dir2, best) {
+                Crossing::Hit(t) => Some(t),
+                Crossing::Miss => None,
+                Crossing::AskParry => s.cast_local_ray(&ray, best, true),
+            };
+            if let Some(t) = hit
                 && t < best
             {
                 best = t;
@@ -373,12 +390,54 @@ impl Walls {
         best
     }
 
+    /// parry's ray–segment cast (`Segment::cast_local_ray`, parry2d 0.31) for a ray and a
+    /// wall that clearly cross at an angle, the same arithmetic in the same order without
+    /// the parts its answer then does not need (the normal, the feature); near-parallel or
+    /// degenerate cases are left to parry itself. `dir2` is `dir.length_squared()`.
+    ///
+    /// parry finds the line parameters `s` (ray) and `t` (segment) of the closest points of
+    /// the two lines (Ericson's closest points of two lines, with parallel lines told by
+    /// `denom <= ε` or `ae` and `bb` within 4 ulps) and reports a hit at `s` when
+    /// `0 <= s <= max` and `0 <= t <= 1`, unless the wall's normal is perpendicular to the
+    /// ray. When `denom` exceeds both 10⁻⁶ and 10⁻³ `ae`, the lines are not parallel by
+    /// either test and meet at more than about 1.8°, so the normal is not perpendicular to
+    /// the ray: the hit is decided by `s` and `t` alone, computed as parry computes them.
+    /// The simulator's trajectories stay bit for bit the same (a test compares every cast
+    /// of a grid of rays in six mazes with parry's).
+    #[inline]
+    fn crossing(s: &Segment, origin: Vector, dir: Vector, dir2: f32, max: f32) -> Crossing {
+        const EPS: f32 = f32::EPSILON;
+        let seg_dir = s.b - s.a;
+        let r = origin - s.a;
+        let e = seg_dir.length_squared();
+        if dir2 <= EPS || e <= EPS {
+            return Crossing::AskParry;
+        }
+        let f = seg_dir.dot(r);
+        let c = dir.dot(r);
+        let b = dir.dot(seg_dir);
+        let ae = dir2 * e;
+        let bb = b * b;
+        let denom = ae - bb;
+        if !(denom > 1e-6 && denom > 1e-3 * ae) {
+            return Crossing::AskParry;
+        }
+        let t_ray = (b * f - c * e) / denom;
+        let t_seg = (b * t_ray + f) / e;
+        if (0.0..=max).contains(&t_ray) && (0.0..=1.0).contains(&t_seg) {
+            Crossing::Hit(t_ray)
+        } else {
+            Crossing::Miss
+        }
+    }
+
     /// A cheap test that the unit ray from `origin` along `dir` cannot hit `s` nearer
     /// than `best`: both end points lie, by more than [`MISS_MARGIN`], on one side of the
-    /// ray's line, or behind the origin, or beyond `best`. Only segments for which
-    /// parry's cast returns no hit or one at `best` or further pass it, so skipping them
-    /// changes no result (the simulator's trajectories stay bit for bit the same); it
-    /// spares the exact cast for most of a cell's walls.
+    /// ray's line, or behind the origin, or beyond `best`. It spares the exact cast for
+    /// most of a cell's walls. It is also the simulator's rule where parry's would be a
+    /// rounding artefact: a wall the ray runs along (within about 2 mrad) and passes more
+    /// than 0.1 mm beside is missed, where parry's parallel test (`ae` and `bb` within
+    /// `f32::EPSILON` or 4 ulps) can call it collinear and report a hit at its end.
     #[inline]
     fn surely_missed(s: &Segment, origin: Vector, dir: Vector, best: f32) -> bool {
         let (a, b) = (s.a - origin, s.b - origin);
@@ -454,6 +513,107 @@ mod tests {
     use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
+
+    /// [`Walls::cast`] with its own arithmetic for walls a ray clearly crosses gives the
+    /// distance that [`Walls::surely_missed`] and parry's segment cast for the rest give,
+    /// bit for bit: rays from every open cell of six mazes — centres, 1 cm inside a side,
+    /// on a side, random points — with random headings and headings along, across, a few
+    /// ulps off and up to 0.05 rad off the walls (where parry's parallel tests decide).
+    /// Against parry's cast of every wall (no miss test) it agrees to 1 µm: the miss test
+    /// skips a wall that a ray passes more than 0.1 mm beside, which parry's 4-ulp parallel
+    /// test can take as collinear and report hit at its end (the same place to rounding).
+    #[test]
+    fn casts_are_the_miss_test_and_parrys_bit_for_bit() {
+        use rand::{Rng, SeedableRng};
+        use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
+        let mazes = [
+            include_str!("../../../mazes/maze1.json"),
+            include_str!("../../../mazes/maze2.json"),
+            include_str!("../../../mazes/city.json"),
+            include_str!("../../../mazes/lowlevel.json"),
+            include_str!("../../../mazes/stubs.json"),
+            include_str!("../../../mazes/deadends.json"),
+        ];
+        let config = crate::EpuckConfig::default();
+        let reach = config.sensor_mount + config.sensor.max_range;
+        let mut rng = rand_pcg::Pcg32::seed_from_u64(5);
+        let (mut rays, mut hits, mut ours_own, mut graze) = (0u32, 0u32, 0u32, 0u32);
+        for text in mazes {
+            let m = maze::Maze::from_json("test", text.as_bytes()).expect("a shipped maze");
+            let walls = crate::walls_of(&m, &config);
+            for cell in m.cells().filter(|&c| !m.is_solid(c)) {
+                let (cx, cy) = m.cell_center(cell);
+                let half = 0.5 * m.cell_size;
+                let mut inside = || rng.random_range(-half..half);
+                let origins = [
+                    (cx, cy),
+                    (cx + half - 0.01, cy + inside()),
+                    (cx + inside(), cy - half),
+                    (cx + inside(), cy + inside()),
+                ];
+                for (ox, oy) in origins {
+                    for k in 0..10 {
+                        let axis = rng.random_range(-2..=2) as f32 * FRAC_PI_2;
+                        let theta = match k % 5 {
+                            0 => rng.random_range(-PI..PI),
+                            1 => rng.random_range(-4..=4) as f32 * FRAC_PI_4,
+                            2 => f32::from_bits(
+                                (axis.to_bits() as i32 + rng.random_range(-8..=8)) as u32,
+                            ),
+                            3 => axis + rng.random_range(-0.05..0.05),
+                            _ => axis + rng.random_range(-1e-5..1e-5),
+                        };
+                        let origin = Vector::new(ox, oy);
+                        let dir = Vector::new(libm::cosf(theta), libm::sinf(theta));
+                        let segs = walls.ray_segments(ox, oy);
+                        let ray = Ray::new(origin, dir);
+                        let (mut reference, mut plain) = (reach, reach);
+                        for s in segs {
+                            let t = s.cast_local_ray(&ray, reach, true).unwrap_or(reach);
+                            plain = plain.min(t);
+                            if !Walls::surely_missed(s, origin, dir, reference) {
+                                let t = s.cast_local_ray(&ray, reference, true);
+                                reference = reference.min(t.unwrap_or(reach));
+                            }
+                            let dir2 = dir.length_squared();
+                            ours_own += (Walls::crossing(s, origin, dir, dir2, reach)
+                                != Crossing::AskParry)
+                                as u32;
+                        }
+                        let ours = Walls::cast(segs, origin, dir, reach);
+                        assert_eq!(
+                            ours.to_bits(),
+                            reference.to_bits(),
+                            "{}: from ({ox}, {oy}) at {theta} rad, ours {ours}, reference {reference}",
+                            m.name
+                        );
+                        if ours != plain {
+                            // parry saw a grazed wall end as a hit; its heading is along
+                            // a wall.
+                            let off_axis = (theta - (theta / FRAC_PI_2).round() * FRAC_PI_2).abs();
+                            assert!(
+                                plain < ours && off_axis < 2e-3,
+                                "{}: from ({ox}, {oy}) at {theta} rad, ours {ours}, parry {plain}",
+                                m.name
+                            );
+                            graze += 1;
+                        }
+                        rays += 1;
+                        hits += (ours < reach) as u32;
+                    }
+                }
+            }
+        }
+        assert!(rays > 10_000 && hits > rays / 4, "{rays} rays, {hits} hits");
+        assert!(
+            ours_own > rays,
+            "{ours_own} walls decided without parry over {rays} rays"
+        );
+        assert!(
+            graze < rays / 100,
+            "{graze} of {rays} rays graze a wall end"
+        );
+    }
 
     #[test]
     fn segment_rect_distance() {
