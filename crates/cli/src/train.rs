@@ -221,8 +221,18 @@ pub fn run(args: Args) -> CmdResult {
     )
     .map_err(|e| e.to_string())?;
     trainer.set_path_config(args.common.preset().path_config());
-    let wall_s = train(&mut trainer, ll.as_mut(), args.episodes)?;
-    let oracle = oracle(&args.common, trainer.config(), &maze, &world)?;
+    // The oracle does not depend on what is learned (its own low level and noise), so it
+    // is measured on the other cores while the robot trains.
+    let cfg = *trainer.config();
+    let (wall_s, oracle) = std::thread::scope(|scope| {
+        let judged = scope.spawn(|| oracle(&args.common, &cfg, &maze, &world));
+        let wall_s = train(&mut trainer, ll.as_mut(), args.episodes);
+        let oracle = judged
+            .join()
+            .unwrap_or_else(|_| Err("the oracle's thread failed".to_string()));
+        (wall_s, oracle)
+    });
+    let (wall_s, oracle) = (wall_s?, oracle?);
 
     // One report builder for the CLI and the page (hierarchy::report).
     let report = hierarchy::report::train_report(
