@@ -43,21 +43,37 @@ fn figures(r: &EvalReport, laps: bool) -> Option<DoorFigures> {
     }
 }
 
+/// Each seed's door figures by one protocol in the study's first group (`lowlevel`).
+fn seed_doors(r: &StudyReport, laps: bool) -> impl Iterator<Item = DoorFigures> + '_ {
+    r.seeds
+        .iter()
+        .filter_map(|s| s.groups.first())
+        .filter_map(move |(_, g)| figures(g, laps))
+}
+
 /// Per action, `(mean, worst)` fail rate in per cent over the study's seeds.
 fn spread(r: &StudyReport, laps: bool) -> [(f64, f64); 3] {
-    let mut out = [(0.0, 0.0); 3];
-    for (k, e) in [Exit::Forward, Exit::Left, Exit::Right]
-        .into_iter()
-        .enumerate()
-    {
-        let rates: Vec<f64> = r
-            .seeds
-            .iter()
-            .filter_map(|s| s.groups.first())
-            .filter_map(|(_, g)| figures(g, laps))
+    [Exit::Forward, Exit::Left, Exit::Right].map(|e| {
+        let rates: Vec<f64> = seed_doors(r, laps)
             .map(|mut d| f64::from(d.get_mut(e).fail_rate) * 100.0)
             .collect();
-        out[k] = super::mean_worst(&rates, false);
+        super::mean_worst(&rates, false)
+    })
+}
+
+/// A study's door actions by one protocol over all its seeds: trials, failures, and the
+/// failures' causes (time-outs, wrong exits or landmarks, collisions).
+fn causes(r: &StudyReport, laps: bool) -> [usize; 5] {
+    let mut out = [0; 5];
+    for d in seed_doors(r, laps) {
+        for a in d.all() {
+            for (o, k) in out
+                .iter_mut()
+                .zip([a.trials, a.fails, a.timeouts, a.wrong_way, a.collisions])
+            {
+                *o += k;
+            }
+        }
     }
     out
 }
@@ -277,36 +293,18 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
         }
     }
     // Why a recipe falls short: its failed door actions by cause, over all its seeds.
-    let mut causes = Table::new(&[
+    let mut by_cause = Table::new(&[
         "recipe (seeds), protocol",
         "door actions failed",
         "time-outs (stalls)",
         "wrong exit or landmark",
         "collisions",
     ]);
-    let mut thesis_laps = [0.0; 3];
     for (label, r) in [("default", &default), ("thesis recipe", &thesis)] {
         for (protocol, laps) in [("laps", true), ("trials", false)] {
-            let (mut n, mut fails, mut t, mut w, mut c) = (0, 0, 0, 0, 0);
-            for d in r
-                .seeds
-                .iter()
-                .filter_map(|s| s.groups.first())
-                .filter_map(|(_, g)| figures(g, laps))
-            {
-                for a in d.all() {
-                    n += a.trials;
-                    fails += a.fails;
-                    t += a.timeouts;
-                    w += a.wrong_way;
-                    c += a.collisions;
-                }
-            }
+            let [n, fails, t, w, c] = causes(r, laps);
             let pc = |k: usize| format!("{k} ({:.0} %)", k as f64 * 100.0 / fails.max(1) as f64);
-            if label == "thesis recipe" && laps {
-                thesis_laps = [t, w, c].map(|k| k as f64 * 100.0 / fails.max(1) as f64);
-            }
-            causes.row(vec![
+            by_cause.row(vec![
                 format!("{label} ({}), {protocol}", seed_range(r)),
                 format!("{fails} of {n}"),
                 pc(t),
@@ -315,12 +313,14 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
             ]);
         }
     }
+    let [_, fails, t, w, c] = causes(&thesis, true);
+    let thesis_laps = [t, w, c].map(|k| k as f64 * 100.0 / fails.max(1) as f64);
     it.ours += &format!(
         " Of the thesis recipe's failed laps, {:.0} % are time-outs (a stall), {:.0} % a wrong exit or landmark, {:.0} % collisions.",
         thesis_laps[0], thesis_laps[1], thesis_laps[2]
     );
     it.tables.push(table);
     it.tables.push(per_seed);
-    it.tables.push(causes);
+    it.tables.push(by_cause);
     Ok(vec![it])
 }
