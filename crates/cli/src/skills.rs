@@ -78,6 +78,14 @@ struct TrainOpts {
     /// ε of the ε-greedy selection [default: 0.1].
     #[arg(long)]
     epsilon: Option<f32>,
+    /// Beyond the thesis: reward added to a corridor step in proportion to how far it
+    /// moves the robot forward, this much for a step of action F [default: 0, none].
+    #[arg(long)]
+    progress_reward: Option<f32>,
+    /// Beyond the thesis, with the pose reward: lateral offsets below this many metres
+    /// count as centred in Eq. 3.1, whatever the heading's sign [default: 0, Eq. 3.1].
+    #[arg(long)]
+    centre_band: Option<f32>,
     /// Reward source: `state-table` (the thesis) or `pose` (Eq. 3.1 at the supervisor
     /// pose) [default: pose; thesis: state-table].
     #[arg(long)]
@@ -284,6 +292,8 @@ impl TrainOpts {
             (&mut cc.alpha, self.alpha),
             (&mut cc.beta, self.beta),
             (&mut cc.epsilon, self.epsilon),
+            (&mut cc.progress_reward, self.progress_reward),
+            (&mut cc.centre_band_m, self.centre_band),
         ] {
             if let Some(v) = v {
                 *dst = v;

@@ -104,6 +104,18 @@ pub struct CorridorConfig {
     /// written: the step is learned like any other, its reward that of the state at
     /// contact, and the next step starts from the teleported pose.
     pub collision_reward: Option<f32>,
+    /// Beyond the thesis, for the pose reward: a lateral offset below this (metres) counts
+    /// as centred, and earns Eq. 3.1's centred branch whatever the heading's sign
+    /// ([`crate::reward::banded_offset_heading_reward`]). 0 is Eq. 3.1 as written, where a
+    /// robot a millimetre off the centre line and turned a hair away from it earns −10
+    /// instead of +15.
+    pub centre_band_m: f32,
+    /// Beyond the thesis: the reward added for a control step that moves the robot forward
+    /// along its own heading as far as Table 3.3's straight action F does (2 rad/s on both
+    /// wheels), in proportion to the distance moved (supervisor pose). Eq. 3.1 pays being
+    /// centred and aligned, not moving: a weave that keeps turning toward the centre line
+    /// is paid as well as driving along it. 0 is the thesis.
+    pub progress_reward: f32,
     /// Validation checkpoints: this many times during training the table is scored by
     /// the `validate` callback of [`train_corridor`] and the best-scoring table is the
     /// one returned (0: the final table).
@@ -128,6 +140,8 @@ impl Default for CorridorConfig {
             curve_points: 200,
             checkpoints: 0,
             collision_reward: Some(-1000.0),
+            centre_band_m: 0.0,
+            progress_reward: 0.0,
         }
     }
 }
@@ -169,6 +183,8 @@ impl CorridorConfig {
             bounds::finite("collision_reward", r, 1e6)?;
         }
         bounds::count("checkpoints", self.checkpoints.into(), 0, 1000)?;
+        bounds::within("centre_band_m", self.centre_band_m, 0.0, 0.15)?;
+        bounds::finite("progress_reward", self.progress_reward, 1e6)?;
         Ok(())
     }
 }
@@ -273,6 +289,11 @@ fn train_corridor_into(
     let mut rng = Pcg32::seed_from_u64(seed);
     let mut sim = Sim::new(maze, EpuckConfig::default(), seed ^ 0x9e37_79b9_7f4a_7c15)
         .expect("the built-in configuration passes its check");
+    // How far action F (Table 3.3) carries the robot in one control step.
+    let full_step_m = {
+        let (l, r) = Action::F.wheel_speeds();
+        0.5 * (l + r) * sim.config().robot.wheel_radius * sim::Platform::control_dt(sim.config())
+    };
     let mut r_learn = RLearning {
         alpha: cfg.alpha,
         beta: cfg.beta,
@@ -294,15 +315,23 @@ fn train_corridor_into(
     for step in 0..cfg.steps {
         let a = choice.action;
         let (l, r) = Action::from_index(a).wheel_speeds();
+        let before = sim.pose();
         let out = sim.step(l, r);
         let pose = sim.pose();
+
         let mut y = discretize::state(sim.readings());
         let loc = run.reward_local(pose);
-        let true_reward = crate::reward::offset_heading_reward(loc.x, loc.theta);
+        let true_reward =
+            crate::reward::banded_offset_heading_reward(loc.x, loc.theta, cfg.centre_band_m);
         let mut reward = match cfg.reward {
             RewardSource::StateTable => rewards.get(y),
             RewardSource::Pose => true_reward,
         };
+        if cfg.progress_reward != 0.0 {
+            let (s, c) = libm::sincosf(before.theta);
+            let forward = (pose.x - before.x) * c + (pose.y - before.y) * s;
+            reward += cfg.progress_reward * forward / full_step_m;
+        }
         w_reward += true_reward as f64;
         w_offset += loc.x.abs() as f64;
         w_n += 1;

@@ -536,7 +536,7 @@ fn train_once(
         t.set_meta("seed", format!("{seed}"));
         t.set_meta("discretizer", "table-3.2");
     }
-    let report = json!({
+    let mut report = json!({
         "seed": seed,
         "learner": ccfg.learner.name(),
         "reward_source": ccfg.reward.name(),
@@ -561,6 +561,15 @@ fn train_once(
         "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count(),
                     "turnaround": skills.turnaround.touched_count()},
     });
+    // The corridor reward's beyond-thesis terms, recorded when switched on.
+    for (key, v) in [
+        ("progress_reward", ccfg.progress_reward),
+        ("centre_band_m", ccfg.centre_band_m),
+    ] {
+        if v != 0.0 {
+            report[key] = json!(v);
+        }
+    }
     Ok(Trained {
         skills,
         rewards,

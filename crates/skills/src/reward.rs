@@ -24,6 +24,21 @@ pub fn offset_heading_reward(x: f32, theta: f32) -> f32 {
     }
 }
 
+/// Eq. 3.1 with a centre band (beyond the thesis): within `band` metres of the centre
+/// line the robot counts as centred and earns the first branch whatever the sign of its
+/// heading; outside, Eq. 3.1 as written. The sensors cannot tell such offsets apart
+/// (§3.5: the centre and up to 1 cm off it give one state), so Eq. 3.1's switch between
+/// +15 and −10 there is noise to the learner, and it pays weaving (always turned toward
+/// the centre line) above driving straight along it. `band == 0` is Eq. 3.1.
+#[inline]
+pub fn banded_offset_heading_reward(x: f32, theta: f32, band: f32) -> f32 {
+    if x.abs() < band {
+        -400.0 * (4.0 * x * x + 0.02 * theta * theta) + 15.0
+    } else {
+        offset_heading_reward(x, theta)
+    }
+}
+
 /// Eq. 3.1 of a local pose in a plain corridor, folded by symmetry (§3.4.1).
 #[inline]
 pub fn corridor_reward(l: Local) -> f32 {
@@ -201,6 +216,29 @@ pub const HEADING_RANGE: f32 = PI;
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Within the band the sign of the heading no longer decides the branch: a robot
+    /// 5 mm off the line and turned 0.05 rad away earns what it earns turned toward it;
+    /// outside the band, and with no band, Eq. 3.1 as written.
+    #[test]
+    fn the_centre_band_pays_the_centred_branch_inside_it_only() {
+        let (x, t) = (0.005, 0.05);
+        assert!(offset_heading_reward(x, -t) < 0.0 && offset_heading_reward(x, t) > 0.0);
+        assert_eq!(
+            banded_offset_heading_reward(x, -t, 0.01),
+            offset_heading_reward(x, t)
+        );
+        for (x, t) in [(0.005, -0.05), (0.02, -0.05), (-0.03, 0.1), (0.0, 0.2)] {
+            assert_eq!(
+                banded_offset_heading_reward(x, t, 0.0),
+                offset_heading_reward(x, t)
+            );
+        }
+        assert_eq!(
+            banded_offset_heading_reward(0.02, -0.05, 0.01),
+            offset_heading_reward(0.02, -0.05)
+        );
+    }
 
     #[test]
     fn offset_heading_reward_shape() {

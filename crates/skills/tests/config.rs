@@ -50,6 +50,20 @@ fn pipeline_configs_out_of_range_are_refused_naming_the_field() {
     );
     check(
         corridor(CorridorConfig {
+            centre_band_m: 0.5,
+            ..d.corridor
+        }),
+        "centre_band_m must be in [0, 0.15], got 0.5",
+    );
+    check(
+        corridor(CorridorConfig {
+            progress_reward: f32::NAN,
+            ..d.corridor
+        }),
+        "progress_reward must be in [-1000000, 1000000], got NaN",
+    );
+    check(
+        corridor(CorridorConfig {
             steps: u64::MAX,
             ..d.corridor
         }),
