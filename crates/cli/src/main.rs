@@ -59,7 +59,7 @@ enum Command {
     /// `compare-flat` over mazes of growing size: the table and a log-log plot.
     Growth(compare_flat::GrowthArgs),
     /// Low-level skills (ch. 3): train, evaluate, compare learners.
-    Skills(skills::Args),
+    Skills(Box<skills::Args>),
     /// Regenerate the thesis's figures and tables this project reproduces into one report.
     Reproduce(reproduce::Args),
     /// Appendix B: localise a Khepera IV from its range readings (collect, train, eval).
@@ -102,7 +102,7 @@ fn run(command: Command) -> output::CmdResult {
         Command::Unseen(args) => unseen::run(args),
         Command::CompareFlat(args) => compare_flat::run(args),
         Command::Growth(args) => compare_flat::growth(args),
-        Command::Skills(args) => skills::run(args),
+        Command::Skills(args) => skills::run(*args),
         Command::Reproduce(args) => reproduce::run(args),
         #[cfg(feature = "localise")]
         Command::Localise(args) => localise::run(args),

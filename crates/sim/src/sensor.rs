@@ -71,7 +71,7 @@ pub fn eq_a6_cm(voltage: f32) -> f32 {
 /// `eq_a6_cm(inverse_eq_a6_cm(d)) == d` up to `f32` rounding for every positive `d`.
 ///
 /// For a distance of at least 0 the choice is made by comparing it with the distances
-/// where that rule switches pieces ([`PieceSwitches`]) and only the chosen piece is
+/// where that rule switches pieces (`PieceSwitches`) and only the chosen piece is
 /// evaluated: one division instead of up to three, the same voltage bit for bit.
 pub fn inverse_eq_a6_cm(distance_cm: f32) -> f32 {
     let piece = if distance_cm >= 0.0 && distance_cm.is_finite() {
