@@ -67,9 +67,9 @@ fn causes(r: &StudyReport, laps: bool) -> [usize; 5] {
     let mut out = [0; 5];
     for d in seed_doors(r, laps) {
         for a in d.all() {
-            for (o, k) in out
-                .iter_mut()
-                .zip([a.trials, a.fails, a.timeouts, a.wrong_way, a.collisions])
+            for (o, k) in
+                out.iter_mut()
+                    .zip([a.trials, a.fails, a.timeouts, a.wrong_way, a.collisions])
             {
                 *o += k;
             }
