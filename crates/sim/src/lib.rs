@@ -1,5 +1,5 @@
 //! The simulated E-puck (§3.1.2, Appendix A; `docs/design.md`): exact differential-drive kinematics, six Sharp
-//! GP2Y0A41SK0F rays cast with parry2d against the walls near the robot only, the
+//! GP2Y0A41SK0F rays cast analytically against the walls near the robot only, the
 //! voltage model (Eq. A.6 inverted, Gaussian noise of 0.5 % of the voltage, converted
 //! back with Eq. A.6), wheel slip, collision stop and count, 16 ms physics sub-steps
 //! under a 64 ms control step, and the supervisor's pose get/set. Beside it, through the
@@ -8,7 +8,7 @@
 //!
 //! Build a [`Sim`] from a validated [`maze::Maze`], drive it with [`Sim::step`] and read
 //! [`Sim::readings`]. One seed gives one run, natively and in wasm alike (PCG32, `libm`
-//! trigonometry, parry's `enhanced-determinism`). Invariants: no allocation per step;
+//! trigonometry, otherwise IEEE arithmetic only; parry2d supplies the vector and segment types). Invariants: no allocation per step;
 //! the body disk never overlaps a wall. Nothing here knows learning.
 
 mod noise;

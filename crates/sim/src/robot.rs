@@ -253,11 +253,6 @@ pub trait Platform: Clone + core::fmt::Debug {
     fn mount(&self, i: usize) -> Mount;
     /// The longest distance sensor `i` reports, metres beyond its mount.
     fn max_range(&self, i: usize) -> f32;
-    /// Does sensor `i` need the wall's incidence (a sonar)? Then its ray cast also finds
-    /// the wall normal.
-    fn needs_incidence(&self, _i: usize) -> bool {
-        false
-    }
     /// The reach a ray needs from the body centre: the largest `offset + max_range`.
     fn ray_reach(&self) -> f32 {
         let n = Self::values(0.0).as_ref().len();
@@ -493,9 +488,6 @@ impl Platform for KheperaConfig {
     }
     fn max_range(&self, i: usize) -> f32 {
         self.sensor(i).max_range()
-    }
-    fn needs_incidence(&self, i: usize) -> bool {
-        self.sensor(i).needs_incidence()
     }
     fn measure(
         &self,

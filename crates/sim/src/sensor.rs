@@ -225,11 +225,6 @@ pub trait RangeSensor {
     fn lost(&self, _incidence: f32) -> bool {
         false
     }
-    /// Does [`RangeSensor::lost`] need the incidence (a ray cast that also finds the
-    /// wall normal)?
-    fn needs_incidence(&self) -> bool {
-        false
-    }
 }
 
 impl RangeSensor for SharpSensor {
@@ -364,9 +359,6 @@ impl RangeSensor for LookupSensor {
     }
     fn lost(&self, incidence: f32) -> bool {
         self.max_incidence.is_some_and(|c| incidence < c)
-    }
-    fn needs_incidence(&self) -> bool {
-        self.max_incidence.is_some()
     }
 }
 

@@ -378,18 +378,14 @@ impl<C: Platform> Sim<C> {
         let (s, c) = libm::sincosf(theta);
         let origin = Vector::new(x, y);
         self.walls.relocate(&mut self.at, x, y);
-        let segs = self.walls.ray_segments_at(&self.at);
+        let walls = self.walls.ray_walls_at(&self.at);
         let n = self.readings.as_ref().len();
         for i in 0..n {
             let m = self.config.mount(i);
             let (dc, ds) = m.dir;
             let dir = Vector::new(c * dc - s * ds, s * dc + c * ds);
             let reach = m.offset + self.config.max_range(i);
-            let (hit, incidence) = if self.config.needs_incidence(i) {
-                Walls::cast_with_incidence(segs, origin, dir, reach)
-            } else {
-                (Walls::cast(segs, origin, dir, reach), 1.0)
-            };
+            let (hit, incidence) = walls.cast(origin, dir, reach);
             let (d, v, r) =
                 self.config
                     .measure(i, hit - m.offset, incidence, &mut self.gauss, &mut self.rng);

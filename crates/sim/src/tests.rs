@@ -697,3 +697,87 @@ fn simulators_are_built_from_checked_configurations_only() {
         assert!(err.starts_with(field), "{err}");
     }
 }
+
+/// The first wall along a ray, computed in `f64` over every wall of the maze by solving
+/// `o + t·d = a + u·(b − a)` (Cramer's rule): the distance (or `max`) and the incidence.
+/// The reference for [`ray_cast_agrees_with_an_exact_cast_over_every_wall`].
+fn exact_cast(walls: &[((f32, f32), (f32, f32))], o: Vector, d: Vector, max: f32) -> (f32, f32) {
+    let (ox, oy, dx, dy) = (o.x as f64, o.y as f64, d.x as f64, d.y as f64);
+    let (mut best, mut incidence) = (max as f64, 1.0f64);
+    for &((ax, ay), (bx, by)) in walls {
+        let (ax, ay, ex, ey) = (ax as f64, ay as f64, (bx - ax) as f64, (by - ay) as f64);
+        let denom = dx * ey - dy * ex;
+        if denom == 0.0 {
+            continue;
+        }
+        let (px, py) = (ax - ox, ay - oy);
+        let t = (px * ey - py * ex) / denom;
+        let u = (px * dy - py * dx) / denom;
+        if t >= 0.0 && t < best && (0.0..=1.0).contains(&u) {
+            best = t;
+            incidence = (denom / (ex * ex + ey * ey).sqrt()).abs();
+        }
+    }
+    (best as f32, incidence as f32)
+}
+
+/// The ray cast agrees with an exact one run over every wall of the maze (so also
+/// checking that a cell's ray list misses no wall a ray from it can reach): on random
+/// rays of the E-puck's reach from random points of open cells, in the thesis' mazes and
+/// random ones, the distance within 1e-5 m and the incidence within 1e-4. A ray passing
+/// within 2·10⁻⁵ m of a wall's end point is left out: there, whether it hits is decided
+/// by f32 rounding (and by the cast's end margin), not by the geometry.
+#[test]
+fn ray_cast_agrees_with_an_exact_cast_over_every_wall() {
+    let mut mazes = vec![
+        maze::Maze::from_json("maze1", include_bytes!("../../../mazes/maze1.json")).expect("valid"),
+        maze::Maze::from_json("maze2", include_bytes!("../../../mazes/maze2.json")).expect("valid"),
+        maze::Maze::from_json("city", include_bytes!("../../../mazes/city.json")).expect("valid"),
+        maze(LOOPS),
+    ];
+    mazes.extend((0..3).filter_map(|s| maze::random::generate(s, 4, 3)));
+    assert!(mazes.len() >= 6, "random mazes missing");
+    let config = EpuckConfig::default();
+    let reach = config.ray_reach();
+    let mut rng = Pcg32::seed_from_u64(3);
+    let (mut hits, mut ambiguous, mut rays) = (0u32, 0u32, 0u32);
+    for m in &mazes {
+        let walls = walls_of(m, &config);
+        let all: Vec<((f32, f32), (f32, f32))> =
+            m.wall_segments().iter().map(|s| (s.a, s.b)).collect();
+        let open: Vec<maze::Cell> = m.cells().filter(|&c| !m.is_solid(c)).collect();
+        for _ in 0..20_000 {
+            let cell = open[rng.random_range(0..open.len())];
+            let (cx, cy) = m.cell_center(cell);
+            let h = 0.5 * m.cell_size * 0.999;
+            let o = Vector::new(cx + rng.random_range(-h..h), cy + rng.random_range(-h..h));
+            let a: f32 = rng.random_range(-PI..PI);
+            let dir = Vector::new(libm::cosf(a), libm::sinf(a));
+            rays += 1;
+            let grazes = all.iter().any(|&(p, q)| {
+                [p, q].iter().any(|&(x, y)| {
+                    walls::dist2_point_segment(Vector::new(x, y), o, o + dir * reach) < 4e-10
+                })
+            });
+            if grazes {
+                ambiguous += 1;
+                continue;
+            }
+            let (want, want_inc) = exact_cast(&all, o, dir, reach);
+            let (got, inc) = walls.ray_walls(o.x, o.y).cast(o, dir, reach);
+            assert!(
+                (got - want).abs() <= 1e-5 && (inc - want_inc).abs() <= 1e-4,
+                "{}: ray from {o:?} along {dir:?}: {got} m at incidence {inc}, \
+                 exactly {want} m at {want_inc}",
+                m.name
+            );
+            hits += (want < reach) as u32;
+        }
+    }
+    // Most rays of a sensor's reach hit a wall in a corridor maze; few graze an end.
+    assert!(hits > rays / 2, "only {hits} of {rays} rays hit a wall");
+    assert!(
+        ambiguous < rays / 100,
+        "{ambiguous} of {rays} rays graze a wall's end"
+    );
+}

@@ -1,25 +1,111 @@
 //! The physical world as the simulator sees it: wall segments, bucketed per grid cell.
 //!
-//! Every open cell gets, once at construction, the list of wall segments that a sensor
-//! ray from anywhere inside the cell can reach, sorted by distance to the cell so that
-//! the first few — those the body can touch during one physics sub-step — double as the
-//! collision list. The lists are stored flat (one `Vec<Segment>` plus a range per
-//! cell), so a step touches a handful of segments and allocates nothing. Rays are cast
-//! with parry2d; body overlap is a point–segment distance.
+//! Every open cell gets, once at construction, two lists: the wall segments the body can
+//! touch during one physics sub-step from inside the cell (its collision list), and those
+//! a sensor ray from anywhere inside the cell can reach (its ray list). The lists are
+//! stored flat (one `Vec` per kind plus ranges per cell), so a step touches a handful of
+//! walls and allocates nothing. Body overlap is a point–segment distance.
+//!
+//! Rays are cast analytically. The walls of a grid maze are axis-aligned, so a ray list
+//! keeps its horizontal and vertical walls apart as [`Span`]s: the ray meets the line of
+//! a horizontal wall at `t = (y − oy) / dy`, one subtraction and one multiplication by
+//! the ray's precomputed `1 / dy`, and hits it if `ox + t·dx` lies within the span.
+//! Walls at any other angle (none in a maze file, but [`Walls::new`] takes any) go
+//! through the general ray–segment intersection.
 
 use parry2d::math::Vector;
-use parry2d::query::{Ray, RayCast};
 use parry2d::shape::Segment;
 
-/// A cell's slice of the flat segment list.
+/// A cell's slices of the flat lists: `[near.0, near.1)` of `Walls::near`, and of
+/// `Walls::hor`, `Walls::ver` and `Walls::obl` its ray list.
 #[derive(Clone, Copy, Debug, Default)]
 struct CellRange {
-    /// First segment of the cell in `Walls::segs`.
-    start: u32,
-    /// How many of them the body can touch from inside the cell (collision list).
-    near: u32,
-    /// How many in all (ray list).
-    len: u32,
+    near: (u32, u32),
+    hor: (u32, u32),
+    ver: (u32, u32),
+    obl: (u32, u32),
+}
+
+/// An axis-aligned wall as a ray sees it: the line `at` on one axis (`y` for a horizontal
+/// wall, `x` for a vertical one) and the interval `[lo, hi]` it covers on the other.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct Span {
+    at: f32,
+    lo: f32,
+    hi: f32,
+}
+
+/// Metres by which a ray may pass beyond the end of a wall and still hit it. Where two
+/// walls meet at a corner, a ray through the corner computes each crossing point with
+/// its own rounding and could otherwise miss both; the margin is far above f32 rounding
+/// at maze scale (~1e-6 m at 10 m) and far below a sensor's resolution (mm).
+const END_MARGIN: f32 = 1e-5;
+
+/// The walls one cell's rays can reach (see the module doc), and the cast against them.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct RayWalls<'a> {
+    hor: &'a [Span],
+    ver: &'a [Span],
+    obl: &'a [Segment],
+}
+
+impl RayWalls<'_> {
+    /// How many walls the list holds.
+    #[cfg(test)]
+    pub(crate) fn len(&self) -> usize {
+        self.hor.len() + self.ver.len() + self.obl.len()
+    }
+
+    /// The first wall along the ray from `origin` in the unit direction `dir`: its
+    /// distance, or `max` if none is nearer, and the incidence, `|cos|` of the angle
+    /// between the ray and the wall's normal (1 when nothing is hit). Walls are
+    /// two-sided; a ray parallel to a wall never hits it.
+    #[inline]
+    pub(crate) fn cast(&self, origin: Vector, dir: Vector, max: f32) -> (f32, f32) {
+        let mut best = max;
+        let mut incidence = 1.0f32;
+        // Horizontal walls: crossing y = at; a ray with dy = 0 has 1 / dy = ±∞, and
+        // every `t` is then infinite or NaN, which fails `t < best`.
+        let inv = 1.0 / dir.y;
+        for w in self.hor {
+            let t = (w.at - origin.y) * inv;
+            if t >= 0.0 && t < best {
+                let x = origin.x + t * dir.x;
+                if x >= w.lo - END_MARGIN && x <= w.hi + END_MARGIN {
+                    best = t;
+                    incidence = dir.y.abs();
+                }
+            }
+        }
+        let inv = 1.0 / dir.x;
+        for w in self.ver {
+            let t = (w.at - origin.x) * inv;
+            if t >= 0.0 && t < best {
+                let y = origin.y + t * dir.y;
+                if y >= w.lo - END_MARGIN && y <= w.hi + END_MARGIN {
+                    best = t;
+                    incidence = dir.x.abs();
+                }
+            }
+        }
+        for s in self.obl {
+            // origin + t·dir = a + u·e, solved by cross products (Cramer's rule).
+            let e = s.b - s.a;
+            let denom = dir.perp_dot(e);
+            if denom == 0.0 {
+                continue;
+            }
+            let ao = s.a - origin;
+            let t = ao.perp_dot(e) / denom;
+            let u = ao.perp_dot(dir) / denom;
+            let slack = END_MARGIN / e.length();
+            if t >= 0.0 && t < best && u >= -slack && u <= 1.0 + slack {
+                best = t;
+                incidence = (denom / e.length()).abs();
+            }
+        }
+        (best, incidence)
+    }
 }
 
 /// Wall segments of a grid world, bucketed per cell (see the module doc).
@@ -30,8 +116,14 @@ pub struct Walls {
     cell_size: f32,
     /// Row-major (`row * cols + col`, row 0 the north line): is the cell solid?
     solid: Vec<bool>,
-    /// Per-cell copies of the reachable segments, concatenated.
-    segs: Vec<Segment>,
+    /// Per-cell collision lists, concatenated.
+    near: Vec<Segment>,
+    /// Per-cell horizontal walls of the ray lists, concatenated.
+    hor: Vec<Span>,
+    /// Per-cell vertical walls of the ray lists, concatenated.
+    ver: Vec<Span>,
+    /// Per-cell walls of the ray lists that are neither, concatenated.
+    obl: Vec<Segment>,
     /// Per cell, row-major.
     cells: Vec<CellRange>,
     /// Every wall once, as given.
@@ -41,17 +133,6 @@ pub struct Walls {
     xb: Vec<f32>,
     /// The same for `y` and the grid lines counted from the south (`k = 0 ..= rows`).
     yb: Vec<f32>,
-}
-
-/// What [`Walls::crossing`] decided about a ray and a wall.
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Crossing {
-    /// parry would report a hit at this distance.
-    Hit(f32),
-    /// parry would report no hit.
-    Miss,
-    /// Near-parallel or degenerate: parry itself must decide.
-    AskParry,
 }
 
 /// Where [`Walls::locate`] found a point: the open cell (row-major index) or none, and
@@ -90,9 +171,9 @@ fn grid_line(k: i32, cell: f32) -> f32 {
     f32::from_bits(hi)
 }
 
-/// Metres by which [`Walls::surely_missed`] wants a wall clear of a ray before it skips
-/// the exact cast: far above f32 rounding at maze scale (~1e-7 m), far below a sensor's
-/// resolution.
+/// Metres by which [`Walls::overlaps`] wants a wall's bounding box clear of the body
+/// before it skips the exact distance: far above f32 rounding at maze scale (~1e-7 m),
+/// far below the body's size.
 const MISS_MARGIN: f32 = 1e-4;
 
 /// Squared distance from `p` to the segment `a`–`b`.
@@ -176,9 +257,11 @@ impl Walls {
         solid.resize(n, true);
         let all: Vec<Segment> = segments.iter().map(|&(a, b)| Segment::new(a, b)).collect();
         let reach = ray_reach.max(body_reach);
-        let mut segs = Vec::new();
+        let (mut near_segs, mut hor, mut ver, mut obl) =
+            (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut cells = vec![CellRange::default(); n];
         let mut near: Vec<(f32, usize)> = Vec::new();
+        let len = |v: usize| v as u32;
         for row in 0..rows {
             for col in 0..cols {
                 let idx = (row * cols + col) as usize;
@@ -195,13 +278,38 @@ impl Walls {
                     }
                 }
                 near.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-                let start = segs.len() as u32;
-                let n_near = near.iter().filter(|(d, _)| *d <= body_reach).count() as u32;
-                segs.extend(near.iter().map(|&(_, i)| all[i]));
+                let (n0, h0, v0, o0) = (near_segs.len(), hor.len(), ver.len(), obl.len());
+                near_segs.extend(
+                    near.iter()
+                        .filter(|(d, _)| *d <= body_reach)
+                        .map(|&(_, i)| all[i]),
+                );
+                for &(d, i) in &near {
+                    if d > ray_reach {
+                        continue;
+                    }
+                    let s = all[i];
+                    if s.a.y == s.b.y {
+                        hor.push(Span {
+                            at: s.a.y,
+                            lo: s.a.x.min(s.b.x),
+                            hi: s.a.x.max(s.b.x),
+                        });
+                    } else if s.a.x == s.b.x {
+                        ver.push(Span {
+                            at: s.a.x,
+                            lo: s.a.y.min(s.b.y),
+                            hi: s.a.y.max(s.b.y),
+                        });
+                    } else {
+                        obl.push(s);
+                    }
+                }
                 cells[idx] = CellRange {
-                    start,
-                    near: n_near,
-                    len: near.len() as u32,
+                    near: (len(n0), len(near_segs.len())),
+                    hor: (len(h0), len(hor.len())),
+                    ver: (len(v0), len(ver.len())),
+                    obl: (len(o0), len(obl.len())),
                 };
             }
         }
@@ -212,7 +320,10 @@ impl Walls {
             rows,
             cell_size,
             solid,
-            segs,
+            near: near_segs,
+            hor,
+            ver,
+            obl,
             cells,
             all,
             xb,
@@ -273,43 +384,44 @@ impl Walls {
         }
     }
 
-    /// The collision list and the ray list of a located cell.
-    #[inline]
-    fn lists_at(&self, at: &Located) -> Option<(&[Segment], &[Segment])> {
-        let c = self.cells[at.idx?];
-        let all = &self.segs[c.start as usize..(c.start + c.len) as usize];
-        Some((&all[..c.near as usize], all))
-    }
-
-    /// The collision list and the ray list of the open cell holding `(x, y)`.
-    #[inline]
-    fn lists(&self, x: f32, y: f32) -> Option<(&[Segment], &[Segment])> {
-        self.lists_at(&self.locate(x, y))
-    }
-
-    /// [`Walls::near_segments`] of a located cell.
+    /// The collision list of a located cell, or `None` outside the grid or in a solid
+    /// cell (where the body must not move at all).
     #[inline]
     pub(crate) fn near_segments_at(&self, at: &Located) -> Option<&[Segment]> {
-        self.lists_at(at).map(|l| l.0)
+        let (a, b) = self.cells[at.idx?].near;
+        Some(&self.near[a as usize..b as usize])
     }
 
-    /// [`Walls::ray_segments`] of a located cell.
+    /// The ray list of a located cell (empty outside the grid or in a solid cell).
     #[inline]
-    pub(crate) fn ray_segments_at(&self, at: &Located) -> &[Segment] {
-        self.lists_at(at).map_or(&[], |l| l.1)
+    pub(crate) fn ray_walls_at(&self, at: &Located) -> RayWalls<'_> {
+        let Some(i) = at.idx else {
+            return RayWalls {
+                hor: &[],
+                ver: &[],
+                obl: &[],
+            };
+        };
+        let c = self.cells[i];
+        let r = |(a, b): (u32, u32)| a as usize..b as usize;
+        RayWalls {
+            hor: &self.hor[r(c.hor)],
+            ver: &self.ver[r(c.ver)],
+            obl: &self.obl[r(c.obl)],
+        }
     }
 
     /// The collision list of the open cell holding `(x, y)`, or `None` outside the grid
-    /// or in a solid cell (where the body must not move at all).
-    #[cfg(test)]
+    /// or in a solid cell.
+    #[inline]
     pub(crate) fn near_segments(&self, x: f32, y: f32) -> Option<&[Segment]> {
-        self.lists(x, y).map(|l| l.0)
+        self.near_segments_at(&self.locate(x, y))
     }
 
     /// The ray list of the open cell holding `(x, y)` (empty outside).
     #[cfg(test)]
-    pub(crate) fn ray_segments(&self, x: f32, y: f32) -> &[Segment] {
-        self.lists(x, y).map_or(&[], |l| l.1)
+    pub(crate) fn ray_walls(&self, x: f32, y: f32) -> RayWalls<'_> {
+        self.ray_walls_at(&self.locate(x, y))
     }
 
     /// Does a disk of `radius` at `p` overlap one of `segs`? A segment whose bounding box,
@@ -334,120 +446,13 @@ impl Walls {
     /// touch, or `None` if the point is outside the grid or in a solid cell. At least
     /// `body_reach` (as built) means "free".
     pub fn clearance(&self, x: f32, y: f32) -> Option<f32> {
-        let (near, _) = self.lists(x, y)?;
+        let near = self.near_segments(x, y)?;
         let p = Vector::new(x, y);
         let d2 = near
             .iter()
             .map(|s| dist2_point_segment(p, s.a, s.b))
             .fold(f32::INFINITY, f32::min);
         Some(d2.sqrt())
-    }
-
-    /// Like [`Walls::cast`], also giving the incidence: `|cos|` of the angle between the
-    /// ray and the normal of the wall it hits (1 when nothing is hit).
-    #[inline]
-    pub(crate) fn cast_with_incidence(
-        segs: &[Segment],
-        origin: Vector,
-        dir: Vector,
-        max: f32,
-    ) -> (f32, f32) {
-        let ray = Ray::new(origin, dir);
-        let (mut best, mut incidence) = (max, 1.0f32);
-        for s in segs {
-            if let Some(hit) = s.cast_local_ray_and_get_normal(&ray, best, true)
-                && hit.time_of_impact < best
-            {
-                best = hit.time_of_impact;
-                incidence = hit.normal.dot(dir).abs();
-            }
-        }
-        (best, incidence)
-    }
-
-    /// Distance along the ray from `origin` in the unit direction `dir` to the first of
-    /// `segs`, or `max` if none is nearer.
-    #[inline]
-    pub(crate) fn cast(segs: &[Segment], origin: Vector, dir: Vector, max: f32) -> f32 {
-        let ray = Ray::new(origin, dir);
-        let dir2 = dir.length_squared();
-        let mut best = max;
-        for s in segs {
-            if Walls::surely_missed(s, origin, dir, best) {
-                continue;
-            }
-            let hit = match Walls::crossing(s, origin, dir, dir2, best) {
-                Crossing::Hit(t) => Some(t),
-                Crossing::Miss => None,
-                Crossing::AskParry => s.cast_local_ray(&ray, best, true),
-            };
-            if let Some(t) = hit
-                && t < best
-            {
-                best = t;
-            }
-        }
-        best
-    }
-
-    /// parry's ray–segment cast (`Segment::cast_local_ray`, parry2d 0.31) for a ray and a
-    /// wall that clearly cross at an angle, the same arithmetic in the same order without
-    /// the parts its answer then does not need (the normal, the feature); near-parallel or
-    /// degenerate cases are left to parry itself. `dir2` is `dir.length_squared()`.
-    ///
-    /// parry finds the line parameters `s` (ray) and `t` (segment) of the closest points of
-    /// the two lines (Ericson's closest points of two lines, with parallel lines told by
-    /// `denom <= ε` or `ae` and `bb` within 4 ulps) and reports a hit at `s` when
-    /// `0 <= s <= max` and `0 <= t <= 1`, unless the wall's normal is perpendicular to the
-    /// ray. When `denom` exceeds both 10⁻⁶ and 10⁻³ `ae`, the lines are not parallel by
-    /// either test and meet at more than about 1.8°, so the normal is not perpendicular to
-    /// the ray: the hit is decided by `s` and `t` alone, computed as parry computes them.
-    /// The simulator's trajectories stay bit for bit the same (a test compares every cast
-    /// of a grid of rays in six mazes with parry's).
-    #[inline]
-    fn crossing(s: &Segment, origin: Vector, dir: Vector, dir2: f32, max: f32) -> Crossing {
-        const EPS: f32 = f32::EPSILON;
-        let seg_dir = s.b - s.a;
-        let r = origin - s.a;
-        let e = seg_dir.length_squared();
-        if dir2 <= EPS || e <= EPS {
-            return Crossing::AskParry;
-        }
-        let f = seg_dir.dot(r);
-        let c = dir.dot(r);
-        let b = dir.dot(seg_dir);
-        let ae = dir2 * e;
-        let bb = b * b;
-        let denom = ae - bb;
-        if !(denom > 1e-6 && denom > 1e-3 * ae) {
-            return Crossing::AskParry;
-        }
-        let t_ray = (b * f - c * e) / denom;
-        let t_seg = (b * t_ray + f) / e;
-        if (0.0..=max).contains(&t_ray) && (0.0..=1.0).contains(&t_seg) {
-            Crossing::Hit(t_ray)
-        } else {
-            Crossing::Miss
-        }
-    }
-
-    /// A cheap test that the unit ray from `origin` along `dir` cannot hit `s` nearer
-    /// than `best`: both end points lie, by more than [`MISS_MARGIN`], on one side of the
-    /// ray's line, or behind the origin, or beyond `best`. It spares the exact cast for
-    /// most of a cell's walls. It is also the simulator's rule where parry's would be a
-    /// rounding artefact: a wall the ray runs along (within about 2 mrad) and passes more
-    /// than 0.1 mm beside is missed, where parry's parallel test (`ae` and `bb` within
-    /// `f32::EPSILON` or 4 ulps) can call it collinear and report a hit at its end.
-    #[inline]
-    fn surely_missed(s: &Segment, origin: Vector, dir: Vector, best: f32) -> bool {
-        let (a, b) = (s.a - origin, s.b - origin);
-        let (ca, cb) = (dir.x * a.y - dir.y * a.x, dir.x * b.y - dir.y * b.x);
-        if (ca > MISS_MARGIN && cb > MISS_MARGIN) || (ca < -MISS_MARGIN && cb < -MISS_MARGIN) {
-            return true;
-        }
-        let (pa, pb) = (a.dot(dir), b.dot(dir));
-        (pa < -MISS_MARGIN && pb < -MISS_MARGIN)
-            || (pa > best + MISS_MARGIN && pb > best + MISS_MARGIN)
     }
 }
 
@@ -513,107 +518,6 @@ mod tests {
     use super::*;
     #[cfg(target_arch = "wasm32")]
     use wasm_bindgen_test::wasm_bindgen_test as test;
-
-    /// [`Walls::cast`] with its own arithmetic for walls a ray clearly crosses gives the
-    /// distance that [`Walls::surely_missed`] and parry's segment cast for the rest give,
-    /// bit for bit: rays from every open cell of six mazes — centres, 1 cm inside a side,
-    /// on a side, random points — with random headings and headings along, across, a few
-    /// ulps off and up to 0.05 rad off the walls (where parry's parallel tests decide).
-    /// Against parry's cast of every wall (no miss test) it agrees to 1 µm: the miss test
-    /// skips a wall that a ray passes more than 0.1 mm beside, which parry's 4-ulp parallel
-    /// test can take as collinear and report hit at its end (the same place to rounding).
-    #[test]
-    fn casts_are_the_miss_test_and_parrys_bit_for_bit() {
-        use rand::{Rng, SeedableRng};
-        use std::f32::consts::{FRAC_PI_2, FRAC_PI_4, PI};
-        let mazes = [
-            include_str!("../../../mazes/maze1.json"),
-            include_str!("../../../mazes/maze2.json"),
-            include_str!("../../../mazes/city.json"),
-            include_str!("../../../mazes/lowlevel.json"),
-            include_str!("../../../mazes/stubs.json"),
-            include_str!("../../../mazes/deadends.json"),
-        ];
-        let config = crate::EpuckConfig::default();
-        let reach = config.sensor_mount + config.sensor.max_range;
-        let mut rng = rand_pcg::Pcg32::seed_from_u64(5);
-        let (mut rays, mut hits, mut ours_own, mut graze) = (0u32, 0u32, 0u32, 0u32);
-        for text in mazes {
-            let m = maze::Maze::from_json("test", text.as_bytes()).expect("a shipped maze");
-            let walls = crate::walls_of(&m, &config);
-            for cell in m.cells().filter(|&c| !m.is_solid(c)) {
-                let (cx, cy) = m.cell_center(cell);
-                let half = 0.5 * m.cell_size;
-                let mut inside = || rng.random_range(-half..half);
-                let origins = [
-                    (cx, cy),
-                    (cx + half - 0.01, cy + inside()),
-                    (cx + inside(), cy - half),
-                    (cx + inside(), cy + inside()),
-                ];
-                for (ox, oy) in origins {
-                    for k in 0..10 {
-                        let axis = rng.random_range(-2..=2) as f32 * FRAC_PI_2;
-                        let theta = match k % 5 {
-                            0 => rng.random_range(-PI..PI),
-                            1 => rng.random_range(-4..=4) as f32 * FRAC_PI_4,
-                            2 => f32::from_bits(
-                                (axis.to_bits() as i32 + rng.random_range(-8..=8)) as u32,
-                            ),
-                            3 => axis + rng.random_range(-0.05..0.05),
-                            _ => axis + rng.random_range(-1e-5..1e-5),
-                        };
-                        let origin = Vector::new(ox, oy);
-                        let dir = Vector::new(libm::cosf(theta), libm::sinf(theta));
-                        let segs = walls.ray_segments(ox, oy);
-                        let ray = Ray::new(origin, dir);
-                        let (mut reference, mut plain) = (reach, reach);
-                        for s in segs {
-                            let t = s.cast_local_ray(&ray, reach, true).unwrap_or(reach);
-                            plain = plain.min(t);
-                            if !Walls::surely_missed(s, origin, dir, reference) {
-                                let t = s.cast_local_ray(&ray, reference, true);
-                                reference = reference.min(t.unwrap_or(reach));
-                            }
-                            let dir2 = dir.length_squared();
-                            ours_own += (Walls::crossing(s, origin, dir, dir2, reach)
-                                != Crossing::AskParry)
-                                as u32;
-                        }
-                        let ours = Walls::cast(segs, origin, dir, reach);
-                        assert_eq!(
-                            ours.to_bits(),
-                            reference.to_bits(),
-                            "{}: from ({ox}, {oy}) at {theta} rad, ours {ours}, reference {reference}",
-                            m.name
-                        );
-                        if ours != plain {
-                            // parry saw a grazed wall end as a hit; its heading is along
-                            // a wall.
-                            let off_axis = (theta - (theta / FRAC_PI_2).round() * FRAC_PI_2).abs();
-                            assert!(
-                                plain < ours && off_axis < 2e-3,
-                                "{}: from ({ox}, {oy}) at {theta} rad, ours {ours}, parry {plain}",
-                                m.name
-                            );
-                            graze += 1;
-                        }
-                        rays += 1;
-                        hits += (ours < reach) as u32;
-                    }
-                }
-            }
-        }
-        assert!(rays > 10_000 && hits > rays / 4, "{rays} rays, {hits} hits");
-        assert!(
-            ours_own > rays,
-            "{ours_own} walls decided without parry over {rays} rays"
-        );
-        assert!(
-            graze < rays / 100,
-            "{graze} of {rays} rays graze a wall end"
-        );
-    }
 
     #[test]
     fn segment_rect_distance() {
@@ -714,17 +618,15 @@ mod tests {
         let (w, _) = fixture::walls(&["#####", "#...#", "#####"], 0.3, 0.301, 0.04);
         // Middle cell (col 2, row 1): ray list holds both long sides of three cells and
         // the two end caps (0.30 m away).
-        assert_eq!(w.ray_segments(0.75, 0.45).len(), 8);
+        assert_eq!(w.ray_walls(0.75, 0.45).len(), 8);
         // Collision list: own two walls plus the neighbours' walls touching the cell.
         assert_eq!(w.near_segments(0.75, 0.45).map(<[_]>::len), Some(6));
-        assert!(w.ray_segments(0.15, 0.15).is_empty(), "solid cell");
-        assert!(w.ray_segments(-1.0, 0.45).is_empty(), "outside");
-        let d = Walls::cast(
-            w.ray_segments(0.75, 0.45),
-            Vector::new(0.75, 0.45),
-            Vector::new(0.0, 1.0),
-            0.3,
-        );
+        assert_eq!(w.ray_walls(0.15, 0.15).len(), 0, "solid cell");
+        assert_eq!(w.ray_walls(-1.0, 0.45).len(), 0, "outside");
+        let (d, incidence) =
+            w.ray_walls(0.75, 0.45)
+                .cast(Vector::new(0.75, 0.45), Vector::new(0.0, 1.0), 0.3);
         assert!((d - 0.15).abs() < 1e-6, "{d}");
+        assert_eq!(incidence, 1.0);
     }
 }
