@@ -89,14 +89,21 @@ pub struct Sim<C: Platform = EpuckConfig> {
     collisions: u64,
 }
 
-/// `sin(x) / x`, accurate near 0.
+/// `sin(x) / x` given `sin(x)`, accurate near 0.
 #[inline]
-fn sinc(x: f32) -> f32 {
+fn sinc(x: f32, sin_x: f32) -> f32 {
     if x.abs() < 1e-3 {
         1.0 - x * x / 6.0
     } else {
-        libm::sinf(x) / x
+        sin_x / x
     }
+}
+
+/// The unit vector `(c, s)` rotated counter-clockwise by the angle whose cosine and sine
+/// are `(rc, rs)`.
+#[inline]
+fn rotate((c, s): (f32, f32), (rc, rs): (f32, f32)) -> (f32, f32) {
+    (c * rc - s * rs, s * rc + c * rs)
 }
 
 /// Sanitises a wheel command: NaN means stop; clamped to `±max`.
@@ -201,8 +208,8 @@ impl<C: Platform> Sim<C> {
     /// limit; NaN means 0), slip drawn once, `substeps` physics sub-steps, then sensing.
     pub fn step(&mut self, left: f32, right: f32) -> StepOutcome {
         let (l, r) = self.command(left, right);
-        let collided = self.integrate(l, r, self.config.substeps());
-        self.sense();
+        let (heading, collided) = self.integrate(l, r, self.config.substeps());
+        self.sense_along(heading);
         self.steps += 1;
         if collided {
             self.collisions += 1;
@@ -216,8 +223,8 @@ impl<C: Platform> Sim<C> {
     pub fn run_for(&mut self, left: f32, right: f32, seconds: f32) -> StepOutcome {
         let n = self.substeps_for(seconds);
         let (l, r) = self.command(left, right);
-        let collided = self.integrate(l, r, n);
-        self.sense();
+        let (heading, collided) = self.integrate(l, r, n);
+        self.sense_along(heading);
         if collided {
             self.collisions += 1;
         }
@@ -320,16 +327,25 @@ impl<C: Platform> Sim<C> {
         (l, r)
     }
 
-    /// `n` physics sub-steps at constant wheel speeds; returns whether a move was
-    /// stopped at contact.
-    fn integrate(&mut self, left: f32, right: f32, n: u32) -> bool {
+    /// `n` physics sub-steps at constant wheel speeds; returns the final heading as
+    /// `(cos, sin)` and whether a move was stopped at contact.
+    ///
+    /// The turn per sub-step is constant, so the headings are carried by rotation: one
+    /// `sincosf` of the start heading and one of the half turn per call, instead of one
+    /// per sub-step. The carried vector stays a unit vector to f32 rounding (a few ulps
+    /// per sub-step, restarted from `sincosf(θ)` every call); `θ` itself is summed as
+    /// before and stays the pose's heading.
+    fn integrate(&mut self, left: f32, right: f32, n: u32) -> ((f32, f32), bool) {
         let (v, w) = self.config.body().body_velocity(left, right);
         let dt = self.config.physics_dt();
         let radius = self.config.body().body_radius;
         // Exact arc: the chord of length v·dt·sinc(ω·dt/2), along the mid-step heading.
         let half = 0.5 * w * dt;
-        let chord = v * dt * sinc(half);
+        let (sh, ch) = libm::sincosf(half);
+        let chord = v * dt * sinc(half, sh);
         let dtheta = w * dt;
+        // (cos, sin) of the whole turn per sub-step, by the double-angle formulas.
+        let turn = (ch * ch - sh * sh, 2.0 * sh * ch);
         let mut collided = false;
         let Pose {
             mut x,
@@ -337,12 +353,15 @@ impl<C: Platform> Sim<C> {
             mut theta,
         } = self.pose;
         let mut at = self.walls.locate(x, y);
+        let (s0, c0) = libm::sincosf(theta);
+        // The heading in the middle of the current sub-step.
+        let mut mid = rotate((c0, s0), (ch, sh));
         for _ in 0..n {
             // A centre outside every open cell (only after `set_maze` put a block on the
             // robot) has no wall list: it may turn but not move.
             self.walls.relocate(&mut at, x, y);
             if let (true, Some(near)) = (chord != 0.0, self.walls.near_segments_at(&at)) {
-                let (s, c) = libm::sincosf(theta + half);
+                let (c, s) = mid;
                 let p0 = Vector::new(x, y);
                 let p1 = p0 + Vector::new(c, s) * chord;
                 if Walls::overlaps(near, p1, radius) {
@@ -364,18 +383,26 @@ impl<C: Platform> Sim<C> {
                 }
             }
             theta = wrap_angle(theta + dtheta);
+            mid = rotate(mid, turn);
             self.physics_steps += 1;
         }
         self.pose = Pose { x, y, theta };
         self.walls.relocate(&mut at, x, y);
         self.at = at;
-        collided
+        // `mid` is half a turn past the final heading.
+        (rotate(mid, (ch, -sh)), collided)
     }
 
-    /// Casts one ray per sensor and fills true distances, signals and readings.
+    /// [`Sim::sense_along`] the pose's heading.
     fn sense(&mut self) {
-        let Pose { x, y, theta } = self.pose;
-        let (s, c) = libm::sincosf(theta);
+        let (s, c) = libm::sincosf(self.pose.theta);
+        self.sense_along((c, s));
+    }
+
+    /// Casts one ray per sensor and fills true distances, signals and readings; `(c, s)`
+    /// is the heading's cosine and sine.
+    fn sense_along(&mut self, (c, s): (f32, f32)) {
+        let Pose { x, y, .. } = self.pose;
         let origin = Vector::new(x, y);
         self.walls.relocate(&mut self.at, x, y);
         let walls = self.walls.ray_walls_at(&self.at);
