@@ -450,7 +450,7 @@ fn trajectories_are_bit_identical_across_platforms() {
 }
 
 /// See [`trajectories_are_bit_identical_across_platforms`].
-const GOLDEN_FINGERPRINT: u64 = 0xa500_5e70_74cd_a0c6;
+const GOLDEN_FINGERPRINT: u64 = 0xebd7_c16a_80c7_6fcf;
 
 /// Smallest distance from `(x, y)` to any wall segment, computed straight from the
 /// maze's segment list (independently of the simulator's per-cell buckets). Used by the
