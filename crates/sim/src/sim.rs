@@ -354,14 +354,14 @@ impl<C: Platform> Sim<C> {
         } = self.pose;
         let mut at = self.walls.locate(x, y);
         let (s0, c0) = libm::sincosf(theta);
-        // The heading in the middle of the current sub-step.
-        let mut mid = rotate((c0, s0), (ch, sh));
+        // The heading in the middle of the current sub-step, as (cos, sin).
+        let mut along = rotate((c0, s0), (ch, sh));
         for _ in 0..n {
             // A centre outside every open cell (only after `set_maze` put a block on the
             // robot) has no wall list: it may turn but not move.
             self.walls.relocate(&mut at, x, y);
             if let (true, Some(near)) = (chord != 0.0, self.walls.near_segments_at(&at)) {
-                let (c, s) = mid;
+                let (c, s) = along;
                 let p0 = Vector::new(x, y);
                 let p1 = p0 + Vector::new(c, s) * chord;
                 if Walls::overlaps(near, p1, radius) {
@@ -383,14 +383,14 @@ impl<C: Platform> Sim<C> {
                 }
             }
             theta = wrap_angle(theta + dtheta);
-            mid = rotate(mid, turn);
+            along = rotate(along, turn);
             self.physics_steps += 1;
         }
         self.pose = Pose { x, y, theta };
         self.walls.relocate(&mut at, x, y);
         self.at = at;
-        // `mid` is half a turn past the final heading.
-        (rotate(mid, (ch, -sh)), collided)
+        // `along` is half a turn past the final heading.
+        (rotate(along, (ch, -sh)), collided)
     }
 
     /// [`Sim::sense_along`] the pose's heading.
