@@ -56,6 +56,9 @@ pub struct CorridorTimeModel {
     blocked: Vec<Cell>,
     /// The obstacle changes of the action under way ([`LowLevel::take_changing`]).
     changes: Vec<BlockChange>,
+    /// The cells of the walk under way, kept between actions so that a decision does not
+    /// allocate (the page's training runs this per decision, and wasm's allocator is slow).
+    walk: Vec<Cell>,
     rec: Recorder,
 }
 
@@ -98,6 +101,7 @@ impl CorridorTimeModel {
             pos: start,
             blocked: maze.blocked.clone(),
             changes: Vec::new(),
+            walk: Vec::new(),
             rec: Recorder::default(),
         }
     }
@@ -171,7 +175,7 @@ impl CorridorTimeModel {
 
     /// Drives `cells` (a walk of the topology) from `cells[0]`, turning at blocks and
     /// dead-ends; returns the landmark reached and adds to `t`.
-    fn drive(&mut self, cells: Vec<Cell>, to: Place, t: f32, cap_s: f32) -> Arrival {
+    fn drive(&mut self, cells: &mut Vec<Cell>, to: Place, t: f32, cap_s: f32) -> Arrival {
         let first_point = self.rec.trail.as_ref().map_or(0, Vec::len);
         let here = self.here();
         self.rec.mark(&self.maze, here, 0.0);
@@ -181,7 +185,7 @@ impl CorridorTimeModel {
 
     fn drive_walk(
         &mut self,
-        mut cells: Vec<Cell>,
+        cells: &mut Vec<Cell>,
         mut to: Place,
         mut t: f32,
         cap_s: f32,
@@ -247,7 +251,7 @@ impl CorridorTimeModel {
                         t += self.cfg.uturn_s;
                         self.rec.mark(&self.maze, c, t);
                         let e = topo.follow_from(c, back);
-                        cells = e.cells;
+                        *cells = e.cells;
                         to = e.to;
                         origin_is_junction = false;
                         continue;
@@ -297,7 +301,7 @@ impl CorridorTimeModel {
                     };
                 }
                 let e = topo.follow_from(here, h);
-                cells = e.cells;
+                *cells = e.cells;
                 to = e.to;
                 origin_is_junction = false;
                 continue;
@@ -321,7 +325,7 @@ impl CorridorTimeModel {
             }
             // Back past a start cell: keep driving the other way.
             let e = topo.follow_from(start, arrive_h);
-            cells = e.cells;
+            *cells = e.cells;
             to = e.to;
             origin_is_junction = false;
         }
@@ -336,18 +340,27 @@ impl CorridorTimeModel {
     /// [`LowLevel::take`] under the changes in `self.changes`.
     fn take_now(&mut self, exit: Exit, cap_s: f32) -> Arrival {
         let topo = self.maze.topology();
-        let (edge, t0) = match self.pos {
+        let mut cells = std::mem::take(&mut self.walk);
+        let (to, t0) = match self.pos {
             Pos::Door(d) => {
                 let turn = if exit == Exit::Forward {
                     0.0
                 } else {
                     self.cfg.junction_turn_s
                 };
-                (topo.follow(d, exit).clone(), turn)
+                let edge = topo.follow(d, exit);
+                cells.clone_from(&edge.cells);
+                (edge.to, turn)
             }
-            Pos::Corridor(c, h) => (topo.follow_from(c, h), 0.0),
+            Pos::Corridor(c, h) => {
+                let edge = topo.follow_from(c, h);
+                cells = edge.cells;
+                (edge.to, 0.0)
+            }
         };
-        self.drive(edge.cells, edge.to, t0, cap_s)
+        let arrival = self.drive(&mut cells, to, t0, cap_s);
+        self.walk = cells;
+        arrival
     }
 }
 
