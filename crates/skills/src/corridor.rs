@@ -292,7 +292,7 @@ fn train_corridor_into(
     // How far action F (Table 3.3) carries the robot in one control step.
     let full_step_m = {
         let (l, r) = Action::F.wheel_speeds();
-        0.5 * (l + r) * sim.config().robot.wheel_radius * sim::Platform::control_dt(sim.config())
+        sim.config().robot.body_velocity(l, r).0 * sim::Platform::control_dt(sim.config())
     };
     let mut r_learn = RLearning {
         alpha: cfg.alpha,
