@@ -133,15 +133,10 @@ summary:
 
 ## tables: the pretrained low-level tables in web/tables (forward, left, right, turnaround,
 ## report.json, curve.svg), trained from scratch by `hrlnav skills train` with the default
-## recipe and a fixed seed (docs/low-level.md). The fine-tuning mazes are named here: the
-## shipped tables are still fine-tuned in maze1/tmaze/deadends (evaluation mazes), because
-## the CLI's defaults, training mazes of our own (mazes/training/), do not yet give tables as
-## good (docs/low-level.md, "Where the shipped tables fail"). Those are TABLES_MAZES=own.
-TABLES_MAZES ?= shipped
-shipped_mazes = --finetune-mazes mazes/maze1.json,mazes/tmaze.json --deadend-mazes mazes/corridor.json,mazes/tmaze.json,mazes/deadends.json
-tables_flags = $(if $(filter shipped,$(TABLES_MAZES)),$(shipped_mazes))
+## recipe, its own training mazes (mazes/training/, none an evaluation maze) and a fixed seed
+## (docs/low-level.md).
 tables:
-	cargo run --release -p cli -- skills train --recipe default $(tables_flags) --out web/tables --seed 1 --json > /dev/null
+	cargo run --release -p cli -- skills train --recipe default --out web/tables --seed 1 --json > /dev/null
 	@echo "web/tables: $$(du -ch web/tables/*.table | tail -1)"
 
 ## reproduce: the reproduction report, docs/reproduction/README.md and its SVG figures,
