@@ -698,10 +698,13 @@ fn simulators_are_built_from_checked_configurations_only() {
     }
 }
 
+/// A wall as its two end points, as `maze::Maze::wall_segments` gives them.
+type WallEnds = ((f32, f32), (f32, f32));
+
 /// The first wall along a ray, computed in `f64` over every wall of the maze by solving
 /// `o + t·d = a + u·(b − a)` (Cramer's rule): the distance (or `max`) and the incidence.
 /// The reference for [`ray_cast_agrees_with_an_exact_cast_over_every_wall`].
-fn exact_cast(walls: &[((f32, f32), (f32, f32))], o: Vector, d: Vector, max: f32) -> (f32, f32) {
+fn exact_cast(walls: &[WallEnds], o: Vector, d: Vector, max: f32) -> (f32, f32) {
     let (ox, oy, dx, dy) = (o.x as f64, o.y as f64, d.x as f64, d.y as f64);
     let (mut best, mut incidence) = (max as f64, 1.0f64);
     for &((ax, ay), (bx, by)) in walls {
@@ -743,8 +746,7 @@ fn ray_cast_agrees_with_an_exact_cast_over_every_wall() {
     let (mut hits, mut ambiguous, mut rays) = (0u32, 0u32, 0u32);
     for m in &mazes {
         let walls = walls_of(m, &config);
-        let all: Vec<((f32, f32), (f32, f32))> =
-            m.wall_segments().iter().map(|s| (s.a, s.b)).collect();
+        let all: Vec<WallEnds> = m.wall_segments().iter().map(|s| (s.a, s.b)).collect();
         let open: Vec<maze::Cell> = m.cells().filter(|&c| !m.is_solid(c)).collect();
         for _ in 0..20_000 {
             let cell = open[rng.random_range(0..open.len())];

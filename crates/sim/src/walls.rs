@@ -41,6 +41,24 @@ pub(crate) struct Span {
 /// at maze scale (~1e-6 m at 10 m) and far below a sensor's resolution (mm).
 const END_MARGIN: f32 = 1e-5;
 
+/// The nearest of `spans`, walls across the ray's `n` axis at `n = at` spanning `lo..=hi`
+/// along its `t` axis, closer than `hit.0`: `hit` becomes its distance and incidence. The
+/// ray starts at `n = o_n, t = o_t` with direction `(d_n, d_t)`; with `d_n = 0`, `1 / d_n`
+/// is ±∞ and every distance infinite or NaN, which fails `t < hit.0`.
+#[inline(always)]
+fn cast_spans(spans: &[Span], o_n: f32, o_t: f32, d_n: f32, d_t: f32, hit: &mut (f32, f32)) {
+    let inv = 1.0 / d_n;
+    for w in spans {
+        let t = (w.at - o_n) * inv;
+        if t >= 0.0 && t < hit.0 {
+            let along = o_t + t * d_t;
+            if along >= w.lo - END_MARGIN && along <= w.hi + END_MARGIN {
+                *hit = (t, d_n.abs());
+            }
+        }
+    }
+}
+
 /// The walls one cell's rays can reach (see the module doc), and the cast against them.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct RayWalls<'a> {
@@ -62,32 +80,10 @@ impl RayWalls<'_> {
     /// two-sided; a ray parallel to a wall never hits it.
     #[inline]
     pub(crate) fn cast(&self, origin: Vector, dir: Vector, max: f32) -> (f32, f32) {
-        let mut best = max;
-        let mut incidence = 1.0f32;
-        // Horizontal walls: crossing y = at; a ray with dy = 0 has 1 / dy = ±∞, and
-        // every `t` is then infinite or NaN, which fails `t < best`.
-        let inv = 1.0 / dir.y;
-        for w in self.hor {
-            let t = (w.at - origin.y) * inv;
-            if t >= 0.0 && t < best {
-                let x = origin.x + t * dir.x;
-                if x >= w.lo - END_MARGIN && x <= w.hi + END_MARGIN {
-                    best = t;
-                    incidence = dir.y.abs();
-                }
-            }
-        }
-        let inv = 1.0 / dir.x;
-        for w in self.ver {
-            let t = (w.at - origin.x) * inv;
-            if t >= 0.0 && t < best {
-                let y = origin.y + t * dir.y;
-                if y >= w.lo - END_MARGIN && y <= w.hi + END_MARGIN {
-                    best = t;
-                    incidence = dir.x.abs();
-                }
-            }
-        }
+        // Horizontal walls cross the ray where y = at, vertical ones where x = at.
+        let mut hit = (max, 1.0f32);
+        cast_spans(self.hor, origin.y, origin.x, dir.y, dir.x, &mut hit);
+        cast_spans(self.ver, origin.x, origin.y, dir.x, dir.y, &mut hit);
         for s in self.obl {
             // origin + t·dir = a + u·e, solved by cross products (Cramer's rule).
             let e = s.b - s.a;
@@ -99,12 +95,11 @@ impl RayWalls<'_> {
             let t = ao.perp_dot(e) / denom;
             let u = ao.perp_dot(dir) / denom;
             let slack = END_MARGIN / e.length();
-            if t >= 0.0 && t < best && u >= -slack && u <= 1.0 + slack {
-                best = t;
-                incidence = (denom / e.length()).abs();
+            if t >= 0.0 && t < hit.0 && u >= -slack && u <= 1.0 + slack {
+                hit = (t, (denom / e.length()).abs());
             }
         }
-        (best, incidence)
+        hit
     }
 }
 
