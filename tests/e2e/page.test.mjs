@@ -224,12 +224,26 @@ test('the page trains maze2 like the native CLI: same runs with either low level
 
   // The simulated E-puck (the CLI's default low level): the same physics, noise and
   // slip draws in wasm as natively, so the very same episodes.
-  const rs = await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'sim' }));
-  const ns = cliTrain(cli, ['--episodes', '500', '--seed', '7', '--low-level', 'sim']);
+  // Best of 3 on each side, like the corridor-time model's best of 5: one run of either
+  // swings by a fifth on this shared machine. The page's first run is printed too: V8
+  // starts wasm on its baseline compiler and moves hot functions to the optimising one
+  // while they run, so the first training a visitor starts is the slowest.
+  const simArgs = ['--episodes', '500', '--seed', '7', '--low-level', 'sim'];
+  const pageRuns = [];
+  const nativeRuns = [];
+  for (let i = 0; i < 3; i++) {
+    pageRuns.push(await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'sim' })));
+    nativeRuns.push(cliTrain(cli, simArgs));
+  }
+  const rs = pageRuns[0];
+  const ns = nativeRuns[0];
+  const pageBest = Math.min(...pageRuns.map((r) => r.train_wall_s));
+  const nativeBest = Math.min(...nativeRuns.map((r) => r.train_wall_s));
   const simSteps = rs.time_per_episode_s.reduce((a, b) => a + b, 0) / 0.064;
-  console.log(`# benchmark: sim, maze2, 500 episodes (${Math.round(simSteps)} control steps): page ${rs.train_wall_s.toFixed(3)} s ` +
-    `(${Math.round(simSteps / rs.train_wall_s)} steps/s), native ${ns.train_wall_s.toFixed(3)} s ` +
-    `(${Math.round(simSteps / ns.train_wall_s)} steps/s): the page at ${(ns.train_wall_s / rs.train_wall_s * 100).toFixed(0)} % of native speed (target ≥ 80 %)`);
+  console.log(`# benchmark: sim, maze2, 500 episodes (${Math.round(simSteps)} control steps), best of 3: page ${pageBest.toFixed(3)} s ` +
+    `(${Math.round(simSteps / pageBest)} steps/s; first run ${rs.train_wall_s.toFixed(3)} s), native ${nativeBest.toFixed(3)} s ` +
+    `(${Math.round(simSteps / nativeBest)} steps/s): the page at ${(nativeBest / pageBest * 100).toFixed(0)} % of native speed (target ≥ 80 %)`);
+  for (const r of pageRuns.slice(1)) assert.deepEqual(r.time_per_episode_s, rs.time_per_episode_s, 'sim: a repeated page run differs');
   assert.equal(rs.low_level, 'sim');
   assert.deepEqual(rs.steps_per_episode, ns.steps_per_episode, 'sim: per-episode steps differ from the CLI');
   assert.deepEqual(rs.time_per_episode_s, ns.time_per_episode_s, 'sim: per-episode simulated times differ from the CLI');
