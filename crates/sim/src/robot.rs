@@ -30,6 +30,7 @@ impl Pose {
 }
 
 /// Wraps an angle into `(−π, π]`.
+#[inline]
 pub fn wrap_angle(theta: f32) -> f32 {
     use core::f32::consts::{PI, TAU};
     if theta > -PI && theta <= PI {

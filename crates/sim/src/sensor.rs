@@ -185,6 +185,7 @@ impl Default for SharpSensor {
 
 impl SharpSensor {
     /// Clips a distance in metres to the sensor's range; NaN reads as the maximum.
+    #[inline]
     pub fn clip(&self, distance: f32) -> f32 {
         if distance.is_nan() {
             return self.max_range;
@@ -194,12 +195,14 @@ impl SharpSensor {
 
     /// The voltage output for a true distance in metres (clipped to the range first),
     /// by the inverse of Eq. A.6.
+    #[inline]
     pub fn voltage_at(&self, distance: f32) -> f32 {
         inverse_eq_a6_cm(self.clip(distance) * 100.0)
     }
 
     /// What the robot makes of a voltage: Eq. A.6, converted to metres and clipped to
     /// the range.
+    #[inline]
     pub fn distance_from_voltage(&self, voltage: f32) -> f32 {
         self.clip(eq_a6_cm(voltage) * 0.01)
     }
@@ -228,18 +231,23 @@ pub trait RangeSensor {
 }
 
 impl RangeSensor for SharpSensor {
+    #[inline]
     fn max_range(&self) -> f32 {
         self.max_range
     }
+    #[inline]
     fn clip(&self, distance: f32) -> f32 {
         SharpSensor::clip(self, distance)
     }
+    #[inline]
     fn signal(&self, distance: f32) -> f32 {
         self.voltage_at(distance)
     }
+    #[inline]
     fn noise_fraction(&self, _: f32) -> f32 {
         1.0
     }
+    #[inline]
     fn reading(&self, signal: f32) -> f32 {
         self.distance_from_voltage(signal)
     }

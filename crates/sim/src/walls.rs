@@ -428,11 +428,14 @@ impl Walls {
     pub(crate) fn overlaps(segs: &[Segment], p: Vector, radius: f32) -> bool {
         let r2 = radius * radius;
         let far = radius + MISS_MARGIN;
+        // Beyond both ends rather than beyond `min`/`max` of the ends: the same test
+        // (subtracting `far` keeps the order of the ends), and in wasm `f32::min` is a
+        // call to `fminf`, not an instruction, which cost the page a tenth of a step.
         segs.iter().any(|s| {
-            let clear = p.x < s.a.x.min(s.b.x) - far
-                || p.x > s.a.x.max(s.b.x) + far
-                || p.y < s.a.y.min(s.b.y) - far
-                || p.y > s.a.y.max(s.b.y) + far;
+            let clear = (p.x < s.a.x - far && p.x < s.b.x - far)
+                || (p.x > s.a.x + far && p.x > s.b.x + far)
+                || (p.y < s.a.y - far && p.y < s.b.y - far)
+                || (p.y > s.a.y + far && p.y > s.b.y + far);
             !clear && dist2_point_segment(p, s.a, s.b) < r2
         })
     }
