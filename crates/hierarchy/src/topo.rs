@@ -56,8 +56,10 @@ pub struct CorridorTimeModel {
     blocked: Vec<Cell>,
     /// The obstacle changes of the action under way ([`LowLevel::take_changing`]).
     changes: Vec<BlockChange>,
-    /// The cells of the walk under way, kept between actions so that a decision does not
-    /// allocate (the page's training runs this per decision, and wasm's allocator is slow).
+    /// The cells of the walk under way, kept between actions so that a decision at a door
+    /// copies its edge's cells into this buffer instead of cloning the edge (the page's
+    /// training runs this per decision, and wasm's allocator is slow). A walk that turns
+    /// round or starts mid-corridor takes the new edge's own cells.
     walk: Vec<Cell>,
     rec: Recorder,
 }

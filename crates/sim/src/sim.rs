@@ -409,8 +409,8 @@ impl<C: Platform> Sim<C> {
         let n = self.readings.as_ref().len();
         for i in 0..n {
             let m = self.config.mount(i);
-            let (dc, ds) = m.dir;
-            let dir = Vector::new(c * dc - s * ds, s * dc + c * ds);
+            let (dx, dy) = rotate((c, s), m.dir);
+            let dir = Vector::new(dx, dy);
             let reach = m.offset + self.config.max_range(i);
             let (hit, incidence) = walls.cast(origin, dir, reach);
             let (d, v, r) =
