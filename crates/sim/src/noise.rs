@@ -34,9 +34,22 @@ struct Ziggurat {
     f: [f32; STRIPS],
 }
 
-/// Marsaglia and Tsang's table construction, in `f64` with `libm`.
+static TABLES: OnceLock<Ziggurat> = OnceLock::new();
+
+/// The strips, built on first use. The check inlines into every draw; the construction
+/// stays out of line.
+#[inline]
 fn ziggurat() -> &'static Ziggurat {
-    static TABLES: OnceLock<Ziggurat> = OnceLock::new();
+    match TABLES.get() {
+        Some(z) => z,
+        None => build_ziggurat(),
+    }
+}
+
+/// Marsaglia and Tsang's table construction, in `f64` with `libm`.
+#[cold]
+#[inline(never)]
+fn build_ziggurat() -> &'static Ziggurat {
     TABLES.get_or_init(|| {
         let density = |x: f64| libm::exp(-0.5 * x * x);
         let (mut k, mut w, mut f) = ([0u32; STRIPS], [0f32; STRIPS], [0f32; STRIPS]);
@@ -76,19 +89,34 @@ impl Gaussian {
         Gaussian {}
     }
 
-    /// One draw from N(0, 1).
+    /// One draw from N(0, 1). The common case (the point lies inside its strip's
+    /// rectangle under the density) inlines into the caller; the rest is out of line.
     #[inline]
     pub fn sample(&mut self, rng: &mut impl RngCore) -> f32 {
         let z = ziggurat();
+        // Low 7 bits: the strip; the other 25, as a signed integer: the point.
+        let u = rng.next_u32();
+        let (i, j) = ((u as usize) % STRIPS, (u as i32) >> 7);
+        let x = j as f32 * z.w[i];
+        if j.unsigned_abs() < z.k[i] {
+            return x;
+        }
+        Self::sample_edge(z, rng, i, j, x)
+    }
+
+    /// The rest of a draw whose point `x` (strip `i`, integer `j`) fell outside its
+    /// strip's inner rectangle: the tail, the exact test at the strip's edge, and the
+    /// draws after a rejection.
+    #[cold]
+    #[inline(never)]
+    fn sample_edge(
+        z: &Ziggurat,
+        rng: &mut impl RngCore,
+        mut i: usize,
+        mut j: i32,
+        mut x: f32,
+    ) -> f32 {
         loop {
-            // Low 7 bits: the strip; the other 25, as a signed integer: the point.
-            let u = rng.next_u32();
-            let i = (u as usize) % STRIPS;
-            let j = (u as i32) >> 7;
-            let x = j as f32 * z.w[i];
-            if j.unsigned_abs() < z.k[i] {
-                return x;
-            }
             if i == 0 {
                 // The tail beyond R (Marsaglia's exponential rejection).
                 let r = R as f32;
@@ -103,6 +131,13 @@ impl Gaussian {
             // The strip's edge: under the density with the exact test.
             let uni = (rng.next_u32() >> 8) as f32 * INV_2_24;
             if z.f[i] + uni * (z.f[i - 1] - z.f[i]) < libm::expf(-0.5 * x * x) {
+                return x;
+            }
+            // Rejected: a new draw, as in `sample`.
+            let u = rng.next_u32();
+            (i, j) = ((u as usize) % STRIPS, (u as i32) >> 7);
+            x = j as f32 * z.w[i];
+            if j.unsigned_abs() < z.k[i] {
                 return x;
             }
         }

@@ -153,6 +153,8 @@ impl<C: Platform> Sim<C> {
 
     /// Puts `walls` in place without sensing.
     pub(crate) fn replace_walls(&mut self, walls: Walls) {
+        // The located cell belongs to the walls it was found in (their grid, their lists).
+        self.at = walls.locate(self.pose.x, self.pose.y);
         self.walls = walls;
     }
 
@@ -352,7 +354,9 @@ impl<C: Platform> Sim<C> {
             mut y,
             mut theta,
         } = self.pose;
-        let mut at = self.walls.locate(x, y);
+        // The cell the pose was last located in (kept by every move, teleport and
+        // change of walls): `relocate` checks it and finds the new one only on leaving it.
+        let mut at = self.at;
         let (s0, c0) = libm::sincosf(theta);
         // The heading in the middle of the current sub-step, as (cos, sin).
         let mut along = rotate((c0, s0), (ch, sh));

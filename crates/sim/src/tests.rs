@@ -357,6 +357,39 @@ fn set_maze_sees_a_new_block() {
     );
 }
 
+/// A new maze on another grid (two rows more, so the same point is another row and
+/// another cell index) is sensed and driven in as a simulator built on it would.
+#[test]
+fn set_maze_to_another_grid_senses_and_moves_in_the_new_one() {
+    let m = maze(CORRIDOR);
+    let mut s = Sim::new(&m, EpuckConfig::noiseless(), 1).expect("a checked configuration");
+    let (x, y) = centre(&m, 4, 1);
+    s.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    // The corridor's row 1 is row 3 of this grid; its row 1 is another corridor.
+    let other = maze(&[
+        "###########",
+        "#.........#",
+        "#####.#####",
+        "#.....#####",
+        "###########",
+    ]);
+    assert_eq!(centre(&other, 4, 3), (x, y));
+    s.set_maze(&other);
+    let mut fresh = Sim::new(&other, EpuckConfig::noiseless(), 1).expect("a checked configuration");
+    fresh.set_pose(Pose::new(x, y, 0.0)).expect("free");
+    assert_eq!(s.true_distances(), fresh.true_distances());
+    // Forward to the dead end two cells on (x = 1.8 m): stopped there in both.
+    for _ in 0..100 {
+        s.step(6.0, 6.0);
+        fresh.step(6.0, 6.0);
+    }
+    assert_eq!(s.pose(), fresh.pose());
+    assert!(
+        s.collisions() > 0,
+        "the new grid's dead end did not stop the robot"
+    );
+}
+
 /// Drives `n` steps of random actions from the maze's start; returns the poses.
 fn trajectory(seed: u64, config: EpuckConfig, n: usize) -> Vec<Pose> {
     let m = maze(LOOPS);

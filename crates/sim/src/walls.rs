@@ -35,6 +35,27 @@ pub(crate) struct Span {
     hi: f32,
 }
 
+/// A wall of a collision list with its bounding box (`lo`, `hi`: the smaller and larger
+/// coordinates of its ends), which [`Walls::overlaps`] tests before the exact distance.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct NearWall {
+    a: Vector,
+    b: Vector,
+    lo: Vector,
+    hi: Vector,
+}
+
+impl NearWall {
+    pub(crate) fn new(s: Segment) -> NearWall {
+        NearWall {
+            a: s.a,
+            b: s.b,
+            lo: s.a.min(s.b),
+            hi: s.a.max(s.b),
+        }
+    }
+}
+
 /// Metres by which a ray may pass beyond the end of a wall and still hit it. Where two
 /// walls meet at a corner, a ray through the corner computes each crossing point with
 /// its own rounding and could otherwise miss both; the margin is far above f32 rounding
@@ -112,7 +133,7 @@ pub struct Walls {
     /// Row-major (`row * cols + col`, row 0 the north line): is the cell solid?
     solid: Vec<bool>,
     /// Per-cell collision lists, concatenated.
-    near: Vec<Segment>,
+    near: Vec<NearWall>,
     /// Per-cell horizontal walls of the ray lists, concatenated.
     hor: Vec<Span>,
     /// Per-cell vertical walls of the ray lists, concatenated.
@@ -149,7 +170,7 @@ fn grid_line(k: i32, cell: f32) -> f32 {
     if k <= 0 {
         return 0.0;
     }
-    let reaches = |bits: u32| libm::floorf(f32::from_bits(bits) / cell) >= k as f32;
+    let reaches = |bits: u32| (f32::from_bits(bits) / cell).floor() >= k as f32;
     let (mut lo, mut hi) = (0u32, f32::MAX.to_bits());
     if !reaches(hi) {
         return f32::INFINITY;
@@ -277,7 +298,7 @@ impl Walls {
                 near_segs.extend(
                     near.iter()
                         .filter(|(d, _)| *d <= body_reach)
-                        .map(|&(_, i)| all[i]),
+                        .map(|&(_, i)| NearWall::new(all[i])),
                 );
                 for &(d, i) in &near {
                     if d > ray_reach {
@@ -335,8 +356,8 @@ impl Walls {
     /// grid or in a solid cell.
     #[inline]
     fn open_cell_index(&self, x: f32, y: f32) -> Option<usize> {
-        let fc = libm::floorf(x / self.cell_size);
-        let fr = libm::floorf(y / self.cell_size);
+        let fc = (x / self.cell_size).floor();
+        let fr = (y / self.cell_size).floor();
         if !(fc >= 0.0 && fc < self.cols as f32 && fr >= 0.0 && fr < self.rows as f32) {
             return None;
         }
@@ -382,7 +403,7 @@ impl Walls {
     /// The collision list of a located cell, or `None` outside the grid or in a solid
     /// cell (where the body must not move at all).
     #[inline]
-    pub(crate) fn near_segments_at(&self, at: &Located) -> Option<&[Segment]> {
+    pub(crate) fn near_segments_at(&self, at: &Located) -> Option<&[NearWall]> {
         let (a, b) = self.cells[at.idx?].near;
         Some(&self.near[a as usize..b as usize])
     }
@@ -409,7 +430,7 @@ impl Walls {
     /// The collision list of the open cell holding `(x, y)`, or `None` outside the grid
     /// or in a solid cell.
     #[inline]
-    pub(crate) fn near_segments(&self, x: f32, y: f32) -> Option<&[Segment]> {
+    pub(crate) fn near_segments(&self, x: f32, y: f32) -> Option<&[NearWall]> {
         self.near_segments_at(&self.locate(x, y))
     }
 
@@ -419,24 +440,21 @@ impl Walls {
         self.ray_walls_at(&self.locate(x, y))
     }
 
-    /// Does a disk of `radius` at `p` overlap one of `segs`? A segment whose bounding box,
+    /// Does a disk of `radius` at `p` overlap one of `walls`? A wall whose bounding box,
     /// grown by `radius` and [`MISS_MARGIN`], leaves `p` outside is farther than `radius`
     /// and is skipped before the exact distance (a comparison instead of a division):
-    /// only segments the exact test would also find clear are skipped, so the answer is
-    /// the same.
+    /// only walls the exact test would also find clear are skipped, so the answer is the
+    /// same.
     #[inline]
-    pub(crate) fn overlaps(segs: &[Segment], p: Vector, radius: f32) -> bool {
+    pub(crate) fn overlaps(walls: &[NearWall], p: Vector, radius: f32) -> bool {
         let r2 = radius * radius;
         let far = radius + MISS_MARGIN;
-        // Beyond both ends rather than beyond `min`/`max` of the ends: the same test
-        // (subtracting `far` keeps the order of the ends), and in wasm `f32::min` is a
-        // call to `fminf`, not an instruction, which cost the page a tenth of a step.
-        segs.iter().any(|s| {
-            let clear = (p.x < s.a.x - far && p.x < s.b.x - far)
-                || (p.x > s.a.x + far && p.x > s.b.x + far)
-                || (p.y < s.a.y - far && p.y < s.b.y - far)
-                || (p.y > s.a.y + far && p.y > s.b.y + far);
-            !clear && dist2_point_segment(p, s.a, s.b) < r2
+        walls.iter().any(|w| {
+            let clear = p.x < w.lo.x - far
+                || p.x > w.hi.x + far
+                || p.y < w.lo.y - far
+                || p.y > w.hi.y + far;
+            !clear && dist2_point_segment(p, w.a, w.b) < r2
         })
     }
 
@@ -448,7 +466,7 @@ impl Walls {
         let p = Vector::new(x, y);
         let d2 = near
             .iter()
-            .map(|s| dist2_point_segment(p, s.a, s.b))
+            .map(|w| dist2_point_segment(p, w.a, w.b))
             .fold(f32::INFINITY, f32::min);
         Some(d2.sqrt())
     }
@@ -561,7 +579,7 @@ mod tests {
                     rng.random_range(0.0..3.0 * radius)
                 };
             let p = a + (b - a) * t + off;
-            let seg = [Segment::new(a, b)];
+            let seg = [NearWall::new(Segment::new(a, b))];
             let exact = dist2_point_segment(p, a, b) < radius * radius;
             assert_eq!(
                 Walls::overlaps(&seg, p, radius),
