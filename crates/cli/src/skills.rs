@@ -46,7 +46,7 @@ enum Cmd {
 
 /// The training options. Each one left out takes the recipe's value (`--recipe`, see
 /// `skills::pipeline::Recipe`); the values shown are those of the `default` recipe.
-#[derive(clap::Args, Clone)]
+#[derive(clap::Args, Clone, serde::Serialize)]
 struct TrainOpts {
     /// The recipe: `default` (beyond the thesis: SARSA, Eq. 3.1 at the true pose, corner,
     /// door and dead-end fine-tuning with restarts), `thesis` (§3.3–3.5 as written:
@@ -263,6 +263,35 @@ fn reward_source(name: &str) -> Result<RewardSource, String> {
 impl TrainOpts {
     /// The pipeline configuration these options ask for: the recipe's, with every option
     /// given replacing its value.
+    /// The options given on top of the recipe, as they would be typed (`--centre-band
+    /// 0.01`): every one whose value differs from what the recipe alone takes. A study's
+    /// report records them, so that its table says what was trained.
+    fn overrides(&self) -> Vec<String> {
+        #[derive(clap::Parser)]
+        struct Only {
+            #[command(flatten)]
+            opts: TrainOpts,
+        }
+        let base = <Only as clap::Parser>::parse_from(["", "--recipe", &self.recipe]).opts;
+        // Through text: an f32 prints as typed (0.01), where a JSON value would hold
+        // its f64 widening (0.009999999776482582).
+        let object = |o: &TrainOpts| {
+            serde_json::to_string(o)
+                .ok()
+                .and_then(|t| serde_json::from_str::<serde_json::Map<_, _>>(&t).ok())
+                .unwrap_or_default()
+        };
+        let (given, base) = (object(self), object(&base));
+        given
+            .iter()
+            .filter(|&(k, v)| base.get(k) != Some(v))
+            .map(|(k, v)| {
+                let v = v.as_str().map_or_else(|| v.to_string(), str::to_string);
+                format!("--{} {v}", k.replace('_', "-"))
+            })
+            .collect()
+    }
+
     fn config(&self) -> Result<PipelineConfig, String> {
         let recipe = Recipe::parse(&self.recipe).ok_or_else(|| {
             let names: Vec<&str> = Recipe::ALL.iter().map(|r| r.name()).collect();
@@ -725,10 +754,16 @@ fn parse_groups(s: &str) -> Result<Vec<MazeGroup>, String> {
 /// `scripts/splice.sh`), one row per seed, then the mean and the worst.
 fn study_text(r: &StudyReport) -> String {
     let mut t = format!(
-        "Recipe `{}`, {} door actions per action and maze, both protocols.\n\n\
+        "Recipe `{}`{}, {} door actions per action and maze, both protocols.\n\n\
          | seed | converged | worst door fail | legs failed | turnarounds failed | collisions | training s |\n\
          |---|---|---|---|---|---|---|\n",
-        r.recipe, r.per_action
+        r.recipe,
+        if r.options.is_empty() {
+            String::new()
+        } else {
+            format!(" with `{}`", r.options.join(" "))
+        },
+        r.per_action
     );
     for s in &r.seeds {
         t += &format!(
@@ -744,7 +779,8 @@ fn study_text(r: &StudyReport) -> String {
     }
     let m = &r.summary;
     for (name, pick) in [("mean", 0), ("worst", 1)] {
-        let v = |s: skills::study::Spread| if pick == 0 { s.mean } else { s.worst };
+        // In f32, as the seed rows are: the worst is one seed's figure and prints as its row.
+        let v = |s: skills::study::Spread| (if pick == 0 { s.mean } else { s.worst }) as f32;
         t += &format!(
             "| {name} | {:.1}/48 | {:.1} % | {:.1} % | {:.1} % | {:.0} | {:.0} |\n",
             v(m.converged),
@@ -798,6 +834,8 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
         if !text.is_empty() {
             text.push('\n');
         }
+        let mut r = r;
+        r.options = opts.overrides();
         text += &study_text(&r);
         reports.push(r);
     }
@@ -824,6 +862,34 @@ mod tests {
     struct Train {
         #[command(flatten)]
         a: TrainArgs,
+    }
+
+    /// A study names what it trained: the options given on top of the recipe, as typed,
+    /// and nothing for the recipe alone (the recipe's name is not an option of it).
+    #[test]
+    fn overrides_are_the_options_given() {
+        let overrides = |args: &[&str]| {
+            let mut v = vec!["train", "--out", "x"];
+            v.extend_from_slice(args);
+            Train::try_parse_from(v).expect("parses").a.opts.overrides()
+        };
+        assert_eq!(overrides(&[]), Vec::<String>::new());
+        assert_eq!(overrides(&["--recipe", "thesis"]), Vec::<String>::new());
+        assert_eq!(
+            overrides(&[
+                "--recipe",
+                "thesis",
+                "--centre-band",
+                "0.01",
+                "--learner",
+                "q"
+            ]),
+            ["--centre-band 0.01", "--learner q"]
+        );
+        assert_eq!(
+            overrides(&["--finetune-mazes", "mazes/training/junctions.json"]),
+            ["--finetune-mazes mazes/training/junctions.json"]
+        );
     }
 
     /// `hrlnav skills train` without options is `make tables`: the pipeline's defaults;

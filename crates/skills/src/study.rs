@@ -101,6 +101,10 @@ pub struct StudySummary {
 pub struct StudyReport {
     /// The recipe's name.
     pub recipe: String,
+    /// Options given on top of the recipe, as typed (`--centre-band 0.01`); empty for the
+    /// recipe as it is. [`study`] leaves it empty for its caller, which knows them.
+    #[serde(default)]
+    pub options: Vec<String>,
     /// Door actions per action and maze, legs and turnarounds at least as many.
     pub per_action: usize,
     /// Corridor training steps of 64 ms per seed (absent in a report saved before it was
@@ -161,6 +165,7 @@ pub fn study(
     };
     Ok(StudyReport {
         recipe: recipe.to_string(),
+        options: Vec::new(),
         per_action,
         corridor_steps: Some(cfg.corridor.steps),
         seeds: rows,
