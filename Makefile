@@ -26,7 +26,7 @@ help:
 	@echo "parts: make wasm | serve | lint | test-scripts | test-native | test-wasm | test-e2e | tools"
 	@echo "make bench   speed of hrlnav train on maze 2 (wall, CPU, steps/s; figures, not a test)"
 	@echo "make reproduce   regenerate docs/reproduction (the thesis's figures and tables beside ours)"
-	@echo "make thesis-study  the thesis recipe at its full budget, seeds 1-5 (hours), for make reproduce"
+	@echo "make thesis-study  the thesis recipe at its full budget, seeds 1-5 (about 20 minutes), for make reproduce"
 	@echo "make fresh-check   install every tool into an empty temporary root and build (minutes; not in CI)"
 
 ## demo: install what is missing, build web/pkg, serve the page until Ctrl-C.
@@ -152,12 +152,12 @@ reproduce:
 
 ## thesis-study: the thesis recipe (§3.3–3.5 as written, the full 17 500 simulated hours of
 ## corridor training) trained from seeds 1–5 and evaluated by both protocols in the
-## low-level maze, 500 door actions each: more than 30 CPU-minutes per seed, so hours on
-## two cores.
+## low-level maze, 500 door actions each: about 5 CPU-minutes per seed (19 minutes on two
+## cores, measured).
 thesis-study:
 	cargo build --release -p cli
-	target/release/hrlnav skills study --recipe thesis --seeds 1-5 --per-action 500 --random 0 --groups lowlevel=mazes/lowlevel.json --json > $(THESIS_STUDY).tmp
-	mv $(THESIS_STUDY).tmp $(THESIS_STUDY)
+	target/release/hrlnav skills study --recipe thesis --seeds 1-5 --per-action 500 --random 0 --groups lowlevel=mazes/lowlevel.json --json > target/thesis-study.json.tmp
+	mv target/thesis-study.json.tmp $(THESIS_STUDY)
 
 ## fresh-check: the fresh-machine path for real, for whoever changes scripts/ensure.sh. A clone
 ## of HEAD in a temporary folder, with an empty CARGO_HOME (registry included), an empty

@@ -230,7 +230,7 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
         )
     });
     it.differs = format!(
-        "The thesis reports one training; ours are fresh trainings from seeds with mean and worst, {} door actions per action and protocol instead of 500, and {thesis_budget}{thesis_source}{}.",
+        "The thesis reports one training; ours are fresh trainings from seeds with mean and worst, the default recipe's with {} door actions per action and protocol instead of 500, and {thesis_budget}{thesis_source}{}.",
         b.study_per_action,
         if b.study_step_divisor > 1 {
             format!(
