@@ -34,6 +34,17 @@ struct Ziggurat {
     f: [f32; STRIPS],
 }
 
+impl Ziggurat {
+    /// One output as a point: its low 7 bits the strip `i`, the other 25 as a signed
+    /// integer `j`, the point `x = j·w[i]`, and whether it lies in the strip's inner
+    /// rectangle, surely under the density (`|j| < k[i]`).
+    #[inline(always)]
+    fn point(&self, u: u32) -> (usize, i32, f32, bool) {
+        let (i, j) = ((u as usize) % STRIPS, (u as i32) >> 7);
+        (i, j, j as f32 * self.w[i], j.unsigned_abs() < self.k[i])
+    }
+}
+
 static TABLES: OnceLock<Ziggurat> = OnceLock::new();
 
 /// The strips, built on first use. The check inlines into every draw; the construction
@@ -94,11 +105,8 @@ impl Gaussian {
     #[inline]
     pub fn sample(&mut self, rng: &mut impl RngCore) -> f32 {
         let z = ziggurat();
-        // Low 7 bits: the strip; the other 25, as a signed integer: the point.
-        let u = rng.next_u32();
-        let (i, j) = ((u as usize) % STRIPS, (u as i32) >> 7);
-        let x = j as f32 * z.w[i];
-        if j.unsigned_abs() < z.k[i] {
+        let (i, j, x, inside) = z.point(rng.next_u32());
+        if inside {
             return x;
         }
         Self::sample_edge(z, rng, i, j, x)
@@ -134,10 +142,9 @@ impl Gaussian {
                 return x;
             }
             // Rejected: a new draw, as in `sample`.
-            let u = rng.next_u32();
-            (i, j) = ((u as usize) % STRIPS, (u as i32) >> 7);
-            x = j as f32 * z.w[i];
-            if j.unsigned_abs() < z.k[i] {
+            let inside;
+            (i, j, x, inside) = z.point(rng.next_u32());
+            if inside {
                 return x;
             }
         }

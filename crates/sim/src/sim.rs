@@ -364,7 +364,7 @@ impl<C: Platform> Sim<C> {
             // A centre outside every open cell (only after `set_maze` put a block on the
             // robot) has no wall list: it may turn but not move.
             self.walls.relocate(&mut at, x, y);
-            if let (true, Some(near)) = (chord != 0.0, self.walls.near_segments_at(&at)) {
+            if let (true, Some(near)) = (chord != 0.0, self.walls.near_walls_at(&at)) {
                 let (c, s) = along;
                 let p0 = Vector::new(x, y);
                 let p1 = p0 + Vector::new(c, s) * chord;

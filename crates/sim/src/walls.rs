@@ -273,7 +273,7 @@ impl Walls {
         solid.resize(n, true);
         let all: Vec<Segment> = segments.iter().map(|&(a, b)| Segment::new(a, b)).collect();
         let reach = ray_reach.max(body_reach);
-        let (mut near_segs, mut hor, mut ver, mut obl) =
+        let (mut near_walls, mut hor, mut ver, mut obl) =
             (Vec::new(), Vec::new(), Vec::new(), Vec::new());
         let mut cells = vec![CellRange::default(); n];
         let mut near: Vec<(f32, usize)> = Vec::new();
@@ -294,8 +294,8 @@ impl Walls {
                     }
                 }
                 near.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
-                let (n0, h0, v0, o0) = (near_segs.len(), hor.len(), ver.len(), obl.len());
-                near_segs.extend(
+                let (n0, h0, v0, o0) = (near_walls.len(), hor.len(), ver.len(), obl.len());
+                near_walls.extend(
                     near.iter()
                         .filter(|(d, _)| *d <= body_reach)
                         .map(|&(_, i)| NearWall::new(all[i])),
@@ -322,7 +322,7 @@ impl Walls {
                     }
                 }
                 cells[idx] = CellRange {
-                    near: (len(n0), len(near_segs.len())),
+                    near: (len(n0), len(near_walls.len())),
                     hor: (len(h0), len(hor.len())),
                     ver: (len(v0), len(ver.len())),
                     obl: (len(o0), len(obl.len())),
@@ -336,7 +336,7 @@ impl Walls {
             rows,
             cell_size,
             solid,
-            near: near_segs,
+            near: near_walls,
             hor,
             ver,
             obl,
@@ -403,7 +403,7 @@ impl Walls {
     /// The collision list of a located cell, or `None` outside the grid or in a solid
     /// cell (where the body must not move at all).
     #[inline]
-    pub(crate) fn near_segments_at(&self, at: &Located) -> Option<&[NearWall]> {
+    pub(crate) fn near_walls_at(&self, at: &Located) -> Option<&[NearWall]> {
         let (a, b) = self.cells[at.idx?].near;
         Some(&self.near[a as usize..b as usize])
     }
@@ -430,8 +430,8 @@ impl Walls {
     /// The collision list of the open cell holding `(x, y)`, or `None` outside the grid
     /// or in a solid cell.
     #[inline]
-    pub(crate) fn near_segments(&self, x: f32, y: f32) -> Option<&[NearWall]> {
-        self.near_segments_at(&self.locate(x, y))
+    pub(crate) fn near_walls(&self, x: f32, y: f32) -> Option<&[NearWall]> {
+        self.near_walls_at(&self.locate(x, y))
     }
 
     /// The ray list of the open cell holding `(x, y)` (empty outside).
@@ -462,7 +462,7 @@ impl Walls {
     /// touch, or `None` if the point is outside the grid or in a solid cell. At least
     /// `body_reach` (as built) means "free".
     pub fn clearance(&self, x: f32, y: f32) -> Option<f32> {
-        let near = self.near_segments(x, y)?;
+        let near = self.near_walls(x, y)?;
         let p = Vector::new(x, y);
         let d2 = near
             .iter()
@@ -636,7 +636,7 @@ mod tests {
         // the two end caps (0.30 m away).
         assert_eq!(w.ray_walls(0.75, 0.45).len(), 8);
         // Collision list: own two walls plus the neighbours' walls touching the cell.
-        assert_eq!(w.near_segments(0.75, 0.45).map(<[_]>::len), Some(6));
+        assert_eq!(w.near_walls(0.75, 0.45).map(<[_]>::len), Some(6));
         assert_eq!(w.ray_walls(0.15, 0.15).len(), 0, "solid cell");
         assert_eq!(w.ray_walls(-1.0, 0.45).len(), 0, "outside");
         let (d, incidence) =
