@@ -13,13 +13,13 @@ use indicatif::{ProgressBar, ProgressStyle};
 use maze::Maze;
 use rayon::prelude::*;
 use serde_json::json;
-use skills::Skills;
 use skills::corridor::{CorridorRun, Learner, RewardSource};
 use skills::eval::{EvalConfig, EvalReport, Protocol, TrialStats, evaluate};
 use skills::pipeline::{
     ForwardTuning, PipelineConfig, PipelineMazes, Recipe, Stage, Trained, train_pipeline,
 };
-use skills::study::{MazeGroup, StudyReport, random_mazes, study};
+use skills::study::{MazeGroup, StudyEval, StudyReport, random_mazes, study};
+use skills::{DriverConfig, Skills};
 
 use crate::output::{CmdResult, Report};
 use crate::svg::{LineChart, Rect, Series, Svg};
@@ -195,6 +195,10 @@ struct EvalArgs {
     /// Size of the random mazes in lattice nodes, `W×H`.
     #[arg(long, default_value = "5x4")]
     random_size: String,
+    /// Beyond the thesis: after this many consecutive reversals of the turn direction
+    /// the driver takes F for one step when the front is open (0: off, the default).
+    #[arg(long, default_value_t = 0, value_parser = crate::limits::count(0, 1000))]
+    dither_break: usize,
 }
 
 #[derive(clap::Args)]
@@ -234,6 +238,11 @@ struct StudyArgs {
         default_value = "lowlevel=mazes/lowlevel.json,maze2=mazes/maze2.json,dead-ends=mazes/stubs.json+mazes/deadends.json"
     )]
     groups: String,
+    /// Beyond the thesis, in the evaluation only (training is unchanged): after this many
+    /// consecutive reversals of the turn direction the driver takes F for one step when
+    /// the front is open (0: off, the default).
+    #[arg(long, default_value_t = 0, value_parser = crate::limits::count(0, 1000))]
+    dither_break: usize,
     #[command(flatten)]
     opts: TrainOpts,
 }
@@ -611,6 +620,14 @@ fn parse_size(size: &str) -> Result<(i32, i32), String> {
     maze::random::parse_nodes(size).map_err(|e| format!("--random-size {e}"))
 }
 
+/// The default driver with `--dither-break N` (bounded to 1000 by its parser).
+fn dither_driver(n: usize) -> DriverConfig {
+    DriverConfig {
+        dither_break: n as u32,
+        ..DriverConfig::default()
+    }
+}
+
 fn eval(a: EvalArgs) -> CmdResult {
     let skills = Skills::load(&a.tables).map_err(|e| e.to_string())?;
     let corridor = load(&a.corridor)?;
@@ -625,6 +642,7 @@ fn eval(a: EvalArgs) -> CmdResult {
         per_action: a.per_action,
         protocol: protocol(&a.protocol)?,
         seed: a.seed,
+        driver: dither_driver(a.dither_break),
     };
     let t = Instant::now();
     let r = evaluate(&skills, &corridor, &mazes, &cfg).map_err(|e| e.to_string())?;
@@ -655,6 +673,7 @@ fn compare(a: CompareArgs) -> CmdResult {
         per_action: a.per_action,
         protocol: Protocol::Both,
         seed: a.seed,
+        driver: DriverConfig::default(),
     };
     let rows: Vec<Result<(Learner, EvalReport, f32), String>> = learners
         .par_iter()
@@ -827,7 +846,10 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
             mazes.pipeline(),
             &groups,
             &seeds,
-            a.per_action,
+            StudyEval {
+                per_action: a.per_action,
+                driver: dither_driver(a.dither_break),
+            },
             &|_| bar.inc(1),
         )
         .map_err(|e| e.to_string())?;
@@ -836,6 +858,9 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
         }
         let mut r = r;
         r.options = opts.overrides();
+        if a.dither_break > 0 {
+            r.options.push(format!("--dither-break {}", a.dither_break));
+        }
         text += &study_text(&r);
         reports.push(r);
     }

@@ -26,6 +26,7 @@ use sim::{Pose, Sim};
 use crate::SkillsError;
 use crate::action::Action;
 use crate::discretize;
+use crate::ir;
 
 pub use crate::ir::{is_corner, is_corridor, is_dead_end, is_side_open, is_way_out};
 pub use crate::switch::{DriverConfig, Mode, Switch};
@@ -73,6 +74,44 @@ pub struct Driver<'a> {
     switch: Switch,
     /// The cell whose landmark is not announced again until the robot leaves it.
     quiet_cell: Option<Cell>,
+    /// Reversals of the turn direction, for [`DriverConfig::dither_break`].
+    dither: Dither,
+}
+
+/// Counts consecutive reversals of the turn direction (the sign of `right − left`
+/// wheel speed; a straight action neither breaks nor extends a run).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Dither {
+    last_turn: i8,
+    reversals: u32,
+}
+
+impl Dither {
+    /// Observes the next action; returns the length of the run of reversals it ends
+    /// (0 when it turns the same way as the last turn, or not at all: then the run is
+    /// kept).
+    pub fn observe(&mut self, action: Action) -> u32 {
+        let (l, r) = action.wheel_speeds();
+        let turn: i8 = if r > l {
+            1
+        } else if r < l {
+            -1
+        } else {
+            return self.reversals;
+        };
+        if self.last_turn == -turn {
+            self.reversals += 1;
+        } else {
+            self.reversals = 0;
+        }
+        self.last_turn = turn;
+        self.reversals
+    }
+
+    /// Starts a new count (after a break, or a new leg).
+    pub fn reset(&mut self) {
+        *self = Dither::default();
+    }
 }
 
 impl<'a> Driver<'a> {
@@ -89,6 +128,7 @@ impl<'a> Driver<'a> {
             cfg,
             switch: Switch::new(),
             quiet_cell: None,
+            dither: Dither::default(),
         }
     }
 
@@ -124,6 +164,7 @@ impl<'a> Driver<'a> {
         let pose = sim.pose();
         self.quiet_cell = self.maze.cell_at(pose.x, pose.y);
         self.switch = Switch::new();
+        self.dither.reset();
         if self
             .door_here(pose)
             .is_some_and(|d| self.maze.topology().exits(d).contains(&exit))
@@ -138,8 +179,16 @@ impl<'a> Driver<'a> {
         let lv = discretize::levels(sim.readings());
         self.switch.update(&lv, &self.cfg);
         let s = discretize::state_of_levels(&lv);
-        let a = self.skills.table(self.switch.skill()).best_action(s);
-        let (l, r) = Action::from_index(a).wheel_speeds();
+        let mut a = Action::from_index(self.skills.table(self.switch.skill()).best_action(s));
+        if self.cfg.dither_break > 0
+            && self.dither.observe(a) >= self.cfg.dither_break
+            && self.switch.mode != Mode::DeadEnd
+            && ir::open(lv[ir::FRONT])
+        {
+            a = Action::F;
+            self.dither.reset();
+        }
+        let (l, r) = a.wheel_speeds();
         sim.step(l, r);
         self.landmark(sim.pose())
     }
@@ -218,6 +267,27 @@ mod tests {
         // π · 0.052 / (0.0205 · 2 · 2) ≈ 1.992 s.
         let dt = invert_duration(PI, 0.052, 0.0205, 2.0);
         assert!((dt - 1.9923).abs() < 1e-3, "{dt}");
+    }
+
+    /// A run of reversals counts each turn the other way from the last turn; a straight
+    /// action keeps the run, a turn the same way ends it.
+    #[test]
+    fn dither_counts_reversals_of_the_turn() {
+        let mut d = Dither::default();
+        let seq = [
+            (Action::ML, 0),
+            (Action::LR, 1),
+            (Action::HL, 2),
+            (Action::F, 2),
+            (Action::R, 3),
+            (Action::MR, 0),
+            (Action::LL, 1),
+        ];
+        for (i, (a, want)) in seq.into_iter().enumerate() {
+            assert_eq!(d.observe(a), want, "step {i}: {a:?}");
+        }
+        d.reset();
+        assert_eq!(d.observe(Action::LR), 0);
     }
 
     #[test]

@@ -10,6 +10,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::SkillsError;
+use crate::driver::DriverConfig;
 use crate::eval::{EvalConfig, EvalReport, Protocol, evaluate};
 use crate::pipeline::{PipelineConfig, PipelineMazes, train_pipeline};
 
@@ -117,9 +118,18 @@ pub struct StudyReport {
     pub summary: StudySummary,
 }
 
+/// How a study evaluates each training.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StudyEval {
+    /// Door actions per action, maze and protocol; legs and turnarounds at least as many.
+    pub per_action: usize,
+    /// The driver of the evaluation's trials (training keeps its own).
+    pub driver: DriverConfig,
+}
+
 /// Trains `cfg` from each of `seeds` in the training mazes and evaluates every training on
-/// `groups` (convergence in `mazes.corridor`) with both protocols, `per_action` door actions
-/// each. `progress` is called with a seed when it is done.
+/// `groups` (convergence in `mazes.corridor`) with both protocols as `eval` says.
+/// `progress` is called with a seed when it is done.
 ///
 /// # Errors
 /// A training or evaluation error of any seed.
@@ -129,9 +139,10 @@ pub fn study(
     mazes: PipelineMazes<'_>,
     groups: &[MazeGroup],
     seeds: &[u64],
-    per_action: usize,
+    eval: StudyEval,
     progress: &(dyn Fn(u64) + Sync),
 ) -> Result<StudyReport, SkillsError> {
+    let per_action = eval.per_action;
     let rows: Vec<SeedFigures> = seeds
         .par_iter()
         .map(|&seed| -> Result<SeedFigures, SkillsError> {
@@ -142,6 +153,7 @@ pub fn study(
                 per_action,
                 protocol: Protocol::Both,
                 seed,
+                driver: eval.driver,
             };
             let reports: Vec<(String, EvalReport)> = groups
                 .par_iter()

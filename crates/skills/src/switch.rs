@@ -49,6 +49,14 @@ pub struct DriverConfig {
     /// and evaluation the turnarounds of the seed study failed more often, not less
     /// (`docs/low-level.md`, "Where the default still fails").
     pub door_dead_end: bool,
+    /// Beyond the thesis, off (0) by default: after this many consecutive control steps
+    /// each turning the other way from the one before (a dither between left and right
+    /// turns, the greedy policy caught in a cycle of two IR states), the driver takes F
+    /// for one step instead of the table's action when the front is open, outside the
+    /// turnaround. Uses only the robot's own actions and sensors. It is an evaluation
+    /// and driving setting: training leaves it off (`docs/low-level.md`, "Breaking a
+    /// dither").
+    pub dither_break: u32,
 }
 
 impl Default for DriverConfig {
@@ -60,6 +68,7 @@ impl Default for DriverConfig {
             invert_wheel_speed: 2.0,
             dead_end_hold: 2,
             door_dead_end: false,
+            dither_break: 0,
         }
     }
 }

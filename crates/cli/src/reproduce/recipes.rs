@@ -6,9 +6,10 @@
 //! from a study saved beforehand (`hrlnav reproduce --thesis-study FILE`).
 
 use maze::Exit;
+use skills::DriverConfig;
 use skills::eval::{DoorFigures, EvalReport};
 use skills::pipeline::{PipelineConfig, PipelineMazes, Recipe, THESIS_STEPS};
-use skills::study::{MazeGroup, StudyReport, study};
+use skills::study::{MazeGroup, StudyEval, StudyReport, study};
 
 use super::{Ctx, Item, Table};
 
@@ -135,7 +136,10 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
             mazes,
             &groups,
             &seeds(n),
-            b.study_per_action,
+            StudyEval {
+                per_action: b.study_per_action,
+                driver: DriverConfig::default(),
+            },
             &|_| {},
         )
         .map_err(|e| format!("{name}: {e}"))

@@ -13,7 +13,7 @@ use super::laps::{LapStats, LapsConfig, laps};
 use super::legs::{LegsConfig, leg_specs, legs};
 use super::stats::TrialStats;
 use crate::SkillsError;
-use crate::driver::Skills;
+use crate::driver::{DriverConfig, Skills};
 
 /// Which door-action protocol(s) to run.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
@@ -63,6 +63,8 @@ pub struct EvalConfig {
     pub protocol: Protocol,
     /// Seed of every trial (trial `i` of a family: `seed + i`).
     pub seed: u64,
+    /// The driver of every door, lap, leg and turnaround trial.
+    pub driver: DriverConfig,
 }
 
 /// The `"converge"` figures.
@@ -244,11 +246,16 @@ pub fn evaluate(
     }
     let dcfg = DoorsConfig {
         trials: n,
+        driver: cfg.driver,
         ..DoorsConfig::default()
     };
-    let lcfg = LegsConfig::default();
+    let lcfg = LegsConfig {
+        driver: cfg.driver,
+        ..LegsConfig::default()
+    };
     let lapcfg = LapsConfig {
         laps: n,
+        driver: cfg.driver,
         ..LapsConfig::default()
     };
     let seed = cfg.seed;
