@@ -195,10 +195,28 @@ struct EvalArgs {
     /// Size of the random mazes in lattice nodes, `W×H`.
     #[arg(long, default_value = "5x4")]
     random_size: String,
+    #[command(flatten)]
+    drive: DriveOpts,
+}
+
+/// How the evaluation drives the tables (training keeps the default driver).
+#[derive(clap::Args)]
+struct DriveOpts {
     /// Beyond the thesis: after this many consecutive reversals of the turn direction
     /// the driver takes F for one step when the front is open (0: off, the default).
     #[arg(long, default_value_t = 0, value_parser = crate::limits::count(0, 1000))]
     dither_break: usize,
+}
+
+impl DriveOpts {
+    /// The default driver with these options (`dither_break` bounded to 1000 by its
+    /// parser).
+    fn driver(&self) -> DriverConfig {
+        DriverConfig {
+            dither_break: self.dither_break as u32,
+            ..DriverConfig::default()
+        }
+    }
 }
 
 #[derive(clap::Args)]
@@ -238,11 +256,8 @@ struct StudyArgs {
         default_value = "lowlevel=mazes/lowlevel.json,maze2=mazes/maze2.json,dead-ends=mazes/stubs.json+mazes/deadends.json"
     )]
     groups: String,
-    /// Beyond the thesis, in the evaluation only (training is unchanged): after this many
-    /// consecutive reversals of the turn direction the driver takes F for one step when
-    /// the front is open (0: off, the default).
-    #[arg(long, default_value_t = 0, value_parser = crate::limits::count(0, 1000))]
-    dither_break: usize,
+    #[command(flatten)]
+    drive: DriveOpts,
     #[command(flatten)]
     opts: TrainOpts,
 }
@@ -270,8 +285,6 @@ fn reward_source(name: &str) -> Result<RewardSource, String> {
 }
 
 impl TrainOpts {
-    /// The pipeline configuration these options ask for: the recipe's, with every option
-    /// given replacing its value.
     /// The options given on top of the recipe, as they would be typed (`--centre-band
     /// 0.01`): every one whose value differs from what the recipe alone takes. A study's
     /// report records them, so that its table says what was trained.
@@ -301,6 +314,8 @@ impl TrainOpts {
             .collect()
     }
 
+    /// The pipeline configuration these options ask for: the recipe's, with every option
+    /// given replacing its value.
     fn config(&self) -> Result<PipelineConfig, String> {
         let recipe = Recipe::parse(&self.recipe).ok_or_else(|| {
             let names: Vec<&str> = Recipe::ALL.iter().map(|r| r.name()).collect();
@@ -620,14 +635,6 @@ fn parse_size(size: &str) -> Result<(i32, i32), String> {
     maze::random::parse_nodes(size).map_err(|e| format!("--random-size {e}"))
 }
 
-/// The default driver with `--dither-break N` (bounded to 1000 by its parser).
-fn dither_driver(n: usize) -> DriverConfig {
-    DriverConfig {
-        dither_break: n as u32,
-        ..DriverConfig::default()
-    }
-}
-
 fn eval(a: EvalArgs) -> CmdResult {
     let skills = Skills::load(&a.tables).map_err(|e| e.to_string())?;
     let corridor = load(&a.corridor)?;
@@ -642,7 +649,7 @@ fn eval(a: EvalArgs) -> CmdResult {
         per_action: a.per_action,
         protocol: protocol(&a.protocol)?,
         seed: a.seed,
-        driver: dither_driver(a.dither_break),
+        driver: a.drive.driver(),
     };
     let t = Instant::now();
     let r = evaluate(&skills, &corridor, &mazes, &cfg).map_err(|e| e.to_string())?;
@@ -848,7 +855,7 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
             &seeds,
             StudyEval {
                 per_action: a.per_action,
-                driver: dither_driver(a.dither_break),
+                driver: a.drive.driver(),
             },
             &|_| bar.inc(1),
         )
@@ -858,8 +865,9 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
         }
         let mut r = r;
         r.options = opts.overrides();
-        if a.dither_break > 0 {
-            r.options.push(format!("--dither-break {}", a.dither_break));
+        if a.drive.dither_break > 0 {
+            r.options
+                .push(format!("--dither-break {}", a.drive.dither_break));
         }
         text += &study_text(&r);
         reports.push(r);

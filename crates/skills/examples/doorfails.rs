@@ -2,8 +2,8 @@
 //! route (the junction's other exits, back, or the exit's far end) and the skill modes it
 //! went through
 //! (`cargo run --release -p skills --example doorfails -- mazes/lowlevel.json DIR right 200`).
-//! It replays `skills::eval::door_trial` (seed 1 + i, the `i`-th door offering the action)
-//! with the judge's rules, recording as it goes; for a failure it also prints the IR
+//! It runs `skills::eval::door_trial`'s trials (seed 1 + i, the `i`-th door offering the
+//! action; `DoorTrial`'s start and judge), recording as it goes; for a failure it also prints the IR
 //! states met in the door's approach and junction cells, each with the action the active table took there and
 //! whether that table's row was ever written (`*`: trained or transformed; `-`: never,
 //! so its first action wins a tie of zeros), and how many of its control steps there
@@ -11,12 +11,11 @@
 
 use std::io::Write;
 
-use maze::{CellClass, Exit, Maze};
-use rand::SeedableRng;
-use rand_pcg::Pcg32;
-use sim::{EpuckConfig, Platform, Sim, wrap_angle};
-use skills::eval::{DoorsConfig, door_route, door_start, doors_offering};
-use skills::{Driver, Mode, Skills};
+use maze::{Exit, Maze};
+use sim::Platform;
+use skills::Skills;
+use skills::driver::Dither;
+use skills::eval::{DoorTrial, DoorsConfig, Outcome, doors_offering};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -46,26 +45,17 @@ fn main() {
     let mut out = std::io::stdout().lock();
     for i in 0..n {
         let door = offering[i % offering.len()];
-        let seed = 1 + i as u64;
-        let mut rng = Pcg32::seed_from_u64(seed);
-        let mut sim = Sim::new(&maze, EpuckConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d)
-            .expect("the built-in configuration passes its check");
-        let start =
-            door_start(&maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng).expect("a door");
-        sim.set_pose(start).expect("free start");
-        let route = door_route(&maze, door, exit);
         let d = topo.door_at(door).expect("a door");
-        let mut driver = Driver::with_config(&skills, &maze, cfg.driver);
-        driver.begin(&sim, exit);
+        let mut t = DoorTrial::start(&skills, &maze, door, exit, &cfg, 1 + i as u64)
+            .unwrap_or_else(|e| fail(&e));
         let mut modes: Vec<String> = Vec::new();
         let mut at_door: Vec<String> = Vec::new();
-        let (mut door_steps, mut flips, mut last_turn) = (0u32, 0u32, 0i8);
-        let c0 = sim.collisions();
-        let steps = (cfg.cap_s / sim.config().control_dt()) as u32;
-        let mut end = "time-out".to_string();
-        let mut ok = false;
+        let (mut door_steps, mut flips, mut run, mut dither) =
+            (0u32, 0u32, 0u32, Dither::default());
+        let steps = (cfg.cap_s / t.sim.config().control_dt()) as u32;
+        let mut outcome = Outcome::Timeout;
         for _ in 0..steps {
-            let p = sim.pose();
+            let p = t.sim.pose();
             let here = maze.cell_at(p.x, p.y);
             let place = if here == Some(d.junction) {
                 Some('J')
@@ -75,47 +65,42 @@ fn main() {
                 None
             };
             if let Some(place) = place {
-                let lv = skills::discretize::levels(sim.readings());
-                let t = skills.table(driver.skill());
+                let lv = skills::discretize::levels(t.sim.readings());
+                let table = skills.table(t.driver.skill());
                 let s = skills::discretize::state_of_levels(&lv);
+                let a = skills::Action::from_index(table.best_action(s));
                 let seen = format!(
-                    "{place}:{}{} {:?}",
+                    "{place}:{}{} {a:?}",
                     lv.iter().map(|l| l.to_string()).collect::<String>(),
-                    if t.is_touched(s) { "*" } else { "-" },
-                    skills::Action::from_index(t.best_action(s))
+                    if table.is_touched(s) { "*" } else { "-" },
                 );
                 if at_door.last() != Some(&seen) {
                     at_door.push(seen);
                 }
-                let (l, r) = skills::Action::from_index(t.best_action(s)).wheel_speeds();
-                let turn = if r > l {
-                    1
-                } else if r < l {
-                    -1
-                } else {
-                    0
-                };
+                // A reversal lengthens the driver's own count of them by one.
+                let next = dither.observe(a);
+                flips += u32::from(next > run);
+                run = next;
                 door_steps += 1;
-                flips += u32::from(turn != 0 && last_turn != 0 && turn != last_turn);
-                if turn != 0 {
-                    last_turn = turn;
-                }
             }
-            driver.tick(&mut sim);
-            let m = format!("{:?}", driver.mode());
+            t.driver.tick(&mut t.sim);
+            let m = format!("{:?}", t.driver.mode());
             if modes.last() != Some(&m) {
                 modes.push(m);
             }
-            let p = sim.pose();
-            if sim.collisions() > c0 {
-                end = "collision".to_string();
+            if let Some(o) = t.judge(&maze) {
+                outcome = o;
                 break;
             }
-            let Some(cell) = maze.cell_at(p.x, p.y) else {
-                end = "left the maze".to_string();
-                break;
-            };
-            let Some(k) = route.iter().position(|&(c, _)| c == cell) else {
+        }
+        let p = t.sim.pose();
+        let end = match (outcome, maze.cell_at(p.x, p.y)) {
+            (Outcome::Success, _) => {
+                *tally.entry("success".to_string()).or_default() += 1;
+                continue;
+            }
+            (Outcome::WrongWay, None) => "left the maze".to_string(),
+            (Outcome::WrongWay, Some(cell)) => {
                 // Which way out of the junction it went, as an exit of the door.
                 let way = [Exit::Forward, Exit::Left, Exit::Right]
                     .into_iter()
@@ -128,30 +113,15 @@ fn main() {
                             format!("off route at {cell}")
                         }
                     });
-                end = format!("wrong way: {way}");
-                break;
-            };
-            if k >= 2 && maze.class(cell) == CellClass::DeadEnd && driver.mode() == Mode::DeadEnd {
-                ok = true;
-                break;
+                format!("wrong way: {way}")
             }
-            if k >= 2
-                && driver.mode() == Mode::Corridor
-                && wrap_angle(p.theta - route[k].1.angle()).abs() < 60f32.to_radians()
-            {
-                ok = true;
-                break;
-            }
-        }
-        if ok {
-            *tally.entry("success".to_string()).or_default() += 1;
-            continue;
-        }
-        let p = sim.pose();
+            (Outcome::Collision, _) => "collision".to_string(),
+            (Outcome::Timeout, _) => "time-out".to_string(),
+        };
         let line = writeln!(
             out,
             "trial {i:3} door {door:?}: {end} after {:.1} s at ({:.2}, {:.2}) heading {:.0}°; modes {}; {door_steps} steps in the approach (A) and junction (J) cells, {flips} turning the other way: {}",
-            sim.time_s(),
+            t.sim.time_s(),
             p.x,
             p.y,
             p.theta.to_degrees(),

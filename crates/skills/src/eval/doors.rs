@@ -115,6 +115,75 @@ pub fn door_start(
     Some(random_start(&f, limits, rng))
 }
 
+/// A door trial at its start (see [`door_trial`]): the simulator with the robot put
+/// near the approach cell's centre, the driver begun on the door action, the route the
+/// action must follow, and the collision count at the start.
+pub struct DoorTrial<'a> {
+    /// The simulator (seeded from the trial's seed).
+    pub sim: Sim,
+    /// The driver, in the door skill of the action.
+    pub driver: Driver<'a>,
+    /// [`door_route`] of the door and action.
+    pub route: Vec<(Cell, Heading)>,
+    /// Collisions before the first step.
+    pub collisions_at_start: u64,
+}
+
+impl<'a> DoorTrial<'a> {
+    /// The trial of `exit` at `door` with seed `seed`, as [`door_trial`] runs it.
+    ///
+    /// # Errors
+    /// No such door ([`SkillsError::NoDoor`]); a start pose refused.
+    pub fn start(
+        skills: &'a Skills,
+        maze: &'a Maze,
+        door: DoorId,
+        exit: Exit,
+        cfg: &DoorsConfig,
+        seed: u64,
+    ) -> Result<DoorTrial<'a>, SkillsError> {
+        let mut rng = Pcg32::seed_from_u64(seed);
+        let mut sim = Sim::new(maze, EpuckConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d)
+            .expect("the built-in configuration passes its check");
+        let start = door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng)
+            .ok_or_else(|| SkillsError::NoDoor {
+                maze: maze.source().to_string(),
+                action: exit.name(),
+            })?;
+        sim.set_pose(start)?;
+        let mut driver = Driver::with_config(skills, maze, cfg.driver);
+        driver.begin(&sim, exit);
+        Ok(DoorTrial {
+            collisions_at_start: sim.collisions(),
+            sim,
+            driver,
+            route: door_route(maze, door, exit),
+        })
+    }
+
+    /// The judge after a step (the rules of [`door_trial`]): the outcome once it is
+    /// decided, `None` while the trial goes on.
+    pub fn judge(&self, maze: &Maze) -> Option<Outcome> {
+        if self.sim.collisions() > self.collisions_at_start {
+            return Some(Outcome::Collision);
+        }
+        let p = self.sim.pose();
+        let Some(cell) = maze.cell_at(p.x, p.y) else {
+            return Some(Outcome::WrongWay);
+        };
+        let Some(k) = self.route.iter().position(|&(c, _)| c == cell) else {
+            return Some(Outcome::WrongWay);
+        };
+        let mode = self.driver.mode();
+        let in_dead_end = maze.class(cell) == maze::CellClass::DeadEnd;
+        if k >= 2 && in_dead_end && mode == Mode::DeadEnd {
+            return Some(Outcome::Success);
+        }
+        let heading_out = wrap_angle(p.theta - self.route[k].1.angle()).abs() < 60f32.to_radians();
+        (k >= 2 && mode == Mode::Corridor && heading_out).then_some(Outcome::Success)
+    }
+}
+
 /// One door trial (see [`DoorsConfig`]): success once the robot is back in corridor
 /// mode in the exit's corridor heading away from the junction (within 60°), or, for an
 /// exit into a dead end, once the turnaround has taken over in the dead-end cell (a door
@@ -130,46 +199,15 @@ pub fn door_trial(
     cfg: &DoorsConfig,
     seed: u64,
 ) -> Result<(Outcome, f32), SkillsError> {
-    let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = Sim::new(maze, EpuckConfig::default(), seed ^ 0x5851_f42d_4c95_7f2d)
-        .expect("the built-in configuration passes its check");
-    let start =
-        door_start(maze, door, cfg.max_offset_m, cfg.max_heading, &mut rng).ok_or_else(|| {
-            SkillsError::NoDoor {
-                maze: maze.source().to_string(),
-                action: exit.name(),
-            }
-        })?;
-    sim.set_pose(start)?;
-    let route = door_route(maze, door, exit);
-    let mut driver = Driver::with_config(skills, maze, cfg.driver);
-    driver.begin(&sim, exit);
-    let c0 = sim.collisions();
-    let steps = (cfg.cap_s / sim.config().control_dt()) as u32;
+    let mut t = DoorTrial::start(skills, maze, door, exit, cfg, seed)?;
+    let steps = (cfg.cap_s / t.sim.config().control_dt()) as u32;
     for _ in 0..steps {
-        driver.tick(&mut sim);
-        if sim.collisions() > c0 {
-            return Ok((Outcome::Collision, sim.time_s() as f32));
-        }
-        let p = sim.pose();
-        let Some(cell) = maze.cell_at(p.x, p.y) else {
-            return Ok((Outcome::WrongWay, sim.time_s() as f32));
-        };
-        let Some(k) = route.iter().position(|&(c, _)| c == cell) else {
-            return Ok((Outcome::WrongWay, sim.time_s() as f32));
-        };
-        let in_dead_end = maze.class(cell) == maze::CellClass::DeadEnd;
-        if k >= 2 && in_dead_end && driver.mode() == Mode::DeadEnd {
-            return Ok((Outcome::Success, sim.time_s() as f32));
-        }
-        if k >= 2 && driver.mode() == Mode::Corridor {
-            let h = route[k].1;
-            if wrap_angle(p.theta - h.angle()).abs() < 60f32.to_radians() {
-                return Ok((Outcome::Success, sim.time_s() as f32));
-            }
+        t.driver.tick(&mut t.sim);
+        if let Some(outcome) = t.judge(maze) {
+            return Ok((outcome, t.sim.time_s() as f32));
         }
     }
-    Ok((Outcome::Timeout, sim.time_s() as f32))
+    Ok((Outcome::Timeout, t.sim.time_s() as f32))
 }
 
 /// A validation score for fine-tuning checkpoints: successful door trials (all three

@@ -30,7 +30,7 @@ pub use dead_ends::{
     dead_ends,
 };
 pub use doors::{
-    DoorsConfig, door_route, door_start, door_trial, doors, doors_offering, doors_score,
+    DoorTrial, DoorsConfig, door_route, door_start, door_trial, doors, doors_offering, doors_score,
 };
 pub use laps::{LapStats, LapsConfig, laps};
 pub use legs::{LegSpec, LegsConfig, judge_leg, leg_specs, leg_trial, legs, legs_score};
