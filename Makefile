@@ -156,7 +156,7 @@ reproduce:
 ## cores, measured).
 thesis-study:
 	cargo build --release -p cli
-	target/release/hrlnav skills study --recipe thesis --seeds 1-5 --per-action 500 --random 0 --groups lowlevel=mazes/lowlevel.json --json > target/thesis-study.json.tmp
+	target/release/hrlnav skills study --recipe thesis --driver thesis --seeds 1-5 --per-action 500 --random 0 --groups lowlevel=mazes/lowlevel.json --json > target/thesis-study.json.tmp
 	mv target/thesis-study.json.tmp $(THESIS_STUDY)
 
 ## fresh-check: the fresh-machine path for real, for whoever changes scripts/ensure.sh. A clone

@@ -19,7 +19,7 @@ use skills::pipeline::{
     ForwardTuning, PipelineConfig, PipelineMazes, Recipe, Stage, Trained, train_pipeline,
 };
 use skills::study::{MazeGroup, StudyEval, StudyReport, random_mazes, study};
-use skills::{DriverConfig, Skills};
+use skills::{DriverConfig, Driving, Skills};
 
 use crate::output::{CmdResult, Report};
 use crate::svg::{LineChart, Rect, Series, Svg};
@@ -199,23 +199,48 @@ struct EvalArgs {
     drive: DriveOpts,
 }
 
-/// How the evaluation drives the tables (training keeps the default driver).
+/// How the evaluation drives the tables (training always drives with the thesis's
+/// switching, `DriverConfig::thesis`).
 #[derive(clap::Args)]
 struct DriveOpts {
-    /// Beyond the thesis: after this many consecutive reversals of the turn direction
-    /// the driver takes F for one step when the front is open (0: off, the default).
-    #[arg(long, default_value_t = 0, value_parser = crate::limits::count(0, 1000))]
-    dither_break: usize,
+    /// The driver: `default` (beyond the thesis: the turnaround by the invert-direction
+    /// action, a door skill's hand-over at a dead end, breaking a dither), `thesis`
+    /// (§4.1's switching, the tables alone), or the default with one rule off:
+    /// `no-dither-break`, `no-invert-turnaround`, `no-door-dead-end` [default: default;
+    /// with `--recipe thesis`: thesis].
+    #[arg(long)]
+    driver: Option<String>,
+    /// Consecutive reversals of the turn direction after which the driver takes F for
+    /// one step when the front is open (0: off) [default: the driver's, 2; thesis: 0].
+    #[arg(long, value_parser = crate::limits::count(0, 1000))]
+    dither_break: Option<usize>,
 }
 
 impl DriveOpts {
-    /// The default driver with these options (`dither_break` bounded to 1000 by its
-    /// parser).
-    fn driver(&self) -> DriverConfig {
-        DriverConfig {
-            dither_break: self.dither_break as u32,
-            ..DriverConfig::default()
+    /// The named driver (`--driver`, else `default`, or `thesis` for the thesis's
+    /// recipe) with `--dither-break` on top; the name; and the options given on top of
+    /// it, as typed, for a report.
+    fn driver(&self, recipe: &str) -> Result<(DriverConfig, Driving, Vec<String>), String> {
+        let fallback = if recipe == Recipe::Thesis.name() {
+            Driving::Thesis
+        } else {
+            Driving::Default
+        };
+        let driving = match &self.driver {
+            None => fallback,
+            Some(n) => Driving::parse(n).ok_or_else(|| {
+                let names: Vec<&str> = Driving::ALL.iter().map(|d| d.name()).collect();
+                format!("--driver {n}: expected one of {}", names.join(", "))
+            })?,
+        };
+        let mut cfg = driving.config();
+        let mut options = Vec::new();
+        if let Some(n) = self.dither_break {
+            // Bounded to 1000 by its parser.
+            cfg.dither_break = n as u32;
+            options.push(format!("--dither-break {n}"));
         }
+        Ok((cfg, driving, options))
     }
 }
 
@@ -243,6 +268,11 @@ struct StudyArgs {
     /// `no-turnaround`, `no-restarts`) over the same seeds.
     #[arg(long)]
     ablations: bool,
+    /// Also evaluate the recipe's trainings with the thesis's driver and with each driver
+    /// ablation (`no-dither-break`, `no-invert-turnaround`, `no-door-dead-end`): one table
+    /// per driver, from the same trainings.
+    #[arg(long)]
+    compare_drivers: bool,
     /// Door actions per action and maze (both protocols); legs and turnarounds at least
     /// as many.
     #[arg(long, alias = "laps", default_value_t = 500, value_parser = crate::limits::count(1, crate::limits::TRIALS))]
@@ -649,12 +679,15 @@ fn eval(a: EvalArgs) -> CmdResult {
         per_action: a.per_action,
         protocol: protocol(&a.protocol)?,
         seed: a.seed,
-        driver: a.drive.driver(),
+        driver: a.drive.driver("")?.0,
     };
+    let (_, driving, drive_options) = a.drive.driver("")?;
     let t = Instant::now();
     let r = evaluate(&skills, &corridor, &mazes, &cfg).map_err(|e| e.to_string())?;
     let mut v = serde_json::to_value(&r).map_err(|e| e.to_string())?;
     v["seconds"] = json!(t.elapsed().as_secs_f32());
+    v["driver"] = json!(driving.name());
+    v["driver_options"] = json!(drive_options);
     let what = if mazes.len() == 1 {
         mazes[0].source().to_string()
     } else {
@@ -780,7 +813,7 @@ fn parse_groups(s: &str) -> Result<Vec<MazeGroup>, String> {
 /// `scripts/splice.sh`), one row per seed, then the mean and the worst.
 fn study_text(r: &StudyReport) -> String {
     let mut t = format!(
-        "Recipe `{}`{}, {} door actions per action and maze, both protocols.\n\n\
+        "Recipe `{}`{}, driver `{}`, {} door actions per action and maze, both protocols.\n\n\
          | seed | converged | worst door fail | legs failed | turnarounds failed | collisions | training s |\n\
          |---|---|---|---|---|---|---|\n",
         r.recipe,
@@ -789,6 +822,7 @@ fn study_text(r: &StudyReport) -> String {
         } else {
             format!(" with `{}`", r.options.join(" "))
         },
+        r.driver,
         r.per_action
     );
     for s in &r.seeds {
@@ -820,6 +854,42 @@ fn study_text(r: &StudyReport) -> String {
     t
 }
 
+/// One line per report, mean (worst) over its seeds: the reports side by side.
+fn studies_summary(reports: &[StudyReport]) -> String {
+    let mut t = String::from(
+        "\nMean (worst) over the seeds:\n\n\
+         | recipe | driver | converged | worst door fail | legs failed | turnarounds failed | collisions |\n\
+         |---|---|---|---|---|---|---|\n",
+    );
+    for r in reports {
+        let m = &r.summary;
+        let pct = |s: skills::study::Spread| {
+            format!(
+                "{:.1} % ({:.1} %)",
+                s.mean as f32 * 100.0,
+                s.worst as f32 * 100.0
+            )
+        };
+        let recipe = if r.options.is_empty() {
+            format!("`{}`", r.recipe)
+        } else {
+            format!("`{}` with `{}`", r.recipe, r.options.join(" "))
+        };
+        t += &format!(
+            "| {recipe} | `{}` | {:.1} ({:.0}) | {} | {} | {} | {:.0} ({:.0}) |\n",
+            r.driver,
+            m.converged.mean,
+            m.converged.worst,
+            pct(m.worst_door_rate),
+            pct(m.legs_fail_rate),
+            pct(m.dead_end_fail_rate),
+            m.collisions.mean,
+            m.collisions.worst,
+        );
+    }
+    t
+}
+
 fn study_cmd(a: StudyArgs) -> CmdResult {
     let seeds = parse_seeds(&a.seeds)?;
     let mut groups = parse_groups(&a.groups)?;
@@ -832,14 +902,31 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
             mazes,
         });
     }
+    let (base_driver, base_driving, drive_options) = a.drive.driver(&a.opts.recipe)?;
+    // The recipe evaluated with the driver asked for and, with `--compare-drivers`, the
+    // same trainings with the thesis's driver and each driver ablation (the
+    // `--dither-break` given kept but where the ablation turns it off); with
+    // `--ablations`, each recipe ablation with the driver asked for.
+    let mut drivers = vec![(base_driving, base_driver)];
+    if a.compare_drivers {
+        for d in std::iter::once(Driving::Thesis).chain(Driving::ABLATIONS) {
+            if d == base_driving {
+                continue;
+            }
+            let mut cfg = d.config();
+            if d != Driving::NoDitherBreak && d != Driving::Thesis {
+                cfg.dither_break = base_driver.dither_break;
+            }
+            drivers.push((d, cfg));
+        }
+    }
     let mut recipes = vec![a.opts.recipe.clone()];
     if a.ablations {
         recipes.extend(Recipe::ABLATIONS.iter().map(|r| r.name().to_string()));
     }
     let bar = ProgressBar::new((seeds.len() * recipes.len()) as u64);
-    let mut reports = Vec::new();
-    let mut text = String::new();
-    for name in recipes {
+    let mut reports: Vec<StudyReport> = Vec::new();
+    for (k, name) in recipes.into_iter().enumerate() {
         let opts = TrainOpts {
             recipe: name.clone(),
             ..a.opts.clone()
@@ -847,7 +934,9 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
         let cfg = opts.config()?;
         let mazes = TrainMazes::load(&opts, &cfg)?;
         bar.set_message(name.clone());
-        let r = study(
+        let these = if k == 0 { &drivers[..] } else { &drivers[..1] };
+        let named: Vec<(&str, DriverConfig)> = these.iter().map(|&(d, c)| (d.name(), c)).collect();
+        let rs = study(
             &name,
             &cfg,
             mazes.pipeline(),
@@ -855,24 +944,31 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
             &seeds,
             StudyEval {
                 per_action: a.per_action,
-                driver: a.drive.driver(),
+                drivers: &named,
             },
             &|_| bar.inc(1),
         )
         .map_err(|e| e.to_string())?;
+        for (j, mut r) in rs.into_iter().enumerate() {
+            r.options = opts.overrides();
+            // The `--dither-break` given is on every driver but the ones that turn it off.
+            if these[j].1.dither_break == base_driver.dither_break {
+                r.options.extend(drive_options.iter().cloned());
+            }
+            reports.push(r);
+        }
+    }
+    bar.finish_and_clear();
+    let mut text = String::new();
+    for r in &reports {
         if !text.is_empty() {
             text.push('\n');
         }
-        let mut r = r;
-        r.options = opts.overrides();
-        if a.drive.dither_break > 0 {
-            r.options
-                .push(format!("--dither-break {}", a.drive.dither_break));
-        }
-        text += &study_text(&r);
-        reports.push(r);
+        text += &study_text(r);
     }
-    bar.finish_and_clear();
+    if reports.len() > 1 {
+        text += &studies_summary(&reports);
+    }
     let json = if reports.len() == 1 {
         serde_json::to_value(&reports[0])
     } else {

@@ -36,7 +36,13 @@ fn main() {
         other => fail(&format!("{other}: expected forward, left or right")),
     };
     let n: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(200);
-    let cfg = DoorsConfig::default();
+    let mut cfg = DoorsConfig::default();
+    // DRIVER=NAME: the driver (`skills::Driving`), the default's unless given.
+    if let Ok(name) = std::env::var("DRIVER") {
+        cfg.driver = skills::Driving::parse(&name)
+            .unwrap_or_else(|| fail(&format!("DRIVER={name}: not a driver name")))
+            .config();
+    }
     let offering = doors_offering(&maze, exit);
     let topo = maze.topology();
     let mut tally: std::collections::BTreeMap<String, usize> = Default::default();

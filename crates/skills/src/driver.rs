@@ -8,10 +8,16 @@
 //! side a wall); its table (`right` or `left`) runs until the IR state says corridor
 //! again ([`is_corridor`]: both side walls within 25 cm, for
 //! [`DriverConfig::corridor_hold`] steps). A dead end is taken automatically too
-//! ([`is_dead_end`]: walls ahead, on both diagonals and on both sides); the
-//! `turnaround` table runs until the IR state says corridor with nothing ahead
-//! ([`is_way_out`]). A door action is commanded from above; its table runs until the
-//! IR state has left the corridor (entered the junction) and then says corridor again.
+//! ([`is_dead_end`]: walls ahead, on both diagonals and on both sides): by default the
+//! invert-direction action turns the robot round there, or the `turnaround` table runs
+//! until the IR state says corridor with nothing ahead ([`is_way_out`]). A door action
+//! is commanded from above; its table runs until the IR state has left the corridor
+//! (entered the junction) and then says corridor again, or until it meets a dead end.
+//!
+//! The thesis's switching is [`DriverConfig::thesis`]; the default adds three rules
+//! beyond it, each of which [`Driving`] switches off on its own: the turnaround by the
+//! invert action, the door skill's hand-over at a dead end, and breaking a dither
+//! between left and right turns (`docs/low-level.md`, "The driver's rules").
 //!
 //! Landmarks are the "emulated vision" of §4.1, from the supervisor pose and the maze
 //! topology: a door is recognised when the robot's cell becomes the approach cell of a
@@ -21,7 +27,7 @@
 
 use core::f32::consts::{FRAC_PI_4, PI};
 use maze::{Cell, CellClass, DoorId, Exit, GoalId, Heading, Maze};
-use sim::{Pose, Sim};
+use sim::{Platform, Pose, Sim};
 
 use crate::SkillsError;
 use crate::action::Action;
@@ -29,7 +35,7 @@ use crate::discretize;
 use crate::ir;
 
 pub use crate::ir::{is_corner, is_corridor, is_dead_end, is_side_open, is_way_out};
-pub use crate::switch::{DriverConfig, Mode, Switch};
+pub use crate::switch::{DriverConfig, Driving, Mode, Switch};
 pub use crate::tables::{Skill, Skills};
 
 /// A landmark recognised by emulated vision (§4.1).
@@ -76,6 +82,9 @@ pub struct Driver<'a> {
     quiet_cell: Option<Cell>,
     /// Reversals of the turn direction, for [`DriverConfig::dither_break`].
     dither: Dither,
+    /// Control steps left of an invert-direction turn at a dead end
+    /// ([`DriverConfig::invert_at_dead_end`]).
+    spin: u32,
 }
 
 /// Counts consecutive reversals of the turn direction (the sign of `right − left`
@@ -129,6 +138,7 @@ impl<'a> Driver<'a> {
             switch: Switch::new(),
             quiet_cell: None,
             dither: Dither::default(),
+            spin: 0,
         }
     }
 
@@ -165,6 +175,7 @@ impl<'a> Driver<'a> {
         self.quiet_cell = self.maze.cell_at(pose.x, pose.y);
         self.switch = Switch::new();
         self.dither.reset();
+        self.spin = 0;
         if self
             .door_here(pose)
             .is_some_and(|d| self.maze.topology().exits(d).contains(&exit))
@@ -174,10 +185,30 @@ impl<'a> Driver<'a> {
     }
 
     /// One control step: update the skill from the IR state, act greedily with its
-    /// table, then look for a landmark (emulated vision).
+    /// table (or go on with the half turn of [`DriverConfig::invert_at_dead_end`]), then
+    /// look for a landmark (emulated vision).
     pub fn tick(&mut self, sim: &mut Sim) -> Option<Landmark> {
+        if self.spin > 0 {
+            self.spin -= 1;
+            let w = self.cfg.invert_wheel_speed;
+            sim.step(-w, w);
+            if self.spin == 0 {
+                self.switch = Switch::new();
+            }
+            return self.landmark(sim.pose());
+        }
         let lv = discretize::levels(sim.readings());
         self.switch.update(&lv, &self.cfg);
+        if self.cfg.invert_at_dead_end && self.switch.mode == Mode::DeadEnd {
+            // Eq. 4.4's half turn in whole control steps (31 of 64 ms for 1.99 s: 179°);
+            // the mode stays `DeadEnd` until it is done, then the corridor takes over.
+            let robot = sim.config().robot;
+            let w = self.cfg.invert_wheel_speed;
+            let dt = invert_duration(PI, robot.axle, robot.wheel_radius, w);
+            self.spin = ((dt / sim.config().control_dt()).round() as u32).max(1);
+            self.dither.reset();
+            return self.tick(sim);
+        }
         let s = discretize::state_of_levels(&lv);
         let mut a = Action::from_index(self.skills.table(self.switch.skill()).best_action(s));
         if self.cfg.dither_break > 0
@@ -247,6 +278,7 @@ impl<'a> Driver<'a> {
         let dt = invert_duration(PI, robot.axle, robot.wheel_radius, w);
         sim.run_for(-w, w, dt);
         self.switch = Switch::new();
+        self.spin = 0;
         self.quiet_cell = self.maze.cell_at(sim.pose().x, sim.pose().y);
         Ok(dt)
     }
@@ -288,6 +320,83 @@ mod tests {
         }
         d.reset();
         assert_eq!(d.observe(Action::LR), 0);
+    }
+
+    /// Facing the end wall of a corridor, the default driver turns round in place by the
+    /// invert action (Eq. 4.4's 1.99 s at ±2 rad/s in 31 steps of 64 ms), whatever the
+    /// tables say, and hands back to the corridor facing out; the thesis's driver leaves
+    /// the dead end to the turnaround table.
+    #[test]
+    fn the_default_driver_turns_round_in_a_dead_end_by_the_invert_action() {
+        let maze = Maze::from_rows("end", &["#########", "#.......#", "#########"]).expect("valid");
+        let zero = tabular::Table::new(crate::STATES, Action::ALL.len());
+        let skills = Skills::from_forward_right(zero.clone(), zero);
+        let start = Pose {
+            x: 7.5 * maze.cell_size,
+            y: 1.5 * maze.cell_size,
+            theta: 0.05,
+        };
+        // Every tick's mode and the pose after it, from the start.
+        let run = |cfg: DriverConfig| {
+            let mut sim = Sim::new(&maze, sim::EpuckConfig::default(), 3).expect("config");
+            sim.set_pose(start).expect("fits");
+            let mut d = Driver::with_config(&skills, &maze, cfg);
+            d.begin(&sim, Exit::Forward);
+            let mut ticks = vec![(d.mode(), start)];
+            for _ in 0..40 {
+                d.tick(&mut sim);
+                ticks.push((d.mode(), sim.pose()));
+            }
+            (ticks, sim.collisions())
+        };
+        let (ticks, collisions) = run(DriverConfig::default());
+        let turning: Vec<usize> = (0..ticks.len())
+            .filter(|&k| ticks[k].0 == Mode::DeadEnd)
+            .collect();
+        let (first, last) = (turning[0], turning[turning.len() - 1]);
+        assert_eq!(turning.len(), last - first + 1, "one turn: {ticks:?}");
+        assert!(
+            (30..=32).contains(&turning.len()),
+            "{} steps turning",
+            turning.len()
+        );
+        // The tick of the last turning step already hands back to the corridor.
+        let (before, after) = (ticks[first - 1].1, ticks[last + 1].1);
+        let turned = sim::wrap_angle(after.theta - before.theta - PI).abs();
+        assert!(
+            turned < 5f32.to_radians(),
+            "{:.1}° off a half turn",
+            turned.to_degrees()
+        );
+        let moved = (after.x - before.x).hypot(after.y - before.y);
+        assert!(moved < 0.005, "moved {moved} m while turning in place");
+        assert_eq!(collisions, 0);
+        assert_eq!(ticks.last().map(|t| t.0), Some(Mode::Corridor));
+        // The thesis's driver: the all-zero turnaround table's first action, no turn.
+        let (ticks, _) = run(DriverConfig::thesis());
+        assert!(ticks.iter().any(|t| t.0 == Mode::DeadEnd), "{ticks:?}");
+        let p = ticks[ticks.len() - 1].1;
+        assert!(
+            sim::wrap_angle(p.theta - start.theta).abs() < FRAC_PI_4,
+            "{p:?}"
+        );
+    }
+
+    #[test]
+    fn driver_names_round_trip_and_each_ablation_switches_one_rule_off() {
+        for d in Driving::ALL {
+            assert_eq!(Driving::parse(d.name()), Some(d));
+        }
+        let on = DriverConfig::default();
+        assert!(on.dither_break > 0 && on.invert_at_dead_end && on.door_dead_end);
+        let t = DriverConfig::thesis();
+        assert!(t.dither_break == 0 && !t.invert_at_dead_end && !t.door_dead_end);
+        let rules = |c: DriverConfig| [c.dither_break > 0, c.invert_at_dead_end, c.door_dead_end];
+        for (k, d) in Driving::ABLATIONS.into_iter().enumerate() {
+            let mut want = [true; 3];
+            want[k] = false;
+            assert_eq!(rules(d.config()), want, "{}", d.name());
+        }
     }
 
     #[test]

@@ -75,7 +75,7 @@ pub struct FinetuneConfig {
     /// Share of episodes spent in dead-end situations (when the mazes have both kinds):
     /// a turnaround needs far more episodes than a door or a corner.
     pub dead_end_share: f32,
-    /// Skill switching.
+    /// Skill switching: the thesis's ([`DriverConfig::thesis`]), as every training drives.
     pub driver: DriverConfig,
     /// Validation checkpoints: this many times the tables are scored by the `validate`
     /// callback of [`finetune`] and the best-scoring tables are kept (0: the final ones).
@@ -100,7 +100,7 @@ impl Default for FinetuneConfig {
             dead_end_epsilon: 0.3,
             dead_end_random_starts: 0.5,
             dead_end_share: 0.4,
-            driver: DriverConfig::default(),
+            driver: DriverConfig::thesis(),
             checkpoints: 12,
         }
     }

@@ -41,7 +41,7 @@ pub use corridor::{
     CorridorConfig, CorridorRun, CurvePoint, Learner, RewardSource, train_corridor,
 };
 pub use discretize::STATES;
-pub use driver::{Driver, DriverConfig, Landmark, Leg, Mode, Skills};
+pub use driver::{Driver, DriverConfig, Driving, Landmark, Leg, Mode, Skills};
 pub use reward::{RewardTable, RewardTableConfig, offset_heading_reward};
 pub use run::StraightRun;
 

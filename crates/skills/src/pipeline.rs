@@ -374,7 +374,8 @@ pub const TRAINING_SCORE_TRIALS: usize = 100;
 
 /// How well a set of tables does in the mazes it was trained in (fine-tuning and
 /// dead-end mazes, each once): successful door trials, whole legs and turnarounds,
-/// [`TRAINING_SCORE_TRIALS`] of each, with the full driver (turnaround skill on), plus the
+/// [`TRAINING_SCORE_TRIALS`] of each, driven as in training ([`DriverConfig::thesis`]: the
+/// turnaround table on, no beyond-thesis driver rule), plus the
 /// corridor's convergence trials weighted as one door trial per door action and maze.
 /// Never an evaluation maze: this chooses between whole trainings.
 pub fn training_score(s: &Skills, mazes: PipelineMazes<'_>, seed: u64) -> f32 {
@@ -391,7 +392,7 @@ pub fn training_score(s: &Skills, mazes: PipelineMazes<'_>, seed: u64) -> f32 {
         mazes.corridor,
         TRAINING_SCORE_TRIALS,
         seed,
-        DriverConfig::default(),
+        DriverConfig::thesis(),
     )
 }
 
@@ -446,7 +447,7 @@ fn train_once(
         // rather than the quality of the door tables it is choosing.)
         let driver = DriverConfig {
             dead_end_hold: u32::MAX,
-            ..DriverConfig::default()
+            ..DriverConfig::thesis()
         };
         let fcfg = FinetuneConfig {
             steps: cfg.finetune_steps,
@@ -496,11 +497,15 @@ fn train_once(
             ..FinetuneConfig::default()
         };
         let vseed = seed.wrapping_mul(15_485_863).wrapping_add(11);
+        let training_doors = DoorsConfig {
+            driver: DriverConfig::thesis(),
+            ..DoorsConfig::default()
+        };
         // Successful turnarounds plus the convergence trials, weighted as `trials` trials.
         let score = |t: &Skills, trials: usize, vs: u64| -> f32 {
             let turns: usize = ms
                 .iter()
-                .filter_map(|m| dead_ends(t, m, &DoorsConfig::default(), 0..trials, vs).ok())
+                .filter_map(|m| dead_ends(t, m, &training_doors, 0..trials, vs).ok())
                 .map(|t| t.trials - t.fails)
                 .sum();
             let conv = converge(&t.forward, corridor, &ConvergeConfig::default(), vs)

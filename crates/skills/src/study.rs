@@ -1,6 +1,6 @@
 //! A seed study: one recipe trained from every seed of a list and each training evaluated
-//! on the same mazes, with the figures per seed, their mean and their worst
-//! (`hrlnav skills study`). Seeds run in parallel over rayon's threads; each seed's
+//! on the same mazes, by one driver or several, with the figures per seed, their mean and
+//! their worst (`hrlnav skills study`). Seeds run in parallel over rayon's threads; each seed's
 //! training and evaluation are those of `hrlnav skills train` and `hrlnav skills eval`.
 
 use std::time::Instant;
@@ -106,6 +106,11 @@ pub struct StudyReport {
     /// recipe as it is. [`study`] leaves it empty for its caller, which knows them.
     #[serde(default)]
     pub options: Vec<String>,
+    /// The driver of the evaluation ([`crate::Driving::name`]); a report saved before it
+    /// was recorded was driven by what is now the `thesis` driver (the default then had
+    /// no beyond-thesis rule).
+    #[serde(default = "thesis_driver")]
+    pub driver: String,
     /// Door actions per action and maze, legs and turnarounds at least as many.
     pub per_action: usize,
     /// Corridor training steps of 64 ms per seed (absent in a report saved before it was
@@ -119,17 +124,20 @@ pub struct StudyReport {
 }
 
 /// How a study evaluates each training.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct StudyEval {
+#[derive(Clone, Copy, Debug)]
+pub struct StudyEval<'a> {
     /// Door actions per action, maze and protocol; legs and turnarounds at least as many.
     pub per_action: usize,
-    /// The driver of the evaluation's trials (training keeps its own).
-    pub driver: DriverConfig,
+    /// The drivers every training is evaluated with, each with its name: one report per
+    /// driver, from the same trainings (training keeps its own driver,
+    /// [`DriverConfig::thesis`]).
+    pub drivers: &'a [(&'a str, DriverConfig)],
 }
 
 /// Trains `cfg` from each of `seeds` in the training mazes and evaluates every training on
-/// `groups` (convergence in `mazes.corridor`) with both protocols as `eval` says.
-/// `progress` is called with a seed when it is done.
+/// `groups` (convergence in `mazes.corridor`) with both protocols, once with each of
+/// `eval.drivers`: one report per driver, in their order. `progress` is called with a
+/// seed when it is done.
 ///
 /// # Errors
 /// A training or evaluation error of any seed.
@@ -139,33 +147,60 @@ pub fn study(
     mazes: PipelineMazes<'_>,
     groups: &[MazeGroup],
     seeds: &[u64],
-    eval: StudyEval,
+    eval: StudyEval<'_>,
     progress: &(dyn Fn(u64) + Sync),
-) -> Result<StudyReport, SkillsError> {
+) -> Result<Vec<StudyReport>, SkillsError> {
     let per_action = eval.per_action;
-    let rows: Vec<SeedFigures> = seeds
+    // Per seed, one row per driver.
+    let rows: Vec<Vec<SeedFigures>> = seeds
         .par_iter()
-        .map(|&seed| -> Result<SeedFigures, SkillsError> {
+        .map(|&seed| -> Result<Vec<SeedFigures>, SkillsError> {
             let t0 = Instant::now();
             let trained = train_pipeline(mazes, cfg, seed, &|_| {})?;
             let train_seconds = t0.elapsed().as_secs_f32();
-            let ecfg = EvalConfig {
-                per_action,
-                protocol: Protocol::Both,
-                seed,
-                driver: eval.driver,
-            };
-            let reports: Vec<(String, EvalReport)> = groups
-                .par_iter()
-                .map(|g| {
-                    evaluate(&trained.skills, mazes.corridor, &g.mazes, &ecfg)
-                        .map(|r| (g.name.clone(), r))
+            let rows = eval
+                .drivers
+                .iter()
+                .map(|&(_, driver)| {
+                    let ecfg = EvalConfig {
+                        per_action,
+                        protocol: Protocol::Both,
+                        seed,
+                        driver,
+                    };
+                    let reports: Vec<(String, EvalReport)> = groups
+                        .par_iter()
+                        .map(|g| {
+                            evaluate(&trained.skills, mazes.corridor, &g.mazes, &ecfg)
+                                .map(|r| (g.name.clone(), r))
+                        })
+                        .collect::<Result<_, _>>()?;
+                    Ok(figures(seed, train_seconds, reports))
                 })
-                .collect::<Result<_, _>>()?;
+                .collect::<Result<_, SkillsError>>()?;
             progress(seed);
-            Ok(figures(seed, train_seconds, reports))
+            Ok(rows)
         })
         .collect::<Result<_, _>>()?;
+    Ok(eval
+        .drivers
+        .iter()
+        .enumerate()
+        .map(|(k, &(name, _))| {
+            let rows: Vec<SeedFigures> = rows.iter().map(|r| r[k].clone()).collect();
+            report(recipe, name, cfg, per_action, rows)
+        })
+        .collect())
+}
+
+/// The report of one driver's rows.
+fn report(
+    recipe: &str,
+    driver: &str,
+    cfg: &PipelineConfig,
+    per_action: usize,
+    rows: Vec<SeedFigures>,
+) -> StudyReport {
     let col = |f: &dyn Fn(&SeedFigures) -> f64| rows.iter().map(f).collect::<Vec<f64>>();
     let summary = StudySummary {
         converged: Spread::of(&col(&|r| r.converged as f64), false),
@@ -175,14 +210,19 @@ pub fn study(
         collisions: Spread::of(&col(&|r| r.collisions as f64), true),
         train_seconds: Spread::of(&col(&|r| r.train_seconds as f64), true),
     };
-    Ok(StudyReport {
+    StudyReport {
         recipe: recipe.to_string(),
         options: Vec::new(),
+        driver: driver.to_string(),
         per_action,
         corridor_steps: Some(cfg.corridor.steps),
         seeds: rows,
         summary,
-    })
+    }
+}
+
+fn thesis_driver() -> String {
+    crate::Driving::Thesis.name().to_string()
 }
 
 fn figures(seed: u64, train_seconds: f32, groups: Vec<(String, EvalReport)>) -> SeedFigures {

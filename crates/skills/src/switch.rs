@@ -38,25 +38,114 @@ pub struct DriverConfig {
     /// turnaround skill, the forward table turns round as in the thesis (§3.4.1) — the
     /// corner and door fine-tuning runs so, before the turnaround table exists.
     pub dead_end_hold: u32,
-    /// A door skill that meets a dead end (the IR state of [`is_dead_end`] for
-    /// `dead_end_hold` steps) hands over to the turnaround. The door skill otherwise runs
-    /// until it has seen the junction (a side open for `junction_hold` steps) and then a
-    /// corridor; a door action into a one-cell stub turns into the stub before a side has
-    /// been open that long and never sees the junction, and the door table, never trained
-    /// facing a dead-end wall, stalls there. Beyond the thesis, whose door skills meet no
-    /// stubs. A door trial into a one-cell stub ends when the turnaround has taken over
-    /// in the stub ([`crate::eval::door_trial`]). Off by default: with it on in training
-    /// and evaluation the turnarounds of the seed study failed more often, not less
-    /// (`docs/low-level.md`, "Where the default still fails").
+    /// Beyond the thesis, on by default: a door skill that meets a dead end (the IR
+    /// state of [`is_dead_end`] for `dead_end_hold` steps) hands over to the turnaround.
+    /// The door skill otherwise runs until it has seen the junction (a side open for
+    /// `junction_hold` steps) and then a corridor; a door action into a one-cell stub
+    /// turns into the stub before a side has been open that long and never sees the
+    /// junction, and the door table, never trained facing a dead-end wall, stalls there
+    /// (the thesis's door skills meet no stubs). A door trial into a one-cell stub ends
+    /// when the turnaround has taken over in the stub ([`crate::eval::door_trial`]).
     pub door_dead_end: bool,
-    /// Beyond the thesis, off (0) by default: after this many consecutive control steps
-    /// each turning the other way from the one before (a dither between left and right
-    /// turns, the greedy policy caught in a cycle of two IR states), the driver takes F
-    /// for one step instead of the table's action when the front is open, outside the
-    /// turnaround. Uses only the robot's own actions and sensors. It is an evaluation
-    /// and driving setting: training leaves it off (`docs/low-level.md`, "Breaking a
-    /// dither").
+    /// Beyond the thesis, on (2) by default; 0 is off: after this many consecutive
+    /// control steps each turning the other way from the one before (a dither between
+    /// left and right turns, the greedy policy caught in a cycle of two IR states), the
+    /// driver takes F for one step instead of the table's action when the front is
+    /// open, outside the turnaround. Uses only the robot's own actions and sensors.
     pub dither_break: u32,
+    /// Beyond the thesis, on by default: at a dead end the driver turns round with the
+    /// invert-direction action (Eq. 4.4, a timed in-place 180° turn at
+    /// ±[`DriverConfig::invert_wheel_speed`]) instead of the turnaround table, then
+    /// follows the corridor out with the forward table. The robot's own IR state starts
+    /// it, as it starts the table's turnaround.
+    pub invert_at_dead_end: bool,
+}
+
+impl DriverConfig {
+    /// §4.1's switching alone, every beyond-thesis rule off: the tables decide every
+    /// action. Training and its validation drive so (`skills::pipeline`): the rules act
+    /// on learned tables when they are driven, not on what a training learns.
+    pub fn thesis() -> DriverConfig {
+        DriverConfig {
+            door_dead_end: false,
+            dither_break: 0,
+            invert_at_dead_end: false,
+            ..DriverConfig::default()
+        }
+    }
+}
+
+/// A named driver: this project's default, the thesis's switching, or the default with
+/// one of its beyond-thesis rules off (the driver ablations of `hrlnav skills study`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Driving {
+    /// [`DriverConfig::default`].
+    Default,
+    /// [`DriverConfig::thesis`].
+    Thesis,
+    /// The default without [`DriverConfig::dither_break`].
+    NoDitherBreak,
+    /// The default with the turnaround table instead of
+    /// [`DriverConfig::invert_at_dead_end`].
+    NoInvertTurnaround,
+    /// The default without [`DriverConfig::door_dead_end`].
+    NoDoorDeadEnd,
+}
+
+impl Driving {
+    /// Every driver, the default first.
+    pub const ALL: [Driving; 5] = [
+        Driving::Default,
+        Driving::Thesis,
+        Driving::NoDitherBreak,
+        Driving::NoInvertTurnaround,
+        Driving::NoDoorDeadEnd,
+    ];
+
+    /// The ablations: the default with one beyond-thesis rule off each.
+    pub const ABLATIONS: [Driving; 3] = [
+        Driving::NoDitherBreak,
+        Driving::NoInvertTurnaround,
+        Driving::NoDoorDeadEnd,
+    ];
+
+    /// The name on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Driving::Default => "default",
+            Driving::Thesis => "thesis",
+            Driving::NoDitherBreak => "no-dither-break",
+            Driving::NoInvertTurnaround => "no-invert-turnaround",
+            Driving::NoDoorDeadEnd => "no-door-dead-end",
+        }
+    }
+
+    /// The inverse of [`Driving::name`].
+    pub fn parse(name: &str) -> Option<Driving> {
+        Driving::ALL.into_iter().find(|d| d.name() == name)
+    }
+
+    /// The driver's configuration.
+    pub fn config(self) -> DriverConfig {
+        let d = DriverConfig::default();
+        match self {
+            Driving::Default => d,
+            Driving::Thesis => DriverConfig::thesis(),
+            Driving::NoDitherBreak => DriverConfig {
+                dither_break: 0,
+                ..d
+            },
+            Driving::NoInvertTurnaround => DriverConfig {
+                invert_at_dead_end: false,
+                ..d
+            },
+            Driving::NoDoorDeadEnd => DriverConfig {
+                door_dead_end: false,
+                ..d
+            },
+        }
+    }
 }
 
 impl Default for DriverConfig {
@@ -67,8 +156,9 @@ impl Default for DriverConfig {
             corner_front_level: 5,
             invert_wheel_speed: 2.0,
             dead_end_hold: 2,
-            door_dead_end: false,
-            dither_break: 0,
+            door_dead_end: true,
+            dither_break: 2,
+            invert_at_dead_end: true,
         }
     }
 }

@@ -266,7 +266,10 @@ impl SkillRun {
             skill,
             sim,
             switch: Switch::new(),
-            cfg: DriverConfig::default(),
+            // The tables' own actions: the thesis's switching, without the driver's
+            // beyond-thesis rules (the invert turn at a dead end, the dither break),
+            // which are not any table's.
+            cfg: DriverConfig::thesis(),
             quiet_cell: None,
         };
         run.look_for_door(maze);

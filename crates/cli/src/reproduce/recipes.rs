@@ -6,7 +6,7 @@
 //! from a study saved beforehand (`hrlnav reproduce --thesis-study FILE`).
 
 use maze::Exit;
-use skills::DriverConfig;
+use skills::Driving;
 use skills::eval::{DoorFigures, EvalReport};
 use skills::pipeline::{PipelineConfig, PipelineMazes, Recipe, THESIS_STEPS};
 use skills::study::{MazeGroup, StudyEval, StudyReport, study};
@@ -93,6 +93,12 @@ fn saved_thesis_study(path: &std::path::Path) -> Result<StudyReport, String> {
             r.recipe
         ));
     }
+    if r.driver != Driving::Thesis.name() {
+        return Err(format!(
+            "--thesis-study {at}: driven by the `{}` driver, not the thesis's (`--driver thesis`)",
+            r.driver
+        ));
+    }
     if r.corridor_steps.is_none() {
         return Err(format!(
             "--thesis-study {at}: the study does not record its corridor steps"
@@ -129,7 +135,8 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let seeds = |n: u64| -> Vec<u64> { (0..n.max(1)).map(|k| ctx.seed + k).collect() };
     let default_cfg = default_recipe(b.study_step_divisor);
     let thesis_cfg = thesis_recipe(b.thesis_steps);
-    let run = |name: &str, cfg: &PipelineConfig, n: u64| {
+    // Each recipe driven by its own driver: the thesis's recipe by the thesis's switching.
+    let run = |name: &str, cfg: &PipelineConfig, driving: Driving, n: u64| {
         study(
             name,
             cfg,
@@ -138,16 +145,17 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
             &seeds(n),
             StudyEval {
                 per_action: b.study_per_action,
-                driver: DriverConfig::default(),
+                drivers: &[(driving.name(), driving.config())],
             },
             &|_| {},
         )
         .map_err(|e| format!("{name}: {e}"))
+        .and_then(|mut rs| rs.pop().ok_or_else(|| format!("{name}: no report")))
     };
-    let default = run("default", &default_cfg, b.default_seeds)?;
+    let default = run("default", &default_cfg, Driving::Default, b.default_seeds)?;
     let thesis = match &ctx.thesis_study {
         Some(path) => saved_thesis_study(path)?,
-        None => run("thesis", &thesis_cfg, b.thesis_seeds)?,
+        None => run("thesis", &thesis_cfg, Driving::Thesis, b.thesis_seeds)?,
     };
     let thesis_steps = thesis.corridor_steps.unwrap_or(b.thesis_steps);
 

@@ -204,6 +204,10 @@ enum Out {
     Turn(TrialStats),
 }
 
+/// The seed distance between two mazes of one evaluation (more than any trial count,
+/// [`crate::pipeline::MAX_TRIALS`] and the CLI's limits included).
+pub const MAZE_SEED_STRIDE: u64 = 1_000_003;
+
 /// Splits `0..n` into ranges of `chunk`.
 fn split(n: usize, chunk: usize) -> impl Iterator<Item = std::ops::Range<usize>> {
     let c = chunk.max(1);
@@ -259,20 +263,28 @@ pub fn evaluate(
         ..LapsConfig::default()
     };
     let seed = cfg.seed;
-    let results: Vec<Result<Out, SkillsError>> =
-        jobs.into_par_iter()
-            .map(|job| match job {
-                Job::Conv => converge(&skills.forward, corridor, &ConvergeConfig::default(), seed)
-                    .map(Out::Conv),
-                Job::Door(m, e, r) => {
-                    doors(skills, &mazes[m], e, &dcfg, r, seed).map(|s| Out::Door(e, s))
-                }
-                Job::Laps(m, e) => laps(skills, &mazes[m], e, &lapcfg, seed.wrapping_add(m as u64))
-                    .map(|s| Out::Laps(e, s)),
-                Job::Legs(m, r) => legs(skills, &mazes[m], &lcfg, r, seed).map(Out::Legs),
-                Job::Turn(m, r) => dead_ends(skills, &mazes[m], &dcfg, r, seed).map(Out::Turn),
-            })
-            .collect();
+    // Each maze draws its own trials: trial `i` of maze `m` has seed `seed + m·1 000 003 +
+    // i`. With one seed for every maze, the trials of the same index in two mazes start
+    // at the same offset with the same noise, and doors shaped alike (every T-junction
+    // between long corridors) then give the same outcome: twenty mazes would count one
+    // maze's trials twenty times.
+    let maze_seed = |m: usize| seed.wrapping_add((m as u64).wrapping_mul(MAZE_SEED_STRIDE));
+    let results: Vec<Result<Out, SkillsError>> = jobs
+        .into_par_iter()
+        .map(|job| match job {
+            Job::Conv => {
+                converge(&skills.forward, corridor, &ConvergeConfig::default(), seed).map(Out::Conv)
+            }
+            Job::Door(m, e, r) => {
+                doors(skills, &mazes[m], e, &dcfg, r, maze_seed(m)).map(|s| Out::Door(e, s))
+            }
+            Job::Laps(m, e) => {
+                laps(skills, &mazes[m], e, &lapcfg, maze_seed(m)).map(|s| Out::Laps(e, s))
+            }
+            Job::Legs(m, r) => legs(skills, &mazes[m], &lcfg, r, maze_seed(m)).map(Out::Legs),
+            Job::Turn(m, r) => dead_ends(skills, &mazes[m], &dcfg, r, maze_seed(m)).map(Out::Turn),
+        })
+        .collect();
     let mut conv = None;
     let mut trials = DoorFigures::default();
     let mut lap_figs = LapFigures::default();
