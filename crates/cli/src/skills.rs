@@ -666,6 +666,8 @@ fn parse_size(size: &str) -> Result<(i32, i32), String> {
 }
 
 fn eval(a: EvalArgs) -> CmdResult {
+    // No recipe is known here: the default driver unless `--driver` names another.
+    let (driver, driving, drive_options) = a.drive.driver("")?;
     let skills = Skills::load(&a.tables).map_err(|e| e.to_string())?;
     let corridor = load(&a.corridor)?;
     let mazes = if a.random > 0 {
@@ -679,9 +681,8 @@ fn eval(a: EvalArgs) -> CmdResult {
         per_action: a.per_action,
         protocol: protocol(&a.protocol)?,
         seed: a.seed,
-        driver: a.drive.driver("")?.0,
+        driver,
     };
-    let (_, driving, drive_options) = a.drive.driver("")?;
     let t = Instant::now();
     let r = evaluate(&skills, &corridor, &mazes, &cfg).map_err(|e| e.to_string())?;
     let mut v = serde_json::to_value(&r).map_err(|e| e.to_string())?;

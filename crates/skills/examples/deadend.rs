@@ -1,11 +1,27 @@
 //! Probe: dead-end turnaround trials in a maze, the failures per dead end, and how they
 //! fail (`cargo run --release -p skills --example deadend -- mazes/stubs.json web/tables 200`;
 //! `MODES=1` prints the modes each failing trial went through, `TRACE=i` replays trial
-//! `i` one line per 4 control steps).
+//! `i` one line per 4 control steps; `DRIVER=NAME` drives with another driver than the
+//! default, `skills::Driving`).
 
 use maze::{Exit, Maze};
 use skills::eval::{DeadEndApproach, DoorsConfig, dead_end_approaches, dead_end_trial, dead_ends};
 use skills::{Driver, Skills};
+
+/// The trials' settings, with the driver `DRIVER` names (the default's without it).
+fn config() -> DoorsConfig {
+    let mut cfg = DoorsConfig::default();
+    if let Ok(name) = std::env::var("DRIVER") {
+        match skills::Driving::parse(&name) {
+            Some(d) => cfg.driver = d.config(),
+            None => {
+                eprintln!("deadend: DRIVER={name}: not a driver name");
+                std::process::exit(2);
+            }
+        }
+    }
+    cfg
+}
 
 /// Trial `i` from its start, as `dead_ends` runs it with seed 1.
 fn replay<'a>(
@@ -14,7 +30,7 @@ fn replay<'a>(
     a: &DeadEndApproach,
     i: usize,
 ) -> (sim::Sim, skills::frame::Frame, Driver<'a>) {
-    let cfg = DoorsConfig::default();
+    let cfg = config();
     let (sim, f) = dead_end_trial(maze, a, &cfg, 1u64.wrapping_add(i as u64)).expect("start pose");
     let mut d = Driver::with_config(skills, maze, cfg.driver);
     d.begin(&sim, a.door_exit.unwrap_or(Exit::Forward));
@@ -30,7 +46,7 @@ fn main() {
     let maze = Maze::load(std::path::Path::new(&args[1])).unwrap_or_else(|e| panic!("{e}"));
     let skills = Skills::load(std::path::Path::new(&args[2])).unwrap_or_else(|e| panic!("{e}"));
     let n: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(50);
-    let cfg = DoorsConfig::default();
+    let cfg = config();
     println!(
         "{:?}",
         dead_ends(&skills, &maze, &cfg, 0..n, 1).expect("trials")

@@ -205,7 +205,7 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
     it.thesis =
         "Fail rates over 500 laps of one training: forward 0.0 %, left 0.8 %, right 7.0 %.".into();
     it.ours = format!(
-        "Default recipe over {} seeds, laps protocol: worst seed forward {:.1} %, left {:.1} %, right {:.1} % (mean {:.1} / {:.1} / {:.1} %); trials: worst {:.1} / {:.1} / {:.1} %. Thesis recipe at {hours:.0} simulated hours over {} seeds, laps: worst {:.1} / {:.1} / {:.1} % (mean {:.1} / {:.1} / {:.1} %); trials: worst {:.1} / {:.1} / {:.1} %.",
+        "Default recipe with the default driver over {} seeds, laps protocol: worst seed forward {:.1} %, left {:.1} %, right {:.1} % (mean {:.1} / {:.1} / {:.1} %); trials: worst {:.1} / {:.1} / {:.1} %. Thesis recipe at {hours:.0} simulated hours, driven by §4.1's switching alone (`--driver {}`), over {} seeds, laps: worst {:.1} / {:.1} / {:.1} % (mean {:.1} / {:.1} / {:.1} %); trials: worst {:.1} / {:.1} / {:.1} %.",
         default.seeds.len(),
         dl[0].1,
         dl[1].1,
@@ -216,6 +216,7 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
         dt[0].1,
         dt[1].1,
         dt[2].1,
+        thesis.driver,
         thesis.seeds.len(),
         tl[0].1,
         tl[1].1,
