@@ -696,7 +696,16 @@ fn eval(a: EvalArgs) -> CmdResult {
     };
     Ok(Report {
         json: v,
-        text: eval_text(&r, &what),
+        text: format!(
+            "driver {}{}\n{}",
+            driving.name(),
+            if drive_options.is_empty() {
+                String::new()
+            } else {
+                format!(" with {}", drive_options.join(" "))
+            },
+            eval_text(&r, &what)
+        ),
         status: 0,
     })
 }

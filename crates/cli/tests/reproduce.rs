@@ -336,14 +336,26 @@ fn a_saved_thesis_study_stands_in_for_the_trained_one() {
     assert!(labels.contains(&"thesis recipe (7–8)"), "{labels:?}");
     assert!(labels.contains(&"default (1)"), "{labels:?}");
 
-    // Another recipe's study, and a file that is no study, are refused by name.
-    let mut other: serde_json::Value = serde_json::from_slice(&study.stdout).expect("JSON");
+    // The thesis's recipe is driven by the thesis's switching unless told otherwise.
+    let saved_json: serde_json::Value = serde_json::from_slice(&study.stdout).expect("JSON");
+    assert_eq!(saved_json["driver"], "thesis");
+    // Another recipe's study, one driven by another driver, and a file that is no study,
+    // are refused by name.
+    let mut other = saved_json.clone();
     other["recipe"] = "default".into();
     let wrong = dir.join("default.json");
     std::fs::write(&wrong, other.to_string()).expect("write");
+    let mut driven = saved_json.clone();
+    driven["driver"] = "default".into();
+    let wrong_driver = dir.join("driven.json");
+    std::fs::write(&wrong_driver, driven.to_string()).expect("write");
     let broken = dir.join("broken.json");
     std::fs::write(&broken, "{\"recipe\": ").expect("write");
-    for (file, says) in [(&wrong, "not `thesis`"), (&broken, "not one study")] {
+    for (file, says) in [
+        (&wrong, "not `thesis`"),
+        (&wrong_driver, "driven by the `default` driver"),
+        (&broken, "not one study"),
+    ] {
         let f = file.to_string_lossy().to_string();
         let run = table34(&f, false);
         let err = String::from_utf8_lossy(&run.stderr);

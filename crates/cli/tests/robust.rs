@@ -183,6 +183,26 @@ fn f4_hyper_parameters_out_of_range_are_refused_before_training() {
     assert_ne!(o.status.code(), Some(0));
 }
 
+/// An unknown driver name is refused before any work, naming the flag, the value and the
+/// names it takes.
+#[test]
+fn f4_an_unknown_driver_is_refused_naming_the_choices() {
+    for cmd in ["eval", "study"] {
+        let mut args = vec!["skills", cmd, "--driver", "fastest"];
+        if cmd == "eval" {
+            args.extend(["--tables", "web/tables"]);
+        }
+        let o = run(&args);
+        no_panic(&o);
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{cmd}: {err}");
+        assert!(
+            err.contains("--driver fastest") && err.contains("no-invert-turnaround"),
+            "{cmd}: {err}"
+        );
+    }
+}
+
 #[test]
 fn f7_concurrent_writers_each_leave_a_complete_file() {
     let d = Scratch::new("f7");
