@@ -77,6 +77,15 @@ pub fn is_dead_end(lv: &[u8; 6]) -> bool {
     wall(lv[FRONT]) && is_corridor(lv)
 }
 
+/// The IR state of the end of a short stub met at an angle: a wall ahead within 15 cm,
+/// both diagonals on walls within 20 cm and a side on a wall (the other side may look
+/// back out of the stub). A door skill that has turned into a one-cell stub meets it
+/// before [`is_dead_end`], which asks for both sides.
+#[inline]
+pub fn is_stub_end(lv: &[u8; 6]) -> bool {
+    lv[FRONT] <= 3 && lv[FRONT_LEFT] <= 4 && lv[FRONT_RIGHT] <= 4 && (wall(lv[LEFT]) || wall(lv[RIGHT]))
+}
+
 /// The IR state that ends a turnaround: nothing ahead within 25 cm, and either a
 /// corridor around ([`is_corridor`]: the robot faces down the corridor out of a long
 /// dead end) or both diagonals open (it looks out of a short stub into the junction
@@ -154,5 +163,19 @@ mod tests {
         check_dead_end([6, 6, 5, 4, 6, 6], false, true);
         // Half-way round, one diagonal on the side wall: neither.
         check_dead_end([6, 6, 6, 6, 3, 3], false, false);
+    }
+
+    #[test]
+    fn stub_end_ir_state() {
+        // Turned into a one-cell stub at an angle (traced: `doorfails` on stubs.json's
+        // door fl4): the end wall and both diagonals near, the left looking back out.
+        assert!(is_stub_end(&[3, 3, 6, 4, 4, 4]));
+        // A dead end straight ahead is one too.
+        assert!(is_stub_end(&[3, 4, 4, 6, 4, 4]));
+        // The top wall of a T-junction met from its stem: both sides open.
+        assert!(!is_stub_end(&[3, 4, 6, 6, 6, 4]));
+        // The end wall still 15 cm away or more, or a diagonal looking along a corridor.
+        assert!(!is_stub_end(&[4, 3, 6, 4, 4, 4]));
+        assert!(!is_stub_end(&[3, 3, 6, 4, 4, 5]));
     }
 }

@@ -4,7 +4,9 @@
 
 use maze::Exit;
 
-use crate::ir::{is_corner, is_corridor, is_dead_end, is_facing_out, is_side_open, is_way_out};
+use crate::ir::{
+    is_corner, is_corridor, is_dead_end, is_facing_out, is_side_open, is_stub_end, is_way_out,
+};
 use crate::tables::Skill;
 
 /// The active skill, for display.
@@ -39,7 +41,9 @@ pub struct DriverConfig {
     /// corner and door fine-tuning runs so, before the turnaround table exists.
     pub dead_end_hold: u32,
     /// Beyond the thesis, on by default: a door skill that meets a dead end (the IR
-    /// state of [`is_dead_end`] for `dead_end_hold` steps) hands over to the turnaround.
+    /// state of [`is_dead_end`], or of [`is_stub_end`] — a stub entered at an angle, one
+    /// side ray looking back out —, for `dead_end_hold` steps) hands over to the
+    /// turnaround.
     /// The door skill otherwise runs until it has seen the junction (a side open for
     /// `junction_hold` steps) and then a corridor; a door action into a one-cell stub
     /// turns into the stub before a side has been open that long and never sees the
@@ -214,8 +218,8 @@ impl Switch {
 
     /// Counts the consecutive dead-end states; once they have lasted
     /// `cfg.dead_end_hold` control steps, starts the turnaround and says so.
-    fn held_dead_end(&mut self, lv: &[u8; 6], cfg: &DriverConfig) -> bool {
-        self.dead_end_run = if is_dead_end(lv) {
+    fn held_dead_end(&mut self, dead_end: bool, cfg: &DriverConfig) -> bool {
+        self.dead_end_run = if dead_end {
             self.dead_end_run + 1
         } else {
             0
@@ -240,7 +244,7 @@ impl Switch {
         match self.mode {
             Mode::Corridor | Mode::Invert => {
                 self.mode = Mode::Corridor;
-                if self.held_dead_end(lv, cfg) {
+                if self.held_dead_end(is_dead_end(lv), cfg) {
                     return;
                 }
                 for side in [Exit::Right, Exit::Left] {
@@ -283,7 +287,7 @@ impl Switch {
                 }
             }
             Mode::Door(_) => {
-                if cfg.door_dead_end && self.held_dead_end(lv, cfg) {
+                if cfg.door_dead_end && self.held_dead_end(is_dead_end(lv) || is_stub_end(lv), cfg) {
                     return;
                 }
                 if self.open_run >= cfg.junction_hold {
