@@ -1172,14 +1172,19 @@ test('the low-level view: the 48 corridor starts of Fig. 3.11 are driven and sup
   // A door skill opens the T-junction and takes its table at the door.
   await page.selectOption('#ll-skill', 'door-left');
   await page.waitForFunction(() => window.hrlnav.lowlevel().maze === 'tmaze' && window.hrlnav.lowlevel().placed, null, { timeout: 60_000 });
-  await page.click('#ll-play');
-  // The decision is read in the same snapshot that shows the left table: the view goes on
-  // driving between two reads.
-  const decision = await (await page.waitForFunction(() => {
-    const d = window.hrlnav.lowlevel().decision;
-    return d?.table === 'left' ? d : null;
-  }, null, { timeout: 120_000 })).jsonValue();
-  assert.equal(decision.mode, 'door left');
+  // Step by step, in the page, to the first decision the left table takes: played, the
+  // view can drive through the door and on to the next corner between two reads on a
+  // loaded machine.
+  const decision = await page.evaluate(() => {
+    for (let k = 0; k < 2000; k++) {
+      document.getElementById('ll-step').click();
+      const d = window.hrlnav.lowlevel().decision;
+      if (d?.table === 'left') return { ...d, step: k + 1 };
+    }
+    return null;
+  });
+  assert.ok(decision, 'the left table never drove in 2000 steps');
+  assert.equal(decision.mode, 'door left', `step ${decision.step}`);
   noProblems(problems);
   await page.close();
 });
