@@ -83,7 +83,10 @@ pub fn is_dead_end(lv: &[u8; 6]) -> bool {
 /// before [`is_dead_end`], which asks for both sides.
 #[inline]
 pub fn is_stub_end(lv: &[u8; 6]) -> bool {
-    lv[FRONT] <= 3 && lv[FRONT_LEFT] <= 4 && lv[FRONT_RIGHT] <= 4 && (wall(lv[LEFT]) || wall(lv[RIGHT]))
+    lv[FRONT] <= 3
+        && lv[FRONT_LEFT] <= 4
+        && lv[FRONT_RIGHT] <= 4
+        && (wall(lv[LEFT]) || wall(lv[RIGHT]))
 }
 
 /// The IR state that ends a turnaround: nothing ahead within 25 cm, and either a

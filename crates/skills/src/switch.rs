@@ -219,11 +219,7 @@ impl Switch {
     /// Counts the consecutive dead-end states; once they have lasted
     /// `cfg.dead_end_hold` control steps, starts the turnaround and says so.
     fn held_dead_end(&mut self, dead_end: bool, cfg: &DriverConfig) -> bool {
-        self.dead_end_run = if dead_end {
-            self.dead_end_run + 1
-        } else {
-            0
-        };
+        self.dead_end_run = if dead_end { self.dead_end_run + 1 } else { 0 };
         let held = self.dead_end_run >= cfg.dead_end_hold;
         if held {
             self.dead_end();
@@ -287,7 +283,8 @@ impl Switch {
                 }
             }
             Mode::Door(_) => {
-                if cfg.door_dead_end && self.held_dead_end(is_dead_end(lv) || is_stub_end(lv), cfg) {
+                if cfg.door_dead_end && self.held_dead_end(is_dead_end(lv) || is_stub_end(lv), cfg)
+                {
                     return;
                 }
                 if self.open_run >= cfg.junction_hold {
