@@ -917,17 +917,24 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
     // same trainings with the thesis's driver and each driver ablation (the
     // `--dither-break` given kept but where the ablation turns it off); with
     // `--ablations`, each recipe ablation with the driver asked for.
-    let mut drivers = vec![(base_driving, base_driver)];
+    // Each driver with the options given on top of it, decided here once.
+    let mut drivers = vec![(base_driving, base_driver, drive_options.clone())];
     if a.compare_drivers {
         for d in std::iter::once(Driving::Thesis).chain(Driving::ABLATIONS) {
             if d == base_driving {
                 continue;
             }
             let mut cfg = d.config();
-            if d != Driving::NoDitherBreak && d != Driving::Thesis {
+            let keeps_break = d != Driving::NoDitherBreak && d != Driving::Thesis;
+            if keeps_break {
                 cfg.dither_break = base_driver.dither_break;
             }
-            drivers.push((d, cfg));
+            let options = if keeps_break {
+                drive_options.clone()
+            } else {
+                Vec::new()
+            };
+            drivers.push((d, cfg, options));
         }
     }
     let mut recipes = vec![a.opts.recipe.clone()];
@@ -945,7 +952,8 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
         let mazes = TrainMazes::load(&opts, &cfg)?;
         bar.set_message(name.clone());
         let these = if k == 0 { &drivers[..] } else { &drivers[..1] };
-        let named: Vec<(&str, DriverConfig)> = these.iter().map(|&(d, c)| (d.name(), c)).collect();
+        let named: Vec<(&str, DriverConfig)> =
+            these.iter().map(|(d, c, _)| (d.name(), *c)).collect();
         let rs = study(
             &name,
             &cfg,
@@ -959,12 +967,9 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
             &|_| bar.inc(1),
         )
         .map_err(|e| e.to_string())?;
-        for (j, mut r) in rs.into_iter().enumerate() {
+        for (mut r, (_, _, options)) in rs.into_iter().zip(these) {
             r.options = opts.overrides();
-            // The `--dither-break` given is on every driver but the ones that turn it off.
-            if these[j].1.dither_break == base_driver.dither_break {
-                r.options.extend(drive_options.iter().cloned());
-            }
+            r.options.extend(options.iter().cloned());
             reports.push(r);
         }
     }
