@@ -192,9 +192,13 @@ impl<'a> Driver<'a> {
             self.spin -= 1;
             let w = self.cfg.invert_wheel_speed;
             sim.step(-w, w);
-            if self.spin == 0 {
-                self.switch = Switch::new();
+            // The half turn is atomic, as Eq. 4.4's action is: the robot recognises a
+            // landmark only once it is done (mid-turn it would take a one-cell stub's
+            // own door for one it faces at 45°, and start that door's skill turning).
+            if self.spin > 0 {
+                return None;
             }
+            self.switch = Switch::new();
             return self.landmark(sim.pose());
         }
         let lv = discretize::levels(sim.readings());
@@ -214,7 +218,7 @@ impl<'a> Driver<'a> {
         if self.cfg.dither_break > 0
             && self.dither.observe(a) >= self.cfg.dither_break
             && self.switch.mode != Mode::DeadEnd
-            && ir::open(lv[ir::FRONT])
+            && ir::clear_ahead(&lv)
         {
             a = Action::F;
             self.dither.reset();
@@ -293,6 +297,7 @@ pub fn invert_duration(dtheta: f32, axle: f32, wheel_radius: f32, wheel_speed: f
 #[cfg(test)]
 mod tests {
     use super::*;
+    use core::f32::consts::FRAC_PI_2;
 
     #[test]
     fn eq_4_4_half_turn() {
@@ -380,6 +385,54 @@ mod tests {
             sim::wrap_angle(p.theta - start.theta).abs() < FRAC_PI_4,
             "{p:?}"
         );
+    }
+
+    /// A one-cell stub off a T-junction is its own door's approach cell: turning round in
+    /// it, the robot faces the junction half-way through the turn. The half turn is
+    /// atomic, so the door is recognised only once it is done, facing the junction
+    /// squarely, not mid-turn at 45° (where a door skill would start from a robot still
+    /// turning).
+    #[test]
+    fn a_door_is_recognised_only_after_the_invert_half_turn() {
+        let maze =
+            Maze::from_rows("stub", &["#######", "#.....#", "###.###", "#######"]).expect("valid");
+        let stub = Cell { col: 3, row: 2 };
+        let door = maze
+            .topology()
+            .door_approached(stub, Heading::N)
+            .expect("the stub is the approach of the junction's door");
+        let zero = tabular::Table::new(crate::STATES, Action::ALL.len());
+        let skills = Skills::from_forward_right(zero.clone(), zero);
+        // In the junction, heading down into the stub: the corridor table's first action
+        // (forward) drives in, the dead end turns the robot round.
+        let start = Pose {
+            x: 3.5 * maze.cell_size,
+            y: 2.6 * maze.cell_size,
+            theta: -FRAC_PI_2,
+        };
+        let mut sim = Sim::new(&maze, sim::EpuckConfig::default(), 5).expect("config");
+        sim.set_pose(start).expect("fits");
+        let mut d = Driver::new(&skills, &maze);
+        d.begin(&sim, Exit::Forward);
+        let mut turned = false;
+        let mut seen = None;
+        for _ in 0..200 {
+            turned |= d.mode() == Mode::DeadEnd;
+            if let Some(l) = d.tick(&mut sim) {
+                seen = Some((l, sim.pose()));
+                break;
+            }
+        }
+        assert!(turned, "the robot never turned round in the stub");
+        let (l, pose) = seen.expect("no landmark after the turn");
+        assert_eq!(l, Landmark::Door(door));
+        let off = sim::wrap_angle(pose.theta - FRAC_PI_2).abs();
+        assert!(
+            off < 5f32.to_radians(),
+            "door recognised {:.1}° off the junction's heading",
+            off.to_degrees()
+        );
+        assert_eq!(sim.collisions(), 0);
     }
 
     #[test]

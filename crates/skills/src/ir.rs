@@ -35,6 +35,14 @@ pub fn open(level: u8) -> bool {
     level >= OPEN
 }
 
+/// Nothing within 20 cm ahead (the front level [`NEAR`] or more): a control step forward,
+/// under 3 mm at full speed, is safe. The dither break's test
+/// ([`crate::DriverConfig::dither_break`]).
+#[inline]
+pub fn clear_ahead(lv: &[u8; 6]) -> bool {
+    lv[FRONT] >= NEAR
+}
+
 /// The IR state of a corridor: the side sensors (±90°) and the diagonal ones (±45°) all
 /// see a wall within 25 cm. (With the side sensors alone, a robot half-way through a
 /// turn in a junction, its side rays on the junction's corners, looks like a corridor
@@ -112,6 +120,17 @@ mod tests {
     #[track_caller]
     fn check_corridor(lv: [u8; 6], expect: bool) {
         assert_eq!(is_corridor(&lv), expect, "{lv:?}");
+    }
+
+    /// Table 3.2: a wall 20–25 cm ahead (level 5) still leaves room for a step forward,
+    /// one at 15–20 cm (level 4) does not; the other sensors do not matter.
+    #[test]
+    fn clear_ahead_from_20_cm() {
+        let at = |front_m: f32| [crate::discretize::level(front_m), 3, 3, 3, 3, 3];
+        assert!(clear_ahead(&at(0.30)));
+        assert!(clear_ahead(&at(0.21)));
+        assert!(!clear_ahead(&at(0.19)));
+        assert!(!clear_ahead(&at(0.05)));
     }
 
     #[test]
