@@ -1,18 +1,14 @@
-//! Probe: the failing door actions of the laps protocol (`skills::eval::laps`), each with
-//! the door, how the robot came to it (the previous leg, or a reset) and what it reached
+//! Probe: the failing door actions of the laps protocol, each with the door, how the robot
+//! came to it (the leg before, or put back there) and what it reached
 //! (`cargo run --release -p skills --example lapfails -- mazes/deadends.json DIR left 200`).
-//! It drives `laps`'s loop again (seed 1, as `skills eval` on one maze: the same draws),
-//! prints each failure as it goes and ends with a count per door, cause and way in;
-//! `DRIVER=NAME` drives with another driver than the default (`skills::Driving`).
+//! It runs `skills::eval::laps_traced` with seed 1 (`hrlnav skills eval` on one maze draws
+//! the same), prints each failure as it goes and ends with a count per door, cause and way
+//! in; `DRIVER=NAME` drives with another driver than the default (`skills::Driving`).
 
-use maze::{DoorId, Exit, Maze, Place};
-use rand::{Rng, SeedableRng};
-use rand_pcg::Pcg32;
-use sim::{EpuckConfig, Sim};
+use maze::{Exit, Maze};
 use skills::Skills;
-use skills::driver::{Driver, Landmark};
-use skills::eval::{LapsConfig, Outcome, doors_offering, judge_leg, leg_specs, random_start};
-use skills::frame::Frame;
+use skills::driver::Landmark;
+use skills::eval::{LapLeg, LapsConfig, Outcome, laps_traced};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
@@ -42,106 +38,46 @@ fn main() {
             .unwrap_or_else(|| fail(&format!("DRIVER={name}: not a driver name")))
             .config();
     }
-    let seed = 1u64;
-    let offering = doors_offering(&maze, exit);
     let topo = maze.topology();
-    let specs = leg_specs(&maze);
-    let mut rng = Pcg32::seed_from_u64(seed);
-    let mut sim = Sim::new(&maze, EpuckConfig::default(), seed ^ 0x6c8e_9cf5_7093_2bd5)
-        .unwrap_or_else(|e| fail(&e));
-    let mut driver = Driver::with_config(&skills, &maze, cfg.driver);
-    let put_at = |sim: &mut Sim, door: DoorId, rng: &mut Pcg32| {
-        let d = &topo.doors()[door];
-        let f = Frame::through(&maze, d.approach, d.heading);
-        sim.set_pose(random_start(&f, cfg.start, rng))
-            .unwrap_or_else(|e| fail(&e));
+    let label = |l: Option<Landmark>| match l {
+        Some(Landmark::Door(d)) => topo.door_at(d).map_or("?".into(), |d| d.label.to_string()),
+        Some(g) => format!("{g:?}"),
+        None => "nothing".into(),
     };
-    put_at(&mut sim, offering[0], &mut rng);
-    let mut door = offering[0];
-    let mut next_offering = 1;
-    let (mut counted_n, mut legs) = (0, 0);
-    let mut came = String::from("start");
     let mut tally: std::collections::BTreeMap<String, usize> = Default::default();
-    while counted_n < cfg.laps && legs < cfg.laps * 20 {
-        legs += 1;
-        let exits = topo.exits(door);
-        let counted = exits.contains(&exit);
-        let e = if counted {
-            exit
-        } else {
-            exits[rng.random_range(0..exits.len())]
-        };
-        let spec = specs.iter().find(|s| s.door == door && s.exit == e);
-        let length_m = spec.map_or_else(|| topo.follow(door, e).length_m, |s| s.length_m);
-        let pose0 = sim.pose();
-        let leg = driver.take(&mut sim, e, cfg.cap_base_s + cfg.cap_per_m_s * length_m);
-        let outcome = match spec {
-            Some(s) => judge_leg(&leg, s.expect),
-            None => match leg.arrived {
-                _ if leg.collisions > 0 => Outcome::Collision,
-                Some(Landmark::Door(_)) => Outcome::Success,
-                Some(Landmark::Goal(..)) => Outcome::WrongWay,
-                None => Outcome::Timeout,
-            },
-        };
-        let label = |d: DoorId| topo.doors()[d].label.to_string();
-        if counted {
-            counted_n += 1;
-            if outcome != Outcome::Success {
-                let key = format!("{} {:?} came {}", label(door), outcome, came);
-                *tally.entry(key).or_default() += 1;
+    let (mut came, mut n) = (String::from("put there"), 0);
+    let on_leg = |l: &LapLeg| {
+        if l.put_back {
+            came = "put there".into();
+        }
+        let door = label(Some(Landmark::Door(l.door)));
+        if l.counted {
+            n += 1;
+            if l.outcome != Outcome::Success {
                 println!(
-                    "lap {counted_n}: door {} ({:?}) {:?} -> {:?} expected {:?}; came {came}; pose {:.3} {:.3} {:.1}°",
-                    label(door),
-                    spec.map(|s| s.dead_end),
-                    outcome,
-                    leg.arrived.map(|l| match l {
-                        Landmark::Door(d) => label(d),
-                        g => format!("{g:?}"),
-                    }),
-                    spec.map(|s| match s.expect {
-                        Landmark::Door(d) => label(d),
-                        g => format!("{g:?}"),
-                    }),
-                    pose0.x,
-                    pose0.y,
-                    pose0.theta.to_degrees()
+                    "lap {n}: door {door} {:?}: reached {}, expected {}; came {came}; from ({:.3}, {:.3}) heading {:.1}°",
+                    l.outcome,
+                    label(l.leg.arrived),
+                    label(l.expect),
+                    l.start.x,
+                    l.start.y,
+                    l.start.theta.to_degrees()
                 );
+                *tally
+                    .entry(format!("{door} {:?}, came {came}", l.outcome))
+                    .or_default() += 1;
             }
         }
-        let at = (outcome == Outcome::Success)
-            .then_some(leg.arrived)
-            .flatten();
-        came = format!(
-            "{} {:?}{}",
-            label(door),
-            e,
-            if spec.is_some_and(|s| s.dead_end) {
-                " via dead end"
-            } else {
-                ""
-            }
-        );
-        door = match at {
-            Some(Landmark::Door(d)) => d,
-            _ => {
-                let target = match spec.map(|s| s.expect) {
-                    Some(Landmark::Door(d)) => d,
-                    _ => match topo.follow(door, e).to {
-                        Place::Door(d) => d,
-                        _ => {
-                            let d = offering[next_offering % offering.len()];
-                            next_offering += 1;
-                            d
-                        }
-                    },
-                };
-                came = "reset".into();
-                put_at(&mut sim, target, &mut rng);
-                target
-            }
-        };
-    }
+        came = format!("from {door} by {:?}", l.exit);
+    };
+    let stats = laps_traced(&skills, &maze, exit, &cfg, 1, on_leg).unwrap_or_else(|e| fail(&e));
+    println!(
+        "{} of {} {} actions failed; {} resets",
+        stats.doors.fails,
+        stats.doors.trials,
+        exit.name(),
+        stats.resets
+    );
     for (k, v) in &tally {
         println!("{v:4} {k}");
     }

@@ -18,7 +18,7 @@ use super::legs::{LegSpec, judge_leg, leg_specs};
 use super::start::{StartLimits, random_start};
 use super::stats::{Outcome, TrialStats};
 use crate::SkillsError;
-use crate::driver::{Driver, DriverConfig, Landmark, Skills};
+use crate::driver::{Driver, DriverConfig, Landmark, Leg, Skills};
 use crate::frame::Frame;
 
 /// Settings of the laps protocol.
@@ -77,6 +77,27 @@ impl LapStats {
     }
 }
 
+/// One leg of a laps run, as [`laps_traced`] reports it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LapLeg {
+    /// The door it started at.
+    pub door: DoorId,
+    /// The exit taken there.
+    pub exit: Exit,
+    /// It started with the action under evaluation (a trial, not a transfer).
+    pub counted: bool,
+    /// The robot was put there after a failure (or at the start), not driven there.
+    pub put_back: bool,
+    /// The pose it started from.
+    pub start: sim::Pose,
+    /// The landmark the topology says it ends on (`None`: dead end to dead end).
+    pub expect: Option<Landmark>,
+    /// What the driver reached.
+    pub leg: Leg,
+    /// How it was judged.
+    pub outcome: Outcome,
+}
+
 /// Drives the laps protocol for `exit` in `maze` with seed `seed` until `cfg.laps` door
 /// actions have been judged (the robot starts at the first door offering it).
 ///
@@ -88,6 +109,22 @@ pub fn laps(
     exit: Exit,
     cfg: &LapsConfig,
     seed: u64,
+) -> Result<LapStats, SkillsError> {
+    laps_traced(skills, maze, exit, cfg, seed, |_| {})
+}
+
+/// [`laps`], calling `on_leg` after every leg from a door (not the drives on from a goal
+/// cell): for the probes that trace where the laps fail.
+///
+/// # Errors
+/// As [`laps`].
+pub fn laps_traced(
+    skills: &Skills,
+    maze: &Maze,
+    exit: Exit,
+    cfg: &LapsConfig,
+    seed: u64,
+    mut on_leg: impl FnMut(&LapLeg),
 ) -> Result<LapStats, SkillsError> {
     let offering = doors_offering(maze, exit);
     if offering.is_empty() {
@@ -116,6 +153,7 @@ pub fn laps(
     // offering the action would loop for ever, so legs are capped too.
     let max_legs = cfg.laps.saturating_mul(20).max(100);
     let mut legs = 0;
+    let mut put_back = true;
     while stats.doors.trials < cfg.laps && legs < max_legs {
         legs += 1;
         let exits = topo.exits(door);
@@ -127,6 +165,7 @@ pub fn laps(
         };
         let spec: Option<&LegSpec> = specs.iter().find(|s| s.door == door && s.exit == e);
         let length_m = spec.map_or_else(|| topo.follow(door, e).length_m, |s| s.length_m);
+        let start = sim.pose();
         let leg = driver.take(&mut sim, e, cfg.cap_base_s + cfg.cap_per_m_s * length_m);
         stats.time_s += leg.time_s;
         // A leg with no landmark at its end (dead end to dead end) is judged by what it
@@ -146,6 +185,17 @@ pub fn laps(
         } else {
             stats.transfers.record(outcome, leg.time_s, dead_end);
         }
+        on_leg(&LapLeg {
+            door,
+            exit: e,
+            counted,
+            put_back,
+            start,
+            expect: spec.map(|s| s.expect),
+            leg,
+            outcome,
+        });
+        put_back = false;
         let mut at = (outcome == Outcome::Success)
             .then_some(leg.arrived)
             .flatten();
@@ -180,6 +230,7 @@ pub fn laps(
                     },
                 };
                 stats.resets += 1;
+                put_back = true;
                 put_at(&mut sim, target, &mut rng)?;
                 target
             }

@@ -32,7 +32,7 @@ pub use dead_ends::{
 pub use doors::{
     DoorTrial, DoorsConfig, door_route, door_start, door_trial, doors, doors_offering, doors_score,
 };
-pub use laps::{LapStats, LapsConfig, laps};
+pub use laps::{LapLeg, LapStats, LapsConfig, laps, laps_traced};
 pub use legs::{LegSpec, LegsConfig, judge_leg, leg_specs, leg_trial, legs, legs_score};
 pub use report::{
     ConvergeSummary, DoorFigures, EvalConfig, EvalReport, LapFigures, Protocol, evaluate,
