@@ -204,10 +204,11 @@ struct EvalArgs {
 #[derive(clap::Args)]
 struct DriveOpts {
     /// The driver: `default` (beyond the thesis: the turnaround by the invert-direction
-    /// action, a door skill's hand-over at a dead end, breaking a dither), `thesis`
-    /// (§4.1's switching, the tables alone), or the default with one rule off:
-    /// `no-dither-break`, `no-invert-turnaround`, `no-door-dead-end` [default: default;
-    /// with `--recipe thesis`: thesis].
+    /// action, a door skill's hand-over at a dead end, breaking a dither, a door skill
+    /// started at the approach cell's centre line), `thesis` (§4.1's switching, the
+    /// tables alone), or the default with one rule off: `no-dither-break`,
+    /// `no-invert-turnaround`, `no-door-dead-end`, `no-door-from-centre` [default:
+    /// default; with `--recipe thesis`: thesis].
     #[arg(long)]
     driver: Option<String>,
     /// Consecutive reversals of the turn direction after which the driver takes F for
@@ -269,7 +270,8 @@ struct StudyArgs {
     #[arg(long)]
     ablations: bool,
     /// Also evaluate the recipe's trainings with the thesis's driver and with each driver
-    /// ablation (`no-dither-break`, `no-invert-turnaround`, `no-door-dead-end`): one table
+    /// ablation (`no-dither-break`, `no-invert-turnaround`, `no-door-dead-end`,
+    /// `no-door-from-centre`): one table
     /// per driver, from the same trainings.
     #[arg(long)]
     compare_drivers: bool,

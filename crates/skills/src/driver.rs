@@ -14,10 +14,11 @@
 //! is commanded from above; its table runs until the IR state has left the corridor
 //! (entered the junction) and then says corridor again, or until it meets a dead end.
 //!
-//! The thesis's switching is [`DriverConfig::thesis`]; the default adds three rules
+//! The thesis's switching is [`DriverConfig::thesis`]; the default adds four rules
 //! beyond it, each of which [`Driving`] switches off on its own: the turnaround by the
-//! invert action, the door skill's hand-over at a dead end, and breaking a dither
-//! between left and right turns (`docs/low-level.md`, "The driver's rules").
+//! invert action, the door skill's hand-over at a dead end, breaking a dither between
+//! left and right turns, and starting a door skill at the approach cell's centre line
+//! (`docs/low-level.md`, "The driver's rules").
 //!
 //! Landmarks are the "emulated vision" of §4.1, from the supervisor pose and the maze
 //! topology: a door is recognised when the robot's cell becomes the approach cell of a
@@ -85,6 +86,25 @@ pub struct Driver<'a> {
     /// Control steps left of an invert-direction turn at a dead end
     /// ([`DriverConfig::invert_at_dead_end`]).
     spin: u32,
+    /// A door action waiting for the approach cell's centre line
+    /// ([`DriverConfig::door_from_centre`]).
+    pending: Option<PendingDoor>,
+}
+
+/// A commanded door action not started yet: the exit, and the approach cell's centre
+/// line as a point and the unit heading into the junction.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PendingDoor {
+    exit: Exit,
+    centre: (f32, f32),
+    dir: (f32, f32),
+}
+
+impl PendingDoor {
+    /// Has `pose` reached the centre line?
+    fn reached(&self, pose: Pose) -> bool {
+        (pose.x - self.centre.0) * self.dir.0 + (pose.y - self.centre.1) * self.dir.1 >= 0.0
+    }
 }
 
 /// Counts consecutive reversals of the turn direction (the sign of `right − left`
@@ -139,6 +159,7 @@ impl<'a> Driver<'a> {
             quiet_cell: None,
             dither: Dither::default(),
             spin: 0,
+            pending: None,
         }
     }
 
@@ -166,20 +187,35 @@ impl<'a> Driver<'a> {
             .door_approached(cell, compass(pose.theta))
     }
 
-    /// Begins a leg: if the robot is at a door, the door skill of `exit` starts there
-    /// (an exit the door does not offer, or no door, leaves the robot in corridor
-    /// mode); the landmark under the robot is not announced again until it leaves the
-    /// cell.
+    /// Begins a leg: if the robot is at a door, the door skill of `exit` starts there, or
+    /// with [`DriverConfig::door_from_centre`] once the robot reaches the approach cell's
+    /// centre line (an exit the door does not offer, or no door, leaves the robot in
+    /// corridor mode); the landmark under the robot is not announced again until it
+    /// leaves the cell.
     pub fn begin(&mut self, sim: &Sim, exit: Exit) {
         let pose = sim.pose();
         self.quiet_cell = self.maze.cell_at(pose.x, pose.y);
         self.switch = Switch::new();
         self.dither.reset();
         self.spin = 0;
-        if self
+        self.pending = None;
+        let topo = self.maze.topology();
+        let Some(door) = self
             .door_here(pose)
-            .is_some_and(|d| self.maze.topology().exits(d).contains(&exit))
-        {
+            .filter(|&d| topo.exits(d).contains(&exit))
+            .and_then(|d| topo.door_at(d))
+        else {
+            return;
+        };
+        let (s, c) = libm::sincosf(door.heading.angle());
+        let pending = PendingDoor {
+            exit,
+            centre: self.maze.cell_center(door.approach),
+            dir: (c, s),
+        };
+        if self.cfg.door_from_centre && !pending.reached(pose) {
+            self.pending = Some(pending);
+        } else {
             self.switch.door(exit);
         }
     }
@@ -200,6 +236,10 @@ impl<'a> Driver<'a> {
             }
             self.switch = Switch::new();
             return self.landmark(sim.pose());
+        }
+        if let Some(p) = self.pending.filter(|p| p.reached(sim.pose())) {
+            self.switch.door(p.exit);
+            self.pending = None;
         }
         let lv = discretize::levels(sim.readings());
         self.switch.update(&lv, &self.cfg);
@@ -440,16 +480,66 @@ mod tests {
         for d in Driving::ALL {
             assert_eq!(Driving::parse(d.name()), Some(d));
         }
-        let on = DriverConfig::default();
-        assert!(on.dither_break > 0 && on.invert_at_dead_end && on.door_dead_end);
-        let t = DriverConfig::thesis();
-        assert!(t.dither_break == 0 && !t.invert_at_dead_end && !t.door_dead_end);
-        let rules = |c: DriverConfig| [c.dither_break > 0, c.invert_at_dead_end, c.door_dead_end];
+        let rules = |c: DriverConfig| {
+            [
+                c.dither_break > 0,
+                c.invert_at_dead_end,
+                c.door_dead_end,
+                c.door_from_centre,
+            ]
+        };
+        assert_eq!(rules(DriverConfig::default()), [true; 4]);
+        assert_eq!(rules(DriverConfig::thesis()), [false; 4]);
         for (k, d) in Driving::ABLATIONS.into_iter().enumerate() {
-            let mut want = [true; 3];
+            let mut want = [true; 4];
             want[k] = false;
             assert_eq!(rules(d.config()), want, "{}", d.name());
         }
+    }
+
+    /// A door action commanded as the robot enters the approach cell: by default the
+    /// corridor skill drives on to the cell's centre line and the door skill starts
+    /// there; the thesis's driver starts it at once.
+    #[test]
+    fn the_default_driver_starts_a_door_skill_at_the_approach_centre() {
+        // A T-junction at (3, 1) met from the stem, the approach cell (3, 2) below it.
+        let maze = Maze::from_rows(
+            "t",
+            &["#######", "#.....#", "###.###", "###.###", "#######"],
+        )
+        .expect("valid");
+        let approach = Cell { col: 3, row: 2 };
+        let (cx, cy) = maze.cell_center(approach);
+        let zero = tabular::Table::new(crate::STATES, Action::ALL.len());
+        let skills = Skills::from_forward_right(zero.clone(), zero);
+        // 13 cm before the centre line, heading north into the junction.
+        let start = Pose {
+            x: cx,
+            y: cy - 0.13,
+            theta: FRAC_PI_2,
+        };
+        let run = |cfg: DriverConfig| {
+            let mut sim = Sim::new(&maze, sim::EpuckConfig::default(), 9).expect("config");
+            sim.set_pose(start).expect("fits");
+            let mut d = Driver::with_config(&skills, &maze, cfg);
+            assert!(d.door_here(start).is_some(), "the start is at the door");
+            d.begin(&sim, Exit::Left);
+            let mut first_door = None;
+            for k in 0..120 {
+                if first_door.is_none() && d.mode() == Mode::Door(Exit::Left) {
+                    first_door = Some((k, sim.pose().y - cy));
+                }
+                d.tick(&mut sim);
+            }
+            first_door
+        };
+        let (k, along) = run(DriverConfig::default()).expect("the door skill never started");
+        assert!(k > 0, "the door skill started at once");
+        assert!(
+            (0.0..0.01).contains(&along),
+            "started {along} m from the centre line"
+        );
+        assert_eq!(run(DriverConfig::thesis()).map(|d| d.0), Some(0));
     }
 
     #[test]

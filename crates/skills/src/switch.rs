@@ -65,6 +65,15 @@ pub struct DriverConfig {
     /// follows the corridor out with the forward table. The robot's own IR state starts
     /// it, as it starts the table's turnaround.
     pub invert_at_dead_end: bool,
+    /// Beyond the thesis, on by default: a door action commanded as the robot recognises
+    /// the door (on entering its approach cell) starts the door skill only once the robot
+    /// has reached the approach cell's centre line (the supervisor's pose, which emulates
+    /// the door's recognition too); until then the corridor skill drives on. The door
+    /// tables are trained and tried from there: phase 1 starts its door episodes between
+    /// 10 cm before and 5 cm past that line, the teleported door trials on it. Started
+    /// 15 cm before it, straight out of a corner or a stub, a door skill met states it had
+    /// never trained in and left by the wrong exit.
+    pub door_from_centre: bool,
 }
 
 impl DriverConfig {
@@ -76,6 +85,7 @@ impl DriverConfig {
             door_dead_end: false,
             dither_break: 0,
             invert_at_dead_end: false,
+            door_from_centre: false,
             ..DriverConfig::default()
         }
     }
@@ -97,23 +107,28 @@ pub enum Driving {
     NoInvertTurnaround,
     /// The default without [`DriverConfig::door_dead_end`].
     NoDoorDeadEnd,
+    /// The default without [`DriverConfig::door_from_centre`]: the door skill starts as
+    /// the door is recognised, as in the thesis.
+    NoDoorFromCentre,
 }
 
 impl Driving {
     /// Every driver, the default first.
-    pub const ALL: [Driving; 5] = [
+    pub const ALL: [Driving; 6] = [
         Driving::Default,
         Driving::Thesis,
         Driving::NoDitherBreak,
         Driving::NoInvertTurnaround,
         Driving::NoDoorDeadEnd,
+        Driving::NoDoorFromCentre,
     ];
 
     /// The ablations: the default with one beyond-thesis rule off each.
-    pub const ABLATIONS: [Driving; 3] = [
+    pub const ABLATIONS: [Driving; 4] = [
         Driving::NoDitherBreak,
         Driving::NoInvertTurnaround,
         Driving::NoDoorDeadEnd,
+        Driving::NoDoorFromCentre,
     ];
 
     /// The name on the command line.
@@ -124,6 +139,7 @@ impl Driving {
             Driving::NoDitherBreak => "no-dither-break",
             Driving::NoInvertTurnaround => "no-invert-turnaround",
             Driving::NoDoorDeadEnd => "no-door-dead-end",
+            Driving::NoDoorFromCentre => "no-door-from-centre",
         }
     }
 
@@ -150,6 +166,10 @@ impl Driving {
                 door_dead_end: false,
                 ..d
             },
+            Driving::NoDoorFromCentre => DriverConfig {
+                door_from_centre: false,
+                ..d
+            },
         }
     }
 }
@@ -165,6 +185,7 @@ impl Default for DriverConfig {
             door_dead_end: true,
             dither_break: 2,
             invert_at_dead_end: true,
+            door_from_centre: true,
         }
     }
 }
