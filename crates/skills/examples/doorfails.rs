@@ -11,38 +11,26 @@
 
 use std::io::Write;
 
-use maze::{Exit, Maze};
+use maze::Exit;
 use sim::Platform;
-use skills::Skills;
 use skills::driver::Dither;
 use skills::eval::{DoorTrial, DoorsConfig, Outcome, doors_offering};
 
+mod probe;
+
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    if args.len() < 4 {
-        eprintln!("usage: doorfails MAZE TABLES_DIR forward|left|right [TRIALS]");
-        std::process::exit(2);
-    }
-    let fail = |e: &dyn std::fmt::Display| -> ! {
-        eprintln!("doorfails: {e}");
-        std::process::exit(1)
+    let probe::Args {
+        maze,
+        skills,
+        exit,
+        n,
+        driver,
+    } = probe::args("doorfails", 200);
+    let fail = |e: &dyn std::fmt::Display| -> ! { probe::fail("doorfails", e) };
+    let cfg = DoorsConfig {
+        driver,
+        ..DoorsConfig::default()
     };
-    let maze = Maze::load(std::path::Path::new(&args[1])).unwrap_or_else(|e| fail(&e));
-    let skills = Skills::load(std::path::Path::new(&args[2])).unwrap_or_else(|e| fail(&e));
-    let exit = match args[3].as_str() {
-        "forward" => Exit::Forward,
-        "left" => Exit::Left,
-        "right" => Exit::Right,
-        other => fail(&format!("{other}: expected forward, left or right")),
-    };
-    let n: usize = args.get(4).and_then(|s| s.parse().ok()).unwrap_or(200);
-    let mut cfg = DoorsConfig::default();
-    // DRIVER=NAME: the driver (`skills::Driving`), the default's unless given.
-    if let Ok(name) = std::env::var("DRIVER") {
-        cfg.driver = skills::Driving::parse(&name)
-            .unwrap_or_else(|| fail(&format!("DRIVER={name}: not a driver name")))
-            .config();
-    }
     let offering = doors_offering(&maze, exit);
     let topo = maze.topology();
     let mut tally: std::collections::BTreeMap<String, usize> = Default::default();

@@ -5,39 +5,24 @@
 //! the same), prints each failure as it goes and ends with a count per door, cause and way
 //! in; `DRIVER=NAME` drives with another driver than the default (`skills::Driving`).
 
-use maze::{Exit, Maze};
-use skills::Skills;
 use skills::driver::Landmark;
 use skills::eval::{LapLeg, LapsConfig, Outcome, laps_traced};
 
+mod probe;
+
 fn main() {
-    let args: Vec<String> = std::env::args().collect();
-    if args.len() < 4 {
-        eprintln!("usage: lapfails MAZE TABLES_DIR forward|left|right [LAPS]");
-        std::process::exit(2);
-    }
-    let fail = |e: &dyn std::fmt::Display| -> ! {
-        eprintln!("lapfails: {e}");
-        std::process::exit(1)
-    };
-    let maze = Maze::load(std::path::Path::new(&args[1])).unwrap_or_else(|e| fail(&e));
-    let skills = Skills::load(std::path::Path::new(&args[2])).unwrap_or_else(|e| fail(&e));
-    let exit = match args[3].as_str() {
-        "forward" => Exit::Forward,
-        "left" => Exit::Left,
-        "right" => Exit::Right,
-        other => fail(&format!("{other}: expected forward, left or right")),
-    };
-    let mut cfg = LapsConfig {
-        laps: args.get(4).and_then(|s| s.parse().ok()).unwrap_or(200),
+    let probe::Args {
+        maze,
+        skills,
+        exit,
+        n: laps,
+        driver,
+    } = probe::args("lapfails", 200);
+    let cfg = LapsConfig {
+        laps,
+        driver,
         ..LapsConfig::default()
     };
-    // DRIVER=NAME: the driver (`skills::Driving`), the default's unless given.
-    if let Ok(name) = std::env::var("DRIVER") {
-        cfg.driver = skills::Driving::parse(&name)
-            .unwrap_or_else(|| fail(&format!("DRIVER={name}: not a driver name")))
-            .config();
-    }
     let topo = maze.topology();
     let label = |l: Option<Landmark>| match l {
         Some(Landmark::Door(d)) => topo.door_at(d).map_or("?".into(), |d| d.label.to_string()),
@@ -70,7 +55,8 @@ fn main() {
         }
         came = format!("from {door} by {:?}", l.exit);
     };
-    let stats = laps_traced(&skills, &maze, exit, &cfg, 1, on_leg).unwrap_or_else(|e| fail(&e));
+    let stats = laps_traced(&skills, &maze, exit, &cfg, 1, on_leg)
+        .unwrap_or_else(|e| probe::fail("lapfails", &e));
     println!(
         "{} of {} {} actions failed; {} resets",
         stats.doors.fails,
