@@ -18,6 +18,11 @@ pub const RIGHT: usize = 4;
 /// The front-right sensor (−45°).
 pub const FRONT_RIGHT: usize = 5;
 
+/// Table 3.2's level 3, `10 ≤ d < 15 cm`: at or below it, a wall within 15 cm.
+pub const WITHIN_15_CM: u8 = 3;
+/// Table 3.2's level 4, `15 ≤ d < 20 cm`: at or below it, a wall within 20 cm.
+pub const WITHIN_20_CM: u8 = 4;
+
 /// Table 3.2's last level, `d ≥ 25 cm`: nothing seen near.
 pub const OPEN: u8 = 6;
 /// The highest level that still means a wall near: 5, `20 ≤ d < 25 cm`.
@@ -91,9 +96,9 @@ pub fn is_dead_end(lv: &[u8; 6]) -> bool {
 /// before [`is_dead_end`], which asks for both sides.
 #[inline]
 pub fn is_stub_end(lv: &[u8; 6]) -> bool {
-    lv[FRONT] <= 3
-        && lv[FRONT_LEFT] <= 4
-        && lv[FRONT_RIGHT] <= 4
+    lv[FRONT] <= WITHIN_15_CM
+        && lv[FRONT_LEFT] <= WITHIN_20_CM
+        && lv[FRONT_RIGHT] <= WITHIN_20_CM
         && (wall(lv[LEFT]) || wall(lv[RIGHT]))
 }
 

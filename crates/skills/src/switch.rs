@@ -55,9 +55,10 @@ pub struct DriverConfig {
     /// control steps each turning the other way from the one before (a dither between
     /// left and right turns, the greedy policy caught in a cycle of two IR states), the
     /// driver takes F for one step instead of the table's action when nothing is within
-    /// 20 cm ahead ([`crate::ir::clear_ahead`]: the step moves the robot under 3 mm), outside the turnaround. A door table caught so in a one-cell stub,
-    /// its end wall 20–25 cm ahead, creeps on until the stub's end hands over to the
-    /// turnaround. Uses only the robot's own actions and sensors.
+    /// 20 cm ahead ([`crate::ir::clear_ahead`]: the step moves the robot under 3 mm),
+    /// outside the turnaround. A door table caught so in a one-cell stub, its end wall
+    /// 20–25 cm ahead, creeps on until the stub's end hands over to the turnaround. Uses
+    /// only the robot's own actions and sensors.
     pub dither_break: u32,
     /// Beyond the thesis, on by default: at a dead end the driver turns round with the
     /// invert-direction action (Eq. 4.4, a timed in-place 180° turn at
