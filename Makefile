@@ -36,10 +36,16 @@ serve:
 	@$(ENSURE) node
 	node scripts/serve.mjs $(PORT)
 
-## wasm: the page's wasm package, web/pkg (release, no wasm-opt: crates/web/Cargo.toml).
+## wasm: the page's wasm package, web/pkg (release), then binaryen's wasm-opt -O3 on its
+## module (from npm, scripts/binaryen: wasm-pack's own download of binaryen cannot work on a
+## closed network, so crates/web/Cargo.toml turns it off). Floats are left as they are
+## (no --fast-math): the page's runs stay the native ones, step for step.
+WASM_OPT := scripts/binaryen/node_modules/.bin/wasm-opt
 wasm:
-	@$(ENSURE) wasm-target wasm-pack wasm-bindgen
+	@$(ENSURE) wasm-target wasm-pack wasm-bindgen wasm-opt
 	wasm-pack --log-level warn build crates/web --target web --out-dir ../../web/pkg
+	$(WASM_OPT) -O3 web/pkg/web_bg.wasm -o web/pkg/web_bg.opt.wasm
+	mv web/pkg/web_bg.opt.wasm web/pkg/web_bg.wasm
 
 ## bench: the speed figures (printed, not asserted): `hrlnav train --maze mazes/maze2.json
 ## --episodes 500` on the simulated E-puck, three runs in one process — wall and CPU seconds,
@@ -50,7 +56,7 @@ bench:
 
 ## tools: everything `make test` needs.
 tools:
-	@$(ENSURE) wasm-target wasm-pack wasm-bindgen chromium e2e-deps
+	@$(ENSURE) wasm-target wasm-pack wasm-bindgen wasm-opt chromium e2e-deps
 
 ## lint: the style gates, each naming the file and the rule it breaks. rustfmt.toml is the
 ## format; clippy's lints are the workspace's [workspace.lints]; rustdoc catches broken

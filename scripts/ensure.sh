@@ -8,6 +8,7 @@
 #   chromium      apt-get install chromium (headless browser for tests/e2e)
 #   node          node + npm (apt-get) when absent
 #   e2e-deps      npm ci in tests/e2e (playwright-core, pinned by package-lock.json)
+#   wasm-opt      npm ci in scripts/binaryen (binaryen's wasm-opt for make wasm, pinned likewise)
 #   cargo-machete cargo install cargo-machete --version =0.9.1 (unused dependency check of make lint)
 #
 # Each step is idempotent: silent when already satisfied, one line and a timing when it
@@ -144,15 +145,20 @@ ensure_node() {
   run_logged nodejs apt_install nodejs npm
 }
 
-ensure_e2e_deps() {
+# npm_ci DIR PACKAGE NAME — `npm ci` in DIR unless node_modules/PACKAGE is there and was
+# installed from the package-lock.json that is there now (a stamp copy of it).
+npm_ci() {
   ensure_node
-  local dir="$ROOT/tests/e2e" stamp="$ROOT/tests/e2e/node_modules/.ensure-stamp"
-  if [ -d "$dir/node_modules/playwright-core" ] && [ -f "$stamp" ] && cmp -s "$stamp" "$dir/package-lock.json"; then
+  local dir="$ROOT/$1" stamp="$ROOT/$1/node_modules/.ensure-stamp"
+  if [ -d "$dir/node_modules/$2" ] && [ -f "$stamp" ] && cmp -s "$stamp" "$dir/package-lock.json"; then
     return 0
   fi
-  run_logged e2e-npm-ci bash -c "cd '$dir' && npm ci --no-audit --no-fund"
+  run_logged "$3" bash -c "cd '$dir' && npm ci --no-audit --no-fund"
   cp "$dir/package-lock.json" "$stamp"
 }
+
+ensure_e2e_deps() { npm_ci tests/e2e playwright-core e2e-npm-ci; }
+ensure_wasm_opt() { npm_ci scripts/binaryen binaryen binaryen-npm-ci; }
 
 [ $# -gt 0 ] || { sed -n '2,14p' "$0"; exit 2; }
 for step in "$@"; do
@@ -163,6 +169,7 @@ for step in "$@"; do
     chromium)     ensure_chromium ;;
     node)         ensure_node ;;
     e2e-deps)     ensure_e2e_deps ;;
+    wasm-opt)     ensure_wasm_opt ;;
     cargo-machete) ensure_cargo_machete ;;
     *) echo "ensure: unknown step '$step'" >&2; exit 2 ;;
   esac

@@ -21,9 +21,9 @@ env -i PATH="$tmp/install-root/bin:$tmp/bin:/usr/local/bin:/usr/bin:/bin" HOME="
   FRESH_FULL="${FRESH_FULL:-}" \
   bash -c 'set -euo pipefail
     cd "$0"
-    scripts/ensure.sh wasm-target wasm-pack wasm-bindgen e2e-deps cargo-machete
+    scripts/ensure.sh wasm-target wasm-pack wasm-bindgen wasm-opt e2e-deps cargo-machete
     echo "fresh-check: tools: $(command -v wasm-pack) $(command -v wasm-bindgen)"
-    wasm-pack --log-level warn build crates/web --target web --out-dir ../../web/pkg
+    make --no-print-directory wasm
     test -s web/pkg/web_bg.wasm
     echo "fresh-check: tools installed and web/pkg built in ${SECONDS} s"
     if [ -n "${FRESH_FULL:-}" ]; then bash .ci/run; fi' "$tmp/clone"
