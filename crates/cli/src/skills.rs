@@ -91,7 +91,7 @@ struct TrainOpts {
     #[arg(long)]
     reward: Option<String>,
     /// Independent corridor trainings (seeds S, S+1000, …, in parallel); the best on
-    /// the validation convergence trials is kept [default: 1].
+    /// the validation convergence trials is kept [default: 4; thesis: 1].
     #[arg(long, value_parser = crate::limits::count(1, crate::limits::RESTARTS))]
     corridor_restarts: Option<usize>,
     /// Validation checkpoints during corridor training (0: keep the final table)
@@ -136,8 +136,8 @@ struct TrainOpts {
     )]
     deadend_mazes: String,
     /// Independent whole trainings (seeds S, S+1000003, …, in parallel); the one that
-    /// does best on fresh trials in the fine-tuning and dead-end mazes is kept
-    /// [default: 1].
+    /// does best on fresh trials in the fine-tuning and dead-end mazes, driven by the
+    /// recipe's driver, is kept [default: 4; thesis: 1].
     #[arg(long, value_parser = crate::limits::count(1, crate::limits::RESTARTS))]
     restarts: Option<usize>,
     /// Mazes for fine-tuning, comma-separated (the defaults are training mazes no

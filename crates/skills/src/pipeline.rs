@@ -69,7 +69,8 @@ pub struct PipelineConfig {
     /// 10 M steps, SARSA (γ 0.99), the pose reward and 20 validation checkpoints, the
     /// combination that did best in `hrlnav skills compare` (docs/low-level.md).
     pub corridor: CorridorConfig,
-    /// Independent corridor runs (seeds S, S+1000, …).
+    /// Independent corridor runs (seeds S, S+1000, …), the best on fresh convergence
+    /// trials kept: one run from 48 starts converges from 37–48 of them, seed to seed.
     pub corridor_restarts: usize,
     /// Phase 1 steps (0: the pure transform).
     pub finetune_steps: u64,
@@ -88,11 +89,16 @@ pub struct PipelineConfig {
     /// Turnaround trials per maze at each validation checkpoint of phase 2.
     pub deadend_validation_trials: usize,
     /// Independent whole trainings (corridor to phase 2); the best on
-    /// [`training_score`] is kept. One run's outcome depends much on its seed, and more
-    /// runs rescue a bad seed; the default stays 1 because the score does not see
-    /// everything (turning back at a blocked corridor, say), so a pick by the score can
-    /// be worse where the score does not look (docs/low-level.md).
+    /// [`training_score`], driven by [`PipelineConfig::score_driver`], is kept. One
+    /// run's door tables depend much on its seed, and the best of several rescues most
+    /// bad seeds; the score sees only the training mazes, so a pick by it can still be
+    /// worse where it does not look (docs/low-level.md, the seed study).
     pub restarts: usize,
+    /// The driver [`training_score`] drives with when it chooses among whole trainings:
+    /// the one the tables will be driven with (the default recipe's, beyond the thesis;
+    /// the thesis's switching for the thesis's recipe). Every training and its validation
+    /// inside a training drive with the thesis's switching, whatever this is.
+    pub score_driver: DriverConfig,
 }
 
 impl Default for PipelineConfig {
@@ -105,7 +111,7 @@ impl Default for PipelineConfig {
                 checkpoints: 20,
                 ..CorridorConfig::default()
             },
-            corridor_restarts: 1,
+            corridor_restarts: 4,
             finetune_steps: 2_000_000,
             finetune_restarts: 4,
             finetune_forward: ForwardTuning::DoorRows,
@@ -114,7 +120,8 @@ impl Default for PipelineConfig {
             deadend_alpha: 0.2,
             deadend_epsilon: 0.3,
             deadend_validation_trials: 30,
-            restarts: 1,
+            restarts: 4,
+            score_driver: DriverConfig::default(),
         }
     }
 }
@@ -288,6 +295,7 @@ impl PipelineConfig {
             deadend_steps: 0,
             deadend_restarts: 1,
             restarts: 1,
+            score_driver: DriverConfig::thesis(),
             ..PipelineConfig::default()
         }
     }
@@ -357,7 +365,7 @@ pub fn train_pipeline(
     // A single run is kept unscored (its report lists no scores).
     let scores: Vec<f32> = if n > 1 {
         runs.par_iter()
-            .map(|t| training_score(&t.skills, mazes, score_seed))
+            .map(|t| training_score(&t.skills, mazes, score_seed, cfg.score_driver))
             .collect()
     } else {
         Vec::new()
@@ -374,11 +382,15 @@ pub const TRAINING_SCORE_TRIALS: usize = 100;
 
 /// How well a set of tables does in the mazes it was trained in (fine-tuning and
 /// dead-end mazes, each once): successful door trials, whole legs and turnarounds,
-/// [`TRAINING_SCORE_TRIALS`] of each, driven as in training ([`DriverConfig::thesis`]: the
-/// turnaround table on, no beyond-thesis driver rule), plus the
+/// [`TRAINING_SCORE_TRIALS`] of each, driven by `driver` (the turnaround table on), plus the
 /// corridor's convergence trials weighted as one door trial per door action and maze.
 /// Never an evaluation maze: this chooses between whole trainings.
-pub fn training_score(s: &Skills, mazes: PipelineMazes<'_>, seed: u64) -> f32 {
+pub fn training_score(
+    s: &Skills,
+    mazes: PipelineMazes<'_>,
+    seed: u64,
+    driver: DriverConfig,
+) -> f32 {
     let mut ms: Vec<&Maze> = Vec::new();
     for m in mazes.finetune.iter().chain(mazes.dead_ends) {
         if !ms.iter().any(|o| o.source() == m.source()) {
@@ -386,14 +398,7 @@ pub fn training_score(s: &Skills, mazes: PipelineMazes<'_>, seed: u64) -> f32 {
         }
     }
     let ms: Vec<Maze> = ms.into_iter().cloned().collect();
-    validation_score(
-        s,
-        &ms,
-        mazes.corridor,
-        TRAINING_SCORE_TRIALS,
-        seed,
-        DriverConfig::thesis(),
-    )
+    validation_score(s, &ms, mazes.corridor, TRAINING_SCORE_TRIALS, seed, driver)
 }
 
 /// One whole training from `seed`.
@@ -696,6 +701,9 @@ mod tests {
             (Learner::R, RewardSource::StateTable, None)
         );
         assert_eq!((t.finetune_steps, t.deadend_steps), (0, 0));
+        // One run of everything, judged (were it ever) by the thesis's switching.
+        assert_eq!((t.corridor_restarts, t.restarts), (1, 1));
+        assert_eq!(t.score_driver, DriverConfig::thesis());
         // Each ablation differs from the default.
         for r in Recipe::ABLATIONS {
             assert_ne!(r.config(), PipelineConfig::default(), "{}", r.name());

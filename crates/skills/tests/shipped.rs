@@ -12,10 +12,9 @@ use skills::eval::{
     ConvergeConfig, DoorsConfig, LegsConfig, converge, dead_ends, doors, leg_specs, legs,
 };
 
-/// What these tests ask of the shipped tables: that they work, with a margin below what the
-/// default recipe reaches over seeds 1–10 (docs/low-level.md, the seed study: at worst 37 of
-/// 48 converged, a worst door action failing up to 38 %, legs 8.6 %), not the project's
-/// quality bar of 0.5 %. Tables trained wrongly or saved into the wrong file fail by far.
+/// What these tests ask of the shipped tables: that they work, with a margin below the worst
+/// seed of the default recipe's seed study (docs/low-level.md), not the project's quality
+/// bar of 0.5 %. Tables trained wrongly or saved into the wrong file fail by far.
 const MIN_CONVERGED: usize = 36;
 
 /// The most of `trials` that may fail: 15 %, rounded down, at least one.
