@@ -70,7 +70,8 @@ pub struct PipelineConfig {
     /// combination that did best in `hrlnav skills compare` (docs/low-level.md).
     pub corridor: CorridorConfig,
     /// Independent corridor runs (seeds S, S+1000, …), the best on fresh convergence
-    /// trials kept: one run from 48 starts converges from 37–48 of them, seed to seed.
+    /// trials kept: how many of Fig. 3.11's starts one run converges from varies much
+    /// with its seed (docs/low-level.md).
     pub corridor_restarts: usize,
     /// Phase 1 steps (0: the pure transform).
     pub finetune_steps: u64,
