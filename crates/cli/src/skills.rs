@@ -218,15 +218,10 @@ struct DriveOpts {
 }
 
 impl DriveOpts {
-    /// The named driver (`--driver`, else `default`, or `thesis` for the thesis's
-    /// recipe) with `--dither-break` on top; the name; and the options given on top of
-    /// it, as typed, for a report.
-    fn driver(&self, recipe: &str) -> Result<(DriverConfig, Driving, Vec<String>), String> {
-        let fallback = if recipe == Recipe::Thesis.name() {
-            Driving::Thesis
-        } else {
-            Driving::Default
-        };
+    /// The named driver (`--driver`, else `fallback`, the recipe's) with
+    /// `--dither-break` on top; the name; and the options given on top of it, as typed,
+    /// for a report.
+    fn driver(&self, fallback: Driving) -> Result<(DriverConfig, Driving, Vec<String>), String> {
         let driving = match &self.driver {
             None => fallback,
             Some(n) => Driving::parse(n).ok_or_else(|| {
@@ -346,18 +341,22 @@ impl TrainOpts {
             .collect()
     }
 
-    /// The pipeline configuration these options ask for: the recipe's, with every option
-    /// given replacing its value.
-    fn config(&self) -> Result<PipelineConfig, String> {
-        let recipe = Recipe::parse(&self.recipe).ok_or_else(|| {
+    /// The recipe `--recipe` names.
+    fn recipe(&self) -> Result<Recipe, String> {
+        Recipe::parse(&self.recipe).ok_or_else(|| {
             let names: Vec<&str> = Recipe::ALL.iter().map(|r| r.name()).collect();
             format!(
                 "--recipe {}: expected one of {}",
                 self.recipe,
                 names.join(", ")
             )
-        })?;
-        let mut c = recipe.config();
+        })
+    }
+
+    /// The pipeline configuration these options ask for: the recipe's, with every option
+    /// given replacing its value.
+    fn config(&self) -> Result<PipelineConfig, String> {
+        let mut c = self.recipe()?.config();
         let gamma = self.gamma.unwrap_or(match c.corridor.learner {
             Learner::Q { gamma } | Learner::Sarsa { gamma } => gamma,
             Learner::R => 0.99,
@@ -669,7 +668,7 @@ fn parse_size(size: &str) -> Result<(i32, i32), String> {
 
 fn eval(a: EvalArgs) -> CmdResult {
     // No recipe is known here: the default driver unless `--driver` names another.
-    let (driver, driving, drive_options) = a.drive.driver("")?;
+    let (driver, driving, drive_options) = a.drive.driver(Driving::Default)?;
     let skills = Skills::load(&a.tables).map_err(|e| e.to_string())?;
     let corridor = load(&a.corridor)?;
     let mazes = if a.random > 0 {
@@ -914,7 +913,7 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
             mazes,
         });
     }
-    let (base_driver, base_driving, drive_options) = a.drive.driver(&a.opts.recipe)?;
+    let (base_driver, base_driving, drive_options) = a.drive.driver(a.opts.recipe()?.driving())?;
     // The recipe evaluated with the driver asked for and, with `--compare-drivers`, the
     // same trainings with the thesis's driver and each driver ablation (the
     // `--dither-break` given kept but where the ablation turns it off); with

@@ -26,6 +26,7 @@ use crate::eval::{
 };
 use crate::finetune::{FinetuneConfig, FinetuneReport, finetune};
 use crate::reward::{RewardTable, RewardTableConfig};
+use crate::switch::Driving;
 use crate::transform::{TransformConfig, transform};
 use crate::{STATES, SkillsError};
 
@@ -122,7 +123,7 @@ impl Default for PipelineConfig {
             deadend_epsilon: 0.3,
             deadend_validation_trials: 30,
             restarts: 4,
-            score_driver: DriverConfig::default(),
+            score_driver: Recipe::Default.driving().config(),
         }
     }
 }
@@ -229,6 +230,16 @@ impl Recipe {
         Recipe::ALL.into_iter().find(|r| r.name() == name)
     }
 
+    /// The driver this recipe's tables are driven with, unless another is asked for:
+    /// the thesis's switching for the thesis's recipe (its tables alone, as §4.1
+    /// drives them), the default driver for every other.
+    pub fn driving(self) -> Driving {
+        match self {
+            Recipe::Thesis => Driving::Thesis,
+            _ => Driving::Default,
+        }
+    }
+
     /// The recipe's configuration.
     pub fn config(self) -> PipelineConfig {
         let d = PipelineConfig::default();
@@ -296,7 +307,7 @@ impl PipelineConfig {
             deadend_steps: 0,
             deadend_restarts: 1,
             restarts: 1,
-            score_driver: DriverConfig::thesis(),
+            score_driver: Recipe::Thesis.driving().config(),
             ..PipelineConfig::default()
         }
     }
