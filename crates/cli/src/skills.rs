@@ -48,12 +48,13 @@ enum Cmd {
 /// `skills::pipeline::Recipe`); the values shown are those of the `default` recipe.
 #[derive(clap::Args, Clone, serde::Serialize)]
 struct TrainOpts {
-    /// The recipe: `default` (beyond the thesis: SARSA, Eq. 3.1 at the true pose, corner,
-    /// door and dead-end fine-tuning with restarts), `thesis` (§3.3–3.5 as written:
-    /// R-learning on the state reward table for 17 500 simulated hours, Alg. 5, mirror
-    /// symmetry, nothing trained beyond the corridor), or the default with one
-    /// beyond-thesis step off: `no-sarsa`, `no-pose-reward`, `no-finetune`,
-    /// `no-turnaround`, `no-restarts`.
+    /// The recipe: `default` (the thesis's state reward table; beyond the thesis: SARSA,
+    /// corner, door and dead-end fine-tuning with restarts), `thesis` (§3.3–3.5 as
+    /// written: R-learning on the state reward table for 17 500 simulated hours, Alg. 5,
+    /// mirror symmetry, nothing trained beyond the corridor), the default with one
+    /// beyond-thesis step off (`no-sarsa`, `no-finetune`, `no-turnaround`,
+    /// `no-restarts`), or the default with Eq. 3.1 at the true pose as the corridor's
+    /// reward (`pose-reward`).
     #[arg(long, default_value = "default")]
     recipe: String,
     /// Corridor maze (Fig. 3.5).
@@ -86,8 +87,8 @@ struct TrainOpts {
     /// count as centred in Eq. 3.1, whatever the heading's sign [default: 0, Eq. 3.1].
     #[arg(long)]
     centre_band: Option<f32>,
-    /// Reward source: `state-table` (the thesis) or `pose` (Eq. 3.1 at the supervisor
-    /// pose) [default: pose; thesis: state-table].
+    /// Reward source: `state-table` (the thesis) or `pose` (beyond the thesis: Eq. 3.1 at
+    /// the supervisor pose) [default: state-table; pose-reward: pose].
     #[arg(long)]
     reward: Option<String>,
     /// Independent corridor trainings (seeds S, S+1000, …, in parallel); the best on
@@ -260,7 +261,7 @@ struct StudyArgs {
     /// Seeds: a range `A-B`, a list `1,3,7`, or both (`1-5,9`).
     #[arg(long, default_value = "1-10")]
     seeds: String,
-    /// Also run every ablation (`no-sarsa`, `no-pose-reward`, `no-finetune`,
+    /// Also run every ablation (`no-sarsa`, `pose-reward`, `no-finetune`,
     /// `no-turnaround`, `no-restarts`) over the same seeds.
     #[arg(long)]
     ablations: bool,

@@ -67,8 +67,10 @@ impl ForwardTuning {
 #[derive(Clone, Debug, PartialEq)]
 pub struct PipelineConfig {
     /// Corridor learning (step 2). The defaults differ from `CorridorConfig`'s own:
-    /// 10 M steps, SARSA (γ 0.99), the pose reward and 20 validation checkpoints, the
-    /// combination that did best in `hrlnav skills compare` (docs/low-level.md).
+    /// 10 M steps, SARSA (γ 0.99), the thesis's state reward table and 20 validation
+    /// checkpoints (docs/low-level.md: SARSA did best in `hrlnav skills compare`; the
+    /// state table did better than the pose reward over seeds 1–10 of the whole
+    /// pipeline).
     pub corridor: CorridorConfig,
     /// Independent corridor runs (seeds S, S+1000, …), the best on fresh convergence
     /// trials kept: how many of Fig. 3.11's starts one run converges from varies much
@@ -109,7 +111,7 @@ impl Default for PipelineConfig {
             corridor: CorridorConfig {
                 steps: 10_000_000,
                 learner: Learner::Sarsa { gamma: 0.99 },
-                reward: RewardSource::Pose,
+                reward: RewardSource::StateTable,
                 checkpoints: 20,
                 ..CorridorConfig::default()
             },
@@ -180,8 +182,9 @@ pub enum Recipe {
     Thesis,
     /// The default with R-learning (Alg. 4) instead of SARSA.
     NoSarsa,
-    /// The default with the state reward table instead of Eq. 3.1 at the true pose.
-    NoPoseReward,
+    /// The default with Eq. 3.1 at the true pose instead of the state reward table: a
+    /// step beyond the thesis that the default no longer takes, kept to show what it does.
+    PoseReward,
     /// The default without fine-tuning at corners and doors (phase 1).
     NoFinetune,
     /// The default without the turnaround table (phase 2): the forward table turns round.
@@ -197,16 +200,17 @@ impl Recipe {
         Recipe::Default,
         Recipe::Thesis,
         Recipe::NoSarsa,
-        Recipe::NoPoseReward,
+        Recipe::PoseReward,
         Recipe::NoFinetune,
         Recipe::NoTurnaround,
         Recipe::NoRestarts,
     ];
 
-    /// The ablations: the default with one beyond-thesis step off each.
+    /// The ablations: the default with one beyond-thesis step off each, and with the
+    /// pose reward (the reward source's alternative) on.
     pub const ABLATIONS: [Recipe; 5] = [
         Recipe::NoSarsa,
-        Recipe::NoPoseReward,
+        Recipe::PoseReward,
         Recipe::NoFinetune,
         Recipe::NoTurnaround,
         Recipe::NoRestarts,
@@ -218,7 +222,7 @@ impl Recipe {
             Recipe::Default => "default",
             Recipe::Thesis => "thesis",
             Recipe::NoSarsa => "no-sarsa",
-            Recipe::NoPoseReward => "no-pose-reward",
+            Recipe::PoseReward => "pose-reward",
             Recipe::NoFinetune => "no-finetune",
             Recipe::NoTurnaround => "no-turnaround",
             Recipe::NoRestarts => "no-restarts",
@@ -253,9 +257,9 @@ impl Recipe {
                 },
                 ..d
             },
-            Recipe::NoPoseReward => PipelineConfig {
+            Recipe::PoseReward => PipelineConfig {
                 corridor: CorridorConfig {
-                    reward: RewardSource::StateTable,
+                    reward: RewardSource::Pose,
                     ..d.corridor
                 },
                 ..d
