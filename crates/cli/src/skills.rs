@@ -131,10 +131,7 @@ struct TrainOpts {
     deadend_validation_trials: Option<usize>,
     /// Mazes for the dead-end fine-tuning, comma-separated (the defaults are training
     /// mazes no evaluation uses, `mazes/training/`).
-    #[arg(
-        long,
-        default_value = "mazes/training/stubs.json,mazes/training/random-3.json"
-    )]
+    #[arg(long, default_value = skills::pipeline::DEADEND_MAZES)]
     deadend_mazes: String,
     /// Independent whole trainings (seeds S, S+1000003, …, in parallel); the one that
     /// does best on fresh trials in the fine-tuning and dead-end mazes, driven by the
@@ -143,10 +140,7 @@ struct TrainOpts {
     restarts: Option<usize>,
     /// Mazes for fine-tuning, comma-separated (the defaults are training mazes no
     /// evaluation uses, `mazes/training/`).
-    #[arg(
-        long,
-        default_value = "mazes/training/junctions.json,mazes/training/random-1.json"
-    )]
+    #[arg(long, default_value = skills::pipeline::FINETUNE_MAZES)]
     finetune_mazes: String,
 }
 
@@ -445,8 +439,11 @@ fn load_list(paths: &str) -> Result<Vec<Maze>, String> {
         .collect()
 }
 
-/// The mazes a training needs: the corridor, and the fine-tuning and dead-end mazes the
-/// configuration uses.
+/// The mazes a training needs: the corridor, the fine-tuning mazes and the dead-end mazes.
+/// Both lists are loaded whichever phases the configuration runs: the choice among whole
+/// trainings (`skills::pipeline::training_score`) judges in all of them, so a recipe that
+/// switches a phase off (`no-finetune`, `no-turnaround`) changes that phase and not the
+/// judge.
 struct TrainMazes {
     corridor: Maze,
     finetune: Vec<Maze>,
@@ -454,19 +451,11 @@ struct TrainMazes {
 }
 
 impl TrainMazes {
-    fn load(opts: &TrainOpts, cfg: &PipelineConfig) -> Result<TrainMazes, String> {
+    fn load(opts: &TrainOpts) -> Result<TrainMazes, String> {
         Ok(TrainMazes {
             corridor: load(&opts.corridor)?,
-            finetune: if cfg.finetune_steps > 0 {
-                load_list(&opts.finetune_mazes)?
-            } else {
-                Vec::new()
-            },
-            dead_ends: if cfg.deadend_steps > 0 {
-                load_list(&opts.deadend_mazes)?
-            } else {
-                Vec::new()
-            },
+            finetune: load_list(&opts.finetune_mazes)?,
+            dead_ends: load_list(&opts.deadend_mazes)?,
         })
     }
 
@@ -488,7 +477,7 @@ fn train_all(
     bar: Option<&ProgressBar>,
 ) -> Result<Trained, String> {
     let t0 = Instant::now();
-    let mazes = TrainMazes::load(opts, cfg)?;
+    let mazes = TrainMazes::load(opts)?;
     let corridor_s = OnceLock::new();
     let progress = |stage: Stage| match stage {
         Stage::Corridor(k) => {
@@ -951,7 +940,7 @@ fn study_cmd(a: StudyArgs) -> CmdResult {
             ..a.opts.clone()
         };
         let cfg = opts.config()?;
-        let mazes = TrainMazes::load(&opts, &cfg)?;
+        let mazes = TrainMazes::load(&opts)?;
         bar.set_message(name.clone());
         let these = if k == 0 { &drivers[..] } else { &drivers[..1] };
         let named: Vec<(&str, DriverConfig)> =
@@ -1112,6 +1101,36 @@ mod tests {
             m.rows(),
             m.cells().map(|c| m.is_open(c)).collect(),
         )
+    }
+
+    /// Every recipe's whole trainings are judged in the same mazes: a recipe that switches
+    /// a fine-tuning phase off still loads that phase's mazes for the training score.
+    #[test]
+    fn every_recipe_loads_every_training_maze() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../..");
+        let from_root = |list: &str| -> String {
+            list.split(',')
+                .map(|p| root.join(p.trim()).display().to_string())
+                .collect::<Vec<_>>()
+                .join(",")
+        };
+        let count = |recipe: Recipe| {
+            let mut opts =
+                Train::try_parse_from(["train", "--out", "x", "--recipe", recipe.name()])
+                    .expect("parses")
+                    .a
+                    .opts;
+            opts.corridor = root.join(&opts.corridor);
+            opts.finetune_mazes = from_root(&opts.finetune_mazes);
+            opts.deadend_mazes = from_root(&opts.deadend_mazes);
+            let m = TrainMazes::load(&opts).expect("loads");
+            (m.finetune.len(), m.dead_ends.len())
+        };
+        let default = count(Recipe::Default);
+        assert!(default.0 > 0 && default.1 > 0, "{default:?}");
+        for r in Recipe::ALL {
+            assert_eq!(count(r), default, "{}", r.name());
+        }
     }
 
     /// No default training maze is an evaluation maze: not one of `skills study`'s groups,

@@ -66,11 +66,10 @@ impl ForwardTuning {
 /// Every knob of the pipeline. `Default` is what `make tables` uses.
 #[derive(Clone, Debug, PartialEq)]
 pub struct PipelineConfig {
-    /// Corridor learning (step 2). The defaults differ from `CorridorConfig`'s own:
-    /// 10 M steps, SARSA (γ 0.99), the thesis's state reward table and 20 validation
-    /// checkpoints (docs/low-level.md: SARSA did best in `hrlnav skills compare`; the
-    /// state table did better than the pose reward over seeds 1–10 of the whole
-    /// pipeline).
+    /// Corridor learning (step 2). The defaults differ from `CorridorConfig`'s own in 10 M
+    /// steps, SARSA (γ 0.99, the best in `hrlnav skills compare`) and 20 validation
+    /// checkpoints; the reward is the thesis's state reward table, which did better than
+    /// the pose reward over the seed study of the whole pipeline (docs/low-level.md).
     pub corridor: CorridorConfig,
     /// Independent corridor runs (seeds S, S+1000, …), the best on fresh convergence
     /// trials kept: how many of Fig. 3.11's starts one run converges from varies much
@@ -316,6 +315,13 @@ impl PipelineConfig {
         }
     }
 }
+
+/// The default fine-tuning mazes (phase 1), comma-separated paths from the repository's
+/// root: mazes made for training, which no evaluation uses.
+pub const FINETUNE_MAZES: &str = "mazes/training/junctions.json,mazes/training/random-1.json";
+
+/// The default dead-end mazes (phase 2), as [`FINETUNE_MAZES`].
+pub const DEADEND_MAZES: &str = "mazes/training/stubs.json,mazes/training/random-3.json";
 
 /// The mazes the pipeline learns in; none of them should be an evaluation maze.
 #[derive(Clone, Copy)]

@@ -8,7 +8,9 @@
 use maze::Exit;
 use skills::Driving;
 use skills::eval::{DoorFigures, EvalReport};
-use skills::pipeline::{PipelineConfig, PipelineMazes, Recipe, THESIS_STEPS};
+use skills::pipeline::{
+    DEADEND_MAZES, FINETUNE_MAZES, PipelineConfig, PipelineMazes, Recipe, THESIS_STEPS,
+};
 use skills::study::{MazeGroup, StudyEval, StudyReport, study};
 
 use super::{Ctx, Item, Table};
@@ -117,12 +119,9 @@ fn saved_thesis_study(path: &std::path::Path) -> Result<StudyReport, String> {
 pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let b = ctx.budget;
     let corridor = ctx.maze("corridor")?;
-    let finetune = vec![ctx.maze("maze1")?, ctx.maze("tmaze")?];
-    let dead_ends = vec![
-        ctx.maze("corridor")?,
-        ctx.maze("tmaze")?,
-        ctx.maze("deadends")?,
-    ];
+    // The default recipe's own training mazes, as `make tables` trains in.
+    let finetune = ctx.mazes(FINETUNE_MAZES)?;
+    let dead_ends = ctx.mazes(DEADEND_MAZES)?;
     let groups = [MazeGroup {
         name: "lowlevel".into(),
         mazes: vec![ctx.maze("lowlevel")?],
