@@ -289,14 +289,6 @@ impl Ctx {
             .map_err(|e| e.to_string())
     }
 
-    /// The mazes of a comma-separated list of paths from the repository's root.
-    pub fn mazes(&self, paths: &str) -> Result<Vec<maze::Maze>, String> {
-        paths
-            .split(',')
-            .map(|p| maze::Maze::load(&self.root.join(p.trim())).map_err(|e| e.to_string()))
-            .collect()
-    }
-
     /// The shipped low-level tables, `web/tables`.
     pub fn skills(&self) -> Result<skills::Skills, String> {
         skills::Skills::load(&self.root.join("web/tables")).map_err(|e| e.to_string())

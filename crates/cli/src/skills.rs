@@ -431,11 +431,12 @@ fn learner(name: &str, gamma: f32) -> Result<Learner, String> {
     }
 }
 
-/// Loads a comma-separated list of maze files.
-fn load_list(paths: &str) -> Result<Vec<Maze>, String> {
+/// The mazes of a comma-separated list of paths, each taken from `root` (`""`: from the
+/// working directory).
+pub fn load_list(root: &Path, paths: &str) -> Result<Vec<Maze>, String> {
     paths
         .split(',')
-        .map(|p| load(Path::new(p.trim())))
+        .map(|p| load(&root.join(p.trim())))
         .collect()
 }
 
@@ -454,8 +455,8 @@ impl TrainMazes {
     fn load(opts: &TrainOpts) -> Result<TrainMazes, String> {
         Ok(TrainMazes {
             corridor: load(&opts.corridor)?,
-            finetune: load_list(&opts.finetune_mazes)?,
-            dead_ends: load_list(&opts.deadend_mazes)?,
+            finetune: load_list(Path::new(""), &opts.finetune_mazes)?,
+            dead_ends: load_list(Path::new(""), &opts.deadend_mazes)?,
         })
     }
 

@@ -120,8 +120,8 @@ pub fn table(ctx: &Ctx) -> Result<Vec<Item>, String> {
     let b = ctx.budget;
     let corridor = ctx.maze("corridor")?;
     // The default recipe's own training mazes, as `make tables` trains in.
-    let finetune = ctx.mazes(FINETUNE_MAZES)?;
-    let dead_ends = ctx.mazes(DEADEND_MAZES)?;
+    let finetune = crate::skills::load_list(&ctx.root, FINETUNE_MAZES)?;
+    let dead_ends = crate::skills::load_list(&ctx.root, DEADEND_MAZES)?;
     let groups = [MazeGroup {
         name: "lowlevel".into(),
         mazes: vec![ctx.maze("lowlevel")?],
