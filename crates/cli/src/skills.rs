@@ -135,7 +135,7 @@ struct TrainOpts {
     deadend_mazes: String,
     /// Independent whole trainings (seeds S, S+1000003, …, in parallel); the one that
     /// does best on fresh trials in the fine-tuning and dead-end mazes, driven by the
-    /// recipe's driver, is kept [default: 4; thesis: 1].
+    /// recipe's driver, is kept [default: 8; thesis: 1].
     #[arg(long, value_parser = crate::limits::count(1, crate::limits::RESTARTS))]
     restarts: Option<usize>,
     /// Mazes for fine-tuning, comma-separated (the defaults are training mazes no

@@ -95,7 +95,9 @@ pub struct PipelineConfig {
     /// [`training_score`], driven by [`PipelineConfig::score_driver`], is kept. One
     /// run's door tables depend much on its seed, and the best of several rescues most
     /// bad seeds; the score sees only the training mazes, so a pick by it can still be
-    /// worse where it does not look (docs/low-level.md, the seed study).
+    /// worse where it does not look (docs/low-level.md, the seed study). Eight, not
+    /// four, because the seed study found more seeds within the bar with eight, and a
+    /// lone training of eight stays within the 3 minutes it may take.
     pub restarts: usize,
     /// The driver [`training_score`] drives with when it chooses among whole trainings:
     /// the one the tables will be driven with (the default recipe's, beyond the thesis;
@@ -123,7 +125,7 @@ impl Default for PipelineConfig {
             deadend_alpha: 0.2,
             deadend_epsilon: 0.3,
             deadend_validation_trials: 30,
-            restarts: 4,
+            restarts: 8,
             score_driver: Recipe::Default.driving().config(),
         }
     }
@@ -364,6 +366,11 @@ pub struct Trained {
 /// training mazes kept ([`training_score`]). `progress` follows run 0 and is called from
 /// worker threads.
 ///
+/// When the score's driver never runs the turnaround table
+/// ([`DriverConfig::runs_turnaround_table`]: the default's half turn), phase 2 cannot
+/// change the choice, and it runs once, on the chosen training, with that training's
+/// seed: the same tables as when every training runs it, for a fraction of the time.
+///
 /// # Errors
 /// A corridor maze without a straight corridor ([`SkillsError::NoCorridor`]).
 pub fn train_pipeline(
@@ -378,11 +385,19 @@ pub fn train_pipeline(
         .map(|k| seed.wrapping_add(k.wrapping_mul(1_000_003)))
         .collect();
     let quiet = |_: Stage| {};
+    let defer_dead_ends = n > 1 && !cfg.score_driver.runs_turnaround_table();
     let mut runs: Vec<Trained> = seeds
         .par_iter()
         .enumerate()
-        .map(|(k, &s)| train_once(mazes, cfg, s, if k == 0 { progress } else { &quiet }))
-        .collect::<Result<_, _>>()?;
+        .map(|(k, &s)| {
+            let progress = if k == 0 { progress } else { &quiet };
+            let mut t = train_once(mazes, cfg, s, progress)?;
+            if !defer_dead_ends {
+                tune_dead_ends(&mut t, mazes, cfg, s, progress);
+            }
+            Ok(t)
+        })
+        .collect::<Result<_, SkillsError>>()?;
     let score_seed = seed.wrapping_mul(2_654_435_761).wrapping_add(13);
     // A single run is kept unscored (its report lists no scores).
     let scores: Vec<f32> = if n > 1 {
@@ -394,6 +409,10 @@ pub fn train_pipeline(
     };
     let chosen = best_index(&scores);
     let mut best = runs.swap_remove(chosen);
+    if defer_dead_ends {
+        tune_dead_ends(&mut best, mazes, cfg, seeds[chosen], progress);
+    }
+    label(&mut best, cfg, seeds[chosen]);
     best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "trials_per_action": TRAINING_SCORE_TRIALS});
     best.report["seed"] = json!(seed);
     Ok(best)
@@ -423,7 +442,8 @@ pub fn training_score(
     validation_score(s, &ms, mazes.corridor, TRAINING_SCORE_TRIALS, seed, driver)
 }
 
-/// One whole training from `seed`.
+/// One whole training from `seed` up to phase 2 ([`tune_dead_ends`]), its tables not yet
+/// labelled ([`label`]).
 fn train_once(
     mazes: PipelineMazes<'_>,
     cfg: &PipelineConfig,
@@ -511,63 +531,6 @@ fn train_once(
     }
     // The turnaround table starts as the forward table after the door fine-tuning.
     skills.turnaround = skills.forward.clone();
-    let mut de = json!(null);
-    if cfg.deadend_steps > 0 {
-        progress(Stage::DeadEnds);
-        let ms = mazes.dead_ends;
-        let fcfg = FinetuneConfig {
-            steps: cfg.deadend_steps,
-            alpha: cfg.deadend_alpha,
-            dead_end_epsilon: cfg.deadend_epsilon,
-            junctions: false,
-            dead_ends: true,
-            ..FinetuneConfig::default()
-        };
-        let vseed = seed.wrapping_mul(15_485_863).wrapping_add(11);
-        let training_doors = DoorsConfig {
-            driver: DriverConfig::thesis(),
-            ..DoorsConfig::default()
-        };
-        // Successful turnarounds plus the convergence trials, weighted as `trials` trials.
-        let score = |t: &Skills, trials: usize, vs: u64| -> f32 {
-            let turns: usize = ms
-                .iter()
-                .filter_map(|m| dead_ends(t, m, &training_doors, 0..trials, vs).ok())
-                .map(|t| t.trials - t.fails)
-                .sum();
-            let conv = converge(&t.forward, corridor, &ConvergeConfig::default(), vs)
-                .map_or(0, |r| r.converged());
-            turns as f32 + conv as f32 * trials as f32 / 48.0
-        };
-        let (best, mut report) = best_restart(
-            &skills,
-            cfg.deadend_restarts,
-            &|s, r| {
-                finetune(
-                    s,
-                    ms,
-                    &is_corridor,
-                    &fcfg,
-                    run.rho_median,
-                    seed.wrapping_add(40 + r),
-                    &mut |_| {},
-                    &|t| score(t, cfg.deadend_validation_trials, vseed),
-                )
-            },
-            &|s| score(s, 100, vseed.wrapping_add(1)),
-        );
-        skills = best;
-        report["mazes"] = json!(names(ms));
-        de = report;
-    }
-    for skill in Skill::ALL {
-        let t = skills.table_mut(skill);
-        t.set_meta("name", skill.name());
-        t.set_meta("rho", format!("{}", run.rho_median));
-        t.set_meta("learner", ccfg.learner.name());
-        t.set_meta("seed", format!("{seed}"));
-        t.set_meta("discretizer", "table-3.2");
-    }
     let mut report = json!({
         "seed": seed,
         "learner": ccfg.learner.name(),
@@ -589,7 +552,7 @@ fn train_once(
         "alg5": {"poses": tr.poses, "right_rows": tr.right_rows, "forward_rows": tr.forward_rows},
         "finetune_forward": cfg.finetune_forward.name(),
         "finetune": ft,
-        "dead_end_finetune": de,
+        "dead_end_finetune": null,
         "touched": {"forward": skills.forward.touched_count(), "left": skills.left.touched_count(), "right": skills.right.touched_count(),
                     "turnaround": skills.turnaround.touched_count()},
     });
@@ -608,6 +571,85 @@ fn train_once(
         run,
         report,
     })
+}
+
+/// Phase 2 of the training from `seed`: the turnaround table, a copy of the forward table,
+/// fine-tuned at the dead ends (restarts in parallel, the best on turnaround and
+/// convergence trials kept); its report goes into `report.json`'s `dead_end_finetune`.
+fn tune_dead_ends(
+    t: &mut Trained,
+    mazes: PipelineMazes<'_>,
+    cfg: &PipelineConfig,
+    seed: u64,
+    progress: &(dyn Fn(Stage) + Sync),
+) {
+    if cfg.deadend_steps == 0 {
+        return;
+    }
+    progress(Stage::DeadEnds);
+    let (corridor, ms) = (mazes.corridor, mazes.dead_ends);
+    let rewards = &t.rewards;
+    let is_corridor = |s: usize| rewards.filled.get(s).copied().unwrap_or(false);
+    let fcfg = FinetuneConfig {
+        steps: cfg.deadend_steps,
+        alpha: cfg.deadend_alpha,
+        dead_end_epsilon: cfg.deadend_epsilon,
+        junctions: false,
+        dead_ends: true,
+        ..FinetuneConfig::default()
+    };
+    let vseed = seed.wrapping_mul(15_485_863).wrapping_add(11);
+    let training_doors = DoorsConfig {
+        driver: DriverConfig::thesis(),
+        ..DoorsConfig::default()
+    };
+    // Successful turnarounds plus the convergence trials, weighted as `trials` trials.
+    let score = |t: &Skills, trials: usize, vs: u64| -> f32 {
+        let turns: usize = ms
+            .iter()
+            .filter_map(|m| dead_ends(t, m, &training_doors, 0..trials, vs).ok())
+            .map(|t| t.trials - t.fails)
+            .sum();
+        let conv = converge(&t.forward, corridor, &ConvergeConfig::default(), vs)
+            .map_or(0, |r| r.converged());
+        turns as f32 + conv as f32 * trials as f32 / 48.0
+    };
+    let rho = t.run.rho_median;
+    let (best, mut report) = best_restart(
+        &t.skills,
+        cfg.deadend_restarts,
+        &|s, r| {
+            finetune(
+                s,
+                ms,
+                &is_corridor,
+                &fcfg,
+                rho,
+                seed.wrapping_add(40 + r),
+                &mut |_| {},
+                &|t| score(t, cfg.deadend_validation_trials, vseed),
+            )
+        },
+        &|s| score(s, 100, vseed.wrapping_add(1)),
+    );
+    report["mazes"] = json!(ms.iter().map(|m| m.name.clone()).collect::<Vec<_>>());
+    t.skills = best;
+    t.report["dead_end_finetune"] = report;
+    t.report["touched"]["turnaround"] = json!(t.skills.turnaround.touched_count());
+}
+
+/// Writes each table's metadata: its skill, ρ, the corridor learner and the seed of the
+/// training that made it.
+fn label(t: &mut Trained, cfg: &PipelineConfig, seed: u64) {
+    let rho = t.run.rho_median;
+    for skill in Skill::ALL {
+        let table = t.skills.table_mut(skill);
+        table.set_meta("name", skill.name());
+        table.set_meta("rho", format!("{rho}"));
+        table.set_meta("learner", cfg.corridor.learner.name());
+        table.set_meta("seed", format!("{seed}"));
+        table.set_meta("discretizer", "table-3.2");
+    }
 }
 
 /// Phase 1 validation: successful door trials, whole legs (through every corner and

@@ -78,6 +78,13 @@ pub struct DriverConfig {
 }
 
 impl DriverConfig {
+    /// Whether driving so ever runs the turnaround table: not when the half turn of
+    /// [`DriverConfig::invert_at_dead_end`] turns round, nor when no dead end starts a
+    /// turnaround. Tables that differ only in it drive the same under such a driver.
+    pub fn runs_turnaround_table(&self) -> bool {
+        !self.invert_at_dead_end && self.dead_end_hold != u32::MAX
+    }
+
     /// §4.1's switching alone, every beyond-thesis rule off: the tables decide every
     /// action. Training and its validation drive so (`skills::pipeline`): the rules act
     /// on learned tables when they are driven, not on what a training learns.
@@ -341,6 +348,18 @@ impl Default for Switch {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn only_drivers_without_the_half_turn_run_the_turnaround_table() {
+        assert!(!Driving::Default.config().runs_turnaround_table());
+        assert!(Driving::Thesis.config().runs_turnaround_table());
+        assert!(Driving::NoInvertTurnaround.config().runs_turnaround_table());
+        let no_dead_ends = DriverConfig {
+            dead_end_hold: u32::MAX,
+            ..DriverConfig::thesis()
+        };
+        assert!(!no_dead_ends.runs_turnaround_table());
+    }
 
     #[test]
     fn switch_turns_round_in_a_dead_end_until_the_way_out() {

@@ -1,5 +1,6 @@
 //! The training pipeline on a tiny budget: whole-training restarts are chosen by their
-//! training score, and one seed gives the same tables twice (the pipeline's invariant).
+//! training score, one seed gives the same tables twice (the pipeline's invariant), and
+//! the chosen training is its own seed's lone training, phase 2 included.
 
 use std::path::PathBuf;
 
@@ -12,18 +13,10 @@ fn load(name: &str) -> Maze {
     Maze::load(&root.join(format!("mazes/{name}.json"))).expect("maze")
 }
 
-#[test]
-fn restarts_keep_the_best_training_score_and_repeat_bit_for_bit() {
-    let corridor = load("corridor");
-    let finetune = [load("tmaze")];
-    let dead_ends = [load("corridor")];
-    let mazes = PipelineMazes {
-        corridor: &corridor,
-        finetune: &finetune,
-        dead_ends: &dead_ends,
-    };
+/// Two whole trainings on a tiny budget, the choice driven by the default driver.
+fn tiny() -> PipelineConfig {
     let d = PipelineConfig::default();
-    let cfg = PipelineConfig {
+    PipelineConfig {
         corridor: CorridorConfig {
             steps: 40_000,
             checkpoints: 2,
@@ -36,7 +29,20 @@ fn restarts_keep_the_best_training_score_and_repeat_bit_for_bit() {
         deadend_validation_trials: 2,
         restarts: 2,
         ..d
+    }
+}
+
+#[test]
+fn restarts_keep_the_best_training_score_and_repeat_bit_for_bit() {
+    let corridor = load("corridor");
+    let finetune = [load("tmaze")];
+    let dead_ends = [load("corridor")];
+    let mazes = PipelineMazes {
+        corridor: &corridor,
+        finetune: &finetune,
+        dead_ends: &dead_ends,
     };
+    let cfg = tiny();
     let a = train_pipeline(mazes, &cfg, 5, &|_| {}).expect("trains");
     let r = &a.report["restarts"];
     let seeds: Vec<u64> = r["seeds"]
@@ -67,4 +73,58 @@ fn restarts_keep_the_best_training_score_and_repeat_bit_for_bit() {
     ] {
         assert!(x.values() == y.values(), "a second run differs");
     }
+}
+
+/// The default driver never runs the turnaround table, so the pipeline tunes it only for
+/// the chosen training; the tables must be those that training gives on its own.
+#[test]
+fn the_chosen_training_is_its_seeds_lone_training_phase_2_included() {
+    let corridor = load("corridor");
+    let finetune = [load("tmaze")];
+    let dead_ends = [load("deadends")];
+    let mazes = PipelineMazes {
+        corridor: &corridor,
+        finetune: &finetune,
+        dead_ends: &dead_ends,
+    };
+    let cfg = tiny();
+    assert!(!cfg.score_driver.runs_turnaround_table());
+    let best = train_pipeline(mazes, &cfg, 9, &|_| {}).expect("trains");
+    let r = &best.report["restarts"];
+    let chosen = r["chosen"].as_u64().expect("chosen") as usize;
+    // Seed 9 chooses its second training; with the first, a phase 2 run on the
+    // pipeline's own seed would pass unnoticed.
+    assert_eq!(
+        chosen, 1,
+        "pick a seed whose choice is not its first training"
+    );
+    let seed = r["seeds"][chosen].as_u64().expect("seed");
+    let lone = PipelineConfig { restarts: 1, ..cfg };
+    let alone = train_pipeline(mazes, &lone, seed, &|_| {}).expect("trains");
+    assert!(
+        best.report["dead_end_finetune"]["restarts"].is_array(),
+        "phase 2 did not run on the chosen training: {}",
+        best.report["dead_end_finetune"]
+    );
+    for (name, x, y) in [
+        ("forward", &best.skills.forward, &alone.skills.forward),
+        ("left", &best.skills.left, &alone.skills.left),
+        ("right", &best.skills.right, &alone.skills.right),
+        (
+            "turnaround",
+            &best.skills.turnaround,
+            &alone.skills.turnaround,
+        ),
+    ] {
+        assert!(x.values() == y.values(), "the {name} table differs");
+        assert_eq!(
+            x.meta_value("seed"),
+            Some(seed.to_string().as_str()),
+            "{name}"
+        );
+    }
+    assert_eq!(
+        best.report["dead_end_finetune"], alone.report["dead_end_finetune"],
+        "phase 2's report"
+    );
 }
