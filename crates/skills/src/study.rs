@@ -168,14 +168,9 @@ pub fn study(
                         seed,
                         driver,
                     };
-                    let reports: Vec<(String, EvalReport)> = groups
-                        .par_iter()
-                        .map(|g| {
-                            evaluate(&trained.skills, mazes.corridor, &g.mazes, &ecfg)
-                                .map(|r| (g.name.clone(), r))
-                        })
-                        .collect::<Result<_, _>>()?;
-                    Ok(figures(seed, train_seconds, reports))
+                    let mut f = evaluate_groups(&trained.skills, mazes.corridor, groups, &ecfg)?;
+                    f.train_seconds = train_seconds;
+                    Ok(f)
                 })
                 .collect::<Result<_, SkillsError>>()?;
             progress(seed);
@@ -223,6 +218,24 @@ fn report(
 
 fn thesis_driver() -> String {
     crate::Driving::Thesis.name().to_string()
+}
+
+/// One set of tables evaluated on `groups` (convergence in `corridor`) as a study
+/// evaluates each seed's training: the figures of the seed `cfg.seed`, its training time 0.
+///
+/// # Errors
+/// An evaluation error of any group.
+pub fn evaluate_groups(
+    skills: &crate::Skills,
+    corridor: &Maze,
+    groups: &[MazeGroup],
+    cfg: &EvalConfig,
+) -> Result<SeedFigures, SkillsError> {
+    let reports: Vec<(String, EvalReport)> = groups
+        .par_iter()
+        .map(|g| evaluate(skills, corridor, &g.mazes, cfg).map(|r| (g.name.clone(), r)))
+        .collect::<Result<_, _>>()?;
+    Ok(figures(cfg.seed, 0.0, reports))
 }
 
 fn figures(seed: u64, train_seconds: f32, groups: Vec<(String, EvalReport)>) -> SeedFigures {
