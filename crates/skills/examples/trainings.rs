@@ -23,7 +23,7 @@ use skills::Skills;
 use skills::eval::{EvalConfig, Protocol};
 use skills::pipeline::{
     DEADEND_MAZES, FINETUNE_MAZES, PipelineConfig, PipelineMazes, TRAINING_SCORE_TRIALS,
-    train_pipeline, training_score, validation_score,
+    score_seed, train_pipeline, training_score, validation_score,
 };
 use skills::study::{MazeGroup, evaluate_groups, random_mazes};
 
@@ -84,7 +84,7 @@ fn main() {
         deadend_steps: 0,
         ..base.clone()
     };
-    let score_seed = seed.wrapping_mul(2_654_435_761).wrapping_add(13);
+    let score_seed = score_seed(seed);
     let tables = std::env::var("TABLES").ok();
     let rescore: Option<usize> = std::env::var("RESCORE").ok().map(|t| {
         t.parse()

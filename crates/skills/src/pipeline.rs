@@ -398,7 +398,7 @@ pub fn train_pipeline(
             Ok(t)
         })
         .collect::<Result<_, SkillsError>>()?;
-    let score_seed = seed.wrapping_mul(2_654_435_761).wrapping_add(13);
+    let score_seed = score_seed(seed);
     // A single run is kept unscored (its report lists no scores).
     let scores: Vec<f32> = if n > 1 {
         runs.par_iter()
@@ -416,6 +416,12 @@ pub fn train_pipeline(
     best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "trials_per_action": TRAINING_SCORE_TRIALS});
     best.report["seed"] = json!(seed);
     Ok(best)
+}
+
+/// The seed of the trials [`train_pipeline`] judges the whole trainings of `seed` on: one
+/// for all of them, none of theirs.
+pub fn score_seed(seed: u64) -> u64 {
+    seed.wrapping_mul(2_654_435_761).wrapping_add(13)
 }
 
 /// Trials per door action, leg and dead end in each training maze for [`training_score`].
