@@ -12,7 +12,8 @@
 //! in `DIR/S-k` too, for `skills eval` or the door probes. With `RESCORE=TRIALS` as well,
 //! nothing is trained: the saved tables of `DIR/S-k` are scored again, as the judge scores
 //! them but on `TRIALS` fresh trials per door action, leg and dead end (a judge of more
-//! resolution), one JSON line each.
+//! resolution), one JSON line each; `JUDGE_MAZES=PATH,…` scores them in those mazes
+//! instead of the training mazes.
 
 use std::path::Path;
 
@@ -102,7 +103,10 @@ fn main() {
                 )
                 .join(format!("{seed}-{k}"));
                 let skills = Skills::load(&dir).unwrap_or_else(|e| fail(&e));
-                let ms: Vec<Maze> = finetune.iter().chain(&dead_ends).cloned().collect();
+                let ms: Vec<Maze> = match std::env::var("JUDGE_MAZES") {
+                    Ok(paths) => paths.split(',').map(load).collect(),
+                    Err(_) => finetune.iter().chain(&dead_ends).cloned().collect(),
+                };
                 let score = validation_score(
                     &skills,
                     &ms,
