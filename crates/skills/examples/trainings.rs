@@ -23,7 +23,7 @@ use serde_json::json;
 use skills::Skills;
 use skills::eval::{EvalConfig, Protocol};
 use skills::pipeline::{
-    DEADEND_MAZES, FINETUNE_MAZES, PipelineConfig, PipelineMazes, TRAINING_SCORE_TRIALS,
+    DEADEND_MAZES, FINETUNE_MAZES, PipelineConfig, PipelineMazes, TRAINING_SCORE_TRIALS, run_seed,
     score_seed, train_pipeline, training_score, validation_score,
 };
 use skills::study::{MazeGroup, evaluate_groups, random_mazes};
@@ -91,10 +91,14 @@ fn main() {
         t.parse()
             .unwrap_or_else(|_| fail(&format!("RESCORE={t}: not a count")))
     });
+    let judge_mazes: Vec<Maze> = match std::env::var("JUDGE_MAZES") {
+        Ok(paths) => paths.split(',').map(load).collect(),
+        Err(_) => finetune.iter().chain(&dead_ends).cloned().collect(),
+    };
     let lines: Vec<String> = (0..n)
         .into_par_iter()
         .map(|k| {
-            let s = seed.wrapping_add(k.wrapping_mul(1_000_003));
+            let s = run_seed(seed, k);
             if let Some(trials) = rescore {
                 let dir = Path::new(
                     tables
@@ -103,13 +107,9 @@ fn main() {
                 )
                 .join(format!("{seed}-{k}"));
                 let skills = Skills::load(&dir).unwrap_or_else(|e| fail(&e));
-                let ms: Vec<Maze> = match std::env::var("JUDGE_MAZES") {
-                    Ok(paths) => paths.split(',').map(load).collect(),
-                    Err(_) => finetune.iter().chain(&dead_ends).cloned().collect(),
-                };
                 let score = validation_score(
                     &skills,
-                    &ms,
+                    &judge_mazes,
                     &corridor,
                     trials,
                     score_seed.wrapping_add(1),

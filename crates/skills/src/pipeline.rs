@@ -381,9 +381,7 @@ pub fn train_pipeline(
 ) -> Result<Trained, SkillsError> {
     cfg.check()?;
     let n = cfg.restarts.max(1);
-    let seeds: Vec<u64> = (0..n as u64)
-        .map(|k| seed.wrapping_add(k.wrapping_mul(1_000_003)))
-        .collect();
+    let seeds: Vec<u64> = (0..n as u64).map(|k| run_seed(seed, k)).collect();
     let quiet = |_: Stage| {};
     let defer_dead_ends = n > 1 && !cfg.score_driver.runs_turnaround_table();
     let mut runs: Vec<Trained> = seeds
@@ -416,6 +414,12 @@ pub fn train_pipeline(
     best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "trials_per_action": TRAINING_SCORE_TRIALS});
     best.report["seed"] = json!(seed);
     Ok(best)
+}
+
+/// The seed of [`train_pipeline`]'s whole training `k` from `seed`: `seed + k·1 000 003`
+/// (run 0 on `seed` itself).
+pub fn run_seed(seed: u64, k: u64) -> u64 {
+    seed.wrapping_add(k.wrapping_mul(1_000_003))
 }
 
 /// The seed of the trials [`train_pipeline`] judges the whole trainings of `seed` on: one

@@ -168,9 +168,10 @@ pub fn study(
                         seed,
                         driver,
                     };
-                    let mut f = evaluate_groups(&trained.skills, mazes.corridor, groups, &ecfg)?;
-                    f.train_seconds = train_seconds;
-                    Ok(f)
+                    Ok(SeedFigures {
+                        train_seconds,
+                        ..evaluate_groups(&trained.skills, mazes.corridor, groups, &ecfg)?
+                    })
                 })
                 .collect::<Result<_, SkillsError>>()?;
             progress(seed);
@@ -235,10 +236,10 @@ pub fn evaluate_groups(
         .par_iter()
         .map(|g| evaluate(skills, corridor, &g.mazes, cfg).map(|r| (g.name.clone(), r)))
         .collect::<Result<_, _>>()?;
-    Ok(figures(cfg.seed, 0.0, reports))
+    Ok(figures(cfg.seed, reports))
 }
 
-fn figures(seed: u64, train_seconds: f32, groups: Vec<(String, EvalReport)>) -> SeedFigures {
+fn figures(seed: u64, groups: Vec<(String, EvalReport)>) -> SeedFigures {
     let mut legs = crate::eval::TrialStats::default();
     let mut turns = crate::eval::TrialStats::default();
     for (_, r) in &groups {
@@ -247,7 +248,7 @@ fn figures(seed: u64, train_seconds: f32, groups: Vec<(String, EvalReport)>) -> 
     }
     SeedFigures {
         seed,
-        train_seconds,
+        train_seconds: 0.0,
         converged: groups.first().map_or(0, |(_, r)| r.converge.converged),
         worst_door_rate: groups
             .iter()
