@@ -17,7 +17,7 @@ WASM_TEST_CRATES := maze sim tabular web
 WASM_LINT_CRATES := maze sim tabular web files gridworld skills bounds
 LOGS := target/ci
 
-.PHONY: demo serve wasm lint bench test test-scripts test-native test-wasm test-e2e tools summary help tables reproduce thesis-study fresh-check
+.PHONY: demo serve wasm lint bench bench-page test test-scripts test-native test-wasm test-e2e tools summary help tables reproduce thesis-study fresh-check
 
 help:
 	@echo "make demo   build the wasm package and serve the page on http://127.0.0.1:$(PORT)/"
@@ -25,6 +25,7 @@ help:
 	@echo "make lint   style gates: rustfmt, clippy, rustdoc, unused dependencies (first in make test)"
 	@echo "parts: make wasm | serve | lint | test-scripts | test-native | test-wasm | test-e2e | tools"
 	@echo "make bench   speed of hrlnav train on maze 2 (wall, CPU, steps/s; figures, not a test)"
+	@echo "make bench-page   the page's training speed against the native CLI's, in Chromium (figures)"
 	@echo "make reproduce   regenerate docs/reproduction (the thesis's figures and tables beside ours)"
 	@echo "make thesis-study  the thesis recipe at its full budget, seeds 1-5 (about 20 minutes), for make reproduce"
 	@echo "make fresh-check   install every tool into an empty temporary root and build (minutes; not in CI)"
@@ -53,6 +54,14 @@ wasm:
 bench:
 	cargo build --release --quiet -p cli
 	target/release/hrlnav bench --train mazes/maze2.json --episodes 500 --repeat 3
+
+## bench-page: the page's training on maze 2 against the native CLI's, the same work in
+## rounds of one native run and one in headless Chromium (tests/e2e/bench-page.mjs; figures,
+## not a test). BENCH_ARGS: e.g. `--rounds 21 --low-level topo --episodes 5000`.
+bench-page: wasm
+	@$(ENSURE) chromium e2e-deps
+	cargo build --release --quiet -p cli
+	cd tests/e2e && node bench-page.mjs $(BENCH_ARGS)
 
 ## tools: everything `make test` needs.
 tools:

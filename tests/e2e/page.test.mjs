@@ -224,14 +224,14 @@ test('the page trains maze2 like the native CLI: same runs with either low level
 
   // The simulated E-puck (the CLI's default low level): the same physics, noise and
   // slip draws in wasm as natively, so the very same episodes.
-  // Best of 3 on each side, like the corridor-time model's best of 5: one run of either
-  // swings by a fifth on this shared machine. The page's first run is printed too: V8
+  // Best of 5 on each side, as for the corridor-time model: one run of either swings by
+  // a fifth or more on this shared machine. The page's first run is printed too: V8
   // starts wasm on its baseline compiler and moves hot functions to the optimising one
   // while they run, so the first training a visitor starts is the slowest.
   const simArgs = ['--episodes', '500', '--seed', '7', '--low-level', 'sim'];
   const pageRuns = [];
   const nativeRuns = [];
-  for (let i = 0; i < 3; i++) {
+  for (let i = 0; i < 5; i++) {
     pageRuns.push(await page.evaluate(() => window.hrlnav.train({ episodes: 500, seed: 7, lowLevel: 'sim' })));
     nativeRuns.push(cliTrain(cli, simArgs));
   }
@@ -240,7 +240,7 @@ test('the page trains maze2 like the native CLI: same runs with either low level
   const pageBest = Math.min(...pageRuns.map((r) => r.train_wall_s));
   const nativeBest = Math.min(...nativeRuns.map((r) => r.train_wall_s));
   const simSteps = rs.time_per_episode_s.reduce((a, b) => a + b, 0) / 0.064;
-  console.log(`# benchmark: sim, maze2, 500 episodes (${Math.round(simSteps)} control steps), best of 3: page ${pageBest.toFixed(3)} s ` +
+  console.log(`# benchmark: sim, maze2, 500 episodes (${Math.round(simSteps)} control steps), best of 5: page ${pageBest.toFixed(3)} s ` +
     `(${Math.round(simSteps / pageBest)} steps/s; first run ${rs.train_wall_s.toFixed(3)} s), native ${nativeBest.toFixed(3)} s ` +
     `(${Math.round(simSteps / nativeBest)} steps/s): the page at ${(nativeBest / pageBest * 100).toFixed(0)} % of native speed (target ≥ 80 %)`);
   for (const r of pageRuns.slice(1)) assert.deepEqual(r.time_per_episode_s, rs.time_per_episode_s, 'sim: a repeated page run differs');
