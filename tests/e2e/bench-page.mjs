@@ -9,15 +9,16 @@
 //
 //   node bench-page.mjs [--rounds N] [--episodes N] [--low-level sim|topo] [--seed S]
 //
-// Needs web/pkg (`make wasm`) and the native CLI ($HRLNAV_BIN or target/release/hrlnav).
+// Needs web/pkg (`make wasm`); the native CLI is $HRLNAV_BIN or target/release/hrlnav,
+// built first.
 
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { execFileSync } from 'node:child_process';
 import { parseArgs } from 'node:util';
 import { chromium } from 'playwright-core';
 import { startServer, REPO_ROOT } from '../../scripts/serve.mjs';
+import { nativeCli, cliTrain } from './native-cli.mjs';
 
 function fail(message) {
   console.error(`bench-page: ${message}`);
@@ -49,12 +50,10 @@ const lowLevel = opts['low-level'];
 if (lowLevel !== 'sim' && lowLevel !== 'topo') fail(`--low-level wants sim or topo, not "${lowLevel}"`);
 
 if (!fs.existsSync(path.join(REPO_ROOT, 'web', 'pkg', 'web.js'))) fail('web/pkg is missing: build it with `make wasm`');
-const cli = process.env.HRLNAV_BIN ?? path.join(REPO_ROOT, 'target', 'release', 'hrlnav');
-if (!fs.existsSync(cli)) fail(`no native CLI at ${cli}: build it with \`cargo build --release -p cli\` (or set HRLNAV_BIN)`);
+const cli = nativeCli();
+if (!cli) fail('the native CLI did not build: `cargo build --release -p cli`');
 
-const nativeRun = () => JSON.parse(execFileSync(cli, ['train', '--maze', 'mazes/maze2.json', '--json',
-  '--episodes', String(episodes), '--seed', String(seed), '--low-level', lowLevel],
-{ encoding: 'utf8', cwd: REPO_ROOT })).train_wall_s;
+const nativeRun = () => cliTrain(cli, ['--episodes', String(episodes), '--seed', String(seed), '--low-level', lowLevel]).train_wall_s;
 
 const server = await startServer({ root: REPO_ROOT, port: 0 });
 const browser = await chromium.launch({

@@ -22,9 +22,9 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { execFileSync } from 'node:child_process';
 import { chromium } from 'playwright-core';
 import { startServer, REPO_ROOT } from '../../scripts/serve.mjs';
+import { nativeCli, cliTrain } from './native-cli.mjs';
 
 const CHROMIUM = process.env.CHROMIUM ?? '/usr/bin/chromium';
 const ARGS = ['--no-sandbox', '--disable-gpu', '--disable-background-networking',
@@ -171,23 +171,6 @@ test('training maze1 through the UI reaches the goal from every start', async ()
   noProblems(problems);
   await page.close();
 });
-
-/**
- * The native CLI binary: $HRLNAV_BIN, or target/release/hrlnav, built here
- * (`cargo build --release -p cli`) when missing.
- */
-function nativeCli() {
-  if (process.env.HRLNAV_BIN && fs.existsSync(process.env.HRLNAV_BIN)) return process.env.HRLNAV_BIN;
-  const f = path.join(REPO_ROOT, 'target', 'release', 'hrlnav');
-  console.log('# building the native CLI for the comparison: cargo build --release -p cli');
-  execFileSync('cargo', ['build', '--release', '--quiet', '-p', 'cli'], { cwd: REPO_ROOT, stdio: 'inherit' });
-  return fs.existsSync(f) ? f : null;
-}
-
-/** Runs `hrlnav train --json` on maze2 (cwd: the repository, so `--skills` finds web/tables). */
-function cliTrain(cli, args) {
-  return JSON.parse(execFileSync(cli, ['train', '--maze', 'mazes/maze2.json', '--json', ...args], { encoding: 'utf8', cwd: REPO_ROOT }));
-}
 
 test('the page trains maze2 like the native CLI: same runs with either low level, and their speed', async () => {
   const { page, problems } = await open('?maze=maze2');
