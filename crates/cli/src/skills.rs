@@ -138,6 +138,12 @@ struct TrainOpts {
     /// recipe's driver, is kept [default: 8; thesis: 1].
     #[arg(long, value_parser = crate::limits::count(1, crate::limits::RESTARTS))]
     restarts: Option<usize>,
+    /// Beyond the thesis, not adopted: the mean of the whole trainings' tables is a
+    /// candidate beside them, judged as they are and kept when it does at least as well
+    /// as the best of them; its tables lean on the default driver's dither break
+    /// (`true` or `false`) [default: false].
+    #[arg(long)]
+    ensemble: Option<bool>,
     /// Mazes for fine-tuning, comma-separated (the defaults are training mazes no
     /// evaluation uses, `mazes/training/`).
     #[arg(long, default_value = skills::pipeline::FINETUNE_MAZES)]
@@ -409,6 +415,9 @@ impl TrainOpts {
             if let Some(v) = v {
                 *dst = v;
             }
+        }
+        if let Some(v) = self.ensemble {
+            c.ensemble = v;
         }
         for (dst, v) in [
             (&mut c.deadend_alpha, self.deadend_alpha),

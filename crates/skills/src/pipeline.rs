@@ -6,7 +6,10 @@
 //! 3. Alg. 5 and mirror symmetry: forward, right and left tables from the corridor table;
 //! 4. phase 1 fine-tuning at corners and doors (restarts in parallel, the best on
 //!    validation trials in the fine-tuning mazes kept, and only if it beats the transform);
-//! 5. phase 2: the turnaround table, a copy of the forward table fine-tuned at dead ends.
+//! 5. phase 2: the turnaround table, a copy of the forward table fine-tuned at dead ends;
+//! 6. all of it several times (whole trainings in parallel), the best on trials in the
+//!    training mazes kept (or, with `ensemble`, the mean of their tables where it scores
+//!    as well).
 //!
 //! `hrlnav skills train` and `make tables` are this function plus file writing; the report
 //! it returns is what `report.json` holds (without the timings, which the caller measures).
@@ -99,6 +102,15 @@ pub struct PipelineConfig {
     /// four, because the seed study found more seeds within the bar with eight, and a
     /// lone training of eight stays within the 3 minutes it may take.
     pub restarts: usize,
+    /// Beyond the thesis, off by default (`--ensemble true`; measured, not adopted:
+    /// docs/low-level.md, "The mean of the trainings"): the mean of the whole trainings'
+    /// tables ([`Skills::mean`]) is a candidate beside them, judged by [`training_score`]
+    /// as they are, and kept when it scores at least as well as the best of them (at the
+    /// top the score saturates, and where it cannot tell the candidates apart, the mean is
+    /// preferred). It brings more seeds within the bar under the default driver, but its
+    /// tables lean on the driver's dither break: under the thesis's switching they fail
+    /// far more doors than the best training's.
+    pub ensemble: bool,
     /// The driver [`training_score`] drives with when it chooses among whole trainings:
     /// the one the tables will be driven with (the default recipe's, beyond the thesis;
     /// the thesis's switching for the thesis's recipe). Every training and its validation
@@ -126,6 +138,7 @@ impl Default for PipelineConfig {
             deadend_epsilon: 0.3,
             deadend_validation_trials: 30,
             restarts: 8,
+            ensemble: false,
             score_driver: Recipe::Default.driving().config(),
         }
     }
@@ -312,6 +325,7 @@ impl PipelineConfig {
             deadend_steps: 0,
             deadend_restarts: 1,
             restarts: 1,
+            ensemble: false,
             score_driver: Recipe::Thesis.driving().config(),
             ..PipelineConfig::default()
         }
@@ -370,6 +384,9 @@ pub struct Trained {
 /// ([`DriverConfig::runs_turnaround_table`]: the default's half turn), phase 2 cannot
 /// change the choice, and it runs once, on the chosen training, with that training's
 /// seed: the same tables as when every training runs it, for a fraction of the time.
+/// With [`PipelineConfig::ensemble`], the mean of the trainings' tables is judged beside
+/// them and kept (with the best training's record) when it scores at least as well; phase
+/// 2 then runs on the mean.
 ///
 /// # Errors
 /// A corridor maze without a straight corridor ([`SkillsError::NoCorridor`]).
@@ -406,12 +423,36 @@ pub fn train_pipeline(
         Vec::new()
     };
     let chosen = best_index(&scores);
+    let ensemble = (cfg.ensemble && n > 1)
+        .then(|| Skills::mean(&runs.iter().map(|t| &t.skills).collect::<Vec<_>>()))
+        .flatten()
+        .map(|mean| {
+            let score = training_score(&mean, mazes, score_seed, cfg.score_driver);
+            (mean, score)
+        });
     let mut best = runs.swap_remove(chosen);
+    let mut ensemble_report = Value::Null;
+    let mut kept_mean = false;
+    if let Some((mean, score)) = ensemble {
+        // The best training's record (corridor run, ρ, report) goes with the mean.
+        kept_mean = score >= scores[chosen];
+        if kept_mean {
+            best.skills = mean;
+        }
+        ensemble_report = json!({"score": score, "kept": kept_mean});
+    }
     if defer_dead_ends {
         tune_dead_ends(&mut best, mazes, cfg, seeds[chosen], progress);
     }
     label(&mut best, cfg, seeds[chosen]);
-    best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "trials_per_action": TRAINING_SCORE_TRIALS});
+    if kept_mean {
+        for skill in Skill::ALL {
+            best.skills
+                .table_mut(skill)
+                .set_meta("ensemble", format!("mean of {n} trainings"));
+        }
+    }
+    best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "ensemble": ensemble_report, "trials_per_action": TRAINING_SCORE_TRIALS});
     best.report["seed"] = json!(seed);
     Ok(best)
 }

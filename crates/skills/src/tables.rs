@@ -1,5 +1,6 @@
 //! The low-level tables as one bundle: the three final tables of §3.5 and the dead-end
-//! turnaround, their file names, loading and saving.
+//! turnaround, their file names, loading and saving, and the mean of several bundles
+//! (the pipeline's ensemble).
 
 use std::path::Path;
 
@@ -82,6 +83,35 @@ impl Skills {
             right,
             turnaround,
         }
+    }
+
+    /// The mean of `sets`, table by table and value by value, over the states any set has
+    /// touched (the others keep the first set's untouched values; its metadata is kept
+    /// too): in each state the greedy action is the one whose values add up highest over
+    /// the sets. A constant added to all of one set's values (R-learning fixes them only
+    /// up to one) changes no greedy choice of the mean. `None` for no sets.
+    pub fn mean(sets: &[&Skills]) -> Option<Skills> {
+        let (first, rest) = sets.split_first()?;
+        let mut mean = (*first).clone();
+        let n = sets.len() as f32;
+        for skill in Skill::ALL {
+            let t = mean.table_mut(skill);
+            for st in 0..t.states() {
+                if !sets.iter().any(|x| x.table(skill).is_touched(st)) {
+                    continue;
+                }
+                let row = t.row_mut(st);
+                for other in rest {
+                    for (v, w) in row.iter_mut().zip(other.table(skill).row(st)) {
+                        *v += w;
+                    }
+                }
+                for v in row {
+                    *v /= n;
+                }
+            }
+        }
+        Some(mean)
     }
 
     /// The table of a skill.
@@ -214,5 +244,40 @@ fn check_skill_table(t: &Table, path: &str, name: &'static str) -> Result<(), Sk
             found: found.to_string(),
         }),
         _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn set(values: &[(usize, [f32; ACTIONS])]) -> Skills {
+        let mut t = Table::new(STATES, ACTIONS);
+        for (s, row) in values {
+            t.row_mut(*s).copy_from_slice(row);
+        }
+        Skills::from_forward_right(t.clone(), t)
+    }
+
+    #[test]
+    fn the_mean_takes_the_highest_sum_and_ignores_each_sets_constant() {
+        let mut a = [0.0; ACTIONS];
+        let mut b = [0.0; ACTIONS];
+        // Set a prefers action 1 by 3, set b action 2 by 1 and sits 1 000 higher
+        // everywhere: the sum prefers 1 (3 + 0 against 0 + 1).
+        a[1] = 3.0;
+        b.iter_mut().for_each(|v| *v = 1000.0);
+        b[2] = 1001.0;
+        let (x, y) = (set(&[(7, a)]), set(&[(7, b), (9, [5.0; ACTIONS])]));
+        let m = Skills::mean(&[&x, &y]).expect("two sets");
+        assert_eq!(m.forward.best_action(7), 1);
+        assert_eq!(m.forward.get(7, 2), (0.0 + 1001.0) / 2.0);
+        // A state touched in one set only is averaged with the other's untouched values
+        // and touched in the mean; one touched in none stays untouched.
+        assert!(m.forward.is_touched(9));
+        assert_eq!(m.forward.get(9, 0), 2.5);
+        assert!(!m.forward.is_touched(8));
+        assert_eq!(m.forward.touched_count(), 2);
+        assert!(Skills::mean(&[]).is_none());
     }
 }

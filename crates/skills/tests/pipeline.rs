@@ -13,6 +13,31 @@ fn load(name: &str) -> Maze {
     Maze::load(&root.join(format!("mazes/{name}.json"))).expect("maze")
 }
 
+/// The corridor and one fine-tuning and one dead-end maze, owned for [`PipelineMazes`].
+struct Fixture {
+    corridor: Maze,
+    finetune: [Maze; 1],
+    dead_ends: [Maze; 1],
+}
+
+impl Fixture {
+    fn new(finetune: &str, dead_ends: &str) -> Fixture {
+        Fixture {
+            corridor: load("corridor"),
+            finetune: [load(finetune)],
+            dead_ends: [load(dead_ends)],
+        }
+    }
+
+    fn mazes(&self) -> PipelineMazes<'_> {
+        PipelineMazes {
+            corridor: &self.corridor,
+            finetune: &self.finetune,
+            dead_ends: &self.dead_ends,
+        }
+    }
+}
+
 /// Two whole trainings on a tiny budget, the choice driven by the default driver.
 fn tiny() -> PipelineConfig {
     let d = PipelineConfig::default();
@@ -34,14 +59,8 @@ fn tiny() -> PipelineConfig {
 
 #[test]
 fn restarts_keep_the_best_training_score_and_repeat_bit_for_bit() {
-    let corridor = load("corridor");
-    let finetune = [load("tmaze")];
-    let dead_ends = [load("corridor")];
-    let mazes = PipelineMazes {
-        corridor: &corridor,
-        finetune: &finetune,
-        dead_ends: &dead_ends,
-    };
+    let fixture = Fixture::new("tmaze", "corridor");
+    let mazes = fixture.mazes();
     let cfg = tiny();
     let a = train_pipeline(mazes, &cfg, 5, &|_| {}).expect("trains");
     let r = &a.report["restarts"];
@@ -79,14 +98,8 @@ fn restarts_keep_the_best_training_score_and_repeat_bit_for_bit() {
 /// the chosen training; the tables must be those that training gives on its own.
 #[test]
 fn the_chosen_training_is_its_seeds_lone_training_phase_2_included() {
-    let corridor = load("corridor");
-    let finetune = [load("tmaze")];
-    let dead_ends = [load("deadends")];
-    let mazes = PipelineMazes {
-        corridor: &corridor,
-        finetune: &finetune,
-        dead_ends: &dead_ends,
-    };
+    let fixture = Fixture::new("tmaze", "deadends");
+    let mazes = fixture.mazes();
     let cfg = tiny();
     assert!(!cfg.score_driver.runs_turnaround_table());
     let best = train_pipeline(mazes, &cfg, 9, &|_| {}).expect("trains");
@@ -127,4 +140,60 @@ fn the_chosen_training_is_its_seeds_lone_training_phase_2_included() {
         best.report["dead_end_finetune"], alone.report["dead_end_finetune"],
         "phase 2's report"
     );
+}
+
+/// With the ensemble on, the mean of the trainings is judged beside them: kept, its
+/// forward, left and right tables are the mean of the lone trainings' (phase 2 changes
+/// only the turnaround table), and its score is at least the best training's.
+#[test]
+fn the_ensemble_is_the_mean_of_the_lone_trainings_when_it_scores_best() {
+    let fixture = Fixture::new("tmaze", "deadends");
+    let mazes = fixture.mazes();
+    let cfg = PipelineConfig {
+        ensemble: true,
+        ..tiny()
+    };
+    let best = train_pipeline(mazes, &cfg, 3, &|_| {}).expect("trains");
+    let r = &best.report["restarts"];
+    let best_training = r["scores"]
+        .as_array()
+        .expect("scores")
+        .iter()
+        .filter_map(|s| s.as_f64())
+        .fold(f64::NEG_INFINITY, f64::max);
+    let score = r["ensemble"]["score"]
+        .as_f64()
+        .expect("the ensemble's score");
+    assert_eq!(
+        r["ensemble"]["kept"],
+        score >= best_training,
+        "kept exactly when it scores at least the best training: {r}"
+    );
+    assert_eq!(
+        r["ensemble"]["kept"], true,
+        "pick a seed whose mean is kept: {r}"
+    );
+    let lone = PipelineConfig {
+        restarts: 1,
+        ..cfg.clone()
+    };
+    let alone: Vec<skills::Skills> = r["seeds"]
+        .as_array()
+        .expect("seeds")
+        .iter()
+        .map(|s| {
+            let s = s.as_u64().expect("seed");
+            train_pipeline(mazes, &lone, s, &|_| {})
+                .expect("trains")
+                .skills
+        })
+        .collect();
+    let mean = skills::Skills::mean(&alone.iter().collect::<Vec<_>>()).expect("two sets");
+    for (name, x, y) in [
+        ("forward", &best.skills.forward, &mean.forward),
+        ("left", &best.skills.left, &mean.left),
+        ("right", &best.skills.right, &mean.right),
+    ] {
+        assert!(x.values() == y.values(), "the {name} table is not the mean");
+    }
 }
