@@ -13,7 +13,11 @@
 //! nothing is trained: the saved tables of `DIR/S-k` are scored again, as the judge scores
 //! them but on `TRIALS` fresh trials per door action, leg and dead end (a judge of more
 //! resolution), one JSON line each; `JUDGE_MAZES=PATH,…` scores them in those mazes
-//! instead of the training mazes.
+//! instead of the training mazes. With `TABLES=DIR` and `REEVAL=1`, nothing is trained
+//! either: the saved tables are judged and evaluated as above (another driver's effect on
+//! the same trainings). With `TABLES=DIR` and `ENSEMBLE=k,…`, the listed trainings' saved
+//! tables are averaged into one set (`Skills::mean`), judged and evaluated as one
+//! training, one JSON line.
 
 use std::path::Path;
 
@@ -95,18 +99,47 @@ fn main() {
         Ok(paths) => paths.split(',').map(load).collect(),
         Err(_) => finetune.iter().chain(&dead_ends).cloned().collect(),
     };
+    let saved = |k: u64| -> Skills {
+        let dir = tables
+            .as_deref()
+            .unwrap_or_else(|| fail(&"RESCORE, REEVAL and ENSEMBLE need TABLES"));
+        Skills::load(&Path::new(dir).join(format!("{seed}-{k}"))).unwrap_or_else(|e| fail(&e))
+    };
+    let eval = |skills: &Skills, groups: &[MazeGroup], per_action, seed| {
+        let ecfg = EvalConfig {
+            per_action,
+            protocol: Protocol::Both,
+            seed,
+            driver: base.score_driver,
+        };
+        evaluate_groups(skills, &corridor, groups, &ecfg).unwrap_or_else(|e| fail(&e))
+    };
+    if let Ok(list) = std::env::var("ENSEMBLE") {
+        let ks: Vec<u64> = list
+            .split(',')
+            .map(|k| {
+                k.parse()
+                    .unwrap_or_else(|_| fail(&format!("ENSEMBLE={list}: {k} is not a training")))
+            })
+            .collect();
+        let sets: Vec<Skills> = ks.iter().map(|&k| saved(k)).collect();
+        let mean = Skills::mean(&sets.iter().collect::<Vec<_>>())
+            .unwrap_or_else(|| fail(&"ENSEMBLE lists no training"));
+        let judge = training_score(&mean, mazes, score_seed, base.score_driver);
+        let study = eval(&mean, &groups, 200, seed);
+        println!(
+            "{}",
+            json!({"seed": seed, "k": "mean", "ensemble": ks, "judge": judge, "study": study})
+        );
+        return;
+    }
+    let reeval = std::env::var("REEVAL").is_ok();
     let lines: Vec<String> = (0..n)
         .into_par_iter()
         .map(|k| {
             let s = run_seed(seed, k);
             if let Some(trials) = rescore {
-                let dir = Path::new(
-                    tables
-                        .as_deref()
-                        .unwrap_or_else(|| fail(&"RESCORE needs TABLES")),
-                )
-                .join(format!("{seed}-{k}"));
-                let skills = Skills::load(&dir).unwrap_or_else(|e| fail(&e));
+                let skills = saved(k);
                 let score = validation_score(
                     &skills,
                     &judge_mazes,
@@ -117,23 +150,19 @@ fn main() {
                 );
                 return json!({"seed": seed, "k": k, "trials": trials, "score": score}).to_string();
             }
-            let t = train_pipeline(mazes, &cfg, s, &|_| {}).unwrap_or_else(|e| fail(&e));
-            if let Some(dir) = &tables {
-                let dir = Path::new(dir).join(format!("{seed}-{k}"));
-                t.skills.save(&dir).unwrap_or_else(|e| fail(&e));
-            }
-            let judge = training_score(&t.skills, mazes, score_seed, base.score_driver);
-            let eval = |groups: &[MazeGroup], per_action, seed| {
-                let ecfg = EvalConfig {
-                    per_action,
-                    protocol: Protocol::Both,
-                    seed,
-                    driver: base.score_driver,
-                };
-                evaluate_groups(&t.skills, &corridor, groups, &ecfg).unwrap_or_else(|e| fail(&e))
+            let skills = if reeval {
+                saved(k)
+            } else {
+                let t = train_pipeline(mazes, &cfg, s, &|_| {}).unwrap_or_else(|e| fail(&e));
+                if let Some(dir) = &tables {
+                    let dir = Path::new(dir).join(format!("{seed}-{k}"));
+                    t.skills.save(&dir).unwrap_or_else(|e| fail(&e));
+                }
+                t.skills
             };
-            let training = eval(&training_groups, TRAINING_SCORE_TRIALS, score_seed);
-            let study = eval(&groups, 200, seed);
+            let judge = training_score(&skills, mazes, score_seed, base.score_driver);
+            let training = eval(&skills, &training_groups, TRAINING_SCORE_TRIALS, score_seed);
+            let study = eval(&skills, &groups, 200, seed);
             eprintln!("trainings: seed {seed} training {k} done");
             json!({"seed": seed, "k": k, "training_seed": s, "judge": judge,
                    "training": training, "study": study})
