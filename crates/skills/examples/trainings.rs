@@ -14,8 +14,8 @@
 //! them but on `TRIALS` fresh trials per door action, leg and dead end (a judge of more
 //! resolution), one JSON line each; `JUDGE_MAZES=PATH,…` scores them in those mazes
 //! instead of the training mazes. With `TABLES=DIR` and `REEVAL=1`, nothing is trained
-//! either: the saved tables are judged and evaluated as above (another driver's effect on
-//! the same trainings). With `TABLES=DIR` and `ENSEMBLE=k,…`, the listed trainings' saved
+//! either: the saved tables are judged and evaluated as above (a change to the driver
+//! measured on the same trainings without training them again). With `TABLES=DIR` and `ENSEMBLE=k,…`, the listed trainings' saved
 //! tables are averaged into one set (`Skills::mean`), judged and evaluated as one
 //! training, one JSON line.
 
