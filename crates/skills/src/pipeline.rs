@@ -423,18 +423,15 @@ pub fn train_pipeline(
         Vec::new()
     };
     let chosen = best_index(&scores);
-    let ensemble = (cfg.ensemble && n > 1)
+    let mean = (cfg.ensemble && n > 1)
         .then(|| Skills::mean(&runs.iter().map(|t| &t.skills).collect::<Vec<_>>()))
-        .flatten()
-        .map(|mean| {
-            let score = training_score(&mean, mazes, score_seed, cfg.score_driver);
-            (mean, score)
-        });
+        .flatten();
     let mut best = runs.swap_remove(chosen);
     let mut ensemble_report = Value::Null;
     let mut kept_mean = false;
-    if let Some((mean, score)) = ensemble {
+    if let Some(mean) = mean {
         // The best training's record (corridor run, ρ, report) goes with the mean.
+        let score = training_score(&mean, mazes, score_seed, cfg.score_driver);
         kept_mean = score >= scores[chosen];
         if kept_mean {
             best.skills = mean;
@@ -444,14 +441,7 @@ pub fn train_pipeline(
     if defer_dead_ends {
         tune_dead_ends(&mut best, mazes, cfg, seeds[chosen], progress);
     }
-    label(&mut best, cfg, seeds[chosen]);
-    if kept_mean {
-        for skill in Skill::ALL {
-            best.skills
-                .table_mut(skill)
-                .set_meta("ensemble", format!("mean of {n} trainings"));
-        }
-    }
+    label(&mut best, cfg, seeds[chosen], kept_mean.then_some(n));
     best.report["restarts"] = json!({"seeds": seeds, "scores": scores, "chosen": chosen, "ensemble": ensemble_report, "trials_per_action": TRAINING_SCORE_TRIALS});
     best.report["seed"] = json!(seed);
     Ok(best)
@@ -690,8 +680,8 @@ fn tune_dead_ends(
 }
 
 /// Writes each table's metadata: its skill, ρ, the corridor learner and the seed of the
-/// training that made it.
-fn label(t: &mut Trained, cfg: &PipelineConfig, seed: u64) {
+/// training that made it, and for the mean of `mean_of` trainings, that.
+fn label(t: &mut Trained, cfg: &PipelineConfig, seed: u64, mean_of: Option<usize>) {
     let rho = t.run.rho_median;
     for skill in Skill::ALL {
         let table = t.skills.table_mut(skill);
@@ -700,6 +690,9 @@ fn label(t: &mut Trained, cfg: &PipelineConfig, seed: u64) {
         table.set_meta("learner", cfg.corridor.learner.name());
         table.set_meta("seed", format!("{seed}"));
         table.set_meta("discretizer", "table-3.2");
+        if let Some(n) = mean_of {
+            table.set_meta("ensemble", format!("mean of {n} trainings"));
+        }
     }
 }
 
