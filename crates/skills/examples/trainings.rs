@@ -17,7 +17,8 @@
 //! either: the saved tables are judged and evaluated as above (a change to the driver
 //! measured on the same trainings without training them again). With `TABLES=DIR` and `ENSEMBLE=k,…`, the listed trainings' saved
 //! tables are averaged into one set (`Skills::mean`), judged and evaluated as one
-//! training, one JSON line.
+//! training, one JSON line. `EVAL_SEED=E` draws the study groups' trials from seed `E`
+//! instead of `S` (how much a training's figures owe to the draw of its trials).
 
 use std::path::Path;
 
@@ -99,6 +100,10 @@ fn main() {
         Ok(paths) => paths.split(',').map(load).collect(),
         Err(_) => finetune.iter().chain(&dead_ends).cloned().collect(),
     };
+    let eval_seed: u64 = std::env::var("EVAL_SEED").map_or(seed, |e| {
+        e.parse()
+            .unwrap_or_else(|_| fail(&format!("EVAL_SEED={e}: not a seed")))
+    });
     let saved = |k: u64| -> Skills {
         let dir = tables
             .as_deref()
@@ -126,7 +131,7 @@ fn main() {
         let mean = Skills::mean(&sets.iter().collect::<Vec<_>>())
             .unwrap_or_else(|| fail(&"ENSEMBLE lists no training"));
         let judge = training_score(&mean, mazes, score_seed, base.score_driver);
-        let study = eval(&mean, &groups, 200, seed);
+        let study = eval(&mean, &groups, 200, eval_seed);
         println!(
             "{}",
             json!({"seed": seed, "k": "mean", "ensemble": ks, "judge": judge, "study": study})
@@ -162,7 +167,7 @@ fn main() {
             };
             let judge = training_score(&skills, mazes, score_seed, base.score_driver);
             let training = eval(&skills, &training_groups, TRAINING_SCORE_TRIALS, score_seed);
-            let study = eval(&skills, &groups, 200, seed);
+            let study = eval(&skills, &groups, 200, eval_seed);
             eprintln!("trainings: seed {seed} training {k} done");
             json!({"seed": seed, "k": k, "training_seed": s, "judge": judge,
                    "training": training, "study": study})
