@@ -119,6 +119,11 @@ fn main() {
         };
         evaluate_groups(skills, &corridor, groups, &ecfg).unwrap_or_else(|e| fail(&e))
     };
+    // The judge's score and the study's figures: what every line but RESCORE's reports.
+    let judged = |skills: &Skills| {
+        let judge = training_score(skills, mazes, score_seed, base.score_driver);
+        (judge, eval(skills, &groups, 200, eval_seed))
+    };
     if let Ok(list) = std::env::var("ENSEMBLE") {
         let ks: Vec<u64> = list
             .split(',')
@@ -130,8 +135,7 @@ fn main() {
         let sets: Vec<Skills> = ks.iter().map(|&k| saved(k)).collect();
         let mean = Skills::mean(&sets.iter().collect::<Vec<_>>())
             .unwrap_or_else(|| fail(&"ENSEMBLE lists no training"));
-        let judge = training_score(&mean, mazes, score_seed, base.score_driver);
-        let study = eval(&mean, &groups, 200, eval_seed);
+        let (judge, study) = judged(&mean);
         println!(
             "{}",
             json!({"seed": seed, "k": "mean", "ensemble": ks, "judge": judge, "study": study})
@@ -165,9 +169,8 @@ fn main() {
                 }
                 t.skills
             };
-            let judge = training_score(&skills, mazes, score_seed, base.score_driver);
+            let (judge, study) = judged(&skills);
             let training = eval(&skills, &training_groups, TRAINING_SCORE_TRIALS, score_seed);
-            let study = eval(&skills, &groups, 200, eval_seed);
             eprintln!("trainings: seed {seed} training {k} done");
             json!({"seed": seed, "k": k, "training_seed": s, "judge": judge,
                    "training": training, "study": study})
