@@ -15,10 +15,11 @@
 //! resolution), one JSON line each; `JUDGE_MAZES=PATH,…` scores them in those mazes
 //! instead of the training mazes. With `TABLES=DIR` and `REEVAL=1`, nothing is trained
 //! either: the saved tables are judged and evaluated as above (a change to the driver
-//! measured on the same trainings without training them again). With `TABLES=DIR` and `ENSEMBLE=k,…`, the listed trainings' saved
-//! tables are averaged into one set (`Skills::mean`), judged and evaluated as one
-//! training, one JSON line. `EVAL_SEED=E` draws the study groups' trials from seed `E`
-//! instead of `S` (how much a training's figures owe to the draw of its trials).
+//! measured on the same trainings without training them again). With `TABLES=DIR` and
+//! `ENSEMBLE=k,…`, the listed trainings' saved tables are averaged into one set
+//! (`Skills::mean`), judged and evaluated as one training, one JSON line. `EVAL_SEED=E`
+//! draws the study groups' trials from seed `E` instead of `S` (how much a training's
+//! figures owe to the draw of its trials).
 
 use std::path::Path;
 
