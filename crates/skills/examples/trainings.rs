@@ -19,7 +19,12 @@
 //! `ENSEMBLE=k,…`, the listed trainings' saved tables are averaged into one set
 //! (`Skills::mean`), judged and evaluated as one training, one JSON line. `EVAL_SEED=E`
 //! draws the study groups' trials from seed `E` instead of `S` (how much a training's
-//! figures owe to the draw of its trials).
+//! figures owe to the draw of its trials). With `TABLES=DIR` and `DRAWS=E,…`, nothing is
+//! trained: each saved training is judged and evaluated on the study's groups once per
+//! draw seed `E`, and its line gives, per draw, whether it is within every bar of issue
+//! #13 point 4 ([`within_bar`]) and, from the failures pooled over the draws, the chance
+//! that one more draw is ([`fresh_pass`]); a last line names the training the judge
+//! keeps.
 
 use std::path::Path;
 
@@ -27,16 +32,95 @@ use maze::Maze;
 use rayon::prelude::*;
 use serde_json::json;
 use skills::Skills;
+use skills::eval::TrialStats;
 use skills::eval::{EvalConfig, Protocol};
 use skills::pipeline::{
     DEADEND_MAZES, FINETUNE_MAZES, PipelineConfig, PipelineMazes, TRAINING_SCORE_TRIALS, run_seed,
     score_seed, train_pipeline, training_score, validation_score,
 };
-use skills::study::{MazeGroup, evaluate_groups, random_mazes};
+use skills::study::{MazeGroup, SeedFigures, evaluate_groups, random_mazes};
 
 fn fail(e: &dyn std::fmt::Display) -> ! {
     eprintln!("trainings: {e}");
     std::process::exit(1)
+}
+
+/// Issue #13 point 4's bars: every Fig. 3.11 start converged, each door action at most
+/// 0.5 % failed per group and protocol, legs at most 0.5 % and turnarounds at most 1 %
+/// failed over every group, no collision.
+const DOOR_BAR: f64 = 0.005;
+const LEG_BAR: f64 = 0.005;
+const TURN_BAR: f64 = 0.01;
+
+/// Are one evaluation's figures within every bar?
+fn within_bar(f: &SeedFigures) -> bool {
+    let total = f.groups.first().map_or(0, |(_, r)| r.converge.trials);
+    f.converged == total
+        && f64::from(f.worst_door_rate) <= DOOR_BAR
+        && f64::from(f.legs_fail_rate) <= LEG_BAR
+        && f64::from(f.dead_end_fail_rate) <= TURN_BAR
+        && f.collisions == 0
+}
+
+/// `P(X ≤ k)` for `X ~ Binomial(n, p)`, summed in logs (n is up to thousands).
+fn binomial_cdf(k: usize, n: usize, p: f64) -> f64 {
+    if p <= 0.0 {
+        return 1.0;
+    }
+    if p >= 1.0 {
+        return if k >= n { 1.0 } else { 0.0 };
+    }
+    let (lp, lq) = (p.ln(), (-p).ln_1p());
+    let mut ln_choose = 0.0f64;
+    let mut sum = 0.0;
+    for i in 0..=k.min(n) {
+        if i > 0 {
+            ln_choose += ((n - i + 1) as f64).ln() - (i as f64).ln();
+        }
+        sum += (ln_choose + i as f64 * lp + (n - i) as f64 * lq).exp();
+    }
+    sum.min(1.0)
+}
+
+/// The chance that one more draw of the same trials is within the bars, from the failure
+/// rates pooled over `draws` (each cell — a group's door action under one protocol, the
+/// legs, the turnarounds — a binomial at its pooled rate, the collisions a Poisson at
+/// their mean, all independent; convergence taken as it was).
+fn fresh_pass(draws: &[SeedFigures]) -> f64 {
+    let mut cells: Vec<(TrialStats, f64)> = Vec::new();
+    let (mut legs, mut turns) = (TrialStats::default(), TrialStats::default());
+    for (d, f) in draws.iter().enumerate() {
+        let mut doors = Vec::new();
+        for (_, r) in &f.groups {
+            legs.merge(&r.legs);
+            turns.merge(&r.dead_ends);
+            for fig in [r.trials, r.laps_protocol.map(|l| l.doors)]
+                .into_iter()
+                .flatten()
+            {
+                doors.extend([fig.forward, fig.left, fig.right]);
+            }
+        }
+        if d == 0 {
+            cells = doors.into_iter().map(|t| (t, DOOR_BAR)).collect();
+        } else {
+            for (c, t) in cells.iter_mut().zip(doors) {
+                c.0.merge(&t);
+            }
+        }
+    }
+    let n = draws.len().max(1);
+    cells.extend([(legs, LEG_BAR), (turns, TURN_BAR)]);
+    let collisions = draws.iter().map(|f| f.collisions).sum::<u64>() as f64 / n as f64;
+    cells
+        .iter()
+        .map(|(t, bar)| {
+            let per_draw = t.trials / n;
+            let allowed = (bar * per_draw as f64 + 1e-9).floor() as usize;
+            binomial_cdf(allowed, per_draw, f64::from(t.rate()))
+        })
+        .product::<f64>()
+        * (-collisions).exp()
 }
 
 fn load(p: &str) -> Maze {
@@ -140,6 +224,54 @@ fn main() {
         println!(
             "{}",
             json!({"seed": seed, "k": "mean", "ensemble": ks, "judge": judge, "study": study})
+        );
+        return;
+    }
+    if let Ok(list) = std::env::var("DRAWS") {
+        let seeds: Vec<u64> = list
+            .split(',')
+            .map(|e| {
+                e.parse()
+                    .unwrap_or_else(|_| fail(&format!("DRAWS={list}: {e} is not a seed")))
+            })
+            .collect();
+        let rows: Vec<(u64, f32, f64)> = (0..n)
+            .into_par_iter()
+            .map(|k| {
+                let skills = saved(k);
+                let judge = training_score(&skills, mazes, score_seed, base.score_driver);
+                let draws: Vec<SeedFigures> = seeds
+                    .iter()
+                    .map(|&e| eval(&skills, &groups, 200, e))
+                    .collect();
+                let pass = fresh_pass(&draws);
+                let per_draw: Vec<_> = seeds
+                    .iter()
+                    .zip(&draws)
+                    .map(|(e, f)| {
+                        json!({"eval_seed": e, "within_bar": within_bar(f),
+                               "worst_door_rate": f.worst_door_rate})
+                    })
+                    .collect();
+                println!(
+                    "{}",
+                    json!({"seed": seed, "k": k, "judge": judge, "draws": per_draw,
+                           "fresh_pass": pass})
+                );
+                (k, judge, pass)
+            })
+            .collect();
+        // The judge keeps the best score, the lowest k among equals (as the pipeline does).
+        let best = rows
+            .iter()
+            .fold(None::<&(u64, f32, f64)>, |b, r| match b {
+                Some(b) if b.1 >= r.1 => Some(b),
+                _ => Some(r),
+            })
+            .unwrap_or_else(|| fail(&"no training"));
+        println!(
+            "{}",
+            json!({"seed": seed, "chosen": best.0, "judge": best.1, "fresh_pass": best.2})
         );
         return;
     }
