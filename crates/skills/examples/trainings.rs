@@ -123,6 +123,16 @@ fn fresh_pass(draws: &[SeedFigures]) -> f64 {
         * (-collisions).exp()
 }
 
+/// The environment variable `name` as a comma-separated list of numbers, each a `what`.
+fn env_list(name: &str, what: &str) -> Option<Vec<u64>> {
+    let list = std::env::var(name).ok()?;
+    let parse = |x: &str| {
+        x.parse()
+            .unwrap_or_else(|_| fail(&format!("{name}={list}: {x} is not a {what}")))
+    };
+    Some(list.split(',').map(parse).collect())
+}
+
 fn load(p: &str) -> Maze {
     Maze::load(Path::new(p)).unwrap_or_else(|e| fail(&e))
 }
@@ -209,14 +219,7 @@ fn main() {
         let judge = training_score(skills, mazes, score_seed, base.score_driver);
         (judge, eval(skills, &groups, 200, eval_seed))
     };
-    if let Ok(list) = std::env::var("ENSEMBLE") {
-        let ks: Vec<u64> = list
-            .split(',')
-            .map(|k| {
-                k.parse()
-                    .unwrap_or_else(|_| fail(&format!("ENSEMBLE={list}: {k} is not a training")))
-            })
-            .collect();
+    if let Some(ks) = env_list("ENSEMBLE", "training") {
         let sets: Vec<Skills> = ks.iter().map(|&k| saved(k)).collect();
         let mean = Skills::mean(&sets.iter().collect::<Vec<_>>())
             .unwrap_or_else(|| fail(&"ENSEMBLE lists no training"));
@@ -227,14 +230,7 @@ fn main() {
         );
         return;
     }
-    if let Ok(list) = std::env::var("DRAWS") {
-        let seeds: Vec<u64> = list
-            .split(',')
-            .map(|e| {
-                e.parse()
-                    .unwrap_or_else(|_| fail(&format!("DRAWS={list}: {e} is not a seed")))
-            })
-            .collect();
+    if let Some(seeds) = env_list("DRAWS", "seed") {
         let rows: Vec<(u64, f32, f64)> = (0..n)
             .into_par_iter()
             .map(|k| {
