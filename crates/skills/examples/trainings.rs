@@ -35,8 +35,8 @@ use skills::Skills;
 use skills::eval::TrialStats;
 use skills::eval::{EvalConfig, Protocol};
 use skills::pipeline::{
-    DEADEND_MAZES, FINETUNE_MAZES, PipelineConfig, PipelineMazes, TRAINING_SCORE_TRIALS, run_seed,
-    score_seed, train_pipeline, training_score, validation_score,
+    DEADEND_MAZES, FINETUNE_MAZES, PipelineConfig, PipelineMazes, TRAINING_SCORE_TRIALS,
+    best_index, run_seed, score_seed, train_pipeline, training_score, validation_score,
 };
 use skills::study::{MazeGroup, SeedFigures, evaluate_groups, random_mazes};
 
@@ -87,27 +87,30 @@ fn binomial_cdf(k: usize, n: usize, p: f64) -> f64 {
 /// legs, the turnarounds — a binomial at its pooled rate, the collisions a Poisson at
 /// their mean, all independent; convergence taken as it was).
 fn fresh_pass(draws: &[SeedFigures]) -> f64 {
-    let mut cells: Vec<(TrialStats, f64)> = Vec::new();
+    // A draw's door cells, in the same order for every draw.
+    let doors = |f: &SeedFigures| -> Vec<TrialStats> {
+        f.groups
+            .iter()
+            .flat_map(|(_, r)| [r.trials, r.laps_protocol.map(|l| l.doors)])
+            .flatten()
+            .flat_map(|fig| [fig.forward, fig.left, fig.right])
+            .collect()
+    };
+    let mut cells: Vec<(TrialStats, f64)> = draws
+        .first()
+        .map_or_else(Vec::new, doors)
+        .into_iter()
+        .map(|t| (t, DOOR_BAR))
+        .collect();
+    for f in draws.iter().skip(1) {
+        for (c, t) in cells.iter_mut().zip(doors(f)) {
+            c.0.merge(&t);
+        }
+    }
     let (mut legs, mut turns) = (TrialStats::default(), TrialStats::default());
-    for (d, f) in draws.iter().enumerate() {
-        let mut doors = Vec::new();
-        for (_, r) in &f.groups {
-            legs.merge(&r.legs);
-            turns.merge(&r.dead_ends);
-            for fig in [r.trials, r.laps_protocol.map(|l| l.doors)]
-                .into_iter()
-                .flatten()
-            {
-                doors.extend([fig.forward, fig.left, fig.right]);
-            }
-        }
-        if d == 0 {
-            cells = doors.into_iter().map(|t| (t, DOOR_BAR)).collect();
-        } else {
-            for (c, t) in cells.iter_mut().zip(doors) {
-                c.0.merge(&t);
-            }
-        }
+    for (_, r) in draws.iter().flat_map(|f| &f.groups) {
+        legs.merge(&r.legs);
+        turns.merge(&r.dead_ends);
     }
     let n = draws.len().max(1);
     cells.extend([(legs, LEG_BAR), (turns, TURN_BAR)]);
@@ -257,13 +260,9 @@ fn main() {
                 (k, judge, pass)
             })
             .collect();
-        // The judge keeps the best score, the lowest k among equals (as the pipeline does).
+        let scores: Vec<f32> = rows.iter().map(|r| r.1).collect();
         let best = rows
-            .iter()
-            .fold(None::<&(u64, f32, f64)>, |b, r| match b {
-                Some(b) if b.1 >= r.1 => Some(b),
-                _ => Some(r),
-            })
+            .get(best_index(&scores))
             .unwrap_or_else(|| fail(&"no training"));
         println!(
             "{}",

@@ -772,8 +772,9 @@ fn best_restart(
     (best, report)
 }
 
-/// The index of the highest score, the first one on ties (0 for an empty slice).
-fn best_index(scores: &[f32]) -> usize {
+/// The index of the highest score, the first one on ties (0 for an empty slice): how the
+/// pipeline chooses among its trainings and restarts (the `trainings` probe chooses so too).
+pub fn best_index(scores: &[f32]) -> usize {
     (0..scores.len()).fold(0, |b, i| if scores[i] > scores[b] { i } else { b })
 }
 
