@@ -112,6 +112,10 @@ struct TrainOpts {
     /// [default: door-rows].
     #[arg(long)]
     finetune_forward: Option<String>,
+    /// Largest heading error, in degrees, of a fine-tuning episode's start (0–90)
+    /// [default: 15].
+    #[arg(long)]
+    finetune_max_heading: Option<f32>,
     /// Dead-end fine-tuning steps (phase 2; 0: the forward table turns round)
     /// [default: 8 000 000; thesis: 0].
     #[arg(long, value_parser = crate::limits::count_u64(0, crate::limits::STEPS))]
@@ -418,6 +422,9 @@ impl TrainOpts {
         }
         if let Some(v) = self.ensemble {
             c.ensemble = v;
+        }
+        if let Some(v) = self.finetune_max_heading {
+            c.finetune_max_heading_deg = v;
         }
         for (dst, v) in [
             (&mut c.deadend_alpha, self.deadend_alpha),

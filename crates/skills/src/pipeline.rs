@@ -84,6 +84,10 @@ pub struct PipelineConfig {
     pub finetune_restarts: usize,
     /// Phase 1's treatment of the forward table.
     pub finetune_forward: ForwardTuning,
+    /// Largest |heading error| of a phase-1 episode's start, in degrees
+    /// ([`FinetuneConfig::max_heading`]; ours, not the thesis's, which trains nothing
+    /// beyond the corridor).
+    pub finetune_max_heading_deg: f32,
     /// Phase 2 steps (0: the turnaround table stays the forward table).
     pub deadend_steps: u64,
     /// Phase 2 restarts.
@@ -132,6 +136,7 @@ impl Default for PipelineConfig {
             finetune_steps: 2_000_000,
             finetune_restarts: 4,
             finetune_forward: ForwardTuning::DoorRows,
+            finetune_max_heading_deg: 15.0,
             deadend_steps: 8_000_000,
             deadend_restarts: 4,
             deadend_alpha: 0.2,
@@ -163,6 +168,12 @@ impl PipelineConfig {
         restarts("corridor_restarts", self.corridor_restarts)?;
         bounds::count("finetune_steps", self.finetune_steps, 0, MAX_STEPS)?;
         restarts("finetune_restarts", self.finetune_restarts)?;
+        bounds::within(
+            "finetune_max_heading_deg",
+            self.finetune_max_heading_deg,
+            0.0,
+            90.0,
+        )?;
         bounds::count("deadend_steps", self.deadend_steps, 0, MAX_STEPS)?;
         restarts("deadend_restarts", self.deadend_restarts)?;
         bounds::rate("deadend_alpha", self.deadend_alpha)?;
@@ -541,6 +552,7 @@ fn train_once(
             steps: cfg.finetune_steps,
             forward: cfg.finetune_forward != ForwardTuning::Off,
             forward_all: cfg.finetune_forward == ForwardTuning::All,
+            max_heading: cfg.finetune_max_heading_deg.to_radians(),
             dead_ends: false,
             driver,
             ..FinetuneConfig::default()
@@ -605,6 +617,10 @@ fn train_once(
         if v != 0.0 {
             report[key] = json!(v);
         }
+    }
+    // Phase 1's start headings, recorded when not the default's.
+    if cfg.finetune_max_heading_deg != PipelineConfig::default().finetune_max_heading_deg {
+        report["finetune_max_heading_deg"] = json!(cfg.finetune_max_heading_deg);
     }
     Ok(Trained {
         skills,
@@ -829,5 +845,24 @@ mod tests {
             assert_eq!(ForwardTuning::parse(t.name()), Some(t));
         }
         assert_eq!(ForwardTuning::parse("door_rows"), None);
+    }
+
+    #[test]
+    fn phase_one_start_headings_default_to_the_finetune_default_and_are_range_checked() {
+        let d = PipelineConfig::default();
+        // At its default the switch starts phase 1 as `FinetuneConfig` always did.
+        assert_eq!(
+            d.finetune_max_heading_deg.to_radians(),
+            FinetuneConfig::default().max_heading
+        );
+        let with = |deg| PipelineConfig {
+            finetune_max_heading_deg: deg,
+            ..PipelineConfig::default()
+        };
+        assert!(with(40.0).check().is_ok());
+        for bad in [-1.0, 90.5, f32::NAN] {
+            let e = with(bad).check().expect_err("out of range");
+            assert!(e.to_string().contains("finetune_max_heading_deg"), "{e}");
+        }
     }
 }
