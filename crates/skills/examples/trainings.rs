@@ -22,7 +22,7 @@
 //! figures owe to the draw of its trials). With `TABLES=DIR` and `DRAWS=E,…`, nothing is
 //! trained: each saved training is judged and evaluated on the study's groups once per
 //! draw seed `E`, and its line gives, per draw, whether it is within every bar of issue
-//! #13 point 4 ([`within_bar`]) and, from the failures pooled over the draws, the chance
+//! #13 point 4 ([`SeedFigures::within`] of [`Bar::TARGET`]) and, from the failures pooled over the draws, the chance
 //! that one more draw is ([`fresh_pass`]); a last line names the training the judge
 //! keeps.
 
@@ -38,28 +38,11 @@ use skills::pipeline::{
     DEADEND_MAZES, FINETUNE_MAZES, PipelineConfig, PipelineMazes, TRAINING_SCORE_TRIALS,
     best_index, run_seed, score_seed, train_pipeline, training_score, validation_score,
 };
-use skills::study::{MazeGroup, SeedFigures, evaluate_groups, random_mazes};
+use skills::study::{Bar, MazeGroup, SeedFigures, evaluate_groups, random_mazes};
 
 fn fail(e: &dyn std::fmt::Display) -> ! {
     eprintln!("trainings: {e}");
     std::process::exit(1)
-}
-
-/// Issue #13 point 4's bars: every Fig. 3.11 start converged, each door action at most
-/// 0.5 % failed per group and protocol, legs at most 0.5 % and turnarounds at most 1 %
-/// failed over every group, no collision.
-const DOOR_BAR: f64 = 0.005;
-const LEG_BAR: f64 = 0.005;
-const TURN_BAR: f64 = 0.01;
-
-/// Are one evaluation's figures within every bar?
-fn within_bar(f: &SeedFigures) -> bool {
-    let total = f.groups.first().map_or(0, |(_, r)| r.converge.trials);
-    f.converged == total
-        && f64::from(f.worst_door_rate) <= DOOR_BAR
-        && f64::from(f.legs_fail_rate) <= LEG_BAR
-        && f64::from(f.dead_end_fail_rate) <= TURN_BAR
-        && f.collisions == 0
 }
 
 /// `P(X ≤ k)` for `X ~ Binomial(n, p)`, summed in logs (n is up to thousands).
@@ -100,7 +83,7 @@ fn fresh_pass(draws: &[SeedFigures]) -> f64 {
         .first()
         .map_or_else(Vec::new, doors)
         .into_iter()
-        .map(|t| (t, DOOR_BAR))
+        .map(|t| (t, Bar::TARGET.door_rate))
         .collect();
     for f in draws.iter().skip(1) {
         for (c, t) in cells.iter_mut().zip(doors(f)) {
@@ -113,7 +96,10 @@ fn fresh_pass(draws: &[SeedFigures]) -> f64 {
         turns.merge(&r.dead_ends);
     }
     let n = draws.len().max(1);
-    cells.extend([(legs, LEG_BAR), (turns, TURN_BAR)]);
+    cells.extend([
+        (legs, Bar::TARGET.leg_rate),
+        (turns, Bar::TARGET.turnaround_rate),
+    ]);
     let collisions = draws.iter().map(|f| f.collisions).sum::<u64>() as f64 / n as f64;
     cells
         .iter()
@@ -248,7 +234,7 @@ fn main() {
                     .iter()
                     .zip(&draws)
                     .map(|(e, f)| {
-                        json!({"eval_seed": e, "within_bar": within_bar(f),
+                        json!({"eval_seed": e, "within_bar": f.within(&Bar::TARGET),
                                "worst_door_rate": f.worst_door_rate})
                     })
                     .collect();

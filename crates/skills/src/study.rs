@@ -55,6 +55,41 @@ pub struct SeedFigures {
     pub groups: Vec<(String, EvalReport)>,
 }
 
+/// The figures a seed's training is held to: every Fig. 3.11 start converged, no
+/// collision, and at most these fail rates (each door action per group and protocol; the
+/// legs and the turnarounds over every group).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Bar {
+    /// Door actions failed, per action, group and protocol.
+    pub door_rate: f64,
+    /// Whole legs failed.
+    pub leg_rate: f64,
+    /// Dead-end turnarounds failed.
+    pub turnaround_rate: f64,
+}
+
+impl Bar {
+    /// What the default recipe must reach on every seed (docs/low-level.md, "The default
+    /// recipe over seeds"): doors and legs at most 0.5 % failed, turnarounds at most 1 %.
+    pub const TARGET: Bar = Bar {
+        door_rate: 0.005,
+        leg_rate: 0.005,
+        turnaround_rate: 0.01,
+    };
+}
+
+impl SeedFigures {
+    /// Every convergence trial converged, no collision, and each fail rate within `bar`.
+    pub fn within(&self, bar: &Bar) -> bool {
+        let starts = self.groups.first().map_or(0, |(_, r)| r.converge.trials);
+        self.converged == starts
+            && self.collisions == 0
+            && f64::from(self.worst_door_rate) <= bar.door_rate
+            && f64::from(self.legs_fail_rate) <= bar.leg_rate
+            && f64::from(self.dead_end_fail_rate) <= bar.turnaround_rate
+    }
+}
+
 /// Mean and worst of one figure over the seeds.
 #[derive(Clone, Copy, Debug, Serialize, Deserialize)]
 pub struct Spread {
@@ -119,6 +154,10 @@ pub struct StudyReport {
     pub corridor_steps: Option<u64>,
     /// Every seed.
     pub seeds: Vec<SeedFigures>,
+    /// The seeds whose figures are within [`Bar::TARGET`], in the order of `seeds`
+    /// (empty in a report saved before it was recorded).
+    #[serde(default)]
+    pub within_target: Vec<u64>,
     /// Mean and worst.
     pub summary: StudySummary,
 }
@@ -212,6 +251,11 @@ fn report(
         driver: driver.to_string(),
         per_action,
         corridor_steps: Some(cfg.corridor.steps),
+        within_target: rows
+            .iter()
+            .filter(|r| r.within(&Bar::TARGET))
+            .map(|r| r.seed)
+            .collect(),
         seeds: rows,
         summary,
     }
@@ -263,5 +307,39 @@ fn figures(seed: u64, groups: Vec<(String, EvalReport)>) -> SeedFigures {
             .map(|(k, (_, r))| r.collisions - if k > 0 { r.converge.collisions } else { 0 })
             .sum(),
         groups,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_seed_is_within_the_target_only_when_every_figure_is() {
+        let at_bar = SeedFigures {
+            seed: 1,
+            train_seconds: 0.0,
+            converged: 0,
+            // 1 of 200 doors, 1 of 200 legs, 2 of 200 turnarounds: exactly at the bar.
+            worst_door_rate: 1.0 / 200.0,
+            legs_fail_rate: 1.0 / 200.0,
+            dead_end_fail_rate: 2.0 / 200.0,
+            collisions: 0,
+            groups: Vec::new(),
+        };
+        assert!(at_bar.within(&Bar::TARGET));
+        let past: [fn(&mut SeedFigures); 5] = [
+            |f| f.worst_door_rate = 2.0 / 200.0,
+            |f| f.legs_fail_rate = 2.0 / 200.0,
+            |f| f.dead_end_fail_rate = 3.0 / 200.0,
+            |f| f.collisions = 1,
+            // Converged must equal the starts run (none here).
+            |f| f.converged = 1,
+        ];
+        for (k, nudge) in past.iter().enumerate() {
+            let mut f = at_bar.clone();
+            nudge(&mut f);
+            assert!(!f.within(&Bar::TARGET), "figure {k} past the bar");
+        }
     }
 }
