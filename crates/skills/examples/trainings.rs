@@ -67,8 +67,8 @@ fn binomial_cdf(k: usize, n: usize, p: f64) -> f64 {
 
 /// The chance that one more draw of the same trials is within the bars, from the failure
 /// rates pooled over `draws` (each cell — a group's door action under one protocol, the
-/// legs, the turnarounds — a binomial at its pooled rate, the collisions a Poisson at
-/// their mean, all independent; convergence taken as it was).
+/// legs, the turnarounds, the Fig. 3.11 starts — a binomial at its pooled rate, the
+/// collisions a Poisson at their mean, all independent).
 fn fresh_pass(draws: &[SeedFigures]) -> f64 {
     // A draw's door cells, in the same order for every draw.
     let doors = |f: &SeedFigures| -> Vec<TrialStats> {
@@ -95,10 +95,21 @@ fn fresh_pass(draws: &[SeedFigures]) -> f64 {
         legs.merge(&r.legs);
         turns.merge(&r.dead_ends);
     }
+    // The Fig. 3.11 starts that did not converge: a cell that allows none.
+    let mut starts = TrialStats::default();
+    for f in draws {
+        let run = f.groups.first().map_or(0, |(_, r)| r.converge.trials);
+        starts.merge(&TrialStats {
+            trials: run,
+            fails: run.saturating_sub(f.converged),
+            ..TrialStats::default()
+        });
+    }
     let n = draws.len().max(1);
     cells.extend([
         (legs, Bar::TARGET.leg_rate),
         (turns, Bar::TARGET.turnaround_rate),
+        (starts, 0.0),
     ]);
     let collisions = draws.iter().map(|f| f.collisions).sum::<u64>() as f64 / n as f64;
     cells
@@ -235,7 +246,10 @@ fn main() {
                     .zip(&draws)
                     .map(|(e, f)| {
                         json!({"eval_seed": e, "within_bar": f.within(&Bar::TARGET),
-                               "worst_door_rate": f.worst_door_rate})
+                               "worst_door_rate": f.worst_door_rate, "converged": f.converged,
+                               "legs_fail_rate": f.legs_fail_rate,
+                               "dead_end_fail_rate": f.dead_end_fail_rate,
+                               "collisions": f.collisions})
                     })
                     .collect();
                 println!(
