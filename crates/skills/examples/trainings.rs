@@ -22,9 +22,10 @@
 //! figures owe to the draw of its trials). With `TABLES=DIR` and `DRAWS=E,…`, nothing is
 //! trained: each saved training is judged and evaluated on the study's groups once per
 //! draw seed `E`, and its line gives, per draw, whether it is within every bar of issue
-//! #13 point 4 ([`SeedFigures::within`] of [`Bar::TARGET`]) and, from the failures pooled over the draws, the chance
-//! that one more draw is ([`fresh_pass`]); a last line names the training the judge
-//! keeps.
+//! #13 point 4 ([`SeedFigures::within`] of [`Bar::TARGET`]) and, from the failures pooled
+//! over the draws, the chance that one more draw is ([`fresh_pass`]); a last line names
+//! the training the judge keeps. `MAX_HEADING=DEG` trains phase 1 from starts up to `DEG`
+//! off the heading (`--finetune-max-heading`).
 
 use std::path::Path;
 
@@ -180,9 +181,14 @@ fn main() {
         mazes: random_mazes(20, 1, 5, 4).unwrap_or_else(|| fail(&"no random maze")),
     });
     let base = PipelineConfig::default();
+    let max_heading = std::env::var("MAX_HEADING").map_or(base.finetune_max_heading_deg, |d| {
+        d.parse()
+            .unwrap_or_else(|_| fail(&format!("MAX_HEADING={d}: not a number of degrees")))
+    });
     let cfg = PipelineConfig {
         restarts: 1,
         deadend_steps: 0,
+        finetune_max_heading_deg: max_heading,
         ..base.clone()
     };
     let score_seed = score_seed(seed);
