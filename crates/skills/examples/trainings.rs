@@ -97,15 +97,14 @@ fn fresh_pass(draws: &[SeedFigures]) -> f64 {
         turns.merge(&r.dead_ends);
     }
     // The Fig. 3.11 starts that did not converge: a cell that allows none.
-    let mut starts = TrialStats::default();
-    for f in draws {
-        let run = f.groups.first().map_or(0, |(_, r)| r.converge.trials);
-        starts.merge(&TrialStats {
-            trials: run,
-            fails: run.saturating_sub(f.converged),
-            ..TrialStats::default()
-        });
-    }
+    let starts = TrialStats {
+        trials: draws.iter().map(SeedFigures::starts).sum(),
+        fails: draws
+            .iter()
+            .map(|f| f.starts().saturating_sub(f.converged))
+            .sum(),
+        ..TrialStats::default()
+    };
     let n = draws.len().max(1);
     cells.extend([
         (legs, Bar::TARGET.leg_rate),

@@ -79,10 +79,15 @@ impl Bar {
 }
 
 impl SeedFigures {
+    /// The Fig. 3.11 starts run (the first group's convergence trials, which `converged`
+    /// counts from).
+    pub fn starts(&self) -> usize {
+        self.groups.first().map_or(0, |(_, r)| r.converge.trials)
+    }
+
     /// Every convergence trial converged, no collision, and each fail rate within `bar`.
     pub fn within(&self, bar: &Bar) -> bool {
-        let starts = self.groups.first().map_or(0, |(_, r)| r.converge.trials);
-        self.converged == starts
+        self.converged == self.starts()
             && self.collisions == 0
             && f64::from(self.worst_door_rate) <= bar.door_rate
             && f64::from(self.legs_fail_rate) <= bar.leg_rate
