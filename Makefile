@@ -17,7 +17,7 @@ WASM_TEST_CRATES := maze sim tabular web
 WASM_LINT_CRATES := maze sim tabular web files gridworld skills bounds
 LOGS := target/ci
 
-.PHONY: demo serve wasm lint bench bench-page test test-scripts test-native test-wasm test-e2e tools summary help tables reproduce thesis-study fresh-check
+.PHONY: demo serve wasm lint bench bench-page test test-scripts test-native test-wasm test-e2e tools summary help tables regenerate reproduce thesis-study fresh-check
 
 help:
 	@echo "make demo   build the wasm package and serve the page on http://127.0.0.1:$(PORT)/"
@@ -27,6 +27,7 @@ help:
 	@echo "make bench   speed of hrlnav train on maze 2 (wall, CPU, steps/s; figures, not a test)"
 	@echo "make bench-page   the page's training speed against the native CLI's, in Chromium (figures)"
 	@echo "make reproduce   regenerate docs/reproduction (the thesis's figures and tables beside ours)"
+	@echo "make regenerate  web/tables and every docs block that reports them (1.5-2 hours; BLOCKS=... for some)"
 	@echo "make thesis-study  the thesis recipe at its full budget, seeds 1-5 (about 20 minutes), for make reproduce"
 	@echo "make fresh-check   install every tool into an empty temporary root and build (minutes; not in CI)"
 
@@ -153,6 +154,14 @@ summary:
 tables:
 	cargo run --release -p cli -- skills train --recipe default --out web/tables --seed 1 --json > /dev/null
 	@echo "web/tables: $$(du -ch web/tables/*.table | tail -1)"
+
+## regenerate: after a change to the default low-level recipe, the shipped tables and every
+## generated docs block that reports them, each spliced in only when its command succeeded
+## (scripts/regenerate.sh; about 1.5–2 hours of both cores). BLOCKS="study ablations" makes
+## only those.
+BLOCKS ?=
+regenerate:
+	scripts/regenerate.sh $(BLOCKS)
 
 ## reproduce: the reproduction report, docs/reproduction/README.md and its SVG figures,
 ## regenerated from seeds (every thesis figure and table the project reproduces; at most
