@@ -53,5 +53,6 @@ for b in "${BLOCKS[@]}"; do
     growth) into docs/high-level.md growth "$BIN" growth --low-level sim --svg docs/growth.svg ;;
     reproduce) make --no-print-directory reproduce ;;
   esac
-  echo "regenerate.sh: $b done in $(( ($(date +%s) - start) / 60 )) min" >&2
+  took=$(( $(date +%s) - start ))
+  echo "regenerate.sh: $b done in $((took / 60)) min $((took % 60)) s" >&2
 done
